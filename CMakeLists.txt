@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(hmco VERSION 0.1.0 LANGUAGES CXX)
+
+option(HMCO_NATIVE "Tune for this CPU (-march=native); off so the default build runs on any x86-64" OFF)
+option(HMCO_BUILD_TESTS "Build the GoogleTest suite and register pytest with ctest" ON)
+option(HMCO_BUILD_BENCHES "Build the Google Benchmark suites" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# -ffp-contract=off: no FMA contraction, so vector bodies, scalar tails and other ISAs give the same
+#   bits (batched == serial, any lane count, any CPU).
+# -fno-math-errno: lets sqrt vectorise; changes no result. -ffast-math is deliberately not used.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+if(HMCO_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# The git commit is stamped into every result file.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE HMCO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HMCO_GIT_COMMIT)
+  set(HMCO_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(analysis)
+add_subdirectory(studies)
+
+if(HMCO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(HMCO_BUILD_BENCHES)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benches)
+endif()

@@ -1,0 +1,5 @@
+# hmco_engine: the simulation library. No file I/O, no CLI, no global state.
+file(GLOB_RECURSE HMCO_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(hmco_engine STATIC ${HMCO_ENGINE_SOURCES})
+target_include_directories(hmco_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hmco_engine PUBLIC Eigen3::Eigen TBB::tbb)

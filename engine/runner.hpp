@@ -1,0 +1,39 @@
+#pragma once
+// The one entry point of the engine: advance a study's runs in lockstep lanes under TBB and hand
+// every finished run to a sink. A run's result depends only on (study, seed, run index): it is
+// bit-identical for any thread count, lane count or order of completion.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "engine/study.hpp"
+
+namespace hmco {
+
+struct EngineOptions {
+  int threads = 0;                  // worker threads; 0 = all hardware threads
+  int lanes = 0;                    // runs in flight in total; 0 = 256 per thread (chosen by benches)
+};
+
+struct EngineSummary {
+  int threads_used = 0;
+  int lanes_used = 0;
+  std::int64_t runs_done = 0;
+  std::int64_t env_steps = 0;
+  double wall_seconds = 0.0;
+  bool interrupted = false;         // `stop` was raised before every run was dispatched
+};
+
+// Called from worker threads, possibly concurrently: must be thread-safe.
+using RecordSink = std::function<void(RunRecord&&)>;
+
+// Simulates the listed runs (global run indices of `study`). When `stop` becomes true, no new run
+// starts; runs in flight are dropped (never half-written). Outputs by pointer, inputs by reference.
+void run_study(const Study& study, const std::vector<std::int64_t>& runs, const EngineOptions& options,
+               const RecordSink& sink, const std::atomic<bool>* stop, EngineSummary* summary);
+
+// One run alone in one lane: the serial reference that batched results must equal bit for bit.
+RunRecord run_single(const Study& study, std::int64_t run);
+
+}  // namespace hmco

@@ -1,0 +1,75 @@
+#pragma once
+// What the engine is asked to compute (a Study: cells × replicates) and what it hands back for every
+// run (a RunRecord). The study layer builds Studies from TOML; the io layer writes RunRecords.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/options.hpp"
+
+namespace hmco {
+
+// How a run ended (SPEC §5). Ordered by severity: the run status of several agents is the maximum.
+enum class Status : std::int8_t { kPending = -1, kConverged = 0, kMaxUpdates = 1, kBudget = 2, kDiverged = 3 };
+const char* status_name(Status s);
+
+// One run of a study: which cell, which replicate, and the key of its random stream (SPEC §2a).
+struct RunSpec {
+  std::int64_t run = 0;             // global run index (cell-major: run = cell·replicates + replicate)
+  std::int32_t cell = 0;
+  std::int32_t replicate = 0;
+  std::uint64_t stream_id = 0;      // run (independent streams) or replicate (paired streams)
+};
+
+// A sweep axis as the study file states it: a config key path and its values (as TOML text).
+struct SweepAxis {
+  std::string key;                  // e.g. "scenario.twist_deg"
+  std::string variable;             // its name in the result file, e.g. "twist_deg"
+  bool numeric = true;              // numeric axes are stored as float64, the rest as strings
+  std::vector<double> numbers;      // one per value (numeric axes)
+  std::vector<std::string> labels;  // one per value (TOML text; strings unquoted)
+};
+
+struct Study {
+  std::string name = "study";
+  std::uint64_t seed = 1;
+  Streams streams = Streams::kIndependent;
+  int replicates = 1;
+  std::vector<SweepAxis> axes;      // cells are their cartesian product, first axis slowest
+  std::vector<std::vector<int>> cell_index;  // per cell: index into each axis' values
+  std::vector<CellOptions> cells;   // one resolved configuration per cell
+  std::string resolved_toml;        // the full resolved config, stored in the result file
+
+  std::int64_t num_runs() const { return static_cast<std::int64_t>(cells.size()) * replicates; }
+  RunSpec run_spec(std::int64_t run) const;
+  // Sizes of the result dimensions (shared by all cells).
+  int num_params() const;
+  int num_agents() const;
+  int max_trace_rows() const;       // `update` dimension: 0 (initial policy) .. max updates
+  std::int64_t max_episode_rows() const;  // `episode` dimension when episodes are recorded
+  std::vector<std::string> param_names() const;  // "agent.param"
+  std::vector<std::string> param_units() const;
+  std::vector<std::string> agent_names() const;
+};
+
+// The result of one run. Traces are row-major (row = update index, 0 = initial policy), `rows`
+// rows are filled; the writer pads the rest with NaN. Shapes in the comments.
+struct RunRecord {
+  RunSpec spec;
+  Status status = Status::kPending;
+  std::int32_t n_updates = 0;       // policy updates applied (rows − 1)
+  std::int64_t n_episodes = 0;      // episodes simulated (all loops, skipped ones included)
+  std::int64_t n_steps = 0;         // environment steps simulated
+  std::int32_t n_skipped = 0;       // loops discarded (update_on_nmax = false)
+  int rows = 0;
+  std::vector<double> theta;        // (rows × P) parameters after each update [engine units]
+  std::vector<double> grad;         // (rows × P) gradient that produced the update; row 0 NaN
+  std::vector<double> return_mean;  // (rows) mean return G of that loop; row 0 NaN
+  std::vector<std::int32_t> loop_episodes;  // (rows) episodes in that loop; row 0 = 0
+  std::vector<double> sigma;        // (rows × A) exploration variance after each update
+  std::vector<double> zeta;         // (rows) mean damping ratio ζ of that loop (seesaw); NaN else
+  std::vector<double> episode_returns;  // (n_episodes) when record.episodes = true
+  std::vector<double> theta_final;  // (P) last finite θ
+};
+
+}  // namespace hmco
