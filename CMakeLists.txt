@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(hmco VERSION 0.1.0 LANGUAGES CXX)
+project(hmco VERSION 0.1.0 LANGUAGES C CXX)
 
 option(HMCO_NATIVE "Tune for this CPU (-march=native); off so the default build runs on any x86-64" OFF)
 option(HMCO_BUILD_TESTS "Build the GoogleTest suite and register pytest with ctest" ON)
