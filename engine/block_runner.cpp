@@ -1,0 +1,282 @@
+#include "engine/block_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/estimator.hpp"
+#include "engine/update.hpp"
+
+namespace hmco {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(make_lanes(study, lanes)) {
+  params_ = study.num_params();
+  trace_rows_ = study.max_trace_rows();
+  scenario_ = make_scenario(study.cells.at(0).scenario, &lanes_);
+}
+
+std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink,
+                              const std::atomic<bool>* stop) {
+  sink_ = &sink;
+  const int n = lanes_.count;
+  int active = 0;
+  for (int lane = 0; lane < n; ++lane) active += assign_next_run(lane, queue, stop);
+  std::int64_t steps = 0;
+  while (active > 0) {
+    if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
+    scenario_->step(0, n);
+    for (int lane = 0; lane < n; ++lane) {  // returns and counters, branch-free over lanes
+      const double r = lanes_.reward[lane];
+      const double g = lanes_.gamma[lane];
+      const double discounted = lanes_.episode_return[lane] + lanes_.discount[lane] * r;  // Σ γ^k r_{k+1}
+      const double thesis = r + g * lanes_.episode_return[lane];                          // Alg. 3 line 8
+      lanes_.episode_return[lane] = lanes_.thesis_return[lane] ? thesis : discounted;
+      lanes_.discount[lane] *= g;
+      lanes_.episode_steps[lane] += 1;
+      lanes_.run_steps[lane] += 1;
+    }
+    for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
+    steps += active;
+    for (int lane = 0; lane < n; ++lane) {
+      if (!lanes_.active[lane]) continue;
+      if (!lanes_.done[lane] && lanes_.episode_steps[lane] < lanes_.horizon[lane]) continue;
+      end_episode(lane);
+      if (!lanes_.active[lane]) active -= 1 - assign_next_run(lane, queue, stop);
+    }
+  }
+  return steps;
+}
+
+bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<bool>* stop) {
+  std::int64_t run = 0;
+  if ((stop && stop->load(std::memory_order_relaxed)) || !queue->pop(&run)) {
+    lanes_.active[lane] = 0;
+    return false;
+  }
+  const RunSpec spec = study_.run_spec(run);
+  const CellOptions& cell = study_.cells.at(spec.cell);
+  lanes_.cell[lane] = &cell;
+  lanes_.active[lane] = 1;
+  lanes_.stream_id[lane] = spec.stream_id;
+  lanes_.run_steps[lane] = 0;
+  lanes_.gamma[lane] = cell.learning.gamma;
+  lanes_.horizon[lane] = cell.learning.horizon;
+  lanes_.thesis_return[lane] = cell.learning.return_kind == ReturnKind::kThesis;
+  lanes_.run_episodes[lane] = 0;
+  lanes_.run_skipped[lane] = 0;
+  lanes_.done[lane] = 0;
+  lanes_.zeta[lane] = 0.0;
+  for (std::size_t a = 0; a < lanes_.agents.size(); ++a) {
+    AgentLanes& agent = lanes_.agents[a];
+    const AgentOptions& options = cell.agents[a];
+    for (int h = 0; h < agent.params; ++h) agent.theta(lane, h) = options.init[h];
+    agent.sigma[lane] = options.sigma;
+    agent.sigma_sqrt[lane] = std::sqrt(options.sigma);
+    agent.updates[lane] = 0;
+    agent.calm_updates[lane] = 0;
+    agent.status[lane] = Status::kPending;
+    agent.loop_ready[lane] = 0;
+    clear_loop(agent, lane);
+  }
+  clear_episode(lane);
+
+  // The record grows in place: reserve the largest trace now, outside the step loop.
+  RunRecord& rec = lanes_.record[lane];
+  rec = RunRecord{};
+  rec.spec = spec;
+  const std::size_t rows = static_cast<std::size_t>(trace_rows_);
+  rec.theta.reserve(rows * params_);
+  rec.grad.reserve(rows * params_);
+  rec.return_mean.reserve(rows);
+  rec.loop_episodes.reserve(rows);
+  rec.sigma.reserve(rows * lanes_.agents.size());
+  rec.zeta.reserve(rows);
+  append_trace_row(lane, {}, {}, kNaN, 0, kNaN);  // row 0: the initial policy
+  scenario_->start_run(lane);
+  return true;
+}
+
+void BlockRunner::clear_loop(AgentLanes& agent, int lane) {
+  for (RowArray* m : {&agent.sum_z2g, &agent.sum_z2, &agent.sum_zg, &agent.sum_z, &agent.sum_z2g2})
+    m->row(lane).setZero();
+  if (agent.fisher_needed) agent.sum_zzt.row(lane).setZero();
+  agent.loop_episodes[lane] = 0;
+  agent.loop_return_sum[lane] = 0.0;
+  agent.loop_length_sum[lane] = 0.0;
+  agent.loop_zeta_sum[lane] = 0.0;
+  agent.loop_ready[lane] = 0;
+}
+
+void BlockRunner::clear_episode(int lane) {
+  lanes_.episode_steps[lane] = 0;
+  lanes_.episode_return[lane] = 0.0;
+  lanes_.discount[lane] = 1.0;
+  for (AgentLanes& agent : lanes_.agents) agent.score.row(lane).setZero();
+}
+
+void BlockRunner::end_episode(int lane) {
+  const CellOptions& cell = *lanes_.cell[lane];
+  const LearningOptions& learning = cell.learning;
+  const double G = lanes_.episode_return[lane];
+  RunRecord& rec = lanes_.record[lane];
+  if (cell.record_episodes) rec.episode_returns.push_back(G);
+  lanes_.run_episodes[lane] += 1;
+  if (!std::isfinite(G)) return finish_run(lane, Status::kDiverged);
+
+  // Fold the episode into every learning agent's sums (Algorithm 3 lines 18–23, exact form).
+  std::vector<int> ended;
+  bool all_ready = true;
+  for (int a = 0; a < static_cast<int>(lanes_.agents.size()); ++a) {
+    AgentLanes& agent = lanes_.agents[a];
+    if (agent.status[lane] != Status::kPending) continue;
+    const double* z = agent.score.row(lane).data();
+    bool converged = true;
+    const int n = agent.loop_episodes[lane] + 1;
+    for (int h = 0; h < agent.params; ++h) {
+      const double z2 = z[h] * z[h];
+      agent.sum_z2g(lane, h) += z2 * G;
+      agent.sum_z2(lane, h) += z2;
+      agent.sum_zg(lane, h) += z[h] * G;
+      agent.sum_z(lane, h) += z[h];
+      agent.sum_z2g2(lane, h) += z2 * G * G;
+      if (converged && n >= learning.n_min) {
+        const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
+                              agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
+        converged = component_converged(n, learning.n_min, estimate_component(n, s), learning.grad_rel_tol,
+                                        learning.grad_abs_tol);
+      }
+    }
+    if (agent.fisher_needed) {
+      double* f = agent.sum_zzt.row(lane).data();
+      for (int i = 0; i < agent.params; ++i)
+        for (int j = 0; j < agent.params; ++j) f[i * agent.params + j] += z[i] * z[j];
+    }
+    agent.loop_episodes[lane] = n;
+    agent.loop_return_sum[lane] += G;
+    agent.loop_length_sum[lane] += lanes_.episode_steps[lane];
+    if ((n >= learning.n_min && converged) || n >= learning.n_max) {
+      agent.loop_ready[lane] = 1;
+      ended.push_back(a);
+    }
+    all_ready = all_ready && agent.loop_ready[lane];
+  }
+  if (learning.sync) {
+    if (all_ready) {
+      ended.clear();
+      for (int a = 0; a < static_cast<int>(lanes_.agents.size()); ++a)
+        if (lanes_.agents[a].status[lane] == Status::kPending) ended.push_back(a);
+      end_loop(lane, ended);
+    }
+  } else if (!ended.empty()) {
+    end_loop(lane, ended);
+  }
+  if (!lanes_.active[lane]) return;
+  if (lanes_.run_episodes[lane] >= learning.max_episodes) return finish_run(lane, Status::kBudget);
+  clear_episode(lane);
+  scenario_->start_episode(lane);
+}
+
+void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
+  const CellOptions& cell = *lanes_.cell[lane];
+  const LearningOptions& learning = cell.learning;
+  std::vector<int> updated;
+  std::vector<double> grads(params_, kNaN);
+  double return_mean = kNaN, zeta_mean = kNaN;
+  int loop_episodes = 0;
+  for (int a : agents) {
+    AgentLanes& agent = lanes_.agents[a];
+    const AgentOptions& options = cell.agents[a];
+    const int n = agent.loop_episodes[lane];
+    const int h_count = agent.params;
+    Eigen::VectorXd g(h_count);
+    bool converged = n >= learning.n_min;
+    for (int h = 0; h < h_count; ++h) {
+      const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
+                            agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
+      const ComponentEstimate e = estimate_component(n, s);
+      g[h] = e.gradient;
+      converged = converged && component_converged(n, learning.n_min, e, learning.grad_rel_tol, learning.grad_abs_tol);
+    }
+    if (updated.empty()) {  // the row's loop statistics come from the first agent that updates
+      return_mean = agent.loop_return_sum[lane] / n;
+      loop_episodes = n;
+      if (cell.scenario == ScenarioKind::kSeesaw) zeta_mean = agent.loop_zeta_sum[lane] / agent.loop_length_sum[lane];
+    }
+    if (!converged && !learning.update_on_nmax) {  // thesis-literal: discard the loop, keep θ
+      lanes_.run_skipped[lane] += 1;
+      clear_loop(agent, lane);
+      continue;
+    }
+    if (!g.allFinite()) return finish_run(lane, Status::kDiverged);
+
+    const int t = agent.updates[lane] + 1;
+    Eigen::MatrixXd fisher;
+    if (learning.update == UpdateRule::kNatural) {
+      // Per-step Fisher F̄ = (1/N) Σ z zᵀ / K̄ (SPEC §4), K̄ the loop's mean episode length.
+      const double mean_length = agent.loop_length_sum[lane] / n;
+      fisher = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                   agent.sum_zzt.row(lane).data(), h_count, h_count) /
+               (n * mean_length);
+    }
+    const Eigen::VectorXd delta = update_step(learning, t, g, fisher);
+    Eigen::VectorXd next = agent.theta.row(lane).transpose().matrix() + delta;
+    project_to_box(options.lower.data(), options.upper.data(), h_count, next.data());
+    if (!next.allFinite() || next.cwiseAbs().maxCoeff() > learning.theta_abs_max)
+      return finish_run(lane, Status::kDiverged);  // the trace keeps its last finite row
+
+    const double largest_step = (next - agent.theta.row(lane).transpose().matrix()).cwiseAbs().maxCoeff();
+    agent.calm_updates[lane] = largest_step <= learning.theta_tol ? agent.calm_updates[lane] + 1 : 0;
+    agent.theta.row(lane) = next.transpose().array();
+    agent.updates[lane] = t;
+    agent.sigma[lane] = std::max(options.sigma_min, agent.sigma[lane] * options.sigma_decay);  // §4.4.1
+    agent.sigma_sqrt[lane] = std::sqrt(agent.sigma[lane]);
+    scenario_->policy_changed(lane);
+    if (agent.calm_updates[lane] >= learning.patience) agent.status[lane] = Status::kConverged;
+    else if (t >= learning.max_updates) agent.status[lane] = Status::kMaxUpdates;
+    for (int h = 0; h < h_count; ++h) grads[agent.offset + h] = g[h];
+    updated.push_back(a);
+    clear_loop(agent, lane);
+  }
+  if (!updated.empty()) append_trace_row(lane, updated, grads, return_mean, loop_episodes, zeta_mean);
+
+  Status worst = Status::kConverged;
+  for (const AgentLanes& agent : lanes_.agents) {
+    if (agent.status[lane] == Status::kPending) return;  // someone is still learning
+    worst = std::max(worst, agent.status[lane]);
+  }
+  finish_run(lane, worst);
+}
+
+void BlockRunner::append_trace_row(int lane, const std::vector<int>& updated, const std::vector<double>& grads,
+                                   double return_mean, int loop_episodes, double zeta_mean) {
+  RunRecord& rec = lanes_.record[lane];
+  for (const AgentLanes& agent : lanes_.agents)
+    for (int h = 0; h < agent.params; ++h) rec.theta.push_back(agent.theta(lane, h));
+  if (updated.empty()) rec.grad.insert(rec.grad.end(), params_, kNaN);
+  else rec.grad.insert(rec.grad.end(), grads.begin(), grads.end());
+  rec.return_mean.push_back(return_mean);
+  rec.loop_episodes.push_back(loop_episodes);
+  for (const AgentLanes& agent : lanes_.agents) rec.sigma.push_back(agent.sigma[lane]);
+  rec.zeta.push_back(zeta_mean);
+  rec.rows += 1;
+}
+
+void BlockRunner::finish_run(int lane, Status status) {
+  RunRecord& rec = lanes_.record[lane];
+  rec.status = status;
+  rec.n_updates = rec.rows - 1;
+  rec.n_episodes = lanes_.run_episodes[lane];
+  rec.n_steps = static_cast<std::int64_t>(lanes_.run_steps[lane]);
+  rec.n_skipped = lanes_.run_skipped[lane];
+  rec.theta_final.assign(rec.theta.end() - params_, rec.theta.end());
+  lanes_.active[lane] = 0;
+  (*sink_)(std::move(rec));
+  rec = RunRecord{};
+}
+
+}  // namespace hmco

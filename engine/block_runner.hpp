@@ -1,0 +1,60 @@
+#pragma once
+// Drives one block of lanes through Algorithm 3 (SPEC §3–§5): every lane holds one run; all lanes
+// step in lockstep; a lane whose episode ends folds it into its agents' estimators, maybe updates
+// the policy, maybe finishes the run (handing its RunRecord to the sink) and then refills from the
+// study's run queue, so every lane stays busy until the queue is empty.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "engine/lanes.hpp"
+#include "engine/scenarios/scenario.hpp"
+
+namespace hmco {
+
+// Hands out run indices to blocks; lock-free, shared by all blocks of a study.
+class RunQueue {
+ public:
+  explicit RunQueue(const std::vector<std::int64_t>* runs) : runs_(runs) {}
+  // The next run, or false when none is left.
+  bool pop(std::int64_t* run) {
+    const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= runs_->size()) return false;
+    *run = (*runs_)[i];
+    return true;
+  }
+
+ private:
+  const std::vector<std::int64_t>* runs_;
+  std::atomic<std::size_t> next_{0};
+};
+
+class BlockRunner {
+ public:
+  BlockRunner(const Study& study, int lanes);
+  // Runs until the queue is empty and every lane finished, or until `stop` (then runs in flight
+  // are dropped). Returns the environment steps simulated.
+  std::int64_t run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink, const std::atomic<bool>* stop);
+
+ private:
+  bool assign_next_run(int lane, RunQueue* queue, const std::atomic<bool>* stop);
+  void end_episode(int lane);
+  void end_loop(int lane, const std::vector<int>& agents);
+  void append_trace_row(int lane, const std::vector<int>& updated, const std::vector<double>& grads,
+                        double return_mean, int loop_episodes, double zeta_mean);
+  void finish_run(int lane, Status status);
+  void clear_loop(AgentLanes& agent, int lane);
+  void clear_episode(int lane);
+
+  const Study& study_;
+  Lanes lanes_;
+  std::unique_ptr<Scenario> scenario_;
+  const std::function<void(RunRecord&&)>* sink_ = nullptr;
+  int params_ = 0;                  // P, all agents
+  int trace_rows_ = 0;              // `update` dimension
+  Eigen::MatrixXd fisher_scratch_;  // F̄ for the natural rule (H × H)
+};
+
+}  // namespace hmco

@@ -1,0 +1,69 @@
+#pragma once
+// Counter-based random numbers (SPEC §2a). Every run owns the Philox4x32-10 stream keyed by the study
+// seed; the counter is (draw position in the run, stream id, purpose), so a number depends only on
+// (seed, stream id, position, purpose) and never on the lane, thread or batch that computes it.
+// The implementation is our own inline copy of Random123's philox4x32_10 (tested against the
+// library's known answers) so that the compiler can inline and vectorise it across lanes.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace hmco {
+
+// What a block of four 32-bit words is for; one purpose never reuses another's numbers.
+enum class DrawPurpose : std::uint32_t {
+  kStep0 = 0,       // per-step noise, first block (policy exploration)
+  kStep1 = 1,       // per-step noise, second block (more agents or gains; human noise)
+  kEpisodeStart = 2,  // start state of an episode
+  kTarget = 3,      // new target after a reached one (joystick)
+  kRunStart = 4,    // initial state of a run
+};
+
+using Philox4x32Block = std::array<std::uint32_t, 4>;
+
+inline void philox_mulhilo(std::uint32_t a, std::uint32_t b, std::uint32_t* hi, std::uint32_t* lo) {
+  const std::uint64_t p = static_cast<std::uint64_t>(a) * b;
+  *hi = static_cast<std::uint32_t>(p >> 32);
+  *lo = static_cast<std::uint32_t>(p);
+}
+
+// Philox4x32 with 10 rounds (Salmon et al., SC'11), identical to r123::Philox4x32_R<10>.
+inline Philox4x32Block philox4x32_10(Philox4x32Block ctr, std::array<std::uint32_t, 2> key) {
+  constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
+  constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
+  for (int round = 0; round < 10; ++round) {
+    if (round > 0) {
+      key[0] += kW0;
+      key[1] += kW1;
+    }
+    std::uint32_t hi0, lo0, hi1, lo1;
+    philox_mulhilo(kM0, ctr[0], &hi0, &lo0);
+    philox_mulhilo(kM1, ctr[2], &hi1, &lo1);
+    ctr = {hi1 ^ ctr[1] ^ key[0], lo1, hi0 ^ ctr[3] ^ key[1], lo0};
+  }
+  return ctr;
+}
+
+// The four words of draw `position` of the stream (seed, stream_id) for `purpose`.
+inline Philox4x32Block draw_block(std::uint64_t seed, std::uint64_t stream_id, std::uint64_t position,
+                                  DrawPurpose purpose) {
+  const Philox4x32Block ctr = {static_cast<std::uint32_t>(position), static_cast<std::uint32_t>(position >> 32),
+                               static_cast<std::uint32_t>(stream_id),
+                               static_cast<std::uint32_t>(purpose) | (static_cast<std::uint32_t>(stream_id >> 32) << 8)};
+  return philox4x32_10(ctr, {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
+}
+
+// Uniform on the open interval (0, 1): (x + 1/2)·2⁻³², never 0 or 1, so log() is always finite.
+inline double uniform_open(std::uint32_t x) { return (static_cast<double>(x) + 0.5) * 0x1p-32; }
+
+// Two independent standard normals by the Box–Muller transform from two words. With 32-bit
+// uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has probability < 1e-11.
+inline void box_muller(std::uint32_t a, std::uint32_t b, double* n0, double* n1) {
+  const double radius = std::sqrt(-2.0 * std::log(uniform_open(a)));
+  const double angle = 2.0 * std::numbers::pi * uniform_open(b);
+  *n0 = radius * std::cos(angle);
+  *n1 = radius * std::sin(angle);
+}
+
+}  // namespace hmco

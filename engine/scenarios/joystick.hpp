@@ -1,0 +1,50 @@
+#pragma once
+// Indirect shared control through a twisted joystick (SPEC §6.1, thesis §5.1): a rational human
+// steers a cursor towards a target, the joystick rotates the command by β(p), and the machine's
+// policy rotates it back by θ(p). One agent; its parameters are the correction angle (rotation)
+// or RBF weights of a correction field (rbf).
+#include <Eigen/Core>
+
+#include "engine/lanes.hpp"
+#include "engine/rng.hpp"
+#include "engine/scenarios/scenario.hpp"
+
+namespace hmco {
+
+class JoystickScenario final : public Scenario {
+ public:
+  explicit JoystickScenario(Lanes* lanes);
+  void start_run(int lane) override;
+  void start_episode(int lane) override;
+  void policy_changed(int lane) override;
+  void step(int begin, int end) override;
+
+  // The twist β(p) of the lane's cell at cursor (x, y) [rad].
+  double twist_at(int lane, double x, double y) const;
+
+  // Environment state is public, as in MuJoCo's mjData: tests and tools read and set it.
+
+  // Environment (written by step and episode starts).
+  Eigen::ArrayXd cursor_x, cursor_y;  // cursor p [units] (lanes)
+  Eigen::ArrayXd target_x, target_y;  // target q [units] (lanes)
+
+  // Cell constants copied at run start (read by step).
+  Eigen::ArrayXd screen;            // L [units] (lanes)
+  Eigen::ArrayXd dt;                // Δt [s] (lanes)
+  Eigen::ArrayXd reach2;            // reach_radius² [units²] (lanes)
+  Eigen::ArrayXd human_noise;       // η_max [rad] (lanes)
+  ArrayXu8 fast;                    // 1 = ψ constant over a loop (uniform twist, no human noise, rotation) (lanes)
+
+  // Policy cache (written by policy_changed): cos ψ, sin ψ for the fast path.
+  Eigen::ArrayXd cos_psi, sin_psi;  // (lanes)
+
+  RowArray features;                // φ(p) scratch for the rbf family (lanes × H)
+
+ private:
+  void draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor);
+
+  Lanes& lanes_;
+  int rbf_grid_ = 0;                // 0 = rotation family; n for rbf (same in every cell)
+};
+
+}  // namespace hmco

@@ -1,0 +1,29 @@
+#pragma once
+// The contract every scenario fulfils. A scenario owns its SoA environment state for a block of
+// lanes and, in `step`, advances every lane by one environment step: it samples the agents'
+// actions from their Gaussian policies, moves the environment, writes reward / done / ζ into
+// Lanes, and adds ∇_θ log π(a|s) into each agent's episode score. Everything about episodes,
+// loops, estimators, updates and run termination is the runner's, shared by all scenarios.
+#include <memory>
+
+#include "engine/lanes.hpp"
+
+namespace hmco {
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  // A new run enters `lane` (lanes.cell / stream_id / agents' θ are set): draw its initial state.
+  virtual void start_run(int lane) = 0;
+  // A new episode begins in `lane` (after the first one of the run too); start mode per cell.
+  virtual void start_episode(int lane) = 0;
+  // θ or Σ of an agent in `lane` changed: refresh anything cached from them.
+  virtual void policy_changed(int lane) = 0;
+  // Advance lanes [begin, end) by one step. Must not allocate, throw or branch on other lanes.
+  virtual void step(int begin, int end) = 0;
+};
+
+// The scenario of `kind` over `lanes` (which must outlive it).
+std::unique_ptr<Scenario> make_scenario(ScenarioKind kind, Lanes* lanes);
+
+}  // namespace hmco

@@ -1,0 +1,66 @@
+#include <Random123/philox.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/rng.hpp"
+
+namespace hmco {
+namespace {
+
+TEST(Philox, MatchesRandom123OnManyCounters) {
+  r123::Philox4x32 reference;
+  for (std::uint32_t i = 0; i < 1000; ++i) {
+    const r123::Philox4x32::ctr_type c = {{i, i * 2654435761u, ~i, i ^ 0xdeadbeefu}};
+    const r123::Philox4x32::key_type k = {{i * 40503u, 0x12345678u + i}};
+    const auto want = reference(c, k);
+    const Philox4x32Block got = philox4x32_10({c[0], c[1], c[2], c[3]}, {k[0], k[1]});
+    for (int j = 0; j < 4; ++j) ASSERT_EQ(got[j], want[j]) << "counter " << i << " word " << j;
+  }
+}
+
+TEST(Philox, KnownAnswerOfTheRandom123Paper) {
+  // Random123 kat_vectors: philox4x32 10 rounds, counter and key all zero.
+  const Philox4x32Block got = philox4x32_10({0, 0, 0, 0}, {0, 0});
+  EXPECT_EQ(got[0], 0x6627e8d5u);
+  EXPECT_EQ(got[1], 0xe169c58du);
+  EXPECT_EQ(got[2], 0xbc57ac4cu);
+  EXPECT_EQ(got[3], 0x9b00dbd8u);
+}
+
+TEST(Philox, StreamsPositionsAndPurposesAreDistinct) {
+  const auto a = draw_block(1, 0, 0, DrawPurpose::kStep0);
+  EXPECT_NE(a, draw_block(2, 0, 0, DrawPurpose::kStep0));
+  EXPECT_NE(a, draw_block(1, 1, 0, DrawPurpose::kStep0));
+  EXPECT_NE(a, draw_block(1, 0, 1, DrawPurpose::kStep0));
+  EXPECT_NE(a, draw_block(1, 0, 0, DrawPurpose::kStep1));
+  EXPECT_NE(draw_block(1, 1ull << 32, 0, DrawPurpose::kStep0), a);
+}
+
+TEST(Uniform, OpenIntervalEndpoints) {
+  EXPECT_GT(uniform_open(0u), 0.0);
+  EXPECT_LT(uniform_open(0xffffffffu), 1.0);
+  EXPECT_DOUBLE_EQ(uniform_open(0x80000000u), 0.5 + 0.5 * 0x1p-32);
+}
+
+TEST(BoxMuller, MomentsWithinStandardErrors) {
+  const int n = 200000;
+  double sum = 0, sum2 = 0, sum4 = 0, cross = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto w = draw_block(7, 3, i, DrawPurpose::kStep0);
+    double a, b;
+    box_muller(w[0], w[1], &a, &b);
+    sum += a + b;
+    sum2 += a * a + b * b;
+    sum4 += a * a * a * a + b * b * b * b;
+    cross += a * b;
+  }
+  const double m = 2.0 * n;
+  EXPECT_NEAR(sum / m, 0.0, 4.0 / std::sqrt(m));               // sd of x = 1
+  EXPECT_NEAR(sum2 / m, 1.0, 4.0 * std::sqrt(2.0 / m));        // sd of x² = √2
+  EXPECT_NEAR(sum4 / m, 3.0, 4.0 * std::sqrt(96.0 / m));       // sd of x⁴ = √(105 − 9)
+  EXPECT_NEAR(cross / n, 0.0, 4.0 / std::sqrt(double(n)));      // independent pair
+}
+
+}  // namespace
+}  // namespace hmco

@@ -1,0 +1,215 @@
+// The lockstep runner: Algorithm 3's statuses, and results bit-identical to a serial loop for any
+// thread and lane count (SPEC §2a, §5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <mutex>
+
+#include "engine/runner.hpp"
+#include "study_fixtures.hpp"
+
+namespace hmco {
+namespace {
+
+// A small two-cell study (β = 10° and 130°), short loops, so every status path is exercised fast.
+Study two_cell_study(int rbf_grid = 0, UpdateRule rule = UpdateRule::kLm, std::uint64_t seed = 5) {
+  Study s;
+  s.name = "runner";
+  s.seed = seed;
+  s.replicates = 9;
+  for (double twist : {10.0, 130.0}) {
+    CellOptions c = testing::joystick_cell(twist, 0.0, rbf_grid);
+    c.joystick.start = twist < 100 ? StartMode::kFixed : StartMode::kContinue;
+    c.learning.n_min = 5;
+    c.learning.n_max = 12;
+    c.learning.max_updates = 15;
+    c.learning.update = rule;
+    c.learning.theta_tol = 0.02;
+    c.agents[0].sigma_decay = 0.97;
+    s.cells.push_back(c);
+    s.cell_index.push_back({static_cast<int>(s.cells.size()) - 1});
+  }
+  return s;
+}
+
+std::map<std::int64_t, RunRecord> run_all(const Study& study, int threads, int lanes) {
+  std::vector<std::int64_t> ids(study.num_runs());
+  for (std::int64_t r = 0; r < study.num_runs(); ++r) ids[r] = r;
+  std::map<std::int64_t, RunRecord> out;
+  std::mutex mutex;
+  EngineSummary summary;
+  run_study(study, ids, EngineOptions{threads, lanes}, [&](RunRecord&& rec) {
+    std::lock_guard<std::mutex> lock(mutex);
+    out.emplace(rec.spec.run, std::move(rec));
+  }, nullptr, &summary);
+  EXPECT_EQ(summary.runs_done, study.num_runs());
+  return out;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_identical(const RunRecord& a, const RunRecord& b) {
+  EXPECT_EQ(a.spec.run, b.spec.run);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.n_updates, b.n_updates);
+  EXPECT_EQ(a.n_episodes, b.n_episodes);
+  EXPECT_EQ(a.n_steps, b.n_steps);
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_TRUE(same_bits(a.theta, b.theta)) << "run " << a.spec.run;
+  EXPECT_TRUE(same_bits(a.grad, b.grad));
+  EXPECT_TRUE(same_bits(a.return_mean, b.return_mean));
+  EXPECT_TRUE(same_bits(a.loop_episodes, b.loop_episodes));
+  EXPECT_TRUE(same_bits(a.sigma, b.sigma));
+  EXPECT_TRUE(same_bits(a.theta_final, b.theta_final));
+}
+
+void check_batched_equals_serial(const Study& study) {
+  std::map<std::int64_t, RunRecord> serial;
+  for (std::int64_t r = 0; r < study.num_runs(); ++r) serial.emplace(r, run_single(study, r));
+  for (auto [threads, lanes] : {std::pair{1, 1}, std::pair{2, 7}, std::pair{0, 1024}, std::pair{2, 3}}) {
+    const auto batched = run_all(study, threads, lanes);
+    ASSERT_EQ(batched.size(), serial.size());
+    for (const auto& [run, rec] : serial) expect_identical(batched.at(run), rec);
+  }
+}
+
+TEST(Runner, BatchedEqualsSerialBitForBit) { check_batched_equals_serial(two_cell_study()); }
+TEST(Runner, BatchedEqualsSerialWithRbfPolicy) { check_batched_equals_serial(two_cell_study(2)); }
+TEST(Runner, BatchedEqualsSerialWithNaturalGradient) {
+  check_batched_equals_serial(two_cell_study(2, UpdateRule::kNatural));
+}
+
+TEST(Runner, DifferentSeedsGiveDifferentRuns) {
+  const RunRecord a = run_single(two_cell_study(0, UpdateRule::kLm, 5), 3);
+  const RunRecord b = run_single(two_cell_study(0, UpdateRule::kLm, 6), 3);
+  EXPECT_FALSE(same_bits(a.theta, b.theta));
+  const RunRecord c = run_single(two_cell_study(0, UpdateRule::kLm, 5), 4);
+  EXPECT_FALSE(same_bits(a.theta, c.theta)) << "two replicates must not share a stream";
+}
+
+TEST(Runner, PairedStreamsShareNoiseAcrossCells) {
+  Study s = two_cell_study();
+  s.cells[1] = s.cells[0];  // identical cells: paired replicates must then be identical runs
+  s.streams = Streams::kPaired;
+  for (int j = 0; j < s.replicates; ++j) {
+    RunRecord a = run_single(s, j), b = run_single(s, s.replicates + j);
+    EXPECT_TRUE(same_bits(a.theta, b.theta)) << "replicate " << j;
+  }
+  s.streams = Streams::kIndependent;
+  EXPECT_FALSE(same_bits(run_single(s, 0).theta, run_single(s, s.replicates).theta));
+}
+
+TEST(Runner, TraceShapesAndPadding) {
+  const Study s = two_cell_study();
+  const RunRecord r = run_single(s, 0);
+  const int p = s.num_params();
+  EXPECT_EQ(r.rows, r.n_updates + 1);
+  EXPECT_EQ(r.theta.size(), static_cast<std::size_t>(r.rows * p));
+  EXPECT_EQ(r.grad.size(), r.theta.size());
+  EXPECT_TRUE(std::isnan(r.grad[0]));
+  EXPECT_TRUE(std::isnan(r.return_mean[0]));
+  EXPECT_EQ(r.loop_episodes[0], 0);
+  EXPECT_EQ(r.theta[0], s.cells[0].agents[0].init[0]);
+  for (int row = 1; row < r.rows; ++row) {
+    EXPECT_TRUE(std::isfinite(r.grad[row * p]));
+    EXPECT_GE(r.loop_episodes[row], 5);
+    EXPECT_LE(r.loop_episodes[row], 12);
+    EXPECT_NEAR(r.sigma[row], std::max(1e-3, r.sigma[row - 1] * 0.97), 1e-15);
+  }
+  EXPECT_EQ(r.theta_final[0], r.theta[(r.rows - 1) * p]);
+}
+
+CellOptions short_cell() {
+  CellOptions c = testing::joystick_cell(50.0);
+  c.learning.n_min = 3;
+  c.learning.n_max = 10;
+  c.learning.max_updates = 7;
+  return c;
+}
+
+TEST(RunnerStatus, MaxUpdates) {
+  CellOptions c = short_cell();
+  c.learning.theta_tol = 1e-12;
+  const RunRecord r = run_single(testing::single_cell_study(c, 1), 0);
+  EXPECT_EQ(r.status, Status::kMaxUpdates);
+  EXPECT_EQ(r.n_updates, 7);
+}
+
+TEST(RunnerStatus, ConvergedAfterPatienceCalmUpdates) {
+  CellOptions c = short_cell();
+  c.learning.theta_tol = 1e9;  // every step counts as calm
+  c.learning.patience = 3;
+  const RunRecord r = run_single(testing::single_cell_study(c, 1), 0);
+  EXPECT_EQ(r.status, Status::kConverged);
+  EXPECT_EQ(r.n_updates, 3);
+}
+
+TEST(RunnerStatus, UpdateOnNmaxBothWays) {
+  CellOptions c = short_cell();
+  c.learning.grad_rel_tol = 0.0;  // the gradient never counts as converged
+  c.learning.grad_abs_tol = 0.0;
+  c.learning.max_episodes = 95;
+  c.learning.update_on_nmax = true;  // engine default: update with the n_max estimate
+  const RunRecord updating = run_single(testing::single_cell_study(c, 1), 0);
+  EXPECT_EQ(updating.status, Status::kMaxUpdates);
+  EXPECT_EQ(updating.n_updates, 7);
+  EXPECT_EQ(updating.n_episodes, 70);
+  EXPECT_EQ(updating.n_skipped, 0);
+  c.learning.update_on_nmax = false;  // thesis-literal: discard the loop, bounded by the budget
+  const RunRecord skipping = run_single(testing::single_cell_study(c, 1), 0);
+  EXPECT_EQ(skipping.status, Status::kBudget);
+  EXPECT_EQ(skipping.n_updates, 0);
+  EXPECT_EQ(skipping.n_episodes, 95);
+  EXPECT_EQ(skipping.n_skipped, 9);
+  EXPECT_EQ(skipping.theta_final[0], c.agents[0].init[0]);
+}
+
+TEST(RunnerStatus, ConvergedGradientEndsTheLoopEarly) {
+  CellOptions c = short_cell();
+  c.learning.grad_abs_tol = 1e9;  // converged as soon as N = n_min
+  const RunRecord r = run_single(testing::single_cell_study(c, 1), 0);
+  for (int row = 1; row < r.rows; ++row) EXPECT_EQ(r.loop_episodes[row], 3);
+}
+
+TEST(RunnerStatus, DivergedRunKeepsItsFiniteTrace) {
+  CellOptions c = short_cell();
+  c.learning.alpha0 = 1e6;
+  c.learning.alpha_schedule = AlphaSchedule::kConstant;
+  c.learning.theta_abs_max = 1e4;
+  const RunRecord r = run_single(testing::single_cell_study(c, 1), 0);
+  EXPECT_EQ(r.status, Status::kDiverged);
+  EXPECT_LT(r.n_updates, 7);
+  for (double v : r.theta) EXPECT_TRUE(std::isfinite(v));
+  for (double v : r.theta_final) EXPECT_LE(std::fabs(v), 1e4);
+}
+
+TEST(RunnerStatus, BoxProjectionHolds) {
+  CellOptions c = short_cell();
+  c.agents[0].lower[0] = -0.1;
+  c.agents[0].upper[0] = 0.2;
+  const RunRecord r = run_single(testing::single_cell_study(c, 1), 0);
+  for (double v : r.theta) {
+    EXPECT_GE(v, -0.1);
+    EXPECT_LE(v, 0.2);
+  }
+}
+
+TEST(Runner, StopFlagDropsRunsInFlight) {
+  const Study s = two_cell_study();
+  std::vector<std::int64_t> ids(s.num_runs());
+  for (std::int64_t r = 0; r < s.num_runs(); ++r) ids[r] = r;
+  std::atomic<bool> stop{true};
+  EngineSummary summary;
+  int seen = 0;
+  run_study(s, ids, EngineOptions{1, 4}, [&](RunRecord&&) { ++seen; }, &stop, &summary);
+  EXPECT_EQ(seen, 0);
+  EXPECT_TRUE(summary.interrupted);
+}
+
+}  // namespace
+}  // namespace hmco
