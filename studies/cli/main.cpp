@@ -1,2 +1,46 @@
-// placeholder until the CLI lands
-int main() { return 0; }
+// hmco: batched Monte-Carlo studies of human–machine co-adaptation by policy gradient.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "studies/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace hmco::cli;
+  CLI::App app{"hmco " HMCO_VERSION " — batched Monte-Carlo studies of human–machine co-adaptation by policy gradient"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hmco " HMCO_VERSION " (" HMCO_GIT_COMMIT ")");
+
+  RunArgs run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run a study and write every run into one HDF5 file");
+  run_cmd->add_option("study", run.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("-o,--output", run.output, "Result file (default: <study name>.h5)");
+  run_cmd->add_option("--set", run.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
+  run_cmd->add_option("--threads", run.threads, "Worker threads (0 = all cores)")->default_val(0);
+  run_cmd->add_option("--lanes", run.lanes, "Runs in flight in total (0 = 256 per thread)")->default_val(0);
+  run_cmd->add_option("--seed", run.seed, "Override study.seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing result file");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
+
+  std::string plan_path;
+  std::vector<std::string> plan_overrides;
+  CLI::App* plan_cmd = app.add_subcommand("plan", "Show the expanded grid, run count and env-step bound; run nothing");
+  plan_cmd->add_option("study", plan_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
+  plan_cmd->add_option("--set", plan_overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
+
+  std::string presets_dir = HMCO_PRESETS_DIR;
+  CLI::App* presets_cmd = app.add_subcommand("presets", "List the studies shipped in studies/");
+  presets_cmd->add_option("--dir", presets_dir, "Where the presets live")->default_val(presets_dir);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
+  if (*run_cmd) return run_command(run);
+  if (*plan_cmd) return plan_command(plan_path, plan_overrides);
+  if (*presets_cmd) return presets_command(presets_dir);
+  return kExitUsage;
+}

@@ -1,0 +1,28 @@
+#pragma once
+// The `hmco` subcommands. Each returns the process exit code: 0 ok, 1 runtime failure,
+// 2 bad usage or config, 130 interrupted (DESIGN "Command line").
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hmco::cli {
+
+constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitInterrupted = 130;
+
+struct RunArgs {
+  std::string study_path;
+  std::string output;               // default: <study name>.h5 in the working directory
+  std::vector<std::string> overrides;  // --set key=value
+  int threads = 0;                  // 0 = all hardware threads
+  int lanes = 0;                    // 0 = engine default
+  std::int64_t seed = -1;           // −1 = the study's own
+  bool overwrite = false;
+  bool quiet = false;
+  std::string command_line;
+};
+
+int run_command(const RunArgs& args);
+int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
+int presets_command(const std::string& presets_dir);
+
+}  // namespace hmco::cli

@@ -1,0 +1,53 @@
+// `hmco plan` (the expanded grid, before any work) and `hmco presets` (the studies shipped).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "studies/cli/commands.hpp"
+#include "studies/config/study_loader.hpp"
+
+namespace hmco::cli {
+
+int plan_command(const std::string& study_path, const std::vector<std::string>& overrides) {
+  try {
+    const Study study = config::load_study_file(study_path, overrides);
+    std::fputs(config::plan_text(study).c_str(), stdout);
+    return kExitOk;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "hmco plan: %s\n", e.what());
+    return kExitUsage;
+  }
+}
+
+int presets_command(const std::string& presets_dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const char* group : {"thesis", "sweeps"}) {
+    const fs::path dir = fs::path(presets_dir) / group;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().extension() == ".toml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    std::fprintf(stderr, "hmco presets: no studies found under %s\n", presets_dir.c_str());
+    return kExitFailure;
+  }
+  for (const fs::path& f : files) {
+    std::string summary;
+    try {
+      const Study s = config::load_study_file(f.string(), {});
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%zu cells × %d replicates = %lld runs", s.cells.size(), s.replicates,
+                    static_cast<long long>(s.num_runs()));
+      summary = buf;
+    } catch (const config::ConfigError& e) {
+      summary = std::string("INVALID: ") + e.what();
+    }
+    std::printf("%-48s %s\n", fs::relative(f, presets_dir).string().c_str(), summary.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace hmco::cli
