@@ -13,12 +13,16 @@ namespace hmco {
 
 // What a block of four 32-bit words is for; one purpose never reuses another's numbers.
 enum class DrawPurpose : std::uint32_t {
-  kStep0 = 0,       // per-step noise, first block (policy exploration)
-  kStep1 = 1,       // per-step noise, second block (more agents or gains; human noise)
-  kEpisodeStart = 2,  // start state of an episode
-  kTarget = 3,      // new target after a reached one (joystick)
-  kRunStart = 4,    // initial state of a run
+  kStep0 = 0,         // per-step noise, first block: exploration normals (and joystick human noise)
+  kStep1 = 1,         // per-step noise, further blocks of exploration normals (kStep0 + b)
+  kHumanNoise = 15,   // per-step human torque noise (seesaw)
+  kEpisodeStart = 16, // start state of an episode
+  kTarget = 17,       // new target after a reached one (joystick)
+  kRunStart = 18,     // initial state of a run
 };
+
+// Block b (0, 1, …) of a step's exploration normals: four normals per block.
+inline DrawPurpose step_block(int b) { return static_cast<DrawPurpose>(static_cast<std::uint32_t>(b)); }
 
 using Philox4x32Block = std::array<std::uint32_t, 4>;
 

@@ -51,3 +51,39 @@ inline Study single_cell_study(const CellOptions& cell, int replicates, std::uin
 }
 
 }  // namespace hmco::testing
+
+namespace hmco::testing {
+
+// A seesaw agent learning the gains in `learns` (0 = kp, 1 = kd) from `init`, the others fixed.
+inline AgentOptions seesaw_agent(const std::string& name, std::vector<int> learns, double sigma,
+                                 double kp0 = 0.0, double kd0 = 1.0, Exploration exploration = Exploration::kAction) {
+  AgentOptions a;
+  a.name = name;
+  a.policy = PolicyFamily::kGains;
+  a.exploration = exploration;
+  a.sigma = sigma;
+  a.sigma_min = std::min(1e-3, sigma);
+  a.learns = learns;
+  a.fixed_kp = kp0;
+  a.fixed_kd = kd0;
+  for (int g : learns) {
+    a.init.push_back(g == 0 ? kp0 : kd0);
+    a.lower.push_back(-std::numeric_limits<double>::infinity());
+    a.upper.push_back(std::numeric_limits<double>::infinity());
+    a.param_names.push_back(g == 0 ? "kp" : "kd");
+    a.param_units.push_back(g == 0 ? "N m/rad" : "N m s/rad");
+  }
+  return a;
+}
+
+// The thesis' seesaw (SPEC §8): J = 1, k_ph = 10, k_dh = 0, γ = 0.95, K = 120, one agent on kd.
+inline CellOptions seesaw_cell(double kd0 = 1.0, double sigma = 1.0) {
+  CellOptions c;
+  c.scenario = ScenarioKind::kSeesaw;
+  c.learning.horizon = 120;
+  c.learning.gamma = 0.95;
+  c.agents.push_back(seesaw_agent("machine", {1}, sigma, 0.0, kd0));
+  return c;
+}
+
+}  // namespace hmco::testing
