@@ -1,0 +1,22 @@
+# Result-file tests: schema, writer/reader round trip, writer failure modes, hostile files; plus the
+# sample writer whose output tests/python checks through h5py/xarray (ctest fixture hmco_sample_results).
+add_library(hmco_results_sample STATIC sample_results.cpp)
+target_link_libraries(hmco_results_sample PUBLIC hmco_results)
+
+hmco_add_gtest(results_test
+  SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp
+  LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+
+add_executable(write_sample_results write_sample_results.cpp)
+target_link_libraries(write_sample_results PRIVATE hmco_results_sample)
+
+# Two sample files differing only in the `threads` attribute and the runs' arrival order.
+set(sample ${CMAKE_CURRENT_BINARY_DIR}/sample_results.h5)
+set(sample_other ${CMAKE_CURRENT_BINARY_DIR}/sample_results_threads8.h5)
+add_test(NAME results_write_sample COMMAND write_sample_results ${sample} 2 7)
+add_test(NAME results_write_sample_threads8 COMMAND write_sample_results ${sample_other} 8 99)
+set_tests_properties(results_write_sample results_write_sample_threads8 PROPERTIES FIXTURES_SETUP hmco_sample_results)
+# tests/python passes these to pytest (see tests/python/CMakeLists.txt).
+set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT
+             "HMCO_SAMPLE_RESULTS=${sample}" "HMCO_SAMPLE_RESULTS_OTHER=${sample_other}")
+set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES hmco_sample_results)

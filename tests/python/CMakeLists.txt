@@ -1,0 +1,16 @@
+# pytest over this whole folder, as one ctest test. A test directory that produces inputs for a
+# pytest file registers them before this folder is added (tests/CMakeLists.txt order):
+#   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "NAME=value")   # env var for pytest
+#   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES fixture_name)     # ctest FIXTURES_SETUP name
+# A pytest file whose input variable is unset skips (so `pytest tests/python` by hand still runs).
+get_property(pytest_environment GLOBAL PROPERTY HMCO_PYTEST_ENVIRONMENT)
+get_property(pytest_fixtures GLOBAL PROPERTY HMCO_PYTEST_FIXTURES)
+get_filename_component(hmco_python_package ${CMAKE_CURRENT_SOURCE_DIR}/../../analysis/python ABSOLUTE)
+
+add_test(NAME pytest_python
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pytest_python PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${hmco_python_package};${pytest_environment}"
+  FIXTURES_REQUIRED "${pytest_fixtures}"
+  TIMEOUT 600)

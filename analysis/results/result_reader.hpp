@@ -1,0 +1,82 @@
+#pragma once
+// read_results: load a result file (schema.hpp) into memory, checking it against the schema.
+// Used by `hmco summarize`, `--resume` and the tests; Python reads the same file with xarray/h5py.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analysis/results/run_metadata.hpp"
+#include "engine/study.hpp"
+
+namespace hmco::results {
+
+// The file is not a readable hmco result file: not HDF5, no `hmco_schema_version`, another schema
+// version, or a variable missing / of the wrong shape. The message names the path and the problem.
+class FormatError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One sweep axis as stored: its value in every cell (not the axis' distinct values).
+struct CellCoordinate {
+  std::string variable;             // e.g. "twist_deg"
+  std::string config_key;           // e.g. "scenario.twist_deg"
+  bool numeric = true;
+  std::vector<double> numbers;      // (cells) when numeric
+  std::vector<std::string> labels;  // (cells) otherwise
+};
+
+struct ResultFile {
+  std::string path;
+  int schema_version = 0;
+  // Dimension lengths; episodes = 0 when the file has no `episode` dimension.
+  std::int64_t runs = 0, updates = 0, params = 0, cells = 0, agents = 0, episodes = 0;
+
+  // Root attributes.
+  RunMetadata meta;                 // version, git_commit, command_line, rng, threads, lanes, wall_seconds, env_steps
+  std::string study_name, config_toml, streams, created_utc, conventions;
+  std::uint64_t seed = 0;
+  int replicates = 0;
+  bool cells_correlated = false;
+
+  std::vector<std::string> param_names, param_units;  // (params)
+  std::vector<std::string> agent_names;               // (agents)
+  std::vector<CellCoordinate> axes;                   // in the study's axis order
+
+  // Per run (runs); status −1 (pending) = run not written.
+  std::vector<std::int32_t> cell, replicate, n_updates, n_skipped_loops;
+  std::vector<hmco::Status> status;
+  std::vector<std::int64_t> n_episodes, n_steps;
+  std::vector<double> theta_final;                    // (runs × params)
+  // Per run and update, row-major, NaN (n_loop_episodes −1) after a run's last row.
+  std::vector<double> theta, grad;                    // (runs × updates × params)
+  std::vector<double> return_mean, zeta;              // (runs × updates)
+  std::vector<std::int32_t> n_loop_episodes;          // (runs × updates)
+  std::vector<double> sigma;                          // (runs × updates × agents)
+  std::vector<double> episode_return;                 // (runs × episodes), empty without episodes
+
+  std::size_t trace_index(std::int64_t run, std::int64_t update) const {
+    return static_cast<std::size_t>(run * updates + update);
+  }
+  double theta_at(std::int64_t run, std::int64_t update, std::int64_t param) const {
+    return theta[trace_index(run, update) * static_cast<std::size_t>(params) + static_cast<std::size_t>(param)];
+  }
+  double grad_at(std::int64_t run, std::int64_t update, std::int64_t param) const {
+    return grad[trace_index(run, update) * static_cast<std::size_t>(params) + static_cast<std::size_t>(param)];
+  }
+  double sigma_at(std::int64_t run, std::int64_t update, std::int64_t agent) const {
+    return sigma[trace_index(run, update) * static_cast<std::size_t>(agents) + static_cast<std::size_t>(agent)];
+  }
+};
+
+struct ReadOptions {
+  bool traces = true;               // read theta, grad, return_mean, n_loop_episodes, sigma, zeta
+  bool episodes = true;             // read episode_return (when present)
+};
+
+// Throws FormatError (see above); other I/O failures throw std::runtime_error.
+ResultFile read_results(const std::string& path, const ReadOptions& options = {});
+
+}  // namespace hmco::results

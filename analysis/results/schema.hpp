@@ -1,0 +1,135 @@
+#pragma once
+// The result-file schema (version 1): every dimension, variable and root-attribute name, the shape,
+// element type and fill of every per-run variable, and the chunking policy. The writer creates the
+// file from these tables and the reader checks a file against them, so a name lives in one place.
+//
+// Layout (NetCDF-4 compatible, flat root group):
+//   dimensions (1-D int64 dimension-scale datasets holding 0..n-1):
+//     run (R = runs), update (U = trace rows, 0 = initial policy), param (P), cell (C), agent (A),
+//     episode (E, only when some cell records episodes).
+//   The per-run variable `cell(run)` shares its name with the dimension `cell`; NetCDF-4 resolves
+//   that the standard way: the HDF5 dataset `cell` is the bare dimension scale (NAME = "This is a
+//   netCDF dimension but not a netCDF variable."), the variable is stored as `_nc4_non_coord_cell`
+//   and h5netcdf/netCDF-C present it as `cell`.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace hmco::results {
+
+inline constexpr int kSchemaVersion = 1;
+
+enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
+inline constexpr int kNumDims = 6;
+std::string_view dim_name(Dim d);
+
+// Dimension name → HDF5 dataset name is the identity; a dimension without a coordinate variable
+// carries this NAME attribute (NetCDF-4 convention, followed by the length in %10d).
+inline constexpr std::string_view kNotAVariable = "This is a netCDF dimension but not a netCDF variable.";
+inline constexpr std::string_view kNonCoordPrefix = "_nc4_non_coord_";
+
+enum class Element { kInt8, kInt32, kInt64, kFloat64 };
+
+// Variables with a leading `run` dimension. Integer variables use −1 as the HDF5 fill value (status
+// −1 = pending = run not written); float variables use NaN. `fill_attribute` adds the matching CF
+// `_FillValue` attribute (for floats and n_loop_episodes: a reader masks them; the other integers
+// stay integers in xarray).
+enum class RunVar {
+  kCell, kReplicate, kStatus, kNUpdates, kNEpisodes, kNSteps, kNSkippedLoops, kThetaFinal,
+  kTheta, kGrad, kReturnMean, kNLoopEpisodes, kSigma, kZeta, kEpisodeReturn,
+};
+struct RunVariable {
+  RunVar id;
+  std::string_view name;          // NetCDF / xarray name
+  std::string_view h5_name;       // HDF5 dataset name (differs only for `cell`)
+  int rank;
+  std::array<Dim, 3> dims;        // first `rank` used; dims[0] = kRun
+  Element element;
+  bool fill_attribute;
+  std::string_view long_name;
+  std::string_view units;         // empty = no `units` attribute
+};
+
+inline constexpr std::string_view kParamUnitsNote =
+    "engine units, see param_units(param); angles in rad";
+
+inline constexpr std::array<RunVariable, 15> kRunVariables{{
+    {RunVar::kCell, "cell", "_nc4_non_coord_cell", 1, {Dim::kRun}, Element::kInt32, false,
+     "cell index of the run (cell-major: run = cell*replicates + replicate)", ""},
+    {RunVar::kReplicate, "replicate", "replicate", 1, {Dim::kRun}, Element::kInt32, false,
+     "replicate index of the run within its cell", ""},
+    {RunVar::kStatus, "status", "status", 1, {Dim::kRun}, Element::kInt8, false,
+     "how the run ended (SPEC 5)", ""},
+    {RunVar::kNUpdates, "n_updates", "n_updates", 1, {Dim::kRun}, Element::kInt32, false,
+     "policy updates applied", ""},
+    {RunVar::kNEpisodes, "n_episodes", "n_episodes", 1, {Dim::kRun}, Element::kInt64, false,
+     "episodes simulated, skipped loops included", ""},
+    {RunVar::kNSteps, "n_steps", "n_steps", 1, {Dim::kRun}, Element::kInt64, false,
+     "environment steps simulated", ""},
+    {RunVar::kNSkippedLoops, "n_skipped_loops", "n_skipped_loops", 1, {Dim::kRun}, Element::kInt32,
+     false, "co-adaptation loops discarded without an update", ""},
+    {RunVar::kThetaFinal, "theta_final", "theta_final", 2, {Dim::kRun, Dim::kParam},
+     Element::kFloat64, true, "last finite policy parameters", kParamUnitsNote},
+    {RunVar::kTheta, "theta", "theta", 3, {Dim::kRun, Dim::kUpdate, Dim::kParam}, Element::kFloat64,
+     true, "policy parameters after the update (update 0 = initial policy)", kParamUnitsNote},
+    {RunVar::kGrad, "grad", "grad", 3, {Dim::kRun, Dim::kUpdate, Dim::kParam}, Element::kFloat64,
+     true, "gradient estimate that produced the update (update 0 = NaN)",
+     "return per engine unit of the parameter, see param_units(param); angles in rad"},
+    {RunVar::kReturnMean, "return_mean", "return_mean", 2, {Dim::kRun, Dim::kUpdate},
+     Element::kFloat64, true, "mean return G of the loop that produced the update", ""},
+    {RunVar::kNLoopEpisodes, "n_loop_episodes", "n_loop_episodes", 2, {Dim::kRun, Dim::kUpdate},
+     Element::kInt32, true, "episodes in the loop that produced the update", ""},
+    {RunVar::kSigma, "sigma", "sigma", 3, {Dim::kRun, Dim::kUpdate, Dim::kAgent},
+     Element::kFloat64, true, "exploration variance Sigma after the update (a variance, not a std)",
+     ""},
+    {RunVar::kZeta, "zeta", "zeta", 2, {Dim::kRun, Dim::kUpdate}, Element::kFloat64, true,
+     "mean damping ratio of the loop (seesaw; NaN otherwise)", "1"},
+    {RunVar::kEpisodeReturn, "episode_return", "episode_return", 2, {Dim::kRun, Dim::kEpisode},
+     Element::kFloat64, true, "return G of every episode, in simulation order", ""},
+}};
+const RunVariable& run_variable(RunVar id);
+
+// Per-parameter / per-agent string variables; per-cell sweep-axis variables are named by the study.
+inline constexpr std::string_view kParamName = "param_name";
+inline constexpr std::string_view kParamUnits = "param_units";
+inline constexpr std::string_view kAgentName = "agent_name";
+inline constexpr std::string_view kConfigKeyAttribute = "config_key";  // on each sweep-axis variable
+
+// Root attributes.
+namespace attr {
+inline constexpr const char* kSchemaVersion = "hmco_schema_version";
+inline constexpr const char* kConventions = "Conventions";
+inline constexpr const char* kVersion = "hmco_version";
+inline constexpr const char* kGitCommit = "git_commit";
+inline constexpr const char* kCommandLine = "command_line";
+inline constexpr const char* kStudyName = "study_name";
+inline constexpr const char* kConfigToml = "config_toml";
+inline constexpr const char* kSeed = "seed";
+inline constexpr const char* kStreams = "streams";
+inline constexpr const char* kCellsCorrelated = "cells_correlated";
+inline constexpr const char* kRng = "rng";
+inline constexpr const char* kReplicates = "replicates";
+inline constexpr const char* kThreads = "threads";
+inline constexpr const char* kLanes = "lanes";
+inline constexpr const char* kWallSeconds = "wall_seconds";
+inline constexpr const char* kEnvSteps = "env_steps";
+inline constexpr const char* kCreatedUtc = "created_utc";
+inline constexpr const char* kSweepAxes = "sweep_axes";  // sweep-axis variable names, space-separated, axis order
+}  // namespace attr
+inline constexpr std::string_view kConventionsValue = "CF-1.8";
+
+// True if `name` is taken by the schema (a study's sweep-axis variable must not use it).
+bool is_reserved_name(std::string_view name);
+
+// Chunking: whole runs along `run`, at most kMaxRunsPerChunk runs and about kChunkBytes per chunk;
+// a run too large for one chunk is split along its next dimensions. Unwritten chunks are never
+// allocated, so a partial file costs only what has been written.
+inline constexpr std::int64_t kChunkBytes = std::int64_t{1} << 20;
+inline constexpr std::int64_t kMaxRunsPerChunk = 64;
+inline constexpr int kDeflateLevel = 1;
+// The chunk shape for a dataset of shape `dims` (dims[0] = runs, every entry ≥ 1).
+std::vector<std::uint64_t> chunk_shape(const std::vector<std::uint64_t>& dims, std::size_t element_bytes);
+
+}  // namespace hmco::results

@@ -1,0 +1,44 @@
+// The schema's chunk policy and reserved names.
+#include <gtest/gtest.h>
+
+#include "analysis/results/schema.hpp"
+
+namespace hmco::results {
+namespace {
+
+std::uint64_t chunk_bytes(const std::vector<std::uint64_t>& chunk, std::size_t element) {
+  std::uint64_t b = element;
+  for (std::uint64_t c : chunk) b *= c;
+  return b;
+}
+
+TEST(Schema, ChunkTakesWholeRunsUpToTheRunCap) {
+  EXPECT_EQ(chunk_shape({1000, 101, 2}, 8), (std::vector<std::uint64_t>{64, 101, 2}));
+  EXPECT_EQ(chunk_shape({10, 101, 2}, 8), (std::vector<std::uint64_t>{10, 101, 2}));
+  EXPECT_EQ(chunk_shape({1000}, 1), (std::vector<std::uint64_t>{64}));
+}
+
+TEST(Schema, ChunkBytesAreCappedByFewerRuns) {
+  const std::vector<std::uint64_t> c = chunk_shape({1000, 1001, 50}, 8);  // 400 kB per run
+  EXPECT_EQ(c, (std::vector<std::uint64_t>{2, 1001, 50}));
+  EXPECT_LE(chunk_bytes(c, 8), static_cast<std::uint64_t>(kChunkBytes));
+}
+
+TEST(Schema, RunLargerThanAChunkIsSplitAlongItsNextDimension) {
+  const std::vector<std::uint64_t> c = chunk_shape({100, 1000000}, 8);  // 8 MB per run
+  EXPECT_EQ(c[0], 1u);
+  EXPECT_EQ(c[1], static_cast<std::uint64_t>(kChunkBytes) / 8);
+}
+
+TEST(Schema, ReservedNames) {
+  EXPECT_TRUE(is_reserved_name("theta"));
+  EXPECT_TRUE(is_reserved_name("run"));
+  EXPECT_TRUE(is_reserved_name("cell"));
+  EXPECT_TRUE(is_reserved_name("param_name"));
+  EXPECT_FALSE(is_reserved_name("twist_deg"));
+  EXPECT_EQ(run_variable(RunVar::kCell).h5_name, "_nc4_non_coord_cell");
+  EXPECT_EQ(run_variable(RunVar::kEpisodeReturn).name, "episode_return");
+}
+
+}  // namespace
+}  // namespace hmco::results
