@@ -1,0 +1,3 @@
+hmco_add_gtest(test_study_config
+  SOURCES test_defaults.cpp test_sweep.cpp test_overrides.cpp test_errors.cpp test_round_trip.cpp
+  LIBS hmco_config)

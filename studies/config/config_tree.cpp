@@ -1,0 +1,103 @@
+#include "studies/config/config_tree.hpp"
+
+#include "studies/config/config_error.hpp"
+
+namespace hmco::config {
+
+std::vector<std::string> split_path(std::string_view path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = path.find('.', start);
+    parts.emplace_back(path.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+std::string join_path(const std::vector<std::string>& parts, std::size_t from) {
+  std::string out;
+  for (std::size_t i = from; i < parts.size(); ++i) {
+    if (i > from) out += '.';
+    out += parts[i];
+  }
+  return out;
+}
+
+std::string schema_path(std::string_view path) {
+  std::vector<std::string> parts = split_path(path);
+  if (parts.size() >= 2 && parts[0] == "agents") parts[1].assign(1, '*');  // not = "*": GCC 12 false -Wrestrict
+  return join_path(parts);
+}
+
+const toml::table* find_agent(const toml::table& root, std::string_view name) {
+  const toml::array* agents = root["agents"].as_array();
+  if (!agents) return nullptr;
+  for (const toml::node& a : *agents) {
+    const toml::table* t = a.as_table();
+    if (t && (*t)["name"].value<std::string_view>() == name) return t;
+  }
+  return nullptr;
+}
+
+toml::table* find_agent(toml::table& root, std::string_view name) {
+  return const_cast<toml::table*>(find_agent(static_cast<const toml::table&>(root), name));
+}
+
+std::string agent_names_text(const toml::table& root) {
+  std::string out;
+  if (const toml::array* agents = root["agents"].as_array())
+    for (const toml::node& a : *agents)
+      if (const toml::table* t = a.as_table())
+        if (auto n = (*t)["name"].value<std::string>()) {
+          if (!out.empty()) out += ", ";
+          out += *n;
+        }
+  return out.empty() ? "none" : out;
+}
+
+// The table that holds the key `parts.back()`, and the index where the in-table path starts.
+static const toml::table* base_table(const toml::table& root, const std::vector<std::string>& parts,
+                                     std::size_t* first) {
+  if (parts.size() >= 2 && parts[0] == "agents") {
+    *first = 2;
+    return find_agent(root, parts[1]);
+  }
+  *first = 0;
+  return &root;
+}
+
+const toml::node* node_at(const toml::table& root, std::string_view path) {
+  const std::vector<std::string> parts = split_path(path);
+  std::size_t i = 0;
+  const toml::table* t = base_table(root, parts, &i);
+  if (!t || i >= parts.size()) return nullptr;
+  for (; i + 1 < parts.size(); ++i) {
+    t = (*t)[parts[i]].as_table();
+    if (!t) return nullptr;
+  }
+  return t->get(parts.back());
+}
+
+void set_at(toml::table& root, std::string_view path, const toml::node& value) {
+  const std::vector<std::string> parts = split_path(path);
+  std::size_t i = 0;
+  toml::table* t = const_cast<toml::table*>(base_table(root, parts, &i));
+  if (!t) {
+    throw ConfigError(std::string(path), std::string(path) + ": no agent named \"" + parts[1] +
+                                             "\" (agents: " + agent_names_text(root) + ")");
+  }
+  if (i >= parts.size()) throw ConfigError(std::string(path), std::string(path) + " is not a key");
+  for (; i + 1 < parts.size(); ++i) {
+    toml::node* child = t->get(parts[i]);
+    if (!child || !child->is_table()) {
+      t->insert_or_assign(parts[i], toml::table{});
+      child = t->get(parts[i]);
+    }
+    t = child->as_table();
+  }
+  t->insert_or_assign(parts.back(), value);
+}
+
+}  // namespace hmco::config

@@ -1,0 +1,25 @@
+#pragma once
+// Sweep grid expansion: the cartesian product of the [sweep] axes (first axis slowest, last
+// fastest), one resolved and checked CellOptions per cell, and each axis' result-file variable.
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "engine/study.hpp"
+#include "studies/config/validate.hpp"
+
+namespace hmco::config {
+
+inline constexpr std::int64_t kMaxCells = 1000000;
+
+// Result-file variable of each axis: the key without its section ("scenario.twist_deg" →
+// "twist_deg", "agents.machine.sigma" → "machine_sigma"), or the whole path with '_' when that
+// collides with a reserved result name or another axis ("learning.update" → "learning_update").
+std::vector<std::string> axis_variables(const std::vector<AxisDef>& axes);
+
+// Fills study->axes, cell_index and cells from the defaults-filled `base` tree. A cell that breaks a
+// cross-field rule throws ConfigError naming the cell's axis values.
+void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<AxisDef>& axes, Study* study);
+
+}  // namespace hmco::config

@@ -1,0 +1,72 @@
+#pragma once
+// The declarative key schema of a study file: one row per config key with its type, allowed range,
+// default and meaning. Parsing, validation, --set, sweep checks and the README key table
+// (describe_keys) all read this one table, so a key is added in exactly one place.
+//
+// Paths are dotted; agent keys use `*` for the agent's name ("agents.*.sigma"), which the user
+// writes as the agent's name in --set and [sweep] ("agents.machine.sigma").
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/options.hpp"
+
+namespace hmco::config {
+
+enum class ValueType {
+  kInt,         // TOML integer (10.0 is rejected)
+  kFloat,       // TOML float or integer, finite
+  kBool,
+  kEnum,        // string from `choices`
+  kName,        // identifier [A-Za-z_][A-Za-z0-9_]*
+  kText,        // free string
+  kNumberPair,  // [a, b] of numbers, each within [lo, hi] (not NaN); `ordered`: a ≤ b
+  kGainList,    // non-empty array of unique strings from `choices`
+};
+
+enum class Scope { kAll, kJoystick, kSeesaw };  // which scenario kinds know the key
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct KeySpec {
+  std::string_view path;            // "learning.gamma", "agents.*.init.kd"
+  ValueType type = ValueType::kFloat;
+  Scope scope = Scope::kAll;
+  double lo = -kInf;                // numeric range (ints too); open ends per flag
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool ordered = false;             // kNumberPair: first ≤ second
+  std::string_view choices;         // kEnum / kGainList: "a|b|c"
+  std::string_view def;             // default as a TOML literal (joystick, or both); empty = none
+  std::string_view def_seesaw;      // seesaw default where it differs from `def`
+  std::string_view def_doc;         // default in words where it is derived or absent
+  std::string_view range_doc;       // allowed range in words where it depends on other keys
+  bool sweepable = true;            // may be a [sweep] axis (does not change layout or study-level)
+  std::string_view doc;             // meaning, and where the default comes from
+};
+
+const std::vector<KeySpec>& key_schema();
+
+bool in_scope(const KeySpec& spec, ScenarioKind kind);
+// The spec of a leaf key for this scenario kind, or nullptr.
+const KeySpec* find_key(std::string_view schema_path, ScenarioKind kind);
+// Any kind (to tell "unknown" from "belongs to the other scenario kind").
+const KeySpec* find_key_any(std::string_view schema_path);
+// True when some key of this kind lies below `schema_path` (it names a table such as agents.*.init).
+bool is_table_prefix(std::string_view schema_path, ScenarioKind kind);
+bool is_table_prefix_any(std::string_view schema_path);
+
+// The default literal for `kind` (empty when the key has none or a derived one).
+std::string_view default_literal(const KeySpec& spec, ScenarioKind kind);
+// "[0, 1)", "\"a\", \"b\"", … — the allowed values as the error messages and the docs show them.
+std::string allowed_text(const KeySpec& spec);
+std::vector<std::string> choice_list(const KeySpec& spec);
+const char* type_name(ValueType t);
+const char* kind_name(ScenarioKind kind);
+
+// The key table as Markdown (key, type, default, allowed, meaning), for the README.
+std::string describe_keys();
+
+}  // namespace hmco::config

@@ -1,0 +1,131 @@
+#include "studies/config/study_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "studies/config/config_tree.hpp"
+#include "studies/config/grid.hpp"
+#include "studies/config/key_schema.hpp"
+#include "studies/config/overrides.hpp"
+#include "studies/config/toml_text.hpp"
+#include "studies/config/validate.hpp"
+
+namespace hmco::config {
+
+namespace {
+
+toml::table parse_toml(const std::string& text, const std::string& source_name) {
+  try {
+    return toml::parse(std::string_view(text), std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw ConfigError("", source_name + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
+                              ": TOML syntax error: " + std::string(e.description()));
+  }
+}
+
+std::string stem_of(const std::string& source_name) {
+  const std::string stem = std::filesystem::path(source_name).stem().string();
+  return stem.empty() ? "study" : stem;
+}
+
+}  // namespace
+
+Study load_study_text(const std::string& toml_text, const std::vector<std::string>& overrides,
+                      const std::string& source_name) {
+  toml::table root = parse_toml(toml_text, source_name);
+  normalize_agents(root);
+  apply_overrides(root, overrides);
+  const ScenarioKind kind = scenario_kind(root);
+  validate_tree(root, kind);
+  const std::vector<AxisDef> axes = validate_sweep(root, kind);
+  fill_defaults(root, kind, stem_of(source_name));
+
+  std::set<std::string> swept;
+  for (const AxisDef& a : axes) swept.insert(a.key);
+  fill_derived_defaults(root, kind, swept);
+
+  Study study;
+  study.name = *root["study"]["name"].value<std::string>();
+  study.seed = static_cast<std::uint64_t>(*root["study"]["seed"].value<std::int64_t>());
+  study.streams = root["study"]["streams"].value<std::string_view>() == "paired" ? Streams::kPaired
+                                                                                 : Streams::kIndependent;
+  study.replicates = static_cast<int>(*root["study"]["replicates"].value<std::int64_t>());
+  expand_grid(root, kind, axes, &study);
+  study.resolved_toml = config_text(root, kind);
+  return study;
+}
+
+Study load_study_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("", "cannot read study file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_study_text(text.str(), overrides, path);
+}
+
+std::int64_t episode_bound(const CellOptions& cell) {
+  const LearningOptions& l = cell.learning;
+  std::int64_t bound = l.max_episodes;
+  if (l.update_on_nmax) {
+    const std::int64_t agents = std::max<std::int64_t>(1, static_cast<std::int64_t>(cell.agents.size()));
+    const std::int64_t updates = l.sync ? l.max_updates : l.max_updates * agents;
+    bound = std::min(bound, updates * l.n_max);
+  }
+  return bound;
+}
+
+static std::string count_text(double x) {
+  if (x < 1e15) return std::to_string(static_cast<long long>(x));
+  std::ostringstream os;
+  os.precision(3);
+  os << x;
+  return os.str();
+}
+
+std::string plan_text(const Study& s) {
+  std::ostringstream os;
+  const char* kind = s.cells.empty() ? "?" : kind_name(s.cells.front().scenario);
+  os << "study " << s.name << " (" << kind << "), seed " << s.seed << ", streams "
+     << (s.streams == Streams::kPaired ? "paired" : "independent") << "\n";
+  os << "parameters:";
+  const std::vector<std::string> names = s.param_names(), units = s.param_units();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i == 8 && names.size() > 10) {
+      os << " … (" << names.size() << " in total)";
+      break;
+    }
+    os << " " << names[i] << " [" << units[i] << "]";
+  }
+  os << "\n";
+  if (s.axes.empty()) {
+    os << "axes: none (one cell)\n";
+  } else {
+    os << "axes (first slowest):\n";
+    for (const SweepAxis& a : s.axes) {
+      os << "  " << a.key << " → " << a.variable << " (" << a.labels.size() << "):";
+      for (const std::string& l : a.labels) os << " " << l;
+      os << "\n";
+    }
+  }
+  os << "cells: " << s.cells.size() << "\n";
+  double steps = 0;
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    const CellOptions& cell = s.cells[c];
+    const double bound = static_cast<double>(episode_bound(cell));
+    steps += static_cast<double>(s.replicates) * bound * cell.learning.horizon;
+    os << "  cell " << c << ":";
+    if (s.axes.empty()) os << " (base config)";
+    for (std::size_t i = 0; i < s.axes.size(); ++i)
+      os << (i ? ", " : " ") << s.axes[i].variable << " = " << s.axes[i].labels[s.cell_index[c][i]];
+    os << "  [≤ " << count_text(bound) << " episodes × K " << cell.learning.horizon << " per run]\n";
+  }
+  os << "runs: " << s.num_runs() << " (" << s.cells.size() << " cells × " << s.replicates << " replicates)\n";
+  os << "env steps: ≤ " << count_text(steps) << " (upper bound: runs × episode bound × horizon)\n";
+  return os.str();
+}
+
+}  // namespace hmco::config

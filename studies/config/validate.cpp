@@ -1,0 +1,233 @@
+#include "studies/config/validate.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include "studies/config/config_error.hpp"
+#include "studies/config/config_tree.hpp"
+#include "studies/config/toml_text.hpp"
+#include "studies/config/value_check.hpp"
+
+namespace hmco::config {
+
+namespace {
+
+constexpr std::string_view kSections[] = {"study", "scenario", "agents", "learning", "record", "sweep"};
+
+void check_top_level(const toml::table& root) {
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections)) {
+      throw ConfigError(key, key + " is not a known key: allowed top-level sections [study], [scenario], "
+                                   "[[agents]], [learning], [record], [sweep]");
+    }
+    if (key == "agents") {
+      const toml::array* a = v.as_array();
+      if (!a || !a->is_array_of_tables()) {
+        throw ConfigError(key, "agents must be an array of tables, written [[agents]] (got " + toml_value_text(v) +
+                                   ")");
+      }
+      if (a->empty()) throw ConfigError(key, "agents is empty: give at least one [[agents]] table");
+    } else if (!v.is_table()) {
+      throw ConfigError(key, key + " must be a table, written [" + key + "] (got " + toml_value_text(v) + ")");
+    }
+  }
+}
+
+// Keys allowed directly in the table at `schema_prefix`, for the "unknown key" message.
+std::string allowed_children(std::string_view schema_prefix, ScenarioKind kind) {
+  std::vector<std::string> names;
+  const std::string prefix = std::string(schema_prefix) + ".";
+  for (const KeySpec& s : key_schema()) {
+    if (!in_scope(s, kind) || s.path.substr(0, prefix.size()) != prefix) continue;
+    std::string child(s.path.substr(prefix.size()));
+    child = child.substr(0, child.find('.'));
+    if (std::find(names.begin(), names.end(), child) == names.end()) names.push_back(child);
+  }
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+void walk(const toml::table& tbl, const std::string& key_prefix, const std::string& schema_prefix,
+          ScenarioKind kind) {
+  for (auto&& [k, v] : tbl) {
+    const std::string key = key_prefix + "." + std::string(k.str());
+    const std::string skey = schema_prefix + "." + std::string(k.str());
+    if (const KeySpec* spec = find_key(skey, kind)) {
+      check_value(*spec, v, key);
+    } else if (is_table_prefix(skey, kind)) {
+      if (!v.is_table()) {
+        throw ConfigError(key, key + " must be a table (e.g. " + std::string(k.str()) + " = { " +
+                                   allowed_children(skey, kind) + " = ... }), got " + toml_value_text(v));
+      }
+      walk(*v.as_table(), key, skey, kind);
+    } else if (find_key_any(skey) || is_table_prefix_any(skey)) {
+      const char* other = kind == ScenarioKind::kJoystick ? "seesaw" : "joystick";
+      throw ConfigError(key, key + " is a " + std::string(other) + " key, unknown in a " + kind_name(kind) +
+                                 " study (scenario.kind = \"" + kind_name(kind) + "\")");
+    } else {
+      throw ConfigError(key, key + " is not a known key: allowed keys here are " +
+                                 allowed_children(schema_prefix, kind));
+    }
+  }
+}
+
+std::string agent_key(const toml::table& agent, std::size_t index) {
+  if (auto n = agent["name"].value<std::string>()) return "agents." + *n;
+  return "agents[" + std::to_string(index) + "]";
+}
+
+// A schema default literal as a TOML value, under key "v".
+toml::table literal_table(std::string_view literal) {
+  const std::string doc = "v = " + std::string(literal);
+  return toml::parse(std::string_view(doc));
+}
+
+}  // namespace
+
+void normalize_agents(toml::table& root) {
+  check_top_level(root);
+  if (!root.contains("agents")) {
+    toml::array agents;
+    agents.push_back(toml::table{{"name", "machine"}});
+    root.insert_or_assign("agents", std::move(agents));
+  }
+  toml::array& agents = *root["agents"].as_array();
+  const KeySpec& name_spec = *find_key_any("agents.*.name");
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    toml::table& a = *agents.get(i)->as_table();
+    if (!a.contains("name")) a.insert_or_assign("name", i == 0 ? std::string("machine") : "machine" + std::to_string(i + 1));
+    check_value(name_spec, *a.get("name"), "agents[" + std::to_string(i) + "].name");
+    const std::string name = *a["name"].value<std::string>();
+    if (auto [it, fresh] = seen.emplace(name, i); !fresh) {
+      throw ConfigError("agents." + name + ".name", "agents." + name + ".name: duplicate agent name \"" + name +
+                                                        "\" (agents[" + std::to_string(it->second) + "] and agents[" +
+                                                        std::to_string(i) + "]); names must be unique");
+    }
+  }
+}
+
+ScenarioKind scenario_kind(const toml::table& root) {
+  const toml::node* kind = node_at(root, "scenario.kind");
+  const KeySpec& spec = *find_key_any("scenario.kind");
+  if (!kind) throw ConfigError("scenario.kind", "scenario.kind is required: allowed " + allowed_text(spec));
+  check_value(spec, *kind, "scenario.kind");
+  return kind->as_string()->get() == "joystick" ? ScenarioKind::kJoystick : ScenarioKind::kSeesaw;
+}
+
+void validate_tree(const toml::table& root, ScenarioKind kind) {
+  check_top_level(root);
+  for (const char* section : {"study", "scenario", "learning", "record"})
+    if (const toml::table* t = root[section].as_table()) walk(*t, section, section, kind);
+
+  const toml::array& agents = *root["agents"].as_array();
+  std::map<std::string, std::string> learner_of;  // seesaw gain → agent that learns it
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const toml::table& a = *agents.get(i)->as_table();
+    const std::string prefix = agent_key(a, i);
+    walk(a, prefix, "agents.*", kind);
+    if (kind == ScenarioKind::kJoystick) {
+      const bool rbf = a["policy"].value<std::string_view>() == "rbf";
+      if (!rbf && a["rbf_grid"].value<std::int64_t>().value_or(1) != 1) {
+        throw ConfigError(prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix +
+                                                    ".policy = \"rbf\" (this agent's policy is \"rotation\")");
+      }
+    } else if (const toml::array* learns = a["learns"].as_array()) {
+      for (const toml::node& g : *learns) {
+        const std::string gain = g.as_string()->get();
+        if (auto [it, fresh] = learner_of.emplace(gain, prefix); !fresh) {
+          throw ConfigError(prefix + ".learns", prefix + ".learns: gain \"" + gain + "\" is also learned by " +
+                                                    it->second + " (overlapping learns: each gain has one learner)");
+        }
+      }
+    } else if (auto [it, fresh] = learner_of.emplace("kd", prefix); !fresh) {  // default learns = ["kd"]
+      throw ConfigError(prefix + ".learns", prefix + ".learns (default [\"kd\"]): gain \"kd\" is also learned by " +
+                                                it->second + " (overlapping learns: each gain has one learner)");
+    }
+  }
+}
+
+std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind) {
+  std::vector<AxisDef> axes;
+  const toml::table* sweep = root["sweep"].as_table();
+  if (!sweep) return axes;
+  for (auto&& [k, v] : *sweep) {
+    const std::string key(k.str());
+    const std::string where = "sweep." + toml_key_text(key);
+    const std::vector<std::string> parts = split_path(key);
+    if (parts[0] == "agents" && parts.size() >= 3 && !find_agent(root, parts[1])) {
+      throw ConfigError(key, where + ": " + key + " names no agent \"" + parts[1] + "\" (agents: " +
+                                 agent_names_text(root) + ")");
+    }
+    const std::string skey = schema_path(key);
+    const KeySpec* spec = find_key(skey, kind);
+    if (!spec) {
+      if (find_key_any(skey)) {
+        throw ConfigError(key, where + ": " + key + " is not a key of a " + kind_name(kind) + " study");
+      }
+      throw ConfigError(key, where + ": " + key + " is not a known key, so it cannot be a sweep axis");
+    }
+    if (!spec->sweepable) {
+      const bool study_level = key.rfind("study.", 0) == 0 || key.rfind("record.", 0) == 0;
+      throw ConfigError(key, where + ": " + key + " cannot be swept: " +
+                                 (study_level ? "it is a study-level setting, the same for all cells"
+                                              : "it fixes the scenario kind or the parameter layout, which all "
+                                                "cells must share"));
+    }
+    const toml::array* values = v.as_array();
+    if (!values) throw ConfigError(key, where + " must be an array of values, got " + toml_value_text(v));
+    if (values->empty()) throw ConfigError(key, where + " is an empty sweep axis: give at least one value");
+    for (std::size_t i = 0; i < values->size(); ++i) {
+      try {
+        check_value(*spec, *values->get(i), key);
+      } catch (const ConfigError& e) {
+        throw ConfigError(key, where + " value #" + std::to_string(i + 1) + ": " + e.message());
+      }
+    }
+    axes.push_back({key, spec, values});
+  }
+  return axes;
+}
+
+void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& default_name) {
+  if (!node_at(root, "study.name")) set_at(root, "study.name", toml::value<std::string>(default_name));
+  const toml::array& agents = *root["agents"].as_array();
+  for (const KeySpec& s : key_schema()) {
+    const std::string_view literal = default_literal(s, kind);
+    if (!in_scope(s, kind) || literal.empty()) continue;
+    const toml::table literal_value = literal_table(literal);
+    const toml::node& value = *literal_value.get("v");
+    std::vector<std::string> paths;
+    if (s.path.rfind("agents.*.", 0) == 0) {
+      for (const toml::node& a : agents)
+        paths.push_back("agents." + *(*a.as_table())["name"].value<std::string>() + "." +
+                        std::string(s.path.substr(9)));
+    } else {
+      paths.emplace_back(s.path);
+    }
+    for (const std::string& p : paths)
+      if (!node_at(root, p)) set_at(root, p, value);
+  }
+}
+
+void fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<std::string>& swept) {
+  if (kind == ScenarioKind::kJoystick) {
+    if (!node_at(root, "scenario.twist_deg_end") && !swept.count("scenario.twist_deg"))
+      set_at(root, "scenario.twist_deg_end", *node_at(root, "scenario.twist_deg"));
+    if (!node_at(root, "scenario.start_pos") && !swept.count("scenario.screen")) {
+      const double half = number_of(*node_at(root, "scenario.screen")) / 2;
+      set_at(root, "scenario.start_pos", toml::array{half, half});
+    }
+  }
+  for (const toml::node& a : *root["agents"].as_array()) {
+    const std::string prefix = "agents." + *(*a.as_table())["name"].value<std::string>();
+    if (!node_at(root, prefix + ".sigma_min") && !swept.count(prefix + ".sigma")) {
+      const double sigma = number_of(*node_at(root, prefix + ".sigma"));
+      set_at(root, prefix + ".sigma_min", toml::value<double>(std::min(1e-3, sigma)));
+    }
+  }
+}
+
+}  // namespace hmco::config

@@ -1,0 +1,212 @@
+// Every default of the key table lands in the right CellOptions field, degrees become radians.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "study_test_util.hpp"
+
+namespace hmco::config::testing {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(StudyDefaults, JoystickMinimalFillsEveryField) {
+  const Study s = load(kJoystickMinimal);
+  EXPECT_EQ(s.name, "test");  // stem of the source name
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.streams, Streams::kIndependent);
+  EXPECT_EQ(s.replicates, 1);
+  EXPECT_TRUE(s.axes.empty());
+  ASSERT_EQ(s.cells.size(), 1u);
+  ASSERT_EQ(s.cell_index.size(), 1u);
+  const CellOptions& c = s.cells[0];
+  EXPECT_EQ(c.scenario, ScenarioKind::kJoystick);
+  EXPECT_EQ(c.joystick.screen, 70.0);
+  EXPECT_EQ(c.joystick.twist_rad, 0.0);
+  EXPECT_EQ(c.joystick.twist_field, TwistField::kUniform);
+  EXPECT_EQ(c.joystick.twist_end_rad, 0.0);
+  EXPECT_EQ(c.joystick.start, StartMode::kFixed);
+  EXPECT_EQ(c.joystick.start_x, 35.0);
+  EXPECT_EQ(c.joystick.start_y, 35.0);
+  EXPECT_EQ(c.joystick.reach_radius, 1.0);
+  EXPECT_EQ(c.joystick.human_noise_rad, 0.0);
+  const LearningOptions& l = c.learning;
+  EXPECT_EQ(l.horizon, 50);
+  EXPECT_EQ(l.dt, 1.0 / 60.0);
+  EXPECT_EQ(l.gamma, 0.85);
+  EXPECT_EQ(l.return_kind, ReturnKind::kDiscounted);
+  EXPECT_EQ(l.alpha0, 0.9);
+  EXPECT_EQ(l.alpha_schedule, AlphaSchedule::kHarmonic);
+  EXPECT_EQ(l.alpha_power, 0.6);
+  EXPECT_EQ(l.update, UpdateRule::kLm);
+  EXPECT_EQ(l.lm_lambda0, 0.1);
+  EXPECT_EQ(l.lm_lambda_decay, 0.9);
+  EXPECT_EQ(l.n_min, 10);
+  EXPECT_EQ(l.n_max, 100);
+  EXPECT_EQ(l.grad_rel_tol, 0.1);
+  EXPECT_EQ(l.grad_abs_tol, 0.0);
+  EXPECT_TRUE(l.update_on_nmax);
+  EXPECT_EQ(l.max_updates, 100);
+  EXPECT_EQ(l.max_episodes, 1000000);
+  EXPECT_EQ(l.theta_tol, 1e-3);
+  EXPECT_EQ(l.patience, 3);
+  EXPECT_EQ(l.theta_abs_max, 1e6);
+  EXPECT_FALSE(l.sync);
+  EXPECT_FALSE(c.record_episodes);
+  ASSERT_EQ(c.agents.size(), 1u);
+  const AgentOptions& a = c.agents[0];
+  EXPECT_EQ(a.name, "machine");
+  EXPECT_EQ(a.policy, PolicyFamily::kRotation);
+  EXPECT_EQ(a.sigma, 0.1);
+  EXPECT_EQ(a.sigma_min, 1e-3);
+  EXPECT_EQ(a.sigma_decay, 1.0);
+  EXPECT_EQ(a.init, std::vector<double>{0.0});
+  EXPECT_EQ(a.lower, std::vector<double>{-INFINITY});
+  EXPECT_EQ(a.upper, std::vector<double>{INFINITY});
+  EXPECT_EQ(a.param_names, std::vector<std::string>{"theta"});
+  EXPECT_EQ(a.param_units, std::vector<std::string>{"rad"});
+  EXPECT_EQ(s.param_names(), std::vector<std::string>{"machine.theta"});
+}
+
+TEST(StudyDefaults, JoystickDegreesBecomeRadiansAndDerivedDefaultsFollow) {
+  const Study s = load(R"(
+[scenario]
+kind = "joystick"
+screen = 40
+twist_deg = 50
+human_noise_deg = 10
+[[agents]]
+name = "m"
+sigma = 0.0005
+init = { theta_deg = 30 }
+bounds = { theta_deg = [-90, 90.5] }
+)");
+  const CellOptions& c = s.cells[0];
+  EXPECT_DOUBLE_EQ(c.joystick.twist_rad, 50 * kDeg);
+  EXPECT_DOUBLE_EQ(c.joystick.twist_end_rad, 50 * kDeg);  // twist_deg_end defaults to twist_deg
+  EXPECT_DOUBLE_EQ(c.joystick.human_noise_rad, 10 * kDeg);
+  EXPECT_EQ(c.joystick.start_x, 20.0);  // centre of a 40 screen
+  EXPECT_EQ(c.joystick.start_y, 20.0);
+  const AgentOptions& a = c.agents[0];
+  EXPECT_EQ(a.sigma_min, 0.0005);  // min(1e-3, sigma)
+  EXPECT_DOUBLE_EQ(a.init[0], 30 * kDeg);
+  EXPECT_DOUBLE_EQ(a.lower[0], -90 * kDeg);
+  EXPECT_DOUBLE_EQ(a.upper[0], 90.5 * kDeg);
+}
+
+TEST(StudyDefaults, RbfAgentHasGridSquaredParameters) {
+  const Study s = load(R"(
+[scenario]
+kind = "joystick"
+[[agents]]
+name = "machine"
+policy = "rbf"
+rbf_grid = 3
+init = { theta_deg = 10 }
+)");
+  const AgentOptions& a = s.cells[0].agents[0];
+  EXPECT_EQ(a.policy, PolicyFamily::kRbf);
+  EXPECT_EQ(a.rbf_grid, 3);
+  ASSERT_EQ(a.init.size(), 9u);
+  for (double x : a.init) EXPECT_DOUBLE_EQ(x, 10 * kDeg);
+  EXPECT_EQ(a.param_names.front(), "w0");
+  EXPECT_EQ(a.param_names.back(), "w8");
+  EXPECT_EQ(s.num_params(), 9);
+}
+
+TEST(StudyDefaults, SeesawMinimalFillsEveryField) {
+  const Study s = load(kSeesawMinimal);
+  const CellOptions& c = s.cells[0];
+  EXPECT_EQ(c.scenario, ScenarioKind::kSeesaw);
+  EXPECT_EQ(c.seesaw.inertia, 1.0);
+  EXPECT_EQ(c.seesaw.human_kp, 10.0);
+  EXPECT_EQ(c.seesaw.human_kd, 0.0);
+  EXPECT_EQ(c.seesaw.human_noise, 0.0);
+  EXPECT_EQ(c.seesaw.start, StartMode::kRandom);
+  EXPECT_EQ(c.seesaw.angle0_max, 0.5);
+  EXPECT_EQ(c.seesaw.angle0, 0.5);
+  EXPECT_EQ(c.seesaw.fall_angle, 0.0);
+  EXPECT_EQ(c.learning.horizon, 120);
+  EXPECT_EQ(c.learning.gamma, 0.95);
+  EXPECT_EQ(c.learning.dt, 1.0 / 60.0);
+  ASSERT_EQ(c.agents.size(), 1u);
+  const AgentOptions& a = c.agents[0];
+  EXPECT_EQ(a.name, "machine");
+  EXPECT_EQ(a.policy, PolicyFamily::kGains);
+  EXPECT_EQ(a.exploration, Exploration::kAction);
+  EXPECT_EQ(a.learns, std::vector<int>{1});
+  EXPECT_EQ(a.sigma, 1.0);
+  EXPECT_EQ(a.sigma_min, 1e-3);
+  EXPECT_EQ(a.init, std::vector<double>{1.0});  // k_dm = 1
+  EXPECT_EQ(a.fixed_kp, 0.0);
+  EXPECT_EQ(a.param_names, std::vector<std::string>{"kd"});
+  EXPECT_EQ(a.param_units, std::vector<std::string>{"N m s/rad"});
+}
+
+TEST(StudyDefaults, SeesawTwoLearnersSplitGains) {
+  const Study s = load(R"(
+[scenario]
+kind = "seesaw"
+human_kp = 0
+[[agents]]
+name = "m1"
+learns = ["kp"]
+sigma = 1
+init = { kp = 5, kd = 2 }
+bounds = { kp = [1, 250] }
+[[agents]]
+name = "m2"
+learns = ["kd"]
+exploration = "gain"
+sigma = 2
+bounds = { kd = [1, 250] }
+)");
+  const CellOptions& c = s.cells[0];
+  ASSERT_EQ(c.agents.size(), 2u);
+  const AgentOptions& m1 = c.agents[0];
+  EXPECT_EQ(m1.learns, std::vector<int>{0});
+  EXPECT_EQ(m1.init, std::vector<double>{5.0});
+  EXPECT_EQ(m1.fixed_kd, 2.0);
+  EXPECT_EQ(m1.lower, std::vector<double>{1.0});
+  EXPECT_EQ(m1.upper, std::vector<double>{250.0});
+  EXPECT_EQ(m1.param_units, std::vector<std::string>{"N m/rad"});
+  const AgentOptions& m2 = c.agents[1];
+  EXPECT_EQ(m2.exploration, Exploration::kGain);
+  EXPECT_EQ(m2.init, std::vector<double>{1.0});
+  EXPECT_EQ(m2.fixed_kp, 0.0);
+  EXPECT_EQ(s.param_names(), (std::vector<std::string>{"m1.kp", "m2.kd"}));
+  EXPECT_EQ(s.agent_names(), (std::vector<std::string>{"m1", "m2"}));
+}
+
+TEST(StudyDefaults, SeesawLearnsBothGainsInOrderKpKd) {
+  const Study s = load(R"(
+[scenario]
+kind = "seesaw"
+[[agents]]
+learns = ["kd", "kp"]
+init = { kp = 3, kd = 4 }
+)");
+  const AgentOptions& a = s.cells[0].agents[0];
+  EXPECT_EQ(a.learns, (std::vector<int>{0, 1}));
+  EXPECT_EQ(a.init, (std::vector<double>{3.0, 4.0}));
+  EXPECT_EQ(a.param_names, (std::vector<std::string>{"kp", "kd"}));
+}
+
+TEST(StudyDefaults, IntegersAreAcceptedForFloatKeys) {
+  const Study s = load("[scenario]\nkind = \"joystick\"\ndt = 1\n[learning]\nalpha0 = 2\n");
+  EXPECT_EQ(s.cells[0].learning.dt, 1.0);
+  EXPECT_EQ(s.cells[0].learning.alpha0, 2.0);
+}
+
+TEST(StudyDefaults, DescribeKeysListsEveryKey) {
+  const std::string md = describe_keys();
+  EXPECT_NE(md.find("| key | type | default | allowed | meaning |"), std::string::npos);
+  for (const char* key : {"`learning.gamma`", "`scenario.twist_deg`", "`agents.<name>.sigma`",
+                          "`agents.<name>.init.kd`", "`record.episodes`", "`study.streams`"})
+    EXPECT_NE(md.find(key), std::string::npos) << key;
+  EXPECT_NE(md.find("[0, 1)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hmco::config::testing
