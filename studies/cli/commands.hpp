@@ -17,6 +17,9 @@ struct RunArgs {
   int lanes = 0;                    // 0 = engine default
   std::int64_t seed = -1;           // −1 = the study's own
   bool overwrite = false;
+  bool resume = false;              // continue OUT.h5.partial, skipping finished runs
+  double checkpoint_seconds = 5.0;  // flush finished runs to the .partial file at least this often
+  std::int64_t checkpoint_runs = 1000;  // ... and at least every this many runs
   bool quiet = false;
   std::string command_line;
 };

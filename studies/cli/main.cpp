@@ -20,6 +20,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--lanes", run.lanes, "Runs in flight in total (0 = 256 per thread)")->default_val(0);
   run_cmd->add_option("--seed", run.seed, "Override study.seed")->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing result file");
+  run_cmd->add_flag("--resume", run.resume, "Continue OUT.h5.partial from an interrupted run, skipping finished runs");
+  run_cmd->add_option("--checkpoint-seconds", run.checkpoint_seconds, "Flush finished runs to the .partial file at least this often")
+      ->default_val(5.0)->check(CLI::PositiveNumber);
+  run_cmd->add_option("--checkpoint-runs", run.checkpoint_runs, "... and at least every this many runs")
+      ->default_val(1000)->check(CLI::PositiveNumber);
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
 
   std::string plan_path;
