@@ -1,6 +1,8 @@
 #include "engine/scenarios/seesaw.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "engine/scenarios/seesaw_dynamics.hpp"
 
@@ -17,14 +19,14 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes) {
   const int agents = static_cast<int>(cell.agents.size());
   fixed_gain.setZero(n, 2 * agents);
   gain_exploration.setZero(n, agents);
-  int normals = 0;
+  normal_pairs.setZero(n);
   for (const AgentOptions& a : cell.agents) {
     std::array<int, 2> columns{-1, -1};
     for (std::size_t i = 0; i < a.learns.size(); ++i) columns[a.learns[i]] = static_cast<int>(i);
     param_of_gain_.push_back(columns);
-    normals += static_cast<int>(a.learns.size());  // the most either exploration mode draws
   }
-  normal_blocks_ = (normals + 3) / 4;
+  if (2 * static_cast<int>(cell.agents.size()) > kMaxNormals)
+    throw std::invalid_argument("seesaw: at most " + std::to_string(kMaxNormals / 2) + " agents");
 }
 
 void SeesawScenario::draw_start(int lane, DrawPurpose purpose) {
@@ -47,11 +49,15 @@ void SeesawScenario::start_run(int lane) {
   human_kd[lane] = o.human_kd;
   human_noise[lane] = o.human_noise;
   fall_angle[lane] = o.fall_angle;
+  int normals = 0;  // one per agent under action exploration, one per learned gain under gain exploration
   for (std::size_t a = 0; a < cell.agents.size(); ++a) {
-    fixed_gain(lane, 2 * a) = cell.agents[a].fixed_kp;
-    fixed_gain(lane, 2 * a + 1) = cell.agents[a].fixed_kd;
-    gain_exploration(lane, a) = cell.agents[a].exploration == Exploration::kGain;
+    const AgentOptions& agent = cell.agents[a];
+    fixed_gain(lane, 2 * a) = agent.fixed_kp;
+    fixed_gain(lane, 2 * a + 1) = agent.fixed_kd;
+    gain_exploration(lane, a) = agent.exploration == Exploration::kGain;
+    normals += agent.exploration == Exploration::kGain ? static_cast<int>(agent.learns.size()) : 1;
   }
+  normal_pairs[lane] = (normals + 1) / 2;
   draw_start(lane, DrawPurpose::kRunStart);
 }
 
@@ -61,10 +67,12 @@ void SeesawScenario::step(int begin, int end) {
   const int agents = static_cast<int>(lanes_.agents.size());
   std::array<double, kMaxNormals> normal{};
   for (int lane = begin; lane < end; ++lane) {
-    for (int b = 0; b < normal_blocks_; ++b) {
-      const Philox4x32Block w = draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], step_block(b));
-      box_muller(w[0], w[1], &normal[4 * b], &normal[4 * b + 1]);
-      box_muller(w[2], w[3], &normal[4 * b + 2], &normal[4 * b + 3]);
+    // Normal pair j comes from words (2j mod 4, +1) of block j/2: the same numbers whatever is drawn.
+    for (int pair = 0; pair < normal_pairs[lane]; pair += 2) {
+      const Philox4x32Block w =
+          draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], step_block(pair / 2));
+      box_muller(w[0], w[1], &normal[2 * pair], &normal[2 * pair + 1]);
+      if (pair + 1 < normal_pairs[lane]) box_muller(w[2], w[3], &normal[2 * pair + 2], &normal[2 * pair + 3]);
     }
     const double phi = angle[lane], omega = rate[lane];
     double total_kp = human_kp[lane], total_kd = human_kd[lane];

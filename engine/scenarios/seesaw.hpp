@@ -32,6 +32,7 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd fall_angle;        // |φ| beyond this ends the episode; 0 = never [rad] (lanes)
   RowArray fixed_gain;              // gain g of agent a when not learned: column 2a + g (lanes × 2A)
   RowArray gain_exploration;        // 1 = agent a explores in gain space: column a (lanes × A)
+  Eigen::ArrayXi normal_pairs;      // Box–Muller pairs of exploration normals per step (lanes)
 
  private:
   void draw_start(int lane, DrawPurpose purpose);
@@ -39,7 +40,6 @@ class SeesawScenario final : public Scenario {
   Lanes& lanes_;
   // param_of_gain_[a][g]: θ column of gain g (0 = kp, 1 = kd) of agent a, or −1 when fixed.
   std::vector<std::array<int, 2>> param_of_gain_;
-  int normal_blocks_ = 1;           // Philox blocks per step for the exploration normals
 };
 
 }  // namespace hmco
