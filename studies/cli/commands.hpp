@@ -24,7 +24,19 @@ struct RunArgs {
   std::string command_line;
 };
 
+struct SimulateArgs {
+  std::string study_path;
+  std::vector<std::string> overrides;  // --set key=value
+  std::vector<std::string> params;  // --param NAME=VALUE (NAME = "kd" or "machine.kd")
+  int cell = 0;                     // which cell of the study's sweep
+  int steps = 0;                    // 0 = the study's horizon
+  double angle0 = 0.0;              // start angle [rad] when angle0_set
+  bool angle0_set = false;
+  std::string output;               // .csv or .h5; empty = CSV on stdout
+};
+
 int run_command(const RunArgs& args);
+int simulate_command(const SimulateArgs& args);
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
 int presets_command(const std::string& presets_dir);
 

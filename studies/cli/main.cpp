@@ -33,6 +33,17 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("study", plan_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
   plan_cmd->add_option("--set", plan_overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
 
+  SimulateArgs sim;
+  CLI::App* sim_cmd = app.add_subcommand("simulate", "Deterministic seesaw rollout with given gains (no exploration), CSV or HDF5");
+  sim_cmd->add_option("study", sim.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
+  sim_cmd->add_option("--param", sim.params, "Learned parameter value: NAME=VALUE, e.g. kd=6.32 or m1.kp=16 (repeatable)")
+      ->allow_extra_args(false);
+  sim_cmd->add_option("--set", sim.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
+  sim_cmd->add_option("--cell", sim.cell, "Cell of the study's sweep")->default_val(0);
+  sim_cmd->add_option("--steps", sim.steps, "Steps (0 = the study's horizon)")->default_val(0)->check(CLI::NonNegativeNumber);
+  CLI::Option* angle0 = sim_cmd->add_option("--angle0", sim.angle0, "Start angle [rad] (default: angle0, or angle0_max for random starts)");
+  sim_cmd->add_option("-o,--output", sim.output, "Output file (.csv or .h5; default CSV on stdout)");
+
   std::string presets_dir = HMCO_PRESETS_DIR;
   CLI::App* presets_cmd = app.add_subcommand("presets", "List the studies shipped in studies/");
   presets_cmd->add_option("--dir", presets_dir, "Where the presets live")->default_val(presets_dir);
@@ -46,6 +57,10 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
   if (*run_cmd) return run_command(run);
   if (*plan_cmd) return plan_command(plan_path, plan_overrides);
+  if (*sim_cmd) {
+    sim.angle0_set = angle0->count() > 0;
+    return simulate_command(sim);
+  }
   if (*presets_cmd) return presets_command(presets_dir);
   return kExitUsage;
 }
