@@ -1,0 +1,41 @@
+"""hmco — load hmco result files, compute SPEC §5a statistics, draw the thesis figures, write the
+reproduction report.
+
+Needs Debian's numpy, scipy, h5py, xarray, h5netcdf, matplotlib (use /usr/bin/python3) and
+`PYTHONPATH=analysis/python`.
+
+Loading
+    ds = hmco.load("out.h5")          # xarray.Dataset, fully in memory; hmco.FormatError on bad files
+    ds.attrs["config"]                 # resolved study config (dict, from the root attr config_toml)
+    ds["twist_deg"], ds["twist_deg_run"]   # a sweep axis on `cell`, and broadcast per run
+    hmco.per_run(ds, "scenario.twist_deg") # any sweep axis or config key, one value per run
+    ds["status"], ds["status_label"]       # int8 code and its flag_meanings label per run
+    hmco.status_categorical(ds)            # pandas.Categorical of the status
+    ds["param_name"]                       # coordinate on `param` ("machine.theta", "machine.kd")
+
+Statistics (formulas in hmco.stats' docstring; `hmco summarize` in C++ uses the same)
+    hmco.wrap_deg(x), hmco.winding(theta_rad, beta_rad)
+    hmco.wilson(k, n, z=1.96) -> (p, lo, hi)
+    hmco.bootstrap_median_ci(x, B=2000, seed=0) -> (median, lo, hi)
+    hmco.t_mean_ci(x, level=0.95) -> (mean, lo, hi)
+    hmco.settle(ds, tol=None) -> (settle_update, settle_episodes) per run
+    hmco.cell_table(ds) -> list of per-cell dicts (status counts, θ_final stats, errors, settle)
+    hmco.stats.critical_kd(ds), hmco.stats.seesaw_gains(ds), hmco.stats.rollout(kp, kd, ...)
+
+Command line
+    python -m hmco.figures FILE.h5... -o DIR     # PNG + SVG figures fitting each file's scenario
+    python -m hmco.report RESULTS_DIR -o report/ # report/index.html + report/report.md, one section
+                                                 # per claim of data/thesis_reference.toml
+
+Verdicts are `reproduced`, `partly`, `not reproduced`, or `pending` (study file absent); the rules
+are code in hmco.report with their thresholds in data/thesis_reference.toml.
+"""
+from .io import (FormatError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
+                 status_categorical, config_value, scenario_kind, study_name)
+from .stats import (wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table,
+                    critical_kd, rollout)
+
+__all__ = ["FormatError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+           "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
+           "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "critical_kd",
+           "rollout"]
