@@ -20,3 +20,8 @@ set_tests_properties(results_write_sample results_write_sample_threads8 PROPERTI
 set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT
              "HMCO_SAMPLE_RESULTS=${sample}" "HMCO_SAMPLE_RESULTS_OTHER=${sample_other}")
 set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES hmco_sample_results)
+
+# `hmco summarize` (analysis/summary): per-cell statistics checked against hand-computed values.
+hmco_add_gtest(summary_test
+  SOURCES summarize_test.cpp
+  LIBS hmco_summary hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
