@@ -133,6 +133,16 @@ void write_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t
   check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), where, "H5Dwrite");
 }
 
+void read_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>& start,
+                    const std::vector<hsize_t>& count, void* data, const std::string& where) {
+  H5Handle file_space(check_id(H5Dget_space(dataset), where, "H5Dget_space"));
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), where,
+        "H5Sselect_hyperslab");
+  H5Handle memory_space(check_id(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where,
+                                 "memory dataspace"));
+  check(H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), where, "H5Dread");
+}
+
 void read_all(hid_t dataset, hid_t memory_type, void* data, const std::string& where) {
   check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where, "H5Dread");
 }

@@ -54,6 +54,9 @@ std::vector<hsize_t> dataset_shape(hid_t dataset, const std::string& where);
 void write_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>& start,
                      const std::vector<hsize_t>& count, const void* data, const std::string& where);
 void read_all(hid_t dataset, hid_t memory_type, void* data, const std::string& where);
+// Read the block [start, start + count) into a dense row-major buffer of `memory_type`.
+void read_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>& start,
+                    const std::vector<hsize_t>& count, void* data, const std::string& where);
 
 void write_strings(hid_t dataset, const std::vector<std::string>& values, const std::string& where);
 std::vector<std::string> read_strings(hid_t dataset, const std::string& where);

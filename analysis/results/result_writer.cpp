@@ -3,10 +3,13 @@
 #include <hdf5_hl.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <vector>
@@ -55,10 +58,27 @@ void check_size(std::int64_t run, const char* field, std::size_t size, std::size
                       std::to_string(expected) + (may_be_empty ? " (or none)" : ""));
 }
 
+// The phases of writing runs: everything but `status` first, then `status` (the done marker).
+enum class Phase { kData, kStatus, kAll };
+
+// HMCO_TEST_FAIL_WRITE_AFTER=N (test only, see the header): −1 when unset.
+std::int64_t injected_failure_limit() {
+  const char* text = std::getenv("HMCO_TEST_FAIL_WRITE_AFTER");
+  if (text == nullptr || *text == '\0') return -1;
+  char* end = nullptr;
+  const long long n = std::strtoll(text, &end, 10);
+  return (end != nullptr && *end == '\0' && n >= 0) ? n : -1;
+}
+
 }  // namespace
 
 struct ResultWriter::Impl {
   std::string final_path, partial_path;
+  CheckpointPolicy policy;
+  bool deferred = false;                       // checkpoint mode: write only at checkpoints
+  std::chrono::steady_clock::time_point last_checkpoint = std::chrono::steady_clock::now();
+  std::int64_t fail_after = injected_failure_limit();
+  std::string failure;                         // non-empty after a failed write
   std::int64_t runs = 0, replicates = 1, block_runs = 1;
   std::array<hsize_t, kNumDims> lengths{};     // by Dim; episode 0 = no episode dimension
   H5Handle file;
@@ -75,7 +95,7 @@ struct ResultWriter::Impl {
     return object.empty() ? partial_path : partial_path + ": " + std::string(object);
   }
 
-  Impl(const std::string& path, const Study& study, const RunMetadata& meta);
+  Impl(const std::string& path, const Study& study, const RunMetadata& meta, const CheckpointPolicy& checkpoints);
   void validate_study(const Study& study) const;
   void create_file();
   void create_dimensions();
@@ -89,15 +109,20 @@ struct ResultWriter::Impl {
   void validate(const RunRecord& r) const;
   void accept(RunRecord&& r);
   void write_buffered(std::int64_t lo, std::int64_t hi);
-  void write_range(std::int64_t first, const std::vector<const RunRecord*>& records);
+  void write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase);
+  void before_writing(std::int64_t runs_to_write);
+  bool checkpoint_due() const;
+  void guard(const std::function<void()>& body);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const RunRecord*>& records, FillRow fill_row);
   void flush_all();
   void close();
 };
 
-ResultWriter::Impl::Impl(const std::string& path, const Study& study, const RunMetadata& meta)
-    : final_path(path), partial_path(path + ".partial") {
+ResultWriter::Impl::Impl(const std::string& path, const Study& study, const RunMetadata& meta,
+                         const CheckpointPolicy& checkpoints)
+    : final_path(path), partial_path(path + ".partial"), policy(checkpoints),
+      deferred(checkpoints.checkpoint_seconds > 0 || checkpoints.checkpoint_runs > 0) {
   validate_study(study);
   runs = study.num_runs();
   replicates = study.replicates;
@@ -339,6 +364,10 @@ void ResultWriter::Impl::accept(RunRecord&& r) {
   received[static_cast<std::size_t>(run)] = true;
   ++received_count;
   buffer.emplace(run, std::move(r));
+  if (deferred) {
+    if (checkpoint_due()) flush_all();
+    return;
+  }
   const std::int64_t lo = run / block_runs * block_runs, hi = std::min(runs, lo + block_runs);
   for (std::int64_t i = lo; i < hi; ++i)
     if (!received[static_cast<std::size_t>(i)]) return;
@@ -353,7 +382,8 @@ void ResultWriter::Impl::write_buffered(std::int64_t lo, std::int64_t hi) {
     std::vector<const RunRecord*> stretch;
     std::int64_t next = it->first;
     for (; it != buffer.end() && it->first == next && next < hi; ++it, ++next) stretch.push_back(&it->second);
-    write_range(begin->first, stretch);
+    before_writing(static_cast<std::int64_t>(stretch.size()));
+    write_range(begin->first, stretch, Phase::kAll);
     written_count += static_cast<std::int64_t>(stretch.size());
     it = buffer.erase(begin, it);
   }
@@ -374,13 +404,17 @@ void ResultWriter::Impl::write_rows(RunVar id, std::int64_t first, const std::ve
                   where(v.name));
 }
 
-void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const RunRecord*>& records) {
+// `status` is written last (Phase::kStatus, or at the end of Phase::kAll): it marks the run done.
+void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase) {
+  if (phase == Phase::kStatus) {
+    write_rows<std::int8_t>(RunVar::kStatus, first, records,
+                            [](const RunRecord& r, std::int8_t* row) { *row = static_cast<std::int8_t>(r.status); });
+    return;
+  }
   const auto copy = [](const auto& source, auto* row) { std::copy(source.begin(), source.end(), row); };
   write_rows<std::int32_t>(RunVar::kCell, first, records, [](const RunRecord& r, std::int32_t* row) { *row = r.spec.cell; });
   write_rows<std::int32_t>(RunVar::kReplicate, first, records,
                            [](const RunRecord& r, std::int32_t* row) { *row = r.spec.replicate; });
-  write_rows<std::int8_t>(RunVar::kStatus, first, records,
-                          [](const RunRecord& r, std::int8_t* row) { *row = static_cast<std::int8_t>(r.status); });
   write_rows<std::int32_t>(RunVar::kNUpdates, first, records, [](const RunRecord& r, std::int32_t* row) { *row = r.n_updates; });
   write_rows<std::int64_t>(RunVar::kNEpisodes, first, records, [](const RunRecord& r, std::int64_t* row) { *row = r.n_episodes; });
   write_rows<std::int64_t>(RunVar::kNSteps, first, records, [](const RunRecord& r, std::int64_t* row) { *row = r.n_steps; });
@@ -395,21 +429,63 @@ void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const
                            [&](const RunRecord& r, std::int32_t* row) { copy(r.loop_episodes, row); });
   write_rows<double>(RunVar::kSigma, first, records, [&](const RunRecord& r, double* row) { copy(r.sigma, row); });
   write_rows<double>(RunVar::kZeta, first, records, [&](const RunRecord& r, double* row) { copy(r.zeta, row); });
-  if (!has_dim(Dim::kEpisode)) return;
-  // Episodes: only the recorded prefix of each run is written; the rest stays at the NaN fill.
+  if (has_dim(Dim::kEpisode)) {
+    // Episodes: only the recorded prefix of each run is written; the rest stays at the NaN fill.
   const hid_t ds = vars[static_cast<std::size_t>(RunVar::kEpisodeReturn)].get();
-  for (const RunRecord* r : records)
-    if (!r->episode_returns.empty())
-      write_hyperslab(ds, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(r->spec.run), 0}, {1, r->episode_returns.size()},
-                      r->episode_returns.data(), where("episode_return"));
+    for (const RunRecord* r : records)
+      if (!r->episode_returns.empty())
+        write_hyperslab(ds, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(r->spec.run), 0}, {1, r->episode_returns.size()},
+                        r->episode_returns.data(), where("episode_return"));
+  }
+  if (phase == Phase::kAll) write_range(first, records, Phase::kStatus);
 }
 
+// A checkpoint: every buffered run's data, H5Fflush, their status, H5Fflush (see the header).
 void ResultWriter::Impl::flush_all() {
-  while (!buffer.empty()) {
-    const std::int64_t lo = buffer.begin()->first / block_runs * block_runs;
-    write_buffered(lo, std::min(runs, lo + block_runs));
+  std::vector<std::pair<std::int64_t, std::vector<const RunRecord*>>> stretches;
+  for (const auto& [run, record] : buffer) {
+    if (stretches.empty() || stretches.back().first + static_cast<std::int64_t>(stretches.back().second.size()) != run)
+      stretches.emplace_back(run, std::vector<const RunRecord*>{});
+    stretches.back().second.push_back(&record);
   }
+  before_writing(static_cast<std::int64_t>(buffer.size()));
+  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kData);
+  if (!stretches.empty()) check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
+  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kStatus);
+  written_count += static_cast<std::int64_t>(buffer.size());
+  buffer.clear();
   check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
+  last_checkpoint = std::chrono::steady_clock::now();
+}
+
+void ResultWriter::Impl::before_writing(std::int64_t runs_to_write) {
+  if (fail_after >= 0 && runs_to_write > 0 && written_count + runs_to_write > fail_after)
+    throw std::runtime_error(where() + ": H5Dwrite failed: No space left on device (injected by HMCO_TEST_FAIL_WRITE_AFTER=" +
+                             std::to_string(fail_after) + ", a test-only setting)");
+}
+
+bool ResultWriter::Impl::checkpoint_due() const {
+  if (!deferred || buffer.empty()) return false;
+  if (policy.checkpoint_runs > 0 && static_cast<std::int64_t>(buffer.size()) >= policy.checkpoint_runs) return true;
+  return policy.checkpoint_seconds > 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+             policy.checkpoint_seconds;
+}
+
+// Runs a writing operation; a failure (disk full, I/O error) poisons the writer: nothing more is
+// written, so a half-written file is not made worse (--resume recomputes whatever is unreadable).
+void ResultWriter::Impl::guard(const std::function<void()>& body) {
+  if (!failure.empty()) throw std::runtime_error(where() + ": not written, an earlier write failed: " + failure);
+  try {
+    body();
+  } catch (const std::invalid_argument&) {
+    throw;  // a bad record: nothing was written
+  } catch (const std::logic_error&) {
+    throw;
+  } catch (const std::exception& e) {
+    failure = e.what();
+    throw;
+  }
 }
 
 void ResultWriter::Impl::close() {
@@ -421,16 +497,20 @@ void ResultWriter::Impl::close() {
   }
 }
 
-ResultWriter::ResultWriter(const std::string& final_path, const Study& study, const RunMetadata& meta) {
+ResultWriter::ResultWriter(const std::string& final_path, const Study& study, const RunMetadata& meta)
+    : ResultWriter(final_path, study, meta, CheckpointPolicy{}) {}
+
+ResultWriter::ResultWriter(const std::string& final_path, const Study& study, const RunMetadata& meta,
+                           const CheckpointPolicy& checkpoints) {
   const QuietHdf5Errors quiet;
-  impl_ = std::make_unique<Impl>(final_path, study, meta);
+  impl_ = std::make_unique<Impl>(final_path, study, meta, checkpoints);
 }
 
 ResultWriter::~ResultWriter() {
   if (!impl_ || impl_->finished) return;
   const QuietHdf5Errors quiet;
   try {
-    impl_->flush_all();  // keep every received run in the .partial file
+    if (impl_->failure.empty()) impl_->flush_all();  // keep every received run in the .partial file
   } catch (...) {
   }
   try {
@@ -443,20 +523,37 @@ void ResultWriter::write(const RunRecord& record) { write(RunRecord(record)); }
 
 void ResultWriter::write(RunRecord&& record) {
   const QuietHdf5Errors quiet;
-  impl_->accept(std::move(record));
+  impl_->guard([&] { impl_->accept(std::move(record)); });
 }
 
 void ResultWriter::flush() {
   const QuietHdf5Errors quiet;
   if (impl_->finished) throw std::logic_error("ResultWriter: flush() after finish() (" + impl_->final_path + ")");
-  impl_->flush_all();
+  impl_->guard([&] { impl_->flush_all(); });
+}
+
+bool ResultWriter::checkpoint_if_due() {
+  if (impl_->finished || !impl_->checkpoint_due()) return false;
+  flush();
+  return true;
+}
+
+void ResultWriter::write_progress(const RunMetadata& meta) {
+  const QuietHdf5Errors quiet;
+  if (impl_->finished) throw std::logic_error("ResultWriter: write_progress() after finish() (" + impl_->final_path + ")");
+  impl_->guard([&] { impl_->write_final_attributes(meta); });
+}
+
+bool ResultWriter::failed() const { return !impl_->failure.empty(); }
+bool ResultWriter::received(std::int64_t run) const {
+  return run >= 0 && run < impl_->runs && impl_->received[static_cast<std::size_t>(run)];
 }
 
 void ResultWriter::finish(const RunMetadata& final_meta) {
   const QuietHdf5Errors quiet;
   Impl& w = *impl_;
   if (w.finished) throw std::logic_error("ResultWriter: finish() called twice (" + w.final_path + ")");
-  w.flush_all();
+  w.guard([&] { w.flush_all(); });
   if (w.received_count != w.runs) {
     std::int64_t first_missing = 0;
     while (w.received[static_cast<std::size_t>(first_missing)]) ++first_missing;
@@ -464,8 +561,10 @@ void ResultWriter::finish(const RunMetadata& final_meta) {
                              std::to_string(w.runs) + " runs missing (first missing: run " +
                              std::to_string(first_missing) + "); the file stays '" + w.partial_path + "'");
   }
-  w.write_final_attributes(final_meta);
-  w.close();
+  w.guard([&] {
+    w.write_final_attributes(final_meta);
+    w.close();
+  });
   w.finished = true;
   std::error_code error;
   std::filesystem::rename(w.partial_path, w.final_path, error);

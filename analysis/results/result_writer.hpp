@@ -8,6 +8,19 @@
 // Records are buffered until a whole chunk-sized block of consecutive runs is present and then
 // written in one hyperslab per variable, so memory is O(out-of-order window + one block).
 //
+// Checkpointing (CheckpointPolicy, used by `hmco run`): instead of writing blocks as they complete,
+// the writer keeps finished runs in memory and writes them all at a checkpoint — every
+// `checkpoint_runs` runs, at least every `checkpoint_seconds` (checked on write() and on
+// checkpoint_if_due()), on flush() and finish(). A checkpoint writes every variable of its runs,
+// H5Fflush-es, then writes their `status` and H5Fflush-es again: status ≠ −1 is the per-run "done"
+// marker, and it reaches the disk only after the run's data. Between checkpoints the file on disk
+// is not touched, so a killed process leaves the state of the last checkpoint; `hmco run --resume`
+// copies what is readable out of it (result_salvage.hpp) rather than trusting it blindly.
+//
+// Test-only fault injection: with the environment variable HMCO_TEST_FAIL_WRITE_AFTER=N set, a
+// checkpoint that would bring the runs written past N fails as if the disk were full (ENOSPC),
+// before touching the file. Never set it outside tests.
+//
 // Single-threaded: libhdf5 is not thread-safe, so one thread (the CLI's writer thread) owns the
 // writer and makes every call. Errors throw std::runtime_error naming the file and the operation;
 // a record inconsistent with the study throws std::invalid_argument.
@@ -20,12 +33,21 @@
 
 namespace hmco::results {
 
+// When finished runs go to disk (see above). Both 0 = the block-at-a-time behaviour.
+struct CheckpointPolicy {
+  double checkpoint_seconds = 0;      // write + flush buffered runs at least this often [s]; 0 = no time trigger
+  std::int64_t checkpoint_runs = 0;   // ... and whenever this many runs are buffered; 0 = no count trigger
+};
+
 class ResultWriter {
  public:
   // Creates (truncates) final_path + ".partial" with every dimension, variable and attribute, the
   // per-cell, per-parameter and per-agent variables filled in, every per-run variable at its fill
   // value (status −1 = pending).
   ResultWriter(const std::string& final_path, const hmco::Study& study, const RunMetadata& meta);
+  // Same, with checkpointing (a policy with both fields 0 behaves like the constructor above).
+  ResultWriter(const std::string& final_path, const hmco::Study& study, const RunMetadata& meta,
+               const CheckpointPolicy& checkpoints);
   ~ResultWriter();  // closes the file (flushing buffered runs); never throws, never renames
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;
@@ -37,6 +59,15 @@ class ResultWriter {
   void write(hmco::RunRecord&& record);
   // Writes every buffered run now (gaps allowed) and flushes the file to disk.
   void flush();
+  // With a CheckpointPolicy: flush() if a checkpoint is due (time or run count); true if it wrote.
+  // Cheap to call often (the CLI calls it whenever it waits for runs).
+  bool checkpoint_if_due();
+  // Stores threads, lanes, wall_seconds and env_steps so far in the file (an interrupted run keeps
+  // them for --resume to continue from); written with the next flush.
+  void write_progress(const RunMetadata& meta);
+  // After a failed write the writer refuses further writes and, when destroyed, closes the file
+  // without writing its buffer again (the disk may be full; --resume recomputes the lost runs).
+  bool failed() const;
   // Flushes, stores the final wall_seconds, env_steps, threads and lanes, closes and renames the
   // file to final_path. Throws if runs are missing (the message says how many; the `.partial`
   // file is kept). The writer accepts nothing after finish().
@@ -44,6 +75,7 @@ class ResultWriter {
 
   std::int64_t runs_received() const;  // runs handed to write()
   std::int64_t runs_written() const;   // runs whose data are in the file
+  bool received(std::int64_t run) const;  // run handed to write()
   const std::string& partial_path() const;
 
  private:

@@ -1,0 +1,204 @@
+#include "analysis/results/result_salvage.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "analysis/results/h5_io.hpp"
+#include "analysis/results/result_reader.hpp"
+#include "analysis/results/schema.hpp"
+
+namespace hmco::results {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
+
+H5Handle open_file(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) fail(path, "no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    take_hdf5_error();
+    fail(path, "not an HDF5 file (or its superblock is damaged)");
+  }
+  H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!file.valid()) {
+    const std::string reason = take_hdf5_error();
+    fail(path, "cannot open HDF5 file" + (reason.empty() ? "" : ": " + reason));
+  }
+  return file;
+}
+
+std::int64_t dimension_length(hid_t file, Dim d, const std::string& path) {
+  const std::string name(dim_name(d));
+  if (!has_link(file, name, path)) {
+    if (d == Dim::kEpisode) return 0;
+    fail(path, "dimension '" + name + "' missing");
+  }
+  const H5Handle ds = open_dataset(file, name, path);
+  const std::vector<hsize_t> shape = dataset_shape(ds.get(), path + ": " + name);
+  if (shape.size() != 1) fail(path, "dimension '" + name + "' is not 1-D");
+  return static_cast<std::int64_t>(shape[0]);
+}
+
+PartialInfo inspect_open(hid_t f, const std::string& path) {
+  PartialInfo info;
+  if (!has_attribute(f, attr::kSchemaVersion, path))
+    fail(path, std::string("not an hmco result file (root attribute '") + attr::kSchemaVersion + "' missing)");
+  info.schema_version = static_cast<int>(read_attribute<std::int64_t>(f, attr::kSchemaVersion, path));
+  if (info.schema_version != kSchemaVersion)
+    fail(path, "hmco result schema version " + std::to_string(info.schema_version) + ", this build reads version " +
+                   std::to_string(kSchemaVersion));
+  info.version = read_string_attribute(f, attr::kVersion, path);
+  info.config_toml = read_string_attribute(f, attr::kConfigToml, path);
+  info.wall_seconds = read_attribute<double>(f, attr::kWallSeconds, path);
+  info.env_steps = read_attribute<std::int64_t>(f, attr::kEnvSteps, path);
+  info.runs = dimension_length(f, Dim::kRun, path);
+  info.updates = dimension_length(f, Dim::kUpdate, path);
+  info.params = dimension_length(f, Dim::kParam, path);
+  info.agents = dimension_length(f, Dim::kAgent, path);
+  info.episodes = dimension_length(f, Dim::kEpisode, path);
+  return info;
+}
+
+// Reads runs [lo, lo + n) of one per-run variable (all its other dimensions).
+template <class T>
+void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n, std::vector<T>& out,
+               const std::string& path) {
+  const std::string where = path + ": " + std::string(v.name);
+  const H5Handle ds = open_dataset(file, std::string(v.h5_name), where);
+  std::vector<hsize_t> shape = dataset_shape(ds.get(), where);
+  if (shape.size() != static_cast<std::size_t>(v.rank)) fail(path, "variable '" + std::string(v.name) + "' has the wrong rank");
+  std::vector<hsize_t> start(shape.size(), 0);
+  start[0] = static_cast<hsize_t>(lo);
+  shape[0] = static_cast<hsize_t>(n);
+  std::size_t size = 1;
+  for (hsize_t d : shape) size *= d;
+  out.resize(size);
+  if (size > 0) read_hyperslab(ds.get(), native_type<T>(), start, shape, out.data(), where);
+}
+
+// Runs per read: the smallest chunk length along `run` of the per-run variables, so one torn chunk
+// costs no more runs than it holds.
+std::int64_t salvage_block(hid_t file, const std::string& path) {
+  std::int64_t block = kMaxRunsPerChunk;
+  for (const RunVariable& v : kRunVariables) {
+    if (!has_link(file, std::string(v.h5_name), path)) continue;
+    const H5Handle ds = open_dataset(file, std::string(v.h5_name), path);
+    H5Handle dcpl(H5Dget_create_plist(ds.get()));
+    if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CHUNKED) continue;
+    hsize_t chunk[3] = {0, 0, 0};
+    if (H5Pget_chunk(dcpl.get(), 3, chunk) >= 1 && chunk[0] > 0)
+      block = std::min<std::int64_t>(block, static_cast<std::int64_t>(chunk[0]));
+  }
+  take_hdf5_error();
+  return std::max<std::int64_t>(block, 1);
+}
+
+template <class T>
+std::vector<T> slice(const std::vector<T>& all, std::int64_t i, std::int64_t row) {
+  return std::vector<T>(all.begin() + i * row, all.begin() + (i + 1) * row);
+}
+
+}  // namespace
+
+PartialInfo inspect_partial(const std::string& path) {
+  const QuietHdf5Errors quiet;
+  const H5Handle file = open_file(path);
+  try {
+    return inspect_open(file.get(), path);
+  } catch (const FormatError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw FormatError(e.what());
+  }
+}
+
+SalvageReport salvage_runs(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
+  const QuietHdf5Errors quiet;
+  const H5Handle file = open_file(path);
+  PartialInfo info;
+  std::int64_t block = 1;
+  try {
+    info = inspect_open(file.get(), path);
+    block = salvage_block(file.get(), path);
+  } catch (const FormatError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw FormatError(e.what());
+  }
+  const bool episodes = info.episodes > 0;
+  if (info.runs != study.num_runs() || info.updates != study.max_trace_rows() || info.params != study.num_params() ||
+      info.agents != study.num_agents())
+    fail(path, "dimensions (run " + std::to_string(info.runs) + ", update " + std::to_string(info.updates) +
+                   ", param " + std::to_string(info.params) + ", agent " + std::to_string(info.agents) +
+                   ") do not match the study");
+  const std::int64_t U = info.updates, P = info.params, A = info.agents, E = info.episodes;
+  SalvageReport report;
+  const hid_t f = file.get();
+  for (std::int64_t lo = 0; lo < info.runs; lo += block) {
+    const std::int64_t n = std::min(block, info.runs - lo);
+    std::vector<std::int8_t> status;
+    std::vector<std::int32_t> cell, replicate, n_updates, n_skipped, loop_episodes;
+    std::vector<std::int64_t> n_episodes, n_steps;
+    std::vector<double> theta_final, theta, grad, return_mean, sigma, zeta, episode_return;
+    try {
+      read_runs(f, run_variable(RunVar::kStatus), lo, n, status, path);
+      if (std::all_of(status.begin(), status.end(), [](std::int8_t s) { return s == -1; })) continue;
+      read_runs(f, run_variable(RunVar::kCell), lo, n, cell, path);
+      read_runs(f, run_variable(RunVar::kReplicate), lo, n, replicate, path);
+      read_runs(f, run_variable(RunVar::kNUpdates), lo, n, n_updates, path);
+      read_runs(f, run_variable(RunVar::kNEpisodes), lo, n, n_episodes, path);
+      read_runs(f, run_variable(RunVar::kNSteps), lo, n, n_steps, path);
+      read_runs(f, run_variable(RunVar::kNSkippedLoops), lo, n, n_skipped, path);
+      read_runs(f, run_variable(RunVar::kThetaFinal), lo, n, theta_final, path);
+      read_runs(f, run_variable(RunVar::kTheta), lo, n, theta, path);
+      read_runs(f, run_variable(RunVar::kGrad), lo, n, grad, path);
+      read_runs(f, run_variable(RunVar::kReturnMean), lo, n, return_mean, path);
+      read_runs(f, run_variable(RunVar::kNLoopEpisodes), lo, n, loop_episodes, path);
+      read_runs(f, run_variable(RunVar::kSigma), lo, n, sigma, path);
+      read_runs(f, run_variable(RunVar::kZeta), lo, n, zeta, path);
+      if (episodes) read_runs(f, run_variable(RunVar::kEpisodeReturn), lo, n, episode_return, path);
+    } catch (const std::runtime_error& e) {
+      // Only runs the file could claim as done are lost; with an unreadable status, all of them.
+      std::int64_t claimed = n;
+      if (static_cast<std::int64_t>(status.size()) == n)
+        claimed = std::count_if(status.begin(), status.end(), [](std::int8_t s) { return s != -1; });
+      report.runs_unreadable += claimed;
+      report.problems.push_back("runs " + std::to_string(lo) + ".." + std::to_string(lo + n - 1) + ": " + e.what());
+      take_hdf5_error();
+      continue;
+    }
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t run = lo + i;
+      const std::int8_t s = status[static_cast<std::size_t>(i)];
+      if (s == -1) continue;
+      RunRecord r;
+      r.spec = study.run_spec(run);
+      if (s < 0 || s > 3 || cell[static_cast<std::size_t>(i)] != r.spec.cell ||
+          replicate[static_cast<std::size_t>(i)] != r.spec.replicate) {
+        ++report.runs_unreadable;
+        report.problems.push_back("run " + std::to_string(run) + ": inconsistent status/cell/replicate");
+        continue;
+      }
+      r.status = static_cast<Status>(s);
+      r.n_updates = n_updates[static_cast<std::size_t>(i)];
+      r.n_episodes = n_episodes[static_cast<std::size_t>(i)];
+      r.n_steps = n_steps[static_cast<std::size_t>(i)];
+      r.n_skipped = n_skipped[static_cast<std::size_t>(i)];
+      r.rows = static_cast<int>(U);
+      r.theta = slice(theta, i, U * P);
+      r.grad = slice(grad, i, U * P);
+      r.return_mean = slice(return_mean, i, U);
+      r.loop_episodes = slice(loop_episodes, i, U);
+      r.sigma = slice(sigma, i, U * A);
+      r.zeta = slice(zeta, i, U);
+      if (episodes) r.episode_returns = slice(episode_return, i, E);
+      r.theta_final = slice(theta_final, i, P);
+      report.env_steps += r.n_steps;
+      ++report.runs_done;
+      sink(std::move(r));
+    }
+  }
+  return report;
+}
+
+}  // namespace hmco::results
