@@ -15,8 +15,10 @@ endif()
 
 # -ffp-contract=off: no FMA contraction, so vector bodies, scalar tails and other ISAs give the same
 #   bits (batched == serial, any lane count, any CPU).
-# -fno-math-errno: lets sqrt vectorise; changes no result. -ffast-math is deliberately not used.
-add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+# -fno-math-errno: lets sqrt vectorise; -fno-trapping-math: lets the vectoriser evaluate both arms
+#   of a select (FP exception flags are never read). Neither changes a result; -ffast-math is
+#   deliberately not used.
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno -fno-trapping-math)
 if(HMCO_NATIVE)
   add_compile_options(-march=native)
 endif()

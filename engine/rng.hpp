@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "engine/fast_math.hpp"
+
 namespace hmco {
 
 // What a block of four 32-bit words is for; one purpose never reuses another's numbers.
@@ -26,25 +28,20 @@ inline DrawPurpose step_block(int b) { return static_cast<DrawPurpose>(static_ca
 
 using Philox4x32Block = std::array<std::uint32_t, 4>;
 
-inline void philox_mulhilo(std::uint32_t a, std::uint32_t b, std::uint32_t* hi, std::uint32_t* lo) {
-  const std::uint64_t p = static_cast<std::uint64_t>(a) * b;
-  *hi = static_cast<std::uint32_t>(p >> 32);
-  *lo = static_cast<std::uint32_t>(p);
-}
-
 // Philox4x32 with 10 rounds (Salmon et al., SC'11), identical to r123::Philox4x32_R<10>.
+// Written on 32-bit words with widening 32×32→64 products, the form GCC vectorises across lanes
+// even on baseline SSE2 (pmuludq); a 64-bit-word version does not vectorise there.
 inline Philox4x32Block philox4x32_10(Philox4x32Block ctr, std::array<std::uint32_t, 2> key) {
   constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
   constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;
+#pragma GCC unroll 10
   for (int round = 0; round < 10; ++round) {
-    if (round > 0) {
-      key[0] += kW0;
-      key[1] += kW1;
-    }
-    std::uint32_t hi0, lo0, hi1, lo1;
-    philox_mulhilo(kM0, ctr[0], &hi0, &lo0);
-    philox_mulhilo(kM1, ctr[2], &hi1, &lo1);
-    ctr = {hi1 ^ ctr[1] ^ key[0], lo1, hi0 ^ ctr[3] ^ key[1], lo0};
+    const std::uint64_t p0 = static_cast<std::uint64_t>(ctr[0]) * kM0;
+    const std::uint64_t p1 = static_cast<std::uint64_t>(ctr[2]) * kM1;
+    ctr = {static_cast<std::uint32_t>(p1 >> 32) ^ ctr[1] ^ key[0], static_cast<std::uint32_t>(p1),
+           static_cast<std::uint32_t>(p0 >> 32) ^ ctr[3] ^ key[1], static_cast<std::uint32_t>(p0)};
+    key[0] += kW0;
+    key[1] += kW1;
   }
   return ctr;
 }
@@ -59,15 +56,18 @@ inline Philox4x32Block draw_block(std::uint64_t seed, std::uint64_t stream_id, s
 }
 
 // Uniform on the open interval (0, 1): (x + 1/2)·2⁻³², never 0 or 1, so log() is always finite.
-inline double uniform_open(std::uint32_t x) { return (static_cast<double>(x) + 0.5) * 0x1p-32; }
+inline double uniform_open(std::uint32_t x) { return (small_uint_to_double(x) + 0.5) * 0x1p-32; }
 
-// Two independent standard normals by the Box–Muller transform from two words. With 32-bit
-// uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has probability < 1e-11.
+// Two independent standard normals by the Box–Muller transform from two words, branch-free and
+// with our own log and sincos (fast_math.hpp) so it vectorises and gives the same bits on every
+// CPU. With 32-bit uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has
+// probability < 1e-11.
 inline void box_muller(std::uint32_t a, std::uint32_t b, double* n0, double* n1) {
-  const double radius = std::sqrt(-2.0 * std::log(uniform_open(a)));
-  const double angle = 2.0 * std::numbers::pi * uniform_open(b);
-  *n0 = radius * std::cos(angle);
-  *n1 = radius * std::sin(angle);
+  const double radius = std::sqrt(-2.0 * log_unit(uniform_open(a)));
+  double sine, cosine;
+  sincos_turns(small_uint_to_double(b) * 0x1p-32, &sine, &cosine);  // angle 2π·t, t ∈ [0, 1)
+  *n0 = radius * cosine;
+  *n1 = radius * sine;
 }
 
 }  // namespace hmco

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/fast_math.hpp"
+#include "engine/isa.hpp"
+#include "engine/scenarios/joystick_kernel.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/rng.hpp"
 
@@ -14,7 +17,9 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   for (Eigen::ArrayXd* a : {&cursor_x, &cursor_y, &target_x, &target_y, &screen, &dt, &reach2, &human_noise,
                             &cos_psi, &sin_psi})
     a->setZero(n);
-  fast.setZero(n);
+  fast.setOnes(n);  // lanes without a run count as fast: nothing to prepare
+  step_score.setZero(n);
+  step_remaining2.setZero(n);
   const AgentLanes& agent = lanes_.agents.at(0);
   features.setZero(n, agent.params);
 }
@@ -54,7 +59,9 @@ void JoystickScenario::start_run(int lane) {
   dt[lane] = cell.learning.dt;
   reach2[lane] = o.reach_radius * o.reach_radius;
   human_noise[lane] = o.human_noise_rad;
+  const bool was_fast = fast[lane];
   fast[lane] = o.twist_field == TwistField::kUniform && o.human_noise_rad == 0.0 && rbf_grid_ == 0;
+  slow_lanes_ += static_cast<int>(was_fast) - static_cast<int>(fast[lane]);
   cursor_x[lane] = o.start_x;
   cursor_y[lane] = o.start_y;
   draw_cursor_and_target(lane, DrawPurpose::kRunStart, o.start == StartMode::kRandom);
@@ -81,62 +88,51 @@ void JoystickScenario::start_episode(int lane) {
 void JoystickScenario::policy_changed(int lane) {
   if (!fast[lane]) return;
   const double psi = lanes_.cell[lane]->joystick.twist_rad - lanes_.agents[0].theta(lane, 0);
-  cos_psi[lane] = std::cos(psi);
-  sin_psi[lane] = std::sin(psi);
+  sincos_radians(psi, &sin_psi[lane], &cos_psi[lane]);
+}
+
+void JoystickScenario::prepare_slow_lanes(int begin, int end) {
+  const AgentLanes& agent = lanes_.agents[0];
+  const int params = agent.params;
+  for (int lane = begin; lane < end; ++lane) {
+    if (fast[lane]) continue;
+    const double px = cursor_x[lane], py = cursor_y[lane];
+    // η comes from word 2 of the step's block, as in the main pass (which re-derives the block).
+    const Philox4x32Block w = draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], DrawPurpose::kStep0);
+    const double eta = human_noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
+    double theta_p = agent.theta(lane, 0);
+    if (rbf_grid_ > 0) {
+      double* phi = features.row(lane).data();
+      rbf_features(rbf_grid_, screen[lane], px, py, phi);
+      const double* weights = agent.theta.row(lane).data();
+      theta_p = 0.0;
+      for (int h = 0; h < params; ++h) theta_p += weights[h] * phi[h];
+    }
+    sincos_radians(twist_at(lane, px, py) + eta - theta_p, &sin_psi[lane], &cos_psi[lane]);  // Eqs. 5.1–5.3
+  }
 }
 
 void JoystickScenario::step(int begin, int end) {
+  if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
+  joystick_step_kernel(active_isa(), begin, end, lanes_.seed, lanes_.stream_id.data(), lanes_.run_steps.data(), cos_psi.data(),
+                       sin_psi.data(), agent.sigma_sqrt.data(), dt.data(), screen.data(), target_x.data(),
+                       target_y.data(), cursor_x.data(), cursor_y.data(), lanes_.reward.data(),
+                       step_remaining2.data(), step_score.data());
+  const double* __restrict remaining2 = step_remaining2.data();
+  const double* __restrict r2 = reach2.data();
+  // Kept out of the loop above: a byte-sized store there stops it from vectorising.
+  std::uint8_t* __restrict done = lanes_.done.data();
+  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= r2[lane];
+  if (rbf_grid_ == 0) {  // rotation: z is (lanes × 1)
+    agent.score.col(0).segment(begin, end - begin) += step_score.segment(begin, end - begin);
+    return;
+  }
   const int params = agent.params;
-  for (int lane = begin; lane < end; ++lane) {
-    const double px = cursor_x[lane], py = cursor_y[lane];
-    const double qx = target_x[lane], qy = target_y[lane];
-    const double dist = std::sqrt((qx - px) * (qx - px) + (qy - py) * (qy - py));
-    const double inv_dist = dist > 0.0 ? 1.0 / dist : 0.0;
-    const Vec2 d{(qx - px) * inv_dist, (qy - py) * inv_dist};  // Eq. 5.1, unit speed
-
-    const Philox4x32Block w = draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], DrawPurpose::kStep0);
-    double noise_x, noise_y;
-    box_muller(w[0], w[1], &noise_x, &noise_y);
-
-    double c = cos_psi[lane], s = sin_psi[lane];
-    double* phi = features.row(lane).data();
-    if (!fast[lane]) {
-      const double eta = human_noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
-      double theta_p = agent.theta(lane, 0);
-      if (rbf_grid_ > 0) {
-        rbf_features(rbf_grid_, screen[lane], px, py, phi);
-        theta_p = 0.0;
-        const double* weights = agent.theta.row(lane).data();
-        for (int h = 0; h < params; ++h) theta_p += weights[h] * phi[h];
-      }
-      const double psi = twist_at(lane, px, py) + eta - theta_p;  // Eqs. 5.1–5.3
-      c = std::cos(psi);
-      s = std::sin(psi);
-    }
-    const Vec2 mean = angle_policy_mean(c, s, d);
-    const double sd = agent.sigma_sqrt[lane];
-    const double ax = mean.x + sd * noise_x, ay = mean.y + sd * noise_y;
-
-    const double l = screen[lane];
-    const double nx = std::clamp(px + dt[lane] * ax, 0.0, l);  // Eq. 5.4, walls clamp
-    const double ny = std::clamp(py + dt[lane] * ay, 0.0, l);
-    const double moved = std::sqrt((nx - px) * (nx - px) + (ny - py) * (ny - py));
-    const double new_dist2 = (qx - nx) * (qx - nx) + (qy - ny) * (qy - ny);
-    // Eq. 5.5; pinned (no motion) earns 0.
-    lanes_.reward[lane] = moved > 1e-12 ? 1.0 + (dist - std::sqrt(new_dist2)) / moved : 0.0;
-    lanes_.done[lane] = new_dist2 <= reach2[lane];
-    cursor_x[lane] = nx;
-    cursor_y[lane] = ny;
-
-    // ∂ log π/∂θ = (∂μ/∂θ)ᵀ (a − μ)/Σ with a − μ = √Σ·ε.
-    const double score = angle_policy_score(c, s, d, {noise_x / sd, noise_y / sd});
+  for (int lane = begin; lane < end; ++lane) {  // z += φ(p)·∂ log π/∂θ(p), φ at the pre-step cursor
     double* z = agent.score.row(lane).data();
-    if (rbf_grid_ > 0) {
-      for (int h = 0; h < params; ++h) z[h] += phi[h] * score;
-    } else {
-      z[0] += score;
-    }
+    const double* phi = features.row(lane).data();
+    for (int h = 0; h < params; ++h) z[h] += phi[h] * step_score[lane];
   }
 }
 

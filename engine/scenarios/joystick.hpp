@@ -33,18 +33,23 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd dt;                // Δt [s] (lanes)
   Eigen::ArrayXd reach2;            // reach_radius² [units²] (lanes)
   Eigen::ArrayXd human_noise;       // η_max [rad] (lanes)
-  ArrayXu8 fast;                    // 1 = ψ constant over a loop (uniform twist, no human noise, rotation) (lanes)
+  ArrayXu8 fast;                    // 1 = ψ constant between updates (uniform twist, no human noise, rotation) (lanes)
 
   // Policy cache (written by policy_changed): cos ψ, sin ψ for the fast path.
   Eigen::ArrayXd cos_psi, sin_psi;  // (lanes)
 
-  RowArray features;                // φ(p) scratch for the rbf family (lanes × H)
+  RowArray features;                // φ(p) at the pre-step cursor, rbf family (lanes × H)
+  Eigen::ArrayXd step_score;        // ∂ log π/∂θ(p) of the step (lanes)
+  Eigen::ArrayXd step_remaining2;   // ‖q − p'‖² after the step [units²] (lanes)
 
  private:
   void draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor);
+  // cos ψ, sin ψ (and φ(p)) of this step for lanes whose ψ varies: twist field, human noise, rbf.
+  void prepare_slow_lanes(int begin, int end);
 
   Lanes& lanes_;
   int rbf_grid_ = 0;                // 0 = rotation family; n for rbf (same in every cell)
+  int slow_lanes_ = 0;              // lanes with fast = 0
 };
 
 }  // namespace hmco

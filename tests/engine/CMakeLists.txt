@@ -1,5 +1,5 @@
 hmco_add_gtest(test_engine
   SOURCES test_rng.cpp test_angle_policy.cpp test_estimator.cpp test_update.cpp test_joystick.cpp
-          test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp
+          test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp test_isa.cpp
   LIBS hmco_engine)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,93 @@
+#pragma once
+// Branch-free elementary functions for the sampling hot loop. They use only +, −, ×, ÷, sqrt and
+// integer bit operations, so (with -ffp-contract=off) every ISA, vector width and scalar tail
+// computes the same bits — which libm does not promise (glibc picks FMA or non-FMA kernels by
+// CPU) — and the compiler can vectorise the loops that call them across lanes.
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <numbers>
+
+namespace hmco {
+
+// An integer 0 ≤ n < 2⁵² as a double without an int→double conversion instruction (SSE2 has
+// none for 64-bit or unsigned integers): place n in the mantissa of 2⁵² and subtract 2⁵².
+inline double small_uint_to_double(std::uint64_t n) {
+  return std::bit_cast<double>(0x4330000000000000ULL | n) - 0x1p52;
+}
+
+// Natural log of x in (0, 1] (as from uniform_open). x = m·2^e with m in [√½, √2); then
+// log m = 2 atanh(s), s = (m − 1)/(m + 1) ∈ [−0.172, 0.172], summed to s²¹ (truncation < 1e-17
+// relative); e·ln 2 is added in two parts for accuracy. Max error ≈ 1 ulp. Only 64-bit integer
+// and/or/shift and floating-point operations, so it vectorises even on SSE2.
+inline double log_unit(double x) {
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  double exponent = small_uint_to_double((bits >> 52) & 0x7ff) - 1023.0;
+  double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);  // [1, 2)
+  const bool big = m > 1.41421356237309504880;  // move [√2, 2) to [√½, 1): exact halving
+  m = big ? 0.5 * m : m;
+  exponent = big ? exponent + 1.0 : exponent;
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  double p = 1.0 / 21;
+  p = p * s2 + 1.0 / 19;
+  p = p * s2 + 1.0 / 17;
+  p = p * s2 + 1.0 / 15;
+  p = p * s2 + 1.0 / 13;
+  p = p * s2 + 1.0 / 11;
+  p = p * s2 + 1.0 / 9;
+  p = p * s2 + 1.0 / 7;
+  p = p * s2 + 1.0 / 5;
+  p = p * s2 + 1.0 / 3;
+  const double log_m = 2.0 * s + 2.0 * s * s2 * p;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split: hi has 32 significant bits
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  return exponent * kLn2Hi + (log_m + exponent * kLn2Lo);
+}
+
+// sin and cos of 2π·t for t in [0, 1): reduced exactly to the nearest quarter turn (t·4 and its
+// rounding by the 2⁵² trick are exact), then Taylor series to x¹⁵ / x¹⁶ on |x| ≤ π/4
+// (truncation < 2e-17), and the quadrant's swap and signs chosen by floating-point compares.
+// Max error ≈ 1 ulp.
+inline void sincos_turns(double t, double* sine, double* cosine) {
+  const double quarters = t * 4.0;                           // exact: power of two
+  const double k = (quarters + 0x1p52) - 0x1p52;             // nearest integer 0..4 (ties to even)
+  const double x = (quarters - k) * (std::numbers::pi / 2);  // |x| ≤ π/4
+  const double x2 = x * x;
+  double sp = -1.0 / 1307674368000.0;  // −1/15!
+  sp = sp * x2 + 1.0 / 6227020800.0;   // 1/13!
+  sp = sp * x2 - 1.0 / 39916800.0;
+  sp = sp * x2 + 1.0 / 362880.0;
+  sp = sp * x2 - 1.0 / 5040.0;
+  sp = sp * x2 + 1.0 / 120.0;
+  sp = sp * x2 - 1.0 / 6.0;
+  const double s = x + x * x2 * sp;
+  double cp = 1.0 / 20922789888000.0;  // 1/16!
+  cp = cp * x2 - 1.0 / 87178291200.0;
+  cp = cp * x2 + 1.0 / 479001600.0;
+  cp = cp * x2 - 1.0 / 3628800.0;
+  cp = cp * x2 + 1.0 / 40320.0;
+  cp = cp * x2 - 1.0 / 720.0;
+  cp = cp * x2 + 1.0 / 24.0;
+  cp = cp * x2 - 0.5;
+  const double c = 1.0 + x2 * cp;
+  // Angle = k·π/2 + x; k = 4 is a full turn.
+  const bool swap = k == 1.0 || k == 3.0;
+  const double sin_abs = swap ? c : s, cos_abs = swap ? s : c;
+  *sine = (k == 2.0 || k == 3.0) ? -sin_abs : sin_abs;
+  *cosine = (k == 1.0 || k == 2.0) ? -cos_abs : cos_abs;
+}
+
+// sin and cos of an angle in radians: reduced to turns in [0, 1) first (one rounding of the
+// angle's fraction of 2π, ~1e-16 relative), then sincos_turns. For policy means, not for angles
+// that must keep full relative precision near multiples of 2π.
+inline void sincos_radians(double angle, double* sine, double* cosine) {
+  // |turns| ≥ 2⁵² is an integer (fraction 0); clamping keeps the conversion defined.
+  double turns = std::clamp(angle * (0.5 / std::numbers::pi), -0x1p52, 0x1p52);
+  turns -= static_cast<double>(static_cast<std::int64_t>(turns));  // (−1, 1)
+  turns += turns < 0.0 ? 1.0 : 0.0;                                 // [0, 1]
+  turns = turns >= 1.0 ? 0.0 : turns;
+  sincos_turns(turns, sine, cosine);
+}
+
+}  // namespace hmco
