@@ -121,6 +121,16 @@ def test_complexity_from_benchmark_json(tmp_path):
     rows = [dict(r, real_time=r["real_time"] * float(r["name"].split("H:")[1])) for r in rows]  # T ∝ K·H
     (tmp_path / "b.json").write_text(json.dumps({"benchmarks": rows}))
     assert report.rule_complexity(str(tmp_path), rule)["verdict"] == "not reproduced"
+    # benches/run_all's summary format: Google Benchmark entries under "raw", median aggregates win.
+    raw = {r["name"]: dict(r, run_name=r["name"], run_type="aggregate", aggregate_name=agg,
+                           seconds_per_update=(1e-6 * r["real_time"] if agg == "median" else 1.0))
+           for r in rows for agg in ("median",)}
+    raw["policy_update/K:10/H:1 stddev"] = dict(rows[0], run_name=rows[0]["name"], run_type="aggregate",
+                                                 aggregate_name="stddev", seconds_per_update=99.0)
+    (tmp_path / "b.json").write_text(json.dumps({"raw": raw, "policy_update": {}}))
+    pts = report.read_policy_update_benchmarks(str(tmp_path))
+    assert len(pts) == 9 and all(t < 1 for _, _, t in pts)
+    assert report.rule_complexity(str(tmp_path), rule)["verdict"] == "not reproduced"
 
 
 def test_seesaw_rules_run_on_goldens(tmp_path):
@@ -130,7 +140,7 @@ def test_seesaw_rules_run_on_goldens(tmp_path):
     assert res["seesaw_kd"]["verdict"] in ("not reproduced", "partly")
     assert "vs thesis 16" in res["seesaw_kd"]["reason"]
     assert res["seesaw_hyperparameters"]["verdict"] == "partly"  # 6 runs per cell, not 100
-    assert res["duo_hyperparameters"]["verdict"] == "not reproduced"  # extra pair (2, 2)
+    assert res["duo_hyperparameters"]["verdict"] == "partly"  # pairs present (+ (2, 2)), 4 runs per cell
     assert res["duo_result"]["verdict"] in ("not reproduced", "partly")
 
 

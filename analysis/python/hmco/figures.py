@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import io, stats  # noqa: E402
@@ -112,7 +113,7 @@ def _joystick_traces(ds, outdir, study, n_show=10):
         ax.legend(fontsize=8, loc="best")
     title = f"{study}: θ of {min(n_show, int(max(m.sum() for _, m in cells)))} runs per cell " \
             f"({ds.sizes['run']} runs) — thesis Fig. 5.2"
-    fig.suptitle(_wrap(title), fontsize=10)
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "theta_traces", title, "5.2")
 
 
@@ -143,7 +144,7 @@ def _joystick_box(ds, outdir, study, wrapped, every=5):
         ax.legend(fontsize=8, loc="best")
     how = "θ wrapped to the alias β + k·360° nearest each run" if wrapped else "raw θ (not wrapped)"
     title = f"{study}: θ per update, {how} ({ds.sizes['run']} runs) — thesis Figs. 5.4, 5.5, 6.1, 6.2"
-    fig.suptitle(_wrap(title), fontsize=10)
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "theta_box_wrapped" if wrapped else "theta_box_raw", title,
                  "5.4 5.5 6.1 6.2")
 
@@ -161,7 +162,7 @@ def _reward(ds, outdir, study, thesis):
     ax.set_ylabel("mean return G of the loop (expected long-term reward)")
     ax.legend(fontsize=8, title="mean, band = 95% t CI", title_fontsize=8)
     title = f"{study}: expected long-term reward per update ({ds.sizes['run']} runs) — thesis Fig. {thesis}"
-    ax.set_title(_wrap(title, 85), fontsize=9)
+    ax.set_title(_wrap(title, int(ax.figure.get_figwidth() * 12)), fontsize=9)
     return _save(fig, outdir, study, "reward", title, thesis)
 
 
@@ -188,7 +189,7 @@ def _grad(ds, outdir, study, thesis):
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
         ax.legend(fontsize=7)
     title = f"{study}: policy-gradient estimate per update ({ds.sizes['run']} runs) — thesis Fig. {thesis}"
-    fig.suptitle(_wrap(title), fontsize=10)
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "gradient", title, thesis)
 
 
@@ -213,7 +214,7 @@ def _seesaw_zeta(ds, outdir, study):
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
         ax.legend(fontsize=7)
     title = f"{study}: damping ratio ζ per update ({ds.sizes['run']} runs) — thesis Figs. 5.10, 5.11, 5.16"
-    fig.suptitle(_wrap(title), fontsize=10)
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "zeta", title, "5.10 5.11 5.16")
 
 
@@ -241,7 +242,7 @@ def _seesaw_gains(ds, outdir, study):
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
         ax.legend(fontsize=7)
     title = f"{study}: learned gains per update vs critical damping ({ds.sizes['run']} runs)"
-    fig.suptitle(_wrap(title), fontsize=10)
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "gains", title, "")
 
 
@@ -274,7 +275,7 @@ def _seesaw_response(ds, outdir, study, seconds=5.0):
     ax.legend(fontsize=7)
     title = (f"{study}: time response from the median learned gains, φ0 = {phi0:g} rad "
              f"({ds.sizes['run']} runs) — thesis Figs. 5.13, 5.19")
-    ax.set_title(_wrap(title, 85), fontsize=9)
+    ax.set_title(_wrap(title, int(ax.figure.get_figwidth() * 12)), fontsize=9)
     return _save(fig, outdir, study, "response", title, "5.13 5.19")
 
 
@@ -355,13 +356,17 @@ def _sweep_figures(ds, outdir, study):
                 positive = xs.astype(float) > 0
                 if positive.all() and xs.astype(float).max() / xs.astype(float).min() >= 100:
                     ax.set_xscale("log")
+                    # Plain tick labels: log axes otherwise use mathtext ("10^k"), whose parser
+                    # emits pyparsing warnings on first use with Debian's pyparsing.
+                    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+                    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
             unit = " [deg]" if x.endswith("_deg") else ""
             ax.set_xlabel(f"{x}{unit}")
             ax.set_ylabel(ylabel)
             ax.set_title(f"{panel} = {pv}" if panel else study, fontsize=9)
             ax.legend(fontsize=6)
         title = f"{study}: {ylabel} per cell ({io.n_cells(ds)} cells, {ds.sizes['run']} runs)"
-        fig.suptitle(_wrap(title), fontsize=10)
+        fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
         figs.append(_save(fig, outdir, study, f"sweep_{key}", title, ""))
     return figs
 

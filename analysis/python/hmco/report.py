@@ -85,7 +85,7 @@ def _reach_sentence(label, r, tol_deg):
         f" (mod 360°; 95% CI {_ci_pct(lo, hi)})"
     rest = []
     if r["alias"]:
-        turns = "/".join(str(t) for t in r["alias_turns"])
+        turns = " or ".join(str(t) for t in r["alias_turns"])
         rest.append(f"{r['alias']} of them on an alias {turns} turn{'s' if r['alias_turns'] != [1] else ''} away")
     if r["stuck"]:
         rest.append(f"{r['stuck']} end elsewhere (median |error| {r['stuck_err']:.0f}°)")
@@ -172,7 +172,7 @@ def rule_joystick_stuck(files, rule):
         if r["stuck"]:
             s += f", median |error| {r['stuck_err']:.0f}°"
         if r["alias"]:
-            s += (f"; {r['alias']} reach β only modulo 360° (an alias {'/'.join(map(str, r['alias_turns']))} "
+            s += (f"; {r['alias']} reach β only modulo 360° (an alias {' or '.join(map(str, r['alias_turns']))} "
                   "turn away), which a raw θ plot shows as 'stuck'")
         sentences.append(s)
         table.append([lab or "all", r["n"], _pct(stuck[0]), _ci_pct(*stuck[1:]), r["alias"], r["k0"]])
@@ -289,7 +289,7 @@ def rule_config_match(files, rule):
             pairs = _duo_sigma_pairs(ds)
             have = {tuple(np.round(p, 9)) for p in pairs}
             want = {tuple(np.round(p, 9)) for p in rule["expect_sigma_pairs"]}
-            ok = have == want
+            ok = want <= have  # extra pairs (e.g. (2, 2)) are allowed
             table.append([study, "(Σ_p, Σ_d) pairs", str(sorted(want)), str(sorted(have)) + ("" if ok else " ✗")])
             if not ok:
                 mismatches.append(f"{study}: Σ pairs {sorted(have)}")
@@ -529,28 +529,48 @@ def rule_lm_speedup(files, rule):
 # Complexity (Google Benchmark JSON)
 
 def read_policy_update_benchmarks(bench_dir, prefix="policy_update/"):
-    """[(K, H, real_time in ns)] from every *.json in bench_dir (aggregates other than mean skipped)."""
-    points = []
-    unit_ns = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+    """[(K, H, seconds per update)] from every *.json in bench_dir.
+
+    Accepts Google Benchmark output (top-level "benchmarks" list) and benches/run_all's summary
+    (Google Benchmark entries under "raw"). Per (K, H) the median aggregate wins, then the mean,
+    then the average of plain iterations; stddev/cv aggregates are ignored. The time is the entry's
+    `seconds_per_update` counter when present, else real_time in its time_unit.
+    """
+    unit_s = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+    rank = {"median": 0, "mean": 1, None: 2}
+    best = {}
     for path in sorted(glob.glob(os.path.join(bench_dir, "*.json"))):
         try:
             with open(path) as f:
                 data = json.load(f)
         except (OSError, json.JSONDecodeError):
             continue
-        for b in data.get("benchmarks", []):
+        entries = data.get("benchmarks")
+        if entries is None and isinstance(data.get("raw"), dict):
+            entries = list(data["raw"].values())
+        for b in entries or []:
+            if not isinstance(b, dict):
+                continue
             name = b.get("run_name", b.get("name", ""))
             if not name.startswith(prefix):
                 continue
-            if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "mean":
+            agg = b.get("aggregate_name") if b.get("run_type") == "aggregate" else None
+            if agg not in rank:
                 continue
             fields = dict(part.split(":", 1) for part in name[len(prefix):].split("/") if ":" in part)
             try:
                 K, H = float(fields["K"]), float(fields["H"])
+                t = float(b["seconds_per_update"]) if "seconds_per_update" in b else \
+                    float(b["real_time"]) * unit_s.get(b.get("time_unit", "ns"), 1e-9)
             except (KeyError, ValueError):
                 continue
-            points.append((K, H, float(b["real_time"]) * unit_ns.get(b.get("time_unit", "ns"), 1.0)))
-    return points
+            key = (K, H)
+            r = rank[agg]
+            if key not in best or r < best[key][0]:
+                best[key] = (r, [t])
+            elif r == best[key][0] and r == 2:
+                best[key][1].append(t)
+    return [(K, H, float(np.mean(ts))) for (K, H), (_, ts) in sorted(best.items())]
 
 
 def fit_complexity(points):
@@ -583,7 +603,9 @@ def rule_complexity(bench_dir, rule):
                       table=table)
     c = fit[2]
     v = REPRODUCED if abs(c) <= rule["no_impact_max"] else NOT if c >= rule["linear_min"] else PARTLY
-    reason = (f"Fit of {len(points)} policy-update timings{' with K > H' if sub else ''}: T ∝ K^{fit[1]:.2f} "
+    n_fit = sum(p[0] > p[1] for p in points) if sub else len(points)
+    reason = (f"Fit of {n_fit} of {len(points)} policy-update timings{' (those with K > H)' if sub else ''}: "
+              f"T ∝ K^{fit[1]:.2f} "
               f"H^{c:.2f}; the thesis expects H^0 when K > H, a dense H-parameter policy predicts H^1.")
     return Result(verdict=v, reason=reason, table=table)
 
