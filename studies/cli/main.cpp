@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -44,6 +45,11 @@ int main(int argc, char** argv) {
   CLI::Option* angle0 = sim_cmd->add_option("--angle0", sim.angle0, "Start angle [rad] (default: angle0, or angle0_max for random starts)");
   sim_cmd->add_option("-o,--output", sim.output, "Output file (.csv or .h5; default CSV on stdout)");
 
+  std::string summary_path, summary_csv;
+  CLI::App* summary_cmd = app.add_subcommand("summarize", "Per-cell table of a result file: statuses, θ statistics, errors, settle");
+  summary_cmd->add_option("result", summary_path, "Result file (.h5 or .h5.partial)")->required();
+  summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
+
   std::string presets_dir = HMCO_PRESETS_DIR;
   CLI::App* presets_cmd = app.add_subcommand("presets", "List the studies shipped in studies/");
   presets_cmd->add_option("--dir", presets_dir, "Where the presets live")->default_val(presets_dir);
@@ -62,5 +68,6 @@ int main(int argc, char** argv) {
     return simulate_command(sim);
   }
   if (*presets_cmd) return presets_command(presets_dir);
+  if (*summary_cmd) return hmco::summary::summarize_command(summary_path, summary_csv);
   return kExitUsage;
 }
