@@ -1,0 +1,301 @@
+#!/usr/bin/python3
+"""benches/run_all's JSON → Markdown: env-steps/s and ratios (engine / scalar, engine / NumPy at its
+best run count), the lane scan, thread efficiency, the K/H exponents of the time per policy update
+with their fit errors, peak RSS and the issue-5 targets, met or not.
+
+The machine is shared, so single-thread rates are given twice: per wall second (Google Benchmark's
+items_per_second) and per CPU second of the process (items / process CPU time), which is far less
+sensitive to other load. Targets are judged on the CPU-second rates for single-thread comparisons
+and on wall seconds for the thread scaling (where wall time is the point)."""
+import argparse
+import json
+import math
+import pathlib
+import re
+
+import numpy as np
+
+
+def load_gbench(path):
+    """{run_name: {'wall_rate', 'cpu_rate', 'real_time', 'cpu_time', counters..., 'error'}} from medians."""
+    data = json.loads(pathlib.Path(path).read_text())
+    out = {}
+    for b in data.get("benchmarks", []):
+        name = b.get("run_name", b["name"])
+        agg = b.get("aggregate_name")
+        if agg not in (None, "median"):
+            continue
+        name = re.sub(r"/(min_time|min_warmup_time|real_time|process_time|iterations|repeats)[^/]*", "", name)
+        entry = dict(b)
+        if b.get("error_occurred"):
+            entry["error"] = b.get("error_message", "error")
+        rt, ct = b.get("real_time"), b.get("cpu_time")
+        if "items_per_second" in b and rt and ct:
+            entry["wall_rate"] = b["items_per_second"]
+            entry["cpu_rate"] = b["items_per_second"] * rt / ct
+        out[name] = entry
+    return out, data.get("context", {})
+
+
+def fmt_rate(x):
+    return "—" if x is None or not math.isfinite(x) else f"{x / 1e6:.2f} M/s"
+
+
+def fmt_ratio(x):
+    return "—" if x is None or not math.isfinite(x) else f"{x:.2f}×"
+
+
+def fit_exponents(rows, key):
+    """log T = a + b log K + c log H by least squares; returns (a, b, c), standard errors, R²."""
+    K = np.array([r["K"] for r in rows], float)
+    H = np.array([r["H"] for r in rows], float)
+    T = np.array([r[key] for r in rows], float)
+    X = np.column_stack([np.ones_like(K), np.log(K), np.log(H)])
+    y = np.log(T)
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    resid = y - X @ coef
+    dof = len(y) - X.shape[1]
+    s2 = float(resid @ resid) / dof
+    cov = s2 * np.linalg.inv(X.T @ X)
+    r2 = 1 - float(resid @ resid) / float(((y - y.mean()) ** 2).sum())
+    return coef, np.sqrt(np.diag(cov)), r2
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dir", required=True, help="folder with run_all's raw outputs")
+    ap.add_argument("--out", required=True, help="output path without extension (.json and .md are written)")
+    args = ap.parse_args()
+    d = pathlib.Path(args.dir)
+    g = {}
+    context = {}
+    for f in ["bench_env_step", "bench_scalar", "bench_study", "bench_policy_update", "bench_env_step_native"]:
+        p = d / f"{f}.json"
+        if p.exists() and p.stat().st_size:
+            runs, ctx = load_gbench(p)
+            if f.endswith("native"):
+                runs = {"native/" + k: v for k, v in runs.items()}
+            g.update(runs)
+            context = context or ctx
+    numpy_res = json.loads((d / "numpy_peer.json").read_text()) if (d / "numpy_peer.json").exists() else {"results": []}
+    memory = json.loads((d / "memory.json").read_text()) if (d / "memory.json").exists() else {}
+    rss_kib = None
+    tv = d / "memory.time"
+    if tv.exists():
+        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", tv.read_text())
+        rss_kib = int(m.group(1)) if m else None
+    cpu_model = (d / "cpu_model.txt").read_text().strip() if (d / "cpu_model.txt").exists() else "unknown"
+    load = (d / "load.txt").read_text().strip() if (d / "load.txt").exists() else ""
+
+    def rate(name, kind="cpu_rate"):
+        e = g.get(name)
+        return None if e is None or "error" in e else e.get(kind)
+
+    lanes = [1, 8, 64, 512, 4096]
+    summary = {"cpu_model": cpu_model, "load": load, "context": context, "scenarios": {}, "targets": {}}
+    md = [f"# hmco benchmarks — {cpu_model}", "",
+          f"Date: {context.get('date', '?')}; host CPUs: {context.get('num_cpus', '?')} @ "
+          f"{context.get('mhz_per_cpu', '?')} MHz; Google Benchmark library: {context.get('library_build_type', '?')} build "
+          f"(the Debian package's harness; hmco itself is Release); "
+          f"load while running: {load}", "",
+          "Rates are medians of 3 repetitions. *CPU* = env-steps per second of process CPU time (robust on "
+          "this shared machine), *wall* = per wall-clock second. All single-thread comparisons are of one "
+          "run of `benches/run_all`. Settings: `benches/bench_common.hpp` (thesis §8 settings, loops of "
+          "exactly 10 episodes, joystick M = 2, seesaw M = 1; 8192 runs).", ""]
+
+    # Throughput table.
+    md += ["## Env-steps/s, one thread", "",
+           "| scenario | engine best lanes (CPU) | engine 512 lanes (CPU / wall) | scalar (CPU / wall) | NumPy best (CPU / wall, runs) | engine/scalar (CPU) | engine/NumPy (CPU) | engine/scalar (wall) | engine/NumPy (wall) |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for sc in ["joystick", "seesaw"]:
+        eng = {L: rate(f"env_step/{sc}/lanes:{L}") for L in lanes}
+        engw = {L: rate(f"env_step/{sc}/lanes:{L}", "wall_rate") for L in lanes}
+        valid = {L: v for L, v in eng.items() if v}
+        best_l = max(valid, key=valid.get) if valid else None
+        best = valid.get(best_l)
+        best_w = max((v for v in engw.values() if v), default=None)
+        sc_cpu, sc_wall = rate(f"scalar/{sc}"), rate(f"scalar/{sc}", "wall_rate")
+        np_rows = [r for r in numpy_res["results"] if r["scenario"] == sc]
+        np_best = max(np_rows, key=lambda r: r["env_steps_per_cpu_second_median"]) if np_rows else None
+        np_cpu = np_best["env_steps_per_cpu_second_median"] if np_best else None
+        np_wall = max((r["env_steps_per_second_median"] for r in np_rows), default=None)
+        ratio = lambda a, b: a / b if a and b else None
+        s = {"engine_cpu": eng, "engine_wall": engw, "best_lanes": best_l, "scalar_cpu": sc_cpu, "scalar_wall": sc_wall,
+             "numpy_best_cpu": np_cpu, "numpy_best_wall": np_wall, "numpy_best_runs": np_best["runs"] if np_best else None,
+             "engine_over_scalar_cpu": ratio(best, sc_cpu), "engine_over_numpy_cpu": ratio(best, np_cpu),
+             "engine_over_scalar_wall": ratio(best_w, sc_wall), "engine_over_numpy_wall": ratio(best_w, np_wall)}
+        summary["scenarios"][sc] = s
+        md.append(f"| {sc} | {fmt_rate(best)} ({best_l}) | {fmt_rate(eng[512])} / {fmt_rate(engw[512])} | "
+                  f"{fmt_rate(sc_cpu)} / {fmt_rate(sc_wall)} | {fmt_rate(np_cpu)} / {fmt_rate(np_wall)} "
+                  f"({s['numpy_best_runs']}) | {fmt_ratio(s['engine_over_scalar_cpu'])} | "
+                  f"{fmt_ratio(s['engine_over_numpy_cpu'])} | {fmt_ratio(s['engine_over_scalar_wall'])} | "
+                  f"{fmt_ratio(s['engine_over_numpy_wall'])} |")
+    md.append("")
+
+    # Lane scan.
+    md += ["## Lane scan (engine, one thread, CPU-second rate; relative to the best lane count)", "",
+           "| scenario | " + " | ".join(f"lanes {L}" for L in lanes) + " |", "|---|" + "---|" * len(lanes)]
+    for sc in ["joystick", "seesaw"]:
+        eng = summary["scenarios"][sc]["engine_cpu"]
+        best = max((v for v in eng.values() if v), default=None)
+        md.append(f"| {sc} | " + " | ".join(f"{fmt_rate(eng[L])} ({eng[L] / best:.2f})" if eng[L] and best else "—"
+                                             for L in lanes) + " |")
+    md.append("")
+
+    # NumPy detail.
+    if numpy_res["results"]:
+        md += [f"## NumPy peer (numpy {numpy_res.get('numpy_version', '?')}, one thread)", "",
+               "| scenario | runs | CPU rate | wall rate | mean final param |", "|---|---|---|---|---|"]
+        for r in numpy_res["results"]:
+            md.append(f"| {r['scenario']} | {r['runs']} | {fmt_rate(r['env_steps_per_cpu_second_median'])} | "
+                      f"{fmt_rate(r['env_steps_per_second_median'])} | {r['mean_final_param']:.3f} |")
+        md.append("")
+
+    # Cross-check.
+    md += ["## Scalar reference vs engine (final-parameter distribution over 4000 runs each)", "",
+           "| scenario | engine mean ± sd | scalar mean ± sd | z (mean) | z (log sd) | verdict |", "|---|---|---|---|---|---|"]
+    for sc in ["joystick", "seesaw"]:
+        e = g.get(f"scalar_check/{sc}")
+        if not e:
+            md.append(f"| {sc} | — | — | — | — | not run |")
+            continue
+        verdict = "FAIL: " + e["error"] if "error" in e else "agree (|z| ≤ 4)"
+        md.append(f"| {sc} | {e.get('engine_mean', float('nan')):.4f} ± {e.get('engine_sd', float('nan')):.4f} | "
+                  f"{e.get('scalar_mean', float('nan')):.4f} ± {e.get('scalar_sd', float('nan')):.4f} | "
+                  f"{e.get('z_mean', float('nan')):.2f} | {e.get('z_sd', float('nan')):.2f} | {verdict} |")
+        summary.setdefault("cross_check", {})[sc] = {k: e.get(k) for k in
+                                                    ["engine_mean", "engine_sd", "scalar_mean", "scalar_sd", "z_mean", "z_sd", "error"]}
+    md.append("")
+
+    # Threads.
+    t1, t2 = rate("study/threads:1", "wall_rate"), rate("study/threads:2", "wall_rate")
+    c1, c2 = rate("study/threads:1"), rate("study/threads:2")
+    speedup = t2 / t1 if t1 and t2 else None
+    summary["threads"] = {"wall_rate_1": t1, "wall_rate_2": t2, "speedup_wall": speedup,
+                          "cpu_rate_1": c1, "cpu_rate_2": c2}
+    md += ["## Whole study (3-cell joystick sweep, 12288 runs, default lanes)", "",
+           "| threads | wall rate | rate per process-CPU second |", "|---|---|---|",
+           f"| 1 | {fmt_rate(t1)} | {fmt_rate(c1)} |", f"| 2 | {fmt_rate(t2)} | {fmt_rate(c2)} |", "",
+           f"Speed-up 2 vs 1 thread (wall): {fmt_ratio(speedup)}, parallel efficiency "
+           f"{(speedup / 2 * 100 if speedup else float('nan')):.0f}%. The CPU-second rates show the work per "
+           "step; on a machine whose other load takes a core, wall-clock scaling cannot reach 2×.", ""]
+
+    # Policy update fit.
+    rows = []
+    for name, e in g.items():
+        m = re.match(r"policy_update/K:(\d+)/H:(\d+)$", name)
+        if m and "error" not in e and "seconds_per_update" in e:
+            spu = e["seconds_per_update"]
+            rows.append({"K": int(m.group(1)), "H": int(m.group(2)), "wall": spu, "cpu": spu * e["cpu_time"] / e["real_time"]})
+    if len(rows) >= 4:
+        fits = {}
+        for key in ["cpu", "wall"]:
+            coef, se, r2 = fit_exponents(rows, key)
+            fits[key] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
+        # The same fit restricted to H ≥ 16, where the O(H) per-step work dominates the fixed per-step cost.
+        big = [r for r in rows if r["H"] >= 16]
+        coef, se, r2 = fit_exponents(big, "cpu")
+        fits["cpu_H_ge_16"] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
+        # Where the thesis says H has no impact (K > H).
+        kh = [r for r in rows if r["K"] > r["H"]]
+        coef, se, r2 = fit_exponents(kh, "cpu")
+        fits["cpu_K_gt_H"] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
+        # The dense-score model T = N·K·(t0 + t1·H): per-step fixed cost t0 and per-parameter cost t1.
+        X = np.array([[20 * r["K"], 20 * r["K"] * r["H"]] for r in rows], float)
+        y = np.array([r["cpu"] for r in rows])
+        w = 1.0 / y  # relative errors
+        lin, *_ = np.linalg.lstsq(X * w[:, None], y * w, rcond=None)
+        res = (y - X @ lin) * w
+        cov = float(res @ res) / (len(y) - 2) * np.linalg.inv((X * w[:, None]).T @ (X * w[:, None]))
+        fits["linear_t0_t1"] = {"t0_ns_per_step": lin[0] * 1e9, "t1_ns_per_step_param": lin[1] * 1e9,
+                                "se_t0": float(np.sqrt(cov[0, 0])) * 1e9, "se_t1": float(np.sqrt(cov[1, 1])) * 1e9,
+                                "rms_rel_residual": float(np.sqrt(res @ res / len(y)))}
+        summary["policy_update"] = {"grid": rows, "fits": fits}
+        Ks = sorted({r["K"] for r in rows})
+        Hs = sorted({r["H"] for r in rows})
+        tab = {(r["K"], r["H"]): r["cpu"] for r in rows}
+        md += ["## Time per policy update (joystick, rbf family, N = 20 episodes, CPU seconds)", "",
+               "| K \\ H | " + " | ".join(str(h) for h in Hs) + " |", "|---|" + "---|" * len(Hs)]
+        for k in Ks:
+            md.append(f"| {k} | " + " | ".join(f"{tab[(k, h)] * 1e3:.3g} ms" if (k, h) in tab else "—" for h in Hs) + " |")
+        f = fits["cpu"]
+        fb = fits["cpu_H_ge_16"]
+        fw = fits["wall"]
+        md += ["", "Fit log T = a + b log K + c log H (least squares, standard errors from the residuals):", "",
+               "| data | b (K exponent) | c (H exponent) | R² |", "|---|---|---|---|",
+               f"| all 30 points, CPU time | {f['b_K']:.3f} ± {f['se_b']:.3f} | {f['c_H']:.3f} ± {f['se_c']:.3f} | {f['r2']:.4f} |",
+               f"| H ≥ 16, CPU time | {fb['b_K']:.3f} ± {fb['se_b']:.3f} | {fb['c_H']:.3f} ± {fb['se_c']:.3f} | {fb['r2']:.4f} |",
+               f"| K > H only (where the thesis says H has no impact), CPU time | {fits['cpu_K_gt_H']['b_K']:.3f} ± {fits['cpu_K_gt_H']['se_b']:.3f} | {fits['cpu_K_gt_H']['c_H']:.3f} ± {fits['cpu_K_gt_H']['se_c']:.3f} | {fits['cpu_K_gt_H']['r2']:.4f} |",
+               f"| all 30 points, wall time | {fw['b_K']:.3f} ± {fw['se_b']:.3f} | {fw['c_H']:.3f} ± {fw['se_c']:.3f} | {fw['r2']:.4f} |",
+               "",
+               f"Dense-score model T = N·K·(t0 + t1·H), weighted least squares on relative error: "
+               f"t0 = {fits['linear_t0_t1']['t0_ns_per_step']:.1f} ± {fits['linear_t0_t1']['se_t0']:.1f} ns per step, "
+               f"t1 = {fits['linear_t0_t1']['t1_ns_per_step_param']:.2f} ± {fits['linear_t0_t1']['se_t1']:.2f} ns per step and parameter "
+               f"(rms relative residual {fits['linear_t0_t1']['rms_rel_residual']:.2f}). "
+               "The log-log H exponent is below 1 because t0 dominates at small H.",
+               "",
+               "Thesis claim T = O(M·N·max(K, H)) predicts, for K > H, b ≈ 1 and c ≈ 0 (\"H has no impact\"); "
+               "a dense score predicts T = O(M·N·K·H), i.e. b ≈ 1 and c → 1 once the O(H) work dominates. "
+               + ("The measured H exponent is clearly non-zero even where K > H, so the thesis' claim does not hold "
+                  "for this implementation: the time is K × (fixed per-step cost + O(H))." if fb["c_H"] > 3 * fb["se_c"] + 0.1 else
+                  "The measured H exponent is compatible with 0: the thesis' claim holds here."), ""]
+
+    # Memory.
+    if rss_kib:
+        summary["memory"] = {"peak_rss_kib": rss_kib, "driver": memory}
+        md += ["## Memory", "",
+               f"Peak RSS of a joystick study of {memory.get('runs', '?')} runs, max_updates = {memory.get('max_updates', '?')} "
+               f"(K = {memory.get('horizon')}, N = {memory.get('n_min')} so it finishes in seconds; records discarded), "
+               f"{memory.get('threads')} threads, {memory.get('lanes')} lanes: **{rss_kib / 1024:.1f} MiB** "
+               f"({memory.get('env_steps', 0):.3g} env steps in {memory.get('wall_seconds', 0):.1f} s).", ""]
+
+    # Native build.
+    nat = {sc: max((v.get("cpu_rate") or 0 for k, v in g.items() if k.startswith(f"native/env_step/{sc}/")), default=0) or None
+           for sc in ["joystick", "seesaw"]}
+    if any(nat.values()):
+        summary["native"] = {sc: {"engine_cpu": nat[sc], "over_scalar": nat[sc] / summary["scenarios"][sc]["scalar_cpu"]
+                                  if nat[sc] and summary["scenarios"][sc]["scalar_cpu"] else None} for sc in nat}
+        md += ["## HMCO_NATIVE=ON (-march=native), best of lanes 64/512/4096, vs the portable scalar reference", "",
+               "| scenario | engine native (CPU) | / scalar |", "|---|---|---|"]
+        for sc in nat:
+            md.append(f"| {sc} | {fmt_rate(nat[sc])} | {fmt_ratio(summary['native'][sc]['over_scalar'])} |")
+        md.append("")
+
+    # Targets.
+    js, ss = summary["scenarios"]["joystick"], summary["scenarios"]["seesaw"]
+    lane_ok = None
+    for sc in ["joystick", "seesaw"]:
+        eng = summary["scenarios"][sc]["engine_cpu"]
+        best = max((v for v in eng.values() if v), default=None)
+        if best and eng[512]:
+            ok = eng[512] >= 0.9 * best
+            lane_ok = ok if lane_ok is None else lane_ok and ok
+    targets = [
+        ("joystick 1 thread ≥ 4× scalar", js["engine_over_scalar_cpu"], 4.0),
+        ("joystick 1 thread ≥ 4× NumPy (best run count)", js["engine_over_numpy_cpu"], 4.0),
+        ("joystick HMCO_NATIVE=ON ≥ 8× scalar", summary.get("native", {}).get("joystick", {}).get("over_scalar"), 8.0),
+        ("seesaw 1 thread ≥ 4× scalar", ss["engine_over_scalar_cpu"], 4.0),
+        ("2 threads ≥ 1.8× 1 thread (wall)", speedup, 1.8),
+    ]
+    md += ["## Issue-5 targets", "", "| target | measured | met |", "|---|---|---|"]
+    for name, val, want in targets:
+        met = val is not None and val >= want
+        summary["targets"][name] = {"measured": val, "wanted": want, "met": met}
+        md.append(f"| {name} | {fmt_ratio(val)} | {'yes' if met else 'NO'} |")
+    summary["targets"]["512 lanes within 10% of best"] = {"met": bool(lane_ok)}
+    md.append(f"| 512 lanes within 10% of the best lane count (both scenarios) | see lane scan | {'yes' if lane_ok else 'NO'} |")
+    rss_ok = rss_kib is not None and rss_kib < 1024 * 1024
+    summary["targets"]["peak RSS < 1 GiB"] = {"measured_kib": rss_kib, "met": rss_ok}
+    md.append(f"| peak RSS of 10⁶ runs < 1 GiB | {rss_kib / 1024 if rss_kib else float('nan'):.0f} MiB | {'yes' if rss_ok else 'NO'} |")
+    md.append("")
+
+    summary["raw"] = {k: {kk: vv for kk, vv in v.items() if not isinstance(vv, (dict, list))} for k, v in g.items()}
+    summary["numpy"] = numpy_res
+    out = pathlib.Path(args.out)
+    out.with_suffix(".json").write_text(json.dumps(summary, indent=1, default=float))
+    out.with_suffix(".md").write_text("\n".join(md) + "\n")
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
