@@ -5,6 +5,7 @@
 
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/config/study_loader.hpp"
 
 int main(int argc, char** argv) {
   using namespace hmco::cli;
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
   summary_cmd->add_option("result", summary_path, "Result file (.h5 or .h5.partial)")->required();
   summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
 
+  CLI::App* keys_cmd = app.add_subcommand("keys", "Print every study-config key (type, default, range, meaning) as Markdown");
+
   std::string presets_dir = HMCO_PRESETS_DIR;
   CLI::App* presets_cmd = app.add_subcommand("presets", "List the studies shipped in studies/");
   presets_cmd->add_option("--dir", presets_dir, "Where the presets live")->default_val(presets_dir);
@@ -68,6 +71,10 @@ int main(int argc, char** argv) {
     return simulate_command(sim);
   }
   if (*presets_cmd) return presets_command(presets_dir);
+  if (*keys_cmd) {
+    std::fputs(hmco::config::describe_keys().c_str(), stdout);
+    return kExitOk;
+  }
   if (*summary_cmd) return hmco::summary::summarize_command(summary_path, summary_csv);
   return kExitUsage;
 }
