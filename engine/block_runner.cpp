@@ -12,6 +12,18 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// G ← G + γ^k r (discounted from step 0) or G ← r + γG (Algorithm 3 line 8), and γ^k ← γ^(k+1);
+// branch-free over lanes so it vectorises.
+void accumulate_returns(int n, const double* __restrict reward, const double* __restrict gamma,
+                        const double* __restrict thesis, double* __restrict episode_return,
+                        double* __restrict discount) {
+  for (int lane = 0; lane < n; ++lane) {
+    const double r = reward[lane], g = gamma[lane], so_far = episode_return[lane];
+    episode_return[lane] = thesis[lane] != 0.0 ? r + g * so_far : so_far + discount[lane] * r;
+    discount[lane] *= g;
+  }
+}
+
 }  // namespace
 
 BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(make_lanes(study, lanes)) {
@@ -30,16 +42,10 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
   while (active > 0) {
     if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
     scenario_->step(0, n);
-    for (int lane = 0; lane < n; ++lane) {  // returns and counters, branch-free over lanes
-      const double r = lanes_.reward[lane];
-      const double g = lanes_.gamma[lane];
-      const double discounted = lanes_.episode_return[lane] + lanes_.discount[lane] * r;  // Σ γ^k r_{k+1}
-      const double thesis = r + g * lanes_.episode_return[lane];                          // Alg. 3 line 8
-      lanes_.episode_return[lane] = lanes_.thesis_return[lane] ? thesis : discounted;
-      lanes_.discount[lane] *= g;
-      lanes_.episode_steps[lane] += 1;
-      lanes_.run_steps[lane] += 1;
-    }
+    accumulate_returns(n, lanes_.reward.data(), lanes_.gamma.data(), lanes_.thesis_return.data(),
+                       lanes_.episode_return.data(), lanes_.discount.data());
+    lanes_.episode_steps += 1;
+    lanes_.run_steps += 1;
     for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
     steps += active;
     for (int lane = 0; lane < n; ++lane) {
@@ -66,7 +72,7 @@ bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<b
   lanes_.run_steps[lane] = 0;
   lanes_.gamma[lane] = cell.learning.gamma;
   lanes_.horizon[lane] = cell.learning.horizon;
-  lanes_.thesis_return[lane] = cell.learning.return_kind == ReturnKind::kThesis;
+  lanes_.thesis_return[lane] = cell.learning.return_kind == ReturnKind::kThesis ? 1.0 : 0.0;
   lanes_.run_episodes[lane] = 0;
   lanes_.run_skipped[lane] = 0;
   lanes_.done[lane] = 0;

@@ -65,7 +65,7 @@ struct Lanes {
   Eigen::ArrayXd discount;          // γ^k for the discounted return (lanes)
   Eigen::ArrayXd gamma;             // γ of the lane's cell (lanes)
   Eigen::ArrayXi horizon;           // K of the lane's cell (lanes)
-  ArrayXu8 thesis_return;           // 1 = R ← r + γR (Algorithm 3 line 8) (lanes)
+  Eigen::ArrayXd thesis_return;     // 1.0 = R ← r + γR (Algorithm 3 line 8), 0.0 = discounted (lanes)
 
   // Scenario outputs of the last step (written by Scenario::step).
   Eigen::ArrayXd reward;            // r_{k+1} (lanes)

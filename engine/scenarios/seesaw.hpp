@@ -2,13 +2,14 @@
 // Direct shared control of a seesaw (SPEC §6.2–§6.3, thesis §5.2–§5.3): the torques of a fixed
 // human PD controller and of one or more learning agents sum on a beam of inertia J. Each agent
 // owns some gains (kp, kd) and learns them by a Gaussian policy over its torque (action
-// exploration, Eq. 5.11) or over the gains themselves (gain exploration).
+// exploration, Eq. 5.11) or over the gains themselves (gain exploration). The arithmetic of a step
+// is in seesaw_kernel.cpp (vectorised); this class owns the state and the episode starts.
 #include <Eigen/Core>
-#include <array>
 #include <vector>
 
 #include "engine/rng.hpp"
 #include "engine/scenarios/scenario.hpp"
+#include "engine/scenarios/seesaw_kernel.hpp"
 
 namespace hmco {
 
@@ -30,16 +31,17 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd human_kp, human_kd;  // fixed human gains (lanes)
   Eigen::ArrayXd human_noise;       // human torque noise amplitude [N m] (lanes)
   Eigen::ArrayXd fall_angle;        // |φ| beyond this ends the episode; 0 = never [rad] (lanes)
-  RowArray fixed_gain;              // gain g of agent a when not learned: column 2a + g (lanes × 2A)
-  RowArray gain_exploration;        // 1 = agent a explores in gain space: column a (lanes × A)
-  Eigen::ArrayXi normal_pairs;      // Box–Muller pairs of exploration normals per step (lanes)
+  std::vector<Eigen::ArrayXd> fixed_kp, fixed_kd;  // per agent: the gains it does not learn (lanes)
+  std::vector<Eigen::ArrayXd> gain_exploration;    // per agent: 1 = explores in gain space (lanes)
 
  private:
   void draw_start(int lane, DrawPurpose purpose);
 
   Lanes& lanes_;
-  // param_of_gain_[a][g]: θ column of gain g (0 = kp, 1 = kd) of agent a, or −1 when fixed.
-  std::vector<std::array<int, 2>> param_of_gain_;
+  SeesawKernelArrays kernel_;       // pointers into the arrays above and into Lanes
+  Eigen::ArrayXd normals_;          // exploration normals of the step (normals × lanes)
+  Eigen::ArrayXd torque_, total_kp_, total_kd_, noise_torque_;  // step scratch (lanes)
+  int noisy_lanes_ = 0;             // lanes whose human has torque noise
 };
 
 }  // namespace hmco

@@ -5,9 +5,11 @@
 
 namespace hmco {
 
-// Damping ratio ζ = K_d / (2 √(K_p J)) of the summed gains (Eq. 5.13); K_p floored at 1e-9.
+// Damping ratio ζ = K_d / (2 √(K_p J)) of the summed gains (Eq. 5.13); K_p floored at 1e-9 (a
+// select, not fmax, which GCC does not vectorise; both map NaN to the floor).
 inline double seesaw_damping_ratio(double total_kp, double total_kd, double inertia) {
-  return total_kd / (2.0 * std::sqrt(std::fmax(total_kp, 1e-9) * inertia));
+  const double kp = total_kp > 1e-9 ? total_kp : 1e-9;
+  return total_kd / (2.0 * std::sqrt(kp * inertia));
 }
 
 // Semi-implicit Euler (Eq. 5.8): ω' = ω + Δt·u/J, then φ' = φ + Δt·ω'.
