@@ -101,7 +101,7 @@ void SeesawScenario::step(int begin, int end) {
     }
     kernel_.human_torque_noise = noise_torque_.data();
   }
-  seesaw_step_kernel(active_isa(), kernel_, begin, end);
+  seesaw_step_kernel(isa, kernel_, begin, end);
   for (int lane = begin; lane < end; ++lane)
     lanes_.done[lane] = fall_angle[lane] > 0.0 && std::fabs(angle[lane]) > fall_angle[lane];
 }

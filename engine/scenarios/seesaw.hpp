@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/isa.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/scenario.hpp"
 #include "engine/scenarios/seesaw_kernel.hpp"
@@ -33,6 +34,7 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd fall_angle;        // |φ| beyond this ends the episode; 0 = never [rad] (lanes)
   std::vector<Eigen::ArrayXd> fixed_kp, fixed_kd;  // per agent: the gains it does not learn (lanes)
   std::vector<Eigen::ArrayXd> gain_exploration;    // per agent: 1 = explores in gain space (lanes)
+  Isa isa = active_isa();           // instruction-set level of the kernel (tests set it)
 
  private:
   void draw_start(int lane, DrawPurpose purpose);

@@ -71,3 +71,50 @@ TEST(Isa, JoystickKernelIsBitIdenticalAcrossLevels) {
 
 }  // namespace
 }  // namespace hmco
+
+#include "engine/scenarios/seesaw.hpp"
+#include "study_fixtures.hpp"
+
+namespace hmco {
+namespace {
+
+TEST(Isa, SeesawKernelIsBitIdenticalAcrossLevels) {
+  // Two agents (kp by gain exploration, kd by action exploration), human noise, 203 lanes.
+  CellOptions cell = testing::seesaw_cell();
+  cell.seesaw.human_noise = 0.3;
+  cell.agents.clear();
+  cell.agents.push_back(testing::seesaw_agent("m1", {0, 1}, 1.5, 4.0, 2.0, Exploration::kGain));
+  cell.agents.push_back(testing::seesaw_agent("m2", {1}, 0.7, 0.0, 3.0, Exploration::kAction));
+  const Study study = testing::single_cell_study(cell, 1);
+  std::vector<std::vector<double>> outputs;
+  for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
+    if (!isa_supported(isa)) continue;
+    const int n = 203;
+    Lanes lanes = make_lanes(study, n);
+    SeesawScenario seesaw(&lanes);
+    seesaw.isa = isa;
+    for (int lane = 0; lane < n; ++lane) {
+      lanes.stream_id[lane] = lane;
+      for (std::size_t a = 0; a < 2; ++a) {
+        for (int h = 0; h < lanes.agents[a].params; ++h) lanes.agents[a].theta(lane, h) = cell.agents[a].init[h];
+        lanes.agents[a].sigma_sqrt[lane] = std::sqrt(cell.agents[a].sigma);
+      }
+      seesaw.start_run(lane);
+    }
+    std::vector<double> all;
+    for (int k = 0; k < 50; ++k) {
+      seesaw.step(0, n);
+      lanes.run_steps += 1;
+      all.insert(all.end(), lanes.reward.data(), lanes.reward.data() + n);
+      all.insert(all.end(), lanes.zeta.data(), lanes.zeta.data() + n);
+    }
+    for (const AgentLanes& a : lanes.agents) all.insert(all.end(), a.score.data(), a.score.data() + a.score.size());
+    all.insert(all.end(), seesaw.angle.data(), seesaw.angle.data() + n);
+    outputs.push_back(all);
+  }
+  for (std::size_t l = 1; l < outputs.size(); ++l)
+    EXPECT_EQ(std::memcmp(outputs[0].data(), outputs[l].data(), outputs[0].size() * sizeof(double)), 0) << "level " << l;
+}
+
+}  // namespace
+}  // namespace hmco
