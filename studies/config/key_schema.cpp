@@ -250,6 +250,16 @@ const char* type_name(ValueType t) {
 
 const char* kind_name(ScenarioKind kind) { return kind == ScenarioKind::kJoystick ? "joystick" : "seesaw"; }
 
+// A pipe inside a Markdown table cell ends the cell: escape it.
+static std::string table_cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string describe_keys() {
   std::ostringstream md;
   md << "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
@@ -261,8 +271,8 @@ std::string describe_keys() {
     else if (!s.def_seesaw.empty()) def = "joystick " + std::string(s.def) + ", seesaw " + std::string(s.def_seesaw);
     else def = std::string(s.def);
     const char* scope = s.scope == Scope::kJoystick ? "(joystick) " : s.scope == Scope::kSeesaw ? "(seesaw) " : "";
-    md << "| `" << key << "` | " << type_name(s.type) << " | `" << def << "` | " << allowed_text(s) << " | "
-       << scope << s.doc << (s.sweepable ? "" : " — not sweepable") << " |\n";
+    md << "| `" << key << "` | " << type_name(s.type) << " | `" << def << "` | " << table_cell(allowed_text(s))
+       << " | " << scope << table_cell(std::string(s.doc)) << (s.sweepable ? "" : " — not sweepable") << " |\n";
   }
   return md.str();
 }
