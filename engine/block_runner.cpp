@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/estimator.hpp"
+#include "engine/runner_kernels.hpp"
 #include "engine/update.hpp"
 
 namespace hmco {
@@ -12,24 +13,13 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// G ← G + γ^k r (discounted from step 0) or G ← r + γG (Algorithm 3 line 8), and γ^k ← γ^(k+1);
-// branch-free over lanes so it vectorises.
-void accumulate_returns(int n, const double* __restrict reward, const double* __restrict gamma,
-                        const double* __restrict thesis, double* __restrict episode_return,
-                        double* __restrict discount) {
-  for (int lane = 0; lane < n; ++lane) {
-    const double r = reward[lane], g = gamma[lane], so_far = episode_return[lane];
-    episode_return[lane] = thesis[lane] != 0.0 ? r + g * so_far : so_far + discount[lane] * r;
-    discount[lane] *= g;
-  }
-}
-
 }  // namespace
 
 BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(make_lanes(study, lanes)) {
   params_ = study.num_params();
   trace_rows_ = study.max_trace_rows();
   scenario_ = make_scenario(study.cells.at(0).scenario, &lanes_);
+  tracks_zeta_ = study.cells.at(0).scenario == ScenarioKind::kSeesaw;
 }
 
 std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink,
@@ -39,15 +29,26 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
   int active = 0;
   for (int lane = 0; lane < n; ++lane) active += assign_next_run(lane, queue, stop);
   std::int64_t steps = 0;
+  StepBookkeeping bookkeeping;
+  bookkeeping.lanes = n;
+  bookkeeping.reward = lanes_.reward.data();
+  bookkeeping.gamma = lanes_.gamma.data();
+  bookkeeping.thesis_return = lanes_.thesis_return.data();
+  bookkeeping.episode_return = lanes_.episode_return.data();
+  bookkeeping.discount = lanes_.discount.data();
+  bookkeeping.episode_steps = lanes_.episode_steps.data();
+  bookkeeping.horizon = lanes_.horizon.data();
+  bookkeeping.run_steps = lanes_.run_steps.data();
+  bookkeeping.active = lanes_.active.data();
+  bookkeeping.done = lanes_.done.data();
   while (active > 0) {
     if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
     scenario_->step(0, n);
-    accumulate_returns(n, lanes_.reward.data(), lanes_.gamma.data(), lanes_.thesis_return.data(),
-                       lanes_.episode_return.data(), lanes_.discount.data());
-    lanes_.episode_steps += 1;
-    lanes_.run_steps += 1;
-    for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
+    const int ends = step_bookkeeping(isa_, bookkeeping);
+    if (tracks_zeta_)
+      for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
     steps += active;
+    if (ends == 0) continue;
     for (int lane = 0; lane < n; ++lane) {
       if (!lanes_.active[lane]) continue;
       if (!lanes_.done[lane] && lanes_.episode_steps[lane] < lanes_.horizon[lane]) continue;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/isa.hpp"
 #include "engine/lanes.hpp"
 #include "engine/scenarios/scenario.hpp"
 
@@ -54,6 +55,8 @@ class BlockRunner {
   const std::function<void(RunRecord&&)>* sink_ = nullptr;
   int params_ = 0;                  // P, all agents
   int trace_rows_ = 0;              // `update` dimension
+  bool tracks_zeta_ = false;        // the scenario reports ζ (seesaw)
+  Isa isa_ = active_isa();          // instruction-set level of the bookkeeping kernel
   Eigen::MatrixXd fisher_scratch_;  // F̄ for the natural rule (H × H)
 };
 

@@ -1,5 +1,6 @@
 #include "engine/scenarios/seesaw.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/isa.hpp"
@@ -40,7 +41,19 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes) {
     normals += static_cast<int>(options.learns.size());
   }
   kernel_.normal_pairs = (normals + 1) / 2;
-  normals_.setZero(2 * kernel_.normal_pairs * n);
+  kernel_.normals_per_step = normals;
+  kernel_.amortized = 4 % normals == 0;
+  normals_.setZero(std::max(2 * kernel_.normal_pairs, 4) * n);
+  cache_.setZero(4 * n);
+  for (int e = 0; e < 4; ++e) kernel_.cache[e] = cache_.data() + e * n;
+  refill_lane_.setZero(n);
+  refill_stream_.setZero(n);
+  refill_block_.setZero(n);
+  refill_normals_.setZero(4 * n);
+  kernel_.refill_lane = refill_lane_.data();
+  kernel_.refill_stream = refill_stream_.data();
+  kernel_.refill_block = refill_block_.data();
+  kernel_.refill_normals = refill_normals_.data();
   kernel_.normals = normals_.data();
   kernel_.lanes = n;
   kernel_.seed = lanes_.seed;
@@ -79,6 +92,8 @@ void SeesawScenario::start_run(int lane) {
   human_kd[lane] = o.human_kd;
   noisy_lanes_ += (o.human_noise > 0.0) - (human_noise[lane] > 0.0);
   human_noise[lane] = o.human_noise;
+  falling_lanes_ += (o.fall_angle > 0.0) - (fall_angle[lane] > 0.0);
+  if (o.fall_angle <= 0.0) lanes_.done[lane] = 0;
   fall_angle[lane] = o.fall_angle;
   for (std::size_t a = 0; a < cell.agents.size(); ++a) {
     const AgentOptions& agent = cell.agents[a];
@@ -102,6 +117,7 @@ void SeesawScenario::step(int begin, int end) {
     kernel_.human_torque_noise = noise_torque_.data();
   }
   seesaw_step_kernel(isa, kernel_, begin, end);
+  if (falling_lanes_ == 0) return;  // no lane can fall: done stays 0
   for (int lane = begin; lane < end; ++lane)
     lanes_.done[lane] = fall_angle[lane] > 0.0 && std::fabs(angle[lane]) > fall_angle[lane];
 }

@@ -1,0 +1,52 @@
+#include "engine/runner_kernels.hpp"
+
+namespace hmco {
+namespace {
+
+[[gnu::always_inline]] inline void returns_body(int n, const double* __restrict reward, const double* __restrict gamma,
+                                                const double* __restrict thesis, double* __restrict episode_return,
+                                                double* __restrict discount) {
+  for (int lane = 0; lane < n; ++lane) {
+    const double r = reward[lane], g = gamma[lane], so_far = episode_return[lane];
+    // G ← G + γ^k r (discounted from step 0) or G ← r + γG (Algorithm 3 line 8).
+    episode_return[lane] = thesis[lane] != 0.0 ? r + g * so_far : so_far + discount[lane] * r;
+    discount[lane] *= g;
+  }
+}
+
+[[gnu::always_inline]] inline int counters_body(int n, std::int32_t* __restrict steps, const std::int32_t* __restrict horizon,
+                                                std::uint64_t* __restrict run_steps,
+                                                const std::uint8_t* __restrict active,
+                                                const std::uint8_t* __restrict done) {
+  int ends = 0;
+  for (int lane = 0; lane < n; ++lane) {
+    steps[lane] += 1;
+    ends += (active[lane] != 0) & ((done[lane] != 0) | (steps[lane] >= horizon[lane]));
+  }
+  for (int lane = 0; lane < n; ++lane) run_steps[lane] += 1;
+  return ends;
+}
+
+[[gnu::always_inline]] inline int bookkeeping_body(const StepBookkeeping& b) {
+  returns_body(b.lanes, b.reward, b.gamma, b.thesis_return, b.episode_return, b.discount);
+  return counters_body(b.lanes, b.episode_steps, b.horizon, b.run_steps, b.active, b.done);
+}
+
+int kernel_baseline(const StepBookkeeping& b) { return bookkeeping_body(b); }
+[[gnu::target("avx2")]] int kernel_avx2(const StepBookkeeping& b) { return bookkeeping_body(b); }
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] int kernel_avx512(const StepBookkeeping& b) {
+  return bookkeeping_body(b);
+}
+
+}  // namespace
+
+int step_bookkeeping(Isa isa, const StepBookkeeping& b) {
+  switch (isa) {
+    case Isa::kAvx512: return kernel_avx512(b);
+    case Isa::kAvx2: return kernel_avx2(b);
+    case Isa::kBaseline: break;
+  }
+  return kernel_baseline(b);
+}
+
+}  // namespace hmco
