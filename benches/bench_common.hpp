@@ -13,29 +13,11 @@
 
 #include "engine/runner.hpp"
 #include "engine/study.hpp"
+#include "engine/study_builders.hpp"
 
 namespace hmco::bench {
 
 inline double deg(double d) { return d * std::numbers::pi / 180.0; }
-
-// The joystick machine: rotation family (rbf_grid = 0) or an n×n RBF field, θ₀ = 0.
-inline AgentOptions joystick_agent(double sigma, int rbf_grid = 0) {
-  AgentOptions a;
-  a.name = "machine";
-  a.sigma = sigma;
-  a.sigma_min = std::min(1e-3, sigma);
-  const int h = rbf_grid > 0 ? rbf_grid * rbf_grid : 1;
-  a.policy = rbf_grid > 0 ? PolicyFamily::kRbf : PolicyFamily::kRotation;
-  a.rbf_grid = rbf_grid > 0 ? rbf_grid : 1;
-  a.init.assign(h, 0.0);
-  a.lower.assign(h, -std::numeric_limits<double>::infinity());
-  a.upper.assign(h, std::numeric_limits<double>::infinity());
-  for (int i = 0; i < h; ++i) {
-    a.param_names.push_back(rbf_grid > 0 ? "w" + std::to_string(i) : "theta");
-    a.param_units.push_back("rad");
-  }
-  return a;
-}
 
 // Thesis joystick (SPEC §8): screen 70, Σ = 0.1, γ = 0.85, K = 50, α₀ = 0.9 harmonic, LM; β = 50°
 // (Fig. 5.2). n_min/n_max/SE rule are the engine defaults (10/100/0.1). `max_updates` is the knob
@@ -50,7 +32,7 @@ inline CellOptions joystick_cell(int max_updates, int rbf_grid = 0) {
   c.learning.gamma = 0.85;
   c.learning.update = UpdateRule::kLm;
   c.learning.max_updates = max_updates;
-  c.agents.push_back(joystick_agent(0.1, rbf_grid));
+  c.agents.push_back(joystick_agent("machine", 0.0, 0.1, rbf_grid));
   return c;
 }
 
@@ -65,20 +47,9 @@ inline CellOptions seesaw_cell(int max_updates) {
   c.learning.gamma = 0.95;
   c.learning.update = UpdateRule::kLm;
   c.learning.max_updates = max_updates;
-  AgentOptions a;
-  a.name = "machine";
-  a.policy = PolicyFamily::kGains;
-  a.exploration = Exploration::kAction;
-  a.sigma = 1.0;
-  a.sigma_min = 1e-3;
-  a.learns = {1};
-  a.fixed_kp = 0.0;
-  a.fixed_kd = 1.0;
-  a.init = {1.0};
+  AgentOptions a = seesaw_agent("machine", {1}, 1.0, 0.0, 1.0);
   a.lower = {1.0};
   a.upper = {250.0};
-  a.param_names = {"kd"};
-  a.param_units = {"N m s/rad"};
   c.agents.push_back(a);
   return c;
 }
@@ -101,15 +72,6 @@ inline CellOptions seesaw_throughput_cell() {
   return c;
 }
 
-inline Study single_cell_study(const CellOptions& cell, int replicates, std::uint64_t seed = 1) {
-  Study s;
-  s.name = "bench";
-  s.seed = seed;
-  s.replicates = replicates;
-  s.cells.push_back(cell);
-  s.cell_index.push_back({});
-  return s;
-}
 
 inline std::vector<std::int64_t> all_runs(const Study& study) {
   std::vector<std::int64_t> runs(static_cast<std::size_t>(study.num_runs()));

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "engine/study.hpp"
+#include "engine/study_builders.hpp"
 
 namespace hmco::testing {
 
@@ -13,21 +13,7 @@ inline double deg(double d) { return d * std::numbers::pi / 180.0; }
 
 // One joystick agent ("machine") with the rotation family (rbf_grid = 0) or an n×n RBF field.
 inline AgentOptions joystick_agent(double theta0_rad, double sigma, int rbf_grid = 0) {
-  AgentOptions a;
-  a.name = "machine";
-  a.sigma = sigma;
-  a.sigma_min = std::min(1e-3, sigma);
-  const int h = rbf_grid > 0 ? rbf_grid * rbf_grid : 1;
-  a.policy = rbf_grid > 0 ? PolicyFamily::kRbf : PolicyFamily::kRotation;
-  a.rbf_grid = rbf_grid > 0 ? rbf_grid : 1;
-  a.init.assign(h, theta0_rad);
-  a.lower.assign(h, -std::numeric_limits<double>::infinity());
-  a.upper.assign(h, std::numeric_limits<double>::infinity());
-  for (int i = 0; i < h; ++i) {
-    a.param_names.push_back(rbf_grid > 0 ? "w" + std::to_string(i) : "theta");
-    a.param_units.push_back("rad");
-  }
-  return a;
+  return hmco::joystick_agent("machine", theta0_rad, sigma, rbf_grid);
 }
 
 // The thesis' joystick (SPEC §8): screen 70, γ = 0.85, Σ = 0.1, α₀ = 0.9 harmonic, LM update.
@@ -41,13 +27,7 @@ inline CellOptions joystick_cell(double twist_deg, double theta0_deg = 0.0, int 
 }
 
 inline Study single_cell_study(const CellOptions& cell, int replicates, std::uint64_t seed = 1) {
-  Study s;
-  s.name = "test";
-  s.seed = seed;
-  s.replicates = replicates;
-  s.cells.push_back(cell);
-  s.cell_index.push_back({});
-  return s;
+  return hmco::single_cell_study(cell, replicates, seed, "test");
 }
 
 }  // namespace hmco::testing
@@ -57,23 +37,7 @@ namespace hmco::testing {
 // A seesaw agent learning the gains in `learns` (0 = kp, 1 = kd) from `init`, the others fixed.
 inline AgentOptions seesaw_agent(const std::string& name, std::vector<int> learns, double sigma,
                                  double kp0 = 0.0, double kd0 = 1.0, Exploration exploration = Exploration::kAction) {
-  AgentOptions a;
-  a.name = name;
-  a.policy = PolicyFamily::kGains;
-  a.exploration = exploration;
-  a.sigma = sigma;
-  a.sigma_min = std::min(1e-3, sigma);
-  a.learns = learns;
-  a.fixed_kp = kp0;
-  a.fixed_kd = kd0;
-  for (int g : learns) {
-    a.init.push_back(g == 0 ? kp0 : kd0);
-    a.lower.push_back(-std::numeric_limits<double>::infinity());
-    a.upper.push_back(std::numeric_limits<double>::infinity());
-    a.param_names.push_back(g == 0 ? "kp" : "kd");
-    a.param_units.push_back(g == 0 ? "N m/rad" : "N m s/rad");
-  }
-  return a;
+  return hmco::seesaw_agent(name, learns, sigma, kp0, kd0, exploration);
 }
 
 // The thesis' seesaw (SPEC §8): J = 1, k_ph = 10, k_dh = 0, γ = 0.95, K = 120, one agent on kd.

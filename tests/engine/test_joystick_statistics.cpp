@@ -7,6 +7,7 @@
 
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
+#include "mean_se.hpp"
 #include "study_fixtures.hpp"
 
 namespace hmco {
@@ -14,18 +15,8 @@ namespace {
 
 using testing::deg;
 
-struct MeanSe {
-  double mean = 0, se = 0;
-};
-
-MeanSe mean_se(const std::vector<double>& x) {
-  MeanSe m;
-  for (double v : x) m.mean += v / x.size();
-  double ss = 0;
-  for (double v : x) ss += (v - m.mean) * (v - m.mean);
-  m.se = std::sqrt(ss / (x.size() - 1) / x.size());
-  return m;
-}
+using testing::mean_se;
+using testing::MeanSe;
 
 // E[1 + cos ψ], ψ the angle between a = R(−δ)d + √Σ ε and d, by a product midpoint rule over
 // ε ∈ [−8, 8]² (the integrand is bounded and smooth; the truncated mass is < 1e-14).

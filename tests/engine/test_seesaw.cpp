@@ -9,6 +9,7 @@
 #include "engine/scenarios/seesaw_dynamics.hpp"
 #include "engine/simulate.hpp"
 #include "record_compare.hpp"
+#include "mean_se.hpp"
 #include "study_fixtures.hpp"
 
 namespace hmco {
@@ -118,17 +119,8 @@ TEST(SeesawScore, ActionAndGainExplorationMatchFiniteDifferences) {
   }
 }
 
-struct MeanSe {
-  double mean = 0, se = 0;
-};
-MeanSe mean_se(const std::vector<double>& x) {
-  MeanSe m;
-  for (double v : x) m.mean += v / x.size();
-  double ss = 0;
-  for (double v : x) ss += (v - m.mean) * (v - m.mean);
-  m.se = std::sqrt(ss / (x.size() - 1) / x.size());
-  return m;
-}
+using testing::mean_se;
+using testing::MeanSe;
 
 void first_loop(double kd, Exploration mode, int runs, int episodes, std::vector<double>* g, std::vector<double>* ret) {
   CellOptions cell = testing::seesaw_cell(kd, 1.0);
