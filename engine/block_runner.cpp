@@ -20,6 +20,9 @@ BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(
   trace_rows_ = study.max_trace_rows();
   scenario_ = make_scenario(study.cells.at(0).scenario, &lanes_);
   tracks_zeta_ = study.cells.at(0).scenario == ScenarioKind::kSeesaw;
+  ended_scratch_.reserve(lanes_.agents.size());
+  updated_scratch_.reserve(lanes_.agents.size());
+  grad_scratch_.reserve(params_);
 }
 
 std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink,
@@ -136,7 +139,8 @@ void BlockRunner::end_episode(int lane) {
   if (!std::isfinite(G)) return finish_run(lane, Status::kDiverged);
 
   // Fold the episode into every learning agent's sums (Algorithm 3 lines 18–23, exact form).
-  std::vector<int> ended;
+  std::vector<int>& ended = ended_scratch_;  // reserved: no allocation per episode
+  ended.clear();
   bool all_ready = true;
   for (int a = 0; a < static_cast<int>(lanes_.agents.size()); ++a) {
     AgentLanes& agent = lanes_.agents[a];
@@ -191,8 +195,10 @@ void BlockRunner::end_episode(int lane) {
 void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
   const CellOptions& cell = *lanes_.cell[lane];
   const LearningOptions& learning = cell.learning;
-  std::vector<int> updated;
-  std::vector<double> grads(params_, kNaN);
+  std::vector<int>& updated = updated_scratch_;  // reserved: no allocation per loop
+  updated.clear();
+  std::vector<double>& grads = grad_scratch_;
+  grads.assign(params_, kNaN);
   double return_mean = kNaN, zeta_mean = kNaN;
   int loop_episodes = 0;
   for (int a : agents) {
