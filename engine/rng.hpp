@@ -15,9 +15,11 @@ namespace hmco {
 
 // What a block of four 32-bit words is for; one purpose never reuses another's numbers.
 enum class DrawPurpose : std::uint32_t {
-  kStep0 = 0,         // per-step noise, first block: exploration normals (and joystick human noise)
-  kStep1 = 1,         // per-step noise, further blocks of exploration normals (kStep0 + b)
-  kHumanNoise = 15,   // per-step human torque noise (seesaw)
+  kStep0 = 0,         // exploration normals: amortised blocks (position = block index, see
+                      // amortized_normals.hpp), or block 0 of a step (position = step) otherwise
+  kStep1 = 1,         // further per-step blocks of exploration normals (kStep0 + b, position = step)
+  kHumanNoise = 15,   // per-step human torque noise (position = step), seesaw; the joystick's
+                      // direction noise is word 2 of its kStep0 block
   kEpisodeStart = 16, // start state of an episode
   kTarget = 17,       // new target after a reached one (joystick)
   kRunStart = 18,     // initial state of a run

@@ -7,7 +7,7 @@
 
 namespace hmco {
 
-SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes) {
+SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lanes->count) {
   const int n = lanes_.count;
   for (Eigen::ArrayXd* a : {&angle, &rate, &inertia, &dt, &human_kp, &human_kd, &human_noise, &fall_angle, &torque_,
                             &total_kp_, &total_kd_, &noise_torque_})
@@ -44,16 +44,7 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes) {
   kernel_.normals_per_step = normals;
   kernel_.amortized = 4 % normals == 0;
   normals_.setZero(std::max(2 * kernel_.normal_pairs, 4) * n);
-  cache_.setZero(4 * n);
-  for (int e = 0; e < 4; ++e) kernel_.cache[e] = cache_.data() + e * n;
-  refill_lane_.setZero(n);
-  refill_stream_.setZero(n);
-  refill_block_.setZero(n);
-  refill_normals_.setZero(4 * n);
-  kernel_.refill_lane = refill_lane_.data();
-  kernel_.refill_stream = refill_stream_.data();
-  kernel_.refill_block = refill_block_.data();
-  kernel_.refill_normals = refill_normals_.data();
+  kernel_.cache = &normal_cache_.arrays();
   kernel_.normals = normals_.data();
   kernel_.lanes = n;
   kernel_.seed = lanes_.seed;

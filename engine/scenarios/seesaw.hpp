@@ -40,13 +40,10 @@ class SeesawScenario final : public Scenario {
   void draw_start(int lane, DrawPurpose purpose);
 
   Lanes& lanes_;
+  NormalCache normal_cache_;        // amortised draws: each lane's block of four normals
   SeesawKernelArrays kernel_;       // pointers into the arrays above and into Lanes
   Eigen::ArrayXd normals_;          // exploration normals of the step (normals × lanes)
   Eigen::ArrayXd torque_, total_kp_, total_kd_, noise_torque_;  // step scratch (lanes)
-  Eigen::ArrayXd cache_;            // amortised draws: each lane's block of four normals (4 × lanes)
-  Eigen::ArrayXi refill_lane_;      // amortised draws: scratch (lanes)
-  ArrayXu64 refill_stream_, refill_block_;
-  Eigen::ArrayXd refill_normals_;   // (4 × lanes)
   int noisy_lanes_ = 0;             // lanes whose human has torque noise
   int falling_lanes_ = 0;           // lanes with a fall angle (episodes that can end early)
 };

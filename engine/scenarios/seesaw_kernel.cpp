@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/amortized_normals.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/seesaw_dynamics.hpp"
 
@@ -21,54 +22,11 @@ namespace {
   }
 }
 
-// Four normals per Philox block for `count` compacted (stream, block) pairs.
-[[gnu::always_inline]] inline void draw_blocks(int count, std::uint64_t seed, const std::uint64_t* __restrict stream,
-                                               const std::uint64_t* __restrict block, double* __restrict n0,
-                                               double* __restrict n1, double* __restrict n2, double* __restrict n3) {
-  for (int t = 0; t < count; ++t) {
-    const Philox4x32Block w = draw_block(seed, stream[t], block[t], DrawPurpose::kStep0);
-    box_muller(w[0], w[1], &n0[t], &n1[t]);
-    box_muller(w[2], w[3], &n2[t], &n3[t]);
-  }
-}
-
-// Normal i of this step: element (s·N + i) mod 4 of the lane's cached block, by selects.
-[[gnu::always_inline]] inline void pick_normals(int begin, int end, std::uint64_t offset, std::uint64_t n,
-                                                const std::uint64_t* __restrict position,
-                                                const double* __restrict c0, const double* __restrict c1,
-                                                const double* __restrict c2, const double* __restrict c3,
-                                                double* __restrict out) {
-  for (int lane = begin; lane < end; ++lane) {
-    const double e = small_uint_to_double((position[lane] * n + offset) & 3);
-    out[lane] = e == 0.0 ? c0[lane] : e == 1.0 ? c1[lane] : e == 2.0 ? c2[lane] : c3[lane];
-  }
-}
-
-[[gnu::always_inline]] inline void draw_normals_amortized(const SeesawKernelArrays& k, int begin, int end) {
-  const std::uint64_t n = static_cast<std::uint64_t>(k.normals_per_step);
-  // Lanes whose step starts a new block, compacted without branches.
-  int count = 0;
-  for (int lane = begin; lane < end; ++lane) {
-    k.refill_lane[count] = lane;
-    count += ((k.position[lane] * n) & 3) == 0;
-  }
-  for (int t = 0; t < count; ++t) {
-    const int lane = k.refill_lane[t];
-    k.refill_stream[t] = k.stream[lane];
-    k.refill_block[t] = k.position[lane] * n / 4;
-  }
-  double* out = k.refill_normals;
-  draw_blocks(count, k.seed, k.refill_stream, k.refill_block, out, out + k.lanes, out + 2 * k.lanes, out + 3 * k.lanes);
-  for (int t = 0; t < count; ++t)
-    for (int e = 0; e < 4; ++e) k.cache[e][k.refill_lane[t]] = out[e * k.lanes + t];
-  for (int i = 0; i < k.normals_per_step; ++i)
-    pick_normals(begin, end, static_cast<std::uint64_t>(i), n, k.position, k.cache[0], k.cache[1], k.cache[2],
-                 k.cache[3], k.normals + static_cast<std::ptrdiff_t>(i) * k.lanes);
-}
-
 // Pair j comes from words (2j mod 4, +1) of step block j/2.
 [[gnu::always_inline]] inline void draw_normals(const SeesawKernelArrays& k, int begin, int end) {
-  if (k.amortized) return draw_normals_amortized(k, begin, end);
+  if (k.amortized)
+    return draw_amortized_normals(*k.cache, k.normals_per_step, k.seed, k.stream, k.position, begin, end, k.normals,
+                                  k.lanes);
   for (int pair = 0; pair < k.normal_pairs; ++pair) {
     double* first = k.normals + static_cast<std::ptrdiff_t>(2 * pair) * k.lanes;
     draw_normal_pair(begin, end, k.seed, step_block(pair / 2), 2 * (pair % 2), k.stream, k.position, first,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/amortized_normals.hpp"
 #include "engine/isa.hpp"
 
 namespace hmco {
@@ -29,16 +30,10 @@ struct SeesawKernelArrays {
   int normal_pairs = 0;             // Box–Muller pairs drawn per step, same for every lane
   double* normals = nullptr;        // scratch: normal j of lane l at j·lanes + l
   int lanes = 0;                    // stride of `normals`
-  // Amortised draws, when the step's normal count N divides 4: normal i of run step s is element
-  // (s·N + i) mod 4 of Philox block ⌊(s·N + i)/4⌋ (four normals per block), so one block serves
-  // 4/N steps. A lane refills its four cached normals when its step starts a block.
+  // Amortised draws (engine/amortized_normals.hpp) when the step's normal count N divides 4.
   int normals_per_step = 0;         // N
   bool amortized = false;           // N ∈ {1, 2, 4}
-  double* cache[4] = {};            // the lane's current block of normals, element e (lanes)
-  int* refill_lane = nullptr;       // scratch (lanes)
-  std::uint64_t* refill_stream = nullptr;  // scratch (lanes)
-  std::uint64_t* refill_block = nullptr;   // scratch (lanes)
-  double* refill_normals = nullptr;        // scratch (4 × lanes)
+  const NormalCacheArrays* cache = nullptr;
   const double* human_kp = nullptr;
   const double* human_kd = nullptr;
   const double* human_torque_noise = nullptr;  // this step's human noise torque, or null (lanes)
