@@ -87,6 +87,7 @@ struct ResultWriter::Impl {
   std::map<std::int64_t, RunRecord> buffer;    // received, not yet written
   std::vector<bool> received;                  // (runs) bit per run: handed to write()
   std::int64_t received_count = 0, written_count = 0;
+  std::int64_t expected_first = 0, expected_end = 0;  // runs [first, end) make the file complete (shards)
   bool finished = false;
 
   hsize_t length(Dim d) const { return lengths[static_cast<std::size_t>(d)]; }
@@ -125,6 +126,7 @@ ResultWriter::Impl::Impl(const std::string& path, const Study& study, const RunM
       deferred(checkpoints.checkpoint_seconds > 0 || checkpoints.checkpoint_runs > 0) {
   validate_study(study);
   runs = study.num_runs();
+  expected_end = runs;
   replicates = study.replicates;
   bool episodes = false;
   for (const CellOptions& c : study.cells) episodes = episodes || c.record_episodes;
@@ -321,6 +323,7 @@ void ResultWriter::Impl::write_root_attributes(const Study& study, const RunMeta
   }
   write_string_attribute(f, attr::kSweepAxes, axes, w);
   write_string_attribute(f, attr::kCreatedUtc, utc_now(), w);
+  if (!meta.shard.empty()) write_string_attribute(f, attr::kShard, meta.shard, w);
   write_final_attributes(meta);
 }
 
@@ -340,6 +343,9 @@ void ResultWriter::Impl::validate(const RunRecord& r) const {
   if (r.spec.cell != run / replicates || r.spec.replicate != run % replicates)
     bad_record(run, "cell/replicate (" + std::to_string(r.spec.cell) + ", " + std::to_string(r.spec.replicate) +
                         ") do not match the run index");
+  if (run < expected_first || run >= expected_end)
+    bad_record(run, "outside the runs [" + std::to_string(expected_first) + ", " + std::to_string(expected_end) +
+                        ") this file holds");
   if (received[static_cast<std::size_t>(run)]) bad_record(run, "written twice");
   if (r.status == Status::kPending) bad_record(run, "status is pending (the run did not finish)");
   const std::size_t rows = static_cast<std::size_t>(r.rows);
@@ -554,11 +560,12 @@ void ResultWriter::finish(const RunMetadata& final_meta) {
   Impl& w = *impl_;
   if (w.finished) throw std::logic_error("ResultWriter: finish() called twice (" + w.final_path + ")");
   w.guard([&] { w.flush_all(); });
-  if (w.received_count != w.runs) {
-    std::int64_t first_missing = 0;
+  const std::int64_t expected = w.expected_end - w.expected_first;
+  if (w.received_count != expected) {
+    std::int64_t first_missing = w.expected_first;
     while (w.received[static_cast<std::size_t>(first_missing)]) ++first_missing;
-    throw std::runtime_error(w.partial_path + ": " + std::to_string(w.runs - w.received_count) + " of " +
-                             std::to_string(w.runs) + " runs missing (first missing: run " +
+    throw std::runtime_error(w.partial_path + ": " + std::to_string(expected - w.received_count) + " of " +
+                             std::to_string(expected) + " runs missing (first missing: run " +
                              std::to_string(first_missing) + "); the file stays '" + w.partial_path + "'");
   }
   w.guard([&] {
@@ -570,6 +577,15 @@ void ResultWriter::finish(const RunMetadata& final_meta) {
   std::filesystem::rename(w.partial_path, w.final_path, error);
   if (error)
     throw std::runtime_error("cannot rename '" + w.partial_path + "' to '" + w.final_path + "': " + error.message());
+}
+
+void ResultWriter::expect_runs(std::int64_t first, std::int64_t end) {
+  Impl& w = *impl_;
+  if (first < 0 || end > w.runs || first > end || w.received_count > 0)
+    throw std::invalid_argument("ResultWriter::expect_runs: [" + std::to_string(first) + ", " + std::to_string(end) +
+                                ") must lie in [0, " + std::to_string(w.runs) + "] and come before any write");
+  w.expected_first = first;
+  w.expected_end = end;
 }
 
 std::int64_t ResultWriter::runs_received() const { return impl_->received_count; }

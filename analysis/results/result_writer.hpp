@@ -73,6 +73,10 @@ class ResultWriter {
   // file is kept). The writer accepts nothing after finish().
   void finish(const RunMetadata& final_meta);
 
+  // The file is complete with runs [first, end) only (a shard of the study, `hmco run --shard`);
+  // finish() then requires exactly those. Call before the first write.
+  void expect_runs(std::int64_t first, std::int64_t end);
+
   std::int64_t runs_received() const;  // runs handed to write()
   std::int64_t runs_written() const;   // runs whose data are in the file
   bool received(std::int64_t run) const;  // run handed to write()

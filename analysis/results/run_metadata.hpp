@@ -16,6 +16,7 @@ struct RunMetadata {
   int lanes = 0;                    // lanes in flight used
   double wall_seconds = 0;          // wall time of the whole study [s]
   std::int64_t env_steps = 0;       // environment steps simulated, all runs
+  std::string shard;                // "I/N" when the file holds only shard I of N (root attribute `shard`)
 };
 
 }  // namespace hmco::results

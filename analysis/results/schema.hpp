@@ -104,6 +104,7 @@ inline constexpr const char* kConventions = "Conventions";
 inline constexpr const char* kVersion = "hmco_version";
 inline constexpr const char* kGitCommit = "git_commit";
 inline constexpr const char* kCommandLine = "command_line";
+inline constexpr const char* kShard = "shard";  // only in shard files: "I/N"
 inline constexpr const char* kStudyName = "study_name";
 inline constexpr const char* kConfigToml = "config_toml";
 inline constexpr const char* kSeed = "seed";

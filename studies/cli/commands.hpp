@@ -16,6 +16,7 @@ struct RunArgs {
   int threads = 0;                  // 0 = all hardware threads
   int lanes = 0;                    // 0 = engine default
   std::int64_t seed = -1;           // −1 = the study's own
+  std::string shard;                // "I/N": compute runs [I·R/N, (I+1)·R/N) only; empty = all
   bool overwrite = false;
   bool resume = false;              // continue OUT.h5.partial, skipping finished runs
   double checkpoint_seconds = 5.0;  // flush finished runs to the .partial file at least this often
@@ -35,7 +36,15 @@ struct SimulateArgs {
   std::string output;               // .csv or .h5; empty = CSV on stdout
 };
 
+struct MergeArgs {
+  std::string output;
+  std::vector<std::string> inputs;  // shard files of one study
+  bool overwrite = false;
+  std::string command_line;
+};
+
 int run_command(const RunArgs& args);
+int merge_command(const MergeArgs& args);
 int simulate_command(const SimulateArgs& args);
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
 int presets_command(const std::string& presets_dir);

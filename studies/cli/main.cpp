@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", run.threads, "Worker threads (0 = all cores)")->default_val(0);
   run_cmd->add_option("--lanes", run.lanes, "Runs in flight in total (0 = 256 per thread)")->default_val(0);
   run_cmd->add_option("--seed", run.seed, "Override study.seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--shard", run.shard, "I/N: compute only shard I of N (runs [I·R/N, (I+1)·R/N)); join with hmco merge");
   run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing result file");
   run_cmd->add_flag("--resume", run.resume, "Continue OUT.h5.partial from an interrupted run, skipping finished runs");
   run_cmd->add_option("--checkpoint-seconds", run.checkpoint_seconds, "Flush finished runs to the .partial file at least this often")
@@ -51,6 +52,12 @@ int main(int argc, char** argv) {
   summary_cmd->add_option("result", summary_path, "Result file (.h5 or .h5.partial)")->required();
   summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
 
+  MergeArgs merge;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard files of one study (hmco run --shard) into one result file");
+  merge_cmd->add_option("-o,--output", merge.output, "Merged result file")->required();
+  merge_cmd->add_option("shards", merge.inputs, "Shard files (.h5)")->required()->check(CLI::ExistingFile);
+  merge_cmd->add_flag("--overwrite", merge.overwrite, "Replace an existing result file");
+
   CLI::App* keys_cmd = app.add_subcommand("keys", "Print every study-config key (type, default, range, meaning) as Markdown");
 
   std::string presets_dir = HMCO_PRESETS_DIR;
@@ -64,8 +71,10 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitUsage;
   }
   for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
+  merge.command_line = run.command_line;
   if (*run_cmd) return run_command(run);
   if (*plan_cmd) return plan_command(plan_path, plan_overrides);
+  if (*merge_cmd) return merge_command(merge);
   if (*sim_cmd) {
     sim.angle0_set = angle0->count() > 0;
     return simulate_command(sim);

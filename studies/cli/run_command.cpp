@@ -67,6 +67,7 @@ std::string resume_command(const RunArgs& args, const std::string& output) {
   if (args.seed >= 0) cmd += " --seed " + std::to_string(args.seed);
   if (args.threads > 0) cmd += " --threads " + std::to_string(args.threads);
   if (args.lanes > 0) cmd += " --lanes " + std::to_string(args.lanes);
+  if (!args.shard.empty()) cmd += " --shard " + args.shard;
   return cmd + " --resume";
 }
 
@@ -103,6 +104,21 @@ int run_command(const RunArgs& args) {
     std::fprintf(stderr, "hmco run: %s\n", e.what());
     return kExitUsage;
   }
+  // --shard I/N: this process computes runs [I·R/N, (I+1)·R/N) only (hmco merge joins the files).
+  std::int64_t shard_first = 0, shard_end = study.num_runs();
+  if (!args.shard.empty()) {
+    long long index = -1, count = 0;
+    char tail = 0;
+    if (std::sscanf(args.shard.c_str(), "%lld/%lld%c", &index, &count, &tail) != 2 || count < 1 || index < 0 ||
+        index >= count || count > study.num_runs()) {
+      std::fprintf(stderr, "hmco run: --shard %s: expected I/N with 0 ≤ I < N ≤ %lld (the study's runs)\n",
+                   args.shard.c_str(), static_cast<long long>(study.num_runs()));
+      return kExitUsage;
+    }
+    shard_first = study.num_runs() * index / count;
+    shard_end = study.num_runs() * (index + 1) / count;
+  }
+  const std::int64_t shard_runs = shard_end - shard_first;
   const std::string output = args.output.empty() ? study.name + ".h5" : args.output;
   const std::string partial = output + ".partial", previous = partial + ".prev";
   if (std::filesystem::exists(output) && !args.overwrite) {
@@ -175,10 +191,12 @@ int run_command(const RunArgs& args) {
   meta.version = HMCO_VERSION;
   meta.git_commit = HMCO_GIT_COMMIT;
   meta.command_line = args.command_line;
+  meta.shard = args.shard;
   std::unique_ptr<results::ResultWriter> writer;
   try {
     writer = std::make_unique<results::ResultWriter>(
         output, study, meta, results::CheckpointPolicy{args.checkpoint_seconds, args.checkpoint_runs});
+    writer->expect_runs(shard_first, shard_end);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hmco run: cannot create the result file: %s\n", e.what());
     return kExitFailure;
@@ -209,15 +227,15 @@ int run_command(const RunArgs& args) {
     old_steps = report.env_steps;
     for (const std::string& p : report.problems) std::fprintf(stderr, "hmco run: --resume: unreadable, recomputed: %s\n", p.c_str());
     std::fprintf(stderr, "hmco run: resuming %s: %lld of %lld runs already done%s, computing the other %lld\n",
-                   partial.c_str(), static_cast<long long>(report.runs_done), static_cast<long long>(study.num_runs()),
+                   partial.c_str(), static_cast<long long>(report.runs_done), static_cast<long long>(shard_runs),
                    report.runs_unreadable > 0 ? (" (" + std::to_string(report.runs_unreadable) + " unreadable)").c_str() : "",
-                   static_cast<long long>(study.num_runs() - report.runs_done));  // even with --quiet: say what resumed
+                   static_cast<long long>(shard_runs - report.runs_done));  // even with --quiet: say what resumed
   }
 
   std::vector<std::int64_t> runs;
-  for (std::int64_t r = 0; r < study.num_runs(); ++r)
+  for (std::int64_t r = shard_first; r < shard_end; ++r)
     if (!writer->received(r)) runs.push_back(r);
-  const std::int64_t already = study.num_runs() - static_cast<std::int64_t>(runs.size());
+  const std::int64_t already = shard_runs - static_cast<std::int64_t>(runs.size());
   RecordQueue queue(4096);
   EngineSummary summary;
   const EngineOptions options{args.threads, args.lanes};
@@ -226,7 +244,7 @@ int run_command(const RunArgs& args) {
     queue.producers_done();
   });
 
-  Progress progress(study.num_runs(), args.quiet);
+  Progress progress(shard_runs, args.quiet);
   std::int64_t done = already, steps = 0;
   std::string failure;
   RunRecord rec;
@@ -280,7 +298,7 @@ int run_command(const RunArgs& args) {
       std::fprintf(stderr, "hmco run: %s\n", e.what());
     }
     std::fprintf(stderr, "hmco run: interrupted after %lld of %lld runs; %s in %s\nhmco run: resume with:\n  %s\n",
-                 static_cast<long long>(done), static_cast<long long>(study.num_runs()),
+                 static_cast<long long>(done), static_cast<long long>(shard_runs),
                  saved ? "finished runs saved" : "the runs of the last checkpoint are", partial.c_str(),
                  how_to_resume.c_str());
     return kExitInterrupted;

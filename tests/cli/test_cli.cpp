@@ -42,8 +42,21 @@ max_updates = 12
   return path.string();
 }
 
+// Every dataset of `a` equals the one in `b` (root attributes may differ); returns how many.
+int expect_same_datasets(const fs::path& a, const fs::path& b) {
+  const auto listing = run_hmco_shell("h5ls " + a.string() + " | awk '{print $1}'");
+  int compared = 0;
+  for (std::size_t start = 0, end; (end = listing.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string object = listing.substr(start, end - start);
+    const std::string cmd = "h5diff " + a.string() + " " + b.string() + " /" + object + " > /dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << object << " differs in " << b;
+    ++compared;
+  }
+  return compared;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "run ", "plan ", "presets ", "simulate "}) {
+  for (const char* sub : {"", "run ", "plan ", "presets ", "simulate ", "summarize ", "merge ", "keys "}) {
     const auto r = run_hmco(std::string(sub) + "--help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
@@ -77,22 +90,37 @@ TEST(Cli, ThreadAndLaneCountsGiveIdenticalDatasets) {
   ASSERT_EQ(c.exit_code, 0) << c.output;
   // Every dataset (with its attributes) must be identical; only root attributes (threads, lanes,
   // wall time, command line) may differ, so h5diff runs object by object.
-  const std::string a_path = (dir / "a.h5").string();
-  const auto listing = run_hmco_shell("h5ls " + a_path + " | awk '{print $1}'");
-  int compared = 0;
-  for (std::size_t start = 0, end; (end = listing.find('\n', start)) != std::string::npos; start = end + 1) {
-    const std::string object = listing.substr(start, end - start);
-    for (const char* other : {"b.h5", "c.h5"}) {
-      const std::string cmd = "h5diff " + a_path + " " + (dir / other).string() + " /" + object + " > /dev/null";
-      EXPECT_EQ(std::system(cmd.c_str()), 0) << object << " differs in " << other;
-    }
-    ++compared;
-  }
-  EXPECT_GE(compared, 15);
+  for (const char* other : {"b.h5", "c.h5"}) EXPECT_GE(expect_same_datasets(dir / "a.h5", dir / other), 15);
   const auto seed = run_hmco("run " + study + " -q --seed 4 -o " + (dir / "d.h5").string());
   ASSERT_EQ(seed.exit_code, 0);
   const std::string diff = "h5diff " + (dir / "a.h5").string() + " " + (dir / "d.h5").string() + " theta > /dev/null";
   EXPECT_NE(std::system(diff.c_str()), 0) << "another seed must change θ";
+}
+
+TEST(Cli, ShardsMergeIntoTheUnshardedFile) {
+  const fs::path dir = testing::scratch_dir("shards");
+  const std::string study = small_study(dir);
+  ASSERT_EQ(run_hmco("run " + study + " -q -o " + (dir / "all.h5").string()).exit_code, 0);
+  std::string shards;
+  for (int i = 0; i < 3; ++i) {
+    const std::string out = (dir / ("part" + std::to_string(i) + ".h5")).string();
+    const auto r = run_hmco("run " + study + " -q --threads 1 --shard " + std::to_string(i) + "/3 -o " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    shards += " " + out;
+  }
+  const auto merged = run_hmco("merge -o " + (dir / "merged.h5").string() + shards);
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_GE(expect_same_datasets(dir / "all.h5", dir / "merged.h5"), 15);
+  // A missing shard is named, and nothing claims to be the merged file.
+  const auto missing = run_hmco("merge -o " + (dir / "m2.h5").string() + " " + (dir / "part0.h5").string());
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find("runs missing"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir / "m2.h5"));
+  const auto twice = run_hmco("merge -o " + (dir / "m3.h5").string() + " " + (dir / "part0.h5").string() + " " +
+                              (dir / "part0.h5").string());
+  EXPECT_NE(twice.output.find("two shards"), std::string::npos) << twice.output;
+  EXPECT_EQ(run_hmco("run " + study + " -q --shard 3/3 -o " + (dir / "x.h5").string()).exit_code, 2);
+  EXPECT_EQ(run_hmco("run " + study + " -q --shard 1 -o " + (dir / "x.h5").string()).exit_code, 2);
 }
 
 TEST(Cli, RefusesToOverwrite) {
