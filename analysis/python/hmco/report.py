@@ -409,11 +409,17 @@ def rule_duo(files, rule):
             flags += [False, False]
             sentences.append(f"(Σ_p, Σ_d) = {pair}: no runs in the file")
     if fastest in medians:
-        best = min(medians, key=medians.get)
-        ok = best == fastest
-        flags.append(ok)
-        sentences.insert(0, f"median settle episodes are fewest for (Σ_p, Σ_d) = ({best[0]:g}, {best[1]:g}) "
-                            f"({medians[best]:.4g}; thesis: ({fastest[0]:g}, {fastest[1]:g}))")
+        low = min(medians.values())
+        best = [p for p, v in medians.items() if v == low]
+        if len(best) == 1:  # the claim needs the thesis' pair to be strictly fastest
+            flags.append(best[0] == fastest)
+            sentences.insert(0, f"median settle episodes are fewest for (Σ_p, Σ_d) = ({best[0][0]:g}, {best[0][1]:g}) "
+                                f"({low:.4g}; thesis: ({fastest[0]:g}, {fastest[1]:g}))")
+        else:
+            flags.append(False)
+            tied = ", ".join(f"({p[0]:g}, {p[1]:g})" for p in best)
+            sentences.insert(0, f"median settle episodes tie at {low:.4g} for (Σ_p, Σ_d) = {tied}: no pair is "
+                                f"fastest (thesis: ({fastest[0]:g}, {fastest[1]:g}))")
     else:
         flags.append(False)
         sentences.insert(0, f"no cell with (Σ_p, Σ_d) = {fastest}")
