@@ -44,6 +44,8 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
   bookkeeping.run_steps = lanes_.run_steps.data();
   bookkeeping.active = lanes_.active.data();
   bookkeeping.done = lanes_.done.data();
+  ending_.assign(n, 0);
+  bookkeeping.ending = ending_.data();
   while (active > 0) {
     if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
     scenario_->step(0, n);
@@ -51,10 +53,8 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
     if (tracks_zeta_)
       for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
     steps += active;
-    if (ends == 0) continue;
-    for (int lane = 0; lane < n; ++lane) {
-      if (!lanes_.active[lane]) continue;
-      if (!lanes_.done[lane] && lanes_.episode_steps[lane] < lanes_.horizon[lane]) continue;
+    for (int e = 0; e < ends; ++e) {
+      const int lane = ending_[e];
       end_episode(lane);
       if (!lanes_.active[lane]) active -= 1 - assign_next_run(lane, queue, stop);
     }

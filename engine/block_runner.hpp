@@ -57,6 +57,7 @@ class BlockRunner {
   int trace_rows_ = 0;              // `update` dimension
   bool tracks_zeta_ = false;        // the scenario reports ζ (seesaw)
   Isa isa_ = active_isa();          // instruction-set level of the bookkeeping kernel
+  std::vector<int> ending_;         // lanes whose episode ends at this step (lanes)
   std::vector<int> ended_scratch_;  // agents whose loop ended at this episode
   std::vector<int> updated_scratch_;  // agents that updated at this loop end
   std::vector<double> grad_scratch_;  // (P) the row's gradients, NaN for agents that did not update

@@ -17,19 +17,25 @@ namespace {
 [[gnu::always_inline]] inline int counters_body(int n, std::int32_t* __restrict steps, const std::int32_t* __restrict horizon,
                                                 std::uint64_t* __restrict run_steps,
                                                 const std::uint8_t* __restrict active,
-                                                const std::uint8_t* __restrict done) {
+                                                const std::uint8_t* __restrict done, int* __restrict ending) {
   int ends = 0;
   for (int lane = 0; lane < n; ++lane) {
     steps[lane] += 1;
     ends += (active[lane] != 0) & ((done[lane] != 0) | (steps[lane] >= horizon[lane]));
   }
   for (int lane = 0; lane < n; ++lane) run_steps[lane] += 1;
-  return ends;
+  if (ends == 0) return 0;
+  int listed = 0;  // compacted without branches: write every lane, advance only past ending ones
+  for (int lane = 0; lane < n; ++lane) {
+    ending[listed] = lane;
+    listed += (active[lane] != 0) & ((done[lane] != 0) | (steps[lane] >= horizon[lane]));
+  }
+  return listed;
 }
 
 [[gnu::always_inline]] inline int bookkeeping_body(const StepBookkeeping& b) {
   returns_body(b.lanes, b.reward, b.gamma, b.thesis_return, b.episode_return, b.discount);
-  return counters_body(b.lanes, b.episode_steps, b.horizon, b.run_steps, b.active, b.done);
+  return counters_body(b.lanes, b.episode_steps, b.horizon, b.run_steps, b.active, b.done, b.ending);
 }
 
 int kernel_baseline(const StepBookkeeping& b) { return bookkeeping_body(b); }

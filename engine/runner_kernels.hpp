@@ -20,10 +20,11 @@ struct StepBookkeeping {
   std::uint64_t* run_steps = nullptr;    // steps of the run (lanes)
   const std::uint8_t* active = nullptr;  // lane holds a run (lanes)
   const std::uint8_t* done = nullptr;    // the scenario ended the episode (lanes)
+  int* ending = nullptr;                 // out: the lanes whose episode ends now, ascending (lanes)
 };
 
-// Advances returns and counters by one step; returns the number of active lanes whose episode
-// ends now (done, or k reached K).
+// Advances returns and counters by one step; lists in `ending` the active lanes whose episode ends
+// now (done, or k reached K) and returns how many there are.
 int step_bookkeeping(Isa isa, const StepBookkeeping& b);
 
 }  // namespace hmco
