@@ -11,6 +11,32 @@
 
 namespace hmco {
 
+// Names and units of an agent's learned parameters, from its family: "theta" (rotation), "w0".."wH−1"
+// (rbf) [rad]; the learned gains "kp" [N m/rad], "kd" [N m s/rad] in `learns` order (seesaw). The one
+// place that defines the `param_name` / `param_units` contract of the result file.
+inline void describe_parameters(AgentOptions* a) {
+  a->param_names.clear();
+  a->param_units.clear();
+  if (a->policy == PolicyFamily::kGains) {
+    for (int g : a->learns) {
+      a->param_names.push_back(g == 0 ? "kp" : "kd");
+      a->param_units.push_back(g == 0 ? "N m/rad" : "N m s/rad");
+    }
+    return;
+  }
+  if (a->policy == PolicyFamily::kRotation) {
+    a->param_names.push_back("theta");
+    a->param_units.push_back("rad");
+    return;
+  }
+  for (int i = 0; i < a->rbf_grid * a->rbf_grid; ++i) {
+    std::string name = "w";  // appended, not "w" + …: GCC 12 raises a false -Wrestrict on the latter
+    name += std::to_string(i);
+    a->param_names.push_back(name);
+    a->param_units.push_back("rad");
+  }
+}
+
 // A joystick agent: the rotation family (rbf_grid = 0, H = 1) or an n×n RBF field (H = n²), every
 // parameter at theta0 [rad], no box.
 inline AgentOptions joystick_agent(const std::string& name, double theta0, double sigma, int rbf_grid = 0) {
@@ -24,13 +50,7 @@ inline AgentOptions joystick_agent(const std::string& name, double theta0, doubl
   a.init.assign(h, theta0);
   a.lower.assign(h, -std::numeric_limits<double>::infinity());
   a.upper.assign(h, std::numeric_limits<double>::infinity());
-  for (int i = 0; i < h; ++i) {
-    // (Appended rather than `"w" + to_string(i)`, which trips a GCC 12 -Wrestrict false positive.)
-    std::string name = rbf_grid > 0 ? "w" : "theta";
-    if (rbf_grid > 0) name += std::to_string(i);
-    a.param_names.push_back(name);
-    a.param_units.push_back("rad");
-  }
+  describe_parameters(&a);
   return a;
 }
 
@@ -51,9 +71,8 @@ inline AgentOptions seesaw_agent(const std::string& name, std::vector<int> learn
     a.init.push_back(g == 0 ? kp0 : kd0);
     a.lower.push_back(-std::numeric_limits<double>::infinity());
     a.upper.push_back(std::numeric_limits<double>::infinity());
-    a.param_names.push_back(g == 0 ? "kp" : "kd");
-    a.param_units.push_back(g == 0 ? "N m/rad" : "N m s/rad");
   }
+  describe_parameters(&a);
   return a;
 }
 

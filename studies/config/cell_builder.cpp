@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "engine/study_builders.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
 #include "studies/config/toml_text.hpp"
@@ -99,9 +100,10 @@ void learning_options(const toml::table& t, LearningOptions* l) {
   }
 }
 
-// One learned parameter: its initial value, box and name, in engine units (`scale` converts).
+// One learned parameter: its initial value and box, in engine units (`scale` converts). Names and
+// units come from hmco::describe_parameters once the agent is built.
 void add_param(AgentOptions* a, const toml::table& t, const std::string& prefix, const std::string& config_name,
-               const std::string& param_name, const std::string& unit, double scale) {
+               double scale) {
   const std::string init_key = prefix + ".init." + config_name, bounds_key = prefix + ".bounds." + config_name;
   const double init = num(t, init_key);
   double lo = -kInf, hi = kInf;
@@ -116,22 +118,13 @@ void add_param(AgentOptions* a, const toml::table& t, const std::string& prefix,
   a->init.push_back(init * scale);
   a->lower.push_back(lo * scale);
   a->upper.push_back(hi * scale);
-  a->param_names.push_back(param_name);
-  a->param_units.push_back(unit);
 }
 
 void joystick_agent(const toml::table& t, const std::string& prefix, AgentOptions* a) {
   a->policy = text(t, prefix + ".policy") == "rbf" ? PolicyFamily::kRbf : PolicyFamily::kRotation;
   a->rbf_grid = static_cast<int>(integer(t, prefix + ".rbf_grid"));
-  if (a->policy == PolicyFamily::kRotation) {
-    add_param(a, t, prefix, "theta_deg", "theta", "rad", kDegToRad);
-    return;
-  }
-  for (int h = 0; h < a->rbf_grid * a->rbf_grid; ++h) {
-    std::string name = "w";  // appended, not "w" + …: GCC 12 raises a false -Wrestrict on the latter
-    name += std::to_string(h);
-    add_param(a, t, prefix, "theta_deg", name, "rad", kDegToRad);
-  }
+  const int params = a->policy == PolicyFamily::kRotation ? 1 : a->rbf_grid * a->rbf_grid;
+  for (int h = 0; h < params; ++h) add_param(a, t, prefix, "theta_deg", kDegToRad);
 }
 
 void seesaw_agent(const toml::table& t, const std::string& prefix, AgentOptions* a) {
@@ -141,11 +134,10 @@ void seesaw_agent(const toml::table& t, const std::string& prefix, AgentOptions*
   for (const toml::node& g : *at(t, prefix + ".learns").as_array())
     learns[g.as_string()->get() == "kp" ? 0 : 1] = true;
   const char* gains[2] = {"kp", "kd"};
-  const char* units[2] = {"N m/rad", "N m s/rad"};
   for (int i = 0; i < 2; ++i) {
     if (learns[i]) {
       a->learns.push_back(i);
-      add_param(a, t, prefix, gains[i], gains[i], units[i], 1.0);
+      add_param(a, t, prefix, gains[i], 1.0);
       continue;
     }
     const std::string bounds_key = prefix + ".bounds." + gains[i];
@@ -182,6 +174,7 @@ CellOptions build_cell(const toml::table& t, ScenarioKind kind) {
     }
     if (kind == ScenarioKind::kJoystick) joystick_agent(t, prefix, &a);
     else seesaw_agent(t, prefix, &a);
+    describe_parameters(&a);
     cell.agents.push_back(std::move(a));
   }
 
