@@ -35,7 +35,7 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd human_noise;       // η_max [rad] (lanes)
   ArrayXu8 fast;                    // 1 = ψ constant between updates (uniform twist, no human noise, rotation) (lanes)
 
-  // Policy cache (written by policy_changed): cos ψ, sin ψ for the fast path.
+  // cos ψ, sin ψ of the step: cached by policy_changed for fast lanes, recomputed each step for the others.
   Eigen::ArrayXd cos_psi, sin_psi;  // (lanes)
 
   RowArray features;                // φ(p) at the pre-step cursor, rbf family (lanes × H)
