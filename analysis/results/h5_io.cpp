@@ -98,6 +98,7 @@ H5Handle create_dataset(hid_t file, const std::string& name, hid_t type, const s
     check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), where, "H5Pset_chunk for " + op);
     check(H5Pset_shuffle(dcpl.get()), where, "H5Pset_shuffle for " + op);
     check(H5Pset_deflate(dcpl.get(), kDeflateLevel), where, "H5Pset_deflate for " + op);
+    check(H5Pset_fletcher32(dcpl.get()), where, "H5Pset_fletcher32 for " + op);
   }
   if (fill != nullptr) check(H5Pset_fill_value(dcpl.get(), fill_type, fill), where, "H5Pset_fill_value for " + op);
   return H5Handle(check_id(H5Dcreate2(file, name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
@@ -118,6 +119,7 @@ std::vector<hsize_t> dataset_shape(hid_t dataset, const std::string& where) {
   H5Handle space(check_id(H5Dget_space(dataset), where, "H5Dget_space"));
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank < 0) throw_hdf5_failure(where, "H5Sget_simple_extent_ndims");
+  if (rank > H5S_MAX_RANK) throw std::runtime_error(where + ": dataspace of rank " + std::to_string(rank));
   std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
   check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), where, "H5Sget_simple_extent_dims");
   return dims;
@@ -143,8 +145,31 @@ void read_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>
   check(H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data), where, "H5Dread");
 }
 
-void read_all(hid_t dataset, hid_t memory_type, void* data, const std::string& where) {
-  check(H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where, "H5Dread");
+void read_all(hid_t dataset, hid_t memory_type, void* data, std::size_t elements, const std::string& where) {
+  // The memory space is the buffer's, never the file's: a file whose shape differs (or changed since
+  // it was measured) is an error, not a write past the buffer.
+  const std::vector<hsize_t> shape = dataset_shape(dataset, where);
+  std::size_t n = 1;
+  for (hsize_t d : shape) n *= static_cast<std::size_t>(d);
+  if (n != elements)
+    throw std::runtime_error(where + ": holds " + std::to_string(n) + " values, expected " + std::to_string(elements));
+  if (elements == 0) return;
+  const hsize_t count = elements;
+  H5Handle memory_space(check_id(H5Screate_simple(1, &count, nullptr), where, "memory dataspace"));
+  check(H5Dread(dataset, memory_type, memory_space.get(), H5S_ALL, H5P_DEFAULT, data), where, "H5Dread");
+}
+
+bool element_type_is(hid_t dataset, Element element, const std::string& where) {
+  H5Handle type(check_id(H5Dget_type(dataset), where, "H5Dget_type"));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  const std::size_t size = H5Tget_size(type.get());
+  switch (element) {
+    case Element::kInt8: return cls == H5T_INTEGER && size == 1 && H5Tget_sign(type.get()) == H5T_SGN_2;
+    case Element::kInt32: return cls == H5T_INTEGER && size == 4 && H5Tget_sign(type.get()) == H5T_SGN_2;
+    case Element::kInt64: return cls == H5T_INTEGER && size == 8 && H5Tget_sign(type.get()) == H5T_SGN_2;
+    case Element::kFloat64: return cls == H5T_FLOAT && size == 8;
+  }
+  return false;
 }
 
 void write_strings(hid_t dataset, const std::vector<std::string>& values, const std::string& where) {
@@ -161,9 +186,13 @@ std::vector<std::string> read_strings(hid_t dataset, const std::string& where) {
   H5Handle file_type(check_id(H5Dget_type(dataset), where, "H5Dget_type"));
   if (H5Tget_class(file_type.get()) != H5T_STRING || H5Tis_variable_str(file_type.get()) <= 0)
     throw std::runtime_error(where + ": expected variable-length strings");
+  if (shape[0] > (hsize_t{1} << 32)) throw std::runtime_error(where + ": implausibly many strings");
   const H5Handle type = utf8_string_type(where);
   std::vector<char*> pointers(shape[0], nullptr);
-  check(H5Dread(dataset, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()), where, "H5Dread(strings)");
+  const hsize_t count = shape[0];
+  if (count == 0) return {};
+  H5Handle memory_space(check_id(H5Screate_simple(1, &count, nullptr), where, "memory dataspace"));
+  check(H5Dread(dataset, type.get(), memory_space.get(), H5S_ALL, H5P_DEFAULT, pointers.data()), where, "H5Dread(strings)");
   std::vector<std::string> values;
   values.reserve(pointers.size());
   for (char* p : pointers) {

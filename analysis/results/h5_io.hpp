@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "analysis/results/h5_handle.hpp"
+#include "analysis/results/schema.hpp"
 
 namespace hmco::results {
 
@@ -53,7 +54,11 @@ std::vector<hsize_t> dataset_shape(hid_t dataset, const std::string& where);
 // Write the block [start, start + count) from a dense row-major buffer of `memory_type`.
 void write_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>& start,
                      const std::vector<hsize_t>& count, const void* data, const std::string& where);
-void read_all(hid_t dataset, hid_t memory_type, void* data, const std::string& where);
+// Reads the whole dataset into `data`, a buffer of `elements` values of `memory_type`; throws if the
+// dataset does not hold exactly that many.
+void read_all(hid_t dataset, hid_t memory_type, void* data, std::size_t elements, const std::string& where);
+// True if the dataset's stored type is the schema element type (class, size and sign).
+bool element_type_is(hid_t dataset, Element element, const std::string& where);
 // Read the block [start, start + count) into a dense row-major buffer of `memory_type`.
 void read_hyperslab(hid_t dataset, hid_t memory_type, const std::vector<hsize_t>& start,
                     const std::vector<hsize_t>& count, void* data, const std::string& where);

@@ -3,7 +3,12 @@
 #include <filesystem>
 #include <sstream>
 
+#include <cmath>
+
+#include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
+#include "analysis/results/record_check.hpp"
+#include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
@@ -12,18 +17,20 @@ namespace {
 class Reader {
  public:
   Reader(const std::string& path, ResultFile& out) : path_(path), out_(out) {}
-  void open();
+  void open(bool verify_checksum);
   void read_attributes();
   void read_dimensions();
   void read_static_variables();
   void read_run_variables(const ReadOptions& options);
+  void check_runs(const ReadOptions& options) const;
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw FormatError(path_ + ": " + what); }
   std::string where(std::string_view object) const { return path_ + ": " + std::string(object); }
   std::string text(const char* name) const { return read_string_attribute(file_.get(), name, path_); }
   std::int64_t length(Dim d) const;
-  H5Handle variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape) const;
+  H5Handle variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape,
+                    const Element* element = nullptr) const;
   template <class T>
   void read_run_variable(RunVar id, std::vector<T>& out);
 
@@ -32,9 +39,14 @@ class Reader {
   H5Handle file_;
 };
 
-void Reader::open() {
+void Reader::open(bool verify_checksum) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path_, error)) fail("no such file");
+  if (!std::filesystem::exists(path_, error)) fail("no such file");
+  if (!std::filesystem::is_regular_file(path_, error)) fail("not a regular file");
+  if (is_journal(path_))
+    fail("the journal of an unfinished `hmco run`, not a result file (`hmco summarize` reads it; finish it with "
+         "`hmco run ... --resume`)");
+  if (verify_checksum) verify_file_checksum(path_);
   const htri_t is_hdf5 = H5Fis_hdf5(path_.c_str());
   if (is_hdf5 <= 0) {
     take_hdf5_error();
@@ -82,6 +94,7 @@ std::int64_t Reader::length(Dim d) const {
   const H5Handle ds = open_dataset(file_.get(), name, path_);
   const std::vector<hsize_t> shape = dataset_shape(ds.get(), where(name));
   if (shape.size() != 1) fail("dimension '" + name + "' is not 1-D");
+  if (shape[0] > (hsize_t{1} << 40)) fail("dimension '" + name + "' has an implausible length");
   return static_cast<std::int64_t>(shape[0]);
 }
 
@@ -92,6 +105,12 @@ void Reader::read_dimensions() {
   out_.cells = length(Dim::kCell);
   out_.agents = length(Dim::kAgent);
   out_.episodes = length(Dim::kEpisode);
+  if (out_.replicates < 1) fail("root attribute 'replicates' = " + std::to_string(out_.replicates) + ", must be >= 1");
+  if (out_.cells < 1 || out_.runs != out_.cells * out_.replicates)
+    fail("dimension run = " + std::to_string(out_.runs) + " is not cell (" + std::to_string(out_.cells) +
+         ") x replicates (" + std::to_string(out_.replicates) + ")");
+  if (out_.updates < 1 || out_.params < 1 || out_.agents < 1)
+    fail("dimensions update, param and agent must not be empty");
 }
 
 static std::string shape_text(const std::vector<hsize_t>& shape) {
@@ -102,13 +121,18 @@ static std::string shape_text(const std::vector<hsize_t>& shape) {
   return s.str();
 }
 
-H5Handle Reader::variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape) const {
+H5Handle Reader::variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape,
+                          const Element* element) const {
   const std::string key(h5_name);
   if (!has_link(file_.get(), key, path_)) fail("variable '" + std::string(name) + "' missing");
   H5Handle ds = open_dataset(file_.get(), key, path_);
   const std::vector<hsize_t> actual = dataset_shape(ds.get(), where(name));
   if (actual != shape)
     fail("variable '" + std::string(name) + "' has shape " + shape_text(actual) + ", expected " + shape_text(shape));
+  if (element != nullptr && !element_type_is(ds.get(), *element, where(name)))
+    fail("variable '" + std::string(name) + "' has the wrong element type (the schema says " +
+         (*element == Element::kFloat64 ? "float64" : *element == Element::kInt8 ? "int8"
+          : *element == Element::kInt32 ? "int32" : "int64") + ")");
   return ds;
 }
 
@@ -122,6 +146,7 @@ void Reader::read_static_variables() {
   out_.agent_names = strings(kAgentName, out_.agents);
   std::istringstream names(text(attr::kSweepAxes));
   for (std::string name; names >> name;) {
+    if (is_reserved_name(name)) fail("sweep axis '" + name + "' uses a name the schema reserves");
     const H5Handle ds = variable(name, name, {static_cast<hsize_t>(out_.cells)});
     CellCoordinate axis;
     axis.variable = name;
@@ -130,7 +155,8 @@ void Reader::read_static_variables() {
     axis.numeric = H5Tget_class(type.get()) != H5T_STRING;
     if (axis.numeric) {
       axis.numbers.resize(static_cast<std::size_t>(out_.cells));
-      read_all(ds.get(), H5T_NATIVE_DOUBLE, axis.numbers.data(), where(name));
+      if (!element_type_is(ds.get(), Element::kFloat64, where(name))) fail("sweep axis '" + name + "' is not float64");
+      read_all(ds.get(), H5T_NATIVE_DOUBLE, axis.numbers.data(), axis.numbers.size(), where(name));
     } else {
       axis.labels = read_strings(ds.get(), where(name));
     }
@@ -151,9 +177,9 @@ void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
     shape.push_back(static_cast<hsize_t>(n));
     size *= static_cast<std::size_t>(n);
   }
-  const H5Handle ds = variable(v.h5_name, v.name, shape);
+  const H5Handle ds = variable(v.h5_name, v.name, shape, &v.element);
   out.resize(size);
-  if (size > 0) read_all(ds.get(), native_type<T>(), out.data(), where(v.name));
+  read_all(ds.get(), native_type<T>(), out.data(), size, where(v.name));
 }
 
 void Reader::read_run_variables(const ReadOptions& options) {
@@ -182,6 +208,62 @@ void Reader::read_run_variables(const ReadOptions& options) {
   if (options.episodes && out_.episodes > 0) read_run_variable(RunVar::kEpisodeReturn, out_.episode_return);
 }
 
+// Every finished run must be a record the engine could have produced (record_check.hpp), so that no
+// index, count or trace row read from the file can lead a consumer astray.
+void Reader::check_runs(const ReadOptions& options) const {
+  RecordShape shape;
+  shape.runs = out_.runs;
+  shape.replicates = out_.replicates;
+  shape.updates = out_.updates;
+  shape.params = out_.params;
+  shape.agents = out_.agents;
+  shape.episodes = out_.episodes;
+  const std::size_t U = static_cast<std::size_t>(out_.updates), P = static_cast<std::size_t>(out_.params),
+                    A = static_cast<std::size_t>(out_.agents);
+  for (std::int64_t run = 0; run < out_.runs; ++run) {
+    const std::size_t i = static_cast<std::size_t>(run);
+    if (out_.status[i] == Status::kPending) continue;
+    RunRecord r;
+    r.spec.run = run;
+    r.spec.cell = out_.cell[i];
+    r.spec.replicate = out_.replicate[i];
+    r.status = out_.status[i];
+    r.n_updates = out_.n_updates[i];
+    r.n_episodes = out_.n_episodes[i];
+    r.n_steps = out_.n_steps[i];
+    r.n_skipped = out_.n_skipped_loops[i];
+    r.theta_final.assign(out_.theta_final.begin() + static_cast<std::ptrdiff_t>(i * P),
+                         out_.theta_final.begin() + static_cast<std::ptrdiff_t>((i + 1) * P));
+    if (options.traces) {
+      const auto rows = [&](const auto& all, std::size_t width) {
+        using T = typename std::decay_t<decltype(all)>::value_type;
+        return std::vector<T>(all.begin() + static_cast<std::ptrdiff_t>(i * U * width),
+                              all.begin() + static_cast<std::ptrdiff_t>((i + 1) * U * width));
+      };
+      r.rows = static_cast<int>(U);
+      r.theta = rows(out_.theta, P);
+      r.grad = rows(out_.grad, P);
+      r.return_mean = rows(out_.return_mean, 1);
+      r.loop_episodes = rows(out_.n_loop_episodes, 1);
+      r.sigma = rows(out_.sigma, A);
+      r.zeta = rows(out_.zeta, 1);
+      const std::string problem = record_problem(r, shape);
+      if (!problem.empty()) fail(problem);
+    } else {
+      // Without traces only what was read can be checked.
+      r.rows = 1;
+      r.theta = r.theta_final;
+      if (r.n_updates < 0 || r.n_updates >= out_.updates) {
+        fail("run " + std::to_string(run) + ": n_updates = " + std::to_string(r.n_updates) + " outside [0, " +
+             std::to_string(out_.updates - 1) + "]");
+      }
+      r.n_updates = 0;
+      const std::string problem = record_problem(r, shape);
+      if (!problem.empty()) fail(problem);
+    }
+  }
+}
+
 }  // namespace
 
 ResultFile read_results(const std::string& path, const ReadOptions& options) {
@@ -190,11 +272,12 @@ ResultFile read_results(const std::string& path, const ReadOptions& options) {
   out.path = path;
   Reader reader(path, out);
   try {
-    reader.open();
+    reader.open(options.verify_checksum);
     reader.read_attributes();
     reader.read_dimensions();
     reader.read_static_variables();
     reader.read_run_variables(options);
+    reader.check_runs(options);
   } catch (const FormatError&) {
     throw;
   } catch (const std::runtime_error& e) {

@@ -12,8 +12,9 @@
 
 namespace hmco::results {
 
-// The file is not a readable hmco result file: not HDF5, no `hmco_schema_version`, another schema
-// version, or a variable missing / of the wrong shape. The message names the path and the problem.
+// The file is not a readable hmco result file: damaged (checksum), not HDF5, no
+// `hmco_schema_version`, another schema version, a variable missing or of the wrong shape or type,
+// or a run whose values are impossible (an index out of range, a trace inconsistent with n_updates). The message names the path and the problem.
 class FormatError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -74,6 +75,8 @@ struct ResultFile {
 struct ReadOptions {
   bool traces = true;               // read theta, grad, return_mean, n_loop_episodes, sigma, zeta
   bool episodes = true;             // read episode_return (when present)
+  bool verify_checksum = true;      // check the whole-file checksum first (file_checksum.hpp); off
+                                    // only for tests and fuzzers that probe the structural checks
 };
 
 // Throws FormatError (see above); other I/O failures throw std::runtime_error.

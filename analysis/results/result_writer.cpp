@@ -14,7 +14,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "analysis/results/fault_injection.hpp"
+#include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
+#include "analysis/results/record_check.hpp"
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
@@ -52,32 +55,14 @@ std::string utc_now() {
   throw std::invalid_argument("ResultWriter: run " + std::to_string(run) + ": " + what);
 }
 
-void check_size(std::int64_t run, const char* field, std::size_t size, std::size_t expected, bool may_be_empty) {
-  if (size == expected || (may_be_empty && size == 0)) return;
-  bad_record(run, std::string(field) + " has " + std::to_string(size) + " values, expected " +
-                      std::to_string(expected) + (may_be_empty ? " (or none)" : ""));
-}
-
 // The phases of writing runs: everything but `status` first, then `status` (the done marker).
 enum class Phase { kData, kStatus, kAll };
-
-// HMCO_TEST_FAIL_WRITE_AFTER=N (test only, see the header): −1 when unset.
-std::int64_t injected_failure_limit() {
-  const char* text = std::getenv("HMCO_TEST_FAIL_WRITE_AFTER");
-  if (text == nullptr || *text == '\0') return -1;
-  char* end = nullptr;
-  const long long n = std::strtoll(text, &end, 10);
-  return (end != nullptr && *end == '\0' && n >= 0) ? n : -1;
-}
 
 }  // namespace
 
 struct ResultWriter::Impl {
-  std::string final_path, partial_path;
-  CheckpointPolicy policy;
-  bool deferred = false;                       // checkpoint mode: write only at checkpoints
-  std::chrono::steady_clock::time_point last_checkpoint = std::chrono::steady_clock::now();
-  std::int64_t fail_after = injected_failure_limit();
+  std::string path;
+  RecordShape shape;
   std::string failure;                         // non-empty after a failed write
   std::int64_t runs = 0, replicates = 1, block_runs = 1;
   std::array<hsize_t, kNumDims> lengths{};     // by Dim; episode 0 = no episode dimension
@@ -86,17 +71,17 @@ struct ResultWriter::Impl {
   std::array<H5Handle, kNumRunVariables> vars; // per-run datasets by RunVar
   std::map<std::int64_t, RunRecord> buffer;    // received, not yet written
   std::vector<bool> received;                  // (runs) bit per run: handed to write()
-  std::int64_t received_count = 0, written_count = 0;
+  std::int64_t received_count = 0;
   std::int64_t expected_first = 0, expected_end = 0;  // runs [first, end) make the file complete (shards)
   bool finished = false;
 
   hsize_t length(Dim d) const { return lengths[static_cast<std::size_t>(d)]; }
   bool has_dim(Dim d) const { return length(d) > 0; }
   std::string where(std::string_view object = {}) const {
-    return object.empty() ? partial_path : partial_path + ": " + std::string(object);
+    return object.empty() ? path : path + ": " + std::string(object);
   }
 
-  Impl(const std::string& path, const Study& study, const RunMetadata& meta, const CheckpointPolicy& checkpoints);
+  Impl(const std::string& path, const Study& study, const RunMetadata& meta);
   void validate_study(const Study& study) const;
   void create_file();
   void create_dimensions();
@@ -111,20 +96,18 @@ struct ResultWriter::Impl {
   void accept(RunRecord&& r);
   void write_buffered(std::int64_t lo, std::int64_t hi);
   void write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase);
-  void before_writing(std::int64_t runs_to_write);
-  bool checkpoint_due() const;
   void guard(const std::function<void()>& body);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const RunRecord*>& records, FillRow fill_row);
   void flush_all();
   void close();
+  void close_quietly();  // on error paths: release everything, ignore failures
 };
 
-ResultWriter::Impl::Impl(const std::string& path, const Study& study, const RunMetadata& meta,
-                         const CheckpointPolicy& checkpoints)
-    : final_path(path), partial_path(path + ".partial"), policy(checkpoints),
-      deferred(checkpoints.checkpoint_seconds > 0 || checkpoints.checkpoint_runs > 0) {
+ResultWriter::Impl::Impl(const std::string& file_path, const Study& study, const RunMetadata& meta)
+    : path(file_path) {
   validate_study(study);
+  shape = record_shape(study);
   runs = study.num_runs();
   expected_end = runs;
   replicates = study.replicates;
@@ -141,12 +124,11 @@ ResultWriter::Impl::Impl(const std::string& path, const Study& study, const RunM
   create_static_variables(study);
   create_run_variables();
   write_root_attributes(study, meta);
-  check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
 }
 
 void ResultWriter::Impl::validate_study(const Study& s) const {
   const auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("ResultWriter(" + final_path + "): study '" + s.name + "': " + what);
+    throw std::invalid_argument("ResultWriter(" + path + "): study '" + s.name + "': " + what);
   };
   if (s.cells.empty()) fail("has no cells");
   if (s.replicates < 1) fail("replicates = " + std::to_string(s.replicates) + ", need >= 1");
@@ -180,13 +162,19 @@ void ResultWriter::Impl::create_file() {
         "H5Pset_link_creation_order");
   check(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), where(),
         "H5Pset_attr_creation_order");
+  // The user block holds the whole-file checksum (file_checksum.hpp), stamped after closing.
+  check(H5Pset_userblock(fcpl.get(), kUserBlockBytes), where(), "H5Pset_userblock");
   H5Handle fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), where(), "H5Pcreate(fapl)"));
+  // The 1.8 object-header and B-tree formats checksum HDF5's own metadata (netCDF-4 reads them).
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), where(), "H5Pset_libver_bounds");
   // A few chunks of cache per dataset: writes are chunk-aligned blocks, except flush() with gaps.
   check(H5Pset_cache(fapl.get(), 0, 1031, static_cast<std::size_t>(4 * kChunkBytes), 1.0), where(), "H5Pset_cache");
-  file = H5Handle(H5Fcreate(partial_path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  inject_fault("h5_create");
+  // H5F_ACC_EXCL: never truncate an existing file (and never follow a symlink to one).
+  file = H5Handle(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), fapl.get()));
   if (!file.valid()) {
     const std::string reason = take_hdf5_error();
-    throw std::runtime_error("cannot create result file '" + partial_path + "'" +
+    throw std::runtime_error("cannot create result file '" + path + "'" +
                              (reason.empty() ? "" : ": " + reason));
   }
 }
@@ -229,6 +217,7 @@ void ResultWriter::Impl::attach(hid_t dataset, const std::string& name, int rank
 H5Handle ResultWriter::Impl::create_string_variable(const std::string& name, Dim dim,
                                                     const std::vector<std::string>& values) {
   const H5Handle type = utf8_string_type(where(name));
+  // Variable-length strings cannot take filters (HDF5); the whole-file checksum covers them.
   H5Handle ds = create_dataset(file.get(), name, type.get(), {length(dim)}, {}, nullptr, -1, where(name));
   write_strings(ds.get(), values, where(name));
   attach(ds.get(), name, 1, &dim);
@@ -248,7 +237,8 @@ void ResultWriter::Impl::create_static_variables(const Study& study) {
       std::vector<double> values(cells);
       for (std::size_t c = 0; c < cells; ++c) values[c] = axis.numbers[static_cast<std::size_t>(study.cell_index[c][i])];
       const Dim dim = Dim::kCell;
-      ds = create_dataset(file.get(), name, H5T_IEEE_F64LE, {cells}, {}, nullptr, -1, where(name));
+      ds = create_dataset(file.get(), name, H5T_IEEE_F64LE, {cells}, {std::min<hsize_t>(cells, kScaleWriteBlock)},
+                          nullptr, -1, where(name));
       write_hyperslab(ds.get(), H5T_NATIVE_DOUBLE, {0}, {cells}, values.data(), where(name));
       attach(ds.get(), name, 1, &dim);
     } else {
@@ -338,30 +328,13 @@ void ResultWriter::Impl::write_final_attributes(const RunMetadata& meta) {
 
 void ResultWriter::Impl::validate(const RunRecord& r) const {
   const std::int64_t run = r.spec.run;
-  if (finished) throw std::logic_error("ResultWriter: write() after finish() (" + final_path + ")");
-  if (run < 0 || run >= runs) bad_record(run, "run index outside [0, " + std::to_string(runs) + ")");
-  if (r.spec.cell != run / replicates || r.spec.replicate != run % replicates)
-    bad_record(run, "cell/replicate (" + std::to_string(r.spec.cell) + ", " + std::to_string(r.spec.replicate) +
-                        ") do not match the run index");
+  if (finished) throw std::logic_error("ResultWriter: write() after finish() (" + path + ")");
+  const std::string problem = record_problem(r, shape);
+  if (!problem.empty()) throw std::invalid_argument("ResultWriter: " + problem);
   if (run < expected_first || run >= expected_end)
     bad_record(run, "outside the runs [" + std::to_string(expected_first) + ", " + std::to_string(expected_end) +
                         ") this file holds");
   if (received[static_cast<std::size_t>(run)]) bad_record(run, "written twice");
-  if (r.status == Status::kPending) bad_record(run, "status is pending (the run did not finish)");
-  const std::size_t rows = static_cast<std::size_t>(r.rows);
-  if (r.rows < 0 || rows > length(Dim::kUpdate))
-    bad_record(run, "rows = " + std::to_string(r.rows) + " outside [0, " + std::to_string(length(Dim::kUpdate)) + "]");
-  const std::size_t p = length(Dim::kParam), a = length(Dim::kAgent);
-  check_size(run, "theta", r.theta.size(), rows * p, false);
-  check_size(run, "grad", r.grad.size(), rows * p, true);
-  check_size(run, "return_mean", r.return_mean.size(), rows, true);
-  check_size(run, "loop_episodes", r.loop_episodes.size(), rows, true);
-  check_size(run, "sigma", r.sigma.size(), rows * a, true);
-  check_size(run, "zeta", r.zeta.size(), rows, true);
-  check_size(run, "theta_final", r.theta_final.size(), p, true);
-  if (r.episode_returns.size() > length(Dim::kEpisode))
-    bad_record(run, std::to_string(r.episode_returns.size()) + " episode returns, the file holds at most " +
-                        std::to_string(length(Dim::kEpisode)) + " (record.episodes is off in every cell?)");
 }
 
 void ResultWriter::Impl::accept(RunRecord&& r) {
@@ -370,12 +343,8 @@ void ResultWriter::Impl::accept(RunRecord&& r) {
   received[static_cast<std::size_t>(run)] = true;
   ++received_count;
   buffer.emplace(run, std::move(r));
-  if (deferred) {
-    if (checkpoint_due()) flush_all();
-    return;
-  }
   const std::int64_t lo = run / block_runs * block_runs, hi = std::min(runs, lo + block_runs);
-  for (std::int64_t i = lo; i < hi; ++i)
+  for (std::int64_t i = std::max(lo, expected_first); i < std::min(hi, expected_end); ++i)
     if (!received[static_cast<std::size_t>(i)]) return;
   write_buffered(lo, hi);
 }
@@ -388,9 +357,7 @@ void ResultWriter::Impl::write_buffered(std::int64_t lo, std::int64_t hi) {
     std::vector<const RunRecord*> stretch;
     std::int64_t next = it->first;
     for (; it != buffer.end() && it->first == next && next < hi; ++it, ++next) stretch.push_back(&it->second);
-    before_writing(static_cast<std::int64_t>(stretch.size()));
     write_range(begin->first, stretch, Phase::kAll);
-    written_count += static_cast<std::int64_t>(stretch.size());
     it = buffer.erase(begin, it);
   }
 }
@@ -406,11 +373,12 @@ void ResultWriter::Impl::write_rows(RunVar id, std::int64_t first, const std::ve
   for (std::size_t d = 1; d < count.size(); ++d) row *= count[d] = length(v.dims[d]);
   std::vector<T> block(records.size() * row, fill_value<T>());
   for (std::size_t i = 0; i < records.size(); ++i) fill_row(*records[i], block.data() + i * row);
+  inject_fault("h5_write");
   write_hyperslab(vars[static_cast<std::size_t>(id)].get(), native_type<T>(), start, count, block.data(),
                   where(v.name));
 }
 
-// `status` is written last (Phase::kStatus, or at the end of Phase::kAll): it marks the run done.
+// `status` is written last: in a file that is read back it marks which runs are present.
 void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase) {
   if (phase == Phase::kStatus) {
     write_rows<std::int8_t>(RunVar::kStatus, first, records,
@@ -437,16 +405,18 @@ void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const
   write_rows<double>(RunVar::kZeta, first, records, [&](const RunRecord& r, double* row) { copy(r.zeta, row); });
   if (has_dim(Dim::kEpisode)) {
     // Episodes: only the recorded prefix of each run is written; the rest stays at the NaN fill.
-  const hid_t ds = vars[static_cast<std::size_t>(RunVar::kEpisodeReturn)].get();
+    const hid_t ds = vars[static_cast<std::size_t>(RunVar::kEpisodeReturn)].get();
     for (const RunRecord* r : records)
-      if (!r->episode_returns.empty())
+      if (!r->episode_returns.empty()) {
+        inject_fault("h5_write");
         write_hyperslab(ds, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(r->spec.run), 0}, {1, r->episode_returns.size()},
                         r->episode_returns.data(), where("episode_return"));
+      }
   }
   if (phase == Phase::kAll) write_range(first, records, Phase::kStatus);
 }
 
-// A checkpoint: every buffered run's data, H5Fflush, their status, H5Fflush (see the header).
+// Writes every buffered run (gaps allowed: they stay at the fill values).
 void ResultWriter::Impl::flush_all() {
   std::vector<std::pair<std::int64_t, std::vector<const RunRecord*>>> stretches;
   for (const auto& [run, record] : buffer) {
@@ -454,32 +424,12 @@ void ResultWriter::Impl::flush_all() {
       stretches.emplace_back(run, std::vector<const RunRecord*>{});
     stretches.back().second.push_back(&record);
   }
-  before_writing(static_cast<std::int64_t>(buffer.size()));
-  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kData);
-  if (!stretches.empty()) check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
-  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kStatus);
-  written_count += static_cast<std::int64_t>(buffer.size());
+  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kAll);
   buffer.clear();
-  check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
-  last_checkpoint = std::chrono::steady_clock::now();
-}
-
-void ResultWriter::Impl::before_writing(std::int64_t runs_to_write) {
-  if (fail_after >= 0 && runs_to_write > 0 && written_count + runs_to_write > fail_after)
-    throw std::runtime_error(where() + ": H5Dwrite failed: No space left on device (injected by HMCO_TEST_FAIL_WRITE_AFTER=" +
-                             std::to_string(fail_after) + ", a test-only setting)");
-}
-
-bool ResultWriter::Impl::checkpoint_due() const {
-  if (!deferred || buffer.empty()) return false;
-  if (policy.checkpoint_runs > 0 && static_cast<std::int64_t>(buffer.size()) >= policy.checkpoint_runs) return true;
-  return policy.checkpoint_seconds > 0 &&
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
-             policy.checkpoint_seconds;
 }
 
 // Runs a writing operation; a failure (disk full, I/O error) poisons the writer: nothing more is
-// written, so a half-written file is not made worse (--resume recomputes whatever is unreadable).
+// written, and the unfinished file is deleted when the writer goes.
 void ResultWriter::Impl::guard(const std::function<void()>& body) {
   if (!failure.empty()) throw std::runtime_error(where() + ": not written, an earlier write failed: " + failure);
   try {
@@ -498,31 +448,42 @@ void ResultWriter::Impl::close() {
   for (H5Handle& v : vars) v.reset();
   for (H5Handle& s : scales) s.reset();
   if (file.valid()) {
+    inject_fault("h5_flush");
+    check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
+    inject_fault("h5_close");
+    // H5Fclose can fail (a full disk) and leave the file open inside HDF5; the identifier is
+    // released either way so nothing is closed twice (main() disables HDF5's atexit cleanup).
     const herr_t status = H5Fclose(file.release());
     check(status, where(), "H5Fclose");
   }
 }
 
-ResultWriter::ResultWriter(const std::string& final_path, const Study& study, const RunMetadata& meta)
-    : ResultWriter(final_path, study, meta, CheckpointPolicy{}) {}
+void ResultWriter::Impl::close_quietly() {
+  for (H5Handle& v : vars) v.reset();
+  for (H5Handle& s : scales) s.reset();
+  file.reset();
+  take_hdf5_error();
+}
 
-ResultWriter::ResultWriter(const std::string& final_path, const Study& study, const RunMetadata& meta,
-                           const CheckpointPolicy& checkpoints) {
+ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta) {
   const QuietHdf5Errors quiet;
-  impl_ = std::make_unique<Impl>(final_path, study, meta, checkpoints);
+  try {
+    impl_ = std::make_unique<Impl>(path, study, meta);
+  } catch (const std::invalid_argument&) {
+    throw;  // a bad study: nothing was created
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);  // created by us (H5F_ACC_EXCL), never a user's file
+    throw;
+  }
 }
 
 ResultWriter::~ResultWriter() {
   if (!impl_ || impl_->finished) return;
   const QuietHdf5Errors quiet;
-  try {
-    if (impl_->failure.empty()) impl_->flush_all();  // keep every received run in the .partial file
-  } catch (...) {
-  }
-  try {
-    impl_->close();
-  } catch (...) {
-  }
+  impl_->close_quietly();
+  std::error_code ignored;
+  std::filesystem::remove(impl_->path, ignored);
 }
 
 void ResultWriter::write(const RunRecord& record) { write(RunRecord(record)); }
@@ -532,51 +493,30 @@ void ResultWriter::write(RunRecord&& record) {
   impl_->guard([&] { impl_->accept(std::move(record)); });
 }
 
-void ResultWriter::flush() {
-  const QuietHdf5Errors quiet;
-  if (impl_->finished) throw std::logic_error("ResultWriter: flush() after finish() (" + impl_->final_path + ")");
-  impl_->guard([&] { impl_->flush_all(); });
-}
-
-bool ResultWriter::checkpoint_if_due() {
-  if (impl_->finished || !impl_->checkpoint_due()) return false;
-  flush();
-  return true;
-}
-
-void ResultWriter::write_progress(const RunMetadata& meta) {
-  const QuietHdf5Errors quiet;
-  if (impl_->finished) throw std::logic_error("ResultWriter: write_progress() after finish() (" + impl_->final_path + ")");
-  impl_->guard([&] { impl_->write_final_attributes(meta); });
-}
-
-bool ResultWriter::failed() const { return !impl_->failure.empty(); }
 bool ResultWriter::received(std::int64_t run) const {
   return run >= 0 && run < impl_->runs && impl_->received[static_cast<std::size_t>(run)];
 }
 
-void ResultWriter::finish(const RunMetadata& final_meta) {
+void ResultWriter::finish(const RunMetadata& final_meta, bool allow_missing) {
   const QuietHdf5Errors quiet;
   Impl& w = *impl_;
-  if (w.finished) throw std::logic_error("ResultWriter: finish() called twice (" + w.final_path + ")");
-  w.guard([&] { w.flush_all(); });
+  if (w.finished) throw std::logic_error("ResultWriter: finish() called twice (" + w.path + ")");
   const std::int64_t expected = w.expected_end - w.expected_first;
-  if (w.received_count != expected) {
+  if (w.received_count != expected && !allow_missing) {
     std::int64_t first_missing = w.expected_first;
     while (w.received[static_cast<std::size_t>(first_missing)]) ++first_missing;
-    throw std::runtime_error(w.partial_path + ": " + std::to_string(expected - w.received_count) + " of " +
+    throw std::runtime_error(w.path + ": " + std::to_string(expected - w.received_count) + " of " +
                              std::to_string(expected) + " runs missing (first missing: run " +
-                             std::to_string(first_missing) + "); the file stays '" + w.partial_path + "'");
+                             std::to_string(first_missing) + ")");
   }
   w.guard([&] {
+    w.flush_all();
     w.write_final_attributes(final_meta);
     w.close();
+    inject_fault("stamp");
+    stamp_file_checksum(w.path);
   });
   w.finished = true;
-  std::error_code error;
-  std::filesystem::rename(w.partial_path, w.final_path, error);
-  if (error)
-    throw std::runtime_error("cannot rename '" + w.partial_path + "' to '" + w.final_path + "': " + error.message());
 }
 
 void ResultWriter::expect_runs(std::int64_t first, std::int64_t end) {
@@ -589,7 +529,6 @@ void ResultWriter::expect_runs(std::int64_t first, std::int64_t end) {
 }
 
 std::int64_t ResultWriter::runs_received() const { return impl_->received_count; }
-std::int64_t ResultWriter::runs_written() const { return impl_->written_count; }
-const std::string& ResultWriter::partial_path() const { return impl_->partial_path; }
+const std::string& ResultWriter::path() const { return impl_->path; }
 
 }  // namespace hmco::results

@@ -19,7 +19,7 @@
 
 namespace hmco::results {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;  // 2: user-block checksum, Fletcher-32, v1.8 metadata
 
 enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
 inline constexpr int kNumDims = 6;
@@ -61,7 +61,7 @@ inline constexpr std::array<RunVariable, 15> kRunVariables{{
     {RunVar::kReplicate, "replicate", "replicate", 1, {Dim::kRun}, Element::kInt32, false,
      "replicate index of the run within its cell", ""},
     {RunVar::kStatus, "status", "status", 1, {Dim::kRun}, Element::kInt8, false,
-     "how the run ended (SPEC 5)", ""},
+     "how the run ended (codes and names in flag_values, flag_meanings)", ""},
     {RunVar::kNUpdates, "n_updates", "n_updates", 1, {Dim::kRun}, Element::kInt32, false,
      "policy updates applied", ""},
     {RunVar::kNEpisodes, "n_episodes", "n_episodes", 1, {Dim::kRun}, Element::kInt64, false,

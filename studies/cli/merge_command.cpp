@@ -1,11 +1,18 @@
 // `hmco merge`: the shard files of one study (`hmco run --shard I/N`) joined into one result file.
 // Runs are copied, not recomputed; a run's data depend only on (config, seed, run index), so the
 // merged file equals an unsharded run of the study, dataset for dataset.
+//
+// Data safety: the output is locked and checked before anything is read (it may not be one of the
+// inputs, nor exist without --overwrite); every input is verified (checksum, schema, every run's
+// values) as it is copied; the merged file is built as OUT.h5.building and renamed into place only
+// when complete, and deleted on any failure, so a failed merge leaves nothing behind.
+#include <algorithm>
 #include <cstdio>
-#include <filesystem>
+#include <memory>
 
+#include "analysis/results/output_files.hpp"
 #include "analysis/results/result_reader.hpp"
-#include "analysis/results/result_salvage.hpp"
+#include "analysis/results/result_records.hpp"
 #include "analysis/results/result_writer.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/study_loader.hpp"
@@ -13,13 +20,20 @@
 namespace hmco::cli {
 
 int merge_command(const MergeArgs& args) {
-  if (std::filesystem::exists(args.output) && !args.overwrite) {
-    std::fprintf(stderr, "hmco merge: %s exists; pass --overwrite to replace it\n", args.output.c_str());
+  results::OutputFiles files;
+  std::unique_ptr<results::OutputLock> lock;
+  try {
+    files = results::output_files(args.output);
+    results::check_not_an_input(args.output, args.inputs);
+    lock = std::make_unique<results::OutputLock>(files.lock, args.command_line);
+    results::check_output_path(args.output, args.overwrite);
+  } catch (const results::UsageError& e) {
+    std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   }
-  std::vector<results::PartialInfo> infos;
+  std::vector<results::ResultInfo> infos;
   try {
-    for (const std::string& path : args.inputs) infos.push_back(results::inspect_partial(path));
+    for (const std::string& path : args.inputs) infos.push_back(results::inspect_result(path));
   } catch (const results::FormatError& e) {
     std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
@@ -43,26 +57,33 @@ int merge_command(const MergeArgs& args) {
   meta.git_commit = HMCO_GIT_COMMIT;
   meta.command_line = args.command_line;
   try {
-    results::ResultWriter writer(args.output, study, meta);
+    results::remove_file(files.building);
+    results::ResultWriter writer(files.building, study, meta);
     for (std::size_t i = 0; i < args.inputs.size(); ++i) {
       const std::string& path = args.inputs[i];
-      const results::SalvageReport report = results::salvage_runs(path, study, [&](RunRecord&& rec) {
+      const results::RecordsReport report = results::for_each_record(path, study, [&](RunRecord&& rec) {
         if (writer.received(rec.spec.run))
-          throw std::runtime_error("run " + std::to_string(rec.spec.run) + " is in two shards (again in " + path + ")");
+          throw results::FormatError("run " + std::to_string(rec.spec.run) + " is in two shards (again in " + path + ")");
         writer.write(std::move(rec));
       });
-      for (const std::string& p : report.problems) std::fprintf(stderr, "hmco merge: %s: unreadable: %s\n", path.c_str(), p.c_str());
       meta.env_steps += report.env_steps;
       meta.wall_seconds += infos[i].wall_seconds;
     }
     writer.finish(meta);
+    results::publish(files.building, files.final_path, args.overwrite);
     std::fprintf(stderr, "hmco merge: wrote %s (%lld runs from %zu files)\n", args.output.c_str(),
                  static_cast<long long>(writer.runs_received()), args.inputs.size());
   } catch (const results::FormatError& e) {
+    results::remove_file_quietly(files.building);
+    std::fprintf(stderr, "hmco merge: %s\n", e.what());
+    return kExitUsage;
+  } catch (const results::UsageError& e) {
+    results::remove_file_quietly(files.building);
     std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hmco merge: %s\n", e.what());
+    results::remove_file_quietly(files.building);
+    std::fprintf(stderr, "hmco merge: %s (nothing was written; the inputs are unchanged)\n", e.what());
     return kExitFailure;
   }
   return kExitOk;

@@ -1,26 +1,35 @@
 // `hmco run`: validate the study, run it on the engine's worker threads, and stream every finished
-// run to the one writer thread (this thread) that owns the HDF5 file.
+// run to the one writer thread (this thread).
 //
-// Reliability (issue 6):
-// - The writer checkpoints (ResultWriter CheckpointPolicy): finished runs reach OUT.h5.partial at
-//   least every --checkpoint-seconds and every --checkpoint-runs runs, data before the status that
-//   marks them done; a crash loses at most the runs since the last checkpoint.
-// - SIGINT/SIGTERM: no new run starts, runs in flight are dropped, the finished ones are flushed,
-//   the exact resume command is printed, exit 130. A second signal exits at once (_Exit(130)),
-//   leaving the .partial file of the last checkpoint.
-// - --resume: the old .partial file is moved aside to OUT.h5.partial.prev, its readable finished runs
-//   are copied into a fresh .partial (result_salvage.hpp), only the remaining runs are computed.
-//   The .prev file is deleted once the copy is flushed; if it is still there, the previous resume
-//   died while copying and .prev (not the half-built .partial) is the file to resume from.
+// Data safety (analysis/results/output_files.hpp, run_journal.hpp):
+// - The output is owned: the lock OUT.h5.lock is taken before any file is looked at or touched, so
+//   a second `hmco run` (or `--overwrite`) on the same output is refused, naming the first.
+// - Every finished run is appended at once to the journal OUT.h5.partial (append-only, one CRC'd
+//   record per run) and made durable (fdatasync) at least every --checkpoint-seconds and every
+//   --checkpoint-runs runs; a crash or a full disk can lose only the runs not yet appended.
+// - When every run is in the journal, the result file is written once from it as OUT.h5.building,
+//   checksummed, and renamed to OUT.h5; only then is the journal deleted.
+// - SIGINT/SIGTERM: no new run starts, runs in flight are dropped, the journal is synced, the exact
+//   resume command is printed, exit 130. A second signal exits at once (_Exit(130)): the journal
+//   is valid up to its last whole record either way.
+// - --resume: the journal is read back (its damaged tail, if any, cut off) and appended to; only the
+//   runs not in it are computed. A run depends only on (config, seed, run index), so the resumed
+//   file equals an uninterrupted run.
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <thread>
 
+#include <sys/stat.h>
+
+#include <optional>
+
+#include "analysis/results/fault_injection.hpp"
+#include "analysis/results/output_files.hpp"
+#include "analysis/results/result_from_journal.hpp"
 #include "analysis/results/result_reader.hpp"
-#include "analysis/results/result_salvage.hpp"
-#include "analysis/results/result_writer.hpp"
+#include "analysis/results/run_journal.hpp"
 #include "engine/runner.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/progress.hpp"
@@ -84,11 +93,28 @@ std::string first_difference(const std::string& stored, const std::string& now) 
   }
 }
 
-// Where a resumed study's old finished runs are read from (see the file comment); empty = none.
-std::string resume_source(const std::string& partial, const std::string& previous) {
-  if (std::filesystem::exists(previous)) return previous;
-  if (std::filesystem::exists(partial)) return partial;
-  return {};
+void inject_journal_remove_fault() { results::inject_fault("journal_remove"); }
+
+}  // namespace
+
+namespace {
+
+// Everything that ends the writer loop early, with what to tell the user.
+struct Stop {
+  std::string failure;                // the journal could not be written
+  std::exception_ptr engine_error;    // the engine threw (e.g. out of memory)
+};
+
+std::string what_of(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::bad_alloc&) {
+    return "out of memory (std::bad_alloc) in the engine; reduce --lanes or the study's size";
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
 }
 
 }  // namespace
@@ -119,12 +145,6 @@ int run_command(const RunArgs& args) {
     shard_end = study.num_runs() * (index + 1) / count;
   }
   const std::int64_t shard_runs = shard_end - shard_first;
-  const std::string output = args.output.empty() ? study.name + ".h5" : args.output;
-  const std::string partial = output + ".partial", previous = partial + ".prev";
-  if (std::filesystem::exists(output) && !args.overwrite) {
-    std::fprintf(stderr, "hmco run: %s exists; pass --overwrite to replace it\n", output.c_str());
-    return kExitUsage;
-  }
   if (args.threads < 0 || args.lanes < 0) {
     std::fprintf(stderr, "hmco run: --threads and --lanes must be ≥ 0 (0 = automatic)\n");
     return kExitUsage;
@@ -133,181 +153,215 @@ int run_command(const RunArgs& args) {
     std::fprintf(stderr, "hmco run: --checkpoint-seconds must be > 0 and --checkpoint-runs ≥ 1\n");
     return kExitUsage;
   }
-  if (!args.resume && !args.overwrite && (std::filesystem::exists(partial) || std::filesystem::exists(previous))) {
-    std::fprintf(stderr,
-                 "hmco run: %s exists (an interrupted run of this output); pass --resume to continue it or "
-                 "--overwrite to start over\n",
-                 partial.c_str());
+  const std::string output = args.output.empty() ? study.name + ".h5" : args.output;
+  results::OutputFiles files;
+  std::unique_ptr<results::OutputLock> lock;
+  try {
+    files = results::output_files(output);
+    lock = std::make_unique<results::OutputLock>(files.lock, args.command_line);
+  } catch (const results::UsageError& e) {
+    std::fprintf(stderr, "hmco run: %s\n", e.what());
     return kExitUsage;
   }
-
-  if (!args.resume) {
-    // --overwrite starts over: a stale .prev must not be taken for this run's by a later --resume.
-    std::error_code ignored;
-    std::filesystem::remove(previous, ignored);
+  // From here on this process owns every file of the output.
+  const auto exists = [](const std::string& p) {
+    struct stat st {};
+    return ::lstat(p.c_str(), &st) == 0;
+  };
+  if (exists(files.final_path) && !args.overwrite) {
+    std::fprintf(stderr, "hmco run: %s exists; pass --overwrite to replace it\n", files.final_path.c_str());
+    return kExitUsage;
   }
+  if (!args.resume && !args.overwrite && exists(files.journal)) {
+    std::fprintf(stderr,
+                 "hmco run: %s exists (the journal of an interrupted run of this output); pass --resume to "
+                 "continue it, or --overwrite to discard it and start over\n",
+                 files.journal.c_str());
+    return kExitUsage;
+  }
+  if (args.resume && !exists(files.journal)) {
+    std::fprintf(stderr, "hmco run: --resume: no journal %s to resume; run without --resume to start\n",
+                 files.journal.c_str());
+    return kExitUsage;
+  }
+  const std::string how_to_resume = resume_command(args, output);
 
-  // --resume: check the old file before touching anything.
-  std::string source;
-  results::PartialInfo old;
-  if (args.resume) {
-    source = resume_source(partial, previous);
-    if (source.empty()) {
-      std::fprintf(stderr, "hmco run: --resume: no partial result file %s to resume; run without --resume to start\n",
-                   partial.c_str());
-      return kExitUsage;
-    }
-    try {
-      old = results::inspect_partial(source);
-    } catch (const results::FormatError& e) {
-      std::fprintf(stderr, "hmco run: --resume: cannot resume from %s: %s\nhmco run: start over with --overwrite (without --resume)\n",
-                   source.c_str(), e.what());
-      return kExitUsage;
-    }
-    if (old.version != HMCO_VERSION) {
-      std::fprintf(stderr, "hmco run: --resume: %s was written by hmco %s, this is hmco %s; results could differ, "
-                   "so it cannot be resumed (start over with --overwrite)\n",
-                   source.c_str(), old.version.c_str(), HMCO_VERSION);
-      return kExitUsage;
-    }
-    if (old.config_toml != study.resolved_toml) {
-      std::fprintf(stderr, "hmco run: --resume: %s was started with another study config (same study file, --set "
-                   "and --seed are needed): %s\n",
-                   source.c_str(), first_difference(old.config_toml, study.resolved_toml).c_str());
-      return kExitUsage;
-    }
-    if (source == partial) {
-      std::error_code error;
-      std::filesystem::rename(partial, previous, error);
-      if (error) {
-        std::fprintf(stderr, "hmco run: --resume: cannot move %s aside: %s\n", partial.c_str(), error.message().c_str());
-        return kExitFailure;
+  const results::RecordShape shape = results::record_shape(study);
+  results::JournalScan scan;
+  std::optional<results::JournalWriter> journal;
+  try {
+    results::remove_file(files.building);  // a result file left half-written by a killed run
+    if (args.resume) {
+      try {
+        scan = results::scan_journal(files.journal);
+      } catch (const results::FormatError& e) {
+        std::fprintf(stderr, "hmco run: --resume: cannot resume from %s: %s\nhmco run: to discard it and start "
+                     "over, run without --resume and with --overwrite\n", files.journal.c_str(), e.what());
+        return kExitUsage;
       }
-      source = previous;
+      const results::JournalHeader& h = scan.header;
+      std::string mismatch;
+      if (h.hmco_version != HMCO_VERSION)
+        mismatch = "it was written by hmco " + h.hmco_version + ", this is hmco " HMCO_VERSION " (results could differ)";
+      else if (h.config_toml != study.resolved_toml)
+        mismatch = "it was started with another study config (the same study file, --set and --seed are needed): " +
+                   first_difference(h.config_toml, study.resolved_toml);
+      else if (h.shape.runs != shape.runs || h.shape.updates != shape.updates || h.shape.params != shape.params ||
+               h.shape.agents != shape.agents || h.shape.episodes != shape.episodes)
+        mismatch = "its study shape differs from this study's";
+      else if (h.first_run != shard_first || h.end_run != shard_end)
+        mismatch = (h.shard.empty() ? std::string("it holds the whole study, not a shard; resume it without --shard")
+                                    : "it is shard " + h.shard + "; resume it with --shard " + h.shard) +
+                   (args.shard.empty() ? "" : " instead of --shard " + args.shard);
+      if (!mismatch.empty()) {
+        std::fprintf(stderr, "hmco run: --resume: cannot resume %s: %s\n", files.journal.c_str(), mismatch.c_str());
+        return kExitUsage;
+      }
+      if (!scan.tail_problem.empty())
+        std::fprintf(stderr, "hmco run: --resume: %s: the journal's last record is incomplete (%s); it is cut off "
+                     "and its run computed again\n", files.journal.c_str(), scan.tail_problem.c_str());
+      journal.emplace(results::JournalWriter::reopen(files.journal, scan));
+      std::fprintf(stderr, "hmco run: resuming %s: %lld of %lld runs already done, computing the other %lld\n",
+                   files.journal.c_str(), static_cast<long long>(scan.runs_done), static_cast<long long>(shard_runs),
+                   static_cast<long long>(shard_runs - scan.runs_done));  // even with --quiet: say what resumed
+    } else {
+      results::remove_file(files.journal);  // --overwrite: a symlink is removed, never followed
+      results::JournalHeader header;
+      header.hmco_version = HMCO_VERSION;
+      header.git_commit = HMCO_GIT_COMMIT;
+      header.command_line = args.command_line;
+      header.shard = args.shard;
+      header.config_toml = study.resolved_toml;
+      header.shape = shape;
+      header.first_run = shard_first;
+      header.end_run = shard_end;
+      journal.emplace(results::JournalWriter::create(files.journal, header));
+      scan.header = header;
+      scan.offsets.assign(static_cast<std::size_t>(shape.runs), -1);
     }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hmco run: %s\n", e.what());
+    return kExitFailure;
   }
 
+  std::vector<std::int64_t> runs;
+  for (std::int64_t r = shard_first; r < shard_end; ++r)
+    if (scan.offsets[static_cast<std::size_t>(r)] < 0) runs.push_back(r);
+  const std::int64_t already = shard_runs - static_cast<std::int64_t>(runs.size());
+  RecordQueue queue(4096);
+  EngineSummary summary;
+  Stop stop;
+  const EngineOptions options{args.threads, args.lanes};
+  std::thread compute([&] {
+    try {
+      run_study(study, runs, options, [&](RunRecord&& rec) { queue.push(std::move(rec)); }, &g_stop, &summary);
+    } catch (...) {
+      stop.engine_error = std::current_exception();
+      g_stop.store(true);
+    }
+    queue.producers_done();
+  });
+
+  Progress progress(shard_runs, args.quiet);
+  std::int64_t done = already, steps = 0, unsynced = 0;
+  auto last_sync = std::chrono::steady_clock::now();
+  const auto sync_if_due = [&] {
+    if (unsynced == 0) return;
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sync).count();
+    if (unsynced < args.checkpoint_runs && since < args.checkpoint_seconds) return;
+    journal->sync();
+    unsynced = 0;
+    last_sync = std::chrono::steady_clock::now();
+  };
+  RunRecord rec;
+  while (!queue.drained()) {
+    try {
+      if (!queue.pop_for(&rec, std::chrono::milliseconds(200))) {
+        sync_if_due();
+        progress.update(done, steps);
+        continue;
+      }
+      const std::int64_t run_steps = rec.n_steps;
+      journal->append(rec);
+      ++done;
+      ++unsynced;
+      steps += run_steps;
+      sync_if_due();
+    } catch (const std::exception& e) {
+      stop.failure = e.what();
+      g_stop.store(true);
+      queue.close();
+      break;
+    }
+    progress.update(done, steps);
+  }
+  compute.join();
+  progress.finish(done, steps);
   results::RunMetadata meta;
   meta.version = HMCO_VERSION;
   meta.git_commit = HMCO_GIT_COMMIT;
   meta.command_line = args.command_line;
   meta.shard = args.shard;
-  std::unique_ptr<results::ResultWriter> writer;
-  try {
-    writer = std::make_unique<results::ResultWriter>(
-        output, study, meta, results::CheckpointPolicy{args.checkpoint_seconds, args.checkpoint_runs});
-    writer->expect_runs(shard_first, shard_end);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hmco run: cannot create the result file: %s\n", e.what());
-    return kExitFailure;
-  }
-  const std::string how_to_resume = resume_command(args, output);
-
-  // Copy the finished runs of the old file, then drop it.
-  std::int64_t old_steps = 0;
-  if (args.resume) {
-    results::SalvageReport report;
-    try {
-      report = results::salvage_runs(source, study, [&](RunRecord&& rec) {
-        writer->write(std::move(rec));
-        writer->checkpoint_if_due();
-      });
-      writer->flush();
-    } catch (const results::FormatError& e) {
-      std::fprintf(stderr, "hmco run: --resume: cannot resume from %s: %s\n", source.c_str(), e.what());
-      return kExitUsage;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "hmco run: --resume: copying the finished runs of %s failed: %s\nhmco run: %s is kept; "
-                   "fix the problem and resume with:\n  %s\n",
-                   source.c_str(), e.what(), source.c_str(), how_to_resume.c_str());
-      return kExitFailure;
-    }
-    std::error_code error;
-    std::filesystem::remove(previous, error);
-    old_steps = report.env_steps;
-    for (const std::string& p : report.problems) std::fprintf(stderr, "hmco run: --resume: unreadable, recomputed: %s\n", p.c_str());
-    std::fprintf(stderr, "hmco run: resuming %s: %lld of %lld runs already done%s, computing the other %lld\n",
-                   partial.c_str(), static_cast<long long>(report.runs_done), static_cast<long long>(shard_runs),
-                   report.runs_unreadable > 0 ? (" (" + std::to_string(report.runs_unreadable) + " unreadable)").c_str() : "",
-                   static_cast<long long>(shard_runs - report.runs_done));  // even with --quiet: say what resumed
-  }
-
-  std::vector<std::int64_t> runs;
-  for (std::int64_t r = shard_first; r < shard_end; ++r)
-    if (!writer->received(r)) runs.push_back(r);
-  const std::int64_t already = shard_runs - static_cast<std::int64_t>(runs.size());
-  RecordQueue queue(4096);
-  EngineSummary summary;
-  const EngineOptions options{args.threads, args.lanes};
-  std::thread compute([&] {
-    run_study(study, runs, options, [&](RunRecord&& rec) { queue.push(std::move(rec)); }, &g_stop, &summary);
-    queue.producers_done();
-  });
-
-  Progress progress(shard_runs, args.quiet);
-  std::int64_t done = already, steps = 0;
-  std::string failure;
-  RunRecord rec;
-  const auto fail_writing = [&](const std::exception& e) {
-    failure = e.what();
-    g_stop.store(true);
-    queue.close();
-  };
-  while (!queue.drained()) {
-    if (!queue.pop_for(&rec, std::chrono::milliseconds(200))) {
-      try {
-        writer->checkpoint_if_due();
-      } catch (const std::exception& e) {
-        fail_writing(e);
-        break;
-      }
-      progress.update(done, steps);
-      continue;
-    }
-    const std::int64_t run_steps = rec.n_steps;
-    try {
-      writer->write(std::move(rec));
-    } catch (const std::exception& e) {
-      fail_writing(e);
-      break;
-    }
-    ++done;
-    steps += run_steps;
-    progress.update(done, steps);
-  }
-  compute.join();
-  progress.finish(done, steps);
   meta.threads = summary.threads_used;
   meta.lanes = summary.lanes_used;
-  meta.wall_seconds = old.wall_seconds + summary.wall_seconds;
-  meta.env_steps = old_steps + summary.env_steps;
-  if (!failure.empty()) {
-    std::fprintf(stderr,
-                 "hmco run: writing %s failed: %s\nhmco run: the runs of the last checkpoint are kept in %s; "
-                 "once the problem is fixed (e.g. disk space freed), resume with:\n  %s\n",
-                 partial.c_str(), failure.c_str(), partial.c_str(), how_to_resume.c_str());
-    return kExitFailure;
-  }
-  if (g_stop.load()) {
+  meta.wall_seconds = scan.progress.wall_seconds + summary.wall_seconds;
+  meta.env_steps = scan.progress.env_steps + summary.env_steps;
+  if (!stop.failure.empty() || stop.engine_error || g_stop.load()) {
+    // Keep what was spent, then make every appended run durable.
     bool saved = true;
     try {
-      writer->write_progress(meta);
-      writer->flush();
+      if (!journal->failed()) journal->append_progress({summary.wall_seconds, summary.env_steps, meta.threads, meta.lanes});
+      journal->close();
     } catch (const std::exception& e) {
-      saved = false;
-      std::fprintf(stderr, "hmco run: %s\n", e.what());
+      saved = journal->failed() && stop.failure.empty() ? false : saved;
+      if (stop.failure.empty()) stop.failure = e.what();
     }
-    std::fprintf(stderr, "hmco run: interrupted after %lld of %lld runs; %s in %s\nhmco run: resume with:\n  %s\n",
-                 static_cast<long long>(done), static_cast<long long>(shard_runs),
-                 saved ? "finished runs saved" : "the runs of the last checkpoint are", partial.c_str(),
+    (void)saved;
+    if (!stop.failure.empty() || stop.engine_error) {
+      std::fprintf(stderr, "hmco run: %s\nhmco run: the %lld finished runs before the failure are safe in %s; once "
+                   "the problem is fixed (e.g. disk space freed), resume with:\n  %s\n",
+                   stop.engine_error ? what_of(stop.engine_error).c_str() : ("writing " + files.journal + " failed: " +
+                                                                              stop.failure).c_str(),
+                   static_cast<long long>(done), files.journal.c_str(), how_to_resume.c_str());
+      return kExitFailure;
+    }
+    std::fprintf(stderr, "hmco run: interrupted after %lld of %lld runs; finished runs saved in %s\nhmco run: resume with:\n  %s\n",
+                 static_cast<long long>(done), static_cast<long long>(shard_runs), files.journal.c_str(),
                  how_to_resume.c_str());
     return kExitInterrupted;
   }
+  // Every run is in the journal: write the result file from it, publish it, then drop the journal.
   try {
-    writer->finish(meta);
+    journal->close();
+    const results::JournalScan final_scan = results::scan_journal(files.journal);
+    if (final_scan.runs_done != shard_runs)
+      throw std::runtime_error(files.journal + ": holds " + std::to_string(final_scan.runs_done) + " of " +
+                               std::to_string(shard_runs) + " runs after the study ended" +
+                               (final_scan.tail_problem.empty() ? "" : " (" + final_scan.tail_problem + ")"));
+    results::write_result_from_journal(files.journal, final_scan, study, meta, files.building, true, &g_stop);
+    results::publish(files.building, files.final_path, args.overwrite);
+  } catch (const results::UsageError& e) {
+    results::remove_file_quietly(files.building);
+    std::fprintf(stderr, "hmco run: %s\nhmco run: the finished runs are safe in %s\n", e.what(), files.journal.c_str());
+    return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hmco run: finishing %s failed: %s\n", output.c_str(), e.what());
-    return kExitFailure;
+    results::remove_file_quietly(files.building);
+    const bool interrupted = g_stop.load();
+    std::fprintf(stderr, "hmco run: %s %s: %s\nhmco run: all %lld runs are safe in %s; %s, resume with:\n  %s\n",
+                 interrupted ? "interrupted while writing" : "writing", files.final_path.c_str(), e.what(),
+                 static_cast<long long>(shard_runs), files.journal.c_str(),
+                 interrupted ? "to write the result file" : "once the problem is fixed (e.g. disk space freed)",
+                 how_to_resume.c_str());
+    return interrupted ? kExitInterrupted : kExitFailure;
+  }
+  try {
+    inject_journal_remove_fault();
+    results::remove_file(files.journal);
+    results::sync_parent_directory(files.journal);
+  } catch (const std::exception& e) {
+    // The result file is complete and in place; only a stale journal is left.
+    std::fprintf(stderr, "hmco run: warning: %s is complete, but its journal could not be deleted (%s); delete %s\n",
+                 files.final_path.c_str(), e.what(), files.journal.c_str());
   }
   if (!args.quiet)
     std::fprintf(stderr, "hmco run: wrote %s (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, %d threads, %d lanes)\n",

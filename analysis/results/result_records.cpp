@@ -1,9 +1,11 @@
-#include "analysis/results/result_salvage.hpp"
+#include "analysis/results/result_records.hpp"
 
 #include <algorithm>
 #include <filesystem>
 
+#include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
+#include "analysis/results/record_check.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/schema.hpp"
 
@@ -13,8 +15,7 @@ namespace {
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
 
 H5Handle open_file(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) fail(path, "no such file");
+  verify_file_checksum(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     take_hdf5_error();
     fail(path, "not an HDF5 file (or its superblock is damaged)");
@@ -36,11 +37,12 @@ std::int64_t dimension_length(hid_t file, Dim d, const std::string& path) {
   const H5Handle ds = open_dataset(file, name, path);
   const std::vector<hsize_t> shape = dataset_shape(ds.get(), path + ": " + name);
   if (shape.size() != 1) fail(path, "dimension '" + name + "' is not 1-D");
+  if (shape[0] > (hsize_t{1} << 40)) fail(path, "dimension '" + name + "' has an implausible length");
   return static_cast<std::int64_t>(shape[0]);
 }
 
-PartialInfo inspect_open(hid_t f, const std::string& path) {
-  PartialInfo info;
+ResultInfo inspect_open(hid_t f, const std::string& path) {
+  ResultInfo info;
   if (!has_attribute(f, attr::kSchemaVersion, path))
     fail(path, std::string("not an hmco result file (root attribute '") + attr::kSchemaVersion + "' missing)");
   info.schema_version = static_cast<int>(read_attribute<std::int64_t>(f, attr::kSchemaVersion, path));
@@ -62,11 +64,21 @@ PartialInfo inspect_open(hid_t f, const std::string& path) {
 // Reads runs [lo, lo + n) of one per-run variable (all its other dimensions).
 template <class T>
 void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n, std::vector<T>& out,
-               const std::string& path) {
+               const ResultInfo& info, const std::string& path) {
   const std::string where = path + ": " + std::string(v.name);
+  if (!has_link(file, std::string(v.h5_name), where)) fail(path, "variable '" + std::string(v.name) + "' missing");
   const H5Handle ds = open_dataset(file, std::string(v.h5_name), where);
   std::vector<hsize_t> shape = dataset_shape(ds.get(), where);
-  if (shape.size() != static_cast<std::size_t>(v.rank)) fail(path, "variable '" + std::string(v.name) + "' has the wrong rank");
+  std::vector<hsize_t> expected;
+  for (int i = 0; i < v.rank; ++i) {
+    const Dim d = v.dims[static_cast<std::size_t>(i)];
+    expected.push_back(static_cast<hsize_t>(d == Dim::kRun ? info.runs : d == Dim::kUpdate ? info.updates
+                                            : d == Dim::kParam ? info.params : d == Dim::kAgent ? info.agents
+                                            : info.episodes));
+  }
+  if (shape != expected) fail(path, "variable '" + std::string(v.name) + "' does not have the schema's shape");
+  if (!element_type_is(ds.get(), v.element, where))
+    fail(path, "variable '" + std::string(v.name) + "' has the wrong element type");
   std::vector<hsize_t> start(shape.size(), 0);
   start[0] = static_cast<hsize_t>(lo);
   shape[0] = static_cast<hsize_t>(n);
@@ -100,7 +112,7 @@ std::vector<T> slice(const std::vector<T>& all, std::int64_t i, std::int64_t row
 
 }  // namespace
 
-PartialInfo inspect_partial(const std::string& path) {
+ResultInfo inspect_result(const std::string& path) {
   const QuietHdf5Errors quiet;
   const H5Handle file = open_file(path);
   try {
@@ -112,10 +124,10 @@ PartialInfo inspect_partial(const std::string& path) {
   }
 }
 
-SalvageReport salvage_runs(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
+RecordsReport for_each_record(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
   const QuietHdf5Errors quiet;
   const H5Handle file = open_file(path);
-  PartialInfo info;
+  ResultInfo info;
   std::int64_t block = 1;
   try {
     info = inspect_open(file.get(), path);
@@ -125,14 +137,15 @@ SalvageReport salvage_runs(const std::string& path, const Study& study, const st
   } catch (const std::runtime_error& e) {
     throw FormatError(e.what());
   }
-  const bool episodes = info.episodes > 0;
-  if (info.runs != study.num_runs() || info.updates != study.max_trace_rows() || info.params != study.num_params() ||
-      info.agents != study.num_agents())
+  const RecordShape shape = record_shape(study);
+  if (info.runs != shape.runs || info.updates != shape.updates || info.params != shape.params ||
+      info.agents != shape.agents || info.episodes != shape.episodes)
     fail(path, "dimensions (run " + std::to_string(info.runs) + ", update " + std::to_string(info.updates) +
                    ", param " + std::to_string(info.params) + ", agent " + std::to_string(info.agents) +
-                   ") do not match the study");
+                   ", episode " + std::to_string(info.episodes) + ") do not match the study");
+  const bool episodes = info.episodes > 0;
   const std::int64_t U = info.updates, P = info.params, A = info.agents, E = info.episodes;
-  SalvageReport report;
+  RecordsReport report;
   const hid_t f = file.get();
   for (std::int64_t lo = 0; lo < info.runs; lo += block) {
     const std::int64_t n = std::min(block, info.runs - lo);
@@ -141,49 +154,42 @@ SalvageReport salvage_runs(const std::string& path, const Study& study, const st
     std::vector<std::int64_t> n_episodes, n_steps;
     std::vector<double> theta_final, theta, grad, return_mean, sigma, zeta, episode_return;
     try {
-      read_runs(f, run_variable(RunVar::kStatus), lo, n, status, path);
+      read_runs(f, run_variable(RunVar::kStatus), lo, n, status, info, path);
       if (std::all_of(status.begin(), status.end(), [](std::int8_t s) { return s == -1; })) continue;
-      read_runs(f, run_variable(RunVar::kCell), lo, n, cell, path);
-      read_runs(f, run_variable(RunVar::kReplicate), lo, n, replicate, path);
-      read_runs(f, run_variable(RunVar::kNUpdates), lo, n, n_updates, path);
-      read_runs(f, run_variable(RunVar::kNEpisodes), lo, n, n_episodes, path);
-      read_runs(f, run_variable(RunVar::kNSteps), lo, n, n_steps, path);
-      read_runs(f, run_variable(RunVar::kNSkippedLoops), lo, n, n_skipped, path);
-      read_runs(f, run_variable(RunVar::kThetaFinal), lo, n, theta_final, path);
-      read_runs(f, run_variable(RunVar::kTheta), lo, n, theta, path);
-      read_runs(f, run_variable(RunVar::kGrad), lo, n, grad, path);
-      read_runs(f, run_variable(RunVar::kReturnMean), lo, n, return_mean, path);
-      read_runs(f, run_variable(RunVar::kNLoopEpisodes), lo, n, loop_episodes, path);
-      read_runs(f, run_variable(RunVar::kSigma), lo, n, sigma, path);
-      read_runs(f, run_variable(RunVar::kZeta), lo, n, zeta, path);
-      if (episodes) read_runs(f, run_variable(RunVar::kEpisodeReturn), lo, n, episode_return, path);
+      read_runs(f, run_variable(RunVar::kCell), lo, n, cell, info, path);
+      read_runs(f, run_variable(RunVar::kReplicate), lo, n, replicate, info, path);
+      read_runs(f, run_variable(RunVar::kNUpdates), lo, n, n_updates, info, path);
+      read_runs(f, run_variable(RunVar::kNEpisodes), lo, n, n_episodes, info, path);
+      read_runs(f, run_variable(RunVar::kNSteps), lo, n, n_steps, info, path);
+      read_runs(f, run_variable(RunVar::kNSkippedLoops), lo, n, n_skipped, info, path);
+      read_runs(f, run_variable(RunVar::kThetaFinal), lo, n, theta_final, info, path);
+      read_runs(f, run_variable(RunVar::kTheta), lo, n, theta, info, path);
+      read_runs(f, run_variable(RunVar::kGrad), lo, n, grad, info, path);
+      read_runs(f, run_variable(RunVar::kReturnMean), lo, n, return_mean, info, path);
+      read_runs(f, run_variable(RunVar::kNLoopEpisodes), lo, n, loop_episodes, info, path);
+      read_runs(f, run_variable(RunVar::kSigma), lo, n, sigma, info, path);
+      read_runs(f, run_variable(RunVar::kZeta), lo, n, zeta, info, path);
+      if (episodes) read_runs(f, run_variable(RunVar::kEpisodeReturn), lo, n, episode_return, info, path);
+    } catch (const FormatError&) {
+      throw;
     } catch (const std::runtime_error& e) {
-      // Only runs the file could claim as done are lost; with an unreadable status, all of them.
-      std::int64_t claimed = n;
-      if (static_cast<std::int64_t>(status.size()) == n)
-        claimed = std::count_if(status.begin(), status.end(), [](std::int8_t s) { return s != -1; });
-      report.runs_unreadable += claimed;
-      report.problems.push_back("runs " + std::to_string(lo) + ".." + std::to_string(lo + n - 1) + ": " + e.what());
-      take_hdf5_error();
-      continue;
+      throw FormatError(e.what());
     }
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t run = lo + i;
-      const std::int8_t s = status[static_cast<std::size_t>(i)];
+      const std::size_t k = static_cast<std::size_t>(i);
+      const std::int8_t s = status[k];
       if (s == -1) continue;
+      if (s < -1 || s > 3) fail(path, "run " + std::to_string(run) + ": status " + std::to_string(s) + " is not a flag value");
       RunRecord r;
       r.spec = study.run_spec(run);
-      if (s < 0 || s > 3 || cell[static_cast<std::size_t>(i)] != r.spec.cell ||
-          replicate[static_cast<std::size_t>(i)] != r.spec.replicate) {
-        ++report.runs_unreadable;
-        report.problems.push_back("run " + std::to_string(run) + ": inconsistent status/cell/replicate");
-        continue;
-      }
+      r.spec.cell = cell[k];
+      r.spec.replicate = replicate[k];
       r.status = static_cast<Status>(s);
-      r.n_updates = n_updates[static_cast<std::size_t>(i)];
-      r.n_episodes = n_episodes[static_cast<std::size_t>(i)];
-      r.n_steps = n_steps[static_cast<std::size_t>(i)];
-      r.n_skipped = n_skipped[static_cast<std::size_t>(i)];
+      r.n_updates = n_updates[k];
+      r.n_episodes = n_episodes[k];
+      r.n_steps = n_steps[k];
+      r.n_skipped = n_skipped[k];
       r.rows = static_cast<int>(U);
       r.theta = slice(theta, i, U * P);
       r.grad = slice(grad, i, U * P);
@@ -193,6 +199,8 @@ SalvageReport salvage_runs(const std::string& path, const Study& study, const st
       r.zeta = slice(zeta, i, U);
       if (episodes) r.episode_returns = slice(episode_return, i, E);
       r.theta_final = slice(theta_final, i, P);
+      const std::string problem = record_problem(r, shape);
+      if (!problem.empty()) fail(path, problem);
       report.env_steps += r.n_steps;
       ++report.runs_done;
       sink(std::move(r));

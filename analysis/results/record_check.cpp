@@ -1,0 +1,86 @@
+#include "analysis/results/record_check.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace hmco::results {
+
+RecordShape record_shape(const Study& study) {
+  bool episodes = false;
+  for (const CellOptions& c : study.cells) episodes = episodes || c.record_episodes;
+  RecordShape s;
+  s.runs = study.num_runs();
+  s.replicates = study.replicates;
+  s.updates = study.max_trace_rows();
+  s.params = study.num_params();
+  s.agents = study.num_agents();
+  s.episodes = episodes ? std::max<std::int64_t>(study.max_episode_rows(), 1) : 0;
+  return s;
+}
+
+namespace {
+
+std::string sized(const char* field, std::size_t size, std::size_t expected, bool may_be_empty) {
+  if (size == expected || (may_be_empty && size == 0)) return {};
+  return std::string(field) + " has " + std::to_string(size) + " values, expected " + std::to_string(expected) +
+         (may_be_empty ? " (or none)" : "");
+}
+
+template <class T>
+bool all_padding(const std::vector<T>& v, std::size_t from) {
+  for (std::size_t i = from; i < v.size(); ++i) {
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isnan(v[i])) return false;
+    } else if (v[i] != T{-1}) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string record_problem(const RunRecord& r, const RecordShape& shape) {
+  const std::int64_t run = r.spec.run;
+  const std::string who = "run " + std::to_string(run) + ": ";
+  if (run < 0 || run >= shape.runs) return who + "run index outside [0, " + std::to_string(shape.runs) + ")";
+  if (r.spec.cell != run / shape.replicates || r.spec.replicate != run % shape.replicates)
+    return who + "cell/replicate (" + std::to_string(r.spec.cell) + ", " + std::to_string(r.spec.replicate) +
+           ") do not match the run index";
+  const auto s = static_cast<int>(r.status);
+  if (s < 0 || s > 3) return who + "status " + std::to_string(s) + " is not a finished status (0..3)";
+  if (r.n_updates < 0 || r.n_updates >= shape.updates)
+    return who + "n_updates = " + std::to_string(r.n_updates) + " outside [0, " + std::to_string(shape.updates - 1) + "]";
+  if (r.rows < 1 || r.rows > shape.updates)
+    return who + "rows = " + std::to_string(r.rows) + " outside [1, " + std::to_string(shape.updates) + "]";
+  if (r.n_updates + 1 > r.rows)
+    return who + "n_updates = " + std::to_string(r.n_updates) + " but the trace has " + std::to_string(r.rows) + " rows";
+  if (r.n_episodes < 0 || r.n_steps < 0 || r.n_skipped < 0)
+    return who + "negative count (n_episodes " + std::to_string(r.n_episodes) + ", n_steps " +
+           std::to_string(r.n_steps) + ", n_skipped_loops " + std::to_string(r.n_skipped) + ")";
+  const std::size_t rows = static_cast<std::size_t>(r.rows), p = static_cast<std::size_t>(shape.params),
+                    a = static_cast<std::size_t>(shape.agents);
+  for (const std::string& problem :
+       {sized("theta", r.theta.size(), rows * p, false), sized("grad", r.grad.size(), rows * p, true),
+        sized("return_mean", r.return_mean.size(), rows, true), sized("loop_episodes", r.loop_episodes.size(), rows, true),
+        sized("sigma", r.sigma.size(), rows * a, true), sized("zeta", r.zeta.size(), rows, true),
+        sized("theta_final", r.theta_final.size(), p, false)})
+    if (!problem.empty()) return who + problem;
+  if (static_cast<std::int64_t>(r.episode_returns.size()) > shape.episodes)
+    return who + std::to_string(r.episode_returns.size()) + " episode returns, the file holds at most " +
+           std::to_string(shape.episodes);
+  // The engine keeps a trace up to its last finite update: rows 0..n_updates finite, the rest padding.
+  const std::size_t used = static_cast<std::size_t>(r.n_updates + 1);
+  for (std::size_t i = 0; i < used * p; ++i)
+    if (!std::isfinite(r.theta[i]))
+      return who + "theta is not finite at update " + std::to_string(i / p) + " (n_updates = " +
+             std::to_string(r.n_updates) + ")";
+  if (!all_padding(r.theta, used * p) || !all_padding(r.grad, used * p) || !all_padding(r.return_mean, used) ||
+      !all_padding(r.loop_episodes, used) || !all_padding(r.sigma, used * a) || !all_padding(r.zeta, used))
+    return who + "the trace holds values after update n_updates = " + std::to_string(r.n_updates);
+  if (std::memcmp(r.theta_final.data(), r.theta.data() + (used - 1) * p, p * sizeof(double)) != 0)
+    return who + "theta_final differs from theta at update n_updates = " + std::to_string(r.n_updates);
+  return {};
+}
+
+}  // namespace hmco::results

@@ -1,0 +1,28 @@
+#pragma once
+// One check of a RunRecord against the shape of the study it belongs to, shared by everything that
+// accepts records from outside the engine: the result writer, the run journal's reader (records
+// read back from disk) and merge. A record that passes can be written without any index, size or
+// consistency surprise; one that fails is named with the run and the violated rule.
+#include <cstdint>
+#include <string>
+
+#include "engine/study.hpp"
+
+namespace hmco::results {
+
+// The shapes a record must fit (the result file's dimension lengths).
+struct RecordShape {
+  std::int64_t runs = 0, replicates = 1;   // run index range and cell-major split
+  std::int64_t updates = 0;                // trace rows available (max_updates + 1)
+  std::int64_t params = 0, agents = 0;
+  std::int64_t episodes = 0;               // episode_return length; 0 = not recorded
+};
+RecordShape record_shape(const hmco::Study& study);
+
+// "" if `r` fits `shape` and is internally consistent (a finished status; 0 ≤ n_updates < updates;
+// rows = n_updates + 1, or the padded full trace of a record read back from a file; every trace of
+// the right size; θ finite in its rows and θ_final equal to the last row; counts ≥ 0); otherwise
+// the first problem, e.g. "run 7: n_updates = 7 but the trace has 6 rows".
+std::string record_problem(const hmco::RunRecord& r, const RecordShape& shape);
+
+}  // namespace hmco::results
