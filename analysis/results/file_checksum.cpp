@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
@@ -118,7 +119,8 @@ void verify_file_checksum(const std::string& path) {
   long long size_stored = -1;
   char tail = 0;
   if (std::sscanf(block + magic, "crc32 %8x\nsize %lld%c", &crc_stored, &size_stored, &tail) != 3 || tail != '\n' ||
-      user_block_text(crc_stored, size_stored) != std::string(block, std::strlen(block)))
+      user_block_text(crc_stored, size_stored) != std::string(block, std::strlen(block)) ||
+      std::any_of(block + std::strlen(block), block + kUserBlockBytes, [](char c) { return c != '\0'; }))
     throw FormatError(path + ": the HMCO-RESULT block at the file's start is damaged");
   if (size_stored != static_cast<long long>(st.st_size))
     throw FormatError(path + ": the file has " + std::to_string(st.st_size) + " bytes but was written with " +

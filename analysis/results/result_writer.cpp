@@ -467,13 +467,15 @@ void ResultWriter::Impl::close_quietly() {
 
 ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta) {
   const QuietHdf5Errors quiet;
+  std::error_code ignored;
+  const bool existed = std::filesystem::symlink_status(path, ignored).type() != std::filesystem::file_type::not_found;
   try {
     impl_ = std::make_unique<Impl>(path, study, meta);
   } catch (const std::invalid_argument&) {
     throw;  // a bad study: nothing was created
   } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(path, ignored);  // created by us (H5F_ACC_EXCL), never a user's file
+    // H5F_ACC_EXCL refused an existing file; anything else at `path` was created by us.
+    if (!existed) std::filesystem::remove(path, ignored);
     throw;
   }
 }

@@ -1,5 +1,7 @@
 #include "analysis/summary/summarize.hpp"
 
+#include "studies/config/toml_limits.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -143,6 +145,10 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
       f.n_loop_episodes.size() != static_cast<std::size_t>(f.runs * f.updates))
     throw std::invalid_argument("summarize: " + f.path + " was read without traces");
 
+  // toml++ recurses per key part: bound the stored text before it gets there.
+  const config::TomlScan limits = config::scan_toml(f.config_toml);
+  if (!limits.error.empty())
+    throw FormatError(config::toml_limit_message(limits, f.path + ": root attribute 'config_toml'"));
   toml::table root;
   try {
     root = toml::parse(std::string_view(f.config_toml), std::string_view(f.path + ":config_toml"));
@@ -531,41 +537,6 @@ std::string format_csv(const std::vector<CellSummary>& cells) {
     os << '\n';
   }
   return os.str();
-}
-
-int summarize_command(const std::string& path, const std::string& csv_path) {
-  std::vector<CellSummary> cells;
-  std::string title;
-  try {
-    hmco::results::ReadOptions read;
-    read.episodes = false;
-    const ResultFile file = hmco::results::read_results(path, read);
-    cells = summarize(file);
-    std::int64_t finished = 0;
-    for (Status st : file.status) finished += st != Status::kPending;
-    title = "study " + file.study_name + ": " + std::to_string(file.cells) + " cells × " +
-            std::to_string(file.replicates) + " replicates, " + std::to_string(finished) + "/" +
-            std::to_string(file.runs) + " runs finished (" + path + ")" +
-            (file.cells_correlated ? "; streams paired: cells share noise per replicate (correlated)" : "");
-  } catch (const FormatError& e) {
-    std::cerr << "hmco summarize: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "hmco summarize: " << path << ": " << e.what() << '\n';
-    return 1;
-  }
-  std::cout << format_table(cells, {}, title);
-  std::cout.flush();
-  if (!csv_path.empty()) {
-    std::ofstream csv(csv_path, std::ios::binary | std::ios::trunc);
-    csv << format_csv(cells);
-    csv.close();
-    if (!csv) {
-      std::cerr << "hmco summarize: cannot write " << csv_path << '\n';
-      return 1;
-    }
-  }
-  return 0;
 }
 
 }  // namespace hmco::summary

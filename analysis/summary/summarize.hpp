@@ -91,9 +91,4 @@ std::string format_table(const std::vector<CellSummary>& cells, const SummaryOpt
 // CSV with a header row, one row per cell, full precision; "n/a" where a statistic has no data.
 std::string format_csv(const std::vector<CellSummary>& cells);
 
-// The `hmco summarize` command: prints the table to stdout and writes the CSV when csv_path is
-// non-empty. Returns 0; 2 (message on stderr) when the file is unreadable or not a result file of
-// this schema version (results::FormatError); 1 on any other failure (e.g. the CSV cannot be written).
-int summarize_command(const std::string& path, const std::string& csv_path);
-
 }  // namespace hmco::summary

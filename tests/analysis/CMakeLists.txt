@@ -23,5 +23,5 @@ set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES hmco_sample_results)
 
 # `hmco summarize` (analysis/summary): per-cell statistics checked against hand-computed values.
 hmco_add_gtest(summary_test
-  SOURCES summarize_test.cpp
-  LIBS hmco_summary hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+  SOURCES summarize_test.cpp ${PROJECT_SOURCE_DIR}/studies/cli/summarize_command.cpp
+  LIBS hmco_summary hmco_config hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})

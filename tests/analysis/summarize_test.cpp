@@ -16,6 +16,8 @@
 #include "analysis/results/result_writer.hpp"
 #include "analysis/summary/statistics.hpp"
 #include "analysis/summary/summarize.hpp"
+#include "analysis/results/file_checksum.hpp"
+#include "studies/cli/commands.hpp"
 #include "tests/analysis/sample_results.hpp"
 #include "tests/analysis/scratch_dir.hpp"
 
@@ -88,11 +90,7 @@ std::string write_hand(const std::filesystem::path& path, const Study& study, co
   for (std::size_t r = 0; r < runs.size(); ++r)
     if (runs[r].status != Status::kPending)
       writer.write(hand_record(study, static_cast<std::int64_t>(r), runs[r], scale));
-  if (!finish) {
-    writer.flush();
-    return writer.partial_path();
-  }
-  writer.finish(results::testing::sample_metadata());
+  writer.finish(results::testing::sample_metadata(), /*allow_missing=*/!finish);
   return path.string();
 }
 
@@ -400,7 +398,7 @@ TEST(SummarizeCommand, PrintsTableAndWritesCsv) {
   const std::string path = valid_file(dir);
   const std::string csv = (dir / "out.csv").string();
   ::testing::internal::CaptureStdout();
-  const int rc = summarize_command(path, csv);
+  const int rc = cli::summarize_command(path, csv, false);
   const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(rc, 0);
   EXPECT_THAT(out, HasSubstr("study sample: 4 cells × 3 replicates, 12/12 runs finished"));
@@ -413,7 +411,7 @@ TEST(SummarizeCommand, PrintsTableAndWritesCsv) {
 int command_exit(const std::string& path, std::string* err) {
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
-  const int rc = summarize_command(path, "");
+  const int rc = cli::summarize_command(path, "", false);
   ::testing::internal::GetCapturedStdout();
   *err = ::testing::internal::GetCapturedStderr();
   return rc;
@@ -429,9 +427,10 @@ TEST(SummarizeCommand, OtherSchemaVersionExits2) {
   ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT, &version), 0);
   ASSERT_GE(H5Aclose(a), 0);
   ASSERT_GE(H5Fclose(file), 0);
+  results::stamp_file_checksum(path);
   std::string err;
   EXPECT_EQ(command_exit(path, &err), 2);
-  EXPECT_THAT(err, HasSubstr("hmco summarize: " + path + ": hmco result schema version 7, this build reads version 1"));
+  EXPECT_THAT(err, HasSubstr("hmco summarize: " + path + ": hmco result schema version 7, this build reads version 2"));
 }
 
 TEST(SummarizeCommand, TruncatedFileExits2) {
@@ -448,6 +447,26 @@ TEST(SummarizeCommand, TruncatedFileExits2) {
   EXPECT_EQ(command_exit(cut, &err), 2);
   EXPECT_THAT(err, HasSubstr("hmco summarize: " + cut + ": "));
   EXPECT_THAT(err, HasSubstr("truncated"));
+}
+
+TEST(SummarizeCommand, CsvNeverReplacesTheInputOrAnExistingFile) {
+  const auto dir = results::testing::scratch_dir();
+  const std::string path = valid_file(dir);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(cli::summarize_command(path, path, true), 2);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("is an input of this command"));
+  EXPECT_NO_THROW(results::read_results(path));
+  const std::string csv = (dir / "t.csv").string();
+  std::ofstream(csv) << "mine";
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(cli::summarize_command(path, csv, false), 2);
+  ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("exists; pass --overwrite"));
+  std::ifstream in(csv);
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "mine");
 }
 
 TEST(SummarizeCommand, MissingFileExits2) {

@@ -1,0 +1,127 @@
+// `hmco summarize FILE [--csv OUT] [--overwrite]`: the per-cell table of a result file
+// (analysis/summary) on stdout, optionally as CSV.
+//
+// FILE may be a finished result file or the journal `OUT.h5.partial` of a run that is unfinished or
+// still running: a journal is append-only, so reading it while `hmco run` appends gives a consistent
+// set of finished runs; they are written to a temporary snapshot result file (the same code that
+// writes the final file) and summarized from there. The CSV is written atomically and never over an
+// input or an existing file without --overwrite.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/results/output_files.hpp"
+#include "analysis/results/result_from_journal.hpp"
+#include "analysis/results/result_reader.hpp"
+#include "analysis/results/run_journal.hpp"
+#include "analysis/summary/summarize.hpp"
+#include "studies/cli/commands.hpp"
+#include "studies/config/study_loader.hpp"
+
+namespace hmco::cli {
+namespace {
+
+// A temporary directory removed with everything in it when the object goes.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/hmco-snapshot-XXXXXX";
+    if (::mkdtemp(pattern.data()) == nullptr)
+      throw std::runtime_error("cannot create a temporary directory in " + pattern.substr(0, pattern.size() - 22));
+    path_ = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Reads the journal `path` as a result file with its finished runs (the rest pending).
+results::ResultFile read_journal_snapshot(const std::string& path, const results::ReadOptions& read, std::string* note) {
+  const results::JournalScan scan = results::scan_journal(path);
+  Study study;
+  try {
+    study = config::load_study_text(scan.header.config_toml, {}, path);
+  } catch (const config::ConfigError& e) {
+    throw results::FormatError(path + ": the study config stored in the journal does not load: " + e.what());
+  }
+  results::RunMetadata meta;
+  meta.version = scan.header.hmco_version;
+  meta.git_commit = scan.header.git_commit;
+  meta.command_line = scan.header.command_line;
+  meta.shard = scan.header.shard;
+  meta.wall_seconds = scan.progress.wall_seconds;
+  meta.env_steps = scan.env_steps;
+  const ScratchDir scratch;
+  const std::string snapshot = scratch.path() + "/snapshot.h5";
+  results::write_result_from_journal(path, scan, study, meta, snapshot, false);
+  results::ResultFile file = results::read_results(snapshot, read);
+  file.path = path;
+  const std::string holder = results::lock_holder(path.substr(0, path.size() - std::string(".partial").size()) + ".lock");
+  *note = "unfinished: " + std::to_string(scan.runs_done) + " of " +
+          std::to_string(scan.header.end_run - scan.header.first_run) + " runs in the journal" +
+          (holder.empty() ? " (no process is writing it; finish it with `hmco run ... --resume`)"
+                          : ", being written by " + holder);
+  return file;
+}
+
+}  // namespace
+
+int summarize_command(const std::string& path, const std::string& csv_path, bool overwrite) {
+  try {
+    if (!csv_path.empty()) {
+      results::check_not_an_input(csv_path, {path});
+      results::check_output_path(csv_path, overwrite);
+    }
+  } catch (const results::UsageError& e) {
+    std::cerr << "hmco summarize: --csv " << e.what() << '\n';
+    return kExitUsage;
+  }
+  std::vector<summary::CellSummary> cells;
+  std::string title;
+  try {
+    results::ReadOptions read;
+    read.episodes = false;
+    std::string note;
+    const results::ResultFile file =
+        results::is_journal(path) ? read_journal_snapshot(path, read, &note) : results::read_results(path, read);
+    cells = summary::summarize(file);
+    std::int64_t finished = 0;
+    for (Status st : file.status) finished += st != Status::kPending;
+    title = "study " + file.study_name + ": " + std::to_string(file.cells) + " cells × " +
+            std::to_string(file.replicates) + " replicates, " + std::to_string(finished) + "/" +
+            std::to_string(file.runs) + " runs finished (" + path + ")" +
+            (file.cells_correlated ? "; streams paired: cells share noise per replicate (correlated)" : "") +
+            (note.empty() ? "" : "\n" + note);
+  } catch (const results::FormatError& e) {
+    std::cerr << "hmco summarize: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "hmco summarize: " << path << ": " << e.what() << '\n';
+    return kExitFailure;
+  }
+  std::cout << summary::format_table(cells, {}, title);
+  std::cout.flush();
+  if (!csv_path.empty()) {
+    try {
+      results::write_file_atomically(csv_path, summary::format_csv(cells), overwrite);
+    } catch (const results::UsageError& e) {
+      std::cerr << "hmco summarize: --csv " << e.what() << '\n';
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      std::cerr << "hmco summarize: cannot write " << csv_path << ": " << e.what() << '\n';
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace hmco::cli
