@@ -1,10 +1,12 @@
-// `hmco plan` (the expanded grid, before any work) and `hmco presets` (the studies shipped).
+// `hmco plan` (the expanded grid and its memory/disk bounds, before any work) and `hmco presets`
+// (the studies shipped).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "studies/cli/commands.hpp"
+#include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
@@ -13,6 +15,14 @@ int plan_command(const std::string& study_path, const std::vector<std::string>& 
   try {
     const Study study = config::load_study_file(study_path, overrides);
     std::fputs(config::plan_text(study).c_str(), stdout);
+    // What `hmco run` with its default threads and lanes would need, against what the default output
+    // directory (the working directory) and this machine have now.
+    std::error_code error;
+    const std::filesystem::path here = std::filesystem::current_path(error);
+    const std::string directory = error ? "." : here.string();
+    const ResourceBounds bounds = resource_bounds(study, 0, 0);
+    std::fputs(resource_plan_text(bounds, available_memory_bytes(), available_disk_bytes(directory), directory).c_str(),
+               stdout);
     return kExitOk;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "hmco plan: %s\n", e.what());
