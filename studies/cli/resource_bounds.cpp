@@ -466,7 +466,7 @@ std::string check_resources(const ResourceBounds& b, std::int64_t memory_availab
   const bool episodes = b.record_episode_bytes > 0 && b.record_episode_bytes * 10 >= b.record_bytes;
   const auto record_hints = [&] {
     if (traces) hint("learning.max_updates");
-    if (traces && b.rbf_policy) hint("agents.rbf_grid");
+    if (traces && b.rbf_policy) hint("agents.*.rbf_grid");
     if (episodes) hint("learning.max_episodes (or record.episodes = false)");
   };
   if (memory) {

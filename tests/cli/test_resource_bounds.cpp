@@ -232,7 +232,7 @@ TEST(ResourceBounds, CheckResourcesMessages) {
   b.rbf_policy = true;
   const std::string d = check_resources(b, -1, i64{1} << 30, "/out");
   EXPECT_EQ(d, "needs at most 22.0 GiB of disk in /out (run journal 10.0 GiB + result file 12.0 GiB), 1.0 GiB "
-               "available; reduce study.replicates, the sweep's cells, learning.max_updates or agents.rbf_grid, or "
+               "available; reduce study.replicates, the sweep's cells, learning.max_updates or agents.*.rbf_grid, or "
                "pass --ignore-resource-limits");
   const std::string both = check_resources(b, 0, 0, "");
   EXPECT_NE(both.find("of memory"), std::string::npos) << both;
