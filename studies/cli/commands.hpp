@@ -22,6 +22,7 @@ struct RunArgs {
   double checkpoint_seconds = 5.0;  // flush finished runs to the .partial file at least this often
   std::int64_t checkpoint_runs = 1000;  // ... and at least every this many runs
   bool quiet = false;
+  bool ignore_resource_limits = false;  // run even if the memory/disk bound exceeds what is available
   std::string command_line;
 };
 
@@ -34,6 +35,7 @@ struct SimulateArgs {
   double angle0 = 0.0;              // start angle [rad] when angle0_set
   bool angle0_set = false;
   std::string output;               // .csv or .h5; empty = CSV on stdout
+  bool overwrite = false;           // replace an existing output (never the study file itself)
 };
 
 struct MergeArgs {
@@ -46,6 +48,7 @@ struct MergeArgs {
 int run_command(const RunArgs& args);
 int merge_command(const MergeArgs& args);
 int simulate_command(const SimulateArgs& args);
+int summarize_command(const std::string& path, const std::string& csv_path, bool overwrite);
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
 int presets_command(const std::string& presets_dir);
 

@@ -1,33 +1,111 @@
 // hmco: batched Monte-Carlo studies of human–machine co-adaptation by policy gradient.
+//
+// main() is the program's boundary: numbers on the command line are parsed strictly here (see
+// config/cli_numbers.hpp), and no exception leaves it — a failure is a message and exit 1 (2 for a
+// bad config), never an abort (exit 134).
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <new>
 
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/config/cli_numbers.hpp"
+#include "studies/config/grid.hpp"
+#include "studies/config/key_schema.hpp"
 #include "studies/config/study_loader.hpp"
 
-int main(int argc, char** argv) {
-  using namespace hmco::cli;
+namespace {
+
+using namespace hmco::cli;
+namespace config = hmco::config;
+
+// Bounds of the engine options (far above what helps; they exist so that no number overflows).
+constexpr std::int64_t kMaxThreads = 1024;
+constexpr std::int64_t kMaxLanes = std::int64_t{1} << 20;
+constexpr double kMaxCheckpointSeconds = 1e6;
+constexpr std::int64_t kMaxCheckpointRuns = 1000000000000;  // 1e12
+constexpr std::int64_t kMaxSimulateSteps = 1000000;          // = the largest scenario.horizon
+
+// An exception that escapes a thread other than main's (std::terminate): still a message and exit 1.
+[[noreturn]] void on_terminate() {
+  std::string what = "unknown error";
+  if (std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      what = "out of memory";
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+    }
+  }
+  std::fprintf(stderr, "hmco: fatal error: %s\n", what.c_str());
+  std::_Exit(kExitFailure);
+}
+
+// Prints "hmco SUB: MESSAGE" and returns false when `message` is not empty.
+bool ok_or_report(const char* sub, const std::string& message) {
+  if (message.empty()) return true;
+  std::fprintf(stderr, "hmco %s: %s\n", sub, message.c_str());
+  return false;
+}
+
+bool to_int(const char* sub, const char* option, const std::string& text, std::int64_t lo, std::int64_t hi,
+            int* out, std::string_view range = {}) {
+  std::int64_t v = 0;
+  if (!ok_or_report(sub, config::parse_int_arg(option, text, lo, hi, &v, range))) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+// --shard I/N: both parts plain non-negative integers, I < N (N ≤ the study's runs is checked by run).
+std::string shard_problem(const std::string& shard) {
+  const std::string rule = "--shard " + config::shown(shard) + ": expected I/N with integers 0 ≤ I < N ≤ 2^63-1";
+  const auto slash = shard.find('/');
+  if (slash == std::string::npos) return rule;
+  std::int64_t index = 0, count = 0;
+  const std::int64_t max = std::numeric_limits<std::int64_t>::max();
+  if (!config::parse_int_arg("I", std::string_view(shard).substr(0, slash), 0, max, &index).empty() ||
+      !config::parse_int_arg("N", std::string_view(shard).substr(slash + 1), 1, max, &count).empty() ||
+      index >= count)
+    return rule;
+  return "";
+}
+
+int run_main(int argc, char** argv) {
   CLI::App app{"hmco " HMCO_VERSION " — batched Monte-Carlo studies of human–machine co-adaptation by policy gradient"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hmco " HMCO_VERSION " (" HMCO_GIT_COMMIT ")");
 
+  // Numeric options are read as text and converted below (strictly, with the range in the message).
   RunArgs run;
+  std::string run_threads = "0", run_lanes = "0", run_seed, run_ckpt_seconds = "5", run_ckpt_runs = "1000";
   CLI::App* run_cmd = app.add_subcommand("run", "Run a study and write every run into one HDF5 file");
   run_cmd->add_option("study", run.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("-o,--output", run.output, "Result file (default: <study name>.h5)");
   run_cmd->add_option("--set", run.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
-  run_cmd->add_option("--threads", run.threads, "Worker threads (0 = all cores)")->default_val(0);
-  run_cmd->add_option("--lanes", run.lanes, "Runs in flight in total (0 = 256 per thread)")->default_val(0);
-  run_cmd->add_option("--seed", run.seed, "Override study.seed")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--threads", run_threads, "Worker threads, 0 to 1024 (0 = all cores)")
+      ->type_name("INT")->default_str("0");
+  run_cmd->add_option("--lanes", run_lanes, "Runs in flight in total, 0 to 1048576 (0 = 256 per thread)")
+      ->type_name("INT")->default_str("0");
+  CLI::Option* seed_opt = run_cmd->add_option("--seed", run_seed, "Override study.seed: an integer in [0, 2^63-1]")
+      ->type_name("INT");
   run_cmd->add_option("--shard", run.shard, "I/N: compute only shard I of N (runs [I·R/N, (I+1)·R/N)); join with hmco merge");
   run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing result file");
+  run_cmd->add_flag("--ignore-resource-limits", run.ignore_resource_limits,
+                    "Run even if the study's memory or disk bound (hmco plan) exceeds what is available");
   run_cmd->add_flag("--resume", run.resume, "Continue OUT.h5.partial from an interrupted run, skipping finished runs");
-  run_cmd->add_option("--checkpoint-seconds", run.checkpoint_seconds, "Flush finished runs to the .partial file at least this often")
-      ->default_val(5.0)->check(CLI::PositiveNumber);
-  run_cmd->add_option("--checkpoint-runs", run.checkpoint_runs, "... and at least every this many runs")
-      ->default_val(1000)->check(CLI::PositiveNumber);
+  run_cmd->add_option("--checkpoint-seconds", run_ckpt_seconds,
+                      "Flush finished runs to the .partial file at least this often, in (0, 1e6] s")
+      ->type_name("FLOAT")->default_str("5");
+  run_cmd->add_option("--checkpoint-runs", run_ckpt_runs, "... and at least every this many runs, in [1, 1e12]")
+      ->type_name("INT")->default_str("1000");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress on stderr");
 
   std::string plan_path;
@@ -37,20 +115,26 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--set", plan_overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
 
   SimulateArgs sim;
+  std::string sim_cell = "0", sim_steps = "0", sim_angle0;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "Deterministic seesaw rollout with given gains (no exploration), CSV or HDF5");
   sim_cmd->add_option("study", sim.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
   sim_cmd->add_option("--param", sim.params, "Learned parameter value: NAME=VALUE, e.g. kd=6.32 or m1.kp=16 (repeatable)")
       ->allow_extra_args(false);
   sim_cmd->add_option("--set", sim.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
-  sim_cmd->add_option("--cell", sim.cell, "Cell of the study's sweep")->default_val(0);
-  sim_cmd->add_option("--steps", sim.steps, "Steps (0 = the study's horizon)")->default_val(0)->check(CLI::NonNegativeNumber);
-  CLI::Option* angle0 = sim_cmd->add_option("--angle0", sim.angle0, "Start angle [rad] (default: angle0, or angle0_max for random starts)");
+  sim_cmd->add_option("--cell", sim_cell, "Cell of the study's sweep, in [0, cells - 1]")->type_name("INT")->default_str("0");
+  sim_cmd->add_option("--steps", sim_steps, "Steps, in [0, 1e6] (0 = the study's horizon)")->type_name("INT")->default_str("0");
+  CLI::Option* angle0 = sim_cmd->add_option("--angle0", sim_angle0,
+                                            "Start angle [rad], like scenario.angle0 (default: angle0, or angle0_max for random starts)")
+      ->type_name("FLOAT");
   sim_cmd->add_option("-o,--output", sim.output, "Output file (.csv or .h5; default CSV on stdout)");
+  sim_cmd->add_flag("--overwrite", sim.overwrite, "Replace an existing output file");
 
   std::string summary_path, summary_csv;
   CLI::App* summary_cmd = app.add_subcommand("summarize", "Per-cell table of a result file: statuses, θ statistics, errors, settle");
-  summary_cmd->add_option("result", summary_path, "Result file (.h5 or .h5.partial)")->required();
+  summary_cmd->add_option("result", summary_path, "Result file (.h5), or the journal .h5.partial of an unfinished or running study")->required();
   summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
+  bool summary_overwrite = false;
+  summary_cmd->add_flag("--overwrite", summary_overwrite, "Replace an existing CSV file");
 
   MergeArgs merge;
   CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard files of one study (hmco run --shard) into one result file");
@@ -72,10 +156,38 @@ int main(int argc, char** argv) {
   }
   for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
   merge.command_line = run.command_line;
-  if (*run_cmd) return run_command(run);
+  if (*run_cmd) {
+    // --seed is study.seed: the same range (the key table's text) and the same integer type.
+    const config::KeySpec& seed_spec = *config::find_key_any("study.seed");
+    std::int64_t ckpt_runs = 0;
+    double ckpt_seconds = 0;
+    if (!to_int("run", "--threads", run_threads, 0, kMaxThreads, &run.threads) ||
+        !to_int("run", "--lanes", run_lanes, 0, kMaxLanes, &run.lanes) ||
+        (seed_opt->count() > 0 &&
+         !ok_or_report("run", config::parse_int_arg("--seed", run_seed, 0, std::numeric_limits<std::int64_t>::max(),
+                                                     &run.seed, config::allowed_text(seed_spec)))) ||
+        !ok_or_report("run", config::parse_number_arg("--checkpoint-seconds", run_ckpt_seconds, 0,
+                                                       kMaxCheckpointSeconds, true, false, &ckpt_seconds)) ||
+        !ok_or_report("run", config::parse_int_arg("--checkpoint-runs", run_ckpt_runs, 1, kMaxCheckpointRuns,
+                                                    &ckpt_runs, "[1, 1e12]")) ||
+        (!run.shard.empty() && !ok_or_report("run", shard_problem(run.shard))))
+      return kExitUsage;
+    run.checkpoint_seconds = ckpt_seconds;
+    run.checkpoint_runs = ckpt_runs;
+    return run_command(run);
+  }
   if (*plan_cmd) return plan_command(plan_path, plan_overrides);
   if (*merge_cmd) return merge_command(merge);
   if (*sim_cmd) {
+    // --angle0 holds the rollout to scenario.angle0's range.
+    const config::KeySpec& angle_spec = *config::find_key_any("scenario.angle0");
+    if (!to_int("simulate", "--cell", sim_cell, 0, config::kMaxCells - 1, &sim.cell, "[0, cells - 1]") ||
+        !to_int("simulate", "--steps", sim_steps, 0, kMaxSimulateSteps, &sim.steps,
+                "[0, 1e6] (0 = the study's horizon)") ||
+        (angle0->count() > 0 &&
+         !ok_or_report("simulate", config::parse_number_arg("--angle0", sim_angle0, angle_spec.lo, angle_spec.hi,
+                                                            angle_spec.lo_open, angle_spec.hi_open, &sim.angle0))))
+      return kExitUsage;
     sim.angle0_set = angle0->count() > 0;
     return simulate_command(sim);
   }
@@ -84,6 +196,35 @@ int main(int argc, char** argv) {
     std::fputs(hmco::config::describe_keys().c_str(), stdout);
     return kExitOk;
   }
-  if (*summary_cmd) return hmco::summary::summarize_command(summary_path, summary_csv);
+  if (*summary_cmd) return summarize_command(summary_path, summary_csv, summary_overwrite);
   return kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // HDF5's own atexit cleanup crashes when a close fails (a full disk); hmco closes its files itself.
+  H5dont_atexit();
+  std::set_terminate(on_terminate);
+  try {
+    return run_main(argc, argv);
+  } catch (const config::ConfigError& e) {  // bad input that a command did not catch: still usage
+    std::fprintf(stderr, "hmco: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "hmco: out of memory\n");
+    return kExitFailure;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::string paths = e.path1().string();
+    if (!e.path2().empty()) paths += " and " + e.path2().string();
+    std::fprintf(stderr, "hmco: %s: %s (%s)\n", paths.empty() ? "file system" : paths.c_str(),
+                 e.code().message().c_str(), e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hmco: %s\n", e.what());
+    return kExitFailure;
+  } catch (...) {
+    std::fprintf(stderr, "hmco: unknown error\n");
+    return kExitFailure;
+  }
 }

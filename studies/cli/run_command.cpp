@@ -34,6 +34,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/progress.hpp"
 #include "studies/cli/record_queue.hpp"
+#include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
@@ -185,6 +186,16 @@ int run_command(const RunArgs& args) {
     return kExitUsage;
   }
   const std::string how_to_resume = resume_command(args, output);
+  if (!args.ignore_resource_limits) {
+    const std::string dir = std::filesystem::path(output).parent_path().empty()
+                                ? std::string(".") : std::filesystem::path(output).parent_path().string();
+    const std::string refusal = check_resources(resource_bounds(study, args.threads, args.lanes),
+                                                available_memory_bytes(), available_disk_bytes(dir), dir);
+    if (!refusal.empty()) {
+      std::fprintf(stderr, "hmco run: %s\n", refusal.c_str());
+      return kExitUsage;
+    }
+  }
 
   const results::RecordShape shape = results::record_shape(study);
   results::JournalScan scan;
@@ -248,7 +259,7 @@ int run_command(const RunArgs& args) {
   for (std::int64_t r = shard_first; r < shard_end; ++r)
     if (scan.offsets[static_cast<std::size_t>(r)] < 0) runs.push_back(r);
   const std::int64_t already = shard_runs - static_cast<std::int64_t>(runs.size());
-  RecordQueue queue(4096);
+  RecordQueue queue(kRecordQueueCapacity);
   EngineSummary summary;
   Stop stop;
   const EngineOptions options{args.threads, args.lanes};
