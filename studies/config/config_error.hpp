@@ -3,6 +3,7 @@
 // a --set override). It always names the full key path, so the CLI can print it verbatim and exit 2.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace hmco::config {
 
@@ -18,5 +19,10 @@ class ConfigError : public std::runtime_error {
   std::string key_;
   std::string message_;
 };
+
+// User input as it appears inside a message: control characters escaped (\n, \t, \x01) and long
+// text cut on a UTF-8 boundary with its length said, so a hostile value neither breaks the
+// message's line nor floods the terminal. Short, printable text is returned unchanged.
+std::string shown(std::string_view text);
 
 }  // namespace hmco::config

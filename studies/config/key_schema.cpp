@@ -18,8 +18,9 @@ using SC = Scope;
 const std::vector<KeySpec>& key_schema() {
   static const std::vector<KeySpec> schema = {
       // [study] — study-level, never swept.
-      {.path = "study.name", .type = VT::kText, .def_doc = "file stem", .sweepable = false,
-       .doc = "study name, stored in the result file"},
+      {.path = "study.name", .type = VT::kFileName, .def_doc = "file stem", .sweepable = false,
+       .doc = "study name, stored in the result file; hmco run writes <name>.h5 unless -o is given (the default "
+              "from the file stem has other characters replaced by _)"},
       {.path = "study.description", .type = VT::kText, .def_doc = "none", .sweepable = false,
        .doc = "free text, kept in the resolved config"},
       {.path = "study.replicates", .type = VT::kInt, .lo = 1, .hi = 1e7, .def = "1", .sweepable = false,
@@ -201,7 +202,7 @@ std::vector<std::string> choice_list(const KeySpec& spec) {
 }
 
 // Bounds as people write them: 100000 not 1e+05, 1e12 not 1000000000000.
-static std::string bound_text(double v) {
+std::string bound_text(double v) {
   if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
   if (v == std::floor(v) && std::fabs(v) < 1e6) return std::to_string(static_cast<long long>(v));
   const double e = std::log10(std::fabs(v));
@@ -211,13 +212,18 @@ static std::string bound_text(double v) {
   return std::string(buf, res.ptr);
 }
 
+std::string interval_text(double lo, double hi, bool lo_open, bool hi_open) {
+  // An infinite end is never included, whatever the flag says.
+  return std::string(lo_open || std::isinf(lo) ? "(" : "[") + bound_text(lo) + ", " + bound_text(hi) +
+         (hi_open || std::isinf(hi) ? ")" : "]");
+}
+
 std::string allowed_text(const KeySpec& spec) {
   if (!spec.range_doc.empty()) return std::string(spec.range_doc);
   switch (spec.type) {
     case VT::kInt:
     case VT::kFloat:
-      return std::string(spec.lo_open ? "(" : "[") + bound_text(spec.lo) + ", " + bound_text(spec.hi) +
-             (spec.hi_open ? ")" : "]");
+      return interval_text(spec.lo, spec.hi, spec.lo_open, spec.hi_open);
     case VT::kBool: return "true, false";
     case VT::kEnum:
     case VT::kGainList: {
@@ -226,6 +232,9 @@ std::string allowed_text(const KeySpec& spec) {
       return spec.type == VT::kGainList ? "non-empty list of unique " + out : out;
     }
     case VT::kName: return "[A-Za-z_][A-Za-z0-9_]*";
+    case VT::kFileName:
+      return "a plain file name: letters, digits, _ - . only, not starting with '.', 1 to " +
+             std::to_string(kMaxStudyNameLength) + " characters";
     case VT::kText: return "any string";
     case VT::kNumberPair:
       return "[a, b] with a, b in [" + bound_text(spec.lo) + ", " + bound_text(spec.hi) + "]" +
@@ -241,6 +250,7 @@ const char* type_name(ValueType t) {
     case VT::kBool: return "boolean";
     case VT::kEnum: return "string";
     case VT::kName: return "string";
+    case VT::kFileName: return "string";
     case VT::kText: return "string";
     case VT::kNumberPair: return "array of 2 numbers";
     case VT::kGainList: return "array of strings";

@@ -20,6 +20,7 @@ enum class ValueType {
   kBool,
   kEnum,        // string from `choices`
   kName,        // identifier [A-Za-z_][A-Za-z0-9_]*
+  kFileName,    // plain file name: [A-Za-z0-9_.-], not starting with '.', 1 to kMaxStudyNameLength chars
   kText,        // free string
   kNumberPair,  // [a, b] of numbers, each within [lo, hi] (not NaN); `ordered`: a ≤ b
   kGainList,    // non-empty array of unique strings from `choices`
@@ -28,6 +29,10 @@ enum class ValueType {
 enum class Scope { kAll, kJoystick, kSeesaw };  // which scenario kinds know the key
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// study.name names the default output file (<name>.h5 in the working directory), so it must be a
+// plain file name: no '/', no "..", no hidden file, short enough for any file system.
+inline constexpr std::size_t kMaxStudyNameLength = 100;
 
 struct KeySpec {
   std::string_view path;            // "learning.gamma", "agents.*.init.kd"
@@ -62,6 +67,10 @@ bool is_table_prefix_any(std::string_view schema_path);
 std::string_view default_literal(const KeySpec& spec, ScenarioKind kind);
 // "[0, 1)", "\"a\", \"b\"", … — the allowed values as the error messages and the docs show them.
 std::string allowed_text(const KeySpec& spec);
+// A range bound as people write it: 100000, 1e12, 0.5, -inf (shortest round-trip otherwise).
+std::string bound_text(double v);
+// "[0, 1)", "(0, inf)": the interval notation of allowed_text, for ranges outside the schema too.
+std::string interval_text(double lo, double hi, bool lo_open, bool hi_open);
 std::vector<std::string> choice_list(const KeySpec& spec);
 const char* type_name(ValueType t);
 const char* kind_name(ScenarioKind kind);

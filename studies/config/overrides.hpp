@@ -15,7 +15,12 @@ struct Override {
 };
 
 // Parses "key=value"; the value is TOML, and a bare word (fixed, random) is taken as a string.
-// Throws ConfigError for a missing '=', an empty or malformed key, or a value that is not TOML.
+// An override is exactly one key = one TOML value on one line. Throws ConfigError, naming the
+// override, for: a missing '='; an empty or malformed key, or one of more than kMaxKeyParts dotted
+// parts; any ASCII control character (newline, tab, …: a newline would smuggle in a second key);
+// a value that is not one TOML value (trailing text such as "0.5 learning.alpha0=3" included), is
+// followed by a comment ("1 # why": rejected rather than silently dropped; quote a '#' in a string),
+// or nests deeper than the limits of toml_limits.hpp.
 Override parse_override(const std::string& text);
 
 // Applies in order; the later of two overrides of one key wins. Checks the key exists (for some

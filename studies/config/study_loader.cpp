@@ -1,6 +1,7 @@
 #include "studies/config/study_loader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/overrides.hpp"
+#include "studies/config/toml_limits.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/validate.hpp"
 
@@ -18,6 +20,9 @@ namespace hmco::config {
 namespace {
 
 toml::table parse_toml(const std::string& text, const std::string& source_name) {
+  // Depth and size first: toml++ recurses per dotted key part and would overflow the stack.
+  const TomlScan scan = scan_toml(text);
+  if (!scan.error.empty()) throw ConfigError("", toml_limit_message(scan, source_name));
   try {
     return toml::parse(std::string_view(text), std::string_view(source_name));
   } catch (const toml::parse_error& e) {
@@ -27,8 +32,15 @@ toml::table parse_toml(const std::string& text, const std::string& source_name) 
   }
 }
 
+// The default study.name: the file's stem made a valid name (see kMaxStudyNameLength): characters
+// outside [A-Za-z0-9_.-] become '_', leading dots are dropped, the length is cut. An explicit
+// study.name is never changed, only checked.
 std::string stem_of(const std::string& source_name) {
-  const std::string stem = std::filesystem::path(source_name).stem().string();
+  std::string stem = std::filesystem::path(source_name).stem().string();
+  for (char& c : stem)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  stem.erase(0, stem.find_first_not_of('.'));
+  if (stem.size() > kMaxStudyNameLength) stem.resize(kMaxStudyNameLength);
   return stem.empty() ? "study" : stem;
 }
 
@@ -62,9 +74,17 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
 Study load_study_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("", "cannot read study file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_study_text(text.str(), overrides, path);
+  // At most one byte past the limit, so /dev/zero or a huge file is refused without reading it all.
+  std::string text;
+  char buf[65536];
+  while (text.size() <= kMaxTomlBytes && in.read(buf, sizeof buf).gcount() > 0)
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw ConfigError("", "cannot read study file " + path);
+  if (text.size() > kMaxTomlBytes) {
+    throw ConfigError("", path + ": the study file is larger than " + std::to_string(kMaxTomlBytes) +
+                              " bytes (16 MiB), the most allowed");
+  }
+  return load_study_text(text, overrides, path);
 }
 
 std::int64_t episode_bound(const CellOptions& cell) {

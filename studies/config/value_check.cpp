@@ -1,5 +1,6 @@
 #include "studies/config/value_check.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -50,6 +51,29 @@ static bool is_identifier(std::string_view s) {
   return true;
 }
 
+// study.name becomes the default output file name: a plain name, no path, no hidden file. Returns
+// what is wrong with `s`, or "" when it is a valid name.
+static std::string file_name_problem(std::string_view s) {
+  if (s.empty()) return "it is empty";
+  if (s.size() > kMaxStudyNameLength) return "it is " + std::to_string(s.size()) + " characters long";
+  if (s[0] == '.') return "it starts with '.'";
+  for (char c : s) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') continue;
+    if (c == '/' || c == '\\') return "it contains a path separator";
+    return "it contains a character other than letters, digits, _ - .";
+  }
+  return "";
+}
+
+// A string value for a message, cut (on a UTF-8 boundary) when long.
+static std::string shown_string(const std::string& s) {
+  constexpr std::size_t kShown = 60;
+  if (s.size() <= kShown + 20) return toml_value_text(toml::value<std::string>(s));
+  std::size_t cut = kShown;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return toml_value_text(toml::value<std::string>(s.substr(0, cut))) + "…";
+}
+
 static bool is_choice(const KeySpec& spec, std::string_view s) {
   for (const std::string& c : choice_list(spec))
     if (c == s) return true;
@@ -86,6 +110,15 @@ void check_value(const KeySpec& spec, const toml::node& v, const std::string& ke
                                    allowed_text(spec));
       }
       return;
+    case ValueType::kFileName: {
+      if (!v.is_string()) type_error(spec, v, key);
+      const std::string& s = v.as_string()->get();
+      if (const std::string problem = file_name_problem(s); !problem.empty()) {
+        throw ConfigError(key, key + " = " + shown_string(s) + " is not a valid name (" + problem + "): allowed " +
+                                   allowed_text(spec));
+      }
+      return;
+    }
     case ValueType::kText:
       if (!v.is_string()) type_error(spec, v, key);
       return;
