@@ -206,7 +206,7 @@ std::string bound_text(double v) {
   if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
   if (v == std::floor(v) && std::fabs(v) < 1e6) return std::to_string(static_cast<long long>(v));
   const double e = std::log10(std::fabs(v));
-  if (e == std::floor(e)) return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(e));
+  if (e == std::floor(e) && e >= 6) return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(e));
   char buf[32];
   auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);

@@ -124,7 +124,7 @@ Override parse_override(const std::string& text) {
     if (!is_bare_word(value)) {
       throw ConfigError(key, "--set '" + label + "': the value of " + key + " is not valid TOML (" +
                                  std::string(e.description()) +
-                                 "); it must be exactly one TOML value (nothing after it); quote strings, e.g. " +
+                                 "); an override is exactly one key = one TOML value, nothing after it; quote strings, e.g. " +
                                  key + "='\"text\"'");
     }
     o.value = toml::table{{"v", value}};
