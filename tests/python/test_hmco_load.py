@@ -1,7 +1,7 @@
-"""hmco.load on the golden files of data/golden (made by hmco from data/golden/*.toml) and on hostile files."""
+"""hmco.load on the golden files of data/golden (made by hmco from data/golden/*.toml) and on hostile files
+(more of them: test_hmco_load_hostile.py)."""
 import math
 import os
-import shutil
 import sys
 
 import numpy as np
@@ -13,7 +13,9 @@ pytest.importorskip("h5netcdf")
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "analysis", "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hmco  # noqa: E402
+import hmco_testfiles  # noqa: E402
 
 GOLDEN = os.path.join(REPO, "data", "golden")
 JOY = os.path.join(GOLDEN, "joystick_tiny.h5")
@@ -116,7 +118,7 @@ def test_truncated_golden(tmp_path):
     p = tmp_path / "truncated.h5"
     data = open(JOY, "rb").read()
     p.write_bytes(data[: len(data) // 2])
-    _expect(p, "truncated or corrupt")
+    _expect(p, "truncated or appended to")
 
 
 def test_foreign_hdf5(tmp_path):
@@ -124,20 +126,18 @@ def test_foreign_hdf5(tmp_path):
     with h5py.File(p, "w") as f:
         f["x"] = np.arange(3)
         f.attrs["creator"] = "someone else"
-    _expect(p, "not an hmco result file", "hmco_schema_version")
+    _expect(p, "not an hmco result file of schema 2")
+    with pytest.raises(hmco.FormatError, match="hmco_schema_version"):
+        hmco.load(p, verify_checksum=False)
 
 
 def test_other_schema_version(tmp_path):
-    p = tmp_path / "v2.h5"
-    shutil.copy(JOY, p)
-    with h5py.File(p, "r+") as f:
-        f.attrs["hmco_schema_version"] = np.int32(2)
-    _expect(p, "schema version 2", "supports version 1")
+    def v3(f):
+        f.attrs["hmco_schema_version"] = np.int32(3)
+    _expect(hmco_testfiles.variant(JOY, tmp_path / "v3.h5", v3), "schema version 3", "supports version 2")
 
 
 def test_theta_deleted(tmp_path):
-    p = tmp_path / "no_theta.h5"
-    shutil.copy(JOY, p)
-    with h5py.File(p, "r+") as f:
+    def drop(f):
         del f["theta"]
-    _expect(p, "lacks required variable", "theta")
+    _expect(hmco_testfiles.variant(JOY, tmp_path / "no_theta.h5", drop), "lacks required variable", "theta")

@@ -107,7 +107,7 @@ def test_names_and_units(ds):
 def test_root_attributes_h5py():
     with h5py.File(SAMPLE, "r") as f:
         a = f.attrs
-        assert a["hmco_schema_version"] == 1
+        assert a["hmco_schema_version"] == 2
         assert a["Conventions"] == "CF-1.8"
         assert a["study_name"] == "sample"
         assert a["seed"] == 42
@@ -123,6 +123,22 @@ def test_root_attributes_h5py():
         assert a["sweep_axes"] == "twist_deg start"
         assert len(a["created_utc"]) == 20
         assert "_nc4_non_coord_cell" in f and f["cell"].shape == (CELLS,)
+
+
+def test_hmco_load_accepts_the_writer_output():
+    """The C++ writer's file passes every check of hmco.load (checksum block, schema, values)."""
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "analysis", "python"))
+    import hmco
+
+    with open(SAMPLE, "rb") as f:
+        assert f.read(12) == b"HMCO-RESULT\n"
+    ds = hmco.load(SAMPLE)
+    assert dict(ds.sizes) == {"run": RUNS, "update": UPDATES, "param": PARAMS, "cell": CELLS,
+                              "agent": AGENTS, "episode": EPISODES}
+    np.testing.assert_array_equal(ds["twist_deg_run"].values, np.repeat([10.0, 10.0, 50.0, 50.0], 3))
+    assert ds["status_label"].values[7] == "diverged"
 
 
 @pytest.mark.skipif(not OTHER, reason="HMCO_SAMPLE_RESULTS_OTHER not set")

@@ -1,79 +1,556 @@
-"""Open an hmco result file (schema v1, analysis/results/schema.hpp) as an xarray.Dataset.
+"""Open an hmco result file (schema 2, analysis/results/schema.hpp) as an xarray.Dataset.
 
-The file is NetCDF-4 compatible, so xarray's h5netcdf engine reads it; this module checks it first
-with h5py (HDF5 signature, `hmco_schema_version`, required variables) so a bad file fails with one
-clear `FormatError` naming the path and the problem, then decorates the dataset:
+The file
+    HDF5, NetCDF-4 compatible: a flat root group with the dimension scales run, update (row 0 =
+    initial policy), param, cell, agent and, when some cell records episodes, episode (1-D int64,
+    holding 0..n-1); the per-run variables of schema.hpp (`cell(run)` stored as
+    `_nc4_non_coord_cell`, the `cell` dataset being a bare dimension); param_name / param_units
+    (param), agent_name (agent) and one variable per sweep axis (cell); root attributes
+    `hmco_schema_version` = 2, `config_toml`, `replicates`, `sweep_axes`, ... The numeric datasets
+    are chunked with HDF5's Fletcher-32 filter. HDF5's data start after a 512-byte user block which,
+    once the file is complete, holds the ASCII text
+
+        HMCO-RESULT\\n
+        crc32 <8 lower-case hex digits>\\n
+        size <file size in bytes, decimal>\\n
+
+    and NUL bytes up to 512; the CRC is zlib.crc32 of bytes [512, size) (file_checksum.hpp). An
+    unfinished run leaves `OUT.h5.partial`, an append-only journal starting with b"HMCOJRNL" and
+    no HDF5 at all: `hmco summarize` reads it, `hmco run ... --resume` finishes it.
+
+Checks: load(path) raises FormatError (a ValueError; the message starts with the path and names
+the problem) at the first failure, and no other exception for a bad file:
+
+1. Checksum, before libhdf5 parses a byte (so a changed, missing or appended byte anywhere is a
+   FormatError, never a crash or silently different numbers): a regular file; a journal, a plain
+   HDF5 file (not an hmco result file of schema 2) and anything else without the block are named
+   as such; the block's text exactly as hmco writes it; `size` equal to the file's size; the CRC of
+   [512, size), read in 1 MiB pieces. The NUL padding after the text is not covered.
+   `load(path, verify_checksum=False)` skips this step (tests of the checks below use it); a
+   journal is still named as one.
+2. Schema, with h5py, before the Dataset is built: schema version 2; only hard links in the root
+   group; every dimension a 1-D dimension scale holding 0..n-1; every required variable present
+   with its rank, shape (from the dimension lengths) and element kind/size (status int8; cell,
+   replicate, n_updates, n_skipped_loops, n_loop_episodes int32; n_episodes, n_steps int64; the
+   rest float64; strings for the names), `_FillValue` as the schema has it (NaN for floats, -1 for
+   n_loop_episodes, none otherwise) and no scale_factor / add_offset / missing_value / _Unsigned;
+   episode_return exactly when the episode dimension exists; every sweep axis a (cell) variable,
+   numeric or string, with a `config_key`; replicates ≥ 1 and runs = cells × replicates; status'
+   flag_values / flag_meanings exactly -1..3 "pending converged max_updates budget diverged".
+   Values: status ∈ {-1, 0, 1, 2, 3}; for a finished run (status ≠ -1) cell = run // replicates,
+   replicate = run % replicates, 0 ≤ n_updates ≤ updates-1, n_steps, n_episodes, n_skipped_loops
+   ≥ 0, theta finite in rows 0..n_updates and NaN after them, theta_final finite and (bitwise)
+   equal to theta[run, n_updates]; a pending run (status -1, only in shard files) holds either
+   those values or the fill value -1 in cell / replicate / n_updates / the counts.
+3. config_toml: hmco.toml_limits' bounds (16 MiB of text, 16 dotted parts in one key, 16 levels of
+   nested arrays / inline tables; tomllib would otherwise hang or recurse), then tomllib. Its
+   content is not checked (scenario_kind / study_name raise KeyError for a config without them).
+4. After xarray (engine h5netcdf) has read the file: every schema variable has its dimensions and
+   decoded dtype (n_loop_episodes becomes float64 with NaN padding).
+
+Decorations of the returned Dataset:
 
 * sweep axes (root attribute `sweep_axes`, variables on dim `cell`) become coordinates on `cell`,
-  and each is also broadcast per run as the coordinate `<axis>_run` (dim `run`);
+  and each is also broadcast per run as the coordinate `<axis>_run` (dim `run`; a pending run gets
+  the value of its cell run // replicates);
 * `status` keeps its int8 code; `status_label` (dim `run`, strings from `flag_meanings`) is added as
   a coordinate, and `status_categorical(ds)` returns a pandas Categorical;
 * `param_name`, `param_units` and `agent_name` become coordinates on `param` / `agent`;
-* `ds.attrs["config"]` is the resolved study config parsed from `config_toml` (tomllib).
+* `ds.attrs["config"]` is the resolved study config parsed from `config_toml`, `ds.attrs["path"]`
+  the path.
+
+Index arguments: `cell_label(ds, c)` raises CellIndexError (an IndexError) for a cell outside
+0..n_cells-1 (negative ones included), with a message naming the path and the allowed range, and
+TypeError for a non-integer; `per_run` / `per_cell` raise CellIndexError for a dataset whose
+cell(run) points outside its cells (possible only for a dataset not made by load).
 """
 from __future__ import annotations
 
+import operator
 import os
+import re
+import stat
 import tomllib
+import zlib
 
 import numpy as np
 
-SCHEMA_VERSION = 1
+from . import toml_limits
 
-# Variables with a leading `run` dimension that every schema-v1 file has (episode_return is optional).
-REQUIRED_VARIABLES = (
-    "cell", "replicate", "status", "n_updates", "n_episodes", "n_steps", "n_skipped_loops",
-    "theta_final", "theta", "grad", "return_mean", "n_loop_episodes", "sigma", "zeta",
-    "param_name", "param_units", "agent_name",
-)
+SCHEMA_VERSION = 2
+
+# The user block (analysis/results/file_checksum.hpp).
+USER_BLOCK_BYTES = 512
+USER_BLOCK_MAGIC = b"HMCO-RESULT\n"
+JOURNAL_MAGIC = b"HMCOJRNL"
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+_CRC_PIECE_BYTES = 1 << 20
+_BLOCK_TEXT = re.compile(rb"HMCO-RESULT\ncrc32 ([0-9a-f]{8})\nsize (0|[1-9][0-9]{0,18})\n")
+
+DIMENSIONS = ("run", "update", "param", "cell", "agent", "episode")  # episode is optional
+# Per-run variables: dimensions, element kind and size, _FillValue attribute (None = none).
+_NAN = float("nan")
+RUN_VARIABLES = {
+    "cell": (("run",), "i", 4, None),
+    "replicate": (("run",), "i", 4, None),
+    "status": (("run",), "i", 1, None),
+    "n_updates": (("run",), "i", 4, None),
+    "n_episodes": (("run",), "i", 8, None),
+    "n_steps": (("run",), "i", 8, None),
+    "n_skipped_loops": (("run",), "i", 4, None),
+    "theta_final": (("run", "param"), "f", 8, _NAN),
+    "theta": (("run", "update", "param"), "f", 8, _NAN),
+    "grad": (("run", "update", "param"), "f", 8, _NAN),
+    "return_mean": (("run", "update"), "f", 8, _NAN),
+    "n_loop_episodes": (("run", "update"), "i", 4, -1),
+    "sigma": (("run", "update", "agent"), "f", 8, _NAN),
+    "zeta": (("run", "update"), "f", 8, _NAN),
+    "episode_return": (("run", "episode"), "f", 8, _NAN),  # exactly when the episode dimension exists
+}
+STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
+# Variables with a leading `run` dimension that every schema-v2 file has (episode_return is optional).
+REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n != "episode_return") + tuple(STRING_VARIABLES)
 # HDF5 dataset names that differ from the NetCDF names (NetCDF-4 non-coordinate convention).
 _H5_NAME = {"cell": "_nc4_non_coord_cell"}
+# Attributes by which xarray would change the values it reads; the schema has none of them.
+_DECODING_ATTRIBUTES = ("scale_factor", "add_offset", "missing_value", "_Unsigned")
 STATUS_LABELS_DEFAULT = {-1: "pending", 0: "converged", 1: "max_updates", 2: "budget", 3: "diverged"}
+STATUS_CODES = tuple(STATUS_LABELS_DEFAULT)
+_THETA_BLOCK_BYTES = 8 << 20  # theta is checked this many bytes of runs at a time
 
 
 class FormatError(ValueError):
     """The file is not a readable hmco result file of the supported schema version."""
 
 
-def _check_with_h5py(path: str) -> None:
+class CellIndexError(IndexError):
+    """A cell index outside 0..n_cells-1 (the message names the allowed range)."""
+
+
+# ------------------------------------------------------------------------------------------------
+# 1. The user block
+
+def _open_regular(path: str):
+    """The file opened for reading; FormatError if it is missing or not a regular file."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise FormatError(f"{path}: no such file") from None
+    except OSError as e:
+        raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+    if not stat.S_ISREG(st.st_mode):
+        raise FormatError(f"{path}: not a regular file")
+    try:  # O_NONBLOCK: never wait on a FIFO swapped in after the stat
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError as e:
+        raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+    f = os.fdopen(fd, "rb")
+    if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+        f.close()
+        raise FormatError(f"{path}: not a regular file")
+    return f
+
+
+def _journal_error(path: str) -> FormatError:
+    return FormatError(f"{path}: the journal of an unfinished `hmco run` (HMCOJRNL), not a result file: "
+                       "`hmco summarize` reads it as it is; finish the run with `hmco run ... --resume`")
+
+
+def _no_block_error(path: str, head: bytes, size: int) -> FormatError:
+    if head.startswith(JOURNAL_MAGIC):
+        return _journal_error(path)
+    if head.startswith(HDF5_SIGNATURE) or head[USER_BLOCK_BYTES:].startswith(HDF5_SIGNATURE):
+        return FormatError(f"{path}: an HDF5 file without hmco's HMCO-RESULT checksum block: not an hmco result "
+                           f"file of schema {SCHEMA_VERSION} (written by another program, or by an hmco older "
+                           f"than result schema {SCHEMA_VERSION})")
+    if 0 < size < USER_BLOCK_BYTES and (head.startswith(USER_BLOCK_MAGIC) or USER_BLOCK_MAGIC.startswith(head)):
+        return FormatError(f"{path}: the file has {size} bytes, fewer than its {USER_BLOCK_BYTES}-byte "
+                           "HMCO-RESULT block (truncated)")
+    if size == 0:
+        return FormatError(f"{path}: empty file, not an hmco result file")
+    return FormatError(f"{path}: not an hmco result file (it starts with neither the HMCO-RESULT block nor an "
+                       "HDF5 signature; not an HDF5 file)")
+
+
+def check_file_checksum(path) -> None:
+    """Checks the HMCO-RESULT user block of `path` (see the module docstring); raises FormatError."""
+    path = os.fspath(path)
+    with _open_regular(path) as f:
+        size = os.fstat(f.fileno()).st_size
+        try:
+            head = f.read(USER_BLOCK_BYTES + len(HDF5_SIGNATURE))
+        except OSError as e:
+            raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+        block = head[:USER_BLOCK_BYTES]
+        if len(block) < USER_BLOCK_BYTES or not block.startswith(USER_BLOCK_MAGIC):
+            raise _no_block_error(path, head, size)
+        m = _BLOCK_TEXT.fullmatch(block.split(b"\0", 1)[0])
+        if m is None:
+            raise FormatError(f"{path}: the HMCO-RESULT block at the file's start is damaged")
+        crc_stored, size_stored = int(m[1], 16), int(m[2])
+        if size_stored != size:
+            raise FormatError(f"{path}: the file has {size} bytes but was written with {size_stored} "
+                              "(truncated or appended to)")
+        crc, at = 0, USER_BLOCK_BYTES
+        try:
+            f.seek(at)
+            while at < size:
+                piece = f.read(min(_CRC_PIECE_BYTES, size - at))
+                if not piece:
+                    raise FormatError(f"{path}: the file ended while its checksum was computed (truncated?)")
+                crc = zlib.crc32(piece, crc)
+                at += len(piece)
+        except OSError as e:
+            raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+    if crc != crc_stored:
+        raise FormatError(f"{path}: checksum mismatch (crc32 {crc:08x}, written as {crc_stored:08x}): the file was "
+                          "damaged or modified after hmco wrote it")
+
+
+def _refuse_journal(path: str) -> None:
+    """Without the checksum: still name a journal (and a missing / irregular file) clearly."""
+    with _open_regular(path) as f:
+        try:
+            head = f.read(len(JOURNAL_MAGIC))
+        except OSError as e:
+            raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+    if head == JOURNAL_MAGIC:
+        raise _journal_error(path)
+
+
+# ------------------------------------------------------------------------------------------------
+# 2. The schema
+
+class _Checker:
+    """Checks an open h5py.File against the schema; `fail` makes the FormatError."""
+
+    def __init__(self, path: str, f):
+        self.path, self.f = path, f
+
+    def fail(self, what: str) -> FormatError:
+        return FormatError(f"{self.path}: {what}")
+
+    # --- access ---------------------------------------------------------------------------------
+
+    def dataset(self, name: str):
+        """The dataset `name` of the root group, or None; FormatError if it is something else."""
+        import h5py
+
+        if name not in self.f:
+            return None
+        obj = self.f[name]
+        if not isinstance(obj, h5py.Dataset):
+            raise self.fail(f"'{name}' is a {type(obj).__name__}, not a dataset")
+        if obj.shape is None:
+            raise self.fail(f"dataset '{name}' has no dataspace (HDF5 null dataspace)")
+        return obj
+
+    def attr_int(self, attrs, name: str, where: str) -> int:
+        if name not in attrs:
+            raise self.fail(f"{where} '{name}' is missing")
+        v = np.asarray(attrs[name])
+        if v.dtype.kind not in "iu" or v.size != 1:
+            raise self.fail(f"{where} '{name}' is not one integer (type {v.dtype}, {v.size} values)")
+        return int(v.reshape(-1)[0])
+
+    def attr_str(self, attrs, name: str, where: str, default=None) -> str:
+        if name not in attrs:
+            if default is not None:
+                return default
+            raise self.fail(f"{where} '{name}' is missing")
+        v = attrs[name]
+        if isinstance(v, np.ndarray) and v.shape == () and v.dtype.kind in "OSU":
+            v = v[()]
+        if isinstance(v, bytes):
+            try:
+                v = v.decode("utf-8")
+            except UnicodeDecodeError:
+                raise self.fail(f"{where} '{name}' is not UTF-8 text") from None
+        if not isinstance(v, str):
+            raise self.fail(f"{where} '{name}' is not a string (type {type(v).__name__})")
+        return v
+
+    def read(self, d):
+        return d[()] if d.ndim == 0 else d[...]
+
+    # --- structure ------------------------------------------------------------------------------
+
+    def version(self) -> None:
+        attrs = self.f.attrs
+        if "hmco_schema_version" not in attrs:
+            raise self.fail("not an hmco result file (root attribute 'hmco_schema_version' is missing)")
+        version = self.attr_int(attrs, "hmco_schema_version", "root attribute")
+        if version != SCHEMA_VERSION:
+            raise self.fail(f"hmco result schema version {version}, but this reader supports version {SCHEMA_VERSION}")
+
+    def links(self) -> None:
+        import h5py
+
+        for name in self.f.keys():
+            link = self.f.get(name, getlink=True)
+            if not isinstance(link, h5py.HardLink):
+                raise self.fail(f"'{name}' is a {type(link).__name__}; an hmco result file holds only its own "
+                                "datasets (hard links)")
+
+    def dimensions(self) -> dict[str, int]:
+        import h5py
+
+        lengths = {}
+        for dim in DIMENSIONS:
+            d = self.dataset(dim)
+            if d is None:
+                if dim == "episode":
+                    continue
+                raise self.fail(f"dimension '{dim}' is missing")
+            if d.ndim != 1:
+                raise self.fail(f"dimension '{dim}' has rank {d.ndim}, expected 1")
+            if not h5py.h5ds.is_scale(d.id):
+                raise self.fail(f"'{dim}' is not a dimension scale")
+            if d.dtype.kind not in "iu":
+                raise self.fail(f"dimension '{dim}' has element type {d.dtype}, expected int64")
+            n = int(d.shape[0])
+            values = self.read(d)
+            bad = np.flatnonzero(values != np.arange(n))
+            if bad.size:
+                raise self.fail(f"dimension '{dim}' holds {values[bad[0]]} at index {bad[0]}, expected 0..{n - 1}")
+            lengths[dim] = n
+        if lengths["update"] < 1:
+            raise self.fail("dimension 'update' is empty (row 0 is the initial policy)")
+        return lengths
+
+    def plain_attributes(self, d, name: str, fill) -> None:
+        attrs = d.attrs
+        for a in _DECODING_ATTRIBUTES:
+            if a in attrs:
+                raise self.fail(f"variable '{name}' has attribute '{a}', which the schema does not have "
+                                "(it would change the values read)")
+        if fill is None:
+            if "_FillValue" in attrs:
+                raise self.fail(f"variable '{name}' has a _FillValue attribute, which the schema does not have")
+            return
+        if "_FillValue" not in attrs:
+            raise self.fail(f"variable '{name}' lacks its _FillValue attribute ({fill})")
+        v = np.asarray(attrs["_FillValue"])
+        ok = v.size == 1 and (v.dtype.kind == "f" and np.isnan(v).all() if isinstance(fill, float) and np.isnan(fill)
+                              else v.dtype.kind in "iu" and int(v.reshape(-1)[0]) == fill)
+        if not ok:
+            raise self.fail(f"variable '{name}' has _FillValue {v.reshape(-1)[:3].tolist()}, expected {fill}")
+
+    def variables(self, lengths: dict[str, int]) -> dict[str, object]:
+        import h5py
+
+        wanted = [n for n in RUN_VARIABLES if n != "episode_return" or "episode" in lengths]
+        if "episode" not in lengths and self.dataset("episode_return") is not None:
+            raise self.fail("variable 'episode_return' exists but dimension 'episode' does not")
+        found = {n: self.dataset(_H5_NAME.get(n, n)) for n in (*wanted, *STRING_VARIABLES)}
+        missing = [n for n, d in found.items() if d is None]
+        if missing:
+            raise self.fail(f"hmco schema v{SCHEMA_VERSION} file lacks required variable(s): {', '.join(missing)}")
+        for name in wanted:
+            dims, kind, size, fill = RUN_VARIABLES[name]
+            d = found[name]
+            shape = tuple(lengths[x] for x in dims)
+            if d.shape != shape:
+                raise self.fail(f"variable '{name}' has shape {d.shape}, expected {shape} "
+                                f"({', '.join(f'{x}={lengths[x]}' for x in dims)})")
+            if d.dtype.kind != kind or d.dtype.itemsize != size:
+                expected = np.dtype(f"{kind}{size}")
+                raise self.fail(f"variable '{name}' has element type {d.dtype.name}, expected {expected.name}")
+            self.plain_attributes(d, name, fill)
+        for name, dims in STRING_VARIABLES.items():
+            d = found[name]
+            shape = tuple(lengths[x] for x in dims)
+            if d.shape != shape:
+                raise self.fail(f"variable '{name}' has shape {d.shape}, expected {shape}")
+            if h5py.check_string_dtype(d.dtype) is None:
+                raise self.fail(f"variable '{name}' has element type {d.dtype}, expected strings")
+            self.plain_attributes(d, name, None)
+        return found
+
+    def sweep_axes(self, lengths: dict[str, int]) -> list[str]:
+        import h5py
+
+        text = self.attr_str(self.f.attrs, "sweep_axes", "root attribute", default="")
+        axes = text.split()
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), "status_label"}
+        for i, a in enumerate(axes):
+            if a in reserved or a in axes[:i]:
+                raise self.fail(f"sweep axis '{a}' (root attribute sweep_axes) repeats or uses a reserved name")
+            if a + "_run" in self.f or a + "_run" in axes:
+                raise self.fail(f"sweep axis '{a}': the name of its per-run coordinate '{a}_run' is taken")
+            d = self.dataset(a)
+            if d is None:
+                raise self.fail(f"sweep axis '{a}' (root attribute sweep_axes) has no variable")
+            if d.shape != (lengths["cell"],):
+                raise self.fail(f"sweep axis '{a}' has shape {d.shape}, expected ({lengths['cell']},) (cell)")
+            if d.dtype.kind not in "iuf" and h5py.check_string_dtype(d.dtype) is None:
+                raise self.fail(f"sweep axis '{a}' has element type {d.dtype}, expected numbers or strings")
+            self.plain_attributes(d, a, None)
+            if not self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute"):
+                raise self.fail(f"sweep axis '{a}': attribute 'config_key' is empty")
+        return axes
+
+    def status_flags(self, d) -> None:
+        attrs = d.attrs
+        if "flag_values" not in attrs or "flag_meanings" not in attrs:
+            raise self.fail("variable 'status' lacks its flag_values / flag_meanings attributes")
+        values = np.asarray(attrs["flag_values"])
+        if values.dtype.kind not in "iu" or values.ndim != 1 or values.tolist() != list(STATUS_CODES):
+            raise self.fail(f"variable 'status': flag_values {values.reshape(-1)[:8].tolist()} are not the "
+                            f"schema's {list(STATUS_CODES)}")
+        meanings = self.attr_str(attrs, "flag_meanings", "variable 'status': attribute").split()
+        if meanings != list(STATUS_LABELS_DEFAULT.values()):
+            raise self.fail(f"variable 'status': flag_meanings {' '.join(meanings[:8])!r} are not the schema's "
+                            f"{' '.join(STATUS_LABELS_DEFAULT.values())!r}")
+
+    # --- values ---------------------------------------------------------------------------------
+
+    def first(self, bad, name: str, values, what: str) -> None:
+        """Fails for the first run where `bad` holds; `what` is formatted with run and value."""
+        idx = np.flatnonzero(bad)
+        if idx.size:
+            r = int(idx[0])
+            raise self.fail(f"variable '{name}' {what.format(run=r, value=values[r])}")
+
+    def values(self, lengths: dict[str, int], found: dict, replicates: int) -> None:
+        R, U = lengths["run"], lengths["update"]
+        v = {n: np.asarray(self.read(found[n])).astype(np.int64)
+             for n in ("status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops")}
+        status = v["status"]
+        self.first(~np.isin(status, STATUS_CODES), "status", status,
+                   "holds {value} at run {run}, outside the flag values -1..3")
+        self.status_flags(found["status"])
+        done = status != -1
+        runs = np.arange(R, dtype=np.int64)
+        for name, expected, rule in (("cell", runs // replicates, "run // replicates"),
+                                     ("replicate", runs % replicates, "run % replicates")):
+            x = v[name]
+            self.first(done & (x != expected), name, x,
+                       "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
+                       f"cell-major: run = cell*replicates + replicate)")
+            self.first(~done & (x != expected) & (x != -1), name, x,
+                       "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
+        n = v["n_updates"]
+        self.first(done & ((n < 0) | (n > U - 1)), "n_updates", n,
+                   "is {value} at run {run}, outside 0.." + f"{U - 1} (the trace has {U} rows)")
+        self.first(~done & ((n < -1) | (n > U - 1)), "n_updates", n,
+                   "is {value} at pending run {run}, outside -1.." + f"{U - 1}")
+        for name in ("n_episodes", "n_steps", "n_skipped_loops"):
+            x = v[name]
+            self.first(done & (x < 0), name, x, "is {value} at run {run}, negative")
+            self.first(~done & (x < -1), name, x, "is {value} at pending run {run}, below the fill value -1")
+        self.theta(found["theta"], found["theta_final"], done, n, lengths)
+
+    def theta(self, d_theta, d_final, done, n_updates, lengths) -> None:
+        R, U, P = lengths["run"], lengths["update"], lengths["param"]
+        block = max(1, _THETA_BLOCK_BYTES // max(1, U * P * 8))
+        rows = np.arange(U)[None, :]
+        for lo in range(0, R, block):
+            hi = min(R, lo + block)
+            fin = done[lo:hi]
+            if not fin.any():
+                continue
+            theta = np.ascontiguousarray(d_theta[lo:hi], dtype=np.float64)
+            final = np.ascontiguousarray(d_final[lo:hi], dtype=np.float64)
+            n = n_updates[lo:hi]
+            used = rows <= n[:, None]
+            for bad, what in ((fin[:, None] & used & ~np.isfinite(theta).all(axis=2),
+                               "is not finite at run {run}, update {u} (rows 0..n_updates = {n} must be finite)"),
+                              (fin[:, None] & ~used & ~np.isnan(theta).all(axis=2),
+                               "holds values at run {run}, update {u}, after n_updates = {n} (must be NaN)")):
+                idx = np.argwhere(bad)
+                if idx.size:
+                    r, u = int(idx[0][0]), int(idx[0][1])
+                    raise self.fail("variable 'theta' " + what.format(run=lo + r, u=u, n=int(n[r])))
+            idx = np.flatnonzero(fin & ~np.isfinite(final).all(axis=1))
+            if idx.size:
+                raise self.fail(f"variable 'theta_final' is not finite at run {lo + int(idx[0])}")
+            last = theta[np.arange(hi - lo), np.clip(n, 0, U - 1)]
+            differs = (last.view(np.uint64) != final.view(np.uint64)).any(axis=1) if P else np.zeros(hi - lo, bool)
+            idx = np.flatnonzero(fin & differs)
+            if idx.size:
+                r = int(idx[0])
+                raise self.fail(f"variable 'theta_final' at run {lo + r} differs from theta at update n_updates = "
+                                f"{int(n[r])}")
+
+    # --- all ------------------------------------------------------------------------------------
+
+    def check(self) -> tuple[dict, dict[str, int], list[str], int]:
+        self.version()
+        self.links()
+        attrs = self.f.attrs
+        config_text = self.attr_str(attrs, "config_toml", "root attribute")
+        lengths = self.dimensions()
+        found = self.variables(lengths)
+        axes = self.sweep_axes(lengths)
+        replicates = self.attr_int(attrs, "replicates", "root attribute")
+        if replicates < 1:
+            raise self.fail(f"root attribute 'replicates' is {replicates}, expected at least 1")
+        if lengths["run"] != lengths["cell"] * replicates:
+            raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
+                            f"{lengths['cell'] * replicates}")
+        self.values(lengths, found, replicates)
+        return _parse_config(self.path, config_text), lengths, axes, replicates
+
+
+def _parse_config(path: str, text: str) -> dict:
+    try:
+        toml_limits.check(text)
+    except toml_limits.TomlLimitError as e:
+        raise FormatError(f"{path}: root attribute 'config_toml' exceeds a limit ({e.limit}): {e}") from None
+    try:
+        return tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, RecursionError, ValueError) as e:
+        raise FormatError(f"{path}: root attribute 'config_toml' is not valid TOML ({e})") from None
+
+
+def _check_schema(path: str):
     import h5py
 
-    if not os.path.exists(path):
-        raise FormatError(f"{path}: no such file")
-    if not os.path.isfile(path):
-        raise FormatError(f"{path}: not a regular file")
     try:
-        is_hdf5 = h5py.is_hdf5(path)
-    except OSError as e:  # unreadable
-        raise FormatError(f"{path}: cannot read the file ({e})") from e
-    if not is_hdf5:
-        raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
-    try:
+        if not h5py.is_hdf5(path):
+            raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
         with h5py.File(path, "r") as f:
-            if "hmco_schema_version" not in f.attrs:
-                raise FormatError(f"{path}: not an hmco result file (root attribute "
-                                  "'hmco_schema_version' is missing)")
-            version = int(np.asarray(f.attrs["hmco_schema_version"]).reshape(-1)[0])
-            if version != SCHEMA_VERSION:
-                raise FormatError(f"{path}: hmco schema version {version}, but this reader supports "
-                                  f"version {SCHEMA_VERSION}")
-            missing = [v for v in REQUIRED_VARIABLES if _H5_NAME.get(v, v) not in f]
-            if missing:
-                raise FormatError(f"{path}: hmco schema v{SCHEMA_VERSION} file lacks required "
-                                  f"variable(s): {', '.join(missing)}")
-            if "config_toml" not in f.attrs:
-                raise FormatError(f"{path}: root attribute 'config_toml' is missing")
-            # Touch every required dataset's data so a truncated file fails here, not later.
-            for v in REQUIRED_VARIABLES:
-                d = f[_H5_NAME.get(v, v)]
-                if d.size:
-                    d[(0,) * d.ndim] if d.ndim else d[()]
-                    d[tuple(s - 1 for s in d.shape)] if d.ndim else None
+            return _Checker(path, f).check()
     except FormatError:
         raise
-    except (OSError, KeyError, RuntimeError, ValueError) as e:
-        raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({e})") from e
+    except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:
+        raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
 
+
+def _check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str]) -> None:
+    """4. The Dataset as xarray decoded it."""
+    def fail(what):
+        return FormatError(f"{path}: {what}")
+
+    for dim, n in lengths.items():  # a dimension no variable uses (cell without a sweep) is absent
+        if dim in ds.sizes and ds.sizes[dim] != n:
+            raise fail(f"dimension '{dim}' reads with length {ds.sizes.get(dim)}, expected {n}")
+    expected = {}
+    for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
+        if name == "episode_return" and "episode" not in lengths:
+            continue
+        decoded = np.dtype(np.float64) if fill is not None else np.dtype(f"{kind}{size}")
+        expected[name] = (dims, lambda dt, want=decoded: dt == want, decoded.name)
+    for name, dims in STRING_VARIABLES.items():
+        expected[name] = (dims, lambda dt: dt.kind in "OSU", "strings")
+    for a in axes:
+        expected[a] = (("cell",), lambda dt: dt.kind in "iufOSU", "numbers or strings")
+    for dim in lengths:
+        if dim != "cell" and dim in ds.variables:  # `cell` the variable is cell(run)
+            expected[dim] = ((dim,), lambda dt: dt.kind in "iu", "integers")
+    for name, (dims, ok, what) in expected.items():
+        if name not in ds.variables:
+            raise fail(f"variable '{name}' is missing after reading the file as NetCDF-4")
+        var = ds.variables[name]
+        if var.dims != dims:
+            raise fail(f"variable '{name}' has dimensions {var.dims}, expected {dims}")
+        if not ok(var.dtype):
+            raise fail(f"variable '{name}' reads as {var.dtype}, expected {what}")
+
+
+# ------------------------------------------------------------------------------------------------
+# Loading
 
 def status_labels(ds) -> dict[int, str]:
     """{code: label} from the CF flag_values / flag_meanings of `status`."""
@@ -95,40 +572,37 @@ def status_categorical(ds):
     return pd.Categorical([labels.get(int(c), "unknown") for c in ds["status"].values], categories=cats)
 
 
-def load(path) -> "xarray.Dataset":
-    """Load an hmco result file fully into memory; see the module docstring for the decorations.
+def load(path, verify_checksum: bool = True) -> "xarray.Dataset":
+    """Load an hmco result file fully into memory; see the module docstring for the checks and
+    decorations.
 
-    Raises FormatError (a ValueError) for a missing, non-HDF5, non-hmco, other-version, truncated or
-    incomplete file; the message starts with the path.
+    Raises FormatError (a ValueError) for a missing, irregular, journal, non-hmco, other-version,
+    damaged, truncated, extended or schema-violating file; the message starts with the path.
+    verify_checksum=False skips the whole-file checksum (for tests of the structural checks).
     """
     import xarray as xr
 
     path = os.fspath(path)
-    _check_with_h5py(path)
+    if verify_checksum:
+        check_file_checksum(path)
+    else:
+        _refuse_journal(path)
+    config, lengths, axes, replicates = _check_schema(path)
     try:
         with xr.open_dataset(path, engine="h5netcdf") as raw:
             ds = raw.load()
     except Exception as e:  # h5netcdf raises various types for damaged files
         raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
+    _check_dataset(path, ds, lengths, axes)
 
-    try:
-        ds.attrs["config"] = tomllib.loads(str(ds.attrs["config_toml"]))
-    except tomllib.TOMLDecodeError as e:
-        raise FormatError(f"{path}: root attribute 'config_toml' is not valid TOML ({e})") from e
+    ds.attrs["config"] = config
     ds.attrs["path"] = path
-
-    axes = sweep_axes(ds)
-    for a in axes:
-        if a not in ds.variables:
-            raise FormatError(f"{path}: sweep axis '{a}' (root attribute sweep_axes) has no variable")
-    cells = ds["cell"].values.astype(int)
+    cells = np.arange(lengths["run"]) // replicates  # = cell(run) for every finished run
     coords = {}
     for a in axes:
-        values = ds[a].values
-        coords[a + "_run"] = ("run", values[cells], dict(ds[a].attrs))
+        coords[a + "_run"] = ("run", ds[a].values[cells], dict(ds[a].attrs))
     labels = status_labels(ds)
-    coords["status_label"] = ("run", np.array([labels.get(int(c), "unknown") for c in ds["status"].values],
-                                              dtype=object))
+    coords["status_label"] = ("run", np.array([labels[int(c)] for c in ds["status"].values], dtype=object))
     ds = ds.set_coords([n for n in ("param_name", "param_units", "agent_name", *axes) if n in ds.variables])
     ds = ds.assign_coords(coords)
     return ds
@@ -143,6 +617,37 @@ def n_cells(ds) -> int:
     if "cell" in ds.sizes:
         return int(ds.sizes["cell"])
     return int(ds["cell"].values.max()) + 1 if ds.sizes["run"] else 0
+
+
+def _cell_index(ds, c) -> int:
+    """`c` as a cell index of `ds`; CellIndexError outside 0..n_cells-1, TypeError for a non-integer."""
+    if isinstance(c, (bool, np.bool_)):
+        raise TypeError(f"cell index must be an integer, not {type(c).__name__}")
+    try:
+        i = operator.index(c)
+    except TypeError:
+        raise TypeError(f"cell index must be an integer, not {type(c).__name__}") from None
+    C = n_cells(ds)
+    if not 0 <= i < C:
+        allowed = f"cells 0..{C - 1}" if C else "no cells"
+        raise CellIndexError(f"{ds.attrs.get('path', '?')}: cell {i} is out of range: the file has {allowed}")
+    return i
+
+
+def _run_cells(ds) -> np.ndarray:
+    """Cell index of every run: cell(run), or run // replicates for a pending run (cell -1)."""
+    cells = np.asarray(ds["cell"].values).astype(np.int64)
+    pending = cells < 0
+    replicates = int(np.asarray(ds.attrs.get("replicates", 0)).reshape(-1)[0]) if "replicates" in ds.attrs else 0
+    if pending.any() and replicates > 0 and "run" in ds.coords:
+        cells = np.where(pending, np.asarray(ds["run"].values).astype(np.int64) // replicates, cells)
+    C = n_cells(ds)
+    bad = np.flatnonzero((cells < 0) | (cells >= C))
+    if bad.size:
+        allowed = f"cells 0..{C - 1}" if C else "no cells"
+        raise CellIndexError(f"{ds.attrs.get('path', '?')}: run {int(bad[0])} has cell {int(cells[bad[0]])}, "
+                             f"out of range: the file has {allowed}")
+    return cells
 
 
 def scenario_kind(ds) -> str:
@@ -180,10 +685,9 @@ def per_run(ds, key: str) -> np.ndarray:
     axis ("scenario.twist_deg"), or any other dotted config key, whose single value is broadcast.
     A short name that is not an axis is looked up in [scenario], [learning] and [study].
     """
-    cells = ds["cell"].values.astype(int)
     for a in sweep_axes(ds):
         if key == a or key == ds[a].attrs.get("config_key"):
-            return np.asarray(ds[a].values)[cells]
+            return np.asarray(ds[a].values)[_run_cells(ds)]
     config = ds.attrs["config"]
     candidates = [key] if "." in key else [f"{s}.{key}" for s in ("scenario", "learning", "study")]
     for k in candidates:
@@ -198,14 +702,18 @@ def per_run(ds, key: str) -> np.ndarray:
 def per_cell(ds, key: str) -> np.ndarray:
     """Per-cell values of a sweep axis or config key (length = cells)."""
     values = per_run(ds, key)
-    out = np.empty(n_cells(ds), dtype=values.dtype)
-    cells = ds["cell"].values.astype(int)
-    out[cells] = values
+    C = n_cells(ds)
+    out = np.full(C, np.nan, dtype=values.dtype) if values.dtype.kind == "f" else np.empty(C, dtype=values.dtype)
+    out[_run_cells(ds)] = values
     return out
 
 
 def cell_label(ds, c: int) -> str:
-    """"start=fixed, twist_deg=10" for cell c (empty for a study without a sweep)."""
+    """"start=fixed, twist_deg=10" for cell c (empty for a study without a sweep).
+
+    Raises CellIndexError (an IndexError) for c outside 0..n_cells-1, TypeError for a non-integer c.
+    """
+    c = _cell_index(ds, c)
     parts = []
     for a in sweep_axes(ds):
         v = ds[a].values[c]
