@@ -30,12 +30,12 @@ Command line
 Verdicts are `reproduced`, `partly`, `not reproduced`, or `pending` (study file absent); the rules
 are code in hmco.report with their thresholds in data/thesis_reference.toml.
 """
-from .io import (FormatError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
+from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
 from .stats import (wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table,
                     critical_kd, rollout)
 
-__all__ = ["FormatError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+__all__ = ["FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
            "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "critical_kd",
            "rollout"]
