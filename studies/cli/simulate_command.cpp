@@ -1,44 +1,55 @@
 // `hmco simulate`: a deterministic rollout (no exploration, no human noise) of a seesaw study's cell
 // with given gains, for time-response figures (thesis Figs. 5.13, 5.19). CSV to stdout or -o FILE
-// (.csv or .h5).
+// (.csv or .h5). The output path is checked before any work (a directory, a missing directory, a
+// too-long name, the study file itself, an existing file without --overwrite are refused, exit 2)
+// and the file appears only complete: written under a temporary name, then moved into place.
+#include <fcntl.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
-#include <map>
-#include <sstream>
+#include <cstring>
+#include <filesystem>
 
 #include "engine/simulate.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/config/cli_numbers.hpp"
+#include "studies/config/key_schema.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
 namespace {
 
-// "kd=6.32" or "machine.kd=6.32" → column of the study's parameter layout.
-bool assign_param(const Study& study, const std::string& text, std::vector<double>* theta, std::string* error) {
+constexpr std::size_t kMaxFileNameBytes = 255;  // NAME_MAX of Linux file systems
+
+// "kd=6.32" or "machine.kd=6.32" → column of the cell's parameter layout. The value must be finite
+// and inside the parameter's box (agents.<name>.bounds.<gain> when the config has one) and the
+// range of agents.<name>.init.<gain>, so a rollout never starts from gains a run could not have.
+bool assign_param(const CellOptions& cell, const std::string& text, std::vector<double>* theta, std::string* error) {
   const auto eq = text.find('=');
   if (eq == std::string::npos) {
-    *error = "--param " + text + ": expected NAME=VALUE";
+    *error = "--param " + config::shown(text) + ": expected NAME=VALUE (e.g. kd=6.32)";
     return false;
   }
   const std::string name = text.substr(0, eq);
-  double value = 0;
-  try {
-    std::size_t used = 0;
-    value = std::stod(text.substr(eq + 1), &used);
-    if (used != text.size() - eq - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    *error = "--param " + text + ": value is not a number";
-    return false;
-  }
-  const std::vector<std::string> names = study.param_names();
+  struct Param {
+    const AgentOptions* agent;
+    std::size_t j;  // index within the agent
+  };
+  std::vector<Param> params;
+  std::vector<std::string> names;
+  for (const AgentOptions& a : cell.agents)
+    for (std::size_t j = 0; j < a.param_names.size(); ++j) {
+      params.push_back({&a, j});
+      names.push_back(a.name + "." + a.param_names[j]);
+    }
   int found = -1, matches = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string& full = names[i];
-    const std::string short_name = full.substr(full.find('.') + 1);
-    if (full == name || short_name == name) {
+    if (names[i] == name || params[i].agent->param_names[params[i].j] == name) {
       found = static_cast<int>(i);
       ++matches;
     }
@@ -46,24 +57,61 @@ bool assign_param(const Study& study, const std::string& text, std::vector<doubl
   std::string known;
   for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
   if (matches != 1) {
-    *error = "--param " + name + (matches == 0 ? " is not a learned parameter" : " is ambiguous") + "; parameters: " + known;
+    *error = "--param " + config::shown(name) + (matches == 0 ? " is not a learned parameter" : " is ambiguous") +
+             "; parameters: " + known;
     return false;
   }
-  (*theta)[found] = value;
+  const Param& p = params[static_cast<std::size_t>(found)];
+  const std::string gain = p.agent->param_names[p.j];
+  const std::string prefix = "agents." + p.agent->name;
+  const config::KeySpec* init_spec = config::find_key("agents.*.init." + gain, ScenarioKind::kSeesaw);
+  double lo = init_spec ? init_spec->lo : -config::kInf, hi = init_spec ? init_spec->hi : config::kInf;
+  std::string source = "the range of " + prefix + ".init." + gain;
+  const double box_lo = p.agent->lower[p.j], box_hi = p.agent->upper[p.j];
+  if (box_lo > -config::kInf || box_hi < config::kInf) {
+    lo = std::max(lo, box_lo);
+    hi = std::min(hi, box_hi);
+    source = prefix + ".bounds." + gain + " within " + source;
+  }
+  const std::string range = config::interval_text(lo, hi, false, false) + " (" + source + ")";
+  double value = 0;
+  *error = config::parse_number_arg("--param " + config::shown(name) + " =", text.substr(eq + 1), lo, hi, false,
+                                    false, &value, range);
+  if (!error->empty()) return false;
+  (*theta)[static_cast<std::size_t>(found)] = value;
   return true;
 }
 
-void write_csv(std::ostream& out, const SeesawRollout& r) {
-  out << "time_s,angle_rad,rate_rad_s,torque_Nm,zeta,reward\n";
-  char line[256];
+// Straight to the FILE (no in-memory copy), checked: a string stream that cannot grow only sets a
+// flag, which once turned a failed allocation into a silently truncated CSV and exit 0. False (errno
+// set) when a write or the final flush failed.
+bool write_csv(std::FILE* out, const SeesawRollout& r) {
+  std::fputs("time_s,angle_rad,rate_rad_s,torque_Nm,zeta,reward\n", out);
   for (std::size_t k = 0; k < r.time.size(); ++k) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.time[k], r.angle[k], r.rate[k],
-                  r.torque[k], r.zeta[k], r.reward[k]);
-    out << line;
+    std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.time[k], r.angle[k], r.rate[k], r.torque[k],
+                 r.zeta[k], r.reward[k]);
   }
+  return std::fflush(out) == 0 && !std::ferror(out);
 }
 
+// HDF5's error stack is not printed: a failure is one line from simulate_command (errno says why).
+class QuietHdf5 {
+ public:
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5(const QuietHdf5&) = delete;
+  QuietHdf5& operator=(const QuietHdf5&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
 bool write_h5(const std::string& path, const SeesawRollout& r) {
+  const QuietHdf5 quiet;
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0) return false;
   const hsize_t n = r.time.size();
@@ -84,9 +132,89 @@ bool write_h5(const std::string& path, const SeesawRollout& r) {
   return H5Fclose(file) >= 0 && ok;
 }
 
+
+// An output path that cannot work is refused before any work: "" when `output` is usable.
+std::string output_problem(const SimulateArgs& args) {
+  namespace fs = std::filesystem;
+  const fs::path out(args.output);
+  const std::string shown = config::shown(args.output);
+  std::error_code ec;
+  const fs::file_status st = fs::status(out, ec);
+  if (fs::is_directory(st) || !out.has_filename() || out.filename() == "." || out.filename() == "..")
+    return "-o " + shown + " is a directory; give a file name (.csv or .h5)";
+  if (out.filename().native().size() > kMaxFileNameBytes) {
+    return "-o " + shown + ": the file name is " + std::to_string(out.filename().native().size()) +
+           " bytes long, at most " + std::to_string(kMaxFileNameBytes) + " allowed";
+  }
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const fs::file_status pst = fs::status(parent, ec);
+  if (!fs::exists(pst)) return "-o " + shown + ": the directory " + config::shown(parent.string()) + " does not exist";
+  if (!fs::is_directory(pst)) return "-o " + shown + ": " + config::shown(parent.string()) + " is not a directory";
+  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
+    return "-o " + shown + ": cannot write in " + config::shown(parent.string()) + ": " + std::strerror(errno);
+  }
+  if (fs::exists(fs::symlink_status(out, ec))) {
+    if (fs::exists(st) && fs::equivalent(out, args.study_path, ec))
+      return "-o " + shown + " is the study file itself; give another output file";
+    if (!fs::is_regular_file(st)) return "-o " + shown + " exists and is not a regular file";
+    if (!args.overwrite) return "-o " + shown + " exists; pass --overwrite to replace it";
+  }
+  return "";
+}
+
+// Writes the rollout to a temporary file next to `output` and moves it into place only when
+// complete, so a failure never leaves a half file (or destroys the old one). Without --overwrite
+// the move is link(2), which refuses a file that appeared since output_problem() looked.
+std::string write_output(const SimulateArgs& args, const SeesawRollout& r, bool* usage_error) {
+  namespace fs = std::filesystem;
+  const fs::path out(args.output);
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  std::string tmp = (dir / ".hmco-simulate-XXXXXX").string();
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) return "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno);
+  const mode_t mask = ::umask(0);  // mkstemp makes 0600; give the file the usual 0666 & ~umask
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  ::close(fd);
+  const auto fail = [&](const std::string& why) {  // drops the temporary file; returns `why`
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    return why;
+  };
+  const bool h5 = args.output.size() > 3 && args.output.compare(args.output.size() - 3, 3, ".h5") == 0;
+  errno = 0;
+  bool ok;
+  if (h5) {
+    ok = write_h5(tmp, r);
+  } else {
+    std::FILE* file = std::fopen(tmp.c_str(), "wb");
+    ok = file != nullptr && write_csv(file, r);
+    if (file != nullptr) ok = std::fclose(file) == 0 && ok;
+  }
+  if (!ok) return fail("cannot write " + args.output + (errno ? std::string(": ") + std::strerror(errno) : ""));
+  if (!args.overwrite) {
+    if (::link(tmp.c_str(), args.output.c_str()) == 0) return fail("");  // in place; drop the temporary name
+    if (errno == EEXIST) {
+      *usage_error = true;
+      return fail(args.output + " exists; pass --overwrite to replace it");
+    }
+    // No hard links on this file system: fall through to rename (output_problem checked it is absent).
+  }
+  std::error_code ec;
+  fs::rename(tmp, out, ec);
+  if (ec) return fail("cannot move the output into place as " + args.output + ": " + ec.message());
+  return "";
+}
+
 }  // namespace
 
 int simulate_command(const SimulateArgs& args) {
+  if (!args.output.empty()) {
+    if (const std::string problem = output_problem(args); !problem.empty()) {
+      std::fprintf(stderr, "hmco simulate: %s\n", problem.c_str());
+      return kExitUsage;
+    }
+  }
   Study study;
   try {
     study = config::load_study_file(args.study_path, args.overrides);
@@ -95,7 +223,8 @@ int simulate_command(const SimulateArgs& args) {
     return kExitUsage;
   }
   if (args.cell < 0 || args.cell >= static_cast<int>(study.cells.size())) {
-    std::fprintf(stderr, "hmco simulate: --cell %d out of range: allowed [0, %zu]\n", args.cell, study.cells.size() - 1);
+    std::fprintf(stderr, "hmco simulate: --cell %d is out of range: allowed [0, %zu] (the study's cells)\n", args.cell,
+                 study.cells.size() - 1);
     return kExitUsage;
   }
   const CellOptions& cell = study.cells[args.cell];
@@ -107,7 +236,7 @@ int simulate_command(const SimulateArgs& args) {
   for (const AgentOptions& a : cell.agents) theta.insert(theta.end(), a.init.begin(), a.init.end());
   for (const std::string& p : args.params) {
     std::string error;
-    if (!assign_param(study, p, &theta, &error)) {
+    if (!assign_param(cell, p, &theta, &error)) {
       std::fprintf(stderr, "hmco simulate: %s\n", error.c_str());
       return kExitUsage;
     }
@@ -117,23 +246,18 @@ int simulate_command(const SimulateArgs& args) {
                         : cell.seesaw.start == StartMode::kFixed ? cell.seesaw.angle0 : cell.seesaw.angle0_max;
   const SeesawRollout rollout = simulate_seesaw(cell, theta, steps, angle0);
   if (args.output.empty()) {
-    std::ostringstream out;
-    write_csv(out, rollout);
-    std::fputs(out.str().c_str(), stdout);
+    errno = 0;
+    if (!write_csv(stdout, rollout)) {
+      std::fprintf(stderr, "hmco simulate: cannot write the CSV to stdout%s\n",
+                   errno ? (std::string(": ") + std::strerror(errno)).c_str() : "");
+      return kExitFailure;
+    }
     return kExitOk;
   }
-  const bool h5 = args.output.size() > 3 && args.output.compare(args.output.size() - 3, 3, ".h5") == 0;
-  bool ok;
-  if (h5) {
-    ok = write_h5(args.output, rollout);
-  } else {
-    std::ofstream out(args.output);
-    write_csv(out, rollout);
-    ok = static_cast<bool>(out);
-  }
-  if (!ok) {
-    std::fprintf(stderr, "hmco simulate: cannot write %s\n", args.output.c_str());
-    return kExitFailure;
+  bool usage_error = false;
+  if (const std::string error = write_output(args, rollout, &usage_error); !error.empty()) {
+    std::fprintf(stderr, "hmco simulate: %s\n", error.c_str());
+    return usage_error ? kExitUsage : kExitFailure;
   }
   return kExitOk;
 }

@@ -6,3 +6,6 @@ hmco_add_gtest(test_resource_bounds
   SOURCES test_resource_bounds.cpp ${PROJECT_SOURCE_DIR}/studies/cli/resource_bounds.cpp
           ${PROJECT_SOURCE_DIR}/analysis/results/schema.cpp
   LIBS hmco_config hmco_engine)
+# Hostile command lines and study files given to the hmco program (exit codes, messages, no files).
+hmco_add_gtest(test_cli_inputs SOURCES test_cli_inputs.cpp)
+add_dependencies(test_cli_inputs hmco)
