@@ -8,6 +8,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
+
+#include <toml++/toml.h>
 
 #include "studies/config/cli_numbers.hpp"
 #include "studies/config/key_schema.hpp"
@@ -141,6 +144,139 @@ TEST(TomlLimits, LinearOnHugeInput) {
   }
   EXPECT_EQ(error_of(lines), "");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+}
+
+// Random valid TOML (every string kind with quotes, escapes, brackets, dots and '#' inside; nested
+// arrays and inline tables; headers; comments), and random mutations of it that toml++ still
+// accepts: the scan never flags a shallow text, and always finds a 17-part key appended after it,
+// i.e. it never loses track of where strings, comments and values end.
+class RandomToml {
+ public:
+  explicit RandomToml(unsigned seed) : rng_(seed) {}
+  std::string document() {
+    std::string doc;
+    for (int lines = pick(1, 12); lines > 0; --lines) {
+      const int kind = pick(0, 5);
+      if (kind == 0) {
+        const bool array = pick(0, 1) == 1;
+        doc += std::string(array ? "[[" : "[") + "t" + std::to_string(counter_++) + "." + key_part() + (array ? "]]" : "]");
+      } else if (kind == 1) {
+        doc += "# " + text("\"'[]{}.#=\\");
+      } else {
+        doc += key() + " = " + value(0) + (pick(0, 3) == 0 ? " # " + text("\"'[]{}.=") : "");
+      }
+      doc += pick(0, 4) == 0 ? "\r\n" : "\n";
+    }
+    return doc;
+  }
+  int pick(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+
+ private:
+  std::string text(const std::string& specials) {
+    std::string t;
+    for (int n = pick(0, 6); n > 0; --n)
+      t += pick(0, 2) ? "ab. "[pick(0, 3)] : specials[static_cast<std::size_t>(pick(0, static_cast<int>(specials.size()) - 1))];
+    return t;
+  }
+  std::string key_part() {
+    switch (pick(0, 3)) {
+      case 0: return "\"q." + std::to_string(counter_++) + "\\\"]\"";
+      case 1: return "'l.#" + std::to_string(counter_++) + "'";
+      default: return "k" + std::to_string(counter_++);
+    }
+  }
+  std::string key() {
+    std::string k = key_part();
+    for (int n = pick(0, 2); n > 0; --n) k += (pick(0, 1) ? " . " : ".") + key_part();
+    return k;
+  }
+  std::string basic() {  // "..." with escapes and the other quote inside
+    std::string t = "\"";
+    for (int n = pick(0, 6); n > 0; --n) {
+      const int c = pick(0, 5);
+      t += c == 0 ? "\\\"" : c == 1 ? "\\\\" : c == 2 ? "'" : c == 3 ? "#[{." : "x";
+    }
+    return t + "\"";
+  }
+  std::string multiline(char q) {  // three quotes, text with newlines and up to two quotes in a row, three quotes
+    const std::string fence(3, q);
+    std::string t = fence;
+    for (int n = pick(0, 6); n > 0; --n) {
+      const int c = pick(0, 5);
+      t += c == 0 ? std::string(1, q) + "x" : c == 1 ? std::string(2, q) + "y" : c == 2 ? "\n[a.b]\n" : c == 3 ? "#{" : "z";
+      if (q == '"' && pick(0, 4) == 0) t += "\\\"";
+    }
+    return t + std::string(static_cast<std::size_t>(pick(0, 2)), q) + fence;
+  }
+  std::string value(int depth) {
+    switch (pick(0, depth < 3 ? 8 : 5)) {
+      case 0: return std::to_string(pick(-5, 5));
+      case 1: return "1.5e3";
+      case 2: return basic();
+      case 3: return "'lit\"#[.'";
+      case 4: return multiline(pick(0, 1) ? '"' : '\'');
+      case 5: return "1979-05-27T07:32:00Z";
+      case 6:
+      case 7: {
+        std::string a = "[";
+        for (int n = pick(0, 3); n > 0; --n) {
+          if (a.size() > 1) a += pick(0, 1) ? ",\n  " : ", ";
+          a += value(depth + 1);
+          if (pick(0, 3) == 0) a += " # c]\n";
+        }
+        return a + "]";
+      }
+      default: {
+        std::string t = "{";
+        for (int n = pick(0, 3); n > 0; --n) t += (t.size() > 1 ? ", " : " ") + key() + " = " + value(depth + 1);
+        return t + " }";
+      }
+    }
+  }
+  std::mt19937 rng_;
+  int counter_ = 0;
+};
+
+// The text with \r and \n shown, for failure messages.
+std::string visible(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '\r' ? std::string("\\r") : c == '\n' ? std::string("\\n\n") : std::string(1, c);
+  return out;
+}
+
+bool toml_accepts(const std::string& text) {
+  try {
+    const toml::table parsed = toml::parse(std::string_view(text));
+    return true;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+
+TEST(TomlLimits, AgreesWithTomlPlusPlusOnRandomText) {
+  RandomToml gen(12345);
+  const std::string deep = "\n" + dotted(17) + " = 1\n";  // on a line of its own, whatever the text's end
+  int accepted = 0, mutated_accepted = 0;
+  for (int i = 0; i < 4000; ++i) {
+    std::string doc = gen.document();
+    for (int m = 0; m < 3; ++m) {
+      if (doc.empty() || !toml_accepts(doc)) break;
+      ++(m == 0 ? accepted : mutated_accepted);
+      ASSERT_EQ(error_of(doc), "") << visible(doc);
+      const TomlScan with_deep = scan_toml(doc + deep);
+      ASSERT_EQ(with_deep.error, "key has 17 dotted parts, at most 16 allowed") << visible(doc);
+      ASSERT_EQ(with_deep.line, static_cast<std::size_t>(std::count(doc.begin(), doc.end(), '\n')) + 2) << visible(doc);
+      // A mutation: one character deleted, doubled or replaced by one of TOML's specials.
+      const std::size_t at = static_cast<std::size_t>(gen.pick(0, static_cast<int>(doc.size()) - 1));
+      switch (gen.pick(0, 2)) {
+        case 0: doc.erase(at, 1); break;
+        case 1: doc.insert(at, 1, doc[at]); break;
+        default: doc[at] = "\"'[]{}.#=\\\n,"[gen.pick(0, 11)]; break;
+      }
+    }
+  }
+  EXPECT_GT(accepted, 3000) << "the generator should mostly make valid TOML";
+  EXPECT_GT(mutated_accepted, 100);
 }
 
 TEST(TomlLimits, FirstComment) {
