@@ -373,7 +373,12 @@ JournalWriter JournalWriter::create(const std::string& path, const JournalHeader
     done += static_cast<std::size_t>(n);
   }
   w.bytes_ = static_cast<std::int64_t>(e.bytes.size());
-  w.sync();
+  try {
+    w.sync();
+  } catch (...) {
+    ::unlink(path.c_str());  // a journal that is not durable from its first byte is not started
+    throw;
+  }
   return w;
 }
 

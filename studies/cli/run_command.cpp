@@ -251,7 +251,12 @@ int run_command(const RunArgs& args) {
       scan.offsets.assign(static_cast<std::size_t>(shape.runs), -1);
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hmco run: %s\n", e.what());
+    if (args.resume)
+      std::fprintf(stderr, "hmco run: %s\nhmco run: %s is unchanged; once the problem is fixed, resume with:\n  %s\n",
+                   e.what(), files.journal.c_str(), how_to_resume.c_str());
+    else
+      std::fprintf(stderr, "hmco run: cannot start the study: %s\nhmco run: nothing was written; once the problem is "
+                   "fixed, run the same command again\n", e.what());
     return kExitFailure;
   }
 
