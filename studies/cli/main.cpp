@@ -13,6 +13,7 @@
 #include <limits>
 #include <new>
 
+#include "analysis/results/fault_injection.hpp"
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/cli_numbers.hpp"
@@ -206,6 +207,8 @@ int main(int argc, char** argv) {
   // HDF5's own atexit cleanup crashes when a close fails (a full disk); hmco closes its files itself.
   H5dont_atexit();
   std::set_terminate(on_terminate);
+  // Test-only: the reliability tests make a chosen write fail (analysis/results/fault_injection.hpp).
+  if (const char* fault = std::getenv("HMCO_TEST_FAULT")) hmco::results::configure_fault_injection(fault);
   try {
     return run_main(argc, argv);
   } catch (const config::ConfigError& e) {  // bad input that a command did not catch: still usage
