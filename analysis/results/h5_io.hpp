@@ -8,6 +8,7 @@
 
 #include "analysis/results/h5_handle.hpp"
 #include "analysis/results/schema.hpp"
+#include "engine/study.hpp"
 
 namespace hmco::results {
 
@@ -17,6 +18,8 @@ template <> inline hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; 
 template <> inline hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
 template <> inline hid_t native_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 template <> inline hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+// Status is an int8 enum: stored and read as its code (range-checked after reading).
+template <> inline hid_t native_type<hmco::Status>() { return H5T_NATIVE_INT8; }
 
 H5Handle utf8_string_type(const std::string& where);  // variable-length, UTF-8
 

@@ -8,6 +8,7 @@
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/run_columns.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
 
@@ -183,29 +184,17 @@ void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
 }
 
 void Reader::read_run_variables(const ReadOptions& options) {
-  read_run_variable(RunVar::kCell, out_.cell);
-  read_run_variable(RunVar::kReplicate, out_.replicate);
-  std::vector<std::int8_t> status;
-  read_run_variable(RunVar::kStatus, status);
-  out_.status.clear();
-  for (std::int8_t s : status) {
-    if (s < -1 || s > 3) fail("variable 'status' holds " + std::to_string(s) + ", outside the flag values -1..3");
-    out_.status.push_back(static_cast<Status>(s));
+  const auto wanted = [&](RunVar id) {
+    return is_episodes(id) ? options.episodes && out_.episodes > 0 : !is_trace(id) || options.traces;
+  };
+  for_each_run_column([&](const auto& c) { read_run_variable(c.id, out_.*c.file); },
+                      [&](const auto& c) {
+                        if (wanted(c.id)) read_run_variable(c.id, out_.*c.file);
+                      });
+  for (const Status s : out_.status) {
+    const int code = static_cast<int>(s);
+    if (code < -1 || code > 3) fail("variable 'status' holds " + std::to_string(code) + ", outside the flag values -1..3");
   }
-  read_run_variable(RunVar::kNUpdates, out_.n_updates);
-  read_run_variable(RunVar::kNEpisodes, out_.n_episodes);
-  read_run_variable(RunVar::kNSteps, out_.n_steps);
-  read_run_variable(RunVar::kNSkippedLoops, out_.n_skipped_loops);
-  read_run_variable(RunVar::kThetaFinal, out_.theta_final);
-  if (options.traces) {
-    read_run_variable(RunVar::kTheta, out_.theta);
-    read_run_variable(RunVar::kGrad, out_.grad);
-    read_run_variable(RunVar::kReturnMean, out_.return_mean);
-    read_run_variable(RunVar::kNLoopEpisodes, out_.n_loop_episodes);
-    read_run_variable(RunVar::kSigma, out_.sigma);
-    read_run_variable(RunVar::kZeta, out_.zeta);
-  }
-  if (options.episodes && out_.episodes > 0) read_run_variable(RunVar::kEpisodeReturn, out_.episode_return);
 }
 
 // Every finished run must be a record the engine could have produced (record_check.hpp), so that no
@@ -218,49 +207,33 @@ void Reader::check_runs(const ReadOptions& options) const {
   shape.params = out_.params;
   shape.agents = out_.agents;
   shape.episodes = out_.episodes;
-  const std::size_t U = static_cast<std::size_t>(out_.updates), P = static_cast<std::size_t>(out_.params),
-                    A = static_cast<std::size_t>(out_.agents);
   for (std::int64_t run = 0; run < out_.runs; ++run) {
     const std::size_t i = static_cast<std::size_t>(run);
     if (out_.status[i] == Status::kPending) continue;
     RunRecord r;
     r.spec.run = run;
-    r.spec.cell = out_.cell[i];
-    r.spec.replicate = out_.replicate[i];
-    r.status = out_.status[i];
-    r.n_updates = out_.n_updates[i];
-    r.n_episodes = out_.n_episodes[i];
-    r.n_steps = out_.n_steps[i];
-    r.n_skipped = out_.n_skipped_loops[i];
-    r.theta_final.assign(out_.theta_final.begin() + static_cast<std::ptrdiff_t>(i * P),
-                         out_.theta_final.begin() + static_cast<std::ptrdiff_t>((i + 1) * P));
+    const auto scalar = [&](const auto& c) { c.field(r) = (out_.*c.file)[i]; };
+    const auto row = [&](const auto& c) {
+      const auto& all = out_.*c.file;
+      if (all.empty()) return;  // not read (traces or episodes skipped)
+      const std::size_t width = all.size() / static_cast<std::size_t>(out_.runs);
+      c.field(r).assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),
+                        all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
+    };
+    for_each_run_column(scalar, row);
     if (options.traces) {
-      const auto rows = [&](const auto& all, std::size_t width) {
-        using T = typename std::decay_t<decltype(all)>::value_type;
-        return std::vector<T>(all.begin() + static_cast<std::ptrdiff_t>(i * U * width),
-                              all.begin() + static_cast<std::ptrdiff_t>((i + 1) * U * width));
-      };
-      r.rows = static_cast<int>(U);
-      r.theta = rows(out_.theta, P);
-      r.grad = rows(out_.grad, P);
-      r.return_mean = rows(out_.return_mean, 1);
-      r.loop_episodes = rows(out_.n_loop_episodes, 1);
-      r.sigma = rows(out_.sigma, A);
-      r.zeta = rows(out_.zeta, 1);
-      const std::string problem = record_problem(r, shape);
-      if (!problem.empty()) fail(problem);
+      r.rows = static_cast<int>(out_.updates);
     } else {
-      // Without traces only what was read can be checked.
-      r.rows = 1;
-      r.theta = r.theta_final;
-      if (r.n_updates < 0 || r.n_updates >= out_.updates) {
+      // Without traces only what was read can be checked: θ_final as a one-row trace.
+      if (r.n_updates < 0 || r.n_updates >= out_.updates)
         fail("run " + std::to_string(run) + ": n_updates = " + std::to_string(r.n_updates) + " outside [0, " +
              std::to_string(out_.updates - 1) + "]");
-      }
+      r.rows = 1;
       r.n_updates = 0;
-      const std::string problem = record_problem(r, shape);
-      if (!problem.empty()) fail(problem);
+      r.theta = r.theta_final;
     }
+    const std::string problem = record_problem(r, shape);
+    if (!problem.empty()) fail(problem);
   }
 }
 

@@ -6,6 +6,7 @@
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/run_columns.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/schema.hpp"
 
@@ -105,10 +106,6 @@ std::int64_t salvage_block(hid_t file, const std::string& path) {
   return std::max<std::int64_t>(block, 1);
 }
 
-template <class T>
-std::vector<T> slice(const std::vector<T>& all, std::int64_t i, std::int64_t row) {
-  return std::vector<T>(all.begin() + i * row, all.begin() + (i + 1) * row);
-}
 
 }  // namespace
 
@@ -144,32 +141,19 @@ RecordsReport for_each_record(const std::string& path, const Study& study, const
                    ", param " + std::to_string(info.params) + ", agent " + std::to_string(info.agents) +
                    ", episode " + std::to_string(info.episodes) + ") do not match the study");
   const bool episodes = info.episodes > 0;
-  const std::int64_t U = info.updates, P = info.params, A = info.agents, E = info.episodes;
   RecordsReport report;
   const hid_t f = file.get();
+  ResultFile b;  // one block of runs as the file holds it: every column, (runs × row) values each
   for (std::int64_t lo = 0; lo < info.runs; lo += block) {
     const std::int64_t n = std::min(block, info.runs - lo);
-    std::vector<std::int8_t> status;
-    std::vector<std::int32_t> cell, replicate, n_updates, n_skipped, loop_episodes;
-    std::vector<std::int64_t> n_episodes, n_steps;
-    std::vector<double> theta_final, theta, grad, return_mean, sigma, zeta, episode_return;
     try {
-      read_runs(f, run_variable(RunVar::kStatus), lo, n, status, info, path);
-      if (std::all_of(status.begin(), status.end(), [](std::int8_t s) { return s == -1; })) continue;
-      read_runs(f, run_variable(RunVar::kCell), lo, n, cell, info, path);
-      read_runs(f, run_variable(RunVar::kReplicate), lo, n, replicate, info, path);
-      read_runs(f, run_variable(RunVar::kNUpdates), lo, n, n_updates, info, path);
-      read_runs(f, run_variable(RunVar::kNEpisodes), lo, n, n_episodes, info, path);
-      read_runs(f, run_variable(RunVar::kNSteps), lo, n, n_steps, info, path);
-      read_runs(f, run_variable(RunVar::kNSkippedLoops), lo, n, n_skipped, info, path);
-      read_runs(f, run_variable(RunVar::kThetaFinal), lo, n, theta_final, info, path);
-      read_runs(f, run_variable(RunVar::kTheta), lo, n, theta, info, path);
-      read_runs(f, run_variable(RunVar::kGrad), lo, n, grad, info, path);
-      read_runs(f, run_variable(RunVar::kReturnMean), lo, n, return_mean, info, path);
-      read_runs(f, run_variable(RunVar::kNLoopEpisodes), lo, n, loop_episodes, info, path);
-      read_runs(f, run_variable(RunVar::kSigma), lo, n, sigma, info, path);
-      read_runs(f, run_variable(RunVar::kZeta), lo, n, zeta, info, path);
-      if (episodes) read_runs(f, run_variable(RunVar::kEpisodeReturn), lo, n, episode_return, info, path);
+      read_runs(f, run_variable(RunVar::kStatus), lo, n, b.status, info, path);
+      if (std::all_of(b.status.begin(), b.status.end(), [](Status s) { return s == Status::kPending; })) continue;
+      const auto read = [&](const auto& c) {
+        if (is_episodes(c.id) && !episodes) return;
+        if (c.id != RunVar::kStatus) read_runs(f, run_variable(c.id), lo, n, b.*c.file, info, path);
+      };
+      for_each_run_column(read, read);
     } catch (const FormatError&) {
       throw;
     } catch (const std::runtime_error& e) {
@@ -178,27 +162,21 @@ RecordsReport for_each_record(const std::string& path, const Study& study, const
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t run = lo + i;
       const std::size_t k = static_cast<std::size_t>(i);
-      const std::int8_t s = status[k];
+      const int s = static_cast<int>(b.status[k]);
       if (s == -1) continue;
       if (s < -1 || s > 3) fail(path, "run " + std::to_string(run) + ": status " + std::to_string(s) + " is not a flag value");
       RunRecord r;
       r.spec = study.run_spec(run);
-      r.spec.cell = cell[k];
-      r.spec.replicate = replicate[k];
-      r.status = static_cast<Status>(s);
-      r.n_updates = n_updates[k];
-      r.n_episodes = n_episodes[k];
-      r.n_steps = n_steps[k];
-      r.n_skipped = n_skipped[k];
-      r.rows = static_cast<int>(U);
-      r.theta = slice(theta, i, U * P);
-      r.grad = slice(grad, i, U * P);
-      r.return_mean = slice(return_mean, i, U);
-      r.loop_episodes = slice(loop_episodes, i, U);
-      r.sigma = slice(sigma, i, U * A);
-      r.zeta = slice(zeta, i, U);
-      if (episodes) r.episode_returns = slice(episode_return, i, E);
-      r.theta_final = slice(theta_final, i, P);
+      const auto scalar = [&](const auto& c) { c.field(r) = (b.*c.file)[k]; };
+      const auto row = [&](const auto& c) {
+        const auto& all = b.*c.file;
+        if (all.empty()) return;
+        const std::size_t width = all.size() / static_cast<std::size_t>(n);
+        c.field(r).assign(all.begin() + static_cast<std::ptrdiff_t>(k * width),
+                          all.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
+      };
+      for_each_run_column(scalar, row);
+      r.rows = static_cast<int>(info.updates);
       const std::string problem = record_problem(r, shape);
       if (!problem.empty()) fail(path, problem);
       report.env_steps += r.n_steps;

@@ -18,6 +18,7 @@
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/run_columns.hpp"
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
@@ -378,41 +379,21 @@ void ResultWriter::Impl::write_rows(RunVar id, std::int64_t first, const std::ve
                   where(v.name));
 }
 
-// `status` is written last: in a file that is read back it marks which runs are present.
+// Every column of run_columns.hpp; `status` is written last: in a file read back it marks which runs
+// are present. A record's rows are a prefix of the file's (traces are row-major (update, ·) in both).
 void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase) {
-  if (phase == Phase::kStatus) {
-    write_rows<std::int8_t>(RunVar::kStatus, first, records,
-                            [](const RunRecord& r, std::int8_t* row) { *row = static_cast<std::int8_t>(r.status); });
-    return;
-  }
-  const auto copy = [](const auto& source, auto* row) { std::copy(source.begin(), source.end(), row); };
-  write_rows<std::int32_t>(RunVar::kCell, first, records, [](const RunRecord& r, std::int32_t* row) { *row = r.spec.cell; });
-  write_rows<std::int32_t>(RunVar::kReplicate, first, records,
-                           [](const RunRecord& r, std::int32_t* row) { *row = r.spec.replicate; });
-  write_rows<std::int32_t>(RunVar::kNUpdates, first, records, [](const RunRecord& r, std::int32_t* row) { *row = r.n_updates; });
-  write_rows<std::int64_t>(RunVar::kNEpisodes, first, records, [](const RunRecord& r, std::int64_t* row) { *row = r.n_episodes; });
-  write_rows<std::int64_t>(RunVar::kNSteps, first, records, [](const RunRecord& r, std::int64_t* row) { *row = r.n_steps; });
-  write_rows<std::int32_t>(RunVar::kNSkippedLoops, first, records,
-                           [](const RunRecord& r, std::int32_t* row) { *row = r.n_skipped; });
-  write_rows<double>(RunVar::kThetaFinal, first, records, [&](const RunRecord& r, double* row) { copy(r.theta_final, row); });
-  // Traces are row-major (update, ·) in the record and in the file, so a run's rows are a prefix.
-  write_rows<double>(RunVar::kTheta, first, records, [&](const RunRecord& r, double* row) { copy(r.theta, row); });
-  write_rows<double>(RunVar::kGrad, first, records, [&](const RunRecord& r, double* row) { copy(r.grad, row); });
-  write_rows<double>(RunVar::kReturnMean, first, records, [&](const RunRecord& r, double* row) { copy(r.return_mean, row); });
-  write_rows<std::int32_t>(RunVar::kNLoopEpisodes, first, records,
-                           [&](const RunRecord& r, std::int32_t* row) { copy(r.loop_episodes, row); });
-  write_rows<double>(RunVar::kSigma, first, records, [&](const RunRecord& r, double* row) { copy(r.sigma, row); });
-  write_rows<double>(RunVar::kZeta, first, records, [&](const RunRecord& r, double* row) { copy(r.zeta, row); });
-  if (has_dim(Dim::kEpisode)) {
-    // Episodes: only the recorded prefix of each run is written; the rest stays at the NaN fill.
-    const hid_t ds = vars[static_cast<std::size_t>(RunVar::kEpisodeReturn)].get();
-    for (const RunRecord* r : records)
-      if (!r->episode_returns.empty()) {
-        inject_fault("h5_write");
-        write_hyperslab(ds, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(r->spec.run), 0}, {1, r->episode_returns.size()},
-                        r->episode_returns.data(), where("episode_return"));
-      }
-  }
+  const auto scalar = [&]<class T>(const ScalarColumn<T>& c) {
+    if ((c.id == RunVar::kStatus) != (phase == Phase::kStatus)) return;
+    write_rows<T>(c.id, first, records, [&](const RunRecord& r, T* row) { *row = c.field(const_cast<RunRecord&>(r)); });
+  };
+  const auto row = [&]<class T>(const RowColumn<T>& c) {
+    if (phase == Phase::kStatus || !vars[static_cast<std::size_t>(c.id)].valid()) return;
+    write_rows<T>(c.id, first, records, [&](const RunRecord& r, T* out) {
+      const std::vector<T>& values = c.field(const_cast<RunRecord&>(r));
+      std::copy(values.begin(), values.end(), out);
+    });
+  };
+  for_each_run_column(scalar, row);
   if (phase == Phase::kAll) write_range(first, records, Phase::kStatus);
 }
 

@@ -1,6 +1,7 @@
 // The schema's chunk policy and reserved names.
 #include <gtest/gtest.h>
 
+#include "analysis/results/run_columns.hpp"
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
@@ -38,6 +39,15 @@ TEST(Schema, ReservedNames) {
   EXPECT_FALSE(is_reserved_name("twist_deg"));
   EXPECT_EQ(run_variable(RunVar::kCell).h5_name, "_nc4_non_coord_cell");
   EXPECT_EQ(run_variable(RunVar::kEpisodeReturn).name, "episode_return");
+}
+
+// The column list (run_columns.hpp) that writer, reader and merge share names every per-run
+// variable of the schema exactly once, in schema order.
+TEST(Schema, EveryPerRunVariableHasExactlyOneColumn) {
+  std::vector<RunVar> seen;
+  for_each_run_column([&](const auto& c) { seen.push_back(c.id); }, [&](const auto& c) { seen.push_back(c.id); });
+  ASSERT_EQ(seen.size(), kRunVariables.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], kRunVariables[i].id) << kRunVariables[i].name;
 }
 
 }  // namespace
