@@ -1,5 +1,5 @@
 #pragma once
-// The result-file schema (version 1): every dimension, variable and root-attribute name, the shape,
+// The result-file schema (version 2; the format is described in FORMAT.md beside this file): every dimension, variable and root-attribute name, the shape,
 // element type and fill of every per-run variable, and the chunking policy. The writer creates the
 // file from these tables and the reader checks a file against them, so a name lives in one place.
 //
