@@ -1,4 +1,4 @@
-# Google Benchmark suites, the scalar reference and the memory driver (DESIGN "Performance").
+# Google Benchmark suites, the scalar reference and the memory driver (DESIGN.md "Performance").
 # Only configured when HMCO_BUILD_BENCHES is ON (top level). Timings are never asserted, so nothing
 # here is registered with ctest. `benches/run_all` builds and runs all of it.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Studies built in code for the benchmarks (the TOML layer is not needed, and benches must not
-// depend on tests/). The settings are the thesis' (SPEC §8) unless a benchmark says otherwise; every
+// depend on tests/). The settings are the thesis' (engine/MODEL.md §8) unless a benchmark says otherwise; every
 // deviation is named where it is made.
 #include <atomic>
 #include <cmath>
@@ -19,7 +19,7 @@ namespace hmco::bench {
 
 inline double deg(double d) { return d * std::numbers::pi / 180.0; }
 
-// Thesis joystick (SPEC §8): screen 70, Σ = 0.1, γ = 0.85, K = 50, α₀ = 0.9 harmonic, LM; β = 50°
+// Thesis joystick (engine/MODEL.md §8): screen 70, Σ = 0.1, γ = 0.85, K = 50, α₀ = 0.9 harmonic, LM; β = 50°
 // (Fig. 5.2). n_min/n_max/SE rule are the engine defaults (10/100/0.1). `max_updates` is the knob
 // that sizes a run.
 inline CellOptions joystick_cell(int max_updates, int rbf_grid = 0) {
@@ -36,7 +36,7 @@ inline CellOptions joystick_cell(int max_updates, int rbf_grid = 0) {
   return c;
 }
 
-// Thesis seesaw (SPEC §8): J = 1, k_ph = 10, k_dh = 0, Σ = 1, γ = 0.95, K = 120, LM, one agent
+// Thesis seesaw (engine/MODEL.md §8): J = 1, k_ph = 10, k_dh = 0, Σ = 1, γ = 0.95, K = 120, LM, one agent
 // learning k_dm from 1 within the thesis box [1, 250].
 inline CellOptions seesaw_cell(int max_updates) {
   CellOptions c;

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""The NumPy peer (issue 5): the engine's model and learning rule written the way a NumPy user
-would, vectorised over runs. Same math as the engine and the scalar reference (SPEC §6.1/§6.2,
+"""The NumPy peer (a comparison point of DESIGN.md "Performance"): the engine's model and learning
+rule written the way a NumPy user would, vectorised over runs. Same math as the engine and the scalar reference (engine/MODEL.md §6.1/§6.2,
 Algorithm 3 with the §3 estimator and the SE stop rule, §4 LM update with harmonic α, §5 stop), same
 settings as the throughput benchmarks (benches/bench_common.hpp): thesis joystick (screen 70,
 Σ 0.1, γ 0.85, K 50, β 50°, M 2) and seesaw (k_ph 10, Σ 1, γ 0.95, K 120, k_d ∈ [1, 250], M 1),
@@ -26,7 +26,7 @@ DT = 1.0 / 60.0
 
 
 class Learner:
-    """Per-run loop sums (SPEC §3), LM update (Eq. 4.9) and run termination (§5) over R runs."""
+    """Per-run loop sums (engine/MODEL.md §3), LM update (Eq. 4.9) and run termination (§5) over R runs."""
 
     def __init__(self, theta0, runs, max_updates, lower=-np.inf, upper=np.inf):
         self.theta = np.full(runs, theta0, dtype=float)

@@ -230,7 +230,7 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     const int t = agent.updates[lane] + 1;
     Eigen::MatrixXd fisher;
     if (learning.update == UpdateRule::kNatural) {
-      // Per-step Fisher F̄ = (1/N) Σ z zᵀ / K̄ (SPEC §4), K̄ the loop's mean episode length.
+      // Per-step Fisher F̄ = (1/N) Σ z zᵀ / K̄ (engine/MODEL.md §4), K̄ the loop's mean episode length.
       const double mean_length = agent.loop_length_sum[lane] / n;
       fisher = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
                    agent.sum_zzt.row(lane).data(), h_count, h_count) /

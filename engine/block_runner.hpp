@@ -1,5 +1,5 @@
 #pragma once
-// Drives one block of lanes through Algorithm 3 (SPEC §3–§5): every lane holds one run; all lanes
+// Drives one block of lanes through Algorithm 3 (engine/MODEL.md §3–§5): every lane holds one run; all lanes
 // step in lockstep; a lane whose episode ends folds it into its agents' estimators, maybe updates
 // the policy, maybe finishes the run (handing its RunRecord to the sink) and then refills from the
 // study's run queue, so every lane stays busy until the queue is empty.

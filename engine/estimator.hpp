@@ -1,5 +1,5 @@
 #pragma once
-// The co-adaptation estimator of SPEC §3 (Algorithm 3 lines 17–23, eREINFORCE with the optimal
+// The co-adaptation estimator of engine/MODEL.md §3 (Algorithm 3 lines 17–23, eREINFORCE with the optimal
 // per-parameter baseline of thesis Eq. 3.25). Episodes are folded into running sums; no trajectory
 // is stored. The gradient is computed exactly from the sums with the loop's own baseline (not the
 // thesis' lagged running update, whose line 22 also squares ∇gll: a typo).

@@ -29,7 +29,7 @@ struct AgentLanes {
   // Episode (written by the scenario step).
   RowArray score;                   // z = Σ_k ∇_θ log π(a_k|s_k) of the current episode (lanes × H)
 
-  // Loop sums (written at episode end; SPEC §3).
+  // Loop sums (written at episode end; engine/MODEL.md §3).
   RowArray sum_z2g;                 // Σ_i z_ih² G_i (lanes × H)
   RowArray sum_z2;                  // Σ_i z_ih² (lanes × H)
   RowArray sum_zg;                  // Σ_i z_ih G_i (lanes × H)

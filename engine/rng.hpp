@@ -1,5 +1,5 @@
 #pragma once
-// Counter-based random numbers (SPEC §2a). Every run owns the Philox4x32-10 stream keyed by the study
+// Counter-based random numbers (engine/MODEL.md §2a). Every run owns the Philox4x32-10 stream keyed by the study
 // seed; the counter is (draw position in the run, stream id, purpose), so a number depends only on
 // (seed, stream id, position, purpose) and never on the lane, thread or batch that computes it.
 // The implementation is our own inline copy of Random123's philox4x32_10 (tested against the

@@ -9,11 +9,11 @@
 
 namespace hmco {
 
-// How a run ended (SPEC §5). Ordered by severity: the run status of several agents is the maximum.
+// How a run ended (engine/MODEL.md §5). Ordered by severity: the run status of several agents is the maximum.
 enum class Status : std::int8_t { kPending = -1, kConverged = 0, kMaxUpdates = 1, kBudget = 2, kDiverged = 3 };
 const char* status_name(Status s);
 
-// One run of a study: which cell, which replicate, and the key of its random stream (SPEC §2a).
+// One run of a study: which cell, which replicate, and the key of its random stream (engine/MODEL.md §2a).
 struct RunSpec {
   std::int64_t run = 0;             // global run index (cell-major: run = cell·replicates + replicate)
   std::int32_t cell = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Policy updates of SPEC §4: step-size schedules, the SGA (Eq. 3.18), "Levenberg–Marquardt"
+// Policy updates of engine/MODEL.md §4: step-size schedules, the SGA (Eq. 3.18), "Levenberg–Marquardt"
 // (Eq. 4.9) and damped natural-gradient rules, and the box projection. `t` counts updates from 1.
 #include <Eigen/Core>
 

@@ -11,7 +11,7 @@ struct RunMetadata {
   std::string version;              // hmco version (PROJECT_VERSION)
   std::string git_commit;           // commit the binary was built from
   std::string command_line;         // the argv that produced the file, space-joined
-  std::string rng = "Philox4x32-10";  // counter-based generator of every run's stream (DESIGN)
+  std::string rng = "Philox4x32-10";  // counter-based generator of every run's stream (DESIGN.md)
   int threads = 0;                  // worker threads used
   int lanes = 0;                    // lanes in flight used
   double wall_seconds = 0;          // wall time of the whole study [s]

@@ -8,7 +8,7 @@
 namespace hmco::scalar {
 namespace {
 
-// The co-adaptation loop's running sums for a one-parameter agent (SPEC §3).
+// The co-adaptation loop's running sums for a one-parameter agent (engine/MODEL.md §3).
 struct LoopSums {
   int n = 0;
   double z2g = 0, z2 = 0, zg = 0, z = 0, z2g2 = 0;
@@ -37,7 +37,7 @@ struct LoopSums {
   }
 };
 
-// The state of one learner across a run: θ, the update counter and the stop rule (SPEC §4–§5).
+// The state of one learner across a run: θ, the update counter and the stop rule (engine/MODEL.md §4–§5).
 struct Learner {
   const LearningOptions& opt;
   double lower, upper;

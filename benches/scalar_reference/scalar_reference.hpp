@@ -1,6 +1,6 @@
 #pragma once
-// The scalar reference (DESIGN "Performance", issue 5): the same model and learning rule as the
-// engine (SPEC §6.1/§6.2, Algorithm 3 with the §3 estimator, §4 LM/SGA update, §5 termination),
+// The scalar reference (a comparison point of DESIGN.md "Performance"): the same model and learning
+// rule as the engine (engine/MODEL.md §6.1/§6.2, Algorithm 3 with the §3 estimator, §4 LM/SGA update, §5 termination),
 // written plainly the way a careful user would: one run at a time, its state in a small struct,
 // std::mt19937_64 + std::normal_distribution for the noise, no SIMD, no batching. It is a
 // comparison point for throughput, and — because the random numbers differ — it agrees with the

@@ -1,5 +1,5 @@
 #pragma once
-// The joystick machine's Gaussian policy (thesis Eq. 5.3, SPEC §6.1): a ~ N(μ, Σ·I₂) with
+// The joystick machine's Gaussian policy (thesis Eq. 5.3, engine/MODEL.md §6.1): a ~ N(μ, Σ·I₂) with
 // μ = R(−θ(p)) u_j, where u_j = R(β(p)) R(η) (q − p)/‖q − p‖ is what the joystick makes of the
 // human's command. With ψ = β(p) + η − θ(p) the mean is μ = R(ψ) d, d the unit direction to the
 // target. θ(p) is the correction field:

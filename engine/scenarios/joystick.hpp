@@ -1,5 +1,5 @@
 #pragma once
-// Indirect shared control through a twisted joystick (SPEC §6.1, thesis §5.1): a rational human
+// Indirect shared control through a twisted joystick (engine/MODEL.md §6.1, thesis §5.1): a rational human
 // steers a cursor towards a target, the joystick rotates the command by β(p), and the machine's
 // policy rotates it back by θ(p). One agent; its parameters are the correction angle (rotation)
 // or RBF weights of a correction field (rbf).

@@ -1,5 +1,5 @@
 #pragma once
-// Direct shared control of a seesaw (SPEC §6.2–§6.3, thesis §5.2–§5.3): the torques of a fixed
+// Direct shared control of a seesaw (engine/MODEL.md §6.2–§6.3, thesis §5.2–§5.3): the torques of a fixed
 // human PD controller and of one or more learning agents sum on a beam of inertia J. Each agent
 // owns some gains (kp, kd) and learns them by a Gaussian policy over its torque (action
 // exploration, Eq. 5.11) or over the gains themselves (gain exploration). The arithmetic of a step

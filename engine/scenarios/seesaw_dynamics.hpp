@@ -1,5 +1,5 @@
 #pragma once
-// The seesaw's physics and reward (SPEC §6.2, thesis Eqs. 5.7–5.14), shared by the learning
+// The seesaw's physics and reward (engine/MODEL.md §6.2, thesis Eqs. 5.7–5.14), shared by the learning
 // scenario and the deterministic `hmco simulate` rollout so both integrate the same equations.
 #include <cmath>
 
@@ -23,7 +23,7 @@ inline double seesaw_reward(double zeta, double next_angle) {
   return -(1.0 - zeta) * (1.0 - zeta) - next_angle * next_angle;
 }
 
-// Critical damping with a fixed human: k_d* = 2 √((k_ph + k_pm) J) − k_dh (SPEC §6.2).
+// Critical damping with a fixed human: k_d* = 2 √((k_ph + k_pm) J) − k_dh (engine/MODEL.md §6.2).
 inline double seesaw_critical_kd(double human_kp, double machine_kp, double human_kd, double inertia) {
   return 2.0 * std::sqrt((human_kp + machine_kp) * inertia) - human_kd;
 }

@@ -1,4 +1,4 @@
-// The seesaw step kernel (SPEC §6.2, thesis Eqs. 5.7–5.14), compiled once per instruction-set level.
+// The seesaw step kernel (engine/MODEL.md §6.2, thesis Eqs. 5.7–5.14), compiled once per instruction-set level.
 #include "engine/scenarios/seesaw_kernel.hpp"
 
 #include <algorithm>

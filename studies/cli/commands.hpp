@@ -1,6 +1,6 @@
 #pragma once
 // The `hmco` subcommands. Each returns the process exit code: 0 ok, 1 runtime failure,
-// 2 bad usage or config, 130 interrupted (DESIGN "Command line").
+// 2 bad usage or config, 130 interrupted (DESIGN.md "Command line").
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 // `hmco summarize` (analysis/summary): small result files written with the ResultWriter from
 // hand-chosen θ traces, and every reported number checked against values worked out by hand in
 // the comments (NumPy's linear quantiles, Student-t CI, Wilson interval, wrapped error, winding
-// numbers, settle updates/episodes of SPEC §5a). Broken files must give exit code 2 and a message.
+// numbers, settle updates/episodes of engine/MODEL.md §5a). Broken files must give exit code 2 and a message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -177,13 +177,14 @@ TEST(Summarize, JoystickWrappedErrorWindingAndWilson) {
   EXPECT_EQ(a.winding_plus_one, 1);
   EXPECT_EQ(a.winding_minus_one, 0);
   EXPECT_EQ(a.winding_other, 0);
-  // Within 2°: 3 of 4. Wilson 95 %: centre (p + z²/2n)/(1 + z²/n), half z/(1 + z²/n)·√(p(1−p)/n + z²/4n²),
-  // z = 1.959963985: [0.3006418426, 0.9544127392].
+  // Within 2°: 3 of the 4 kept runs, out of 5 finished runs (the diverged one is not within).
+  // Wilson 95 %: centre (k + z²/2)/(n + z²), half z/(n + z²)·√(k(n−k)/n + z²/4), z = 1.959963985:
+  // [0.2307242813, 0.8823792258].
   EXPECT_EQ(a.within.hits, 3);
-  EXPECT_EQ(a.within.n, 4);
-  EXPECT_DOUBLE_EQ(a.within.p, 0.75);
-  EXPECT_NEAR(a.within.low, 0.3006418426, 1e-9);
-  EXPECT_NEAR(a.within.high, 0.9544127392, 1e-9);
+  EXPECT_EQ(a.within.n, 5);
+  EXPECT_DOUBLE_EQ(a.within.p, 0.6);
+  EXPECT_NEAR(a.within.low, 0.2307242813, 1e-9);
+  EXPECT_NEAR(a.within.high, 0.8823792258, 1e-9);
 
   const CellSummary& b = cells[1];
   EXPECT_DOUBLE_EQ(b.optimum_value, 50.0);
@@ -225,7 +226,7 @@ TEST(Summarize, TableAndCsvShowTheNumbers) {
   EXPECT_THAT(table, HasSubstr("machine.theta mean [deg]"));
   EXPECT_THAT(table, HasSubstr("11.75"));                  // median θ_final of cell 0
   EXPECT_THAT(table, HasSubstr("[-185.14, 386.39]"));      // its t-interval: 100.625 ∓ 285.769
-  EXPECT_THAT(table, HasSubstr("75.0% [30.1, 95.4]"));     // within 2° of cell 0
+  EXPECT_THAT(table, HasSubstr("60.0% [23.1, 88.2]"));     // within 2° of cell 0 (3 of 5 finished runs)
   EXPECT_THAT(table, HasSubstr("2.5 (1.25)"));             // settle updates median (IQR)
   // Aligned columns: the header and both rows (last column right-aligned) are equally wide.
   auto code_points = [](const std::string& s) {
@@ -250,6 +251,9 @@ TEST(Summarize, TableAndCsvShowTheNumbers) {
   EXPECT_EQ(header.rfind("cell,twist_deg,runs,converged,max_updates,budget,diverged,pending,machine.theta_units,", 0), 0u);
   EXPECT_THAT(header, HasSubstr("within_share,within_low,within_high"));
   EXPECT_EQ(row0.rfind("0,10,5,2,1,1,1,0,deg,4,100.625,11.75,10.125,102.25,92.125,", 0), 0u) << row0;
+  // The bands used close the row: 2° (angles), 5 % + 0.1 (gains).
+  EXPECT_THAT(header, ::testing::EndsWith(",settle_angle_tol_deg,settle_gain_rel,settle_gain_abs"));
+  EXPECT_THAT(row0, ::testing::EndsWith(",2,0.05,0.1")) << row0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -296,7 +300,7 @@ TEST(Summarize, SeesawCriticalDampingShareAndSettle) {
   EXPECT_DOUBLE_EQ(c.settle_episodes.q3, 150.0);
 }
 
-// Duo (SPEC §6.3): machine m1 learns k_p, m2 learns k_d, no human, J = 1: the error is the distance
+// Duo (engine/MODEL.md §6.3): machine m1 learns k_p, m2 learns k_d, no human, J = 1: the error is the distance
 // along k_d to the manifold K_d = 2√K_p.
 TEST(Summarize, DuoDistanceToCriticalManifold) {
   const char* toml =
@@ -321,7 +325,8 @@ TEST(Summarize, DuoDistanceToCriticalManifold) {
   EXPECT_EQ(c.within.n, 2);
 }
 
-// A cell whose runs all diverged has no statistic: NaN in the struct, "n/a" in table and CSV.
+// A cell whose runs all diverged has no statistic: NaN in the struct, "n/a" in table and CSV; its
+// share within the band is 0 of 2 (a diverged run is not within).
 TEST(Summarize, AllDivergedCellPrintsNa) {
   const Study study = hand_study(ScenarioKind::kJoystick, {agent("machine", {"theta"}, {"rad"})}, 1, 2, {},
                                  "[scenario]\nkind = \"joystick\"\ntwist_deg = 120.0\n");
@@ -334,11 +339,50 @@ TEST(Summarize, AllDivergedCellPrintsNa) {
   EXPECT_EQ(cells[0].params[0].theta_final.n, 0);
   EXPECT_TRUE(std::isnan(cells[0].params[0].theta_final.mean));
   EXPECT_DOUBLE_EQ(cells[0].optimum_value, 120.0);    // no axis: the config's twist
-  EXPECT_EQ(cells[0].within.n, 0);
+  EXPECT_EQ(cells[0].within.hits, 0);
+  EXPECT_EQ(cells[0].within.n, 2);
+  EXPECT_EQ(cells[0].within.low, 0.0);
+  EXPECT_NEAR(cells[0].within.high, 0.6576197725, 1e-9);
+  EXPECT_EQ(cells[0].error.n, 0);
+  EXPECT_TRUE(std::isnan(cells[0].error.median));
+  EXPECT_EQ(cells[0].settle_updates.n, 0);
   const std::string table = format_table(cells);
   EXPECT_THAT(table, HasSubstr("n/a"));
   EXPECT_THAT(table, ::testing::Not(HasSubstr("nan")));
   EXPECT_THAT(format_csv(cells), ::testing::Not(HasSubstr("nan")));
+}
+
+// Half turns (engine/MODEL.md §6.1, summarize.hpp): k = ⌈(d − 180)/360⌉, so d = 180 → k = 0, wrap 180;
+// d = −180 → k = −1, wrap 180; d = 540 → k = 1, wrap 180; the next double above 180 → k = 1, wrap
+// just above −180. θ is stored in rad: each angle is the double whose degrees are exactly β + d.
+TEST(Summarize, HalfTurnsRoundDown) {
+  constexpr double kBeta = 10.0, kDegPerRad = 180.0 / std::numbers::pi;
+  auto rad_for = [&](double d) {  // a double x with x·(180/π) − β == d exactly
+    double x = (kBeta + d) / kDegPerRad;
+    for (int i = 0; i < 64 && x * kDegPerRad - kBeta != d; ++i)
+      x = std::nextafter(x, x * kDegPerRad - kBeta < d ? HUGE_VAL : -HUGE_VAL);
+    EXPECT_EQ(x * kDegPerRad - kBeta, d) << d;
+    return x;
+  };
+  const double above = std::nextafter(180.0, 200.0);
+  const Study study = hand_study(ScenarioKind::kJoystick, {agent("machine", {"theta"}, {"rad"})}, 1, 4, {},
+                                 "[scenario]\nkind = \"joystick\"\ntwist_deg = 10.0\n");
+  using S = Status;
+  std::vector<HandRun> runs;
+  for (double d : {180.0, -180.0, 540.0, above}) runs.push_back({S::kMaxUpdates, {{0}, {rad_for(d)}}, {0, 10}});
+  const std::string path = write_hand(results::testing::scratch_dir() / "half.h5", study, runs, 1.0);
+  const std::vector<CellSummary> cells = summarize(results::read_results(path));
+  ASSERT_EQ(cells.size(), 1u);
+  const CellSummary& c = cells[0];
+  EXPECT_EQ(c.winding_zero, 1);       // d = 180
+  EXPECT_EQ(c.winding_minus_one, 1);  // d = −180
+  EXPECT_EQ(c.winding_plus_one, 2);   // d = 540 and d just above 180
+  EXPECT_EQ(c.winding_other, 0);
+  // wraps {180, 180, 180, above − 360 (just above −180)}: median 180, mean of the four.
+  EXPECT_EQ(c.error.median, 180.0);
+  EXPECT_GT(above - 360.0, -180.0);
+  EXPECT_DOUBLE_EQ(c.error.mean, ((above - 360.0) + 180.0 + 180.0 + 180.0) / 4);
+  EXPECT_EQ(c.within.hits, 0);
 }
 
 // ---------------------------------------------------------------------------------------------

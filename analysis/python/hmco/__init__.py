@@ -1,4 +1,4 @@
-"""hmco — load hmco result files, compute SPEC §5a statistics, draw the thesis figures, write the
+"""hmco — load hmco result files, compute engine/MODEL.md §5a statistics, draw the thesis figures, write the
 reproduction report.
 
 Needs Debian's numpy, scipy, h5py, xarray, h5netcdf, matplotlib (use /usr/bin/python3) and

@@ -1,6 +1,6 @@
 """Reproduction report: `python -m hmco.report RESULTS_DIR -o report/`.
 
-Reads the claims of data/thesis_reference.toml (SPEC §8 as data), loads `<study>.h5` from
+Reads the claims of data/thesis_reference.toml (engine/MODEL.md §8 as data), loads `<study>.h5` from
 RESULTS_DIR for each claim, evaluates the claim's verdict rule (one function per `rule.kind` below;
 thresholds come from the TOML), draws the figures into report/figures/, and writes
 report/index.html (self-contained apart from those figure files, relative links) and
