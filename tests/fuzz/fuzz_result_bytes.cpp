@@ -87,8 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       hmco::fuzz::fail(kName, "read_results accepted a file whose bytes differ from the written file (base " +
                                   base.path + ", " + std::to_string(bytes.size()) + " bytes)");
     (void)f;
-  } catch (const hmco::results::FormatError&) {
-    if (unchanged) hmco::fuzz::fail(kName, "read_results rejected an unchanged valid file " + base.path);
+  } catch (const hmco::results::FormatError& e) {
+    if (unchanged) hmco::fuzz::fail(kName, "read_results rejected an unchanged copy of " + base.path + ": " + e.what());
   } catch (const std::exception& e) {
     hmco::fuzz::fail(kName, std::string("unexpected exception (not FormatError): ") + e.what());
   }
