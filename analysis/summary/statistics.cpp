@@ -43,18 +43,43 @@ double beta_continued_fraction(double a, double b, double x) {
   return h;
 }
 
-// Regularised incomplete beta I_x(a, b).
-double incomplete_beta(double a, double b, double x) {
-  if (x <= 0) return 0;
-  if (x >= 1) return 1;
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
-  if (x < (a + 1) / (a + b + 2)) return std::exp(log_front) * beta_continued_fraction(a, b, x) / a;
-  return 1 - std::exp(log_front) * beta_continued_fraction(b, a, 1 - x) / b;
+// log(Γ(a + b) / (Γ(a) Γ(b))) without the cancellation of three large lgamma values: for
+// max(a, b) ≥ 10 the difference log Γ(A + s) − log Γ(A) (A = max, s = min) comes from Stirling's
+// series, whose 8 terms leave < 1e-16 at A ≥ 10.
+double log_inverse_beta(double a, double b) {
+  const double big = std::max(a, b), small = std::min(a, b);
+  if (big < 10) return std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b);
+  auto series = [](double x) {  // Σ B_2k / (2k (2k − 1) x^(2k−1)), k = 1..8
+    const double r = 1 / (x * x);
+    return (1.0 / 12 + r * (-1.0 / 360 + r * (1.0 / 1260 + r * (-1.0 / 1680 + r * (1.0 / 1188 +
+           r * (-691.0 / 360360 + r * (1.0 / 156 + r * (-3617.0 / 122400)))))))) / x;
+  };
+  const double ratio = (big - 0.5) * std::log1p(small / big) + small * std::log(big + small) - small +
+                       (series(big + small) - series(big));
+  return ratio - std::lgamma(small);
 }
 
-// Student-t CDF for t ≥ 0.
-double student_t_cdf_upper_half(double t, double dof) {
-  return 1 - 0.5 * incomplete_beta(dof / 2, 0.5, dof / (dof + t * t));
+// Regularised incomplete beta I_x(a, b), given x and y = 1 − x each to full relative accuracy (so
+// x near 1 keeps the digits of y).
+double incomplete_beta(double a, double b, double x, double y) {
+  if (x <= 0) return 0;
+  if (y <= 0) return 1;
+  const double log_x = x < 0.5 ? std::log(x) : std::log1p(-y);
+  const double log_y = y < 0.5 ? std::log(y) : std::log1p(-x);
+  const double front = std::exp(log_inverse_beta(a, b) + a * log_x + b * log_y);
+  if (x < (a + 1) / (a + b + 2)) return front * beta_continued_fraction(a, b, x) / a;
+  return 1 - front * beta_continued_fraction(b, a, y) / b;
+}
+
+// Student-t probabilities for t ≥ 0, each written so that it keeps its relative accuracy where the
+// quantile search needs it: the upper tail P(T > t) and the centre P(0 < T < t).
+double student_t_tail(double t, double dof) {
+  const double t2 = t * t;
+  return 0.5 * incomplete_beta(dof / 2, 0.5, dof / (dof + t2), t2 / (dof + t2));
+}
+double student_t_centre(double t, double dof) {
+  const double t2 = t * t;
+  return 0.5 * incomplete_beta(0.5, dof / 2, t2 / (dof + t2), dof / (dof + t2));
 }
 
 }  // namespace
@@ -77,7 +102,7 @@ Location locate(std::vector<double> values, double confidence) {
   }
   std::sort(values.begin(), values.end());
   double sum = 0;
-  for (double v : values) sum += v;
+  for (double v : values) sum += v;  // ascending order, one by one (hmco.stats does the same)
   out.mean = sum / static_cast<double>(out.n);
   out.median = quantile_sorted(values, 0.5);
   out.q1 = quantile_sorted(values, 0.25);
@@ -90,8 +115,8 @@ Location locate(std::vector<double> values, double confidence) {
   double ss = 0;
   for (double v : values) ss += (v - out.mean) * (v - out.mean);
   const double sd = std::sqrt(ss / static_cast<double>(out.n - 1));
-  const double half = student_t_quantile(0.5 + confidence / 2, static_cast<double>(out.n - 1)) * sd /
-                      std::sqrt(static_cast<double>(out.n));
+  const double t = student_t_quantile(0.5 + confidence / 2, static_cast<double>(out.n - 1));
+  const double half = t * sd / std::sqrt(static_cast<double>(out.n));
   out.ci_low = out.mean - half;
   out.ci_high = out.mean + half;
   return out;
@@ -106,14 +131,13 @@ Share wilson(std::int64_t hits, std::int64_t n, double confidence) {
     return s;
   }
   const double z = normal_quantile(0.5 + confidence / 2);
-  const double nn = static_cast<double>(n);
-  s.p = static_cast<double>(hits) / nn;
+  const double k = static_cast<double>(hits), nn = static_cast<double>(n);
   const double z2 = z * z;
-  const double denom = 1 + z2 / nn;
-  const double centre = (s.p + z2 / (2 * nn)) / denom;
-  const double half = z / denom * std::sqrt(s.p * (1 - s.p) / nn + z2 / (4 * nn * nn));
-  s.low = std::max(0.0, centre - half);
-  s.high = std::min(1.0, centre + half);
+  const double centre = (k + z2 / 2) / (nn + z2);
+  const double half = z / (nn + z2) * std::sqrt(k * (nn - k) / nn + z2 / 4);
+  s.p = k / nn;
+  s.low = hits == 0 ? 0.0 : std::max(0.0, centre - half);
+  s.high = hits == n ? 1.0 : std::min(1.0, centre + half);
   return s;
 }
 
@@ -143,10 +167,17 @@ double normal_quantile(double p) {
     x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
         ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
   }
-  // One Halley step on Φ(x) − p.
-  const double e = 0.5 * std::erfc(-x / std::numbers::sqrt2) - p;
-  const double u = e * std::sqrt(2 * std::numbers::pi) * std::exp(x * x / 2);
-  return x - u / (1 + x * u / 2);
+  // Halley steps on e = Φ(x) − p, e computed without cancellation: p − 1/2 and 1 − p are exact for
+  // p in [1/4, 1] (Sterbenz), and so is p itself below 1/4.
+  for (int step = 0; step < 2; ++step) {
+    double e;
+    if (p < 0.25) e = 0.5 * std::erfc(-x / std::numbers::sqrt2) - p;
+    else if (p <= 0.75) e = 0.5 * std::erf(x / std::numbers::sqrt2) - (p - 0.5);
+    else e = (1 - p) - 0.5 * std::erfc(x / std::numbers::sqrt2);
+    const double u = e * std::sqrt(2 * std::numbers::pi) * std::exp(x * x / 2);
+    x = x - u / (1 + x * u / 2);
+  }
+  return x;
 }
 
 double student_t_quantile(double p, double dof) {
@@ -154,15 +185,24 @@ double student_t_quantile(double p, double dof) {
   if (!(dof > 0)) throw std::invalid_argument("student_t_quantile: dof must be > 0");
   if (p == 0.5) return 0;
   if (p < 0.5) return -student_t_quantile(1 - p, dof);
+  // below(t): the root lies above t. Tail form for p ≥ 3/4 (1 − p exact), centre form below
+  // (p − 1/2 exact); both keep their relative accuracy there.
+  const bool tail = p >= 0.75;
+  const double target = tail ? 1 - p : p - 0.5;
+  auto below = [&](double t) {
+    return tail ? student_t_tail(t, dof) > target : student_t_centre(t, dof) < target;
+  };
   double lo = 0, hi = 1;
-  while (student_t_cdf_upper_half(hi, dof) < p) {
+  while (below(hi)) {
     lo = hi;
     hi *= 2;
     if (hi > 1e300) return std::numeric_limits<double>::infinity();
   }
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+  // Bisection to the last bit: stops when no double lies strictly between lo and hi.
+  for (int i = 0; i < 2200; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (student_t_cdf_upper_half(mid, dof) < p ? lo : hi) = mid;
+    if (!(mid > lo && mid < hi)) break;
+    (below(mid) ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }

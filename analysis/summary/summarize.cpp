@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -108,9 +109,11 @@ std::int64_t settle_episodes(const ResultFile& f, std::int64_t run, std::int64_t
   return sum;
 }
 
-// Winding number and wrapped error of d = θ − β [deg]: wrap = d − 360 k ∈ (−180, 180].
+// Winding number and wrapped error of d = θ − β [deg]: k = ⌈(d − 180)/360⌉ (round(d/360), half
+// turns toward −∞), wrap = d − 360 k ∈ (−180, 180]. d − 180 is exact near the boundary (Sterbenz), so
+// d = 180 gives k = 0 and the next double above it k = 1; hmco.stats.wind_deg is the same expression.
 std::pair<std::int64_t, double> wind(double d_deg) {
-  const double k = std::ceil(d_deg / 360.0 - 0.5);
+  const double k = std::ceil((d_deg - 180.0) / 360.0);
   return {static_cast<std::int64_t>(k), d_deg - 360.0 * k};
 }
 
@@ -191,16 +194,23 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
     s.cell = c;
     for (const CellCoordinate& a : f.axes) {
       s.axis_names.push_back(a.variable);
+      s.axis_numeric.push_back(a.numeric);
       if (a.numeric) {
+        const double v = a.numbers[static_cast<std::size_t>(c)];
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", a.numbers[static_cast<std::size_t>(c)]);
+        std::snprintf(buf, sizeof buf, "%g", v);
         s.axis_values.emplace_back(buf);
+        s.axis_numbers.push_back(v);
       } else {
         s.axis_values.push_back(a.labels[static_cast<std::size_t>(c)]);
+        s.axis_numbers.push_back(kNaN);
       }
     }
+    s.settle_angle_tol_deg = o.settle_angle_tol_deg;
+    s.settle_gain_rel = o.settle_gain_rel;
+    s.settle_gain_abs = o.settle_gain_abs;
 
-    // Status counts; the runs that enter the statistics.
+    // Status counts; the kept runs (finished, not diverged) that enter the statistics.
     std::vector<std::int64_t> used;
     for (std::int64_t r : runs_of[static_cast<std::size_t>(c)]) {
       ++s.runs;
@@ -252,7 +262,7 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
             const auto [k, w] = wind(d);
             if (std::fabs(w) > worst) worst = std::fabs(w), worst_wrap = w, worst_k = k;
           }
-          if (!finite) continue;
+          if (!finite) continue;  // not possible for a finished run (the reader checks θ_final)
           errors.push_back(worst_wrap);
           ++judged;
           if (worst <= o.angle_tolerance_deg) ++hits;
@@ -286,14 +296,13 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
         }
         const double target = 2.0 * std::sqrt(std::max(0.0, kp) * inertia) - kd_other;
         const double e = kd_learned - target;
-        if (!std::isfinite(e)) continue;
-        if (s.optimum == Optimum::kCriticalDamping) s.optimum_value = target;
+        if (!std::isfinite(e)) continue;  // not possible for a finished run (finite θ_final)
         errors.push_back(e);
         ++judged;
         if (std::fabs(e) <= o.gain_tolerance_rel * std::fabs(target)) ++hits;
       }
-      if (s.optimum == Optimum::kCriticalDamping && used.empty()) {
-        // No run to read θ from, but k_d* is still known from the config.
+      if (s.optimum == Optimum::kCriticalDamping) {
+        // K_p is fixed: k_d* from the config, in the per-run sums' order (so it equals their target).
         double kp = human_kp, kd_other = human_kd;
         for (const std::string& agent : agents) {
           kp += config.number_or(c, "agents." + agent + ".init.kp", 0.0);
@@ -400,11 +409,12 @@ std::string csv_field(const std::string& s) {
   for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return q + "\"";
 }
+// The shortest text that reads back as the same double (std::to_chars).
 std::string csv_number(double v) {
   if (!std::isfinite(v)) return "n/a";
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace
@@ -418,10 +428,12 @@ std::string format_table(const std::vector<CellSummary>& cells, const SummaryOpt
   }
   const CellSummary& first = cells.front();
   const int pct = static_cast<int>(std::lround(100 * o.confidence));
-  os << "θ_final over finished, non-diverged runs: mean, median, IQR = Q3 − Q1 (linear quantiles), " << pct
-     << "% CI = Student-t interval for the mean.\n";
+  os << "θ_final, err, k, within and settle over finished, non-diverged runs: mean, median, IQR = Q3 − Q1 "
+        "(linear quantiles), "
+     << pct << "% CI = Student-t interval for the mean.\n";
   if (first.optimum == Optimum::kTwist)
-    os << "err = median of wrap(θ_final − β) ∈ (−180°, 180°]; k = winding number round((θ − β)/360°); within = |wrap| ≤ "
+    os << "err = median of wrap(θ_final − β) ∈ (−180°, 180°]; k = winding number round((θ − β)/360°), half turns "
+          "down; within = |wrap| ≤ "
        << number_text(o.angle_tolerance_deg) << "° (Wilson " << pct << "% CI).\n";
   else if (first.optimum == Optimum::kCriticalDamping)
     os << "kd* = 2√((k_ph + Σ k_p) J) − k_dh (critical damping); err = median of k_d − kd*; within = |err| ≤ "
@@ -431,7 +443,7 @@ std::string format_table(const std::vector<CellSummary>& cells, const SummaryOpt
        << number_text(100 * o.gain_tolerance_rel) << "% of that k_d* (Wilson " << pct << "% CI).\n";
   os << "settle = first update after which θ stays within " << number_text(o.settle_angle_tol_deg)
      << "° (angles) / " << number_text(100 * o.settle_gain_rel) << "%·|θ_final| + " << number_text(o.settle_gain_abs)
-     << " (gains) of θ_final (SPEC §5a); episodes = Σ loop episodes up to it; median (IQR).\n";
+     << " (gains) of θ_final (engine/MODEL.md §5a); episodes = Σ loop episodes up to it; median (IQR).\n";
 
   std::vector<std::vector<std::string>> rows;
   std::vector<bool> left;
@@ -506,13 +518,15 @@ std::string format_csv(const std::vector<CellSummary>& cells) {
                         "winding_0", "winding_plus_1", "winding_minus_1", "winding_other", "tolerance",
                         "within_hits", "within_n", "within_share", "within_low", "within_high",
                         "settle_updates_median", "settle_updates_q1", "settle_updates_q3",
-                        "settle_episodes_median", "settle_episodes_q1", "settle_episodes_q3"})
+                        "settle_episodes_median", "settle_episodes_q1", "settle_episodes_q3",
+                        "settle_angle_tol_deg", "settle_gain_rel", "settle_gain_abs"})
     head.emplace_back(h);
   for (std::size_t i = 0; i < head.size(); ++i) os << (i ? "," : "") << csv_field(head[i]);
   os << '\n';
   for (const CellSummary& s : cells) {
     std::vector<std::string> row = {std::to_string(s.cell)};
-    for (const std::string& v : s.axis_values) row.push_back(v);
+    for (std::size_t i = 0; i < s.axis_values.size(); ++i)
+      row.push_back(i < s.axis_numeric.size() && s.axis_numeric[i] ? csv_number(s.axis_numbers[i]) : s.axis_values[i]);
     for (std::int64_t n : {s.runs, s.converged, s.max_updates, s.budget, s.diverged, s.pending})
       row.push_back(std::to_string(n));
     for (const ParamSummary& p : s.params) {
@@ -533,6 +547,7 @@ std::string format_csv(const std::vector<CellSummary>& cells) {
     for (double v : {s.within.p, s.within.low, s.within.high}) row.push_back(csv_number(v));
     for (const Location* l : {&s.settle_updates, &s.settle_episodes})
       for (double v : {l->median, l->q1, l->q3}) row.push_back(csv_number(v));
+    for (double v : {s.settle_angle_tol_deg, s.settle_gain_rel, s.settle_gain_abs}) row.push_back(csv_number(v));
     for (std::size_t i = 0; i < row.size(); ++i) os << (i ? "," : "") << csv_field(row[i]);
     os << '\n';
   }

@@ -1,31 +1,48 @@
 #pragma once
 // `hmco summarize OUT.h5 [--csv FILE]`: one row per cell of a result file — sweep values, run
 // counts by status, θ_final location and spread, the error against the analytic optimum where one
-// is known, and the learning time (settle updates / episodes, SPEC §5a).
+// is known, and the learning time (settle updates / episodes, engine/MODEL.md §5a).
 //
-// Definitions (a Python implementation in analysis/python computes the same numbers):
-// - Runs counted: every run of the cell. θ statistics, errors, shares and settle times use the
-//   finished, non-diverged runs only (diverged runs are counted in `diverged`; pending runs are not
-//   written yet), so no NaN reaches a statistic; a statistic without data is NaN, printed "n/a".
-// - θ_final in display units: joystick angles (units "rad" in a joystick study) in degrees, every
-//   other parameter in its stored unit. Quantiles: NumPy's default linear interpolation; the 95 % CI
-//   is the Student-t interval for the mean (statistics.hpp).
-// - Joystick with a uniform twist field: β per cell from the sweep axis `scenario.twist_deg` if
-//   swept, else the config's scenario.twist_deg. For each angle d = θ_final − β [deg]:
-//   winding k = ceil(d/360 − 1/2) (= round(d/360), halves toward −∞) and the wrapped error
-//   wrap(d) = d − 360 k ∈ (−180°, 180°]. With several angle parameters (rbf), a run's error and
-//   winding number are those of its parameter with the largest |wrap|, and it is "within" when every
-//   parameter is within angle_tolerance_deg.
+// Definitions — analysis/python/hmco/stats.py (`cell_table`) implements exactly these, with the same
+// floating-point operations, and tests/python/test_stats_agree.py requires equal numbers on every
+// golden file (engine/MODEL.md §5a; statistics.hpp for quantiles, means, t- and Wilson intervals):
+// - Runs: run r belongs to cell r // replicates. `runs` counts every run of the cell, pending ones
+//   included; converged … pending count its statuses. Every statistic — θ_final, the error, the
+//   winding numbers, the share within the band and the settle times — is over the *kept* runs, the
+//   finished runs that did not diverge (converged, max_updates, budget; engine/MODEL.md §5a): a
+//   diverged run has no final policy (its trace stops at its last finite update, §5), so its θ is
+//   no learning result. Diverged runs are counted in `diverged` only, so read a share together with
+//   that count (within_n = converged + max_updates + budget). Pending runs enter nothing but the
+//   counts. A statistic without data is NaN ("n/a").
+// - Units: joystick angles (units "rad" in a joystick study) are shown in degrees,
+//   x_deg = x_rad · (180/π); every other parameter in its stored unit.
+// - Joystick with a uniform twist field: β [deg] per cell from the sweep axis `scenario.twist_deg`
+//   if swept, else the config's scenario.twist_deg. For each angle d = θ_final,deg − β [deg]:
+//   winding k = ⌈(d − 180)/360⌉ and wrapped error wrap = d − 360 k ∈ (−180°, 180°] — §6.1's
+//   k = round(d/360) with half turns rounded toward −∞ (d = 180 → k = 0; d = −180 → k = −1;
+//   d = 540 → k = 1), the one rounding for which d = wrap + 360 k with wrap in that interval. With
+//   several angle parameters (rbf), a run's error and winding number are those of its parameter with
+//   the largest |wrap| (the first of equals), and it is within when every parameter is within
+//   angle_tolerance_deg (|wrap| ≤ band).
 // - Seesaw: K_p = k_ph + Σ_agents k_p, K_d = k_dh + Σ_agents k_d (learned gains at θ_final, the
-//   others at their fixed config values). The learned k_d's target is the critical damping
-//   k_d* = 2√(K_p J) − (K_d − learned k_d) (= 2√((k_ph + k_pm) J) − k_dh for one machine learning
-//   k_d). If some agent learns k_p (the duo), K_p varies per run and the error is the run's
-//   distance along k_d to the critical manifold K_d = 2√(K_p J). Error = learned k_d − k_d*;
-//   "within" = |error| ≤ gain_tolerance_rel · |k_d*|.
-// - Settle (SPEC §5a): per run, u* = the first update u such that for every u' in u..n_updates,
-//   max_h |θ[u', h] − θ_final[h]| ≤ tol_h, with tol_h = settle_angle_tol_deg (in rad) for joystick
-//   angles and settle_gain_rel·|θ_final,h| + settle_gain_abs for every other parameter;
-//   settle_episodes = Σ n_loop_episodes[1..u*] (0 when u* = 0). Reported as median and IQR.
+//   others at their fixed config values), summed human first, then agents in file order. The learned
+//   k_d's target is k_d* = 2√(max(K_p, 0) J) − (K_d − learned k_d) (= 2√((k_ph + k_pm) J) − k_dh
+//   for one machine learning k_d; optimum_value, from the config). If some agent learns k_p (the
+//   duo), K_p varies per run and the error is the run's distance along k_d to the critical manifold
+//   K_d = 2√(K_p J) (optimum_value NaN). Error = learned k_d − k_d*; within = |error| ≤
+//   gain_tolerance_rel · |k_d*|.
+// - Settle (§5a): per kept run, u* = the first update u such that for every u' in u..n_updates
+//   and every parameter h, |θ[u', h] − θ_final[h]| ≤ tol_h (a NaN counts as outside), with
+//   tol_h = settle_angle_tol_deg / (180/π) [rad] for joystick angles and
+//   settle_gain_rel·|θ_final,h| + settle_gain_abs for every other parameter; settle_episodes =
+//   Σ n_loop_episodes[1..u*] (0 when u* = 0). The reference is θ_final, not θ*: the seesaw's learned
+//   k_d does not go to k_d* (§6.2) and the duo has only a manifold; whether a joystick run
+//   reached β is the separate "within" share. Reported as median and quartiles.
+// - Bands: data/thesis_reference.toml is the one source of the angle band (`tol_deg` of its
+//   joystick claims, "§5a settle/reach tolerance"); kAngleToleranceDeg below and
+//   hmco.stats.ANGLE_TOL_DEG repeat it because `hmco summarize` must work on a result file without
+//   the repository, and the test checks the three agree. The gain bands have no claim in that file;
+//   they are the constants below, equal to hmco.stats' GAIN_TOL_REL, SETTLE_GAIN_REL/_ABS (tested).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,13 +52,19 @@
 
 namespace hmco::summary {
 
+// The bands (header comment): the angle band is data/thesis_reference.toml's tol_deg.
+inline constexpr double kAngleToleranceDeg = 2.0;   // joystick "within" band and settle tolerance [deg]
+inline constexpr double kGainToleranceRel = 0.10;   // seesaw "within" band, fraction of |k_d*|
+inline constexpr double kSettleGainRel = 0.05;      // settle tolerance of a gain: rel·|θ_final| + abs
+inline constexpr double kSettleGainAbs = 0.1;
+
 struct SummaryOptions {
-  double confidence = 0.95;             // of every interval, (0, 1); issue 4: 95 %
-  double angle_tolerance_deg = 2.0;     // joystick "within" band around β, > 0 [deg]; issue 4
-  double gain_tolerance_rel = 0.10;     // seesaw "within" band, fraction of |k_d*|, > 0; issue 4
-  double settle_angle_tol_deg = 2.0;    // settle tolerance of a joystick angle, > 0 [deg]; issue 4
-  double settle_gain_rel = 0.05;        // settle tolerance of a gain: rel·|θ_final| + abs; issue 4
-  double settle_gain_abs = 0.1;
+  double confidence = 0.95;                          // of every interval, (0, 1)
+  double angle_tolerance_deg = kAngleToleranceDeg;   // joystick "within" band around β, > 0 [deg]
+  double gain_tolerance_rel = kGainToleranceRel;     // seesaw "within" band, fraction of |k_d*|, > 0
+  double settle_angle_tol_deg = kAngleToleranceDeg;  // settle tolerance of a joystick angle, > 0 [deg]
+  double settle_gain_rel = kSettleGainRel;           // settle tolerance of a gain: rel·|θ_final| + abs
+  double settle_gain_abs = kSettleGainAbs;
 };
 // Throws std::invalid_argument naming the field, its value and the violated bound.
 void validate(const SummaryOptions& options);
@@ -58,25 +81,28 @@ struct ParamSummary {
   std::string name;                     // "agent.param", e.g. "machine.theta"
   std::string units;                    // display units ("deg" for joystick angles)
   bool angle = false;                   // a joystick angle, shown in degrees
-  Location theta_final;                 // over finished, non-diverged runs [display units]
+  Location theta_final;                 // over the kept runs [display units]
 };
 
 struct CellSummary {
   std::int32_t cell = 0;
   std::vector<std::string> axis_names;  // sweep-axis variables, the study's order
-  std::vector<std::string> axis_values; // this cell's value on each, as text
+  std::vector<std::string> axis_values; // this cell's value on each, as text (%g for numbers)
+  std::vector<bool> axis_numeric;       // per axis: a numeric axis (its value in axis_numbers)
+  std::vector<double> axis_numbers;     // numeric axes: the exact value; NaN for a label axis
   std::int64_t runs = 0;                // runs of the cell in the file
   std::int64_t converged = 0, max_updates = 0, budget = 0, diverged = 0, pending = 0;
   std::vector<ParamSummary> params;     // one per parameter, file order
 
   Optimum optimum = Optimum::kNone;
   double optimum_value = 0;             // β [deg] or k_d*; NaN when none or per-run (manifold)
-  Location error;                       // wrapped error [deg] or k_d − k_d* (see the header comment)
-  std::int64_t winding_zero = 0, winding_plus_one = 0, winding_minus_one = 0, winding_other = 0;
+  Location error;                       // over kept runs: wrapped error [deg] or k_d − k_d*
+  std::int64_t winding_zero = 0, winding_plus_one = 0, winding_minus_one = 0, winding_other = 0;  // kept runs
   double tolerance = 0;                 // the "within" band: degrees, or the relative gain band
-  Share within;                         // share of runs within the band, Wilson CI
+  Share within;                         // share of the kept runs within the band, Wilson CI
 
-  Location settle_updates, settle_episodes;  // median and IQR are reported (SPEC §5a)
+  Location settle_updates, settle_episodes;  // over kept runs; median and quartiles are reported
+  double settle_angle_tol_deg = 0, settle_gain_rel = 0, settle_gain_abs = 0;  // the tolerances used
 };
 
 // One row per cell, cell order. Needs the traces (read_results with traces = true). Throws
@@ -88,7 +114,8 @@ std::vector<CellSummary> summarize(const hmco::results::ResultFile& file, const 
 // `title` (e.g. the study name, runs and file) is printed first when non-empty.
 std::string format_table(const std::vector<CellSummary>& cells, const SummaryOptions& options = {},
                          const std::string& title = "");
-// CSV with a header row, one row per cell, full precision; "n/a" where a statistic has no data.
+// CSV with a header row, one row per cell; numbers (sweep values too) in the shortest text that reads
+// back as the same double; "n/a" where a statistic has no data. The last columns name the bands used.
 std::string format_csv(const std::vector<CellSummary>& cells);
 
 }  // namespace hmco::summary

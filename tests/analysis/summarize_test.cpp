@@ -177,14 +177,14 @@ TEST(Summarize, JoystickWrappedErrorWindingAndWilson) {
   EXPECT_EQ(a.winding_plus_one, 1);
   EXPECT_EQ(a.winding_minus_one, 0);
   EXPECT_EQ(a.winding_other, 0);
-  // Within 2°: 3 of the 4 kept runs, out of 5 finished runs (the diverged one is not within).
-  // Wilson 95 %: centre (k + z²/2)/(n + z²), half z/(n + z²)·√(k(n−k)/n + z²/4), z = 1.959963985:
-  // [0.2307242813, 0.8823792258].
+  // Within 2°: 3 of the 4 kept runs (the diverged run is in no statistic). Wilson 95 %:
+  // centre (k + z²/2)/(n + z²), half z/(n + z²)·√(k(n−k)/n + z²/4), z = 1.959963985:
+  // [0.3006418426, 0.9544127392].
   EXPECT_EQ(a.within.hits, 3);
-  EXPECT_EQ(a.within.n, 5);
-  EXPECT_DOUBLE_EQ(a.within.p, 0.6);
-  EXPECT_NEAR(a.within.low, 0.2307242813, 1e-9);
-  EXPECT_NEAR(a.within.high, 0.8823792258, 1e-9);
+  EXPECT_EQ(a.within.n, 4);
+  EXPECT_DOUBLE_EQ(a.within.p, 0.75);
+  EXPECT_NEAR(a.within.low, 0.3006418426, 1e-9);
+  EXPECT_NEAR(a.within.high, 0.9544127392, 1e-9);
 
   const CellSummary& b = cells[1];
   EXPECT_DOUBLE_EQ(b.optimum_value, 50.0);
@@ -226,7 +226,7 @@ TEST(Summarize, TableAndCsvShowTheNumbers) {
   EXPECT_THAT(table, HasSubstr("machine.theta mean [deg]"));
   EXPECT_THAT(table, HasSubstr("11.75"));                  // median θ_final of cell 0
   EXPECT_THAT(table, HasSubstr("[-185.14, 386.39]"));      // its t-interval: 100.625 ∓ 285.769
-  EXPECT_THAT(table, HasSubstr("60.0% [23.1, 88.2]"));     // within 2° of cell 0 (3 of 5 finished runs)
+  EXPECT_THAT(table, HasSubstr("75.0% [30.1, 95.4]"));     // within 2° of cell 0
   EXPECT_THAT(table, HasSubstr("2.5 (1.25)"));             // settle updates median (IQR)
   // Aligned columns: the header and both rows (last column right-aligned) are equally wide.
   auto code_points = [](const std::string& s) {
@@ -325,8 +325,7 @@ TEST(Summarize, DuoDistanceToCriticalManifold) {
   EXPECT_EQ(c.within.n, 2);
 }
 
-// A cell whose runs all diverged has no statistic: NaN in the struct, "n/a" in table and CSV; its
-// share within the band is 0 of 2 (a diverged run is not within).
+// A cell whose runs all diverged has no statistic: NaN in the struct, "n/a" in table and CSV.
 TEST(Summarize, AllDivergedCellPrintsNa) {
   const Study study = hand_study(ScenarioKind::kJoystick, {agent("machine", {"theta"}, {"rad"})}, 1, 2, {},
                                  "[scenario]\nkind = \"joystick\"\ntwist_deg = 120.0\n");
@@ -339,10 +338,8 @@ TEST(Summarize, AllDivergedCellPrintsNa) {
   EXPECT_EQ(cells[0].params[0].theta_final.n, 0);
   EXPECT_TRUE(std::isnan(cells[0].params[0].theta_final.mean));
   EXPECT_DOUBLE_EQ(cells[0].optimum_value, 120.0);    // no axis: the config's twist
-  EXPECT_EQ(cells[0].within.hits, 0);
-  EXPECT_EQ(cells[0].within.n, 2);
-  EXPECT_EQ(cells[0].within.low, 0.0);
-  EXPECT_NEAR(cells[0].within.high, 0.6576197725, 1e-9);
+  EXPECT_EQ(cells[0].within.n, 0);
+  EXPECT_TRUE(std::isnan(cells[0].within.p));
   EXPECT_EQ(cells[0].error.n, 0);
   EXPECT_TRUE(std::isnan(cells[0].error.median));
   EXPECT_EQ(cells[0].settle_updates.n, 0);

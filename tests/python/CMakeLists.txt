@@ -3,6 +3,7 @@
 #   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "NAME=value")   # env var for pytest
 #   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES fixture_name)     # ctest FIXTURES_SETUP name
 # A pytest file whose input variable is unset skips (so `pytest tests/python` by hand still runs).
+set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "HMCO_EXE=$<TARGET_FILE:hmco>")  # test_stats_agree.py
 get_property(pytest_environment GLOBAL PROPERTY HMCO_PYTEST_ENVIRONMENT)
 get_property(pytest_fixtures GLOBAL PROPERTY HMCO_PYTEST_FIXTURES)
 get_filename_component(hmco_python_package ${CMAKE_CURRENT_SOURCE_DIR}/../../analysis/python ABSOLUTE)

@@ -1,20 +1,50 @@
-"""Statistics of SPEC §5a, computed from the per-update traces of a loaded result file.
+"""Statistics of engine/MODEL.md §5a, computed from the per-update traces of a loaded result file.
 
-Formulas (the C++ `hmco summarize` implements the same definitions):
+`cell_table` is the per-cell table `hmco summarize` prints (analysis/summary/summarize.hpp states
+the definitions; both sides implement them with the same floating-point operations in the same
+order, and tests/python/test_stats_agree.py requires equal numbers on every golden file):
 
-* `wrap_deg(x)`: x − 360·ceil((x − 180)/360), in (−180, 180].
-* `winding(theta, beta)`: k = round((θ − β)/2π) (radians; numpy's round-half-to-even).
-* `wilson(k, n, z)`: p̂ = k/n; centre = (k + z²/2)/(n + z²);
-  half = z/(n + z²)·sqrt(k(n − k)/n + z²/4); CI = [centre − half, centre + half]. n = 0 → NaN.
+* Runs: run r belongs to cell r // replicates; `runs` counts every run, pending ones included.
+  Every statistic — θ_final, the error, the winding numbers, the share within the band, the settle
+  times — is over the *kept* runs (`kept_runs`): the finished runs that did not diverge
+  (converged, max_updates, budget; engine/MODEL.md §5a). A diverged run has no final policy (its
+  trace stops at its last finite update) and is only counted; pending runs too. No data → NaN.
+* Units: a parameter is an angle (`is_angle`) when the study is a joystick and its unit is "rad";
+  angles are shown in degrees, x_deg = x_rad · DEG_PER_RAD (DEG_PER_RAD = 180/π).
+* `wind_deg(d)`: k = ceil((d − 180)/360), wrap = d − 360k ∈ (−180, 180] — round(d/360) with half
+  turns toward −∞ (d = 180 → k = 0, d = −180 → k = −1, d = 540 → k = 1), the one rounding for
+  which d = wrap + 360k. `wrap_deg(x)` is its wrap, `winding(theta, beta)` its k. The joystick error
+  is d = θ_final,deg − β [deg] with β = scenario.twist_deg (per cell) for a uniform twist field;
+  other fields have no analytic optimum (NaN). Several angle parameters: the run's error / k are
+  those of the parameter with the largest |wrap| (the first of equals).
+* Seesaw (`seesaw_kd_error`): K_p = k_ph + Σ_agents k_p, kd_other = k_dh + Σ fixed k_d of the agents
+  that do not learn k_d, summed human first, then agents in file order; k_d* = 2√(max(K_p, 0)·J) −
+  kd_other; error = Σ learned k_d − k_d*; within = |error| ≤ GAIN_TOL_REL·|k_d*|. optimum
+  "critical_damping" (K_p fixed: k_d* from the config) or "critical_manifold" (an agent learns k_p).
+* `quantile_sorted(x, q)` (type 7, NumPy's "linear"): h = q(n − 1), j = ⌊h⌋,
+  x[j] + (h − j)(x[min(j + 1, n − 1)] − x[j]); the median is q = 0.5.
+* `locate(x)`: mean = the values summed one by one in ascending order / n; sd = √(Σ(x − mean)²/(n − 1))
+  in the same order; CI = mean ± t_{n−1}(0.5 + level/2)·sd/√n (n ≥ 2) with `t_quantile`.
+* `wilson(k, n)`: z = Φ⁻¹(0.5 + level/2); centre = (k + z²/2)/(n + z²);
+  half = z/(n + z²)·sqrt(k(n − k)/n + z²/4); CI = [centre − half, centre + half] ∩ [0, 1], exactly 0
+  below when k = 0 and exactly 1 above when k = n. n = 0 → NaN.
 * `bootstrap_median_ci(x, B, seed)`: percentile bootstrap — B resamples of x with replacement
   (numpy default_rng(seed)), CI = 2.5% / 97.5% quantiles of the resampled medians; NaNs dropped.
-* `t_mean_ci(x, level)`: mean ± t_{n−1, (1+level)/2} · s/√n, s the sample std (ddof = 1).
-* `settle(ds, tol)`: per run, with trace rows u = 0..n_updates (row 0 = initial policy) and
-  θ_final = theta_final: settle_update u* = the smallest u such that for every u' in u..n_updates,
-  max_h |θ[u', h] − θ_final[h]| / tol_h ≤ 1 (rows after n_updates are NaN padding and ignored);
-  settle_episodes = Σ n_loop_episodes[u] over u = 1..u* (0 when u* = 0; the episodes of skipped
-  loops are not included). Default tol_h: 2° = π/90 rad for a parameter whose unit is rad (joystick
-  angles); 0.05·|θ_final[h]| + 0.1 for any other parameter (seesaw gains), per run.
+  (Python only: `hmco summarize` reports the median with its quartiles, not this CI.)
+* `settle(ds, tol)`: per kept run, with trace rows u = 0..n_updates (row 0 = initial policy) and
+  θ_final = theta_final: settle_update u* = the smallest u such that for every u' in u..n_updates
+  and every parameter h, |θ[u', h] − θ_final[h]| ≤ tol_h (a NaN counts as outside; rows after
+  n_updates are NaN padding and ignored); settle_episodes = Σ n_loop_episodes[u] over u = 1..u*
+  (0 when u* = 0; the episodes of skipped loops are not included); NaN for runs that are not kept.
+  Default tol_h: ANGLE_TOL_DEG / DEG_PER_RAD rad for an angle; SETTLE_GAIN_REL·|θ_final[h]| +
+  SETTLE_GAIN_ABS for any other parameter (seesaw gains), per run. The reference is θ_final (see
+  summarize.hpp: the seesaw's k_d does not go to k_d*, the duo has only a manifold).
+
+Bands: ANGLE_TOL_DEG is data/thesis_reference.toml's `tol_deg` (every joystick claim, "§5a
+settle/reach tolerance"), repeated here and in analysis/summary/summarize.hpp (kAngleToleranceDeg)
+so that neither needs the repository at run time; tests/python/test_stats_agree.py checks all three
+agree. GAIN_TOL_REL, SETTLE_GAIN_REL and SETTLE_GAIN_ABS have no claim in that file; they equal
+summarize.hpp's kGainToleranceRel, kSettleGainRel and kSettleGainAbs (same test).
 """
 from __future__ import annotations
 
@@ -24,13 +54,26 @@ import numpy as np
 
 from . import io
 
-ANGLE_TOL_RAD = math.radians(2.0)
+ANGLE_TOL_DEG = 2.0     # the joystick band and settle tolerance [deg] = thesis_reference.toml tol_deg
+GAIN_TOL_REL = 0.10     # seesaw "within" band, fraction of |k_d*|
+SETTLE_GAIN_REL = 0.05  # settle tolerance of a gain: SETTLE_GAIN_REL·|θ_final| + SETTLE_GAIN_ABS
+SETTLE_GAIN_ABS = 0.1
+LEVEL = 0.95            # confidence of every interval
+DEG_PER_RAD = 180.0 / math.pi
+ANGLE_TOL_RAD = ANGLE_TOL_DEG / DEG_PER_RAD
+KEPT_LABELS = ("converged", "max_updates", "budget")
 
 
 def wrap_deg(x):
-    """Wrap degrees to (−180, 180]."""
-    x = np.asarray(x, dtype=float)
-    return x - 360.0 * np.ceil((x - 180.0) / 360.0)
+    """Wrap degrees to (−180, 180]: x − 360·ceil((x − 180)/360) (see wind_deg)."""
+    return wind_deg(x)[1]
+
+
+def wind_deg(d):
+    """(k, wrap) of an angle difference d [deg]: k = ceil((d − 180)/360), wrap = d − 360k ∈ (−180, 180]."""
+    d = np.asarray(d, dtype=float)
+    k = np.ceil((d - 180.0) / 360.0)
+    return k, d - 360.0 * k
 
 
 def wrap_rad(x):
@@ -40,20 +83,63 @@ def wrap_rad(x):
 
 
 def winding(theta_rad, beta_rad):
-    """Winding number k = round((θ − β)/2π): which alias β + 2πk the angle θ is nearest."""
-    return np.round((np.asarray(theta_rad, float) - np.asarray(beta_rad, float)) / (2 * np.pi))
+    """Winding number k: which alias β + 2πk the angle θ is nearest, half turns toward −∞ (wind_deg)."""
+    d = (np.asarray(theta_rad, float) - np.asarray(beta_rad, float)) * DEG_PER_RAD
+    return wind_deg(d)[0]
 
 
-def wilson(k, n, z=1.96):
-    """(p̂, lo, hi): the share k/n with its Wilson score interval."""
+def normal_quantile(p):
+    """Φ⁻¹(p) (scipy.stats.norm.ppf)."""
+    from scipy import stats as sps
+
+    return float(sps.norm.ppf(p))
+
+
+def t_quantile(p, dof):
+    """Student-t quantile to ~1e-15 relative: scipy.stats.t.ppf (good to ~1e-9 only in scipy 1.10)
+    polished by Newton steps on the tail I_{ν/(ν+t²)}(ν/2, 1/2)/2 (p ≥ 0.75) or the centre
+    I_{t²/(ν+t²)}(1/2, ν/2)/2 (p < 0.75), as the C++ student_t_quantile solves them."""
+    from scipy import special
+    from scipy import stats as sps
+
+    p = float(p)
+    dof = float(dof)
+    if p == 0.5:
+        return 0.0
+    if p < 0.5:
+        return -t_quantile(1 - p, dof)
+    t = float(sps.t.ppf(p, dof))
+    if not math.isfinite(t):
+        return t
+    tail = p >= 0.75
+    target = 1 - p if tail else p - 0.5
+    for _ in range(8):
+        t2 = t * t
+        if tail:
+            step = (0.5 * float(special.betainc(dof / 2, 0.5, dof / (dof + t2))) - target) / float(sps.t.pdf(t, dof))
+        else:
+            step = (target - 0.5 * float(special.betainc(0.5, dof / 2, t2 / (dof + t2)))) / float(sps.t.pdf(t, dof))
+        nxt = t + step
+        if nxt == t:
+            break
+        t = nxt
+    return t
+
+
+def wilson(k, n, z=None, level=LEVEL):
+    """(p̂, lo, hi): the share k/n with its Wilson score interval (z = Φ⁻¹(0.5 + level/2) unless given)."""
     k = float(k)
     n = float(n)
     if n <= 0:
         return (math.nan, math.nan, math.nan)
+    if z is None:
+        z = normal_quantile(0.5 + level / 2)
     z2 = z * z
     centre = (k + z2 / 2) / (n + z2)
-    half = z / (n + z2) * math.sqrt(max(k * (n - k) / n, 0.0) + z2 / 4)
-    return (k / n, max(0.0, centre - half), min(1.0, centre + half))
+    half = z / (n + z2) * math.sqrt(k * (n - k) / n + z2 / 4)
+    lo = 0.0 if k == 0 else max(0.0, centre - half)
+    hi = 1.0 if k == n else min(1.0, centre + half)
+    return (k / n, lo, hi)
 
 
 def _finite(x):
@@ -61,7 +147,45 @@ def _finite(x):
     return x[np.isfinite(x)]
 
 
-def bootstrap_median_ci(x, B=2000, seed=0, level=0.95):
+def quantile_sorted(x, q):
+    """Quantile q of the ascending sequence x (type 7, module docstring); NaN when empty."""
+    n = len(x)
+    if n == 0:
+        return math.nan
+    pos = q * float(n - 1)
+    lo = int(math.floor(pos))
+    hi = min(lo + 1, n - 1)
+    frac = pos - float(lo)
+    return float(x[lo]) + frac * (float(x[hi]) - float(x[lo]))
+
+
+def locate(x, level=LEVEL):
+    """{n, mean, median, q1, q3, iqr = (q1, q3), ci_low, ci_high} of the finite values of x
+    (module docstring; the C++ summary::locate). Everything NaN without data; CI NaN for n < 2."""
+    xs = sorted(float(v) for v in _finite(x))
+    n = len(xs)
+    if n == 0:
+        nan = math.nan
+        return {"n": 0, "mean": nan, "median": nan, "q1": nan, "q3": nan, "iqr": (nan, nan),
+                "ci_low": nan, "ci_high": nan}
+    total = 0.0
+    for v in xs:  # ascending, one by one
+        total += v
+    mean = total / n
+    q1, q3 = quantile_sorted(xs, 0.25), quantile_sorted(xs, 0.75)
+    out = {"n": n, "mean": mean, "median": quantile_sorted(xs, 0.5), "q1": q1, "q3": q3, "iqr": (q1, q3),
+           "ci_low": math.nan, "ci_high": math.nan}
+    if n >= 2:
+        ss = 0.0
+        for v in xs:
+            ss += (v - mean) * (v - mean)
+        sd = math.sqrt(ss / (n - 1))
+        half = t_quantile(0.5 + level / 2, n - 1) * sd / math.sqrt(n)
+        out["ci_low"], out["ci_high"] = mean - half, mean + half
+    return out
+
+
+def bootstrap_median_ci(x, B=2000, seed=0, level=LEVEL):
     """(median, lo, hi): the sample median with a percentile-bootstrap CI (B resamples)."""
     x = _finite(x)
     if x.size == 0:
@@ -70,7 +194,7 @@ def bootstrap_median_ci(x, B=2000, seed=0, level=0.95):
     idx = rng.integers(0, x.size, size=(B, x.size))
     meds = np.median(x[idx], axis=1)
     a = (1 - level) / 2
-    return (float(np.median(x)), float(np.quantile(meds, a)), float(np.quantile(meds, 1 - a)))
+    return (quantile_sorted(np.sort(x), 0.5), float(np.quantile(meds, a)), float(np.quantile(meds, 1 - a)))
 
 
 def bootstrap_ratio_of_medians_ci(a, b, B=2000, seed=0, level=0.95, paired=False):
@@ -124,44 +248,54 @@ def bootstrap_mean_diff_ci(a, b, B=2000, seed=0, level=0.95, paired=True):
     return (point, float(np.quantile(boots, q)), float(np.quantile(boots, 1 - q)))
 
 
-def t_mean_ci(x, level=0.95):
-    """(mean, lo, hi): the mean with a Student-t CI; NaN bounds for fewer than 2 values."""
-    from scipy import stats as sps
-
-    x = _finite(x)
-    if x.size == 0:
-        return (math.nan, math.nan, math.nan)
-    m = float(x.mean())
-    if x.size < 2:
-        return (m, math.nan, math.nan)
-    half = float(sps.t.ppf((1 + level) / 2, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
-    return (m, m - half, m + half)
+def t_mean_ci(x, level=LEVEL):
+    """(mean, lo, hi): the mean with a Student-t CI (locate); NaN bounds for fewer than 2 values."""
+    loc = locate(x, level)
+    return (loc["mean"], loc["ci_low"], loc["ci_high"])
 
 
 def iqr(x):
-    """(q25, q75) of the finite values."""
-    x = _finite(x)
-    if x.size == 0:
-        return (math.nan, math.nan)
-    return (float(np.quantile(x, 0.25)), float(np.quantile(x, 0.75)))
+    """(q25, q75) of the finite values (type 7)."""
+    return locate(x)["iqr"]
 
 
 def is_angle(ds) -> np.ndarray:
-    """Per parameter: True where the unit is rad."""
-    return np.array([str(u) == "rad" for u in ds["param_units"].values])
+    """Per parameter: True for a joystick angle (unit rad in a joystick study)."""
+    joystick = io.scenario_kind(ds) == "joystick"
+    return np.array([joystick and str(u) == "rad" for u in ds["param_units"].values], dtype=bool)
+
+
+def _status_code(ds, label):
+    return next(k for k, v in io.status_labels(ds).items() if v == label)
+
+
+def kept_runs(ds) -> np.ndarray:
+    """Per run: finished and not diverged (converged, max_updates or budget)."""
+    codes = [_status_code(ds, lab) for lab in KEPT_LABELS]
+    return np.isin(ds["status"].values, codes)
+
+
+def finished_runs(ds) -> np.ndarray:
+    """Per run: not pending."""
+    return ds["status"].values != _status_code(ds, "pending")
+
+
+def diverged_runs(ds) -> np.ndarray:
+    return ds["status"].values == _status_code(ds, "diverged")
 
 
 def default_settle_tol(ds) -> np.ndarray:
-    """(runs × params) tolerance: 2° for angles, 0.05·|θ_final| + 0.1 otherwise (see module doc)."""
+    """(runs × params) tolerance: ANGLE_TOL_RAD for angles, SETTLE_GAIN_REL·|θ_final| + SETTLE_GAIN_ABS
+    otherwise (see module doc)."""
     theta_final = ds["theta_final"].values
-    return np.where(is_angle(ds)[None, :], ANGLE_TOL_RAD, 0.05 * np.abs(theta_final) + 0.1)
+    return np.where(is_angle(ds)[None, :], ANGLE_TOL_RAD, SETTLE_GAIN_REL * np.abs(theta_final) + SETTLE_GAIN_ABS)
 
 
 def settle(ds, tol=None):
     """(settle_update, settle_episodes), float arrays over runs; see the module docstring.
 
     tol: None (defaults above), a scalar, a per-parameter vector, or a (runs × params) array, in
-    engine units. Runs with no finite θ_final give NaN.
+    engine units. Runs that are not kept (diverged, pending) give NaN.
     """
     theta = ds["theta"].values  # (R, U, P)
     theta_final = ds["theta_final"].values  # (R, P)
@@ -172,20 +306,18 @@ def settle(ds, tol=None):
     rows = np.arange(U)[None, :]
     valid = rows <= n_updates[:, None]  # (R, U)
     with np.errstate(invalid="ignore"):
-        rel = np.abs(theta - theta_final[:, None, :]) / tol[:, None, :]
-    rel = np.where(np.isnan(rel), np.inf, rel)  # a NaN inside the valid rows counts as outside
-    dev = rel.max(axis=2) if theta.shape[2] else np.zeros((R, U))
-    outside = valid & (dev > 1.0)
+        inside = np.abs(theta - theta_final[:, None, :]) <= tol[:, None, :]  # NaN → outside
+    outside = valid & ~inside.all(axis=2)
     any_outside = outside.any(axis=1)
     last_outside = np.where(any_outside, U - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
     settle_update = (last_outside + 1).astype(float)
     episodes = np.nan_to_num(ds["n_loop_episodes"].values.astype(float), nan=0.0)
+    episodes = np.maximum(episodes, 0.0)
     episodes[:, 0] = 0.0
     cum = np.cumsum(episodes, axis=1)
-    settle_episodes = cum[np.arange(R), np.clip(last_outside + 1, 0, U - 1)]
-    bad = ~np.isfinite(theta_final).all(axis=1)
+    settle_episodes = cum[np.arange(R), np.clip(last_outside + 1, 0, U - 1)].astype(float)
+    bad = ~kept_runs(ds) | ~np.isfinite(theta_final).all(axis=1)
     settle_update[bad] = np.nan
-    settle_episodes = settle_episodes.astype(float)
     settle_episodes[bad] = np.nan
     return settle_update, settle_episodes
 
@@ -193,21 +325,64 @@ def settle(ds, tol=None):
 # --------------------------------------------------------------------------------------------
 # Joystick: twist and errors.
 
+def _per_run_or(ds, key, default):
+    """Per-run float values of a sweep axis / config key, `default` where the config has none."""
+    try:
+        return io.per_run(ds, key).astype(float)
+    except KeyError:
+        return np.full(ds.sizes["run"], float(default))
+
+
+def joystick_beta_deg(ds) -> np.ndarray:
+    """Per-run twist β [deg] (scenario.twist_deg, sweep axis first), exactly as configured."""
+    return io.per_run(ds, "scenario.twist_deg").astype(float)
+
+
 def joystick_beta_rad(ds) -> np.ndarray:
     """Per-run true twist β [rad] (uniform twist field: scenario.twist_deg)."""
-    return np.radians(io.per_run(ds, "scenario.twist_deg").astype(float))
+    return np.radians(joystick_beta_deg(ds))
+
+
+def joystick_uniform_twist(ds) -> np.ndarray:
+    """Per run: True where scenario.twist_field is "uniform" (the default), i.e. θ* = β is known."""
+    try:
+        field = io.per_run(ds, "scenario.twist_field")
+    except KeyError:
+        return np.ones(ds.sizes["run"], dtype=bool)
+    return np.array([str(f) == "uniform" for f in field], dtype=bool)
 
 
 def joystick_errors(ds, p=0):
-    """(wrapped error [deg], winding number k) per run for parameter p against β."""
-    theta = ds["theta_final"].values[:, p]
-    beta = joystick_beta_rad(ds)
-    err = wrap_deg(np.degrees(theta - beta))
-    return err, winding(theta, beta)
+    """(wrapped error [deg], winding number k) per run for parameter p against β (every run, whatever
+    its status): d = θ_final[p]·DEG_PER_RAD − β_deg, (k, wrap) = wind_deg(d). NaN where the twist
+    field is not uniform (no analytic optimum)."""
+    d = ds["theta_final"].values[:, p] * DEG_PER_RAD - joystick_beta_deg(ds)
+    d = np.where(joystick_uniform_twist(ds), d, np.nan)
+    k, err = wind_deg(d)
+    return err, k
+
+
+def joystick_run_errors(ds):
+    """(wrap [deg], k) per run over the angle parameters: those of the parameter with the largest
+    |wrap| (the first of equals; the C++ summary's rule for several angles)."""
+    angles = np.flatnonzero(is_angle(ds))
+    R = ds.sizes["run"]
+    if angles.size == 0:
+        return np.full(R, np.nan), np.full(R, np.nan)
+    wraps, ks = zip(*(joystick_errors(ds, int(p)) for p in angles))
+    ks, wraps = np.stack(ks, axis=1), np.stack(wraps, axis=1)
+    with np.errstate(invalid="ignore"):
+        pick = np.argmax(np.abs(wraps), axis=1)
+    rows = np.arange(R)
+    err, k = wraps[rows, pick], ks[rows, pick]
+    bad = ~np.isfinite(wraps).all(axis=1)
+    err[bad] = np.nan
+    k[bad] = np.nan
+    return err, k
 
 
 # --------------------------------------------------------------------------------------------
-# Seesaw: gains and the analytic anchors of SPEC §6.2 / §6.3.
+# Seesaw: gains and the analytic anchors of engine/MODEL.md §6.2 / §6.3.
 
 def _agents(ds):
     return ds.attrs["config"].get("agents", [])
@@ -239,36 +414,110 @@ def seesaw_gains(ds, update=None):
 
 
 def inertia(ds) -> np.ndarray:
-    return io.per_run(ds, "scenario.inertia").astype(float)
+    return _per_run_or(ds, "scenario.inertia", 1.0)
 
 
 def damping_ratio(kp, kd, J):
-    """ζ = K_d / (2 sqrt(K_p J)), K_p floored at 1e-9 (SPEC §6.2, Eq. 5.13)."""
+    """ζ = K_d / (2 sqrt(K_p J)), K_p floored at 1e-9 (engine/MODEL.md §6.2, Eq. 5.13)."""
     return np.asarray(kd, float) / (2 * np.sqrt(np.maximum(np.asarray(kp, float), 1e-9) * J))
+
+
+def _seesaw_terms(ds):
+    """Per run, in the C++ summary's order (human first, then agents in file order, k_p before k_d):
+    K_p, the fixed k_d of the agents not learning it plus k_dh, the sum of the learned k_d, and for
+    each learning agent its own learned k_d and the k_d of everyone else."""
+    names = [str(n) for n in ds["param_name"].values]
+    split = [n.partition(".") for n in names]
+    theta = ds["theta_final"].values
+    kp = _per_run_or(ds, "scenario.human_kp", 0.0)
+    kd_other = _per_run_or(ds, "scenario.human_kd", 0.0)
+    kd_learned = np.zeros(ds.sizes["run"])
+    kd_parts = [("", kd_other)]  # (agent, k_d contribution), human first
+    for agent in (str(a) for a in ds["agent_name"].values):
+        for gain in ("kp", "kd"):
+            idx = [h for h, (a, _, g) in enumerate(split) if a == agent and g == gain]
+            learned = theta[:, idx[-1]] if idx else None
+            fixed = _per_run_or(ds, f"agents.{agent}.init.{gain}", 0.0)
+            if gain == "kp":
+                kp = kp + (learned if learned is not None else fixed)
+            elif learned is not None:
+                kd_learned = kd_learned + learned
+                kd_parts.append((agent, learned))
+            else:
+                kd_other = kd_other + fixed
+                kd_parts.append((agent, fixed))
+    return kp, kd_other, kd_learned, kd_parts
+
+
+def seesaw_optimum(ds) -> str:
+    """"critical_damping" (an agent learns k_d, none k_p), "critical_manifold" (some agent learns k_p
+    too) or "none" (no agent learns k_d)."""
+    gains = {str(n).partition(".")[2] for n in ds["param_name"].values}
+    if "kd" not in gains:
+        return "none"
+    return "critical_manifold" if "kp" in gains else "critical_damping"
+
+
+def seesaw_kd_error(ds):
+    """(error, k_d*) per run: error = Σ learned k_d − k_d*, k_d* = 2√(max(K_p, 0)·J) − kd_other
+    (module docstring). Every run, whatever its status."""
+    kp, kd_other, kd_learned, _ = _seesaw_terms(ds)
+    J = _per_run_or(ds, "scenario.inertia", 1.0)
+    target = 2.0 * np.sqrt(np.maximum(0.0, kp) * J) - kd_other
+    return kd_learned - target, target
+
+
+def seesaw_cell_kd_star(ds) -> np.ndarray:
+    """Per cell: k_d* from the config alone (meaningful when K_p is fixed, optimum critical_damping),
+    summed in the same order as seesaw_kd_error so it equals every run's target."""
+    C = io.n_cells(ds)
+
+    def cell_or(key, default):
+        try:
+            return io.per_cell(ds, key).astype(float)
+        except KeyError:
+            return np.full(C, float(default))
+
+    learns_kd = {str(n).partition(".")[0] for n in ds["param_name"].values if str(n).partition(".")[2] == "kd"}
+    kp, kd_other = cell_or("scenario.human_kp", 0.0), cell_or("scenario.human_kd", 0.0)
+    for agent in (str(a) for a in ds["agent_name"].values):
+        kp = kp + cell_or(f"agents.{agent}.init.kp", 0.0)
+        if agent not in learns_kd:
+            kd_other = kd_other + cell_or(f"agents.{agent}.init.kd", 0.0)
+    return 2.0 * np.sqrt(np.maximum(0.0, kp) * cell_or("scenario.inertia", 1.0)) - kd_other
 
 
 def critical_kd(ds, agent=None) -> np.ndarray:
     """Per run: the k_d of the learner of k_d that makes the loop critically damped.
 
     k_d* = 2 sqrt(K_p J) − (K_d of everyone else); with a fixed human and a fixed machine k_p this is
-    SPEC §6.2's k_d* = 2 sqrt((k_ph + k_pm) J) − k_dh (= 6.3246 for k_ph = 10). For the duo (machine 1
-    learns k_p, machine 2 learns k_d) it is the critical manifold k_d = 2 sqrt(k_p J) at the learned k_p.
+    engine/MODEL.md §6.2's k_d* = 2 sqrt((k_ph + k_pm) J) − k_dh (= 6.3246 for k_ph = 10). For the duo
+    (machine 1 learns k_p, machine 2 learns k_d) it is the critical manifold k_d = 2 sqrt(k_p J) at the
+    learned k_p.
+    With one learner of k_d it equals seesaw_kd_error's k_d* bit for bit.
     """
     names = [str(n) for n in ds["param_name"].values]
-    kd_names = [n for n in names if n.endswith(".kd")]
+    kd_agents = [n.partition(".")[0] for n in names if n.partition(".")[2] == "kd"]
     if agent is None:
-        if not kd_names:
+        if not kd_agents:
             raise KeyError("no agent learns kd")
-        name = kd_names[0]
-    else:
-        name = f"{agent}.kd"
-    kp, kd = seesaw_gains(ds)
-    own = ds["theta_final"].values[:, names.index(name)]
-    return 2 * np.sqrt(np.maximum(kp, 0) * inertia(ds)) - (kd - own)
+        agent = kd_agents[0]
+    elif agent not in kd_agents:
+        raise KeyError(f"agent {agent} does not learn kd")
+    kp, _, _, parts = _seesaw_terms(ds)
+    others = np.zeros(ds.sizes["run"])
+    first = True
+    for who, value in parts:
+        if who == agent:
+            continue
+        others = value.copy() if first else others + value
+        first = False
+    J = _per_run_or(ds, "scenario.inertia", 1.0)
+    return 2.0 * np.sqrt(np.maximum(0.0, kp) * J) - others
 
 
 def rollout(kp, kd, J=1.0, phi0=0.5, omega0=0.0, dt=1.0 / 60, steps=300):
-    """Deterministic seesaw response from (φ0, ω0) with total gains: semi-implicit Euler of SPEC §6.2.
+    """Deterministic seesaw response from (φ0, ω0) with total gains: semi-implicit Euler (MODEL.md §6.2).
 
     u = −K_p φ − K_d ω;  ω' = ω + Δt·u/J;  φ' = φ + Δt·ω'. Returns (t [s], φ [rad]) of length steps+1.
     """
@@ -292,73 +541,143 @@ def oscillates(phi, rel=0.01) -> bool:
 # --------------------------------------------------------------------------------------------
 # Per-cell summary (the table `hmco summarize` prints).
 
-def cell_table(ds, tol=None, B=2000, seed=0):
-    """One dict per cell: sweep values, run count, status counts, per-parameter θ_final statistics
-    (mean with t CI, median with bootstrap CI, IQR), joystick wrapped error / winding / share within
-    2° (Wilson), seesaw ζ_final and k_d*, settle update and episodes (median, IQR).
+def cell_table(ds, tol=None, B=2000, seed=0, level=LEVEL):
+    """One dict per cell, the numbers of `hmco summarize` (module docstring, summarize.hpp):
+
+    cell, axes {name: value}, runs, status {label: count} (pending included), and
+      params {name: {unit, n, mean, median, q1, q3, iqr = (q1, q3), ci_low, ci_high (t), mean_ci,
+              median_ci (bootstrap, B resamples, Python only); joystick angles also error_deg,
+              winding {k: count}, within_2deg (p, lo, hi), within_2deg_k0 of that parameter}}
+      optimum ("twist", "critical_damping", "critical_manifold", "none"), optimum_value (β [deg] or
+      k_d*; NaN when none or per run), error (locate dict over kept runs), winding {"0", "+1", "-1",
+      "other": counts over kept runs} (None unless optimum = twist and some run is kept),
+      tolerance (the band: degrees or relative), within {hits, n, share, low, high} (over kept
+      runs), settle_update / settle_episodes ({n, median, q1, q3,
+      iqr = (q1, q3), ...} over kept runs), settle_tolerance (the bands used, None for a custom tol);
+      joystick: beta_deg; seesaw: zeta_final (median/IQR over kept runs) and kd_star (k_d* for
+      critical damping, else the median of the kept runs' per-run k_d*).
+    `tol` is passed to `settle`.
     """
-    cells = ds["cell"].values.astype(int)
+    R = ds.sizes["run"]
+    cells = io._run_cells(ds) if R else np.zeros(0, dtype=int)
     labels = io.status_labels(ds)
+    status = ds["status"].values
+    kept = kept_runs(ds)
     su, se = settle(ds, tol)
     kind = io.scenario_kind(ds)
     angle = is_angle(ds)
     names = [str(n) for n in ds["param_name"].values]
+    units = [str(u) for u in ds["param_units"].values]
     theta_final = ds["theta_final"].values
-    if kind == "joystick":
-        errs, ks = zip(*(joystick_errors(ds, p) for p in range(len(names)))) if names else ((), ())
-    else:
+    C = io.n_cells(ds)
+
+    optimum = np.full(C, "none", dtype=object)
+    optimum_value = np.full(C, np.nan)
+    tolerance = np.full(C, np.nan)
+    run_err = run_k = None
+    if kind == "joystick" and angle.any():
+        uniform = joystick_uniform_twist(ds)
+        try:
+            beta = joystick_beta_deg(ds)
+        except KeyError:
+            beta = None
+        if beta is not None:
+            run_err, run_k = joystick_run_errors(ds)
+            for c in range(C):
+                m = cells == c
+                cell_uniform = bool(uniform[m][0]) if m.any() else True
+                if cell_uniform:
+                    optimum[c] = "twist"
+                    optimum_value[c] = float(io.per_cell(ds, "scenario.twist_deg").astype(float)[c])
+                    tolerance[c] = ANGLE_TOL_DEG
+            run_hit = np.abs(run_err) <= ANGLE_TOL_DEG
+    elif kind == "seesaw" and seesaw_optimum(ds) != "none":
+        which = seesaw_optimum(ds)
+        optimum[:] = which
+        tolerance[:] = GAIN_TOL_REL
+        run_err, target = seesaw_kd_error(ds)
+        run_hit = np.abs(run_err) <= GAIN_TOL_REL * np.abs(target)
+        if which == "critical_damping":
+            optimum_value[:] = seesaw_cell_kd_star(ds)
+    if kind == "seesaw":
         kp, kd = seesaw_gains(ds)
         zeta = damping_ratio(kp, kd, inertia(ds))
         try:
-            kd_star = critical_kd(ds)
+            kd_star_run = critical_kd(ds)
         except KeyError:
-            kd_star = np.full(len(cells), np.nan)
+            kd_star_run = np.full(R, np.nan)
+
     rows = []
-    for c in range(io.n_cells(ds)):
+    for c in range(C):
         m = cells == c
-        status = ds["status"].values[m]
+        mk = m & kept
         row = {
             "cell": c,
             "axes": {a: _py(ds[a].values[c]) for a in io.sweep_axes(ds)},
             "runs": int(m.sum()),
-            "status": {labels[k]: int((status == k).sum()) for k in sorted(labels) if k >= 0},
+            "status": {labels[k]: int((status[m] == k).sum()) for k in sorted(labels)},
             "params": {},
-            "settle_update": _median_iqr(su[m]),
-            "settle_episodes": _median_iqr(se[m]),
+            "optimum": str(optimum[c]),
+            "optimum_value": float(optimum_value[c]),
+            "tolerance": float(tolerance[c]),
+            "settle_update": _median_iqr(su[mk]),
+            "settle_episodes": _median_iqr(se[mk]),
+            "settle_tolerance": None if tol is not None else
+            {"angle_deg": ANGLE_TOL_DEG, "gain_rel": SETTLE_GAIN_REL, "gain_abs": SETTLE_GAIN_ABS},
         }
         for p, name in enumerate(names):
-            x = theta_final[m, p]
-            scale = 180 / np.pi if angle[p] else 1.0
-            q25, q75 = iqr(x * scale)
-            mean = t_mean_ci(x * scale)
-            med = bootstrap_median_ci(x * scale, B=B, seed=seed)
-            entry = {"unit": "deg" if angle[p] else str(ds["param_units"].values[p]),
-                     "mean": mean[0], "mean_ci": mean[1:], "median": med[0], "median_ci": med[1:],
-                     "iqr": (q25, q75)}
-            if kind == "joystick":
-                err, k = errs[p][m], ks[p][m]
-                fin = np.isfinite(err)
-                within = np.abs(err) <= 2.0
-                entry["error_deg"] = _median_iqr(err)
-                entry["winding"] = {int(v): int((k == v).sum()) for v in np.unique(k[np.isfinite(k)])}
-                entry["within_2deg"] = wilson(int(within.sum()), int(fin.sum()))
-                entry["within_2deg_k0"] = wilson(int((within & (k == 0)).sum()), int(fin.sum()))
-            rows_p = entry
-            row["params"][name] = rows_p
-        if kind == "joystick":
-            row["beta_deg"] = float(np.degrees(joystick_beta_rad(ds)[m][0])) if m.any() else math.nan
+            x = theta_final[mk, p] * (DEG_PER_RAD if angle[p] else 1.0)
+            loc = locate(x, level)
+            med = bootstrap_median_ci(x, B=B, seed=seed, level=level)
+            entry = {"unit": "deg" if angle[p] else units[p], **loc,
+                     "mean_ci": (loc["ci_low"], loc["ci_high"]), "median_ci": med[1:]}
+            if kind == "joystick" and angle[p]:
+                err, k = joystick_errors(ds, p)
+                within = (np.abs(err) <= ANGLE_TOL_DEG) & kept
+                judged = int((mk & np.isfinite(err)).sum())
+                entry["error_deg"] = _median_iqr(err[mk])
+                kk = k[mk]
+                entry["winding"] = {int(v): int((kk == v).sum()) for v in np.unique(kk[np.isfinite(kk)])}
+                entry["within_2deg"] = wilson(int((within & m).sum()), judged, level=level)
+                entry["within_2deg_k0"] = wilson(int((within & m & (k == 0)).sum()), judged, level=level)
+            row["params"][name] = entry
+        if optimum[c] != "none":
+            e = run_err[mk]
+            fin_e = np.isfinite(e)
+            hits = int((run_hit[mk] & fin_e).sum())
+            n = int(fin_e.sum())
+            row["error"] = locate(e, level)
+            share = wilson(hits, n, level=level)
+            row["within"] = {"hits": hits, "n": n, "share": share[0], "low": share[1], "high": share[2]}
         else:
-            row["zeta_final"] = _median_iqr(zeta[m])
-            row["kd_star"] = float(np.nanmedian(kd_star[m])) if m.any() else math.nan
+            row["error"] = locate([], level)
+            row["within"] = {"hits": 0, "n": 0, "share": math.nan, "low": math.nan, "high": math.nan}
+        if optimum[c] == "twist" and row["within"]["n"] > 0:
+            kk = run_k[mk]
+            kk = kk[np.isfinite(kk)]
+            row["winding"] = {"0": int((kk == 0).sum()), "+1": int((kk == 1).sum()), "-1": int((kk == -1).sum()),
+                              "other": int(((kk != 0) & (kk != 1) & (kk != -1)).sum())}
+        else:
+            row["winding"] = None
+        if kind == "joystick":
+            try:
+                row["beta_deg"] = float(io.per_cell(ds, "scenario.twist_deg").astype(float)[c])
+            except KeyError:
+                row["beta_deg"] = math.nan
+        else:
+            row["zeta_final"] = _median_iqr(zeta[mk])
+            if optimum[c] == "critical_damping":
+                row["kd_star"] = float(optimum_value[c])
+            else:
+                ks = _finite(kd_star_run[mk])
+                row["kd_star"] = quantile_sorted(np.sort(ks), 0.5)
         rows.append(row)
     return rows
 
 
 def _median_iqr(x):
-    x = _finite(x)
-    if x.size == 0:
-        return {"median": math.nan, "iqr": (math.nan, math.nan), "n": 0}
-    return {"median": float(np.median(x)), "iqr": iqr(x), "n": int(x.size)}
+    loc = locate(x)
+    return {"median": loc["median"], "iqr": loc["iqr"], "q1": loc["q1"], "q3": loc["q3"], "n": loc["n"]}
 
 
 def _py(v):
