@@ -3,6 +3,7 @@
 // (default 2). tests/python checks the file's NetCDF/xarray view, and that two files differing
 // only in threads and arrival order hold identical datasets.
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
     RunMetadata meta = testing::sample_metadata();
     const std::uint64_t order_seed = argc == 4 ? std::stoull(argv[3]) : 7;
     if (argc == 4) meta.threads = std::stoi(argv[2]);
+    // The writer never replaces a file; this test tool regenerates its output on every ctest run.
+    std::filesystem::remove(argv[1]);
     ResultWriter writer(argv[1], study, meta);
     for (std::int64_t run : testing::shuffled_runs(study.num_runs(), order_seed))
       writer.write(testing::sample_record(study, run));
