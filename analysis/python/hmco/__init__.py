@@ -15,7 +15,7 @@ Loading
 
 Statistics (formulas in hmco.stats' docstring; `hmco summarize` in C++ uses the same)
     hmco.wrap_deg(x), hmco.winding(theta_rad, beta_rad)
-    hmco.wilson(k, n, z=1.96) -> (p, lo, hi)
+    hmco.wilson(k, n) -> (p, lo, hi)     # 95% Wilson interval, z = Φ⁻¹(0.975)
     hmco.bootstrap_median_ci(x, B=2000, seed=0) -> (median, lo, hi)
     hmco.t_mean_ci(x, level=0.95) -> (mean, lo, hi)
     hmco.settle(ds, tol=None) -> (settle_update, settle_episodes) per run
