@@ -1,207 +1,187 @@
-// I/O faults (unwritable path, existing output, disk full — injected and, as root, a real full
-// tmpfs), numerical faults (a diverging study) and hostile result files, each checked for its
-// message, exit code and the state of the files.
+// Disk full and I/O errors while `hmco run` (and `hmco merge`) write: injected at every write
+// point (HMCO_TEST_FAULT, analysis/results/fault_injection.hpp) and, as root, real ones on a small
+// tmpfs. Every failure is a clean exit 1 whose message names the journal and prints the resume
+// command; the journal keeps every run appended before the failure; the resume, without the
+// fault, gives the uninterrupted file and leaves nothing else behind.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <hdf5.h>
-#include <sys/mount.h>
 
-#include <cmath>
+#include <regex>
 
-#include "tests/reliability/child_process.hpp"
+#include "tests/reliability/study_fixtures.hpp"
 
 namespace hmco::reliability {
 namespace {
 
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::IsEmpty;
 
-fs::path reference(const fs::path&) { return reference_result(); }
+constexpr std::int64_t kRuns = 120;  // small_study.toml
 
-TEST(IoFaults, OutputUnderAFileIsACleanFailure) {
-  const fs::path dir = scratch_dir();
-  std::ofstream(dir / "plain") << "x";
-  const fs::path out = dir / "plain" / "out.h5";
-  const Outcome o = run(hmco_run(out.string()), dir, "run");
-  EXPECT_EQ(o.code, 1);
-  EXPECT_THAT(o.err, HasSubstr("cannot create the result file"));
-  EXPECT_THAT(o.err, HasSubstr(out.string() + ".partial"));
-}
+// The n-th occurrence of `point` fails; `kept` runs are in the journal afterwards (−1: there is no
+// journal yet; a journal without runs may be kept or removed).
+// hmco_run checkpoints every 10 runs only, so journal_sync occurrences are: 1 = the new journal's
+// header, k = after run 10·(k−1), 14 = closing the complete journal before the result file is built.
+// h5_write occurs 28 times for this study (14 variables × 2 blocks of runs).
+struct Fault {
+  const char* point;
+  int n;
+  std::int64_t kept;
+};
 
-TEST(IoFaults, MissingOutputDirectoryIsACleanFailure) {
-  const fs::path dir = scratch_dir(), out = dir / "no" / "such" / "dir" / "out.h5";
-  const Outcome o = run(hmco_run(out.string()), dir, "run");
-  EXPECT_EQ(o.code, 1);
-  EXPECT_THAT(o.err, HasSubstr("cannot create the result file"));
-  EXPECT_FALSE(fs::exists(dir / "no"));
-}
+const Fault kFaults[] = {
+    {"journal_create", 1, -1}, {"journal_sync", 1, 0},    {"journal_append", 1, 0}, {"journal_append", 60, 59},
+    {"journal_append", 120, 119}, {"journal_sync", 2, 10}, {"journal_sync", 7, 60},  {"journal_sync", 14, kRuns},
+    {"h5_create", 1, kRuns},   {"h5_write", 1, kRuns},   {"h5_write", 14, kRuns},   {"h5_write", 28, kRuns},
+    {"h5_flush", 1, kRuns},    {"h5_close", 1, kRuns},   {"stamp", 1, kRuns},       {"publish", 1, kRuns},
+    {"journal_remove", 1, kRuns},
+};
 
-TEST(IoFaults, ExistingOutputIsRefusedUnlessOverwrite) {
-  const fs::path dir = scratch_dir(), out = dir / "out.h5";
-  std::ofstream(out) << "precious";
-  Outcome o = run(hmco_run(out.string()), dir, "refused");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_THAT(o.err, HasSubstr(out.string() + " exists; pass --overwrite to replace it"));
-  EXPECT_EQ(read_text(out), "precious");
-  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
-  o = run(hmco_run(out.string(), {"--resume"}), dir, "refused_resume");
-  EXPECT_EQ(o.code, 2);
-  EXPECT_EQ(read_text(out), "precious");
-  o = run(hmco_run(out.string(), {"--overwrite"}), dir, "overwrite");
-  ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(done_runs(out), 120);
-}
+std::string fault_name(const Fault& f) { return std::string(f.point) + "_" + std::to_string(f.n); }
+void PrintTo(const Fault& f, std::ostream* os) { *os << f.point << ":" << f.n; }
 
-TEST(IoFaults, InjectedDiskFullKeepsAResumablePartial) {
-  const fs::path dir = scratch_dir(), out = dir / "out.h5", partial = dir / "out.h5.partial";
-  const Outcome o = run(hmco_run(out.string(), {}, "1000"), dir, "full", {"HMCO_TEST_FAIL_WRITE_AFTER=45"});
-  EXPECT_EQ(o.code, 1);
-  EXPECT_THAT(o.err, HasSubstr("writing " + partial.string() + " failed"));
-  EXPECT_THAT(o.err, HasSubstr("No space left on device"));
-  EXPECT_THAT(o.err, HasSubstr("--resume"));
-  EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(done_runs(partial), 40);  // checkpoints of 10 runs: the 5th would pass 45
-  const Outcome resumed = run(hmco_run(out.string(), {"--resume"}), dir, "resume");
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_THAT(resumed.err, HasSubstr("40 of 120 runs already done"));
-  EXPECT_EQ(compare_results(reference(dir), out), "");
-}
+class InjectedFault : public ::testing::TestWithParam<Fault> {};
 
-// A real ENOSPC: the output on a tmpfs too small for the study, grown again before --resume.
-TEST(IoFaults, RealFullFileSystemKeepsAResumablePartial) {
-  const fs::path dir = scratch_dir(), mnt = dir / "mnt";
-  fs::create_directories(mnt);
-  if (geteuid() != 0 || mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=96k") != 0)
-    GTEST_SKIP() << "needs root and mount(2) to make a small tmpfs";
-  struct Unmount {
-    fs::path p;
-    ~Unmount() { umount2(p.c_str(), MNT_DETACH); }
-  } unmount{mnt};
-  const fs::path out = mnt / "out.h5", partial = mnt / "out.h5.partial";
-  const Outcome o = run(hmco_run(out.string()), dir, "full");
+TEST_P(InjectedFault, ExitsOneKeepsTheJournalAndResumesToTheSameFile) {
+  const Fault& f = GetParam();
+  const fs::path dir = scratch_dir(), out = output_in(dir), journal = journal_of(out);
+  const std::string setting = "HMCO_TEST_FAULT=" + std::string(f.point) + ":" + std::to_string(f.n);
+  const Outcome o = run(hmco_run(fast(), out), dir, "faulted", {setting});
+  ASSERT_TRUE(exited_cleanly(o));
+  ASSERT_THAT(o.err, HasSubstr("(injected")) << "the fault never fired (exit " << o.code << ")";
+  if (std::string(f.point) == "journal_remove") {
+    // After the result file is published: a warning; the file is complete, the stale journal intact.
+    EXPECT_EQ(o.code, 0) << o.err;
+    EXPECT_THAT(o.err, HasSubstr("warning"));
+    EXPECT_THAT(o.err, HasSubstr("delete " + journal.string()));
+    expect_identical(out, dir);
+    EXPECT_EQ(journal_runs(journal), kRuns);
+    fs::remove(journal);  // as the warning says
+    EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5"));
+    return;
+  }
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_THAT(o.err, HasSubstr("No space left on device"));
-  EXPECT_THAT(o.err, HasSubstr("--resume"));
+  EXPECT_THAT(o.err, HasSubstr(journal.string())) << "the message must name the journal";
   EXPECT_FALSE(fs::exists(out));
-  ASSERT_TRUE(fs::exists(partial));
-  ASSERT_EQ(mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0);
-  const Outcome resumed = run(hmco_run(out.string(), {"--resume"}), dir, "resume");
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_EQ(compare_results(reference(dir), out), "");
+  if (f.kept < 0) {
+    EXPECT_FALSE(fs::exists(journal));
+  }
+  if (!fs::exists(journal)) {
+    // No journal (it could not be created, or one without runs was removed again): nothing was
+    // done, nothing is left, and the same command starts the study.
+    EXPECT_LE(f.kept, 0) << "runs were lost with the journal";
+    EXPECT_THAT(files_in(out.parent_path()), IsEmpty());
+    const Outcome again = run(hmco_run(fast(), out), dir, "again");
+    ASSERT_EQ(again.code, 0) << again.err;
+  } else {
+    EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5.partial")) << "no .building, no .lock";
+    EXPECT_EQ(journal_runs(journal), f.kept);
+    EXPECT_THAT(o.err, HasSubstr(f.kept == kRuns ? "all 120 runs are safe in " + journal.string()
+                                                 : "the " + std::to_string(f.kept) +
+                                                       " finished runs before the failure are safe in " + journal.string()));
+    const std::string cmd = printed_resume_command(o.err);
+    ASSERT_THAT(cmd, HasSubstr("--resume")) << "no resume command in:\n" << o.err;
+    const Outcome resumed = run_shell(cmd, dir, "resumed");
+    ASSERT_TRUE(exited_cleanly(resumed));
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    EXPECT_THAT(resumed.err, HasSubstr(std::to_string(f.kept) + " of 120 runs already done"));
+  }
+  expect_identical(out, dir);
+  EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5"));
 }
 
-TEST(NumericalFaults, DivergingStudyFinishesWithDivergedRunsAndFinitePrefixes) {
-  const fs::path dir = scratch_dir(), out = dir / "out.h5";
-  const Outcome o = run(hmco_run(out.string(), {"--set", "learning.alpha0=1e6", "--set", "learning.alpha_schedule=constant",
-                                                "--set", "study.replicates=10"}),
-                        dir, "diverge");
-  ASSERT_EQ(o.code, 0) << o.err;
-  const results::ResultFile f = results::read_results(out.string());
-  std::int64_t diverged = 0;
-  for (std::int64_t r = 0; r < f.runs; ++r) {
-    ASSERT_NE(f.status[r], Status::kPending);
-    if (f.status[r] != Status::kDiverged) continue;
-    ++diverged;
-    const std::int64_t rows = f.n_updates[r] + 1;
-    for (std::int64_t u = 0; u < f.updates; ++u)
-      for (std::int64_t p = 0; p < f.params; ++p) {
-        const double theta = f.theta_at(r, u, p);
-        EXPECT_EQ(u < rows ? std::isfinite(theta) : std::isnan(theta), true) << "run " << r << " update " << u;
-      }
-    for (std::int64_t p = 0; p < f.params; ++p) {
-      EXPECT_TRUE(std::isfinite(f.theta_final[r * f.params + p]));
-      EXPECT_EQ(f.theta_final[r * f.params + p], f.theta_at(r, rows - 1, p)) << "theta_final = last finite row";
-    }
-  }
-  EXPECT_EQ(diverged, f.runs) << "alpha0 = 1e6 with a constant schedule should blow up every run";
+INSTANTIATE_TEST_SUITE_P(EveryWritePoint, InjectedFault, ::testing::ValuesIn(kFaults),
+                         [](const auto& info) { return fault_name(info.param); });
+
+// ---- real full file systems (root: a tmpfs) ----
+
+std::int64_t runs_said_safe(const std::string& err) {
+  std::smatch m;
+  if (std::regex_search(err, m, std::regex("the (\\d+) finished runs before the failure are safe"))) return std::stoll(m[1]);
+  if (std::regex_search(err, m, std::regex("all (\\d+) runs are safe"))) return std::stoll(m[1]);
+  return -1;
 }
 
-// read_results on a real hmco output, damaged: every case is a FormatError naming the file.
-std::string format_error(const fs::path& path) {
-  try {
-    results::read_results(path.string());
-  } catch (const results::FormatError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("wrong exception type: ") + e.what();
-  }
-  return "(no exception)";
-}
+#define REQUIRE_TMPFS(fs)       \
+  if (!(fs).mounted())          \
+  GTEST_SKIP() << "needs root and mount(2) to make a small tmpfs"
 
-TEST(HostileFiles, TruncatedAndMutilatedRealFiles) {
-  const fs::path dir = scratch_dir(), out = dir / "out.h5";
-  const Outcome o = run(hmco_run(out.string(), {"--set", "study.replicates=8"}), dir, "run");
-  ASSERT_EQ(o.code, 0) << o.err;
-  const auto size = fs::file_size(out);
-  int tried = 0;
-  for (const double share : {0.0, 0.001, 0.01, 0.1, 0.5, 0.9, 0.99}) {
-    const fs::path cut = dir / ("cut_" + std::to_string(tried++) + ".h5");
-    fs::copy_file(out, cut);
-    fs::resize_file(cut, static_cast<std::uintmax_t>(share * static_cast<double>(size)));
-    const std::string e = format_error(cut);
-    EXPECT_THAT(e, HasSubstr(cut.string())) << "truncated to " << share << ": " << e;
-    EXPECT_THAT(e, ::testing::Not(HasSubstr("wrong exception type"))) << e;
-    EXPECT_NE(e, "(no exception)") << "truncated to " << share;
-  }
-  for (const char* variable : {"grad", "status", "_nc4_non_coord_cell", "param_name", "run"}) {
-    const fs::path mutilated = dir / (std::string("no_") + variable + ".h5");
-    fs::copy_file(out, mutilated);
-    const hid_t f = H5Fopen(mutilated.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    ASSERT_GE(H5Ldelete(f, variable, H5P_DEFAULT), 0);
-    ASSERT_GE(H5Fclose(f), 0);
-    const std::string e = format_error(mutilated);
-    EXPECT_THAT(e, HasSubstr(mutilated.string() + ": ")) << e;
-    EXPECT_THAT(e, HasSubstr("missing")) << e;
-  }
-  // A file of another program: HDF5 with an unrelated dataset.
-  const fs::path foreign = dir / "foreign.h5";
-  const hid_t f = H5Fcreate(foreign.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  const hsize_t n = 4;
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
-  H5Dclose(H5Dcreate2(f, "temperature", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  H5Sclose(space);
-  H5Fclose(f);
-  EXPECT_THAT(format_error(foreign), HasSubstr("not an hmco result file"));
-}
-
-// Bad study configs given to `hmco run`: exit 2, a message naming the problem, no file created.
-TEST(HostileConfigs, RejectedBeforeAnyWork) {
+// The journal itself does not fit: the run stops at the failing append; after the file system
+// grows, the printed command finishes the study.
+TEST(RealDiskFull, JournalDoesNotFit) {
   const fs::path dir = scratch_dir();
-  const std::string good = read_text(study_file());
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    std::string s = good;
-    const std::size_t at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return s.replace(at, from.size(), to);
-  };
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {replace("gamma = 0.85", "gamma = 1.0"), "learning.gamma"},
-      {replace("gamma = 0.85", "gamma = nan"), "learning.gamma"},
-      {replace("gamma = 0.85", "gamma = \"high\""), "learning.gamma"},
-      {replace("sigma = 0.1", "sigma = -0.1"), "sigma"},
-      {replace("horizon = 50", "horizon = 0"), "scenario.horizon"},
-      {replace("n_min = 10", "n_min = 1000"), "n_min"},
-      {replace("[learning]", "[learning]\nunknown_key = 3"), "unknown_key"},
-      {replace("\"scenario.start\" = [\"fixed\", \"random\"]", "\"scenario.start\" = []"), "scenario.start"},
-      {replace("[study]", "[study"), ""},
-      {std::string("\x00\xff\xfe garbage", 12), ""},
-  };
-  int index = 0;
-  for (const auto& [text, needle] : cases) {
-    const fs::path study = dir / ("bad_" + std::to_string(index++) + ".toml");
-    std::ofstream(study, std::ios::binary) << text;
-    const fs::path out = dir / "out.h5";
-    const Outcome o = run({HMCO_EXE, "run", study.string(), "-o", out.string(), "-q"}, dir, "bad");
-    EXPECT_EQ(o.code, 2) << study << ": " << o.err;
-    EXPECT_THAT(o.err, HasSubstr("hmco run: ")) << study;
-    if (!needle.empty()) {
-      EXPECT_THAT(o.err, HasSubstr(needle)) << study << ": " << o.err;
-    }
-    EXPECT_FALSE(fs::exists(out.string() + ".partial")) << study;
-  }
-  const Outcome bad_set = run(hmco_run((dir / "o.h5").string(), {"--set", "learning.gamma=2"}), dir, "bad_set");
-  EXPECT_EQ(bad_set.code, 2);
-  EXPECT_THAT(bad_set.err, HasSubstr("learning.gamma"));
+  Tmpfs small(dir / "mnt", "128k");
+  REQUIRE_TMPFS(small);
+  const fs::path out = dir / "mnt" / "out.h5", journal = journal_of(out);
+  // hmco refuses up front a study whose disk bound exceeds the free space...
+  const Outcome refused = run(hmco_run(fast(), out), dir, "refused");
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("--ignore-resource-limits"));
+  EXPECT_THAT(files_in(out.parent_path()), IsEmpty());
+  // ...and told to go ahead meets the real ENOSPC.
+  const Outcome o = run(hmco_run(fast(), out, {"--ignore-resource-limits"}), dir, "full");
+  ASSERT_TRUE(exited_cleanly(o));
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("No space left on device"));
+  const std::int64_t saved = runs_said_safe(o.err);
+  EXPECT_GT(saved, 0) << o.err;
+  EXPECT_LT(saved, kRuns);
+  EXPECT_EQ(journal_runs(journal), saved);
+  EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5.partial"));
+  const std::string cmd = printed_resume_command(o.err);
+  ASSERT_THAT(cmd, HasSubstr("--resume")) << o.err;
+  ASSERT_TRUE(small.resize("16m"));
+  const Outcome resumed = run_shell(cmd, dir, "resumed");
+  ASSERT_TRUE(exited_cleanly(resumed));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_THAT(resumed.err, HasSubstr(std::to_string(saved) + " of 120 runs already done"));
+  expect_identical(out, dir);
+  EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5"));
+}
+
+// The journal fits, the result file built from it does not: every run is safe; the journal moved
+// to a bigger disk resumes there.
+TEST(RealDiskFull, JournalFitsButTheResultFileDoesNot) {
+  const fs::path dir = scratch_dir();
+  const auto pages = [](std::uintmax_t bytes) { return (bytes + 4095) / 4096; };
+  const std::uintmax_t kib =
+      4 * (pages(fs::file_size(complete_journal())) + 1 /* lock file */ + pages(fs::file_size(reference_result()) / 2));
+  Tmpfs small(dir / "mnt", std::to_string(kib) + "k");
+  REQUIRE_TMPFS(small);
+  const fs::path out = dir / "mnt" / "out.h5", journal = journal_of(out);
+  const Outcome o = run(hmco_run(fast(), out, {"--ignore-resource-limits"}), dir, "full");
+  EXPECT_TRUE(exited_cleanly(o));
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("No space left on device"));
+  EXPECT_THAT(o.err, HasSubstr("all 120 runs are safe in " + journal.string()));
+  EXPECT_THAT(printed_resume_command(o.err), HasSubstr("--resume"));
+  EXPECT_EQ(journal_runs(journal), kRuns);
+  EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5.partial")) << "no .building, no .lock";
+  const fs::path big = output_in(dir);
+  fs::copy_file(journal, journal_of(big));
+  fs::remove(journal);
+  const Outcome resumed = run(hmco_run(fast(), big, {"--resume"}), dir, "resumed");
+  ASSERT_TRUE(exited_cleanly(resumed));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_THAT(resumed.err, HasSubstr("120 of 120 runs already done"));
+  expect_identical(big, dir);
+  EXPECT_THAT(files_in(big.parent_path()), ElementsAre("out.h5"));
+  EXPECT_THAT(files_in(out.parent_path()), IsEmpty());
+}
+
+TEST(RealDiskFull, MergeOntoATinyFileSystemLeavesNothing) {
+  const fs::path dir = scratch_dir(), input = reference_result();
+  Tmpfs small(dir / "mnt", "128k");  // smaller than the merged file
+  REQUIRE_TMPFS(small);
+  const Outcome o = run({HMCO_EXE, "merge", "-o", (dir / "mnt" / "m.h5").string(), input.string()}, dir, "merge");
+  EXPECT_TRUE(exited_cleanly(o));
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("No space left on device"));
+  EXPECT_THAT(o.err, HasSubstr("nothing was written"));
+  EXPECT_THAT(files_in(dir / "mnt"), IsEmpty());
+  EXPECT_NO_THROW(results::read_results(input.string())) << "the input is unchanged";
 }
 
 }  // namespace
