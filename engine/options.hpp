@@ -1,24 +1,125 @@
 #pragma once
 // The resolved, typed settings of one study cell: everything the engine needs to simulate a run.
 // Plain structs with a default on every field (Ceres-style). The study layer (studies/config) fills
-// them from TOML and validates ranges there; the engine trusts them. Angles are radians here; the
-// config speaks degrees (`*_deg`). Defaults say where they come from.
+// them from TOML; is_valid (below) holds every range and cross-field rule, and both the config layer
+// and run_study apply it, so a study built in code is held to the same rules as a study file.
+// Angles are radians here; the config speaks degrees (`*_deg`). Defaults say where they come from.
+//
+// Every enum has one name table next to it (Ceres' XToString / StringToX): to_string(E) and
+// parse(std::string_view, E*) read it, and so do the key schema's allowed choices. A new value is
+// added to the enum and to its table, nowhere else.
+#include <concepts>
 #include <cstdint>
 #include <limits>
+#include <numbers>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace hmco {
 
+// One row of an enum's name table.
+template <class E>
+struct EnumName {
+  E value;
+  std::string_view name;  // as the study file writes it
+};
+
+// An enum with a name table: `enum_names(E)` (found by argument-dependent lookup) returns it.
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires(E e) {
+  { enum_names(e) } -> std::convertible_to<std::span<const EnumName<E>>>;
+};
+
+// The name of `value`; "unknown" for a value outside the table (an integer cast to the enum).
+// Table names are string literals, so the view is null-terminated.
+template <NamedEnum E>
+constexpr std::string_view to_string(E value) {
+  for (const EnumName<E>& n : enum_names(value))
+    if (n.value == value) return n.name;
+  return "unknown";
+}
+
+// The value named `name` (exact, case-sensitive). False for an unknown name, and *value is left
+// unchanged: there is no fall-through to some default value.
+template <NamedEnum E>
+constexpr bool parse(std::string_view name, E* value) {
+  for (const EnumName<E>& n : enum_names(E{}))
+    if (n.name == name) {
+      *value = n.value;
+      return true;
+    }
+  return false;
+}
+
+// True when `value` is a value of the table (not an out-of-range cast).
+template <NamedEnum E>
+constexpr bool is_named(E value) {
+  for (const EnumName<E>& n : enum_names(value))
+    if (n.value == value) return true;
+  return false;
+}
+
 enum class ScenarioKind { kJoystick, kSeesaw };
+inline constexpr EnumName<ScenarioKind> kScenarioKindNames[] = {{ScenarioKind::kJoystick, "joystick"},
+                                                                {ScenarioKind::kSeesaw, "seesaw"}};
+constexpr std::span<const EnumName<ScenarioKind>> enum_names(ScenarioKind) { return kScenarioKindNames; }
+
 enum class StartMode { kFixed, kRandom, kContinue };            // SPEC §6.1/§6.2 `start`
+inline constexpr EnumName<StartMode> kStartModeNames[] = {
+    {StartMode::kFixed, "fixed"}, {StartMode::kRandom, "random"}, {StartMode::kContinue, "continue"}};
+constexpr std::span<const EnumName<StartMode>> enum_names(StartMode) { return kStartModeNames; }
+// The start modes of a seesaw (nothing carries over between its episodes), the default first.
+inline constexpr StartMode kSeesawStartModes[] = {StartMode::kRandom, StartMode::kFixed};
+
 enum class TwistField { kUniform, kLinearX, kVortex };          // SPEC §6.1 `twist_field`
+inline constexpr EnumName<TwistField> kTwistFieldNames[] = {
+    {TwistField::kUniform, "uniform"}, {TwistField::kLinearX, "linear_x"}, {TwistField::kVortex, "vortex"}};
+constexpr std::span<const EnumName<TwistField>> enum_names(TwistField) { return kTwistFieldNames; }
+
 enum class PolicyFamily { kRotation, kRbf, kGains };            // joystick families; seesaw gains
+inline constexpr EnumName<PolicyFamily> kPolicyFamilyNames[] = {
+    {PolicyFamily::kRotation, "rotation"}, {PolicyFamily::kRbf, "rbf"}, {PolicyFamily::kGains, "gains"}};
+constexpr std::span<const EnumName<PolicyFamily>> enum_names(PolicyFamily) { return kPolicyFamilyNames; }
+// The families a joystick agent may have (`agents.*.policy`); a seesaw agent is always kGains.
+inline constexpr PolicyFamily kJoystickPolicies[] = {PolicyFamily::kRotation, PolicyFamily::kRbf};
+
 enum class Exploration { kAction, kGain };                      // seesaw, SPEC §6.2
+inline constexpr EnumName<Exploration> kExplorationNames[] = {{Exploration::kAction, "action"},
+                                                              {Exploration::kGain, "gain"}};
+constexpr std::span<const EnumName<Exploration>> enum_names(Exploration) { return kExplorationNames; }
+
 enum class UpdateRule { kSga, kLm, kNatural };                  // SPEC §4
+inline constexpr EnumName<UpdateRule> kUpdateRuleNames[] = {
+    {UpdateRule::kSga, "sga"}, {UpdateRule::kLm, "lm"}, {UpdateRule::kNatural, "natural"}};
+constexpr std::span<const EnumName<UpdateRule>> enum_names(UpdateRule) { return kUpdateRuleNames; }
+
 enum class AlphaSchedule { kHarmonic, kConstant, kPower };      // SPEC §4
+inline constexpr EnumName<AlphaSchedule> kAlphaScheduleNames[] = {{AlphaSchedule::kHarmonic, "harmonic"},
+                                                                  {AlphaSchedule::kConstant, "constant"},
+                                                                  {AlphaSchedule::kPower, "power"}};
+constexpr std::span<const EnumName<AlphaSchedule>> enum_names(AlphaSchedule) { return kAlphaScheduleNames; }
+
 enum class ReturnKind { kDiscounted, kThesis };                 // SPEC §2
+inline constexpr EnumName<ReturnKind> kReturnKindNames[] = {{ReturnKind::kDiscounted, "discounted"},
+                                                            {ReturnKind::kThesis, "thesis"}};
+constexpr std::span<const EnumName<ReturnKind>> enum_names(ReturnKind) { return kReturnKindNames; }
+
 enum class Streams { kIndependent, kPaired };                   // SPEC §2a
+inline constexpr EnumName<Streams> kStreamsNames[] = {{Streams::kIndependent, "independent"},
+                                                      {Streams::kPaired, "paired"}};
+constexpr std::span<const EnumName<Streams>> enum_names(Streams) { return kStreamsNames; }
+
+// A seesaw controller gain. Its value is the index AgentOptions::learns holds (0 = kp, 1 = kd), and
+// its name is the parameter's name (`agents.*.learns`, `init.kp`, the result file's param_name).
+enum class Gain { kKp = 0, kKd = 1 };
+inline constexpr EnumName<Gain> kGainNames[] = {{Gain::kKp, "kp"}, {Gain::kKd, "kd"}};
+constexpr std::span<const EnumName<Gain>> enum_names(Gain) { return kGainNames; }
+
+inline constexpr double kDegToRad = std::numbers::pi / 180.0;  // config degrees → engine radians
 
 // Joystick, indirect shared control (SPEC §6.1, thesis §5.1).
 struct JoystickOptions {
@@ -31,6 +132,8 @@ struct JoystickOptions {
   double start_y = 35.0;
   double reach_radius = 1.0;        // target reached when ‖q − p'‖ ≤ this [units]; chosen here
   double human_noise_rad = 0.0;     // η ~ U(−η_max, η_max) on the human's direction [rad]; thesis §6.3
+
+  bool operator==(const JoystickOptions&) const = default;  // field by field (tests)
 };
 
 // Seesaw, direct shared control (SPEC §6.2, thesis §5.2).
@@ -43,6 +146,8 @@ struct SeesawOptions {
   double angle0_max = 0.5;          // random start φ ~ U(−a, a) [rad]; chosen here
   double angle0 = 0.5;              // fixed start φ [rad]
   double fall_angle = 0.0;          // episode ends when |φ| > this [rad]; 0 = never
+
+  bool operator==(const SeesawOptions&) const = default;  // field by field (tests)
 };
 
 // One learning agent: a Gaussian policy N(μ_θ, Σ·I) and its own estimator and update state.
@@ -51,7 +156,7 @@ struct AgentOptions {
   PolicyFamily policy = PolicyFamily::kRotation;
   int rbf_grid = 1;                 // n for the n×n RBF grid (H = n²)
   Exploration exploration = Exploration::kAction;  // seesaw only
-  std::vector<int> learns;          // seesaw: gain indices learned (0 = kp, 1 = kd), ascending
+  std::vector<int> learns;          // seesaw: gains learned, as Gain values (0 = kp, 1 = kd), ascending
   double fixed_kp = 0.0;            // seesaw: gains this agent applies but does not learn
   double fixed_kd = 0.0;
   double sigma = 0.1;               // exploration variance Σ (not std); thesis §5.1.2
@@ -62,6 +167,8 @@ struct AgentOptions {
   std::vector<double> upper;
   std::vector<std::string> param_names;  // e.g. "theta", "w3", "kd"
   std::vector<std::string> param_units;  // e.g. "rad", "N m s/rad"
+
+  bool operator==(const AgentOptions&) const = default;  // field by field (tests)
 };
 
 // Algorithm 3's loops and the update rule (SPEC §3–§5).
@@ -87,6 +194,8 @@ struct LearningOptions {
   int patience = 3;                 // ... for this many consecutive updates; chosen here
   double theta_abs_max = 1e6;       // |θ_h| above this = diverged; chosen here
   bool sync = false;                // several agents: update together when all loops ended
+
+  bool operator==(const LearningOptions&) const = default;  // field by field (tests)
 };
 
 // Everything one cell of a study needs; all cells of a study share the parameter layout.
@@ -97,9 +206,62 @@ struct CellOptions {
   LearningOptions learning;
   std::vector<AgentOptions> agents;
   bool record_episodes = false;     // keep every episode's return (large)
+
+  bool operator==(const CellOptions&) const = default;  // field by field (tests)
 };
 
 // The total number of learned parameters of a cell (the `param` dimension).
 int total_params(const CellOptions& cell);
+
+inline constexpr int kMaxParams = 4096;         // total learned parameters of a cell
+inline constexpr int kMaxNaturalParams = 256;   // natural update factorises an H×H Fisher per update
+
+// ---- Validation (Ceres-style: one validator naming the field, its value and the violated bound) ----
+
+// A numeric range; an open end excludes its bound. contains() is false for NaN.
+struct Interval {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  constexpr bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
+};
+
+// The allowed range of one numeric option, in the units of its config key (degrees for `*_deg`).
+// The key schema (studies/config/key_schema.cpp) takes these ranges; they are written only here.
+struct OptionRange {
+  std::string_view key;     // config key; agent keys with `*` for the name: "agents.*.sigma"
+  Interval range;
+  double to_engine = 1.0;   // engine value = config value × to_engine (kDegToRad for `*_deg` keys)
+  bool integer = false;     // an integer option (TOML integer)
+};
+
+// Every numeric option that has a range rule, in key-schema order.
+std::span<const OptionRange> option_ranges();
+// The range rule of a config key ("learning.gamma", "agents.*.init.kd"), or nullptr.
+const OptionRange* find_option_range(std::string_view key);
+
+// The first rule a cell violates: the offending field as its config key (agents by name, or
+// "agents[i]" when unnamed) and a message that starts with that key, names the value and the bound:
+//   "learning.gamma = 1.0 is out of range: allowed [0, 1)"
+//   "learning.n_min = 50 exceeds learning.n_max = 20: allowed n_min in [2, n_max]"
+struct OptionViolation {
+  std::string key;
+  std::string message;
+};
+std::optional<OptionViolation> find_violation(const CellOptions& options);
+
+// True when `options` satisfies every rule (ranges, enum values, the parameter layout of each agent,
+// init within its box, n_min ≤ n_max, sigma_min ≤ sigma, start and reach inside the screen, the
+// parameter limits). Otherwise false, with the message of the first violation in *why (if given).
+bool is_valid(const CellOptions& options, std::string* why);
+
+// Number texts of the messages and the docs, shared with the config layer:
+// a bound as people write it (100000, 1e12, 0.5, -inf); an interval ("[0, 1)", "(0, inf)"; an
+// infinite end is never included); a float as a TOML literal (0.1, 70.0, 1e+300, nan, -inf).
+std::string bound_text(double v);
+std::string interval_text(const Interval& range);
+std::string float_literal(double v);
 
 }  // namespace hmco

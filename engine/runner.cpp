@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "engine/block_runner.hpp"
 
@@ -14,6 +16,12 @@ namespace hmco {
 
 void run_study(const Study& study, const std::vector<std::int64_t>& runs, const EngineOptions& options,
                const RecordSink& sink, const std::atomic<bool>* stop, EngineSummary* summary) {
+  // The config layer's rules, for studies built in code too (tests, benches, study_builders.hpp).
+  for (std::size_t c = 0; c < study.cells.size(); ++c) {
+    std::string why;
+    if (!is_valid(study.cells[c], &why))
+      throw std::invalid_argument("run_study: cell " + std::to_string(c) + ": " + why);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   const std::int64_t wanted = options.lanes > 0 ? options.lanes : 256LL * threads;

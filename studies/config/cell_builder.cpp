@@ -1,7 +1,6 @@
 #include "studies/config/cell_builder.hpp"
 
 #include <algorithm>
-#include <numbers>
 
 #include "engine/study_builders.hpp"
 #include "studies/config/config_error.hpp"
@@ -12,8 +11,6 @@
 namespace hmco::config {
 
 namespace {
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Readers for a validated, defaults-filled tree: the keys exist and have the right type.
 const toml::node& at(const toml::table& t, const std::string& path) {
@@ -26,35 +23,28 @@ std::int64_t integer(const toml::table& t, const std::string& path) { return at(
 bool boolean(const toml::table& t, const std::string& path) { return at(t, path).as_boolean()->get(); }
 std::string text(const toml::table& t, const std::string& path) { return at(t, path).as_string()->get(); }
 
-std::string num_text(const toml::table& t, const std::string& path) { return toml_value_text(at(t, path)); }
-
-StartMode start_mode(const std::string& s) {
-  return s == "fixed" ? StartMode::kFixed : s == "random" ? StartMode::kRandom : StartMode::kContinue;
+// An enum key by its name table (engine/options.hpp). The tree is validated, so an unknown name is
+// an internal error, never a silent fall-through to some value.
+template <NamedEnum E>
+E enum_value(const toml::table& t, const std::string& path) {
+  const std::string name = text(t, path);
+  E value{};
+  if (!parse(name, &value))
+    throw ConfigError(path, path + " = \"" + shown(name) + "\" is not an allowed value (internal: not validated)");
+  return value;
 }
 
 void joystick_scenario(const toml::table& t, JoystickOptions* j) {
   j->screen = num(t, "scenario.screen");
   j->twist_rad = num(t, "scenario.twist_deg") * kDegToRad;
-  const std::string field = text(t, "scenario.twist_field");
-  j->twist_field = field == "uniform" ? TwistField::kUniform
-                   : field == "linear_x" ? TwistField::kLinearX : TwistField::kVortex;
+  j->twist_field = enum_value<TwistField>(t, "scenario.twist_field");
   j->twist_end_rad = num(t, "scenario.twist_deg_end") * kDegToRad;
-  j->start = start_mode(text(t, "scenario.start"));
+  j->start = enum_value<StartMode>(t, "scenario.start");
   const toml::array& pos = *at(t, "scenario.start_pos").as_array();
   j->start_x = number_of(*pos.get(0));
   j->start_y = number_of(*pos.get(1));
   j->reach_radius = num(t, "scenario.reach_radius");
   j->human_noise_rad = num(t, "scenario.human_noise_deg") * kDegToRad;
-  if (j->start_x > j->screen || j->start_y > j->screen) {
-    throw ConfigError("scenario.start_pos", "scenario.start_pos = " + num_text(t, "scenario.start_pos") +
-                                                " lies outside the screen: allowed [x, y] each in [0, scenario.screen = " +
-                                                num_text(t, "scenario.screen") + "]");
-  }
-  if (j->reach_radius > j->screen) {
-    throw ConfigError("scenario.reach_radius", "scenario.reach_radius = " + num_text(t, "scenario.reach_radius") +
-                                                   " exceeds the screen: allowed (0, scenario.screen = " +
-                                                   num_text(t, "scenario.screen") + "]");
-  }
 }
 
 void seesaw_scenario(const toml::table& t, SeesawOptions* s) {
@@ -62,7 +52,7 @@ void seesaw_scenario(const toml::table& t, SeesawOptions* s) {
   s->human_kp = num(t, "scenario.human_kp");
   s->human_kd = num(t, "scenario.human_kd");
   s->human_noise = num(t, "scenario.human_noise");
-  s->start = start_mode(text(t, "scenario.start"));
+  s->start = enum_value<StartMode>(t, "scenario.start");
   s->angle0_max = num(t, "scenario.angle0_max");
   s->angle0 = num(t, "scenario.angle0");
   s->fall_angle = num(t, "scenario.fall_angle");
@@ -72,14 +62,11 @@ void learning_options(const toml::table& t, LearningOptions* l) {
   l->horizon = static_cast<int>(integer(t, "scenario.horizon"));
   l->dt = num(t, "scenario.dt");
   l->gamma = num(t, "learning.gamma");
-  l->return_kind = text(t, "learning.return") == "thesis" ? ReturnKind::kThesis : ReturnKind::kDiscounted;
+  l->return_kind = enum_value<ReturnKind>(t, "learning.return");
   l->alpha0 = num(t, "learning.alpha0");
-  const std::string schedule = text(t, "learning.alpha_schedule");
-  l->alpha_schedule = schedule == "harmonic" ? AlphaSchedule::kHarmonic
-                      : schedule == "constant" ? AlphaSchedule::kConstant : AlphaSchedule::kPower;
+  l->alpha_schedule = enum_value<AlphaSchedule>(t, "learning.alpha_schedule");
   l->alpha_power = num(t, "learning.alpha_power");
-  const std::string update = text(t, "learning.update");
-  l->update = update == "sga" ? UpdateRule::kSga : update == "lm" ? UpdateRule::kLm : UpdateRule::kNatural;
+  l->update = enum_value<UpdateRule>(t, "learning.update");
   l->lm_lambda0 = num(t, "learning.lm_lambda0");
   l->lm_lambda_decay = num(t, "learning.lm_lambda_decay");
   l->n_min = static_cast<int>(integer(t, "learning.n_min"));
@@ -93,15 +80,11 @@ void learning_options(const toml::table& t, LearningOptions* l) {
   l->patience = static_cast<int>(integer(t, "learning.patience"));
   l->theta_abs_max = num(t, "learning.theta_abs_max");
   l->sync = boolean(t, "learning.sync");
-  if (l->n_min > l->n_max) {
-    throw ConfigError("learning.n_min", "learning.n_min = " + std::to_string(l->n_min) +
-                                            " exceeds learning.n_max = " + std::to_string(l->n_max) +
-                                            ": allowed n_min in [2, n_max]");
-  }
 }
 
 // One learned parameter: its initial value and box, in engine units (`scale` converts). Names and
-// units come from hmco::describe_parameters once the agent is built.
+// units come from hmco::describe_parameters once the agent is built; hmco::is_valid checks that
+// init lies within the box.
 void add_param(AgentOptions* a, const toml::table& t, const std::string& prefix, const std::string& config_name,
                double scale) {
   const std::string init_key = prefix + ".init." + config_name, bounds_key = prefix + ".bounds." + config_name;
@@ -110,10 +93,6 @@ void add_param(AgentOptions* a, const toml::table& t, const std::string& prefix,
   if (const toml::node* b = node_at(t, bounds_key)) {
     lo = number_of(*b->as_array()->get(0));
     hi = number_of(*b->as_array()->get(1));
-    if (init < lo || init > hi) {
-      throw ConfigError(init_key, init_key + " = " + num_text(t, init_key) + " lies outside " + bounds_key + " = " +
-                                      toml_value_text(*b) + ": allowed init within the bounds");
-    }
   }
   a->init.push_back(init * scale);
   a->lower.push_back(lo * scale);
@@ -121,7 +100,7 @@ void add_param(AgentOptions* a, const toml::table& t, const std::string& prefix,
 }
 
 void joystick_agent(const toml::table& t, const std::string& prefix, AgentOptions* a) {
-  a->policy = text(t, prefix + ".policy") == "rbf" ? PolicyFamily::kRbf : PolicyFamily::kRotation;
+  a->policy = enum_value<PolicyFamily>(t, prefix + ".policy");
   a->rbf_grid = static_cast<int>(integer(t, prefix + ".rbf_grid"));
   const int params = a->policy == PolicyFamily::kRotation ? 1 : a->rbf_grid * a->rbf_grid;
   for (int h = 0; h < params; ++h) add_param(a, t, prefix, "theta_deg", kDegToRad);
@@ -129,24 +108,31 @@ void joystick_agent(const toml::table& t, const std::string& prefix, AgentOption
 
 void seesaw_agent(const toml::table& t, const std::string& prefix, AgentOptions* a) {
   a->policy = PolicyFamily::kGains;
-  a->exploration = text(t, prefix + ".exploration") == "gain" ? Exploration::kGain : Exploration::kAction;
-  bool learns[2] = {false, false};
-  for (const toml::node& g : *at(t, prefix + ".learns").as_array())
-    learns[g.as_string()->get() == "kp" ? 0 : 1] = true;
-  const char* gains[2] = {"kp", "kd"};
-  for (int i = 0; i < 2; ++i) {
-    if (learns[i]) {
-      a->learns.push_back(i);
-      add_param(a, t, prefix, gains[i], 1.0);
+  a->exploration = enum_value<Exploration>(t, prefix + ".exploration");
+  const std::string learns_key = prefix + ".learns";
+  std::vector<Gain> learned;
+  for (const toml::node& g : *at(t, learns_key).as_array()) {
+    Gain gain{};
+    if (!parse(g.as_string()->get(), &gain))
+      throw ConfigError(learns_key, learns_key + " = " + toml_value_text(at(t, learns_key)) +
+                                        " names an unknown gain (internal: not validated)");
+    learned.push_back(gain);
+  }
+  // Gains in table order (kp, kd): AgentOptions::learns is ascending whatever the file's order.
+  for (const EnumName<Gain>& gain : kGainNames) {
+    const std::string name(gain.name);
+    if (std::find(learned.begin(), learned.end(), gain.value) != learned.end()) {
+      a->learns.push_back(static_cast<int>(gain.value));
+      add_param(a, t, prefix, name, 1.0);
       continue;
     }
-    const std::string bounds_key = prefix + ".bounds." + gains[i];
-    if (node_at(t, bounds_key)) {
-      throw ConfigError(bounds_key, bounds_key + " is set but " + prefix + ".learns = " +
-                                        toml_value_text(at(t, prefix + ".learns")) + " does not learn " + gains[i] +
+    const std::string bounds_key = prefix + ".bounds." + name;
+    if (node_at(t, bounds_key)) {  // TOML-specific: the engine has no box for a gain it does not learn
+      throw ConfigError(bounds_key, bounds_key + " is set but " + learns_key + " = " +
+                                        toml_value_text(at(t, learns_key)) + " does not learn " + name +
                                         ": bounds are allowed only for learned gains");
     }
-    (i == 0 ? a->fixed_kp : a->fixed_kd) = num(t, prefix + ".init." + gains[i]);
+    (gain.value == Gain::kKp ? a->fixed_kp : a->fixed_kd) = num(t, prefix + ".init." + name);
   }
 }
 
@@ -167,27 +153,15 @@ CellOptions build_cell(const toml::table& t, ScenarioKind kind) {
     a.sigma = num(t, prefix + ".sigma");
     a.sigma_min = num(t, prefix + ".sigma_min");
     a.sigma_decay = num(t, prefix + ".sigma_decay");
-    if (a.sigma_min > a.sigma) {
-      throw ConfigError(prefix + ".sigma_min", prefix + ".sigma_min = " + num_text(t, prefix + ".sigma_min") +
-                                                   " exceeds " + prefix + ".sigma = " + num_text(t, prefix + ".sigma") +
-                                                   ": allowed (0, sigma]");
-    }
     if (kind == ScenarioKind::kJoystick) joystick_agent(t, prefix, &a);
     else seesaw_agent(t, prefix, &a);
     describe_parameters(&a);
     cell.agents.push_back(std::move(a));
   }
 
-  const int params = total_params(cell);
-  if (params > kMaxParams) {
-    throw ConfigError("agents", "agents: " + std::to_string(params) + " learned parameters in total: allowed at most " +
-                                    std::to_string(kMaxParams));
-  }
-  if (cell.learning.update == UpdateRule::kNatural && params > kMaxNaturalParams) {
-    throw ConfigError("learning.update", "learning.update = \"natural\" needs at most " +
-                                             std::to_string(kMaxNaturalParams) + " parameters in total, this study has " +
-                                             std::to_string(params) + ": allowed \"sga\", \"lm\" here");
-  }
+  // The cross-field rules (n_min ≤ n_max, sigma_min ≤ sigma, start and reach inside the screen,
+  // init within its box, the parameter limits) are the engine's: the same check run_study applies.
+  if (std::optional<OptionViolation> v = find_violation(cell)) throw ConfigError(v->key, v->message);
   return cell;
 }
 

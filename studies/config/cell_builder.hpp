@@ -1,6 +1,7 @@
 #pragma once
 // One fully resolved study tree (defaults filled, sweep values applied) → the engine's typed
-// CellOptions, with the checks that involve several keys (n_min ≤ n_max, init within bounds, …).
+// CellOptions, checked by hmco::is_valid (engine/options.hpp): the rules that involve several keys
+// (n_min ≤ n_max, init within bounds, …) are the engine's, the same ones run_study applies.
 // Degrees become radians here; nothing downstream sees a `*_deg` value.
 #include <toml++/toml.h>
 
@@ -8,10 +9,10 @@
 
 namespace hmco::config {
 
-inline constexpr int kMaxParams = 4096;         // total learned parameters of a cell
-inline constexpr int kMaxNaturalParams = 256;   // natural update factorises an H×H Fisher per update
+using hmco::kMaxNaturalParams;  // defined with the rules, in engine/options.hpp
+using hmco::kMaxParams;
 
-// Throws ConfigError for a violated cross-field constraint, naming the keys involved.
+// Throws ConfigError for a violated cross-field constraint (hmco::find_violation), naming the key.
 CellOptions build_cell(const toml::table& cell, ScenarioKind kind);
 
 }  // namespace hmco::config

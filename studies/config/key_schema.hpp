@@ -1,7 +1,11 @@
 #pragma once
 // The declarative key schema of a study file: one row per config key with its type, allowed range,
 // default and meaning. Parsing, validation, --set, sweep checks and the README key table
-// (describe_keys) all read this one table, so a key is added in exactly one place.
+// (describe_keys) all read this one table, so a key is added in exactly one place. What the engine
+// also needs is defined in engine/options.hpp and read from there: the numeric ranges of CellOptions
+// fields (hmco::option_ranges), the enum choices (each enum's name table) and the cross-field rules
+// (hmco::is_valid, applied by build_cell); tests/studies/test_schema_consistency.cpp checks that the
+// defaults written here are the structs' defaults.
 //
 // Paths are dotted; agent keys use `*` for the agent's name ("agents.*.sigma"), which the user
 // writes as the agent's name in --set and [sweep] ("agents.machine.sigma").
@@ -38,12 +42,13 @@ struct KeySpec {
   std::string_view path;            // "learning.gamma", "agents.*.init.kd"
   ValueType type = ValueType::kFloat;
   Scope scope = Scope::kAll;
-  double lo = -kInf;                // numeric range (ints too); open ends per flag
+  double lo = -kInf;                // numeric range (ints too); open ends per flag. CellOptions keys
+                                    // take it from hmco::option_ranges (ranged() in key_schema.cpp)
   double hi = kInf;
   bool lo_open = false;
   bool hi_open = false;
   bool ordered = false;             // kNumberPair: first ≤ second
-  std::string_view choices;         // kEnum / kGainList: "a|b|c"
+  std::string_view choices;         // kEnum / kGainList: "a|b|c", from the enum's name table
   std::string_view def;             // default as a TOML literal (joystick, or both); empty = none
   std::string_view def_seesaw;      // seesaw default where it differs from `def`
   std::string_view def_doc;         // default in words where it is derived or absent

@@ -63,8 +63,9 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
   Study study;
   study.name = *root["study"]["name"].value<std::string>();
   study.seed = static_cast<std::uint64_t>(*root["study"]["seed"].value<std::int64_t>());
-  study.streams = root["study"]["streams"].value<std::string_view>() == "paired" ? Streams::kPaired
-                                                                                 : Streams::kIndependent;
+  const std::string streams = *root["study"]["streams"].value<std::string>();
+  if (!parse(streams, &study.streams))  // validated: an unknown name here is an internal error
+    throw ConfigError("study.streams", "study.streams = \"" + shown(streams) + "\" is not an allowed value (internal)");
   study.replicates = static_cast<int>(*root["study"]["replicates"].value<std::int64_t>());
   expand_grid(root, kind, axes, &study);
   study.resolved_toml = config_text(root, kind);
@@ -110,7 +111,7 @@ std::string plan_text(const Study& s) {
   std::ostringstream os;
   const char* kind = s.cells.empty() ? "?" : kind_name(s.cells.front().scenario);
   os << "study " << s.name << " (" << kind << "), seed " << s.seed << ", streams "
-     << (s.streams == Streams::kPaired ? "paired" : "independent") << "\n";
+     << to_string(s.streams) << "\n";
   os << "parameters:";
   const std::vector<std::string> names = s.param_names(), units = s.param_units();
   for (std::size_t i = 0; i < names.size(); ++i) {

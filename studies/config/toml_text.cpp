@@ -1,6 +1,5 @@
 #include "studies/config/toml_text.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -9,15 +8,7 @@
 
 namespace hmco::config {
 
-std::string double_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
-}
+std::string double_text(double v) { return float_literal(v); }  // one definition: engine/options.cpp
 
 static std::string quoted(std::string_view s) {
   std::string out = "\"";

@@ -63,7 +63,7 @@ void walk(const toml::table& tbl, const std::string& key_prefix, const std::stri
       }
       walk(*v.as_table(), key, skey, kind);
     } else if (find_key_any(skey) || is_table_prefix_any(skey)) {
-      const char* other = kind == ScenarioKind::kJoystick ? "seesaw" : "joystick";
+      const char* other = kind_name(kind == ScenarioKind::kJoystick ? ScenarioKind::kSeesaw : ScenarioKind::kJoystick);
       throw ConfigError(key, key + " is a " + std::string(other) + " key, unknown in a " + kind_name(kind) +
                                  " study (scenario.kind = \"" + kind_name(kind) + "\")");
     } else {
@@ -114,7 +114,10 @@ ScenarioKind scenario_kind(const toml::table& root) {
   const KeySpec& spec = *find_key_any("scenario.kind");
   if (!kind) throw ConfigError("scenario.kind", "scenario.kind is required: allowed " + allowed_text(spec));
   check_value(spec, *kind, "scenario.kind");
-  return kind->as_string()->get() == "joystick" ? ScenarioKind::kJoystick : ScenarioKind::kSeesaw;
+  ScenarioKind out{};
+  if (!parse(kind->as_string()->get(), &out))  // check_value accepted it: the choices are the table's
+    throw ConfigError("scenario.kind", "scenario.kind: internal error, the choices and the name table disagree");
+  return out;
 }
 
 void validate_tree(const toml::table& root, ScenarioKind kind) {
@@ -129,22 +132,32 @@ void validate_tree(const toml::table& root, ScenarioKind kind) {
     const std::string prefix = agent_key(a, i);
     walk(a, prefix, "agents.*", kind);
     if (kind == ScenarioKind::kJoystick) {
-      const bool rbf = a["policy"].value<std::string_view>() == "rbf";
-      if (!rbf && a["rbf_grid"].value<std::int64_t>().value_or(1) != 1) {
-        throw ConfigError(prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix +
-                                                    ".policy = \"rbf\" (this agent's policy is \"rotation\")");
+      PolicyFamily policy = AgentOptions{}.policy;
+      if (auto name = a["policy"].value<std::string_view>()) parse(*name, &policy);  // walk() checked it
+      if (policy != PolicyFamily::kRbf && a["rbf_grid"].value<std::int64_t>().value_or(1) != 1) {
+        throw ConfigError(prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix + ".policy = \"" +
+                                                    std::string(to_string(PolicyFamily::kRbf)) +
+                                                    "\" (this agent's policy is \"" + std::string(to_string(policy)) +
+                                                    "\")");
       }
-    } else if (const toml::array* learns = a["learns"].as_array()) {
+    } else {
+      // A config rule, not the engine's (it sums the gains of several learners): each gain one learner.
+      const toml::array* learns = a["learns"].as_array();
+      std::string source = prefix + ".learns";
+      toml::table default_value;
+      if (!learns) {  // the schema's default, e.g. ["kd"]
+        const std::string_view literal = default_literal(*find_key("agents.*.learns", kind), kind);
+        default_value = literal_table(literal);
+        learns = default_value.get("v")->as_array();
+        source += " (default " + std::string(literal) + ")";
+      }
       for (const toml::node& g : *learns) {
         const std::string gain = g.as_string()->get();
         if (auto [it, fresh] = learner_of.emplace(gain, prefix); !fresh) {
-          throw ConfigError(prefix + ".learns", prefix + ".learns: gain \"" + gain + "\" is also learned by " +
-                                                    it->second + " (overlapping learns: each gain has one learner)");
+          throw ConfigError(prefix + ".learns", source + ": gain \"" + gain + "\" is also learned by " + it->second +
+                                                    " (overlapping learns: each gain has one learner)");
         }
       }
-    } else if (auto [it, fresh] = learner_of.emplace("kd", prefix); !fresh) {  // default learns = ["kd"]
-      throw ConfigError(prefix + ".learns", prefix + ".learns (default [\"kd\"]): gain \"kd\" is also learned by " +
-                                                it->second + " (overlapping learns: each gain has one learner)");
     }
   }
 }
@@ -225,7 +238,7 @@ void fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<
     const std::string prefix = "agents." + *(*a.as_table())["name"].value<std::string>();
     if (!node_at(root, prefix + ".sigma_min") && !swept.count(prefix + ".sigma")) {
       const double sigma = number_of(*node_at(root, prefix + ".sigma"));
-      set_at(root, prefix + ".sigma_min", toml::value<double>(std::min(1e-3, sigma)));
+      set_at(root, prefix + ".sigma_min", toml::value<double>(std::min(AgentOptions{}.sigma_min, sigma)));
     }
   }
 }

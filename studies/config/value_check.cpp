@@ -37,11 +37,9 @@ static const char* node_type_name(const toml::node& v) {
   throw ConfigError(key, key + " = " + toml_value_text(v) + " is out of range: allowed " + allowed_text(spec));
 }
 
+// The range semantics are hmco::Interval's (false for NaN), the same test hmco::is_valid applies.
 static bool in_range(const KeySpec& spec, double x) {
-  if (std::isnan(x)) return false;
-  const bool lo_ok = spec.lo_open ? x > spec.lo : x >= spec.lo;
-  const bool hi_ok = spec.hi_open ? x < spec.hi : x <= spec.hi;
-  return lo_ok && hi_ok;
+  return Interval{spec.lo, spec.hi, spec.lo_open, spec.hi_open}.contains(x);
 }
 
 static bool is_identifier(std::string_view s) {

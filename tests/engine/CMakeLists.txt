@@ -3,3 +3,6 @@ hmco_add_gtest(test_engine
           test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp test_isa.cpp
   LIBS hmco_engine)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR})
+# engine/options: enum name tables and hmco::is_valid (its own binary: cheap to build and run).
+hmco_add_gtest(test_options SOURCES test_options.cpp LIBS hmco_engine)
+target_include_directories(test_options PRIVATE ${PROJECT_SOURCE_DIR})
