@@ -9,6 +9,8 @@
 // ends early at a reached target and every episode has exactly K steps.
 #include <benchmark/benchmark.h>
 
+#include <limits>
+
 #include "benches/bench_common.hpp"
 
 namespace hmco::bench {
@@ -25,7 +27,9 @@ void BM_PolicyUpdate(benchmark::State& state) {
   CellOptions cell = joystick_cell(kUpdates, grid);
   cell.learning.horizon = horizon;
   cell.learning.n_min = cell.learning.n_max = kEpisodes;
-  cell.joystick.reach_radius = 0.0;
+  // The smallest positive radius passes the (0, screen] check; its square underflows to 0, so the
+  // target is never reached, exactly as with 0.
+  cell.joystick.reach_radius = std::numeric_limits<double>::denorm_min();
   const Study study = single_cell_study(cell, kLanes);
   const std::vector<std::int64_t> runs = all_runs(study);
   std::int64_t steps = 0, updates = 0;

@@ -78,7 +78,7 @@ struct Decoder {
                                          std::to_string(max_count) + " fit the study");
     need(n * sizeof(T));
     v.resize(static_cast<std::size_t>(n));
-    std::memcpy(v.data(), at, static_cast<std::size_t>(n) * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), at, static_cast<std::size_t>(n) * sizeof(T));  // data() may be null
     at += n * sizeof(T);
   }
 };
@@ -351,7 +351,11 @@ JournalWriter::~JournalWriter() {
 }
 
 JournalWriter JournalWriter::create(const std::string& path, const JournalHeader& header) {
-  inject_fault("journal_create");
+  try {
+    inject_fault("journal_create");
+  } catch (const std::system_error& e) {
+    system_failure(path, std::string("cannot create the run journal (") + e.what() + ")", e.code().value());
+  }
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) system_failure(path, "cannot create the run journal");
   JournalWriter w(path, fd, 0, header.shape);
@@ -447,7 +451,7 @@ void JournalWriter::sync() {
     inject_fault("journal_sync");
   } catch (const std::system_error& e) {
     failure_ = e.what();
-    throw;
+    system_failure(path_, std::string("cannot make the run journal durable (") + e.what() + ")", e.code().value());
   }
   if (::fdatasync(fd_) != 0) {
     failure_ = std::string("fdatasync: ") + std::strerror(errno);

@@ -229,8 +229,9 @@ int run_command(const RunArgs& args) {
         return kExitUsage;
       }
       if (!scan.tail_problem.empty())
-        std::fprintf(stderr, "hmco run: --resume: %s: the journal's last record is incomplete (%s); it is cut off "
-                     "and its run computed again\n", files.journal.c_str(), scan.tail_problem.c_str());
+        std::fprintf(stderr, "hmco run: --resume: %s: reading stopped at %s; the %lld bytes from there on are cut off "
+                     "and the runs they held computed again\n", files.journal.c_str(), scan.tail_problem.c_str(),
+                     static_cast<long long>(scan.file_bytes - scan.valid_bytes));
       journal.emplace(results::JournalWriter::reopen(files.journal, scan));
       std::fprintf(stderr, "hmco run: resuming %s: %lld of %lld runs already done, computing the other %lld\n",
                    files.journal.c_str(), static_cast<long long>(scan.runs_done), static_cast<long long>(shard_runs),

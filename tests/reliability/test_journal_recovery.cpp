@@ -69,7 +69,7 @@ void expect_resumed(const fs::path& out, const fs::path& dir, std::int64_t intac
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.err, HasSubstr(runs_done_text(intact)));
   if (tail_cut) {
-    EXPECT_THAT(o.err, HasSubstr("is cut off and its run computed again"));
+    EXPECT_THAT(o.err, HasSubstr("are cut off and the runs they held computed again"));
   }
   expect_identical(out, dir);
   EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5"));
