@@ -158,6 +158,8 @@ void Reader::read_static_variables() {
       axis.numbers.resize(static_cast<std::size_t>(out_.cells));
       if (!element_type_is(ds.get(), Element::kFloat64, where(name))) fail("sweep axis '" + name + "' is not float64");
       read_all(ds.get(), H5T_NATIVE_DOUBLE, axis.numbers.data(), axis.numbers.size(), where(name));
+      for (double v : axis.numbers)
+        if (!std::isfinite(v)) fail("sweep axis '" + name + "' holds a non-finite value (a study never has one)");
     } else {
       axis.labels = read_strings(ds.get(), where(name));
     }

@@ -112,6 +112,7 @@ std::int64_t settle_episodes(const ResultFile& f, std::int64_t run, std::int64_t
 // Winding number and wrapped error of d = θ − β [deg]: k = ⌈(d − 180)/360⌉ (round(d/360), half
 // turns toward −∞), wrap = d − 360 k ∈ (−180, 180]. d − 180 is exact near the boundary (Sterbenz), so
 // d = 180 gives k = 0 and the next double above it k = 1; hmco.stats.wind_deg is the same expression.
+constexpr double kMaxWindableDeg = 1e15;  // |d| the winding number is computed for (fits int64 exactly)
 std::pair<std::int64_t, double> wind(double d_deg) {
   const double k = std::ceil((d_deg - 180.0) / 360.0);
   return {static_cast<std::int64_t>(k), d_deg - 360.0 * k};
@@ -258,11 +259,16 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
           for (std::int64_t h = 0; h < f.params; ++h) {
             if (!info[static_cast<std::size_t>(h)].angle) continue;
             const double d = final_at(r, h) * kDegPerRad - *beta;
-            if (!std::isfinite(d)) finite = false;
+            // β comes from the file (a sweep axis or config_toml): beyond ±1e15° a winding number is
+            // meaningless (and would not fit an integer), so such a run is not judged.
+            if (!std::isfinite(d) || std::fabs(d) > kMaxWindableDeg) {
+              finite = false;
+              continue;
+            }
             const auto [k, w] = wind(d);
             if (std::fabs(w) > worst) worst = std::fabs(w), worst_wrap = w, worst_k = k;
           }
-          if (!finite) continue;  // not possible for a finished run (the reader checks θ_final)
+          if (!finite) continue;  // θ_final is finite (the reader checks it); β may not be
           errors.push_back(worst_wrap);
           ++judged;
           if (worst <= o.angle_tolerance_deg) ++hits;

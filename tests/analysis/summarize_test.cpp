@@ -7,6 +7,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -515,6 +516,36 @@ TEST(SummarizeCommand, MissingFileExits2) {
   std::string err;
   EXPECT_EQ(command_exit(path, &err), 2);
   EXPECT_THAT(err, HasSubstr(path + ": no such file"));
+}
+
+// β comes from the file: a huge twist is not judged (no winding number of 1e300°), a non-finite one
+// is refused by the reader; neither reaches undefined behaviour (the fuzzer found both).
+TEST(SummarizeCommand, HugeOrNonFiniteTwistInTheFile) {
+  for (const double twist : {1e300, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    const std::string path = valid_file(results::testing::scratch_dir());
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t ds = H5Dopen2(file, "twist_deg", H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    const hid_t space = H5Dget_space(ds);
+    const hsize_t at = 0, one = 1;
+    H5Sselect_elements(space, H5S_SELECT_SET, 1, &at);
+    const hid_t memory = H5Screate_simple(1, &one, nullptr);
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, &twist), 0);
+    H5Sclose(memory);
+    H5Sclose(space);
+    H5Dclose(ds);
+    ASSERT_GE(H5Fclose(file), 0);
+    results::stamp_file_checksum(path);
+    std::string err;
+    const int rc = command_exit(path, &err);
+    if (std::isfinite(twist)) {
+      EXPECT_EQ(rc, 0) << err;
+    } else {
+      EXPECT_EQ(rc, 2);
+      EXPECT_THAT(err, HasSubstr("non-finite"));
+    }
+  }
 }
 
 }  // namespace
