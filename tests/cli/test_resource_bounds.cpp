@@ -319,9 +319,12 @@ TEST(ResourceBounds, AvailableOnThisMachine) {
 
 // ---- the memory bound against the engine ----
 
-// Heap bytes in use by this process (main arena + mmapped blocks); −1 where glibc is absent.
+// Heap bytes in use by this process (main arena + mmapped blocks); −1 where glibc's allocator is
+// absent or replaced (AddressSanitizer and ThreadSanitizer bring their own, which mallinfo2 does not see).
 i64 heap_in_use() {
-#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return -1;
+#elif defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
   const struct mallinfo2 m = mallinfo2();
   return static_cast<i64>(m.uordblks + m.hblkhd);
 #else
