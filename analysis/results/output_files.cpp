@@ -24,11 +24,6 @@ constexpr const char* kBuildingSuffix = ".building";
 constexpr const char* kLockSuffix = ".lock";
 constexpr std::size_t kLongestSuffix = 9;  // ".building"
 
-std::string parent_of(const std::string& path) {
-  const fs::path parent = fs::path(path).parent_path();
-  return parent.empty() ? std::string(".") : parent.string();
-}
-
 // The directory must exist and be a directory; the file name (plus `suffix_room`) must fit NAME_MAX.
 void check_place(const std::string& path, std::size_t suffix_room) {
   if (path.empty()) throw UsageError("the output path is empty");
@@ -40,7 +35,7 @@ void check_place(const std::string& path, std::size_t suffix_room) {
     throw UsageError(path + ": the file name has " + std::to_string(name.size()) + " bytes; with the '" +
                      std::string(kBuildingSuffix) + "' of the file written before it is complete it must stay within " +
                      std::to_string(NAME_MAX - suffix_room) + " bytes");
-  const std::string dir = parent_of(path);
+  const std::string dir = parent_directory(path);
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0)
     throw UsageError(path + ": its directory " + dir + " cannot be used: " + std::strerror(errno));
@@ -54,11 +49,6 @@ void check_place(const std::string& path, std::size_t suffix_room) {
   }
   struct stat target {};
   if (::stat(path.c_str(), &target) != 0 && errno == ELOOP) throw UsageError(path + ": " + std::strerror(ELOOP));
-}
-
-bool exists_no_follow(const std::string& path) {
-  struct stat st {};
-  return ::lstat(path.c_str(), &st) == 0;
 }
 
 std::string read_all_fd(int fd) {
@@ -93,14 +83,33 @@ std::string describe_holder(const std::string& text) {
 
 }  // namespace
 
+std::string parent_directory(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+bool path_exists(const std::string& path) {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0;
+}
+
+OutputFiles output_file_names(const std::string& final_path) {
+  return {final_path, final_path + kJournalSuffix, final_path + kBuildingSuffix, final_path + kLockSuffix};
+}
+
 OutputFiles output_files(const std::string& final_path) {
   check_place(final_path, kLongestSuffix);
-  return {final_path, final_path + kJournalSuffix, final_path + kBuildingSuffix, final_path + kLockSuffix};
+  return output_file_names(final_path);
+}
+
+std::string output_of_journal(const std::string& journal) {
+  const std::size_t n = std::strlen(kJournalSuffix);
+  return journal.size() > n && journal.ends_with(kJournalSuffix) ? journal.substr(0, journal.size() - n) : journal;
 }
 
 void check_output_path(const std::string& path, bool overwrite) {
   check_place(path, kLongestSuffix);
-  if (exists_no_follow(path) && !overwrite) throw UsageError(path + " exists; pass --overwrite to replace it");
+  if (path_exists(path) && !overwrite) throw UsageError(path + " exists; pass --overwrite to replace it");
 }
 
 void check_not_an_input(const std::string& output, const std::vector<std::string>& inputs) {
@@ -115,8 +124,7 @@ void check_not_an_input(const std::string& output, const std::vector<std::string
                          "; write the output somewhere else");
     }
     // The output must not be the journal whose result is an input either (x.h5 vs x.h5.partial).
-    if (input.size() > std::strlen(kJournalSuffix) && input.ends_with(kJournalSuffix) &&
-        output == input.substr(0, input.size() - std::strlen(kJournalSuffix)))
+    if (output_of_journal(input) != input && output == output_of_journal(input))
       throw UsageError(output + " is the result file of the input journal " + input + "; write the output somewhere else");
   }
 }
@@ -174,7 +182,7 @@ std::string lock_holder(const std::string& lock_path) {
 }
 
 void sync_parent_directory(const std::string& path) {
-  const std::string dir = parent_of(path);
+  const std::string dir = parent_directory(path);
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return;  // durability of the entry is best effort where the directory cannot be opened
   ::fsync(fd);

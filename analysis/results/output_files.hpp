@@ -27,8 +27,17 @@ struct OutputFiles {
   std::string final_path, journal, building, lock;
 };
 
-// The files of output `final_path`; throws UsageError if any of them cannot be created there.
+// The names of the files of output `final_path` (no checks: also for readers of a journal).
+OutputFiles output_file_names(const std::string& final_path);
+// The same, for an output about to be written: throws UsageError if any of them cannot be created.
 OutputFiles output_files(const std::string& final_path);
+// The output a journal path `OUT.h5.partial` belongs to (`OUT.h5`); `journal` itself otherwise.
+std::string output_of_journal(const std::string& journal);
+
+// The directory `path` is in ("." for a bare file name).
+std::string parent_directory(const std::string& path);
+// True if something (a file, a directory, a dangling symlink) is at `path`; symlinks not followed.
+bool path_exists(const std::string& path);
 
 // Checks that a plain output file (CSV, a simulation) can be written at `path`: its directory
 // exists, its name fits, it is not a directory, and it exists only if `overwrite`. UsageError else.

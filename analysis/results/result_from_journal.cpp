@@ -14,12 +14,13 @@ std::int64_t write_result_from_journal(const std::string& journal_path, const Jo
     throw FormatError(journal_path + ": the journal does not belong to this study (run counts differ)");
   ResultWriter writer(out_path, study, meta);
   writer.expect_runs(scan.header.first_run, scan.header.end_run);
+  JournalReader journal(journal_path, scan);
   std::int64_t written = 0;
   for (std::int64_t run = scan.header.first_run; run < scan.header.end_run; ++run) {
     const std::int64_t offset = scan.offsets[static_cast<std::size_t>(run)];
     if (offset < 0) continue;
     if (stop != nullptr && stop->load()) throw std::runtime_error("interrupted while writing " + out_path);
-    writer.write(read_journal_record(journal_path, scan, offset));
+    writer.write(journal.read(offset));
     ++written;
   }
   writer.finish(meta, !complete);

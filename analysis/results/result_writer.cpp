@@ -56,8 +56,8 @@ std::string utc_now() {
   throw std::invalid_argument("ResultWriter: run " + std::to_string(run) + ": " + what);
 }
 
-// The phases of writing runs: everything but `status` first, then `status` (the done marker).
-enum class Phase { kData, kStatus, kAll };
+// The phases of writing runs: everything (status last, as the done marker), or `status` alone.
+enum class Phase { kStatus, kAll };
 
 }  // namespace
 

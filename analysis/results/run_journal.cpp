@@ -321,19 +321,36 @@ JournalScan scan_journal(const std::string& path) {
   return scan;
 }
 
-RunRecord read_journal_record(const std::string& path, const JournalScan& scan, std::int64_t offset) {
-  const ReadFd f(path);
+JournalReader::JournalReader(const std::string& path, const JournalScan& scan)
+    : path_(path), header_(scan.header), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+  if (fd_ < 0) {
+    if (errno == ENOENT) throw FormatError(path + ": no such file");
+    system_failure(path, "open");
+  }
   struct stat st {};
-  if (::fstat(f.fd, &st) != 0) system_failure(path, "fstat");
+  if (::fstat(fd_, &st) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    system_failure(path, "fstat", error);
+  }
+  file_bytes_ = st.st_size;
+}
+
+JournalReader::~JournalReader() { ::close(fd_); }
+
+RunRecord JournalReader::read(std::int64_t offset) {
   Frame frame;
-  std::vector<unsigned char> payload;
-  const std::string where = path + ": record at byte " + std::to_string(offset);
+  const std::string where = path_ + ": record at byte " + std::to_string(offset);
   const std::string problem =
-      read_record(f.fd, offset, st.st_size, max_run_payload(scan.header.shape), frame, payload, path);
+      read_record(fd_, offset, file_bytes_, max_run_payload(header_.shape), frame, payload_, path_);
   if (!problem.empty()) throw FormatError(where + ": " + problem);
   if (frame.kind != kKindRun) throw FormatError(where + ": not a run record");
-  Decoder d{payload.data(), payload.data() + payload.size(), where};
-  return decode_run(d, scan.header, where);
+  Decoder d{payload_.data(), payload_.data() + payload_.size(), where};
+  return decode_run(d, header_, where);
+}
+
+RunRecord read_journal_record(const std::string& path, const JournalScan& scan, std::int64_t offset) {
+  return JournalReader(path, scan).read(offset);
 }
 
 // ---- writing ----
@@ -430,10 +447,12 @@ void JournalWriter::append_frame(std::uint32_t kind, const std::vector<unsigned 
   bytes_ = at;
 }
 
-void JournalWriter::append(const RunRecord& record) {
+std::int64_t JournalWriter::append(const RunRecord& record) {
   const std::string problem = record_problem(record, shape_);
   if (!problem.empty()) throw std::invalid_argument("run journal " + path_ + ": " + problem);
+  const std::int64_t offset = bytes_;
   append_frame(kKindRun, encode_run(record));
+  return offset;
 }
 
 void JournalWriter::append_progress(const JournalProgress& p) {

@@ -72,8 +72,26 @@ bool is_journal(const std::string& path);
 // header is damaged; a damaged record ends the scan (tail_problem says where and why).
 JournalScan scan_journal(const std::string& path);
 
-// Reads back the record of one run found by scan_journal (offset from scan.offsets); FormatError if
-// it no longer checks out.
+// Reads back records of runs found by scan_journal (offsets from scan.offsets) through one open
+// file; FormatError if a record no longer checks out. Only records within the file's size at
+// construction are read.
+class JournalReader {
+ public:
+  JournalReader(const std::string& path, const JournalScan& scan);
+  ~JournalReader();
+  JournalReader(const JournalReader&) = delete;
+  JournalReader& operator=(const JournalReader&) = delete;
+  hmco::RunRecord read(std::int64_t offset);
+
+ private:
+  std::string path_;
+  JournalHeader header_;
+  int fd_ = -1;
+  std::int64_t file_bytes_ = 0;
+  std::vector<unsigned char> payload_;  // reused between records
+};
+
+// One record, opening the file for it (tests; loops use JournalReader).
 hmco::RunRecord read_journal_record(const std::string& path, const JournalScan& scan, std::int64_t offset);
 
 // Appends records to a journal. Not thread-safe (one writer thread). Every failed write cuts the
@@ -88,8 +106,9 @@ class JournalWriter {
   JournalWriter& operator=(JournalWriter&&) = delete;
   ~JournalWriter();
 
-  // Appends one finished run (checked with record_problem first: std::invalid_argument if bad).
-  void append(const hmco::RunRecord& record);
+  // Appends one finished run (checked with record_problem first: std::invalid_argument if bad);
+  // returns the byte offset of its record, as scan_journal would find it.
+  std::int64_t append(const hmco::RunRecord& record);
   void append_progress(const JournalProgress& progress);
   // Makes every appended record durable (fdatasync).
   void sync();

@@ -17,11 +17,9 @@
 //   file equals an uninterrupted run.
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <thread>
 
-#include <sys/stat.h>
 
 #include <optional>
 
@@ -165,10 +163,7 @@ int run_command(const RunArgs& args) {
     return kExitUsage;
   }
   // From here on this process owns every file of the output.
-  const auto exists = [](const std::string& p) {
-    struct stat st {};
-    return ::lstat(p.c_str(), &st) == 0;
-  };
+  const auto exists = results::path_exists;
   if (exists(files.final_path) && !args.overwrite) {
     std::fprintf(stderr, "hmco run: %s exists; pass --overwrite to replace it\n", files.final_path.c_str());
     return kExitUsage;
@@ -187,8 +182,7 @@ int run_command(const RunArgs& args) {
   }
   const std::string how_to_resume = resume_command(args, output);
   if (!args.ignore_resource_limits) {
-    const std::string dir = std::filesystem::path(output).parent_path().empty()
-                                ? std::string(".") : std::filesystem::path(output).parent_path().string();
+    const std::string dir = results::parent_directory(output);
     const std::string refusal = check_resources(resource_bounds(study, args.threads, args.lanes),
                                                 available_memory_bytes(), available_disk_bytes(dir), dir);
     if (!refusal.empty()) {
@@ -197,6 +191,11 @@ int run_command(const RunArgs& args) {
     }
   }
 
+  results::RunMetadata meta;
+  meta.version = HMCO_VERSION;
+  meta.git_commit = HMCO_GIT_COMMIT;
+  meta.command_line = args.command_line;
+  meta.shard = args.shard;
   const results::RecordShape shape = results::record_shape(study);
   results::JournalScan scan;
   std::optional<results::JournalWriter> journal;
@@ -239,10 +238,10 @@ int run_command(const RunArgs& args) {
     } else {
       results::remove_file(files.journal);  // --overwrite: a symlink is removed, never followed
       results::JournalHeader header;
-      header.hmco_version = HMCO_VERSION;
-      header.git_commit = HMCO_GIT_COMMIT;
-      header.command_line = args.command_line;
-      header.shard = args.shard;
+      header.hmco_version = meta.version;
+      header.git_commit = meta.git_commit;
+      header.command_line = meta.command_line;
+      header.shard = meta.shard;
       header.config_toml = study.resolved_toml;
       header.shape = shape;
       header.first_run = shard_first;
@@ -299,7 +298,9 @@ int run_command(const RunArgs& args) {
         continue;
       }
       const std::int64_t run_steps = rec.n_steps;
-      journal->append(rec);
+      // The scan stays the journal's index, so the result file is built without reading it twice.
+      scan.offsets[static_cast<std::size_t>(rec.spec.run)] = journal->append(rec);
+      ++scan.runs_done;
       ++done;
       ++unsynced;
       steps += run_steps;
@@ -314,26 +315,18 @@ int run_command(const RunArgs& args) {
   }
   compute.join();
   progress.finish(done, steps);
-  results::RunMetadata meta;
-  meta.version = HMCO_VERSION;
-  meta.git_commit = HMCO_GIT_COMMIT;
-  meta.command_line = args.command_line;
-  meta.shard = args.shard;
   meta.threads = summary.threads_used;
   meta.lanes = summary.lanes_used;
   meta.wall_seconds = scan.progress.wall_seconds + summary.wall_seconds;
   meta.env_steps = scan.progress.env_steps + summary.env_steps;
   if (!stop.failure.empty() || stop.engine_error || g_stop.load()) {
     // Keep what was spent, then make every appended run durable.
-    bool saved = true;
     try {
       if (!journal->failed()) journal->append_progress({summary.wall_seconds, summary.env_steps, meta.threads, meta.lanes});
       journal->close();
     } catch (const std::exception& e) {
-      saved = journal->failed() && stop.failure.empty() ? false : saved;
       if (stop.failure.empty()) stop.failure = e.what();
     }
-    (void)saved;
     if (!stop.failure.empty() || stop.engine_error) {
       std::fprintf(stderr, "hmco run: %s\nhmco run: the %lld finished runs before the failure are safe in %s; once "
                    "the problem is fixed (e.g. disk space freed), resume with:\n  %s\n",
@@ -350,12 +343,10 @@ int run_command(const RunArgs& args) {
   // Every run is in the journal: write the result file from it, publish it, then drop the journal.
   try {
     journal->close();
-    const results::JournalScan final_scan = results::scan_journal(files.journal);
-    if (final_scan.runs_done != shard_runs)
-      throw std::runtime_error(files.journal + ": holds " + std::to_string(final_scan.runs_done) + " of " +
-                               std::to_string(shard_runs) + " runs after the study ended" +
-                               (final_scan.tail_problem.empty() ? "" : " (" + final_scan.tail_problem + ")"));
-    results::write_result_from_journal(files.journal, final_scan, study, meta, files.building, true, &g_stop);
+    if (scan.runs_done != shard_runs)
+      throw std::runtime_error(files.journal + ": holds " + std::to_string(scan.runs_done) + " of " +
+                               std::to_string(shard_runs) + " runs after the study ended");
+    results::write_result_from_journal(files.journal, scan, study, meta, files.building, true, &g_stop);
     results::publish(files.building, files.final_path, args.overwrite);
   } catch (const results::UsageError& e) {
     results::remove_file_quietly(files.building);

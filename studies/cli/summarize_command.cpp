@@ -65,7 +65,7 @@ results::ResultFile read_journal_snapshot(const std::string& path, const results
   results::write_result_from_journal(path, scan, study, meta, snapshot, false);
   results::ResultFile file = results::read_results(snapshot, read);
   file.path = path;
-  const std::string holder = results::lock_holder(path.substr(0, path.size() - std::string(".partial").size()) + ".lock");
+  const std::string holder = results::lock_holder(results::output_file_names(results::output_of_journal(path)).lock);
   *note = "unfinished: " + std::to_string(scan.runs_done) + " of " +
           std::to_string(scan.header.end_run - scan.header.first_run) + " runs in the journal" +
           (holder.empty() ? " (no process is writing it; finish it with `hmco run ... --resume`)"
