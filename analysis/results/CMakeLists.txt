@@ -9,6 +9,7 @@ add_library(hmco_results STATIC
   h5_io.cpp
   output_files.cpp
   record_check.cpp
+  result_file.cpp
   result_from_journal.cpp
   result_reader.cpp
   result_records.cpp

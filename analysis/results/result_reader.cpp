@@ -1,13 +1,12 @@
 #include "analysis/results/result_reader.hpp"
 
-#include <filesystem>
 #include <sstream>
 
 #include <cmath>
 
-#include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/result_file.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
@@ -41,29 +40,8 @@ class Reader {
 };
 
 void Reader::open(bool verify_checksum) {
-  std::error_code error;
-  if (!std::filesystem::exists(path_, error)) fail("no such file");
-  if (!std::filesystem::is_regular_file(path_, error)) fail("not a regular file");
-  if (is_journal(path_))
-    fail("the journal of an unfinished `hmco run`, not a result file (`hmco summarize` reads it; finish it with "
-         "`hmco run ... --resume`)");
-  if (verify_checksum) verify_file_checksum(path_);
-  const htri_t is_hdf5 = H5Fis_hdf5(path_.c_str());
-  if (is_hdf5 <= 0) {
-    take_hdf5_error();
-    fail("not an HDF5 file");
-  }
-  file_ = H5Handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!file_.valid()) {
-    const std::string reason = take_hdf5_error();
-    throw std::runtime_error(path_ + ": cannot open HDF5 file" + (reason.empty() ? "" : ": " + reason));
-  }
-  if (!has_attribute(file_.get(), attr::kSchemaVersion, path_))
-    fail(std::string("not an hmco result file (root attribute '") + attr::kSchemaVersion + "' missing)");
-  out_.schema_version = static_cast<int>(read_attribute<std::int64_t>(file_.get(), attr::kSchemaVersion, path_));
-  if (out_.schema_version != kSchemaVersion)
-    fail("hmco result schema version " + std::to_string(out_.schema_version) + ", this build reads version " +
-         std::to_string(kSchemaVersion));
+  file_ = open_result_file(path_, verify_checksum);
+  out_.schema_version = kSchemaVersion;
 }
 
 void Reader::read_attributes() {
@@ -86,18 +64,7 @@ void Reader::read_attributes() {
   out_.cells_correlated = read_attribute<std::int32_t>(f, attr::kCellsCorrelated, path_) != 0;
 }
 
-std::int64_t Reader::length(Dim d) const {
-  const std::string name(dim_name(d));
-  if (!has_link(file_.get(), name, path_)) {
-    if (d == Dim::kEpisode) return 0;
-    fail("dimension '" + name + "' missing");
-  }
-  const H5Handle ds = open_dataset(file_.get(), name, path_);
-  const std::vector<hsize_t> shape = dataset_shape(ds.get(), where(name));
-  if (shape.size() != 1) fail("dimension '" + name + "' is not 1-D");
-  if (shape[0] > (hsize_t{1} << 40)) fail("dimension '" + name + "' has an implausible length");
-  return static_cast<std::int64_t>(shape[0]);
-}
+std::int64_t Reader::length(Dim d) const { return dimension_length(file_.get(), d, path_); }
 
 void Reader::read_dimensions() {
   out_.runs = length(Dim::kRun);

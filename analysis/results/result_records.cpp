@@ -1,11 +1,10 @@
 #include "analysis/results/result_records.hpp"
 
 #include <algorithm>
-#include <filesystem>
 
-#include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/result_file.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/schema.hpp"
@@ -15,41 +14,9 @@ namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
 
-H5Handle open_file(const std::string& path) {
-  verify_file_checksum(path);
-  if (H5Fis_hdf5(path.c_str()) <= 0) {
-    take_hdf5_error();
-    fail(path, "not an HDF5 file (or its superblock is damaged)");
-  }
-  H5Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!file.valid()) {
-    const std::string reason = take_hdf5_error();
-    fail(path, "cannot open HDF5 file" + (reason.empty() ? "" : ": " + reason));
-  }
-  return file;
-}
-
-std::int64_t dimension_length(hid_t file, Dim d, const std::string& path) {
-  const std::string name(dim_name(d));
-  if (!has_link(file, name, path)) {
-    if (d == Dim::kEpisode) return 0;
-    fail(path, "dimension '" + name + "' missing");
-  }
-  const H5Handle ds = open_dataset(file, name, path);
-  const std::vector<hsize_t> shape = dataset_shape(ds.get(), path + ": " + name);
-  if (shape.size() != 1) fail(path, "dimension '" + name + "' is not 1-D");
-  if (shape[0] > (hsize_t{1} << 40)) fail(path, "dimension '" + name + "' has an implausible length");
-  return static_cast<std::int64_t>(shape[0]);
-}
-
 ResultInfo inspect_open(hid_t f, const std::string& path) {
   ResultInfo info;
-  if (!has_attribute(f, attr::kSchemaVersion, path))
-    fail(path, std::string("not an hmco result file (root attribute '") + attr::kSchemaVersion + "' missing)");
-  info.schema_version = static_cast<int>(read_attribute<std::int64_t>(f, attr::kSchemaVersion, path));
-  if (info.schema_version != kSchemaVersion)
-    fail(path, "hmco result schema version " + std::to_string(info.schema_version) + ", this build reads version " +
-                   std::to_string(kSchemaVersion));
+  info.schema_version = kSchemaVersion;  // open_result_file checked it
   info.version = read_string_attribute(f, attr::kVersion, path);
   info.config_toml = read_string_attribute(f, attr::kConfigToml, path);
   info.wall_seconds = read_attribute<double>(f, attr::kWallSeconds, path);
@@ -111,7 +78,7 @@ std::int64_t salvage_block(hid_t file, const std::string& path) {
 
 ResultInfo inspect_result(const std::string& path) {
   const QuietHdf5Errors quiet;
-  const H5Handle file = open_file(path);
+  const H5Handle file = open_result_file(path, true);
   try {
     return inspect_open(file.get(), path);
   } catch (const FormatError&) {
@@ -123,7 +90,7 @@ ResultInfo inspect_result(const std::string& path) {
 
 RecordsReport for_each_record(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
   const QuietHdf5Errors quiet;
-  const H5Handle file = open_file(path);
+  const H5Handle file = open_result_file(path, true);
   ResultInfo info;
   std::int64_t block = 1;
   try {
