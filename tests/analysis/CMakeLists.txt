@@ -1,7 +1,7 @@
 # Result-file tests: schema, writer/reader round trip, writer failure modes, hostile files; plus the
 # sample writer whose output tests/python checks through h5py/xarray (ctest fixture hmco_sample_results).
-add_library(hmco_results_sample STATIC sample_results.cpp)
-target_link_libraries(hmco_results_sample PUBLIC hmco_results)
+add_library(hmco_results_sample STATIC sample_results.cpp crafted_files.cpp)
+target_link_libraries(hmco_results_sample PUBLIC hmco_results PRIVATE HDF5::HDF5)
 
 hmco_add_gtest(results_test
   SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp

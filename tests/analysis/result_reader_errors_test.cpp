@@ -12,6 +12,7 @@
 
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/result_writer.hpp"
+#include "tests/analysis/crafted_files.hpp"
 #include "tests/analysis/sample_results.hpp"
 #include "tests/analysis/scratch_dir.hpp"
 
@@ -121,32 +122,6 @@ void replace_dataset(const std::string& path, const char* name, hid_t type, std:
   stamp_file_checksum(path);
 }
 
-// Overwrites element `index` (flat) of dataset `name` with `value` (given as memory type `type`).
-template <class T>
-void poke(const std::string& path, const char* name, hsize_t index, T value, hid_t type) {
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  ASSERT_GE(file, 0);
-  const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
-  ASSERT_GE(ds, 0);
-  const hid_t space = H5Dget_space(ds);
-  const int rank = H5Sget_simple_extent_ndims(space);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank)), at(static_cast<std::size_t>(rank));
-  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  for (int d = rank - 1; d >= 0; --d) {
-    at[static_cast<std::size_t>(d)] = index % dims[static_cast<std::size_t>(d)];
-    index /= dims[static_cast<std::size_t>(d)];
-  }
-  H5Sselect_elements(space, H5S_SELECT_SET, 1, at.data());
-  const hsize_t one = 1;
-  const hid_t memory = H5Screate_simple(1, &one, nullptr);
-  ASSERT_GE(H5Dwrite(ds, type, memory, space, H5P_DEFAULT, &value), 0);
-  H5Sclose(memory);
-  H5Sclose(space);
-  H5Dclose(ds);
-  ASSERT_GE(H5Fclose(file), 0);
-  stamp_file_checksum(path);
-}
-
 TEST(ResultReaderErrors, WrongElementTypeOrShapeOfATrace) {
   const auto dir = testing::scratch_dir();
   std::string path = write_valid(dir);
@@ -165,24 +140,23 @@ TEST(ResultReaderErrors, ImpossibleRunValues) {
     const char* name;
     hsize_t index;
     double value;
-    hid_t type;
     const char* expected;
   };
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const Case cases[] = {
-      {"n_updates", 1, 2e9, H5T_NATIVE_DOUBLE, "n_updates = 2000000000 outside [0, 4]"},
-      {"n_updates", 1, -1, H5T_NATIVE_DOUBLE, "n_updates = -1 outside [0, 4]"},
-      {"status", 2, 7, H5T_NATIVE_DOUBLE, "status' holds 7"},
-      {"_nc4_non_coord_cell", 4, 3, H5T_NATIVE_DOUBLE, "do not match the run index"},
-      {"replicate", 4, 9, H5T_NATIVE_DOUBLE, "do not match the run index"},
-      {"theta_final", 0, nan, H5T_NATIVE_DOUBLE, "theta_final"},
-      {"theta_final", 3, inf, H5T_NATIVE_DOUBLE, "theta_final"},
-      {"theta", 2, nan, H5T_NATIVE_DOUBLE, "theta is not finite"},
-      {"n_steps", 6, -5, H5T_NATIVE_DOUBLE, "negative count"},
+      {"n_updates", 1, 2e9, "n_updates = 2000000000 outside [0, 4]"},
+      {"n_updates", 1, -1, "n_updates = -1 outside [0, 4]"},
+      {"status", 2, 7, "status' holds 7"},
+      {"_nc4_non_coord_cell", 4, 3, "do not match the run index"},
+      {"replicate", 4, 9, "do not match the run index"},
+      {"theta_final", 0, nan, "theta_final"},
+      {"theta_final", 3, inf, "theta_final"},
+      {"theta", 2, nan, "theta is not finite"},
+      {"n_steps", 6, -5, "negative count"},
   };
   for (const Case& c : cases) {
     const std::string path = write_valid(dir);
-    poke(path, c.name, c.index, c.value, c.type);
+    ASSERT_NO_THROW(testing::overwrite_element(path, c.name, c.index, c.value));
     EXPECT_THAT(format_error(path), HasSubstr(c.expected)) << c.name << "[" << c.index << "] = " << c.value;
     std::filesystem::remove(path);
   }
@@ -195,7 +169,7 @@ TEST(ResultReaderErrors, NUpdatesPastTheTrace) {
   const RunRecord r = testing::sample_record(study, 0);
   if (r.n_updates + 1 >= study.max_trace_rows()) GTEST_SKIP() << "the sample's run 0 uses every trace row";
   const std::string path = write_valid(dir);
-  poke(path, "n_updates", 0, static_cast<double>(r.n_updates + 1), H5T_NATIVE_DOUBLE);
+  ASSERT_NO_THROW(testing::overwrite_element(path, "n_updates", 0, static_cast<double>(r.n_updates + 1)));
   EXPECT_THAT(format_error(path), HasSubstr("run 0:"));
 }
 

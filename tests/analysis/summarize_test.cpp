@@ -18,6 +18,7 @@
 #include "analysis/summary/statistics.hpp"
 #include "analysis/summary/summarize.hpp"
 #include "analysis/results/file_checksum.hpp"
+#include "tests/analysis/crafted_files.hpp"
 #include "studies/cli/commands.hpp"
 #include "tests/analysis/sample_results.hpp"
 #include "tests/analysis/scratch_dir.hpp"
@@ -523,20 +524,7 @@ TEST(SummarizeCommand, MissingFileExits2) {
 TEST(SummarizeCommand, HugeOrNonFiniteTwistInTheFile) {
   for (const double twist : {1e300, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     const std::string path = valid_file(results::testing::scratch_dir());
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(file, 0);
-    const hid_t ds = H5Dopen2(file, "twist_deg", H5P_DEFAULT);
-    ASSERT_GE(ds, 0);
-    const hid_t space = H5Dget_space(ds);
-    const hsize_t at = 0, one = 1;
-    H5Sselect_elements(space, H5S_SELECT_SET, 1, &at);
-    const hid_t memory = H5Screate_simple(1, &one, nullptr);
-    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, &twist), 0);
-    H5Sclose(memory);
-    H5Sclose(space);
-    H5Dclose(ds);
-    ASSERT_GE(H5Fclose(file), 0);
-    results::stamp_file_checksum(path);
+    ASSERT_NO_THROW(results::testing::overwrite_element(path, "twist_deg", 0, twist));
     std::string err;
     const int rc = command_exit(path, &err);
     if (std::isfinite(twist)) {
