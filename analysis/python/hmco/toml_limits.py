@@ -107,6 +107,14 @@ def _key(text: str, i: int) -> int:
     return i
 
 
+def _key_and_equals(text: str, i: int) -> tuple[int, int]:
+    """A key at i, then `=`: (after the `=`, _VALUE); a key without `=`: (after it, _AFTER)."""
+    i = _WS.match(text, _key(text, i)).end()
+    if i < len(text) and text[i] == "=":
+        return i + 1, _VALUE
+    return i, _AFTER
+
+
 def check(text: str) -> None:
     """Raises TomlLimitError if `text` exceeds MAX_TEXT_BYTES, MAX_KEY_PARTS or MAX_NESTING."""
     if not isinstance(text, str):
@@ -148,12 +156,7 @@ def check(text: str) -> None:
                         i += 1
                 state = _AFTER
             else:
-                i = _WS.match(text, _key(text, i)).end()
-                if i < n and text[i] == "=":
-                    i += 1
-                    state = _VALUE
-                else:
-                    state = _AFTER
+                i, state = _key_and_equals(text, i)
         elif state == _VALUE:  # a value is expected
             in_array = bool(stack) and stack[-1] == "["
             i = (_WS_NL_COMMENT if in_array else _WS).match(text, i).end()
@@ -214,12 +217,7 @@ def check(text: str) -> None:
                 i += 1
                 state = _AFTER
                 continue
-            i = _WS.match(text, _key(text, i)).end()
-            if i < n and text[i] == "=":
-                i += 1
-                state = _VALUE
-            else:
-                state = _AFTER
+            i, state = _key_and_equals(text, i)
 
 
 def loads(text: str) -> dict:
