@@ -64,7 +64,7 @@ struct Rule {
   AgentField agent;
 };
 
-// Ranges follow the user contract (DESIGN.md, SPEC.md §8); key-schema order.
+// Ranges follow the user contract (DESIGN.md "Study config", engine/MODEL.md §8); key-schema order.
 const Rule kRules[] = {
     {{"scenario.horizon", closed(1, 1e6), 1.0, true}, For::kAll,
      [](const CellOptions& c) { return double(c.learning.horizon); }, nullptr},

@@ -68,14 +68,14 @@ inline constexpr EnumName<ScenarioKind> kScenarioKindNames[] = {{ScenarioKind::k
                                                                 {ScenarioKind::kSeesaw, "seesaw"}};
 constexpr std::span<const EnumName<ScenarioKind>> enum_names(ScenarioKind) { return kScenarioKindNames; }
 
-enum class StartMode { kFixed, kRandom, kContinue };            // SPEC §6.1/§6.2 `start`
+enum class StartMode { kFixed, kRandom, kContinue };            // engine/MODEL.md §6.1/§6.2 `start`
 inline constexpr EnumName<StartMode> kStartModeNames[] = {
     {StartMode::kFixed, "fixed"}, {StartMode::kRandom, "random"}, {StartMode::kContinue, "continue"}};
 constexpr std::span<const EnumName<StartMode>> enum_names(StartMode) { return kStartModeNames; }
 // The start modes of a seesaw (nothing carries over between its episodes), the default first.
 inline constexpr StartMode kSeesawStartModes[] = {StartMode::kRandom, StartMode::kFixed};
 
-enum class TwistField { kUniform, kLinearX, kVortex };          // SPEC §6.1 `twist_field`
+enum class TwistField { kUniform, kLinearX, kVortex };          // engine/MODEL.md §6.1 `twist_field`
 inline constexpr EnumName<TwistField> kTwistFieldNames[] = {
     {TwistField::kUniform, "uniform"}, {TwistField::kLinearX, "linear_x"}, {TwistField::kVortex, "vortex"}};
 constexpr std::span<const EnumName<TwistField>> enum_names(TwistField) { return kTwistFieldNames; }
@@ -87,28 +87,28 @@ constexpr std::span<const EnumName<PolicyFamily>> enum_names(PolicyFamily) { ret
 // The families a joystick agent may have (`agents.*.policy`); a seesaw agent is always kGains.
 inline constexpr PolicyFamily kJoystickPolicies[] = {PolicyFamily::kRotation, PolicyFamily::kRbf};
 
-enum class Exploration { kAction, kGain };                      // seesaw, SPEC §6.2
+enum class Exploration { kAction, kGain };                      // seesaw, engine/MODEL.md §6.2
 inline constexpr EnumName<Exploration> kExplorationNames[] = {{Exploration::kAction, "action"},
                                                               {Exploration::kGain, "gain"}};
 constexpr std::span<const EnumName<Exploration>> enum_names(Exploration) { return kExplorationNames; }
 
-enum class UpdateRule { kSga, kLm, kNatural };                  // SPEC §4
+enum class UpdateRule { kSga, kLm, kNatural };                  // engine/MODEL.md §4
 inline constexpr EnumName<UpdateRule> kUpdateRuleNames[] = {
     {UpdateRule::kSga, "sga"}, {UpdateRule::kLm, "lm"}, {UpdateRule::kNatural, "natural"}};
 constexpr std::span<const EnumName<UpdateRule>> enum_names(UpdateRule) { return kUpdateRuleNames; }
 
-enum class AlphaSchedule { kHarmonic, kConstant, kPower };      // SPEC §4
+enum class AlphaSchedule { kHarmonic, kConstant, kPower };      // engine/MODEL.md §4
 inline constexpr EnumName<AlphaSchedule> kAlphaScheduleNames[] = {{AlphaSchedule::kHarmonic, "harmonic"},
                                                                   {AlphaSchedule::kConstant, "constant"},
                                                                   {AlphaSchedule::kPower, "power"}};
 constexpr std::span<const EnumName<AlphaSchedule>> enum_names(AlphaSchedule) { return kAlphaScheduleNames; }
 
-enum class ReturnKind { kDiscounted, kThesis };                 // SPEC §2
+enum class ReturnKind { kDiscounted, kThesis };                 // engine/MODEL.md §2
 inline constexpr EnumName<ReturnKind> kReturnKindNames[] = {{ReturnKind::kDiscounted, "discounted"},
                                                             {ReturnKind::kThesis, "thesis"}};
 constexpr std::span<const EnumName<ReturnKind>> enum_names(ReturnKind) { return kReturnKindNames; }
 
-enum class Streams { kIndependent, kPaired };                   // SPEC §2a
+enum class Streams { kIndependent, kPaired };                   // engine/MODEL.md §2a
 inline constexpr EnumName<Streams> kStreamsNames[] = {{Streams::kIndependent, "independent"},
                                                       {Streams::kPaired, "paired"}};
 constexpr std::span<const EnumName<Streams>> enum_names(Streams) { return kStreamsNames; }
@@ -121,7 +121,7 @@ constexpr std::span<const EnumName<Gain>> enum_names(Gain) { return kGainNames; 
 
 inline constexpr double kDegToRad = std::numbers::pi / 180.0;  // config degrees → engine radians
 
-// Joystick, indirect shared control (SPEC §6.1, thesis §5.1).
+// Joystick, indirect shared control (engine/MODEL.md §6.1, thesis §5.1).
 struct JoystickOptions {
   double screen = 70.0;             // side L of the square screen [units]; thesis §5.1.2
   double twist_rad = 0.0;           // joystick twist β (uniform field) or β at x = 0 [rad]
@@ -136,7 +136,7 @@ struct JoystickOptions {
   bool operator==(const JoystickOptions&) const = default;  // field by field (tests)
 };
 
-// Seesaw, direct shared control (SPEC §6.2, thesis §5.2).
+// Seesaw, direct shared control (engine/MODEL.md §6.2, thesis §5.2).
 struct SeesawOptions {
   double inertia = 1.0;             // J [kg m²]; thesis §5.2.2
   double human_kp = 10.0;           // fixed human stiffness k_ph; thesis §5.2.2
@@ -171,7 +171,7 @@ struct AgentOptions {
   bool operator==(const AgentOptions&) const = default;  // field by field (tests)
 };
 
-// Algorithm 3's loops and the update rule (SPEC §3–§5).
+// Algorithm 3's loops and the update rule (engine/MODEL.md §3–§5).
 struct LearningOptions {
   int horizon = 50;                 // K steps per episode; joystick 50, seesaw 120: chosen here
   double dt = 1.0 / 60.0;           // Δt [s]; thesis §5.1.2
@@ -187,7 +187,7 @@ struct LearningOptions {
   int n_max = 100;                  // episodes per co-adaptation loop at most; chosen here
   double grad_rel_tol = 0.1;        // converged when se_h ≤ rel·|g_h| + abs for all h; chosen here
   double grad_abs_tol = 0.0;
-  bool update_on_nmax = true;       // SPEC §3: update with the n_max estimate (false = thesis-literal)
+  bool update_on_nmax = true;       // engine/MODEL.md §3: update with the n_max estimate (false = thesis-literal)
   int max_updates = 100;            // M; chosen here
   std::int64_t max_episodes = 1000000;  // per-run episode budget (bounds skipped loops); chosen here
   double theta_tol = 1e-3;          // θ converged when max|Δθ| ≤ tol ...

@@ -73,7 +73,7 @@ KeySpec ranged(KeySpec spec) {
 
 }  // namespace
 
-// Defaults follow the user contract (DESIGN.md, SPEC.md §8); "chosen here" marks values the thesis
+// Defaults follow the user contract (DESIGN.md "Study config", engine/MODEL.md §8); "chosen here" marks values the thesis
 // does not give. Numeric ranges of CellOptions fields are the engine's (ranged(...), from
 // hmco::option_ranges); study-level ranges are written here. Enum choices come from the enums' name
 // tables (engine/options.hpp). Keep rows grouped by section: describe_keys prints them in this order.
@@ -92,14 +92,14 @@ const std::vector<KeySpec>& key_schema() {
       {.path = "study.replicates", .type = VT::kInt, .lo = 1, .hi = 1e7, .def = "1", .sweepable = false,
        .doc = "runs per cell (thesis: 100)"},
       {.path = "study.seed", .type = VT::kInt, .lo = 0, .hi = 9223372036854775807.0, .def = "1",
-       .range_doc = "[0, 2^63-1]", .sweepable = false, .doc = "study seed of the Philox streams (SPEC §2a)"},
+       .range_doc = "[0, 2^63-1]", .sweepable = false, .doc = "study seed of the Philox streams (engine/MODEL.md §2a)"},
       {.path = "study.streams", .type = VT::kEnum, .choices = choices<Streams>(), .def = "\"independent\"",
        .sweepable = false,
-       .doc = "random stream per run, or per replicate shared by all cells (common random numbers, SPEC §2a)"},
+       .doc = "random stream per run, or per replicate shared by all cells (common random numbers, engine/MODEL.md §2a)"},
 
       // [scenario]
       {.path = "scenario.kind", .type = VT::kEnum, .choices = choices<ScenarioKind>(), .def_doc = "required",
-       .sweepable = false, .doc = "scenario: joystick (SPEC §6.1) or seesaw (SPEC §6.2)"},
+       .sweepable = false, .doc = "scenario: joystick (engine/MODEL.md §6.1) or seesaw (engine/MODEL.md §6.2)"},
       ranged({.path = "scenario.horizon", .type = VT::kInt, .def = "50", .def_seesaw = "120",
        .doc = "K, steps per episode; chosen here, not in the thesis"}),
       ranged({.path = "scenario.dt", .def = "0.016666666666666666",
@@ -110,7 +110,7 @@ const std::vector<KeySpec>& key_schema() {
       ranged({.path = "scenario.twist_deg", .scope = SC::kJoystick, .def = "0.0",
        .doc = "joystick twist β [deg] (at x = 0 for linear_x)"}),
       {.path = "scenario.twist_field", .type = VT::kEnum, .scope = SC::kJoystick,
-       .choices = choices<TwistField>(), .def = "\"uniform\"", .doc = "how β varies over the screen (SPEC §6.1)"},
+       .choices = choices<TwistField>(), .def = "\"uniform\"", .doc = "how β varies over the screen (engine/MODEL.md §6.1)"},
       ranged({.path = "scenario.twist_deg_end", .scope = SC::kJoystick,
        .def_doc = "twist_deg", .doc = "β at x = L (linear_x) or at the corners (vortex) [deg]"}),
       {.path = "scenario.start", .type = VT::kEnum, .scope = SC::kJoystick, .choices = choices<StartMode>(),
@@ -174,11 +174,11 @@ const std::vector<KeySpec>& key_schema() {
        .def_doc = "none", .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)",
        .doc = "box on a learned k_d (thesis: [1, 250])"},
 
-      // [learning] — Algorithm 3 and the update rule (SPEC §3–§5).
+      // [learning] — Algorithm 3 and the update rule (engine/MODEL.md §3–§5).
       ranged({.path = "learning.gamma", .def = "0.85", .def_seesaw = "0.95",
        .doc = "discount γ; thesis §5.1.2 (0.85), §5.2.2 (0.95)"}),
       {.path = "learning.return", .type = VT::kEnum, .choices = choices<ReturnKind>(), .def = "\"discounted\"",
-       .doc = "return G: discounted from step 0, or the thesis' line-8 recursion (SPEC §2)"},
+       .doc = "return G: discounted from step 0, or the thesis' line-8 recursion (engine/MODEL.md §2)"},
       ranged({.path = "learning.alpha0", .def = "0.9",
        .doc = "step size α_0; thesis §5.1.2"}),
       {.path = "learning.alpha_schedule", .type = VT::kEnum, .choices = choices<AlphaSchedule>(),
@@ -186,7 +186,7 @@ const std::vector<KeySpec>& key_schema() {
       ranged({.path = "learning.alpha_power", .def = "0.6",
        .doc = "κ of the power schedule; chosen here"}),
       {.path = "learning.update", .type = VT::kEnum, .choices = choices<UpdateRule>(), .def = "\"lm\"",
-       .doc = "update rule: Eq. 3.18, Eq. 4.9 (thesis), damped natural gradient (SPEC §4)"},
+       .doc = "update rule: Eq. 3.18, Eq. 4.9 (thesis), damped natural gradient (engine/MODEL.md §4)"},
       ranged({.path = "learning.lm_lambda0", .def = "0.1", .doc = "λ_1 of the LM rule; chosen here"}),
       ranged({.path = "learning.lm_lambda_decay", .def = "0.9",
        .doc = "λ_t = λ_1·decay^(t−1); chosen here"}),
@@ -198,7 +198,7 @@ const std::vector<KeySpec>& key_schema() {
        .doc = "gradient converged when se_h ≤ rel·|g_h| + abs; chosen here"}),
       ranged({.path = "learning.grad_abs_tol", .def = "0.0", .doc = "see grad_rel_tol"}),
       {.path = "learning.update_on_nmax", .type = VT::kBool, .def = "true",
-       .doc = "update with the n_max estimate (false = thesis-literal skip, SPEC §7)"},
+       .doc = "update with the n_max estimate (false = thesis-literal skip, engine/MODEL.md §7)"},
       ranged({.path = "learning.max_updates", .type = VT::kInt, .def = "100",
        .doc = "M, updates per run at most; chosen here"}),
       ranged({.path = "learning.max_episodes", .type = VT::kInt, .def = "1000000",
@@ -210,7 +210,7 @@ const std::vector<KeySpec>& key_schema() {
       ranged({.path = "learning.theta_abs_max", .def = "1000000.0",
        .doc = "|θ_h| above this = diverged; chosen here"}),
       {.path = "learning.sync", .type = VT::kBool, .def = "false",
-       .doc = "several agents update together when all loops ended (SPEC §6.3)"},
+       .doc = "several agents update together when all loops ended (engine/MODEL.md §6.3)"},
 
       // [record] — what the result file keeps; per study.
       {.path = "record.episodes", .type = VT::kBool, .def = "false", .sweepable = false,

@@ -16,7 +16,7 @@ inline AgentOptions joystick_agent(double theta0_rad, double sigma, int rbf_grid
   return hmco::joystick_agent("machine", theta0_rad, sigma, rbf_grid);
 }
 
-// The thesis' joystick (SPEC §8): screen 70, γ = 0.85, Σ = 0.1, α₀ = 0.9 harmonic, LM update.
+// The thesis' joystick (engine/MODEL.md §8): screen 70, γ = 0.85, Σ = 0.1, α₀ = 0.9 harmonic, LM update.
 inline CellOptions joystick_cell(double twist_deg, double theta0_deg = 0.0, int rbf_grid = 0) {
   CellOptions c;
   c.scenario = ScenarioKind::kJoystick;
@@ -40,7 +40,7 @@ inline AgentOptions seesaw_agent(const std::string& name, std::vector<int> learn
   return hmco::seesaw_agent(name, learns, sigma, kp0, kd0, exploration);
 }
 
-// The thesis' seesaw (SPEC §8): J = 1, k_ph = 10, k_dh = 0, γ = 0.95, K = 120, one agent on kd.
+// The thesis' seesaw (engine/MODEL.md §8): J = 1, k_ph = 10, k_dh = 0, γ = 0.95, K = 120, one agent on kd.
 inline CellOptions seesaw_cell(double kd0 = 1.0, double sigma = 1.0) {
   CellOptions c;
   c.scenario = ScenarioKind::kSeesaw;

@@ -1,4 +1,4 @@
-// ∇_θ log π of the joystick policy families against central finite differences (SPEC §1).
+// ∇_θ log π of the joystick policy families against central finite differences (engine/MODEL.md §1).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The co-adaptation estimator (SPEC §3) on synthetic episodes against direct computation.
+// The co-adaptation estimator (engine/MODEL.md §3) on synthetic episodes against direct computation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,7 +75,7 @@ TEST(Estimator, SingleEpisodeHasInfiniteError) {
 }
 
 TEST(Estimator, MeanOverLoopsIsUnbiasedUpToTheBaselineFactor) {
-  // E[g] = slope·(1 − ~3/(N+2)) (SPEC §3); over 2000 loops of N = 20 the mean must sit within
+  // E[g] = slope·(1 − ~3/(N+2)) (engine/MODEL.md §3); over 2000 loops of N = 20 the mean must sit within
   // 4 standard errors of that.
   const int loops = 2000, n = 20;
   const double slope = 1.5;

@@ -1,4 +1,4 @@
-// Joystick environment (SPEC §6.1): reward extremes, walls, done and new targets, start modes.
+// Joystick environment (engine/MODEL.md §6.1): reward extremes, walls, done and new targets, start modes.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -83,7 +83,7 @@ void first_loop(double delta_deg, int runs, int episodes, std::vector<double>* g
 }
 
 TEST(JoystickStatistics, FirstLoopGradientMatchesFiniteDifferenceOfTheMeanReturn) {
-  // N = 2000 episodes per loop makes the own-baseline bias (≈ 3/(N+2), SPEC §3) 0.15%, far below
+  // N = 2000 episodes per loop makes the own-baseline bias (≈ 3/(N+2), engine/MODEL.md §3) 0.15%, far below
   // the standard errors; runs share streams across θ₀ ± h (common random numbers).
   const int runs = 40, episodes = 2000;
   const double h = 0.05;

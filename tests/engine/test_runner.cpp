@@ -1,5 +1,5 @@
 // The lockstep runner: Algorithm 3's statuses, and results bit-identical to a serial loop for any
-// thread and lane count (SPEC §2a, §5).
+// thread and lane count (engine/MODEL.md §2a, §5).
 #include <gtest/gtest.h>
 
 #include <cmath>

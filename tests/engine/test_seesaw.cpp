@@ -1,4 +1,4 @@
-// Seesaw (SPEC §6.2–§6.3): dynamics against the closed form, ζ, scores against finite differences,
+// Seesaw (engine/MODEL.md §6.2–§6.3): dynamics against the closed form, ζ, scores against finite differences,
 // first-loop gradients against the slope of the mean return, the duo's independent estimators.
 #include <gtest/gtest.h>
 
@@ -139,7 +139,7 @@ void first_loop(double kd, Exploration mode, int runs, int episodes, std::vector
 // The likelihood-ratio gradient sees θ only through the sampled action. Under gain exploration ζ
 // depends on the sample, so it estimates the full slope of E[G]; under action exploration the ζ
 // term of the reward depends on k_d directly, and the estimator misses exactly its derivative,
-// −∂/∂k_d (1 − ζ)² · Σ_k γ^k (SPEC §6.2). Both are checked within 4 standard errors.
+// −∂/∂k_d (1 − ζ)² · Σ_k γ^k (engine/MODEL.md §6.2). Both are checked within 4 standard errors.
 TEST(SeesawGradient, FirstLoopMatchesTheSlopeOfTheMeanReturn) {
   const int runs = 30, episodes = 1000;  // own-baseline bias ≈ 3/(N+2) = 0.3%
   const double h = 0.05, critical = 2 * std::sqrt(10.0), gamma = 0.95;

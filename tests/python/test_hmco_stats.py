@@ -92,7 +92,7 @@ def test_seesaw_settle_tolerance_and_anchor(seesaw):
     tol = stats.default_settle_tol(seesaw)
     np.testing.assert_allclose(tol[:, 0], 0.05 * np.abs(seesaw["theta_final"].values[:, 0]) + 0.1)
     kd_star = hmco.critical_kd(seesaw)
-    np.testing.assert_allclose(kd_star, 2 * math.sqrt(10.0) - 0.0)  # SPEC §6.2: 6.3246 for k_ph = 10
+    np.testing.assert_allclose(kd_star, 2 * math.sqrt(10.0) - 0.0)  # engine/MODEL.md §6.2: 6.3246 for k_ph = 10
     kp, kd = stats.seesaw_gains(seesaw)
     np.testing.assert_allclose(kp, 10.0)
     np.testing.assert_allclose(kd, seesaw["theta_final"].values[:, 0])
