@@ -1,0 +1,99 @@
+"""Cost claim (complexity): T = O(M·N·max(K, H)), "H has no impact when K > H" (thesis §4.4.2),
+judged on bench_policy_update's Google Benchmark JSON with the shared fit of hmco.complexity_fit."""
+from __future__ import annotations
+
+import glob
+import json
+import math
+import os
+
+from ..complexity_fit import cpu_seconds_per_update, fit_power_law, fit_thesis_regime, k_above_h
+from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, g, pending
+
+_RANK = {"median": 0, "mean": 1, None: 2}  # which entry of a (K, H) wins; stddev/cv never
+
+
+def _entries(data):
+    """The benchmark entries of one JSON file: Google Benchmark's top-level "benchmarks" list, or
+    benches/run_all's summary, which keeps them under "raw"."""
+    entries = data.get("benchmarks")
+    if entries is None and isinstance(data.get("raw"), dict):
+        entries = list(data["raw"].values())
+    return [b for b in entries or [] if isinstance(b, dict)]
+
+
+def read_policy_update_benchmarks(bench_dir, prefix="policy_update/"):
+    """[(K, H, CPU seconds per update)] from every *.json in bench_dir.
+
+    Per (K, H) the median aggregate wins, then the mean, then the average of plain iterations;
+    stddev/cv aggregates are ignored. The time is complexity_fit.cpu_seconds_per_update, the one the
+    benchmark summary fits too.
+    """
+    best = {}
+    for path in sorted(glob.glob(os.path.join(bench_dir, "*.json"))):
+        try:
+            with open(path) as f:
+                data = json.load(f)
+        except (OSError, json.JSONDecodeError):
+            continue
+        for b in _entries(data):
+            name = b.get("run_name", b.get("name", ""))
+            if not name.startswith(prefix):
+                continue
+            agg = b.get("aggregate_name") if b.get("run_type") == "aggregate" else None
+            if agg not in _RANK:
+                continue
+            fields = dict(part.split(":", 1) for part in name[len(prefix):].split("/") if ":" in part)
+            try:
+                K, H = float(fields["K"]), float(fields["H"])
+            except (KeyError, ValueError):
+                continue
+            t = cpu_seconds_per_update(b)
+            if t is None:
+                continue
+            r = _RANK[agg]
+            if (K, H) not in best or r < best[(K, H)][0]:
+                best[(K, H)] = (r, [t])
+            elif r == best[(K, H)][0] and r == 2:
+                best[(K, H)][1].append(t)
+    return [(K, H, sum(ts) / len(ts)) for (K, H), (_, ts) in sorted(best.items())]
+
+
+def _pm(x, se, spec=".2f"):
+    """x ± se, or x alone when the fit has no residual to give an error."""
+    return f"{x:{spec}}±{se:.2f}" if math.isfinite(se) else f"{x:{spec}}"
+
+
+def fit_complexity(points):
+    """(a, b, c) of log T = a + b log K + c log H over points, or None if underdetermined."""
+    fit = fit_power_law(points)
+    return None if fit is None else fit.coef
+
+
+def rule_complexity(bench_dir, rule):
+    """The exponent c of H fitted where K > H decides: |c| ≤ no_impact_max → reproduced,
+    c ≥ linear_min (cost ∝ H) → not reproduced, between → partly. Without K > H points the fit over
+    all points stands in."""
+    points = read_policy_update_benchmarks(bench_dir, rule["benchmark_prefix"]) if bench_dir else []
+    if not points:
+        return pending(f"benchmark results not found ({bench_dir}/*.json with "
+                       f"{rule['benchmark_prefix']}K:…/H:… entries); run the benchmarks first.")
+    full, sub = fit_power_law(points), fit_thesis_regime(points)
+    n_sub = len(k_above_h(points))
+    table = [["points", "fit", "a", "b (exponent of K)", "c (exponent of H)"]]
+    for n, label, fit in ((len(points), "all", full), (n_sub, "K > H", sub)):
+        if fit:
+            a, b, c = fit.coef
+            table.append([n, label, g(a), _pm(b, fit.se[1], ".3g"), _pm(c, fit.se[2], ".3g")])
+    fit = sub or full
+    if fit is None:
+        return Result(verdict=PENDING, table=table,
+                      reason=f"{len(points)} benchmark points do not determine a fit in K and H.")
+    c = fit.c
+    v = REPRODUCED if abs(c) <= rule["no_impact_max"] else NOT if c >= rule["linear_min"] else PARTLY
+    n_fit = n_sub if sub else len(points)
+    reason = (f"Fit of the CPU time per update, {n_fit} of {len(points)} policy-update timings"
+              f"{' (those with K > H)' if sub else ''}: T ∝ K^{_pm(fit.b, fit.se[1])} "
+              f"H^{_pm(c, fit.se[2])}; the thesis expects H^0 when K > H, a dense H-parameter policy "
+              "predicts H^1.")
+    return Result(verdict=v, reason=reason, table=table)

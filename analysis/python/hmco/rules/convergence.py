@@ -1,0 +1,88 @@
+"""Joystick convergence claims: θ → β from a start (joystick_reach), and which start accumulates
+reward faster early on (joystick_reward_compare)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import io, stats
+from .base import NOT, PARTLY, REPRODUCED, Result, by_threshold, ci_pct, g, kept_cells, pct, pending, worst
+from .reach import median_error, reach_numbers
+
+
+def reach_sentence(label, r, tol_deg):
+    """One cell's reach numbers as a sentence of the reason."""
+    p, lo, hi = r["share"]
+    s = f"{label}β = {r['beta']:g}°: {pct(p)} of {r['n']} runs end within {tol_deg:g}° of β" \
+        f" (mod 360°; 95% CI {ci_pct(lo, hi)})"
+    rest = []
+    if r["alias"]:
+        turns = " or ".join(str(t) for t in r["alias_turns"])
+        rest.append(f"{r['alias']} of them on an alias {turns} turn{'s' if r['alias_turns'] != [1] else ''} away")
+    if r["stuck"]:
+        rest.append(f"{r['stuck']} end elsewhere (median |error| {r['stuck_err']:.0f}°)")
+    return s + ("; " + ", ".join(rest) if rest else "")
+
+
+def rule_joystick_reach(files, rule):
+    """Every cell must end within tol_deg of β (mod 360° unless count_aliases = false) in a share of
+    its kept runs of at least share_reproduced (share_partly for partly)."""
+    ds = files[0]
+    tol, alias = rule["tol_deg"], rule.get("count_aliases", True)
+    table = [["cell", "runs", f"within {tol:g}° (mod 360°)", "95% CI", "on alias k≠0", "elsewhere",
+              "median wrapped error [deg]"]]
+    verdicts, sentences = [], []
+    for c, m in kept_cells(ds):
+        r = reach_numbers(ds, m, tol, alias)
+        p = r["share"][0]
+        verdicts.append(by_threshold(p, rule["share_reproduced"], rule["share_partly"]))
+        lab = io.cell_label(ds, c)
+        sentences.append(reach_sentence(f"{lab}: " if lab else "", r, tol))
+        table.append([lab or "all", r["n"], pct(p), ci_pct(*r["share"][1:]), r["alias"], r["stuck"],
+                      g(median_error(ds, m))])
+    return Result(verdict=worst(verdicts), reason=". ".join(sentences) + ".", table=table)
+
+
+def _early_return(ds, updates):
+    """Per run: the mean of the finite loop returns of updates 1..updates (NaN if none)."""
+    ret = ds["return_mean"].values[:, 1:updates + 1]
+    return np.array([np.mean(r[np.isfinite(r)]) if np.isfinite(r).any() else np.nan for r in ret])
+
+
+def rule_joystick_reward_compare(files, rule):
+    """The `faster` start must have a higher mean early return than the `slower` one: the bootstrap
+    CI of the difference (paired by replicate on common random numbers) above 0."""
+    ds = files[0]
+    axis = rule["axis"]
+    vals = io.per_run(ds, axis)
+    early = _early_return(ds, rule["early_updates"])
+    kept = stats.kept_runs(ds)
+    fast_m, slow_m = (vals == rule["faster"]) & kept, (vals == rule["slower"]) & kept
+    if not fast_m.any() or not slow_m.any():
+        return pending(f"study {io.study_name(ds)} has no kept runs in cells {axis} = "
+                       f"{rule['faster']} and {rule['slower']}")
+    rep = ds["replicate"].values
+    a = dict(zip(rep[fast_m], early[fast_m]))
+    b = dict(zip(rep[slow_m], early[slow_m]))
+    common = sorted(set(a) & set(b))
+    paired = str(ds.attrs.get("streams", "")) == "paired" and len(common) >= 2
+    if paired:
+        d, lo, hi = stats.bootstrap_mean_diff_ci([a[r] for r in common], [b[r] for r in common],
+                                                 B=rule.get("B", 2000), paired=True)
+    else:
+        d, lo, hi = stats.bootstrap_mean_diff_ci(early[fast_m], early[slow_m], B=rule.get("B", 2000),
+                                                 paired=False)
+    ma, mb = np.nanmean(early[fast_m]), np.nanmean(early[slow_m])
+    if lo > 0:
+        v, why = REPRODUCED, f"the {rule['faster']} start is ahead"
+    elif hi < 0:
+        v, why = NOT, f"the {rule['slower']} start is ahead instead"
+    else:
+        v = PARTLY if abs(d) >= rule.get("partly_min_diff", 0.0) > 0 else NOT
+        why = "no detectable difference"
+    reason = (f"Mean return over updates 1–{rule['early_updates']}: {rule['faster']} {ma:.3g}, "
+              f"{rule['slower']} {mb:.3g}; {'paired ' if paired else ''}difference {d:+.3g} "
+              f"(95% bootstrap CI [{lo:+.3g}, {hi:+.3g}]): {why}.")
+    table = [["start", "runs", f"mean return, updates 1–{rule['early_updates']}"],
+             [rule["faster"], int(fast_m.sum()), g(ma)], [rule["slower"], int(slow_m.sum()), g(mb)],
+             ["difference (95% CI)", len(common) if paired else "", f"{d:+.3g} [{lo:+.3g}, {hi:+.3g}]"]]
+    return Result(verdict=v, reason=reason, table=table)

@@ -1,0 +1,56 @@
+"""Seesaw gain claim (seesaw_gain_values): the learned k_d per exploration Σ, and whether the loop
+with those gains oscillates, against the thesis' values."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import stats
+from .base import Result, combine, g
+from .seesaw_params import agent_sigma, param_index, value_matches
+
+
+def response_oscillates(ds, m):
+    """Does the deterministic response with the mean final gains of the runs in m overshoot?
+    (From φ0 = angle0_max, the largest random start, for 10 s.)"""
+    kp, kd = stats.seesaw_gains(ds)
+    cfg = ds.attrs["config"]["scenario"]
+    dt = float(cfg.get("dt", 1 / 60))
+    _, phi = stats.rollout(float(np.nanmean(kp[m])), float(np.nanmean(kd[m])), J=float(stats.inertia(ds)[m][0]),
+                           phi0=float(cfg.get("angle0_max", 0.5)), dt=dt, steps=int(round(10 / dt)))
+    return stats.oscillates(phi)
+
+
+def _missing(n_runs):
+    return "no runs in the file" if n_runs == 0 else f"none of its {n_runs} runs kept (diverged or pending)"
+
+
+def rule_seesaw_gain_values(files, rule):
+    """Per expected Σ: the mean final gain must match the thesis value (value_matches) and the
+    response must oscillate as the thesis says; two flags per Σ, combined."""
+    ds = files[0]
+    p, name = param_index(ds, rule["param_suffix"])
+    sigma = agent_sigma(ds, name)
+    kept = stats.kept_runs(ds)
+    theta = ds["theta_final"].values[:, p]
+    kd_star = stats.critical_kd(ds)
+    flags, sentences = [], []
+    table = [["Σ", "runs", f"mean {name} (95% t CI)", "thesis", "k_d*", "response oscillates", "thesis"]]
+    for e in rule["expected"]:
+        of_sigma = np.isclose(sigma, e["sigma"])
+        m = of_sigma & kept
+        if not m.any():
+            flags += [False, False]
+            sentences.append(f"Σ = {e['sigma']:g}: {_missing(int(of_sigma.sum()))}")
+            table.append([g(e["sigma"]), 0, "n/a", g(e["value"]), "n/a", "n/a", e["oscillates"]])
+            continue
+        ok, (mean, lo, hi) = value_matches(theta[m], e["value"], rule["rel_tol"])
+        osc = response_oscillates(ds, m)
+        flags += [ok, osc == e["oscillates"]]
+        sentences.append(f"Σ = {e['sigma']:g}: mean {name} = {mean:.3g} (95% CI [{lo:.3g}, {hi:.3g}], "
+                         f"{int(m.sum())} runs) vs thesis {e['value']:g}; its response "
+                         f"{'oscillates' if osc else 'does not oscillate'} (thesis: "
+                         f"{'oscillates' if e['oscillates'] else 'does not'})")
+        table.append([g(e["sigma"]), int(m.sum()), f"{mean:.3g} [{lo:.3g}, {hi:.3g}]", g(e["value"]),
+                      g(float(np.nanmedian(kd_star[m]))), "yes" if osc else "no",
+                      "yes" if e["oscillates"] else "no"])
+    return Result(verdict=combine(flags), reason="; ".join(sentences) + ".", table=table)
