@@ -1,7 +1,12 @@
 #!/usr/bin/python3
 """benches/run_all's JSON → Markdown: env-steps/s and ratios (engine / scalar, engine / NumPy at its
 best run count), the lane scan, thread efficiency, the K/H exponents of the time per policy update
-with their fit errors, peak RSS and the issue-5 targets, met or not.
+with their fit errors, peak RSS and the performance targets (throughput against the scalar and NumPy
+peers, thread scaling, lane count, memory), met or not.
+
+The K/H fit is hmco.complexity_fit's, the one the reproduction report's complexity claim uses, so
+the two quote the same exponents (imported with analysis/python on sys.path: run_all calls this
+script without PYTHONPATH).
 
 The machine is shared, so single-thread rates are given twice: per wall second (Google Benchmark's
 items_per_second) and per CPU second of the process (items / process CPU time), which is far less
@@ -12,8 +17,12 @@ import json
 import math
 import pathlib
 import re
+import sys
 
 import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "analysis" / "python"))
+from hmco.complexity_fit import cpu_seconds_per_update, fit_power_law, thesis_regime  # noqa: E402
 
 
 def load_gbench(path):
@@ -46,19 +55,14 @@ def fmt_ratio(x):
 
 
 def fit_exponents(rows, key):
-    """log T = a + b log K + c log H by least squares; returns (a, b, c), standard errors, R²."""
-    K = np.array([r["K"] for r in rows], float)
-    H = np.array([r["H"] for r in rows], float)
-    T = np.array([r[key] for r in rows], float)
-    X = np.column_stack([np.ones_like(K), np.log(K), np.log(H)])
-    y = np.log(T)
-    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
-    resid = y - X @ coef
-    dof = len(y) - X.shape[1]
-    s2 = float(resid @ resid) / dof
-    cov = s2 * np.linalg.inv(X.T @ X)
-    r2 = 1 - float(resid @ resid) / float(((y - y.mean()) ** 2).sum())
-    return coef, np.sqrt(np.diag(cov)), r2
+    """hmco.complexity_fit.fit_power_law of rows' time `key` ("cpu" or "wall") as the summary's dict:
+    a, b_K, c_H, their standard errors se_a/se_b/se_c, r2 (NaN throughout if the rows do not
+    determine the fit)."""
+    fit = fit_power_law([(r["K"], r["H"], r[key]) for r in rows])
+    if fit is None:
+        return dict.fromkeys(["a", "b_K", "c_H", "se_a", "se_b", "se_c", "r2"], math.nan)
+    (a, b, c), (sa, sb, sc) = fit.coef, fit.se
+    return {"a": a, "b_K": b, "c_H": c, "se_a": sa, "se_b": sb, "se_c": sc, "r2": fit.r2}
 
 
 def main():
@@ -185,21 +189,16 @@ def main():
     for name, e in g.items():
         m = re.match(r"policy_update/K:(\d+)/H:(\d+)$", name)
         if m and "error" not in e and "seconds_per_update" in e:
-            spu = e["seconds_per_update"]
-            rows.append({"K": int(m.group(1)), "H": int(m.group(2)), "wall": spu, "cpu": spu * e["cpu_time"] / e["real_time"]})
+            rows.append({"K": int(m.group(1)), "H": int(m.group(2)), "wall": e["seconds_per_update"],
+                         "cpu": cpu_seconds_per_update(e)})
     if len(rows) >= 4:
-        fits = {}
-        for key in ["cpu", "wall"]:
-            coef, se, r2 = fit_exponents(rows, key)
-            fits[key] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
+        fits = {key: fit_exponents(rows, key) for key in ["cpu", "wall"]}
         # The same fit restricted to H ≥ 16, where the O(H) per-step work dominates the fixed per-step cost.
-        big = [r for r in rows if r["H"] >= 16]
-        coef, se, r2 = fit_exponents(big, "cpu")
-        fits["cpu_H_ge_16"] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
-        # Where the thesis says H has no impact (K > H).
-        kh = [r for r in rows if r["K"] > r["H"]]
-        coef, se, r2 = fit_exponents(kh, "cpu")
-        fits["cpu_K_gt_H"] = {"a": coef[0], "b_K": coef[1], "c_H": coef[2], "se_a": se[0], "se_b": se[1], "se_c": se[2], "r2": r2}
+        fits["cpu_H_ge_16"] = fit_exponents([r for r in rows if r["H"] >= 16], "cpu")
+        # Where the thesis says H has no impact (K > H): the fit the report and the README quote.
+        kh = [r for r in rows if thesis_regime(r["K"], r["H"])]
+        fits["cpu_K_gt_H"] = fit_exponents(kh, "cpu")
+        thesis_fit = fit_power_law([(r["K"], r["H"], r["cpu"]) for r in kh])
         # The dense-score model T = N·K·(t0 + t1·H): per-step fixed cost t0 and per-parameter cost t1.
         X = np.array([[20 * r["K"], 20 * r["K"] * r["H"]] for r in rows], float)
         y = np.array([r["cpu"] for r in rows])
@@ -223,10 +222,13 @@ def main():
         fw = fits["wall"]
         md += ["", "Fit log T = a + b log K + c log H (least squares, standard errors from the residuals):", "",
                "| data | b (K exponent) | c (H exponent) | R² |", "|---|---|---|---|",
-               f"| all 30 points, CPU time | {f['b_K']:.3f} ± {f['se_b']:.3f} | {f['c_H']:.3f} ± {f['se_c']:.3f} | {f['r2']:.4f} |",
+               f"| all {len(rows)} points, CPU time | {f['b_K']:.3f} ± {f['se_b']:.3f} | {f['c_H']:.3f} ± {f['se_c']:.3f} | {f['r2']:.4f} |",
                f"| H ≥ 16, CPU time | {fb['b_K']:.3f} ± {fb['se_b']:.3f} | {fb['c_H']:.3f} ± {fb['se_c']:.3f} | {fb['r2']:.4f} |",
-               f"| K > H only (where the thesis says H has no impact), CPU time | {fits['cpu_K_gt_H']['b_K']:.3f} ± {fits['cpu_K_gt_H']['se_b']:.3f} | {fits['cpu_K_gt_H']['c_H']:.3f} ± {fits['cpu_K_gt_H']['se_c']:.3f} | {fits['cpu_K_gt_H']['r2']:.4f} |",
-               f"| all 30 points, wall time | {fw['b_K']:.3f} ± {fw['se_b']:.3f} | {fw['c_H']:.3f} ± {fw['se_c']:.3f} | {fw['r2']:.4f} |",
+               f"| K > H only ({len(kh)} points, where the thesis says H has no impact), CPU time | {fits['cpu_K_gt_H']['b_K']:.3f} ± {fits['cpu_K_gt_H']['se_b']:.3f} | {fits['cpu_K_gt_H']['c_H']:.3f} ± {fits['cpu_K_gt_H']['se_c']:.3f} | {fits['cpu_K_gt_H']['r2']:.4f} |",
+               f"| all {len(rows)} points, wall time | {fw['b_K']:.3f} ± {fw['se_b']:.3f} | {fw['c_H']:.3f} ± {fw['se_c']:.3f} | {fw['r2']:.4f} |",
+               "",
+               "The number the reproduction report and the README quote (K > H, CPU time): T ∝ "
+               + (thesis_fit.exponents() if thesis_fit else "— (too few points)") + ".",
                "",
                f"Dense-score model T = N·K·(t0 + t1·H), weighted least squares on relative error: "
                f"t0 = {fits['linear_t0_t1']['t0_ns_per_step']:.1f} ± {fits['linear_t0_t1']['se_t0']:.1f} ns per step, "
@@ -237,7 +239,8 @@ def main():
                "Thesis claim T = O(M·N·max(K, H)) predicts, for K > H, b ≈ 1 and c ≈ 0 (\"H has no impact\"); "
                "a dense score predicts T = O(M·N·K·H), i.e. b ≈ 1 and c → 1 once the O(H) work dominates. "
                + ("The measured H exponent is clearly non-zero even where K > H, so the thesis' claim does not hold "
-                  "for this implementation: the time is K × (fixed per-step cost + O(H))." if fb["c_H"] > 3 * fb["se_c"] + 0.1 else
+                  "for this implementation: the time is K × (fixed per-step cost + O(H))."
+                  if fits["cpu_K_gt_H"]["c_H"] > 3 * fits["cpu_K_gt_H"]["se_c"] + 0.1 else
                   "The measured H exponent is compatible with 0: the thesis' claim holds here."), ""]
 
     # Memory.
@@ -277,7 +280,7 @@ def main():
         ("seesaw 1 thread ≥ 4× scalar", ss["engine_over_scalar_cpu"], 4.0),
         ("2 threads ≥ 1.8× 1 thread (wall)", speedup, 1.8),
     ]
-    md += ["## Issue-5 targets", "", "| target | measured | met |", "|---|---|---|"]
+    md += ["## Performance targets", "", "| target | measured | met |", "|---|---|---|"]
     for name, val, want in targets:
         met = val is not None and val >= want
         summary["targets"][name] = {"measured": val, "wanted": want, "met": met}

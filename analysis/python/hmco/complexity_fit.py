@@ -40,6 +40,16 @@ class PowerLawFit:
         """Exponent of H."""
         return self.coef[2]
 
+    def exponents(self):
+        """"K^b±se · H^c±se": the text the report, the benchmark summary and the README quote."""
+        return f"K^{exponent_text(self.b, self.se[1])} · H^{exponent_text(self.c, self.se[2])}"
+
+
+def exponent_text(x, se):
+    """x±se to two decimals, the one rounding of a fitted exponent everywhere it is shown (the ± is
+    left out when the fit has no residual degree of freedom)."""
+    return f"{x:.2f}±{se:.2f}" if math.isfinite(se) else f"{x:.2f}"
+
 
 def fit_power_law(points):
     """PowerLawFit of [(K, H, T), ...], or None when the points do not determine a, b and c
@@ -64,9 +74,14 @@ def fit_power_law(points):
     return PowerLawFit(coef=tuple(float(v) for v in coef), se=se, r2=r2, n=len(P))
 
 
+def thesis_regime(K, H):
+    """K > H: where the thesis says H has no impact on the cost."""
+    return K > H
+
+
 def k_above_h(points):
-    """The points with K > H: where the thesis says H has no impact on the cost."""
-    return [p for p in points if p[0] > p[1]]
+    """The points (K, H, T) in the thesis regime."""
+    return [p for p in points if thesis_regime(p[0], p[1])]
 
 
 def fit_thesis_regime(points):
@@ -88,7 +103,7 @@ def cpu_seconds_per_update(entry):
             t = float(entry["real_time"]) * _UNIT_S.get(entry.get("time_unit", "ns"), 1e-9)
         rt, ct = entry.get("real_time"), entry.get("cpu_time")
         if rt and ct is not None:
-            t *= float(ct) / float(rt)
+            t = t * float(ct) / float(rt)
     except (KeyError, TypeError, ValueError):
         return None
     return t

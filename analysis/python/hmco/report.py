@@ -20,9 +20,13 @@ import sys
 import tomllib
 
 from . import io, render
-from .rules import (NOT, PARTLY, PENDING, REPRODUCED, RULES, Result, fit_complexity,  # noqa: F401
+from .rules import (NOT, PARTLY, PENDING, REPRODUCED, RULES, Result, fit_complexity,
                     read_policy_update_benchmarks, rule_complexity)
 from .rules.base import pending
+
+__all__ = ["DEFAULT_BENCH_DIR", "DEFAULT_REFERENCE", "NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result",
+           "evaluate", "fit_complexity", "load_reference", "main", "read_policy_update_benchmarks", "rule_complexity",
+           "write_report"]
 
 _REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 DEFAULT_REFERENCE = os.path.join(_REPO, "data", "thesis_reference.toml")

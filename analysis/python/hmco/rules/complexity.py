@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import glob
 import json
-import math
 import os
 
-from ..complexity_fit import cpu_seconds_per_update, fit_power_law, fit_thesis_regime, k_above_h
+from ..complexity_fit import cpu_seconds_per_update, exponent_text, fit_power_law, fit_thesis_regime, k_above_h
 from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, g, pending
 
 _RANK = {"median": 0, "mean": 1, None: 2}  # which entry of a (K, H) wins; stddev/cv never
@@ -59,11 +58,6 @@ def read_policy_update_benchmarks(bench_dir, prefix="policy_update/"):
     return [(K, H, sum(ts) / len(ts)) for (K, H), (_, ts) in sorted(best.items())]
 
 
-def _pm(x, se, spec=".2f"):
-    """x ± se, or x alone when the fit has no residual to give an error."""
-    return f"{x:{spec}}±{se:.2f}" if math.isfinite(se) else f"{x:{spec}}"
-
-
 def fit_complexity(points):
     """(a, b, c) of log T = a + b log K + c log H over points, or None if underdetermined."""
     fit = fit_power_law(points)
@@ -84,7 +78,7 @@ def rule_complexity(bench_dir, rule):
     for n, label, fit in ((len(points), "all", full), (n_sub, "K > H", sub)):
         if fit:
             a, b, c = fit.coef
-            table.append([n, label, g(a), _pm(b, fit.se[1], ".3g"), _pm(c, fit.se[2], ".3g")])
+            table.append([n, label, g(a), exponent_text(b, fit.se[1]), exponent_text(c, fit.se[2])])
     fit = sub or full
     if fit is None:
         return Result(verdict=PENDING, table=table,
@@ -92,8 +86,7 @@ def rule_complexity(bench_dir, rule):
     c = fit.c
     v = REPRODUCED if abs(c) <= rule["no_impact_max"] else NOT if c >= rule["linear_min"] else PARTLY
     n_fit = n_sub if sub else len(points)
-    reason = (f"Fit of the CPU time per update, {n_fit} of {len(points)} policy-update timings"
-              f"{' (those with K > H)' if sub else ''}: T ∝ K^{_pm(fit.b, fit.se[1])} "
-              f"H^{_pm(c, fit.se[2])}; the thesis expects H^0 when K > H, a dense H-parameter policy "
-              "predicts H^1.")
+    reason = (f"Fit of the time per update (CPU time where reported), {n_fit} of {len(points)} policy-update timings"
+              f"{' (those with K > H)' if sub else ''}: T ∝ {fit.exponents()}; the thesis expects H^0 "
+              "when K > H, a dense H-parameter policy predicts H^1.")
     return Result(verdict=v, reason=reason, table=table)
