@@ -28,7 +28,9 @@ Command line
                                                  # per claim of data/thesis_reference.toml
 
 Verdicts are `reproduced`, `partly`, `not reproduced`, or `pending` (study file absent); the rules
-are code in hmco.report with their thresholds in data/thesis_reference.toml.
+are code in hmco.rules (one module per topic) with their thresholds in data/thesis_reference.toml;
+hmco.report drives them, hmco.render writes the pages, hmco.complexity_fit is the cost fit the
+report and benches/summarize_results.py share.
 """
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)

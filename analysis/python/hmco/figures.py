@@ -8,6 +8,9 @@ seesaw — reward per update (5.9, 5.15), ζ per update (5.10, 5.11, 5.16), lear
 against critical damping, gradients (5.12, 5.17, 5.18), time responses from the median learned gains
 (5.13, 5.19; the deterministic semi-implicit Euler rollout of hmco.stats.rollout).
 A study with more than `max_cells` cells (a sweep) gets summary figures over its sweep axes instead.
+Per-update figures draw every run that has a trace (how a run diverged is part of what they show);
+statistics of final values (median gains of the response, k_d*, the sweep summaries) are over the
+kept runs (hmco.stats.kept_runs), like hmco.stats.cell_table and the report's rules.
 """
 from __future__ import annotations
 
@@ -234,8 +237,9 @@ def _seesaw_gains(ds, outdir, study):
             q = _col_quantiles(ds["theta"].values[m][:, :U, p])
             ax.plot(x, q[1], color=f"C{p}", lw=1.6, label=f"{name} median [{units[p]}]")
             ax.fill_between(x, q[0], q[2], color=f"C{p}", alpha=0.25, lw=0)
-        if kd_star is not None and m.any():
-            ks = float(np.nanmedian(kd_star[m]))
+        mk = m & stats.kept_runs(ds)  # k_d* from the final gains of the kept runs, as cell_table
+        if kd_star is not None and np.isfinite(kd_star[mk]).any():
+            ks = float(np.nanmedian(kd_star[mk]))
             ax.axhline(ks, color="tab:red", ls="--", lw=1, label=f"critical k_d* = {ks:.3g}")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("learned gain (median, IQR band)")
@@ -255,7 +259,9 @@ def _seesaw_response(ds, outdir, study, seconds=5.0):
     J = stats.inertia(ds)
     fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
     steps = int(round(seconds / dt))
+    kept = stats.kept_runs(ds)  # median final gains over the kept runs, as cell_table and the rules
     for i, (c, m) in enumerate(_cells(ds)):
+        m = m & kept
         if not m.any():
             continue
         Kp, Kd, j = float(np.nanmedian(kp[m])), float(np.nanmedian(kd[m])), float(J[m][0])
@@ -263,7 +269,7 @@ def _seesaw_response(ds, outdir, study, seconds=5.0):
         lab = io.cell_label(ds, c) or "median gains"
         ax.plot(t, phi, color=f"C{i}", lw=1.6,
                 label=f"{lab}: K_p = {Kp:.3g}, K_d = {Kd:.3g}, ζ = {stats.damping_ratio(Kp, Kd, j):.2f}")
-    m0 = _cells(ds)[0][1]
+    m0 = _cells(ds)[0][1] & kept
     if m0.any():
         Kp = float(np.nanmedian(kp[m0]))
         j = float(J[m0][0])
