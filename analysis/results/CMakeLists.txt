@@ -1,5 +1,5 @@
 # hmco_results: the HDF5 result-file schema, writer and reader (schema.hpp owns the layout), the run
-# journal of unfinished runs, and the ownership/publishing of output files.
+# journal of unfinished runs, the ownership/publishing of output files, and the `hmco simulate` file.
 # HDF5 stays private: the public headers do not include <hdf5.h>.
 find_package(ZLIB REQUIRED)  # CRC-32 for the journal and the whole-file checksum (already an HDF5 dependency)
 add_library(hmco_results STATIC
@@ -11,9 +11,12 @@ add_library(hmco_results STATIC
   record_check.cpp
   result_file.cpp
   result_from_journal.cpp
+  result_layout.cpp
   result_reader.cpp
   result_records.cpp
   result_writer.cpp
+  rollout_file.cpp
+  run_buffer.cpp
   run_journal.cpp
   schema.cpp)
 target_include_directories(hmco_results PUBLIC ${PROJECT_SOURCE_DIR})

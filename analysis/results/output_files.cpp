@@ -237,6 +237,29 @@ void write_file_atomically(const std::string& path, const std::string& content, 
   }
 }
 
+void write_file_via(const std::string& path, bool overwrite, const std::function<void(const std::string&)>& write) {
+  // mkstemp finds a fresh name without a lock (write_file_atomically's fixed name needs the caller
+  // to own the output); the name is freed again so that `write` can create it exclusively itself.
+  std::string temporary = (fs::path(parent_directory(path)) / ".hmco-building-XXXXXX").string();
+  const int reserved = ::mkstemp(temporary.data());
+  if (reserved < 0) io_failure(path, "cannot create a temporary file in " + parent_directory(path));
+  ::close(reserved);
+  ::unlink(temporary.c_str());
+  try {
+    write(temporary);
+    const int fd = ::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) io_failure(path, "cannot write (open for fsync)");
+    const bool synced = ::fsync(fd) == 0;
+    const int error = errno;
+    ::close(fd);
+    if (!synced) io_failure(path, "cannot write (fsync)", error);
+    publish(temporary, path, overwrite);
+  } catch (...) {
+    ::unlink(temporary.c_str());
+    throw;
+  }
+}
+
 void remove_file(const std::string& path) {
   if (::unlink(path.c_str()) != 0 && errno != ENOENT) io_failure(path, "cannot delete");
 }

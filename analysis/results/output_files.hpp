@@ -11,6 +11,7 @@
 //   OUT.h5.lock      the lock
 // Every path is checked before any work starts (a directory, a missing parent, a file name too long
 // for the longest of these names, a symlink loop) and refused with the path and the reason.
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,6 +74,12 @@ void publish(const std::string& building, const std::string& final_path, bool ov
 // Writes `content` to `path` through a temporary file in the same directory and an atomic rename,
 // so a reader sees the old file or the whole new one. Same rules as check_output_path.
 void write_file_atomically(const std::string& path, const std::string& content, bool overwrite);
+
+// The same for content written piece by piece (too large to hold in memory): `write(temporary)`
+// must create `temporary` exclusively (a fresh name in the directory of `path`; nothing is there)
+// and fill it; the file is then fsynced and published as above. Whatever fails, `write` throwing
+// included, `temporary` is deleted. The caller checks `path` first (check_output_path or its own).
+void write_file_via(const std::string& path, bool overwrite, const std::function<void(const std::string&)>& write);
 
 // Deletes `path` if it exists (a symlink itself, never its target); throws on other failures.
 void remove_file(const std::string& path);

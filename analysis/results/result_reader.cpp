@@ -6,6 +6,7 @@
 
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
+#include "analysis/results/reserved_names.hpp"
 #include "analysis/results/result_file.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/run_journal.hpp"

@@ -1,418 +1,49 @@
 #include "analysis/results/result_writer.hpp"
 
-#include <hdf5_hl.h>
-
-#include <array>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <ctime>
 #include <filesystem>
-#include <limits>
 #include <functional>
-#include <map>
 #include <stdexcept>
-#include <vector>
 
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
-#include "analysis/results/h5_io.hpp"
+#include "analysis/results/h5_handle.hpp"
 #include "analysis/results/record_check.hpp"
-#include "analysis/results/run_columns.hpp"
-#include "analysis/results/schema.hpp"
+#include "analysis/results/result_layout.hpp"
+#include "analysis/results/run_buffer.hpp"
 
 namespace hmco::results {
-namespace {
 
-constexpr std::size_t kNumRunVariables = kRunVariables.size();
-constexpr hsize_t kScaleWriteBlock = hsize_t{1} << 16;  // dimension scales are written in pieces
-
-hid_t file_type(Element e) {
-  switch (e) {
-    case Element::kInt8: return H5T_STD_I8LE;
-    case Element::kInt32: return H5T_STD_I32LE;
-    case Element::kInt64: return H5T_STD_I64LE;
-    case Element::kFloat64: return H5T_IEEE_F64LE;
-  }
-  return H5T_IEEE_F64LE;
-}
-
-template <class T>
-T fill_value() {
-  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::quiet_NaN();
-  else return T{-1};
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return text;
-}
-
-[[noreturn]] void bad_record(std::int64_t run, const std::string& what) {
-  throw std::invalid_argument("ResultWriter: run " + std::to_string(run) + ": " + what);
-}
-
-// The phases of writing runs: everything (status last, as the done marker), or `status` alone.
-enum class Phase { kStatus, kAll };
-
-}  // namespace
-
+// The layout writes, the buffer decides when; this is the API's policy: checks, poisoning, deletion.
 struct ResultWriter::Impl {
   std::string path;
+  ResultLayout layout;
   RecordShape shape;
-  std::string failure;                         // non-empty after a failed write
-  std::int64_t runs = 0, replicates = 1, block_runs = 1;
-  std::array<hsize_t, kNumDims> lengths{};     // by Dim; episode 0 = no episode dimension
-  H5Handle file;
-  std::array<H5Handle, kNumDims> scales;       // dimension-scale datasets by Dim
-  std::array<H5Handle, kNumRunVariables> vars; // per-run datasets by RunVar
-  std::map<std::int64_t, RunRecord> buffer;    // received, not yet written
-  std::vector<bool> received;                  // (runs) bit per run: handed to write()
-  std::int64_t received_count = 0;
-  std::int64_t expected_first = 0, expected_end = 0;  // runs [first, end) make the file complete (shards)
+  RunBuffer buffer;
+  std::string failure;  // non-empty after a failed write
   bool finished = false;
 
-  hsize_t length(Dim d) const { return lengths[static_cast<std::size_t>(d)]; }
-  bool has_dim(Dim d) const { return length(d) > 0; }
-  std::string where(std::string_view object = {}) const {
-    return object.empty() ? path : path + ": " + std::string(object);
+  Impl(const std::string& file_path, const Study& study, const RunMetadata& meta)
+      : path(file_path), layout(file_path, study, meta), shape(record_shape(study)),
+        buffer(layout.runs(), layout.block_runs()) {}
+
+  RunBuffer::StretchSink sink() {
+    return [this](std::int64_t first, const std::vector<const RunRecord*>& records) { layout.write_runs(first, records); };
   }
-
-  Impl(const std::string& path, const Study& study, const RunMetadata& meta);
-  void validate_study(const Study& study) const;
-  void create_file();
-  void create_dimensions();
-  void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
-  void create_static_variables(const Study& study);
-  H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);
-  void create_run_variables();
-  void write_root_attributes(const Study& study, const RunMetadata& meta);
-  void write_final_attributes(const RunMetadata& meta);
-
-  void validate(const RunRecord& r) const;
-  void accept(RunRecord&& r);
-  void write_buffered(std::int64_t lo, std::int64_t hi);
-  void write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase);
+  void check(const RunRecord& r) const;
   void guard(const std::function<void()>& body);
-  template <class T, class FillRow>
-  void write_rows(RunVar id, std::int64_t first, const std::vector<const RunRecord*>& records, FillRow fill_row);
-  void flush_all();
-  void close();
-  void close_quietly();  // on error paths: release everything, ignore failures
 };
 
-ResultWriter::Impl::Impl(const std::string& file_path, const Study& study, const RunMetadata& meta)
-    : path(file_path) {
-  validate_study(study);
-  shape = record_shape(study);
-  runs = study.num_runs();
-  expected_end = runs;
-  replicates = study.replicates;
-  bool episodes = false;
-  for (const CellOptions& c : study.cells) episodes = episodes || c.record_episodes;
-  lengths = {static_cast<hsize_t>(runs), static_cast<hsize_t>(study.max_trace_rows()),
-             static_cast<hsize_t>(study.num_params()), static_cast<hsize_t>(study.cells.size()),
-             static_cast<hsize_t>(study.num_agents()),
-             episodes ? static_cast<hsize_t>(std::max<std::int64_t>(study.max_episode_rows(), 1)) : 0};
-  received.assign(static_cast<std::size_t>(runs), false);
-
-  create_file();
-  create_dimensions();
-  create_static_variables(study);
-  create_run_variables();
-  write_root_attributes(study, meta);
-}
-
-void ResultWriter::Impl::validate_study(const Study& s) const {
-  const auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("ResultWriter(" + path + "): study '" + s.name + "': " + what);
-  };
-  if (s.cells.empty()) fail("has no cells");
-  if (s.replicates < 1) fail("replicates = " + std::to_string(s.replicates) + ", need >= 1");
-  if (s.num_params() < 1) fail("has no learned parameters");
-  if (s.num_agents() < 1) fail("has no agents");
-  if (static_cast<int>(s.param_names().size()) != s.num_params() ||
-      static_cast<int>(s.param_units().size()) != s.num_params())
-    fail("param_names/param_units do not match the " + std::to_string(s.num_params()) + " parameters");
-  for (const CellOptions& c : s.cells)
-    if (total_params(c) != s.num_params() || static_cast<int>(c.agents.size()) != s.num_agents())
-      fail("cells differ in their parameter layout");
-  if (s.axes.empty()) return;
-  if (s.cell_index.size() != s.cells.size()) fail("cell_index does not have one entry per cell");
-  for (std::size_t i = 0; i < s.axes.size(); ++i) {
-    const SweepAxis& a = s.axes[i];
-    if (a.variable.empty() || a.variable.find('/') != std::string::npos || is_reserved_name(a.variable))
-      fail("sweep axis '" + a.key + "' cannot be stored as variable '" + a.variable + "' (empty, has '/' or is reserved)");
-    for (std::size_t j = 0; j < i; ++j)
-      if (s.axes[j].variable == a.variable) fail("two sweep axes are both stored as '" + a.variable + "'");
-    const std::size_t values = a.numeric ? a.numbers.size() : a.labels.size();
-    for (const std::vector<int>& index : s.cell_index)
-      if (index.size() != s.axes.size() || index[i] < 0 || static_cast<std::size_t>(index[i]) >= values)
-        fail("cell_index out of range for sweep axis '" + a.key + "'");
-  }
-}
-
-void ResultWriter::Impl::create_file() {
-  H5Handle fcpl(check_id(H5Pcreate(H5P_FILE_CREATE), where(), "H5Pcreate(fcpl)"));
-  // Creation order tracked as netCDF-4 does, so tools list variables and attributes in write order.
-  check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), where(),
-        "H5Pset_link_creation_order");
-  check(H5Pset_attr_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), where(),
-        "H5Pset_attr_creation_order");
-  // The user block holds the whole-file checksum (file_checksum.hpp), stamped after closing.
-  check(H5Pset_userblock(fcpl.get(), kUserBlockBytes), where(), "H5Pset_userblock");
-  H5Handle fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), where(), "H5Pcreate(fapl)"));
-  // The 1.8 object-header and B-tree formats checksum HDF5's own metadata (netCDF-4 reads them).
-  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), where(), "H5Pset_libver_bounds");
-  // A few chunks of cache per dataset: writes are chunk-aligned blocks, except flush() with gaps.
-  check(H5Pset_cache(fapl.get(), 0, 1031, static_cast<std::size_t>(4 * kChunkBytes), 1.0), where(), "H5Pset_cache");
-  inject_fault("h5_create");
-  // H5F_ACC_EXCL: never truncate an existing file (and never follow a symlink to one).
-  file = H5Handle(H5Fcreate(path.c_str(), H5F_ACC_EXCL, fcpl.get(), fapl.get()));
-  if (!file.valid()) {
-    const std::string reason = take_hdf5_error();
-    throw std::runtime_error("cannot create result file '" + path + "'" +
-                             (reason.empty() ? "" : ": " + reason));
-  }
-}
-
-void ResultWriter::Impl::create_dimensions() {
-  std::int32_t dimid = 0;
-  for (int d = 0; d < kNumDims; ++d) {
-    const Dim dim = static_cast<Dim>(d);
-    const hsize_t n = length(dim);
-    if (n == 0) continue;
-    const std::string name(dim_name(dim));
-    H5Handle ds = create_dataset(file.get(), name, H5T_STD_I64LE, {n}, {std::min(n, kScaleWriteBlock)}, nullptr, -1,
-                                 where(name));
-    std::vector<std::int64_t> values;
-    for (hsize_t lo = 0; lo < n; lo += kScaleWriteBlock) {
-      const hsize_t count = std::min(kScaleWriteBlock, n - lo);
-      values.resize(count);
-      for (hsize_t i = 0; i < count; ++i) values[i] = static_cast<std::int64_t>(lo + i);
-      write_hyperslab(ds.get(), H5T_NATIVE_INT64, {lo}, {count}, values.data(), where(name));
-    }
-    // `cell` is also the name of a per-run variable, so the dimension is not a coordinate variable.
-    std::string scale_name = name;
-    if (dim == Dim::kCell) {
-      char len[24];
-      std::snprintf(len, sizeof len, "%10llu", static_cast<unsigned long long>(n));
-      scale_name = std::string(kNotAVariable) + len;
-    }
-    check(H5DSset_scale(ds.get(), scale_name.c_str()), where(name), "H5DSset_scale");
-    write_attribute(ds.get(), "_Netcdf4Dimid", dimid++, where(name));
-    scales[static_cast<std::size_t>(d)] = std::move(ds);
-  }
-}
-
-void ResultWriter::Impl::attach(hid_t dataset, const std::string& name, int rank, const Dim* dims) {
-  for (int i = 0; i < rank; ++i)
-    check(H5DSattach_scale(dataset, scales[static_cast<std::size_t>(dims[i])].get(), static_cast<unsigned>(i)),
-          where(name), "H5DSattach_scale(" + std::string(dim_name(dims[i])) + ")");
-}
-
-H5Handle ResultWriter::Impl::create_string_variable(const std::string& name, Dim dim,
-                                                    const std::vector<std::string>& values) {
-  const H5Handle type = utf8_string_type(where(name));
-  // Variable-length strings cannot take filters (HDF5); the whole-file checksum covers them.
-  H5Handle ds = create_dataset(file.get(), name, type.get(), {length(dim)}, {}, nullptr, -1, where(name));
-  write_strings(ds.get(), values, where(name));
-  attach(ds.get(), name, 1, &dim);
-  return ds;
-}
-
-void ResultWriter::Impl::create_static_variables(const Study& study) {
-  create_string_variable(std::string(kParamName), Dim::kParam, study.param_names());
-  create_string_variable(std::string(kParamUnits), Dim::kParam, study.param_units());
-  create_string_variable(std::string(kAgentName), Dim::kAgent, study.agent_names());
-  const std::size_t cells = study.cells.size();
-  for (std::size_t i = 0; i < study.axes.size(); ++i) {
-    const SweepAxis& axis = study.axes[i];
-    const std::string& name = axis.variable;
-    H5Handle ds;
-    if (axis.numeric) {
-      std::vector<double> values(cells);
-      for (std::size_t c = 0; c < cells; ++c) values[c] = axis.numbers[static_cast<std::size_t>(study.cell_index[c][i])];
-      const Dim dim = Dim::kCell;
-      ds = create_dataset(file.get(), name, H5T_IEEE_F64LE, {cells}, {std::min<hsize_t>(cells, kScaleWriteBlock)},
-                          nullptr, -1, where(name));
-      write_hyperslab(ds.get(), H5T_NATIVE_DOUBLE, {0}, {cells}, values.data(), where(name));
-      attach(ds.get(), name, 1, &dim);
-    } else {
-      std::vector<std::string> values(cells);
-      for (std::size_t c = 0; c < cells; ++c) values[c] = axis.labels[static_cast<std::size_t>(study.cell_index[c][i])];
-      ds = create_string_variable(name, Dim::kCell, values);
-    }
-    write_string_attribute(ds.get(), kConfigKeyAttribute.data(), axis.key, where(name));
-  }
-}
-
-void ResultWriter::Impl::create_run_variables() {
-  for (const RunVariable& v : kRunVariables) {
-    if (v.id == RunVar::kEpisodeReturn && !has_dim(Dim::kEpisode)) continue;
-    const std::string name(v.h5_name);
-    std::vector<hsize_t> dims(static_cast<std::size_t>(v.rank));
-    for (int i = 0; i < v.rank; ++i) dims[static_cast<std::size_t>(i)] = length(v.dims[static_cast<std::size_t>(i)]);
-    const hid_t type = file_type(v.element);
-    const std::vector<std::uint64_t> chunk64 =
-        chunk_shape(std::vector<std::uint64_t>(dims.begin(), dims.end()), H5Tget_size(type));
-    const std::vector<hsize_t> chunk(chunk64.begin(), chunk64.end());
-    H5Handle ds;
-    const auto create = [&]<class T>(T fill) {
-      ds = create_dataset(file.get(), name, type, dims, chunk, &fill, native_type<T>(), where(name));
-      if (v.fill_attribute) write_attribute(ds.get(), "_FillValue", fill, where(name));
-    };
-    switch (v.element) {
-      case Element::kInt8: create(fill_value<std::int8_t>()); break;
-      case Element::kInt32: create(fill_value<std::int32_t>()); break;
-      case Element::kInt64: create(fill_value<std::int64_t>()); break;
-      case Element::kFloat64: create(fill_value<double>()); break;
-    }
-    attach(ds.get(), name, v.rank, v.dims.data());
-    write_string_attribute(ds.get(), "long_name", std::string(v.long_name), where(name));
-    if (!v.units.empty()) write_string_attribute(ds.get(), "units", std::string(v.units), where(name));
-    if (v.id == RunVar::kStatus) {
-      std::vector<std::int8_t> flags;
-      std::string meanings;
-      for (int s = -1; s <= 3; ++s) {
-        flags.push_back(static_cast<std::int8_t>(s));
-        if (!meanings.empty()) meanings += ' ';
-        meanings += status_name(static_cast<Status>(s));
-      }
-      write_attribute(ds.get(), "flag_values", flags, where(name));
-      write_string_attribute(ds.get(), "flag_meanings", meanings, where(name));
-    }
-    if (v.id == RunVar::kTheta) block_runs = static_cast<std::int64_t>(chunk[0]);
-    vars[static_cast<std::size_t>(v.id)] = std::move(ds);
-  }
-}
-
-void ResultWriter::Impl::write_root_attributes(const Study& study, const RunMetadata& meta) {
-  const hid_t f = file.get();
-  const std::string w = where("root attributes");
-  write_attribute(f, attr::kSchemaVersion, std::int32_t{kSchemaVersion}, w);
-  write_string_attribute(f, attr::kConventions, std::string(kConventionsValue), w);
-  write_string_attribute(f, attr::kVersion, meta.version, w);
-  write_string_attribute(f, attr::kGitCommit, meta.git_commit, w);
-  write_string_attribute(f, attr::kCommandLine, meta.command_line, w);
-  write_string_attribute(f, attr::kStudyName, study.name, w);
-  write_string_attribute(f, attr::kConfigToml, study.resolved_toml, w);
-  write_attribute(f, attr::kSeed, std::uint64_t{study.seed}, w);
-  const bool paired = study.streams == Streams::kPaired;
-  write_string_attribute(f, attr::kStreams, paired ? "paired" : "independent", w);
-  write_attribute(f, attr::kCellsCorrelated, std::int32_t{paired ? 1 : 0}, w);
-  write_string_attribute(f, attr::kRng, meta.rng, w);
-  write_attribute(f, attr::kReplicates, std::int32_t{study.replicates}, w);
-  std::string axes;
-  for (const SweepAxis& a : study.axes) {
-    if (!axes.empty()) axes += ' ';
-    axes += a.variable;
-  }
-  write_string_attribute(f, attr::kSweepAxes, axes, w);
-  write_string_attribute(f, attr::kCreatedUtc, utc_now(), w);
-  if (!meta.shard.empty()) write_string_attribute(f, attr::kShard, meta.shard, w);
-  write_final_attributes(meta);
-}
-
-void ResultWriter::Impl::write_final_attributes(const RunMetadata& meta) {
-  const hid_t f = file.get();
-  const std::string w = where("root attributes");
-  write_attribute(f, attr::kThreads, std::int32_t{meta.threads}, w);
-  write_attribute(f, attr::kLanes, std::int32_t{meta.lanes}, w);
-  write_attribute(f, attr::kWallSeconds, meta.wall_seconds, w);
-  write_attribute(f, attr::kEnvSteps, std::int64_t{meta.env_steps}, w);
-}
-
-void ResultWriter::Impl::validate(const RunRecord& r) const {
-  const std::int64_t run = r.spec.run;
+void ResultWriter::Impl::check(const RunRecord& r) const {
   if (finished) throw std::logic_error("ResultWriter: write() after finish() (" + path + ")");
-  const std::string problem = record_problem(r, shape);
+  std::string problem = record_problem(r, shape);
+  if (problem.empty()) problem = buffer.problem(r.spec.run);
   if (!problem.empty()) throw std::invalid_argument("ResultWriter: " + problem);
-  if (run < expected_first || run >= expected_end)
-    bad_record(run, "outside the runs [" + std::to_string(expected_first) + ", " + std::to_string(expected_end) +
-                        ") this file holds");
-  if (received[static_cast<std::size_t>(run)]) bad_record(run, "written twice");
-}
-
-void ResultWriter::Impl::accept(RunRecord&& r) {
-  validate(r);
-  const std::int64_t run = r.spec.run;
-  received[static_cast<std::size_t>(run)] = true;
-  ++received_count;
-  buffer.emplace(run, std::move(r));
-  const std::int64_t lo = run / block_runs * block_runs, hi = std::min(runs, lo + block_runs);
-  for (std::int64_t i = std::max(lo, expected_first); i < std::min(hi, expected_end); ++i)
-    if (!received[static_cast<std::size_t>(i)]) return;
-  write_buffered(lo, hi);
-}
-
-// Writes the buffered runs of [lo, hi) (within one block), one hyperslab per stretch of consecutive runs.
-void ResultWriter::Impl::write_buffered(std::int64_t lo, std::int64_t hi) {
-  auto it = buffer.lower_bound(lo);
-  while (it != buffer.end() && it->first < hi) {
-    const auto begin = it;
-    std::vector<const RunRecord*> stretch;
-    std::int64_t next = it->first;
-    for (; it != buffer.end() && it->first == next && next < hi; ++it, ++next) stretch.push_back(&it->second);
-    write_range(begin->first, stretch, Phase::kAll);
-    it = buffer.erase(begin, it);
-  }
-}
-
-template <class T, class FillRow>
-void ResultWriter::Impl::write_rows(RunVar id, std::int64_t first, const std::vector<const RunRecord*>& records,
-                                    FillRow fill_row) {
-  const RunVariable& v = run_variable(id);
-  std::vector<hsize_t> start(static_cast<std::size_t>(v.rank), 0), count(static_cast<std::size_t>(v.rank));
-  start[0] = static_cast<hsize_t>(first);
-  count[0] = records.size();
-  std::size_t row = 1;
-  for (std::size_t d = 1; d < count.size(); ++d) row *= count[d] = length(v.dims[d]);
-  std::vector<T> block(records.size() * row, fill_value<T>());
-  for (std::size_t i = 0; i < records.size(); ++i) fill_row(*records[i], block.data() + i * row);
-  inject_fault("h5_write");
-  write_hyperslab(vars[static_cast<std::size_t>(id)].get(), native_type<T>(), start, count, block.data(),
-                  where(v.name));
-}
-
-// Every column of run_columns.hpp; `status` is written last: in a file read back it marks which runs
-// are present. A record's rows are a prefix of the file's (traces are row-major (update, ·) in both).
-void ResultWriter::Impl::write_range(std::int64_t first, const std::vector<const RunRecord*>& records, Phase phase) {
-  const auto scalar = [&]<class T>(const ScalarColumn<T>& c) {
-    if ((c.id == RunVar::kStatus) != (phase == Phase::kStatus)) return;
-    write_rows<T>(c.id, first, records, [&](const RunRecord& r, T* row) { *row = c.field(const_cast<RunRecord&>(r)); });
-  };
-  const auto row = [&]<class T>(const RowColumn<T>& c) {
-    if (phase == Phase::kStatus || !vars[static_cast<std::size_t>(c.id)].valid()) return;
-    write_rows<T>(c.id, first, records, [&](const RunRecord& r, T* out) {
-      const std::vector<T>& values = c.field(const_cast<RunRecord&>(r));
-      std::copy(values.begin(), values.end(), out);
-    });
-  };
-  for_each_run_column(scalar, row);
-  if (phase == Phase::kAll) write_range(first, records, Phase::kStatus);
-}
-
-// Writes every buffered run (gaps allowed: they stay at the fill values).
-void ResultWriter::Impl::flush_all() {
-  std::vector<std::pair<std::int64_t, std::vector<const RunRecord*>>> stretches;
-  for (const auto& [run, record] : buffer) {
-    if (stretches.empty() || stretches.back().first + static_cast<std::int64_t>(stretches.back().second.size()) != run)
-      stretches.emplace_back(run, std::vector<const RunRecord*>{});
-    stretches.back().second.push_back(&record);
-  }
-  for (const auto& [first, records] : stretches) write_range(first, records, Phase::kAll);
-  buffer.clear();
 }
 
 // Runs a writing operation; a failure (disk full, I/O error) poisons the writer: nothing more is
 // written, and the unfinished file is deleted when the writer goes.
 void ResultWriter::Impl::guard(const std::function<void()>& body) {
-  if (!failure.empty()) throw std::runtime_error(where() + ": not written, an earlier write failed: " + failure);
+  if (!failure.empty()) throw std::runtime_error(path + ": not written, an earlier write failed: " + failure);
   try {
     body();
   } catch (const std::invalid_argument&) {
@@ -423,27 +54,6 @@ void ResultWriter::Impl::guard(const std::function<void()>& body) {
     failure = e.what();
     throw;
   }
-}
-
-void ResultWriter::Impl::close() {
-  for (H5Handle& v : vars) v.reset();
-  for (H5Handle& s : scales) s.reset();
-  if (file.valid()) {
-    inject_fault("h5_flush");
-    check(H5Fflush(file.get(), H5F_SCOPE_LOCAL), where(), "H5Fflush");
-    inject_fault("h5_close");
-    // H5Fclose can fail (a full disk) and leave the file open inside HDF5; the identifier is
-    // released either way so nothing is closed twice (main() disables HDF5's atexit cleanup).
-    const herr_t status = H5Fclose(file.release());
-    check(status, where(), "H5Fclose");
-  }
-}
-
-void ResultWriter::Impl::close_quietly() {
-  for (H5Handle& v : vars) v.reset();
-  for (H5Handle& s : scales) s.reset();
-  file.reset();
-  take_hdf5_error();
 }
 
 ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta) {
@@ -464,7 +74,7 @@ ResultWriter::ResultWriter(const std::string& path, const Study& study, const Ru
 ResultWriter::~ResultWriter() {
   if (!impl_ || impl_->finished) return;
   const QuietHdf5Errors quiet;
-  impl_->close_quietly();
+  impl_->layout.close_quietly();
   std::error_code ignored;
   std::filesystem::remove(impl_->path, ignored);
 }
@@ -473,29 +83,29 @@ void ResultWriter::write(const RunRecord& record) { write(RunRecord(record)); }
 
 void ResultWriter::write(RunRecord&& record) {
   const QuietHdf5Errors quiet;
-  impl_->guard([&] { impl_->accept(std::move(record)); });
+  Impl& w = *impl_;
+  w.guard([&] {
+    w.check(record);
+    w.buffer.add(std::move(record), w.sink());
+  });
 }
 
-bool ResultWriter::received(std::int64_t run) const {
-  return run >= 0 && run < impl_->runs && impl_->received[static_cast<std::size_t>(run)];
-}
+bool ResultWriter::received(std::int64_t run) const { return impl_->buffer.received(run); }
 
 void ResultWriter::finish(const RunMetadata& final_meta, bool allow_missing) {
   const QuietHdf5Errors quiet;
   Impl& w = *impl_;
   if (w.finished) throw std::logic_error("ResultWriter: finish() called twice (" + w.path + ")");
-  const std::int64_t expected = w.expected_end - w.expected_first;
-  if (w.received_count != expected && !allow_missing) {
-    std::int64_t first_missing = w.expected_first;
-    while (w.received[static_cast<std::size_t>(first_missing)]) ++first_missing;
-    throw std::runtime_error(w.path + ": " + std::to_string(expected - w.received_count) + " of " +
-                             std::to_string(expected) + " runs missing (first missing: run " +
-                             std::to_string(first_missing) + ")");
+  const std::int64_t missing = w.buffer.missing_count();
+  if (missing != 0 && !allow_missing) {
+    const std::int64_t expected = w.buffer.received_count() + missing;
+    throw std::runtime_error(w.path + ": " + std::to_string(missing) + " of " + std::to_string(expected) +
+                             " runs missing (first missing: run " + std::to_string(w.buffer.first_missing()) + ")");
   }
   w.guard([&] {
-    w.flush_all();
-    w.write_final_attributes(final_meta);
-    w.close();
+    w.buffer.drain(w.sink());
+    w.layout.write_final_attributes(final_meta);
+    w.layout.close();
     inject_fault("stamp");
     stamp_file_checksum(w.path);
   });
@@ -503,15 +113,13 @@ void ResultWriter::finish(const RunMetadata& final_meta, bool allow_missing) {
 }
 
 void ResultWriter::expect_runs(std::int64_t first, std::int64_t end) {
-  Impl& w = *impl_;
-  if (first < 0 || end > w.runs || first > end || w.received_count > 0)
-    throw std::invalid_argument("ResultWriter::expect_runs: [" + std::to_string(first) + ", " + std::to_string(end) +
-                                ") must lie in [0, " + std::to_string(w.runs) + "] and come before any write");
-  w.expected_first = first;
-  w.expected_end = end;
+  RunBuffer& buffer = impl_->buffer;
+  if (const std::string problem = buffer.range_problem(first, end); !problem.empty())
+    throw std::invalid_argument("ResultWriter::expect_runs: " + problem);
+  buffer.expect_runs(first, end);
 }
 
-std::int64_t ResultWriter::runs_received() const { return impl_->received_count; }
+std::int64_t ResultWriter::runs_received() const { return impl_->buffer.received_count(); }
 const std::string& ResultWriter::path() const { return impl_->path; }
 
 }  // namespace hmco::results

@@ -6,9 +6,10 @@
 // end; `hmco merge` builds it from shard files. The writer creates `path` (which must not exist),
 // takes the runs in any order — each is stored at its run index, so the file's data are the same
 // whatever the order, thread or lane count — and buffers them until a whole chunk-sized block of
-// consecutive runs is present, then writes it in one hyperslab per variable: memory is
-// O(out-of-order window + one block). finish() closes the file and stamps the whole-file checksum
-// (file_checksum.hpp); the caller then publishes it under its final name (output_files.hpp).
+// consecutive runs is present (run_buffer.hpp), then writes it in one hyperslab per variable
+// (result_layout.hpp): memory is O(out-of-order window + one block). finish() closes the file and
+// stamps the whole-file checksum (file_checksum.hpp); the caller then publishes it under its final
+// name (output_files.hpp).
 // A writer destroyed before finish() (an error) deletes its unfinished file: nothing half-written
 // is ever left behind, and the journal still holds every run.
 //

@@ -4,18 +4,6 @@
 
 namespace hmco::results {
 
-std::string_view dim_name(Dim d) {
-  switch (d) {
-    case Dim::kRun: return "run";
-    case Dim::kUpdate: return "update";
-    case Dim::kParam: return "param";
-    case Dim::kCell: return "cell";
-    case Dim::kAgent: return "agent";
-    case Dim::kEpisode: return "episode";
-  }
-  return "?";
-}
-
 // run_variable() indexes the table by id, so the table must list the ids in order.
 static constexpr bool table_ordered_by_id() {
   for (std::size_t i = 0; i < kRunVariables.size(); ++i)
@@ -25,15 +13,6 @@ static constexpr bool table_ordered_by_id() {
 static_assert(table_ordered_by_id(), "kRunVariables must be ordered by RunVar");
 
 const RunVariable& run_variable(RunVar id) { return kRunVariables[static_cast<std::size_t>(id)]; }
-
-bool is_reserved_name(std::string_view name) {
-  for (int d = 0; d < kNumDims; ++d)
-    if (name == dim_name(static_cast<Dim>(d))) return true;
-  for (const RunVariable& v : kRunVariables)
-    if (name == v.name || name == v.h5_name) return true;
-  return name == kParamName || name == kParamUnits || name == kAgentName ||
-         name.starts_with(kNonCoordPrefix);
-}
 
 std::vector<std::uint64_t> chunk_shape(const std::vector<std::uint64_t>& dims, std::size_t element_bytes) {
   std::vector<std::uint64_t> chunk = dims;

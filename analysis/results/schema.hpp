@@ -2,6 +2,8 @@
 // The result-file schema (version 2; the format is described in FORMAT.md beside this file): every dimension, variable and root-attribute name, the shape,
 // element type and fill of every per-run variable, and the chunking policy. The writer creates the
 // file from these tables and the reader checks a file against them, so a name lives in one place.
+// The names they reserve for the file's own use are reserved_names.hpp. The tables are constexpr
+// and need only the standard library (the config layer reads them without linking hmco_results).
 //
 // Layout (NetCDF-4 compatible, flat root group):
 //   dimensions (1-D int64 dimension-scale datasets holding 0..n-1):
@@ -23,7 +25,8 @@ inline constexpr int kSchemaVersion = 2;  // 2: user-block checksum, Fletcher-32
 
 enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
 inline constexpr int kNumDims = 6;
-std::string_view dim_name(Dim d);
+inline constexpr std::array<std::string_view, kNumDims> kDimNames{"run", "update", "param", "cell", "agent", "episode"};
+constexpr std::string_view dim_name(Dim d) { return kDimNames[static_cast<std::size_t>(d)]; }
 
 // Dimension name → HDF5 dataset name is the identity; a dimension without a coordinate variable
 // carries this NAME attribute (NetCDF-4 convention, followed by the length in %10d).
@@ -120,9 +123,6 @@ inline constexpr const char* kCreatedUtc = "created_utc";
 inline constexpr const char* kSweepAxes = "sweep_axes";  // sweep-axis variable names, space-separated, axis order
 }  // namespace attr
 inline constexpr std::string_view kConventionsValue = "CF-1.8";
-
-// True if `name` is taken by the schema (a study's sweep-axis variable must not use it).
-bool is_reserved_name(std::string_view name);
 
 // Chunking: whole runs along `run`, at most kMaxRunsPerChunk runs and about kChunkBytes per chunk;
 // a run too large for one chunk is split along its next dimensions. Unwritten chunks are never

@@ -1,12 +1,9 @@
 // `hmco simulate`: a deterministic rollout (no exploration, no human noise) of a seesaw study's cell
 // with given gains, for time-response figures (thesis Figs. 5.13, 5.19). CSV to stdout or -o FILE
-// (.csv or .h5). The output path is checked before any work (a directory, a missing directory, a
-// too-long name, the study file itself, an existing file without --overwrite are refused, exit 2)
-// and the file appears only complete: written under a temporary name, then moved into place.
-#include <fcntl.h>
-#include <hdf5.h>
-#include <hdf5_hl.h>
-#include <sys/stat.h>
+// (.csv or .h5, analysis/results/rollout_file.hpp). The output path is checked before any work (a
+// directory, a missing directory, a too-long name, the study file itself, an existing file without
+// --overwrite are refused, exit 2); the file appears only complete (written under a temporary name,
+// then published atomically).
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "analysis/results/output_files.hpp"
+#include "analysis/results/rollout_file.hpp"
 #include "engine/simulate.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/cli_numbers.hpp"
@@ -82,57 +81,6 @@ bool assign_param(const CellOptions& cell, const std::string& text, std::vector<
   return true;
 }
 
-// Straight to the FILE (no in-memory copy), checked: a string stream that cannot grow only sets a
-// flag, which once turned a failed allocation into a silently truncated CSV and exit 0. False (errno
-// set) when a write or the final flush failed.
-bool write_csv(std::FILE* out, const SeesawRollout& r) {
-  std::fputs("time_s,angle_rad,rate_rad_s,torque_Nm,zeta,reward\n", out);
-  for (std::size_t k = 0; k < r.time.size(); ++k) {
-    std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.time[k], r.angle[k], r.rate[k], r.torque[k],
-                 r.zeta[k], r.reward[k]);
-  }
-  return std::fflush(out) == 0 && !std::ferror(out);
-}
-
-// HDF5's error stack is not printed: a failure is one line from simulate_command (errno says why).
-class QuietHdf5 {
- public:
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5(const QuietHdf5&) = delete;
-  QuietHdf5& operator=(const QuietHdf5&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-bool write_h5(const std::string& path, const SeesawRollout& r) {
-  const QuietHdf5 quiet;
-  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) return false;
-  const hsize_t n = r.time.size();
-  bool ok = H5LTmake_dataset_double(file, "time", 1, &n, r.time.data()) >= 0;
-  const hid_t time = H5Dopen2(file, "time", H5P_DEFAULT);
-  ok = ok && time >= 0 && H5DSset_scale(time, "time") >= 0 && H5LTset_attribute_string(file, "time", "units", "s") >= 0;
-  const std::pair<const char*, const std::vector<double>*> columns[] = {
-      {"angle", &r.angle}, {"rate", &r.rate}, {"torque", &r.torque}, {"zeta", &r.zeta}, {"reward", &r.reward}};
-  const char* units[] = {"rad", "rad/s", "N m", "1", "1"};
-  for (int c = 0; c < 5 && ok; ++c) {
-    ok = H5LTmake_dataset_double(file, columns[c].first, 1, &n, columns[c].second->data()) >= 0 &&
-         H5LTset_attribute_string(file, columns[c].first, "units", units[c]) >= 0;
-    const hid_t ds = H5Dopen2(file, columns[c].first, H5P_DEFAULT);
-    ok = ok && ds >= 0 && H5DSattach_scale(ds, time, 0) >= 0;
-    if (ds >= 0) H5Dclose(ds);
-  }
-  if (time >= 0) H5Dclose(time);
-  return H5Fclose(file) >= 0 && ok;
-}
-
-
 // An output path that cannot work is refused before any work: "" when `output` is usable.
 std::string output_problem(const SimulateArgs& args) {
   namespace fs = std::filesystem;
@@ -159,50 +107,6 @@ std::string output_problem(const SimulateArgs& args) {
     if (!fs::is_regular_file(st)) return "-o " + shown + " exists and is not a regular file";
     if (!args.overwrite) return "-o " + shown + " exists; pass --overwrite to replace it";
   }
-  return "";
-}
-
-// Writes the rollout to a temporary file next to `output` and moves it into place only when
-// complete, so a failure never leaves a half file (or destroys the old one). Without --overwrite
-// the move is link(2), which refuses a file that appeared since output_problem() looked.
-std::string write_output(const SimulateArgs& args, const SeesawRollout& r, bool* usage_error) {
-  namespace fs = std::filesystem;
-  const fs::path out(args.output);
-  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  std::string tmp = (dir / ".hmco-simulate-XXXXXX").string();
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) return "cannot create a temporary file in " + dir.string() + ": " + std::strerror(errno);
-  const mode_t mask = ::umask(0);  // mkstemp makes 0600; give the file the usual 0666 & ~umask
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  ::close(fd);
-  const auto fail = [&](const std::string& why) {  // drops the temporary file; returns `why`
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return why;
-  };
-  const bool h5 = args.output.size() > 3 && args.output.compare(args.output.size() - 3, 3, ".h5") == 0;
-  errno = 0;
-  bool ok;
-  if (h5) {
-    ok = write_h5(tmp, r);
-  } else {
-    std::FILE* file = std::fopen(tmp.c_str(), "wb");
-    ok = file != nullptr && write_csv(file, r);
-    if (file != nullptr) ok = std::fclose(file) == 0 && ok;
-  }
-  if (!ok) return fail("cannot write " + args.output + (errno ? std::string(": ") + std::strerror(errno) : ""));
-  if (!args.overwrite) {
-    if (::link(tmp.c_str(), args.output.c_str()) == 0) return fail("");  // in place; drop the temporary name
-    if (errno == EEXIST) {
-      *usage_error = true;
-      return fail(args.output + " exists; pass --overwrite to replace it");
-    }
-    // No hard links on this file system: fall through to rename (output_problem checked it is absent).
-  }
-  std::error_code ec;
-  fs::rename(tmp, out, ec);
-  if (ec) return fail("cannot move the output into place as " + args.output + ": " + ec.message());
   return "";
 }
 
@@ -247,17 +151,21 @@ int simulate_command(const SimulateArgs& args) {
   const SeesawRollout rollout = simulate_seesaw(cell, theta, steps, angle0);
   if (args.output.empty()) {
     errno = 0;
-    if (!write_csv(stdout, rollout)) {
+    if (!results::write_rollout_csv(stdout, rollout)) {
       std::fprintf(stderr, "hmco simulate: cannot write the CSV to stdout%s\n",
                    errno ? (std::string(": ") + std::strerror(errno)).c_str() : "");
       return kExitFailure;
     }
     return kExitOk;
   }
-  bool usage_error = false;
-  if (const std::string error = write_output(args, rollout, &usage_error); !error.empty()) {
-    std::fprintf(stderr, "hmco simulate: %s\n", error.c_str());
-    return usage_error ? kExitUsage : kExitFailure;
+  try {
+    results::write_rollout_file(args.output, rollout, args.overwrite);
+  } catch (const results::UsageError& e) {  // the output appeared since output_problem() looked
+    std::fprintf(stderr, "hmco simulate: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "hmco simulate: %s\n", e.what());
+    return kExitFailure;
   }
   return kExitOk;
 }

@@ -1,8 +1,9 @@
 #include "studies/config/grid.hpp"
 
 #include <algorithm>
-#include <set>
 
+// Header-only: the schema's reserved names without linking hmco_results.
+#include "analysis/results/reserved_names.hpp"
 #include "studies/config/cell_builder.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
@@ -12,12 +13,6 @@
 namespace hmco::config {
 
 namespace {
-
-// Names the result file already uses for its own dimensions and variables (DESIGN.md).
-const std::set<std::string> kReserved = {
-    "run",      "update",      "param",     "cell",       "agent",     "episode",        "theta",
-    "grad",     "status",      "sigma",     "zeta",       "return_mean", "replicate",    "theta_final",
-    "n_updates", "n_episodes", "n_steps",   "n_loop_episodes", "param_name", "episode_return"};
 
 std::string underscored(std::string s) {
   std::replace(s.begin(), s.end(), '.', '_');
@@ -39,7 +34,8 @@ std::vector<std::string> axis_variables(const std::vector<AxisDef>& axes) {
   for (const AxisDef& a : axes) names.push_back(short_variable(a.key));
   std::vector<std::string> out = names;
   for (std::size_t i = 0; i < axes.size(); ++i) {
-    const bool clash = kReserved.count(names[i]) || std::count(names.begin(), names.end(), names[i]) > 1;
+    const bool clash =
+        results::is_reserved_name(names[i]) || std::count(names.begin(), names.end(), names[i]) > 1;
     if (clash) out[i] = underscored(axes[i].key);
   }
   return out;

@@ -1,11 +1,21 @@
-# Result-file tests: schema, writer/reader round trip, writer failure modes, hostile files; plus the
-# sample writer whose output tests/python checks through h5py/xarray (ctest fixture hmco_sample_results).
+# Result-file tests: schema, writer/reader round trip, writer failure modes, hostile files, the
+# `hmco simulate` file; plus the sample writer whose output tests/python checks through h5py/xarray
+# (ctest fixture hmco_sample_results).
 add_library(hmco_results_sample STATIC sample_results.cpp crafted_files.cpp)
 target_link_libraries(hmco_results_sample PUBLIC hmco_results PRIVATE HDF5::HDF5)
 
 hmco_add_gtest(results_test
   SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp
+          rollout_file_test.cpp
   LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+
+# The writer's buffering on its own, built without HDF5 (neither its headers nor its library).
+hmco_add_gtest(run_buffer_test
+  SOURCES run_buffer_test.cpp ${PROJECT_SOURCE_DIR}/analysis/results/run_buffer.cpp
+  LIBS hmco_engine)
+
+# Sweep-axis names against the schema's reserved names, with the config layer alone (no hmco_results).
+hmco_add_gtest(sweep_axis_names_test SOURCES sweep_axis_names_test.cpp LIBS hmco_config)
 
 add_executable(write_sample_results write_sample_results.cpp)
 target_link_libraries(write_sample_results PRIVATE hmco_results_sample)

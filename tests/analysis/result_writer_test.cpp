@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "analysis/results/file_checksum.hpp"
+#include "analysis/results/reserved_names.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/schema.hpp"
 #include "analysis/results/result_writer.hpp"
@@ -143,11 +144,15 @@ TEST(ResultWriter, RejectsInconsistentRecords) {
 }
 
 TEST(ResultWriter, RejectsSweepAxisWithReservedName) {
-  Study study = sample_study();
-  study.axes[0].variable = "theta";
   const auto dir = testing::scratch_dir();
-  EXPECT_THAT(message_of([&] { ResultWriter((dir / "out.h5").string(), study, testing::sample_metadata()); }),
-              HasSubstr("reserved"));
+  for (std::string_view name : kReservedNames) {
+    Study study = sample_study();
+    study.axes[0].variable = std::string(name);
+    EXPECT_THAT(message_of([&] { ResultWriter((dir / "out.h5").string(), study, testing::sample_metadata()); }),
+                HasSubstr("reserved"))
+        << name;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 
 TEST(ResultWriter, UnwritablePathThrowsWithPath) {

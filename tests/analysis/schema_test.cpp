@@ -1,6 +1,7 @@
 // The schema's chunk policy and reserved names.
 #include <gtest/gtest.h>
 
+#include "analysis/results/reserved_names.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/schema.hpp"
 
@@ -31,6 +32,9 @@ TEST(Schema, RunLargerThanAChunkIsSplitAlongItsNextDimension) {
   EXPECT_EQ(c[1], static_cast<std::uint64_t>(kChunkBytes) / 8);
 }
 
+// constexpr: the config layer uses the list without linking hmco_results.
+static_assert(is_reserved_name("theta") && !is_reserved_name("twist_deg"));
+
 TEST(Schema, ReservedNames) {
   EXPECT_TRUE(is_reserved_name("theta"));
   EXPECT_TRUE(is_reserved_name("run"));
@@ -39,6 +43,18 @@ TEST(Schema, ReservedNames) {
   EXPECT_FALSE(is_reserved_name("twist_deg"));
   EXPECT_EQ(run_variable(RunVar::kCell).h5_name, "_nc4_non_coord_cell");
   EXPECT_EQ(run_variable(RunVar::kEpisodeReturn).name, "episode_return");
+  EXPECT_TRUE(is_reserved_name("_nc4_non_coord_twist_deg"));
+}
+
+// The list is the schema's own tables: every dimension, per-run variable (both names) and string variable.
+TEST(Schema, EverySchemaNameIsReserved) {
+  for (int d = 0; d < kNumDims; ++d) EXPECT_TRUE(is_reserved_name(dim_name(static_cast<Dim>(d)))) << d;
+  for (const RunVariable& v : kRunVariables) {
+    EXPECT_TRUE(is_reserved_name(v.name)) << v.name;
+    EXPECT_TRUE(is_reserved_name(v.h5_name)) << v.h5_name;
+  }
+  for (std::string_view s : {kParamName, kParamUnits, kAgentName}) EXPECT_TRUE(is_reserved_name(s)) << s;
+  for (std::string_view name : kReservedNames) EXPECT_FALSE(name.empty());
 }
 
 // The column list (run_columns.hpp) that writer, reader and merge share names every per-run
