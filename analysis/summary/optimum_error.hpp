@@ -1,0 +1,39 @@
+#pragma once
+// The error of each kept run against a cell's analytic optimum (summarize.hpp's definitions):
+// the joystick's twist β, or the seesaw's critical damping k_d* (fixed, or per run on the manifold).
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "analysis/summary/cell_config.hpp"
+#include "analysis/summary/run_params.hpp"
+#include "analysis/summary/summarize.hpp"
+
+namespace hmco::summary {
+
+struct OptimumError {
+  Optimum optimum = Optimum::kNone;
+  double value = 0;                 // β [deg] or k_d*; NaN when none or per run (manifold)
+  double tolerance = 0;             // the "within" band: degrees, or the relative gain band; NaN if none
+  std::vector<double> errors;       // one per judged run: wrapped error [deg] or k_d − k_d*
+  std::int64_t hits = 0, judged = 0;  // runs within the band, runs judged
+  std::int64_t winding_zero = 0, winding_plus_one = 0, winding_minus_one = 0, winding_other = 0;
+};
+
+// No optimum known: NaN value and band, nothing judged.
+OptimumError no_optimum();
+
+// Winding number and wrapped error of d = θ − β [deg]: k = ⌈(d − 180)/360⌉, wrap = d − 360 k ∈ (−180, 180].
+std::pair<std::int64_t, double> wind(double d_deg);
+
+// Joystick with a uniform twist β [deg]: per run the angle parameter with the largest |wrap|.
+OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamInfo>& info,
+                         const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg);
+
+// Seesaw whose agents learn k_d: the distance to critical damping, k_d* from the cell's config
+// (K_p fixed) or per run (some agent learns k_p: the critical manifold).
+OptimumError critical_damping_error(const results::ResultFile& f, const std::vector<ParamInfo>& info,
+                                    const std::vector<std::int64_t>& kept, const CellConfig& config,
+                                    std::int32_t cell, double tolerance_rel);
+
+}  // namespace hmco::summary

@@ -1,0 +1,39 @@
+#pragma once
+// The steps of `hmco run` before the engine starts: which runs this process owns (--shard), what
+// may be done with the output's files, and the run journal — created, or reopened by --resume after
+// checking it belongs to this very study. Each throws CommandError with the message and exit code.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "analysis/results/output_files.hpp"
+#include "analysis/results/run_journal.hpp"
+#include "analysis/results/run_metadata.hpp"
+#include "engine/study.hpp"
+#include "studies/cli/commands.hpp"
+
+namespace hmco::cli {
+
+struct ShardRange {
+  std::int64_t first = 0, end = 0;  // runs [first, end)
+  std::int64_t runs() const { return end - first; }
+};
+
+// --shard I/N: runs [I·R/N, (I+1)·R/N) of the study's R runs; empty: all of them.
+ShardRange shard_range(const std::string& shard, std::int64_t study_runs);
+
+// Refuses what would replace or discard a file without --overwrite / --resume saying so. Call with
+// the output's lock held.
+void check_output_state(const RunArgs& args, const results::OutputFiles& files);
+
+struct RunJournal {
+  results::JournalScan scan;                   // its index: runs already in it (offsets ≥ 0)
+  std::optional<results::JournalWriter> writer;
+};
+
+// --resume: the journal read back (a damaged tail cut off), checked against this study and shard;
+// otherwise a new journal. Removes a half-written OUT.h5.building first.
+RunJournal open_run_journal(const RunArgs& args, const Study& study, const results::OutputFiles& files,
+                            const results::RunMetadata& meta, ShardRange shard, const std::string& how_to_resume);
+
+}  // namespace hmco::cli
