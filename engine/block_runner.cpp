@@ -6,6 +6,7 @@
 
 #include "engine/estimator.hpp"
 #include "engine/runner_kernels.hpp"
+#include "engine/scenarios/registry.hpp"
 #include "engine/update.hpp"
 
 namespace hmco {
@@ -18,8 +19,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(make_lanes(study, lanes)) {
   params_ = study.num_params();
   trace_rows_ = study.max_trace_rows();
-  scenario_ = make_scenario(study.cells.at(0).scenario, &lanes_);
-  tracks_zeta_ = study.cells.at(0).scenario == ScenarioKind::kSeesaw;
+  const ScenarioKind kind = study.cells.at(0).scenario;
+  scenario_ = make_scenario(kind, &lanes_);
+  tracks_zeta_ = find_scenario(kind)->records_zeta;
   ended_scratch_.reserve(lanes_.agents.size());
   updated_scratch_.reserve(lanes_.agents.size());
   grad_scratch_.reserve(params_);
@@ -195,7 +197,10 @@ void BlockRunner::end_episode(int lane) {
 void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
   const CellOptions& cell = *lanes_.cell[lane];
   const LearningOptions& learning = cell.learning;
-  std::vector<int>& updated = updated_scratch_;  // reserved: no allocation per loop
+  // The agent lists and grads are reserved per block and allocate nothing here. g, Δθ and θ' below
+  // are three O(H) heap vectors per updating agent (measured: 3 mallocs per loop end, lm/sga),
+  // against the N·K ≥ n_min·K steps of the loop; the step loop itself allocates nothing.
+  std::vector<int>& updated = updated_scratch_;
   updated.clear();
   std::vector<double>& grads = grad_scratch_;
   grads.assign(params_, kNaN);
@@ -218,7 +223,7 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     if (updated.empty()) {  // the row's loop statistics come from the first agent that updates
       return_mean = agent.loop_return_sum[lane] / n;
       loop_episodes = n;
-      if (cell.scenario == ScenarioKind::kSeesaw) zeta_mean = agent.loop_zeta_sum[lane] / agent.loop_length_sum[lane];
+      if (tracks_zeta_) zeta_mean = agent.loop_zeta_sum[lane] / agent.loop_length_sum[lane];
     }
     if (!converged && !learning.update_on_nmax) {  // thesis-literal: discard the loop, keep θ
       lanes_.run_skipped[lane] += 1;

@@ -55,7 +55,7 @@ class BlockRunner {
   const std::function<void(RunRecord&&)>* sink_ = nullptr;
   int params_ = 0;                  // P, all agents
   int trace_rows_ = 0;              // `update` dimension
-  bool tracks_zeta_ = false;        // the scenario reports ζ (seesaw)
+  bool tracks_zeta_ = false;        // the scenario's registration records ζ (ScenarioRegistration::records_zeta)
   Isa isa_ = active_isa();          // instruction-set level of the bookkeeping kernel
   std::vector<int> ending_;         // lanes whose episode ends at this step (lanes)
   std::vector<int> ended_scratch_;  // agents whose loop ended at this episode

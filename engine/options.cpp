@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/scenarios/registry.hpp"
+
 namespace hmco {
 
 // ---- Number texts -------------------------------------------------------------------------------
@@ -42,10 +44,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---- The range rules ----------------------------------------------------------------------------
 
-enum class For { kAll, kJoystick, kSeesaw };  // the scenario kinds a rule applies to
+// The scenario kinds a rule applies to: all, or one built-in kind. A scenario registered elsewhere
+// brings its own rules (ScenarioRegistration::check).
+enum class For { kAll, kJoystick, kSeesaw };
 
 bool applies(For scope, ScenarioKind kind) {
-  return scope == For::kAll || (scope == For::kJoystick) == (kind == ScenarioKind::kJoystick);
+  switch (scope) {
+    case For::kAll: return true;
+    case For::kJoystick: return kind == ScenarioKind::kJoystick;
+    case For::kSeesaw: return kind == ScenarioKind::kSeesaw;
+  }
+  return false;
 }
 
 constexpr Interval closed(double lo, double hi) { return {lo, hi, false, false}; }   // [lo, hi]
@@ -283,7 +292,7 @@ Result check_scenario(const CellOptions& c) {
                                                     " exceeds the screen: allowed " + lower_end(reach) +
                                                     ", scenario.screen = " + value_text(j.screen, screen) + "]");
     }
-  } else {
+  } else if (c.scenario == ScenarioKind::kSeesaw) {
     if (auto v = check_enum(cell, "scenario.start", c.seesaw.start, std::span<const StartMode>(kSeesawStartModes)))
       return v;
   }
@@ -304,8 +313,9 @@ Result check_learning(const LearningOptions& l) {
   return std::nullopt;
 }
 
-// The number of learned parameters the agent's family gives it.
-std::size_t family_params(const AgentOptions& a) {
+// The number of learned parameters the agent's family gives it (a registered scenario's agent: its init).
+std::size_t family_params(ScenarioKind kind, const AgentOptions& a) {
+  if (kind != ScenarioKind::kJoystick && kind != ScenarioKind::kSeesaw) return a.init.size();
   switch (a.policy) {
     case PolicyFamily::kRotation: return 1;
     case PolicyFamily::kRbf: return static_cast<std::size_t>(a.rbf_grid) * static_cast<std::size_t>(a.rbf_grid);
@@ -350,9 +360,10 @@ std::string param_config_name(const AgentOptions& a, std::size_t h) {
 Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t index) {
   const Where where{&a, index};
   const bool joystick = c.scenario == ScenarioKind::kJoystick;
+  const bool seesaw = c.scenario == ScenarioKind::kSeesaw;
   if (joystick) {
     if (auto v = check_enum(where, ".policy", a.policy, std::span<const PolicyFamily>(kJoystickPolicies))) return v;
-  } else {
+  } else if (seesaw) {
     if (a.policy != PolicyFamily::kGains) {
       const std::string key = where.key(".policy");
       return violation(key, key + " = " + enum_text(a.policy) + " is not allowed in a seesaw study: allowed " +
@@ -374,9 +385,9 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
   }
 
   // The parameter layout: one init, box, name and unit per parameter of the family.
-  if (!joystick)
+  if (seesaw)
     if (auto v = check_learns(where, a)) return v;
-  const std::size_t params = family_params(a);
+  const std::size_t params = family_params(c.scenario, a);
   if (a.init.size() != params) {
     const std::string key = where.key(".init");
     return violation(key, key + " has " + std::to_string(a.init.size()) + " values: the " +
@@ -397,10 +408,12 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
   }
   for (std::size_t h = 0; h < params; ++h) {
     const double init = a.init[h], lo = a.lower[h], hi = a.upper[h];
-    const OptionRange& range = param_range(a, h);
+    // A registered scenario's own check holds the range of its parameters; the box is shared.
+    static const OptionRange unbounded{"agents.*.init", {}};
+    const OptionRange& range = joystick || seesaw ? param_range(a, h) : unbounded;
     const bool box_ok = lo <= hi;  // false for NaN too
     if (in_range(range, init) && box_ok && init >= lo && init <= hi) continue;
-    const std::string name = param_config_name(a, h);
+    const std::string name = joystick || seesaw ? param_config_name(a, h) : a.param_names[h];
     if (auto v = check_range(where, ".init." + name, init, range)) return v;
     const std::string bounds = where.key(".bounds." + name);
     if (!box_ok) {
@@ -411,7 +424,7 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
     return violation(key, key + " = " + value_text(init, range) + " lies outside " + bounds + " = " +
                               pair_text(lo, hi, range) + ": allowed init within the bounds");
   }
-  if (!joystick) {  // the gains it applies but does not learn
+  if (seesaw) {  // the gains it applies but does not learn
     static const OptionRange& kp = range_of("agents.*.init.kp");
     static const OptionRange& kd = range_of("agents.*.init.kd");
     if (!learns_gain(a, Gain::kKp))
@@ -459,6 +472,7 @@ std::optional<OptionViolation> find_violation(const CellOptions& c) {
                                             " parameters in total, this study has " + std::to_string(params) +
                                             ": allowed " + other_rules + " here");
   }
+  if (const ScenarioRegistration* r = find_scenario(c.scenario); r && r->check) return r->check(c);
   return std::nullopt;
 }
 

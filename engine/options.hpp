@@ -19,6 +19,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/any_options.hpp"
+
 namespace hmco {
 
 // One row of an enum's name table.
@@ -63,10 +65,10 @@ constexpr bool is_named(E value) {
   return false;
 }
 
-enum class ScenarioKind { kJoystick, kSeesaw };
-inline constexpr EnumName<ScenarioKind> kScenarioKindNames[] = {{ScenarioKind::kJoystick, "joystick"},
-                                                                {ScenarioKind::kSeesaw, "seesaw"}};
-constexpr std::span<const EnumName<ScenarioKind>> enum_names(ScenarioKind) { return kScenarioKindNames; }
+// The scenario of a cell. Its name table is the scenario registry's (engine/scenarios/registry.hpp):
+// the two built-ins have these values, a scenario registered elsewhere gets the next one.
+enum class ScenarioKind : int { kJoystick = 0, kSeesaw = 1 };
+std::span<const EnumName<ScenarioKind>> enum_names(ScenarioKind);  // engine/scenarios/registry.cpp
 
 enum class StartMode { kFixed, kRandom, kContinue };            // engine/MODEL.md §6.1/§6.2 `start`
 inline constexpr EnumName<StartMode> kStartModeNames[] = {
@@ -203,6 +205,7 @@ struct CellOptions {
   ScenarioKind scenario = ScenarioKind::kJoystick;
   JoystickOptions joystick;
   SeesawOptions seesaw;
+  AnyOptions registered;            // options of a scenario registered outside this header (its own type)
   LearningOptions learning;
   std::vector<AgentOptions> agents;
   bool record_episodes = false;     // keep every episode's return (large)

@@ -22,6 +22,22 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   step_remaining2.setZero(n);
   const AgentLanes& agent = lanes_.agents.at(0);
   features.setZero(n, agent.params);
+  // The kernel's arrays never move after this point.
+  kernel_.seed = lanes_.seed;
+  kernel_.stream = lanes_.stream_id.data();
+  kernel_.position = lanes_.run_steps.data();
+  kernel_.cos_psi = cos_psi.data();
+  kernel_.sin_psi = sin_psi.data();
+  kernel_.sigma_sqrt = agent.sigma_sqrt.data();
+  kernel_.dt = dt.data();
+  kernel_.screen = screen.data();
+  kernel_.target_x = target_x.data();
+  kernel_.target_y = target_y.data();
+  kernel_.cursor_x = cursor_x.data();
+  kernel_.cursor_y = cursor_y.data();
+  kernel_.reward = lanes_.reward.data();
+  kernel_.remaining2 = step_remaining2.data();
+  kernel_.score = step_score.data();
 }
 
 double JoystickScenario::twist_at(int lane, double x, double y) const {
@@ -115,10 +131,7 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
 void JoystickScenario::step(int begin, int end) {
   if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
-  joystick_step_kernel(active_isa(), begin, end, lanes_.seed, lanes_.stream_id.data(), lanes_.run_steps.data(), cos_psi.data(),
-                       sin_psi.data(), agent.sigma_sqrt.data(), dt.data(), screen.data(), target_x.data(),
-                       target_y.data(), cursor_x.data(), cursor_y.data(), lanes_.reward.data(),
-                       step_remaining2.data(), step_score.data());
+  joystick_step_kernel(active_isa(), kernel_, begin, end);
   const double* __restrict remaining2 = step_remaining2.data();
   const double* __restrict r2 = reach2.data();
   // Kept out of the loop above: a byte-sized store there stops it from vectorising.

@@ -1,12 +1,14 @@
 #pragma once
-// Indirect shared control through a twisted joystick (engine/MODEL.md §6.1, thesis §5.1): a rational human
-// steers a cursor towards a target, the joystick rotates the command by β(p), and the machine's
-// policy rotates it back by θ(p). One agent; its parameters are the correction angle (rotation)
-// or RBF weights of a correction field (rbf).
+// Indirect shared control through a twisted joystick (engine/MODEL.md §6.1, thesis §5.1): a rational
+// human steers a cursor towards a target, the joystick rotates the command by β(p), and the
+// machine's policy rotates it back by θ(p). One agent steers: the first (a study with more is
+// accepted, but the others get no score; see joystick_registration.cpp). Its parameters are the
+// correction angle (rotation) or RBF weights of a correction field (rbf).
 #include <Eigen/Core>
 
 #include "engine/lanes.hpp"
 #include "engine/rng.hpp"
+#include "engine/scenarios/joystick_kernel.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
@@ -48,6 +50,7 @@ class JoystickScenario final : public Scenario {
   void prepare_slow_lanes(int begin, int end);
 
   Lanes& lanes_;
+  JoystickKernelArrays kernel_;     // pointers into the arrays above and into Lanes
   int rbf_grid_ = 0;                // 0 = rotation family; n for rbf (same in every cell)
   int slow_lanes_ = 0;              // lanes with fast = 0
 };

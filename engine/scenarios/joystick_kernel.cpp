@@ -77,4 +77,9 @@ void joystick_step_kernel(Isa isa, HMCO_JOYSTICK_KERNEL_ARGS) {
   kernel_baseline(HMCO_JOYSTICK_KERNEL_CALL);
 }
 
+void joystick_step_kernel(Isa isa, const JoystickKernelArrays& k, int begin, int end) {
+  joystick_step_kernel(isa, begin, end, k.seed, k.stream, k.position, k.cos_psi, k.sin_psi, k.sigma_sqrt, k.dt,
+                       k.screen, k.target_x, k.target_y, k.cursor_x, k.cursor_y, k.reward, k.remaining2, k.score);
+}
+
 }  // namespace hmco

@@ -1,8 +1,10 @@
 #pragma once
 // One fully resolved study tree (defaults filled, sweep values applied) → the engine's typed
 // CellOptions, checked by hmco::is_valid (engine/options.hpp): the rules that involve several keys
-// (n_min ≤ n_max, init within bounds, …) are the engine's, the same ones run_study applies.
-// Degrees become radians here; nothing downstream sees a `*_deg` value.
+// (n_min ≤ n_max, init within bounds, …) are the engine's, the same ones run_study applies. The
+// shared sections are read here, the scenario section and each agent's parameter layout by the
+// scenario's registration (ScenarioRegistration::build / build_agent). Degrees become radians on
+// the way; nothing downstream sees a `*_deg` value.
 #include <toml++/toml.h>
 
 #include "engine/options.hpp"

@@ -1,10 +1,12 @@
 #include "studies/config/key_schema.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <deque>
 #include <span>
 #include <sstream>
 #include <stdexcept>
+
+#include "engine/scenarios/registry.hpp"
 
 namespace hmco::config {
 
@@ -12,42 +14,6 @@ using VT = ValueType;
 using SC = Scope;
 
 namespace {
-
-// Text the schema's string_views point into. Filled only while key_schema() builds its table, which
-// happens once, under the initialisation guard of its static.
-std::string_view interned(std::string text) {
-  static std::deque<std::string> pool;  // a deque never moves its elements
-  return pool.emplace_back(std::move(text));
-}
-
-// "a|b|c": the allowed choices of an enum key, from the enum's name table (engine/options.hpp).
-template <NamedEnum E>
-std::string_view choices() {
-  std::string out;
-  for (const EnumName<E>& n : enum_names(E{})) {
-    if (!out.empty()) out += '|';
-    out += n.name;
-  }
-  return interned(std::move(out));
-}
-
-// The same for the values a key allows of a larger enum (seesaw start modes, joystick policies).
-template <NamedEnum E>
-std::string_view choices(std::span<const E> allowed) {
-  std::string out;
-  for (E e : allowed) {
-    if (!out.empty()) out += '|';
-    out += to_string(e);
-  }
-  return interned(std::move(out));
-}
-
-// The engine's range of a key (hmco::option_ranges, engine/options.cpp).
-const Interval& engine_range(std::string_view path) {
-  const OptionRange* r = find_option_range(path);
-  if (!r) throw std::logic_error("key schema: " + std::string(path) + " has no range in hmco::option_ranges");
-  return r->range;
-}
 
 std::string replaced(std::string text, std::string_view from, const std::string& to) {
   if (const auto at = text.find(from); at != std::string::npos) text.replace(at, from.size(), to);
@@ -66,9 +32,28 @@ KeySpec ranged(KeySpec spec) {
   spec.lo_open = r->range.lo_open;
   spec.hi_open = r->range.hi_open;
   if (!spec.range_doc.empty())
-    spec.range_doc = interned(
+    spec.range_doc = intern(
         replaced(replaced(std::string(spec.range_doc), "{lo}", bound_text(spec.lo)), "{hi}", bound_text(spec.hi)));
   return spec;
+}
+
+// scenario.kind's meaning: every registered scenario and where its model is written down.
+std::string_view kind_doc() {
+  std::string out = "scenario: ";
+  const std::span<const ScenarioRegistration> all = scenarios();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
+    out += std::string(all[i].name) + " (" + std::string(all[i].reference) + ")";
+  }
+  return intern(std::move(out));
+}
+
+// Where a scenario's row goes: after the shared rows of its group (`hmco keys` order).
+std::string_view insert_after(std::string_view path) {
+  if (path.rfind("scenario.", 0) == 0) return "scenario.dt";
+  if (path.rfind("agents.*.init.", 0) == 0 || path.rfind("agents.*.bounds.", 0) == 0) return "agents.*.sigma_decay";
+  if (path.rfind("agents.*.", 0) == 0) return "agents.*.name";
+  throw std::logic_error("key schema: a scenario's key " + std::string(path) + " must be in [scenario] or [[agents]]");
 }
 
 }  // namespace
@@ -81,7 +66,7 @@ KeySpec ranged(KeySpec spec) {
 // the point of the defaults, so the warning is off for this table only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-const std::vector<KeySpec>& key_schema() {
+static const std::vector<KeySpec>& shared_keys() {
   static const std::vector<KeySpec> schema = {
       // [study] — study-level, never swept.
       {.path = "study.name", .type = VT::kFileName, .def_doc = "file stem", .sweepable = false,
@@ -93,99 +78,40 @@ const std::vector<KeySpec>& key_schema() {
        .doc = "runs per cell (thesis: 100)"},
       {.path = "study.seed", .type = VT::kInt, .lo = 0, .hi = 9223372036854775807.0, .def = "1",
        .range_doc = "[0, 2^63-1]", .sweepable = false, .doc = "study seed of the Philox streams (engine/MODEL.md §2a)"},
-      {.path = "study.streams", .type = VT::kEnum, .choices = choices<Streams>(), .def = "\"independent\"",
+      {.path = "study.streams", .type = VT::kEnum, .choices = choices_of<Streams>(), .def = "\"independent\"",
        .sweepable = false,
        .doc = "random stream per run, or per replicate shared by all cells (common random numbers, engine/MODEL.md §2a)"},
 
       // [scenario]
-      {.path = "scenario.kind", .type = VT::kEnum, .choices = choices<ScenarioKind>(), .def_doc = "required",
-       .sweepable = false, .doc = "scenario: joystick (engine/MODEL.md §6.1) or seesaw (engine/MODEL.md §6.2)"},
-      ranged({.path = "scenario.horizon", .type = VT::kInt, .def = "50", .def_seesaw = "120",
+      {.path = "scenario.kind", .type = VT::kEnum, .choices = choices_of<ScenarioKind>(), .def_doc = "required",
+       .sweepable = false, .doc = kind_doc()},
+      ranged({.path = "scenario.horizon", .type = VT::kInt, .def = "50",
        .doc = "K, steps per episode; chosen here, not in the thesis"}),
       ranged({.path = "scenario.dt", .def = "0.016666666666666666",
        .doc = "time step Δt [s]; thesis §5.1.2 (1/60)"}),
-      // joystick
-      ranged({.path = "scenario.screen", .scope = SC::kJoystick, .def = "70.0",
-       .doc = "side L of the square screen; thesis §5.1.2"}),
-      ranged({.path = "scenario.twist_deg", .scope = SC::kJoystick, .def = "0.0",
-       .doc = "joystick twist β [deg] (at x = 0 for linear_x)"}),
-      {.path = "scenario.twist_field", .type = VT::kEnum, .scope = SC::kJoystick,
-       .choices = choices<TwistField>(), .def = "\"uniform\"", .doc = "how β varies over the screen (engine/MODEL.md §6.1)"},
-      ranged({.path = "scenario.twist_deg_end", .scope = SC::kJoystick,
-       .def_doc = "twist_deg", .doc = "β at x = L (linear_x) or at the corners (vortex) [deg]"}),
-      {.path = "scenario.start", .type = VT::kEnum, .scope = SC::kJoystick, .choices = choices<StartMode>(),
-       .def = "\"fixed\"", .doc = "episode start: fixed cursor, random cursor and target, or carry over"},
-      {.path = "scenario.start_pos", .type = VT::kNumberPair, .scope = SC::kJoystick, .lo = 0,
-       .hi = engine_range("scenario.screen").hi,  // per value; the rule [0, screen] is hmco::is_valid's
-       .def_doc = "centre [screen/2, screen/2]", .range_doc = "[x, y] each in [0, screen]",
-       .doc = "fixed start cursor position"},
-      ranged({.path = "scenario.reach_radius", .scope = SC::kJoystick, .def = "1.0",
-       .range_doc = "({lo}, screen]", .doc = "target reached within this distance; chosen here"}),
-      ranged({.path = "scenario.human_noise_deg", .scope = SC::kJoystick,
-       .def = "0.0", .doc = "human direction noise η_max [deg], η ~ U(−η_max, η_max); thesis §6.3"}),
-      // seesaw
-      ranged({.path = "scenario.inertia", .scope = SC::kSeesaw, .def = "1.0",
-       .doc = "J [kg m²]; thesis §5.2.2"}),
-      ranged({.path = "scenario.human_kp", .scope = SC::kSeesaw, .def = "10.0",
-       .doc = "fixed human stiffness k_ph [N m/rad]; thesis §5.2.2"}),
-      ranged({.path = "scenario.human_kd", .scope = SC::kSeesaw, .def = "0.0",
-       .doc = "fixed human damping k_dh [N m s/rad]; thesis §5.2.2"}),
-      ranged({.path = "scenario.human_noise", .scope = SC::kSeesaw, .def = "0.0",
-       .doc = "human torque noise U(−a, a) [N m]; chosen here"}),
-      {.path = "scenario.start", .type = VT::kEnum, .scope = SC::kSeesaw,
-       .choices = choices(std::span<const StartMode>(kSeesawStartModes)),
-       .def = "\"random\"", .doc = "episode start: φ ~ U(−angle0_max, angle0_max) or φ = angle0"},
-      ranged({.path = "scenario.angle0_max", .scope = SC::kSeesaw, .def = "0.5",
-       .doc = "random start bound [rad]; chosen here"}),
-      ranged({.path = "scenario.angle0", .scope = SC::kSeesaw, .def = "0.5",
-       .doc = "fixed start angle [rad]"}),
-      ranged({.path = "scenario.fall_angle", .scope = SC::kSeesaw, .def = "0.0",
-       .doc = "episode ends when |φ| exceeds this [rad]; 0 = never"}),
 
-      // [[agents]] — layout keys (name, policy, rbf_grid, learns) are fixed for all cells.
+      // [[agents]] — layout keys (name and the scenarios' policy keys) are fixed for all cells.
       {.path = "agents.*.name", .type = VT::kName, .def_doc = "machine (machine2, … for later agents)",
        .sweepable = false, .doc = "agent name; addresses the agent in --set and [sweep]"},
-      {.path = "agents.*.policy", .type = VT::kEnum, .scope = SC::kJoystick,
-       .choices = choices(std::span<const PolicyFamily>(kJoystickPolicies)),
-       .def = "\"rotation\"", .sweepable = false, .doc = "policy family: one angle θ, or an n×n RBF grid of angles"},
-      ranged({.path = "agents.*.rbf_grid", .type = VT::kInt, .scope = SC::kJoystick, .def = "1",
-       .sweepable = false, .doc = "n of the RBF grid (H = n²); only with policy = \"rbf\""}),
-      {.path = "agents.*.learns", .type = VT::kGainList, .scope = SC::kSeesaw, .choices = choices<Gain>(),
-       .def = "[\"kd\"]", .sweepable = false, .doc = "gains this agent learns; the others stay at init"},
-      {.path = "agents.*.exploration", .type = VT::kEnum, .scope = SC::kSeesaw, .choices = choices<Exploration>(),
-       .def = "\"action\"", .doc = "Gaussian noise on the torque (Eq. 5.11) or on the gains"},
-      ranged({.path = "agents.*.sigma", .def = "0.1", .def_seesaw = "1.0",
+      ranged({.path = "agents.*.sigma", .def = "0.1",
        .doc = "exploration variance Σ (not std); thesis §5.1.2 (0.1), §5.2.2 (1 to 5)"}),
       ranged({.path = "agents.*.sigma_min", .def_doc = "min(1e-3, sigma)",
        .range_doc = "({lo}, sigma]", .doc = "floor of the decayed Σ; chosen here"}),
       ranged({.path = "agents.*.sigma_decay", .def = "1.0",
        .doc = "Σ ← max(Σ_min, Σ·decay) after each update; 1 = constant"}),
-      ranged({.path = "agents.*.init.theta_deg", .scope = SC::kJoystick, .def = "0.0",
-       .doc = "initial θ [deg], every parameter; chosen here (0°)"}),
-      {.path = "agents.*.bounds.theta_deg", .type = VT::kNumberPair, .scope = SC::kJoystick, .ordered = true,
-       .def_doc = "none", .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on every θ [deg]"},
-      ranged({.path = "agents.*.init.kp", .scope = SC::kSeesaw, .def = "0.0",
-       .doc = "initial (learned) or fixed k_p [N m/rad]"}),
-      ranged({.path = "agents.*.init.kd", .scope = SC::kSeesaw, .def = "1.0",
-       .doc = "initial (learned) or fixed k_d [N m s/rad]; chosen here (k_dm = 1)"}),
-      {.path = "agents.*.bounds.kp", .type = VT::kNumberPair, .scope = SC::kSeesaw, .ordered = true,
-       .def_doc = "none", .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on a learned k_p"},
-      {.path = "agents.*.bounds.kd", .type = VT::kNumberPair, .scope = SC::kSeesaw, .ordered = true,
-       .def_doc = "none", .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)",
-       .doc = "box on a learned k_d (thesis: [1, 250])"},
 
       // [learning] — Algorithm 3 and the update rule (engine/MODEL.md §3–§5).
-      ranged({.path = "learning.gamma", .def = "0.85", .def_seesaw = "0.95",
+      ranged({.path = "learning.gamma", .def = "0.85",
        .doc = "discount γ; thesis §5.1.2 (0.85), §5.2.2 (0.95)"}),
-      {.path = "learning.return", .type = VT::kEnum, .choices = choices<ReturnKind>(), .def = "\"discounted\"",
+      {.path = "learning.return", .type = VT::kEnum, .choices = choices_of<ReturnKind>(), .def = "\"discounted\"",
        .doc = "return G: discounted from step 0, or the thesis' line-8 recursion (engine/MODEL.md §2)"},
       ranged({.path = "learning.alpha0", .def = "0.9",
        .doc = "step size α_0; thesis §5.1.2"}),
-      {.path = "learning.alpha_schedule", .type = VT::kEnum, .choices = choices<AlphaSchedule>(),
+      {.path = "learning.alpha_schedule", .type = VT::kEnum, .choices = choices_of<AlphaSchedule>(),
        .def = "\"harmonic\"", .doc = "α_t = α_0/t (thesis), α_0, or α_0/t^κ"},
       ranged({.path = "learning.alpha_power", .def = "0.6",
        .doc = "κ of the power schedule; chosen here"}),
-      {.path = "learning.update", .type = VT::kEnum, .choices = choices<UpdateRule>(), .def = "\"lm\"",
+      {.path = "learning.update", .type = VT::kEnum, .choices = choices_of<UpdateRule>(), .def = "\"lm\"",
        .doc = "update rule: Eq. 3.18, Eq. 4.9 (thesis), damped natural gradient (engine/MODEL.md §4)"},
       ranged({.path = "learning.lm_lambda0", .def = "0.1", .doc = "λ_1 of the LM rule; chosen here"}),
       ranged({.path = "learning.lm_lambda_decay", .def = "0.9",
@@ -220,9 +146,38 @@ const std::vector<KeySpec>& key_schema() {
 }
 #pragma GCC diagnostic pop
 
+// The shared rows with every registration's rows placed after their group, and the registrations'
+// defaults of shared keys on those rows.
+const std::vector<KeySpec>& key_schema() {
+  static const std::vector<KeySpec> schema = [] {
+    std::vector<KeySpec> out;
+    for (const KeySpec& shared : shared_keys()) {
+      out.push_back(shared);
+      for (const ScenarioRegistration& r : scenarios())
+        for (const KeySpec& own : r.keys)
+          if (insert_after(own.path) == shared.path) out.push_back(find_option_range(own.path) ? ranged(own) : own);
+    }
+    const std::span<const ScenarioRegistration> all = scenarios();
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const ScenarioRegistration& r = all[i];
+      const auto kind = static_cast<ScenarioKind>(i);  // the registry's order is the kinds' order
+      for (const KeyDefault& d : r.defaults) {
+        const auto row = std::find_if(out.begin(), out.end(),
+                                      [&](const KeySpec& k) { return k.path == d.path && k.scope == Scope::kAll; });
+        if (row == out.end())
+          throw std::logic_error("key schema: " + std::string(r.name) + " sets the default of " +
+                                 std::string(d.path) + ", which is no shared key");
+        row->kind_defaults.push_back({kind, d.literal});
+        if (kind == ScenarioKind::kSeesaw) row->def_seesaw = d.literal;  // its earlier name, see KeySpec
+      }
+    }
+    return out;
+  }();
+  return schema;
+}
+
 bool in_scope(const KeySpec& spec, ScenarioKind kind) {
-  if (spec.scope == Scope::kAll) return true;
-  return (spec.scope == Scope::kJoystick) == (kind == ScenarioKind::kJoystick);
+  return spec.scope == Scope::kAll || spec.scope == scope_of(kind);
 }
 
 const KeySpec* find_key(std::string_view path, ScenarioKind kind) {
@@ -254,8 +209,24 @@ bool is_table_prefix_any(std::string_view prefix) {
 }
 
 std::string_view default_literal(const KeySpec& spec, ScenarioKind kind) {
-  if (kind == ScenarioKind::kSeesaw && !spec.def_seesaw.empty()) return spec.def_seesaw;
+  for (const KindDefault& d : spec.kind_defaults)
+    if (d.kind == kind) return d.literal;
   return spec.def;
+}
+
+std::string owner_kinds_text(std::string_view path) {
+  std::vector<std::string_view> owners;
+  for (const KeySpec& s : key_schema()) {
+    if (s.scope == Scope::kAll || (s.path != path && !below(s.path, path))) continue;
+    const std::string_view name = kind_name(static_cast<ScenarioKind>(s.scope));
+    if (std::find(owners.begin(), owners.end(), name) == owners.end()) owners.push_back(name);
+  }
+  std::string out;
+  for (std::string_view name : owners) {
+    if (!out.empty()) out += " or ";
+    out += name;
+  }
+  return out;
 }
 
 std::vector<std::string> choice_list(const KeySpec& spec) {
@@ -336,10 +307,21 @@ std::string describe_keys() {
     std::string key(s.path);
     if (key.rfind("agents.*.", 0) == 0) key = "agents.<name>." + key.substr(9);
     std::string def;
-    if (!s.def_doc.empty()) def = std::string(s.def_doc);
-    else if (!s.def_seesaw.empty()) def = "joystick " + std::string(s.def) + ", seesaw " + std::string(s.def_seesaw);
-    else def = std::string(s.def);
-    const char* scope = s.scope == Scope::kJoystick ? "(joystick) " : s.scope == Scope::kSeesaw ? "(seesaw) " : "";
+    if (!s.def_doc.empty()) {
+      def = std::string(s.def_doc);
+    } else if (!s.kind_defaults.empty()) {  // "joystick 50, seesaw 120": each kind's default
+      const std::span<const ScenarioRegistration> all = scenarios();
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        if (!def.empty()) def += ", ";
+        def += all[i].name;
+        def += ' ';
+        def += default_literal(s, static_cast<ScenarioKind>(i));
+      }
+    } else {
+      def = std::string(s.def);
+    }
+    const std::string scope =
+        s.scope == Scope::kAll ? "" : "(" + std::string(kind_name(static_cast<ScenarioKind>(s.scope))) + ") ";
     md << "| `" << key << "` | " << type_name(s.type) << " | `" << def << "` | " << table_cell(allowed_text(s))
        << " | " << scope << table_cell(std::string(s.doc)) << (s.sweepable ? "" : " — not sweepable") << " |\n";
   }

@@ -1,7 +1,8 @@
 #pragma once
 // The declarative key schema of a study file: one row per config key with its type, allowed range,
 // default and meaning. Parsing, validation, --set, sweep checks and the README key table
-// (describe_keys) all read this one table, so a key is added in exactly one place. What the engine
+// (describe_keys) all read this one table, so a key is added in exactly one place: a shared key in
+// key_schema.cpp, a scenario's key in its registration (engine/scenarios/<name>_registration.cpp). What the engine
 // also needs is defined in engine/options.hpp and read from there: the numeric ranges of CellOptions
 // fields (hmco::option_ranges), the enum choices (each enum's name table) and the cross-field rules
 // (hmco::is_valid, applied by build_cell); tests/studies/test_schema_consistency.cpp checks that the
@@ -15,22 +16,16 @@
 #include <vector>
 
 #include "engine/options.hpp"
+#include "engine/scenarios/scenario_keys.hpp"
 
 namespace hmco::config {
 
-enum class ValueType {
-  kInt,         // TOML integer (10.0 is rejected)
-  kFloat,       // TOML float or integer, finite
-  kBool,
-  kEnum,        // string from `choices`
-  kName,        // identifier [A-Za-z_][A-Za-z0-9_]*
-  kFileName,    // plain file name: [A-Za-z0-9_.-], not starting with '.', 1 to kMaxStudyNameLength chars
-  kText,        // free string
-  kNumberPair,  // [a, b] of numbers, each within [lo, hi] (not NaN); `ordered`: a ≤ b
-  kGainList,    // non-empty array of unique strings from `choices`
-};
-
-enum class Scope { kAll, kJoystick, kSeesaw };  // which scenario kinds know the key
+// The row types are the engine's (engine/scenarios/scenario_keys.hpp), so that a scenario's
+// registration can declare its own keys.
+using hmco::KeySpec;
+using hmco::KindDefault;
+using hmco::Scope;
+using hmco::ValueType;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -38,31 +33,14 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 // plain file name: no '/', no "..", no hidden file, short enough for any file system.
 inline constexpr std::size_t kMaxStudyNameLength = 100;
 
-struct KeySpec {
-  std::string_view path;            // "learning.gamma", "agents.*.init.kd"
-  ValueType type = ValueType::kFloat;
-  Scope scope = Scope::kAll;
-  double lo = -kInf;                // numeric range (ints too); open ends per flag. CellOptions keys
-                                    // take it from hmco::option_ranges (ranged() in key_schema.cpp)
-  double hi = kInf;
-  bool lo_open = false;
-  bool hi_open = false;
-  bool ordered = false;             // kNumberPair: first ≤ second
-  std::string_view choices;         // kEnum / kGainList: "a|b|c", from the enum's name table
-  std::string_view def;             // default as a TOML literal (joystick, or both); empty = none
-  std::string_view def_seesaw;      // seesaw default where it differs from `def`
-  std::string_view def_doc;         // default in words where it is derived or absent
-  std::string_view range_doc;       // allowed range in words where it depends on other keys
-  bool sweepable = true;            // may be a [sweep] axis (does not change layout or study-level)
-  std::string_view doc;             // meaning, and where the default comes from
-};
-
+// The shared rows and every registered scenario's rows (engine/scenarios/registry.hpp), in the
+// order `hmco keys` prints them: each section's shared keys, then the scenarios' keys of it.
 const std::vector<KeySpec>& key_schema();
 
 bool in_scope(const KeySpec& spec, ScenarioKind kind);
 // The spec of a leaf key for this scenario kind, or nullptr.
 const KeySpec* find_key(std::string_view schema_path, ScenarioKind kind);
-// Any kind (to tell "unknown" from "belongs to the other scenario kind").
+// Any kind (to tell "unknown" from "belongs to another scenario kind").
 const KeySpec* find_key_any(std::string_view schema_path);
 // True when some key of this kind lies below `schema_path` (it names a table such as agents.*.init).
 bool is_table_prefix(std::string_view schema_path, ScenarioKind kind);
@@ -79,6 +57,8 @@ std::string interval_text(double lo, double hi, bool lo_open, bool hi_open);
 std::vector<std::string> choice_list(const KeySpec& spec);
 const char* type_name(ValueType t);
 const char* kind_name(ScenarioKind kind);
+// The kinds that know the key or table `schema_path` ("seesaw", "joystick or seesaw"), for messages.
+std::string owner_kinds_text(std::string_view schema_path);
 
 // The key table as Markdown (key, type, default, allowed, meaning), for the README.
 std::string describe_keys();

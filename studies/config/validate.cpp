@@ -6,7 +6,9 @@
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
 #include "studies/config/toml_text.hpp"
+#include "studies/config/toml_values.hpp"
 #include "studies/config/value_check.hpp"
+#include "engine/scenarios/registry.hpp"
 
 namespace hmco::config {
 
@@ -63,8 +65,7 @@ void walk(const toml::table& tbl, const std::string& key_prefix, const std::stri
       }
       walk(*v.as_table(), key, skey, kind);
     } else if (find_key_any(skey) || is_table_prefix_any(skey)) {
-      const char* other = kind_name(kind == ScenarioKind::kJoystick ? ScenarioKind::kSeesaw : ScenarioKind::kJoystick);
-      throw ConfigError(key, key + " is a " + std::string(other) + " key, unknown in a " + kind_name(kind) +
+      throw ConfigError(key, key + " is a " + owner_kinds_text(skey) + " key, unknown in a " + kind_name(kind) +
                                  " study (scenario.kind = \"" + kind_name(kind) + "\")");
     } else {
       throw ConfigError(key, key + " is not a known key: allowed keys here are " +
@@ -125,40 +126,18 @@ void validate_tree(const toml::table& root, ScenarioKind kind) {
   for (const char* section : {"study", "scenario", "learning", "record"})
     if (const toml::table* t = root[section].as_table()) walk(*t, section, section, kind);
 
+  // Agent by agent, each followed by the scenario's study-file rules over the agents so far, so the
+  // first broken rule in file order is the one reported.
+  const ScenarioRegistration* scenario = find_scenario(kind);
+  const TomlValues values(root);
   const toml::array& agents = *root["agents"].as_array();
-  std::map<std::string, std::string> learner_of;  // seesaw gain → agent that learns it
+  std::vector<std::string> prefixes;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const toml::table& a = *agents.get(i)->as_table();
-    const std::string prefix = agent_key(a, i);
-    walk(a, prefix, "agents.*", kind);
-    if (kind == ScenarioKind::kJoystick) {
-      PolicyFamily policy = AgentOptions{}.policy;
-      if (auto name = a["policy"].value<std::string_view>()) parse(*name, &policy);  // walk() checked it
-      if (policy != PolicyFamily::kRbf && a["rbf_grid"].value<std::int64_t>().value_or(1) != 1) {
-        throw ConfigError(prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix + ".policy = \"" +
-                                                    std::string(to_string(PolicyFamily::kRbf)) +
-                                                    "\" (this agent's policy is \"" + std::string(to_string(policy)) +
-                                                    "\")");
-      }
-    } else {
-      // A config rule, not the engine's (it sums the gains of several learners): each gain one learner.
-      const toml::array* learns = a["learns"].as_array();
-      std::string source = prefix + ".learns";
-      toml::table default_value;
-      if (!learns) {  // the schema's default, e.g. ["kd"]
-        const std::string_view literal = default_literal(*find_key("agents.*.learns", kind), kind);
-        default_value = literal_table(literal);
-        learns = default_value.get("v")->as_array();
-        source += " (default " + std::string(literal) + ")";
-      }
-      for (const toml::node& g : *learns) {
-        const std::string gain = g.as_string()->get();
-        if (auto [it, fresh] = learner_of.emplace(gain, prefix); !fresh) {
-          throw ConfigError(prefix + ".learns", source + ": gain \"" + gain + "\" is also learned by " + it->second +
-                                                    " (overlapping learns: each gain has one learner)");
-        }
-      }
-    }
+    prefixes.push_back(agent_key(a, i));
+    walk(a, prefixes.back(), "agents.*", kind);
+    if (!scenario || !scenario->check_config) continue;
+    if (std::optional<OptionViolation> v = scenario->check_config(values, prefixes)) throw ConfigError(v->key, v->message);
   }
 }
 
@@ -226,13 +205,9 @@ void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& defa
 }
 
 void fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<std::string>& swept) {
-  if (kind == ScenarioKind::kJoystick) {
-    if (!node_at(root, "scenario.twist_deg_end") && !swept.count("scenario.twist_deg"))
-      set_at(root, "scenario.twist_deg_end", *node_at(root, "scenario.twist_deg"));
-    if (!node_at(root, "scenario.start_pos") && !swept.count("scenario.screen")) {
-      const double half = number_of(*node_at(root, "scenario.screen")) / 2;
-      set_at(root, "scenario.start_pos", toml::array{half, half});
-    }
+  if (const ScenarioRegistration* scenario = find_scenario(kind); scenario && scenario->derive_defaults) {
+    TomlValues values(root);
+    scenario->derive_defaults(values, swept);
   }
   for (const toml::node& a : *root["agents"].as_array()) {
     const std::string prefix = "agents." + *(*a.as_table())["name"].value<std::string>();

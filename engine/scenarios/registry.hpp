@@ -1,0 +1,75 @@
+#pragma once
+// The scenario registry: one registration per scenario says everything the engine and the config
+// layer know about it, so neither names a concrete scenario (EnvPool-style: one header, one
+// registration per environment). A scenario is its files plus
+//   const ScenarioKind kMine = register_scenario(&mine_registration);   // at namespace scope
+// in one of them (tests/scenarios/point_mass_registration.cpp is a complete small example). The
+// built-in joystick and seesaw are listed in registry.cpp instead, because the linker drops an
+// object file of a static library that nothing references.
+//
+// Registration happens during static initialisation and records only the function; the registry
+// calls every such function on its first read (after main has started, so a registration may use
+// any other static data), and is read-only and safe to read from any thread after that.
+#include <memory>
+#include <optional>
+#include <set>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/scenarios/config_values.hpp"
+#include "engine/scenarios/scenario.hpp"
+#include "engine/scenarios/scenario_keys.hpp"
+
+namespace hmco {
+
+// A shared key's default for this scenario ({"scenario.horizon", "120"}).
+struct KeyDefault {
+  std::string_view path;
+  std::string_view literal;         // a TOML literal
+};
+
+struct ScenarioRegistration {
+  // ---- Identity ----
+  std::string_view name;            // scenario.kind in study and result files: a string literal, never changed
+  std::string_view reference;       // where its model is written down, for `hmco keys` ("engine/MODEL.md §6.1")
+
+  // ---- Engine ----
+  // The scenario over a block of lanes shaped for the study (Lanes must outlive it).
+  std::unique_ptr<Scenario> (*make)(Lanes* lanes) = nullptr;
+  // Statistics the runner records: true when step() writes Lanes::zeta; the runner then keeps the
+  // loop mean of ζ per trace row (the result file's `zeta`, NaN for other scenarios).
+  bool records_zeta = false;
+  // Rules of a cell beyond the shared ones (hmco::is_valid calls it last): the first violation.
+  std::optional<OptionViolation> (*check)(const CellOptions& cell) = nullptr;
+
+  // ---- Config ----
+  // Its keys: `scenario.*` rows follow the shared scenario keys, `agents.*.init.*` / `.bounds.*`
+  // rows follow the shared agent keys, other `agents.*` rows precede them (`hmco keys` order). A
+  // numeric row whose path has a range in hmco::option_ranges takes that range.
+  std::vector<KeySpec> keys;
+  std::vector<KeyDefault> defaults; // its defaults of shared keys
+  // config → engine options: the scenario section into the cell, and the agent `prefix`
+  // ("agents.machine") into its parameter layout (policy, init, box, names and units). Throw
+  // OptionError for a broken study-file rule.
+  void (*build)(const ConfigValues& config, CellOptions* cell) = nullptr;
+  void (*build_agent)(const ConfigValues& config, const std::string& prefix, AgentOptions* agent) = nullptr;
+  // Study-file rules the engine cannot see (before defaults are filled; `agents` are the prefixes).
+  std::optional<OptionViolation> (*check_config)(const ConfigValues& config,
+                                                 std::span<const std::string> agents) = nullptr;
+  // Defaults that follow other keys, filled unless their source key is in `swept` (then per cell).
+  void (*derive_defaults)(ConfigValues& config, const std::set<std::string>& swept) = nullptr;
+};
+
+// Adds the scenario that `describe` returns; returns its kind (the built-ins are
+// ScenarioKind::kJoystick and kSeesaw, later registrations get the next values). Aborts when called
+// after the registry was first read, and (on that read) on a name registered twice.
+ScenarioKind register_scenario(ScenarioRegistration (*describe)());
+
+// Every registered scenario, indexed by its kind's value.
+std::span<const ScenarioRegistration> scenarios();
+// The registration of `kind`, or nullptr for a value nothing registered.
+const ScenarioRegistration* find_scenario(ScenarioKind kind);
+
+}  // namespace hmco

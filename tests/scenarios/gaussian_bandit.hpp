@@ -1,0 +1,40 @@
+#pragma once
+// A third scenario that lives only under tests/: it proves that a scenario is its files plus one
+// registration (engine/scenarios/registry.hpp), with no edit to the engine or the config layer.
+//
+// A one-step Gaussian bandit: the agent plays a ~ N(θ, Σ) and earns r = −(a − c)², so the expected
+// return −((θ − c)² + Σ) is highest at the known optimum θ* = c (`scenario.optimum`), for any Σ.
+// The score of a step is ∂ log π/∂θ = (a − θ)/Σ.
+#include <Eigen/Core>
+
+#include "engine/scenarios/registry.hpp"
+
+namespace hmco::testing {
+
+struct BanditOptions {
+  double optimum = 0.0;             // c, the best action [m]
+
+  bool operator==(const BanditOptions&) const = default;
+};
+
+// The allowed ranges, written once: the key rows and the engine check read them.
+inline constexpr Interval kOptimumRange{-1e3, 1e3};
+inline constexpr Interval kInitRange{-1e3, 1e3};
+
+class BanditScenario final : public Scenario {
+ public:
+  explicit BanditScenario(Lanes* lanes);
+  void start_run(int lane) override;
+  void start_episode(int) override {}
+  void policy_changed(int) override {}
+  void step(int begin, int end) override;
+
+ private:
+  Lanes& lanes_;
+  Eigen::ArrayXd optimum_;          // c of the lane's cell (lanes)
+};
+
+ScenarioRegistration bandit_registration();
+extern const ScenarioKind kBandit;  // registered in gaussian_bandit.cpp
+
+}  // namespace hmco::testing
