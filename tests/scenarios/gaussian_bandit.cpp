@@ -8,12 +8,15 @@ namespace hmco::testing {
 
 BanditScenario::BanditScenario(Lanes* lanes) : lanes_(*lanes), optimum_(Eigen::ArrayXd::Zero(lanes->count)) {}
 
-void BanditScenario::start_run(int lane) { optimum_[lane] = lanes_.cell[lane]->registered.get<BanditOptions>()->optimum; }
+void BanditScenario::start_run(int lane) {
+  optimum_[lane] = lanes_.cell[lane]->registered.get<BanditOptions>()->optimum;
+}
 
 void BanditScenario::step(int begin, int end) {
   AgentLanes& agent = lanes_.agents[0];
   for (int lane = begin; lane < end; ++lane) {
-    const Philox4x32Block w = draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], DrawPurpose::kStep0);
+    const Philox4x32Block w =
+        draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], DrawPurpose::kStep0);
     double eps, unused;
     box_muller(w[0], w[1], &eps, &unused);
     const double sd = agent.sigma_sqrt[lane];
@@ -43,7 +46,9 @@ std::optional<OptionViolation> check(const CellOptions& c) {
   return out_of_range("agents." + a.name + ".init.action", a.init[0], kInitRange);
 }
 
-void build(const ConfigValues& t, CellOptions* cell) { cell->registered = AnyOptions(BanditOptions{t.number("scenario.optimum")}); }
+void build(const ConfigValues& t, CellOptions* cell) {
+  cell->registered = AnyOptions(BanditOptions{t.number("scenario.optimum")});
+}
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
   a->init = {t.number(prefix + ".init.action")};
