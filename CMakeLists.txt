@@ -4,6 +4,7 @@ project(hmco VERSION 0.1.0 LANGUAGES C CXX)
 option(HMCO_NATIVE "Tune for this CPU (-march=native); off so the default build runs on any x86-64" OFF)
 option(HMCO_BUILD_TESTS "Build the GoogleTest suite and register pytest with ctest" ON)
 option(HMCO_BUILD_BENCHES "Build the Google Benchmark suites" ON)
+option(HMCO_MPI "hmco run across the ranks of an MPI job (Open MPI: libopenmpi-dev); off = the serial build" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +31,9 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(HMCO_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # The git commit is stamped into every result file.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -46,6 +50,9 @@ if(HMCO_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  if(HMCO_MPI)
+    add_subdirectory(tests/mpi)  # here, not in tests/CMakeLists.txt: only the MPI build has it
+  endif()
 endif()
 if(HMCO_BUILD_BENCHES)
   find_package(benchmark REQUIRED)

@@ -1,2 +1,5 @@
 add_subdirectory(config)
 add_subdirectory(cli)
+if(HMCO_MPI)
+  add_subdirectory(mpi)
+endif()

@@ -252,6 +252,18 @@ JournalHeader read_header(int fd, std::int64_t file_bytes, std::int64_t* header_
 
 }  // namespace
 
+std::vector<unsigned char> encode_run_record(const RunRecord& record) { return encode_run(record); }
+
+RunRecord decode_run_record(const unsigned char* bytes, std::size_t size, const RecordShape& shape,
+                            const std::string& where) {
+  if (size > max_run_payload(shape))
+    throw FormatError(where + ": record length " + std::to_string(size) + " exceeds what the study can produce");
+  JournalHeader header;
+  header.shape = shape;
+  Decoder d{bytes, bytes + size, where};
+  return decode_run(d, header, where);
+}
+
 bool is_journal(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;

@@ -94,6 +94,14 @@ class JournalReader {
 // One record, opening the file for it (tests; loops use JournalReader).
 hmco::RunRecord read_journal_record(const std::string& path, const JournalScan& scan, std::int64_t offset);
 
+// The payload of one run record exactly as the journal frames it (kind 1 above), for carrying a
+// finished run between processes (the MPI ranks of `hmco run`) in the journal's own format, and
+// its decoder: bounded by `shape` before anything is allocated and checked with record_problem;
+// FormatError (result_reader.hpp), naming `where`, if the bytes are not one valid record.
+std::vector<unsigned char> encode_run_record(const hmco::RunRecord& record);
+hmco::RunRecord decode_run_record(const unsigned char* bytes, std::size_t size, const RecordShape& shape,
+                                  const std::string& where);
+
 // Appends records to a journal. Not thread-safe (one writer thread). Every failed write cuts the
 // file back to its last whole record and poisons the writer, so what is on disk stays valid.
 class JournalWriter {

@@ -32,11 +32,14 @@
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/cli/resume_hint.hpp"
 #include "studies/cli/run_journal_setup.hpp"
+#include "studies/cli/run_steps.hpp"
 #include "studies/cli/stop_signals.hpp"
 #include "studies/config/study_loader.hpp"
+#ifdef HMCO_MPI
+#include "studies/mpi/mpi_run.hpp"
+#endif
 
 namespace hmco::cli {
-namespace {
 
 std::string what_of(const std::exception_ptr& error) {
   try {
@@ -67,6 +70,8 @@ void check_numbers(const RunArgs& args) {
     throw CommandError(kExitUsage, "--checkpoint-seconds must be > 0 and --checkpoint-runs ≥ 1");
 }
 
+namespace {
+
 // Refuses a study whose memory or disk bound exceeds what is available (--ignore-resource-limits).
 void check_resources_for(const RunArgs& args, const Study& study, const std::string& output) {
   if (args.ignore_resource_limits) return;
@@ -75,13 +80,6 @@ void check_resources_for(const RunArgs& args, const Study& study, const std::str
                                               available_memory_bytes(), available_disk_bytes(dir), dir);
   if (!refusal.empty()) throw CommandError(kExitUsage, refusal);
 }
-
-// The engine's outcome as the writer thread sees it.
-struct Outcome {
-  AppendOutcome appended;
-  std::exception_ptr engine_error;  // the engine threw (e.g. out of memory)
-  EngineSummary summary;
-};
 
 // Runs `runs` on the engine's threads while this thread appends each finished one to the journal.
 Outcome compute_and_append(const RunArgs& args, const Study& study, const std::vector<std::int64_t>& runs,
@@ -171,54 +169,66 @@ int publish_result(const RunArgs& args, const Study& study, RunJournal& journal,
   return kExitOk;
 }
 
-int run(const RunArgs& args) {
-  const Study study = load_study(args);
-  const ShardRange shard = shard_range(args.shard, study.num_runs());
+}  // namespace
+
+RunSetup prepare_run(const RunArgs& args) {
+  RunSetup s;
+  s.study = load_study(args);
+  s.shard = shard_range(args.shard, s.study.num_runs());
   check_numbers(args);
-  const std::string output = args.output.empty() ? study.name + ".h5" : args.output;
-  results::OutputFiles files;
-  std::unique_ptr<results::OutputLock> lock;
+  s.output = args.output.empty() ? s.study.name + ".h5" : args.output;
   try {
-    files = results::output_files(output);
-    lock = std::make_unique<results::OutputLock>(files.lock, args.command_line);
+    s.files = results::output_files(s.output);
+    s.lock = std::make_unique<results::OutputLock>(s.files.lock, args.command_line);
   } catch (const results::UsageError& e) {
     throw CommandError(kExitUsage, e.what());
   }
   // From here on this process owns every file of the output.
-  check_output_state(args, files);
-  const std::string how_to_resume = resume_command(args, output);
-  check_resources_for(args, study, output);
+  check_output_state(args, s.files);
+  s.how_to_resume = resume_command(args, s.output);
+  check_resources_for(args, s.study, s.output);
 
-  results::RunMetadata meta;
-  meta.version = HMCO_VERSION;
-  meta.git_commit = HMCO_GIT_COMMIT;
-  meta.command_line = args.command_line;
-  meta.shard = args.shard;
-  RunJournal journal = open_run_journal(args, study, files, meta, shard, how_to_resume);
-  std::vector<std::int64_t> runs;
-  for (std::int64_t r = shard.first; r < shard.end; ++r)
-    if (journal.scan.offsets[static_cast<std::size_t>(r)] < 0) runs.push_back(r);
+  s.meta.version = HMCO_VERSION;
+  s.meta.git_commit = HMCO_GIT_COMMIT;
+  s.meta.command_line = args.command_line;
+  s.meta.shard = args.shard;
+  RunJournal journal = open_run_journal(args, s.study, s.files, s.meta, s.shard, s.how_to_resume);
+  s.journal.scan = std::move(journal.scan);
+  s.journal.writer.emplace(std::move(*journal.writer));  // a JournalWriter moves, but is not assigned
+  for (std::int64_t r = s.shard.first; r < s.shard.end; ++r)
+    if (s.journal.scan.offsets[static_cast<std::size_t>(r)] < 0) s.runs.push_back(r);
+  return s;
+}
 
-  Outcome out = compute_and_append(args, study, runs, journal, shard);
+int finish_run(const RunArgs& args, RunSetup& s, Outcome& out, const std::string& resources) {
   const EngineSummary& summary = out.summary;
-  meta.threads = summary.threads_used;
-  meta.lanes = summary.lanes_used;
-  meta.wall_seconds = journal.scan.progress.wall_seconds + summary.wall_seconds;
-  meta.env_steps = journal.scan.progress.env_steps + summary.env_steps;
+  s.meta.threads = summary.threads_used;
+  s.meta.lanes = summary.lanes_used;
+  s.meta.wall_seconds = s.journal.scan.progress.wall_seconds + summary.wall_seconds;
+  s.meta.env_steps = s.journal.scan.progress.env_steps + summary.env_steps;
   if (!out.appended.failure.empty() || out.engine_error || stop_flag().load())
-    return report_early_stop(out, journal, files, shard, meta, how_to_resume);
-  const int code = publish_result(args, study, journal, files, shard, meta, how_to_resume);
+    return report_early_stop(out, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
+  const int code = publish_result(args, s.study, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
   if (code == kExitOk && !args.quiet)
-    std::fprintf(stderr, "hmco run: wrote %s (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, %d threads, %d lanes)\n",
-                 output.c_str(), static_cast<long long>(out.appended.done), static_cast<double>(summary.env_steps),
-                 summary.wall_seconds, summary.env_steps / std::max(1e-9, summary.wall_seconds),
-                 summary.threads_used, summary.lanes_used);
+    std::fprintf(stderr, "hmco run: wrote %s (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, %s)\n",
+                 s.output.c_str(), static_cast<long long>(out.appended.done), static_cast<double>(summary.env_steps),
+                 summary.wall_seconds, summary.env_steps / std::max(1e-9, summary.wall_seconds), resources.c_str());
   return code;
+}
+
+namespace {
+
+int run(const RunArgs& args) {
+  RunSetup s = prepare_run(args);
+  Outcome out = compute_and_append(args, s.study, s.runs, s.journal, s.shard);
+  const std::string resources = std::to_string(out.summary.threads_used) + " threads, " +
+                                std::to_string(out.summary.lanes_used) + " lanes";
+  return finish_run(args, s, out, resources);
 }
 
 }  // namespace
 
-int run_command(const RunArgs& args) {
+int run_one_process(const RunArgs& args) {
   install_stop_signals();
   try {
     return run(args);
@@ -226,6 +236,14 @@ int run_command(const RunArgs& args) {
     std::fprintf(stderr, "hmco run: %s\n", e.what());
     return e.exit_code();
   }
+}
+
+int run_command(const RunArgs& args) {
+#ifdef HMCO_MPI
+  // Started by an MPI launcher (mpirun, srun): one study over every rank (studies/mpi/mpi_run.hpp).
+  if (launched_by_mpi()) return mpi_run_command(args);
+#endif
+  return run_one_process(args);
 }
 
 }  // namespace hmco::cli

@@ -1,0 +1,58 @@
+#pragma once
+// The steps `hmco run` is made of, shared by the one-process run (run_command.cpp) and the MPI run
+// (studies/mpi/mpi_run.cpp, whose rank 0 owns the output exactly as one process does): load and
+// check, take the output and open its journal (prepare_run), and once the engine has stopped,
+// publish the result file or report the early stop with the resume command (finish_run).
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/results/output_files.hpp"
+#include "analysis/results/run_metadata.hpp"
+#include "engine/runner.hpp"
+#include "studies/cli/commands.hpp"
+#include "studies/cli/journal_appender.hpp"
+#include "studies/cli/run_journal_setup.hpp"
+
+namespace hmco::cli {
+
+// The study of `args` (its file, --set, --seed); CommandError(kExitUsage) for a config error.
+Study load_study(const RunArgs& args);
+// --threads/--lanes/--checkpoint-* in range; CommandError(kExitUsage) else.
+void check_numbers(const RunArgs& args);
+// The message of an exception from the engine (std::bad_alloc named as out of memory).
+std::string what_of(const std::exception_ptr& error);
+
+// What the writer saw of the engine: the runs appended, the engine's error, its numbers.
+struct Outcome {
+  AppendOutcome appended;
+  std::exception_ptr engine_error;  // the engine threw (e.g. out of memory)
+  EngineSummary summary;
+};
+
+// One output, owned: its study, files and lock, the open journal and the runs still to compute.
+struct RunSetup {
+  Study study;
+  ShardRange shard;
+  std::string output;
+  results::OutputFiles files;
+  std::unique_ptr<results::OutputLock> lock;
+  std::string how_to_resume;
+  results::RunMetadata meta;
+  RunJournal journal;
+  std::vector<std::int64_t> runs;  // not in the journal yet, ascending
+};
+
+// Everything before the engine starts; CommandError with the message and exit code.
+RunSetup prepare_run(const RunArgs& args);
+
+// The study ended (every run appended) or stopped early: publish the result file, or report the
+// stop and print the resume command. Returns the exit code. `resources` ends the success line
+// ("2 threads, 512 lanes").
+int finish_run(const RunArgs& args, RunSetup& setup, Outcome& out, const std::string& resources);
+
+// `hmco run` in this one process (what run_command does when not launched by MPI).
+int run_one_process(const RunArgs& args);
+
+}  // namespace hmco::cli
