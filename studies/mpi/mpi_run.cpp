@@ -330,6 +330,9 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   std::snprintf(resources, sizeof resources, "%d ranks, %d threads, %d lanes", ranks, total.threads_used,
                 total.lanes_used);
   const int code = finish_run(args, setup, out, resources);
+  if (code == kExitInterrupted)
+    std::fprintf(stderr, "hmco run: under MPI, launch it the same way (mpirun or srun, any number of ranks); mpirun also "
+                 "stops every rank when one dies, and its message then names that rank\n");
 
   // The journal is closed or the file published: let the workers go (the ones still alive).
   const auto stopped_at = std::chrono::steady_clock::now();
@@ -352,6 +355,7 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
     std::fprintf(stderr, "hmco run: %d of %d worker ranks did not answer (a rank died, or was killed)\n",
                  workers - workers_done, workers);
     std::fflush(stderr);
+    setup.lock.reset();  // the journal is closed: give up the output before leaving without MPI_Finalize
     std::_Exit(code == kExitOk ? kExitFailure : code);  // MPI_Finalize would wait for them
   }
   return code;
