@@ -57,7 +57,8 @@ struct KeySpec {
   std::vector<KindDefault> kind_defaults;  // filled from the registrations' `defaults`
 };
 
-// Text that a string_view of a KeySpec may point into: kept for the life of the process.
+// Text that a string_view of a KeySpec may point into: kept for the life of the process. Called
+// while the registry and the key schema build their tables (each once, under its static's guard).
 std::string_view intern(std::string text);
 
 // "a|b|c": the allowed choices of an enum key, from the enum's name table (engine/options.hpp) ...
