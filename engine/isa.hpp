@@ -9,7 +9,10 @@ namespace hmco {
 enum class Isa { kBaseline = 0, kAvx2 = 1, kAvx512 = 2 };  // baseline = x86-64 SSE2
 
 bool isa_supported(Isa isa);
-Isa active_isa();                 // chosen once per process
+// Chosen on the first call and fixed for the process (a function-local static: the one piece of
+// engine state not passed in, because every kernel call site would otherwise carry it). Scenarios
+// and the block runner take it as a member initialised from here, so tests can set another level.
+Isa active_isa();
 const char* isa_name(Isa isa);
 
 }  // namespace hmco
