@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(hmco VERSION 0.1.0 LANGUAGES C CXX)
+# The one version number (VERSION): hmco --version, every result file's hmco_version, the CMake
+# package version and Python's hmco.__version__ all read it.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION HMCO_VERSION_TEXT LIMIT_COUNT 1)
+project(hmco VERSION ${HMCO_VERSION_TEXT} LANGUAGES C CXX)
 
 option(HMCO_NATIVE "Tune for this CPU (-march=native); off so the default build runs on any x86-64" OFF)
 option(HMCO_BUILD_TESTS "Build the GoogleTest suite and register pytest with ctest" ON)
@@ -54,6 +57,13 @@ if(HMCO_BUILD_TESTS)
     add_subdirectory(tests/mpi)  # here, not in tests/CMakeLists.txt: only the MPI build has it
   endif()
 endif()
+# cmake --install: the program, hmco::engine and hmco::results with their headers, the Python
+# package, and hmcoConfig.cmake for find_package(hmco).
+include(cmake/install.cmake)
+if(HMCO_BUILD_TESTS)
+  add_subdirectory(tests/install)  # a find_package(hmco) consumer built against an installed prefix
+endif()
+
 if(HMCO_BUILD_BENCHES)
   find_package(benchmark REQUIRED)
   add_subdirectory(benches)

@@ -19,5 +19,5 @@ add_library(hmco_results STATIC
   run_buffer.cpp
   run_journal.cpp
   schema.cpp)
-target_include_directories(hmco_results PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(hmco_results PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 target_link_libraries(hmco_results PUBLIC hmco_engine PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES} ZLIB::ZLIB)

@@ -32,12 +32,13 @@ are code in hmco.rules (one module per topic) with their thresholds in data/thes
 hmco.report drives them, hmco.render writes the pages, hmco.complexity_fit is the cost fit the
 report and benches/summarize_results.py share.
 """
+from ._version import __version__
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
 from .stats import (wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table,
                     critical_kd, rollout)
 
-__all__ = ["FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+__all__ = ["__version__", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
            "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "critical_kd",
            "rollout"]

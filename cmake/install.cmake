@@ -1,0 +1,34 @@
+# cmake --install BUILD --prefix P: P/bin/hmco; P/lib/libhmco_engine.a, libhmco_results.a; their
+# headers under P/include/hmco (included as "engine/study.hpp", as in the tree); the Python package
+# under P/lib/python3/dist-packages/hmco (with the VERSION it reads); and P/lib/cmake/hmco with the
+# imported targets hmco::engine and hmco::results, which carry their Eigen, TBB, HDF5 and zlib
+# dependencies (hmcoConfig.cmake finds them again in the consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set_target_properties(hmco_engine PROPERTIES EXPORT_NAME engine)
+set_target_properties(hmco_results PROPERTIES EXPORT_NAME results)
+install(TARGETS hmco RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hmco_engine hmco_results EXPORT hmcoTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hmco)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hmco/engine
+        FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/analysis/results/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hmco/analysis/results
+        FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_SOURCE_DIR}/engine/MODEL.md ${PROJECT_SOURCE_DIR}/analysis/results/FORMAT.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/hmco)
+
+set(HMCO_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+    "Where cmake --install puts the Python package hmco (relative to the prefix)")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/analysis/python/hmco DESTINATION ${HMCO_PYTHON_DIR}
+        PATTERN "__pycache__" EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/VERSION DESTINATION ${HMCO_PYTHON_DIR}/hmco)
+
+install(EXPORT hmcoTargets NAMESPACE hmco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hmcoConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/hmcoConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hmcoConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hmcoConfig.cmake ${PROJECT_BINARY_DIR}/hmcoConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)
