@@ -45,6 +45,41 @@ inline double log_unit(double x) {
   return exponent * kLn2Hi + (log_m + exponent * kLn2Lo);
 }
 
+// e^x, with x clamped to [−708, 709] (so 2^k stays a normal number; e^−708 ≈ 3e-308, and below it
+// the true value differs from the clamped one by < 3e-308 absolutely; NaN stays NaN). x = k·ln 2 + r
+// with k the nearest integer to x/ln 2 (the 1.5·2⁵² rounding trick, whose bits also hold k) and
+// |r| ≤ ln 2/2 (Cody–Waite: k·ln2_hi is exact), e^r by its Taylor series to r¹³ (truncation
+// < 5e-18 relative), then ×2^k built from k's bits. Max error ≈ 1 ulp. Only 64-bit integer
+// add/shift and floating-point +, −, ×, so it vectorises even on SSE2 and every ISA gives the same bits.
+inline double exp_bounded(double x) {
+  x = x < -708.0 ? -708.0 : x;
+  x = x > 709.0 ? 709.0 : x;
+  constexpr double kInvLn2 = 1.44269504088896338700e+00;
+  constexpr double kShift = 0x1.8p52;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 split as in log_unit: hi has 32 bits
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  const double shifted = x * kInvLn2 + kShift;  // k + 1.5·2⁵², k = nearest integer to x/ln 2
+  const double k = shifted - kShift;
+  const double r = (x - k * kLn2Hi) - k * kLn2Lo;
+  double p = 1.0 / 6227020800.0;  // 1/13!
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  const double er = 1.0 + (r + r * r * p);
+  // The low bits of `shifted` are k in two's complement; 2^k = (k + 1023) << 52, −1021 ≤ k ≤ 1023.
+  const std::uint64_t k_bits = std::bit_cast<std::uint64_t>(shifted) - std::bit_cast<std::uint64_t>(kShift);
+  const double scale = std::bit_cast<double>((k_bits + 1023) << 52);
+  return er * scale;
+}
+
 // sin and cos of 2π·t for t in [0, 1): reduced exactly to the nearest quarter turn (t·4 and its
 // rounding by the 2⁵² trick are exact), then Taylor series to x¹⁵ / x¹⁶ on |x| ≤ π/4
 // (truncation < 2e-17), and the quadrant's swap and signs chosen by floating-point compares.

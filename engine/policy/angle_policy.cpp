@@ -1,5 +1,7 @@
 #include "engine/policy/angle_policy.hpp"
 
+#include "engine/policy/rbf_field.hpp"
+
 #include <array>
 #include <numbers>
 #include <vector>
@@ -56,6 +58,53 @@ void angle_policy_grad_log_density(const double* theta, int rbf_grid, double scr
     return;
   }
   for (std::size_t i = 0; i < phi.size(); ++i) grad[i] = phi[i] * dlogpi_dtheta;
+}
+
+void rbf_separable_features(int n, double support, double screen, double x, double y, RbfWindows* out) {
+  const RbfAxis axis = rbf_axis(n, support, screen);
+  const int m = rbf_window(n, support);
+  out->m = m;
+  const double first_x = rbf_window_start(axis, n, m, x), first_y = rbf_window_start(axis, n, m, y);
+  out->i0 = static_cast<int>(first_x);
+  out->j0 = static_cast<int>(first_y);
+  double sx = 0.0, sy = 0.0;
+  for (int t = 0; t < m; ++t) {
+    out->gx[t] = rbf_raw_feature(axis, first_x + t, x);
+    out->gy[t] = rbf_raw_feature(axis, first_y + t, y);
+    sx += out->gx[t];
+    sy += out->gy[t];
+  }
+  const double inv_x = 1.0 / sx, inv_y = 1.0 / sy;
+  for (int t = 0; t < m; ++t) {
+    out->gx[t] *= inv_x;
+    out->gy[t] *= inv_y;
+  }
+}
+
+double rbf_separable_field(const double* weights, int n, double support, double screen, Vec2 p) {
+  RbfWindows f;
+  rbf_separable_features(n, support, screen, p.x, p.y, &f);
+  return rbf_field_value(weights, n, f.m, f.i0, f.j0, f.gx, f.gy);
+}
+
+double rbf_separable_log_density(const double* weights, int n, double support, double screen, Vec2 p,
+                                 double beta_plus_eta, Vec2 d, Vec2 a, double sigma) {
+  const double psi = beta_plus_eta - rbf_separable_field(weights, n, support, screen, p);
+  const Vec2 mu = angle_policy_mean(std::cos(psi), std::sin(psi), d);
+  const double r2 = (a.x - mu.x) * (a.x - mu.x) + (a.y - mu.y) * (a.y - mu.y);
+  return -r2 / (2.0 * sigma) - std::log(2.0 * std::numbers::pi * sigma);
+}
+
+void rbf_separable_grad_log_density(const double* weights, int n, double support, double screen, Vec2 p,
+                                    double beta_plus_eta, Vec2 d, Vec2 a, double sigma, double* grad) {
+  RbfWindows f;
+  rbf_separable_features(n, support, screen, p.x, p.y, &f);
+  const double psi = beta_plus_eta - rbf_field_value(weights, n, f.m, f.i0, f.j0, f.gx, f.gy);
+  const double c = std::cos(psi), s = std::sin(psi);
+  const Vec2 mu = angle_policy_mean(c, s, d);
+  const double dlogpi_dtheta = angle_policy_score(c, s, d, {(a.x - mu.x) / sigma, (a.y - mu.y) / sigma});
+  for (int h = 0; h < n * n; ++h) grad[h] = 0.0;
+  rbf_add_score(grad, n, f.m, f.i0, f.j0, f.gx, f.gy, dlogpi_dtheta);
 }
 
 }  // namespace hmco

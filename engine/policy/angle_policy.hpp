@@ -35,6 +35,26 @@ inline double angle_policy_score(double cos_psi, double sin_psi, Vec2 d, Vec2 w)
 // Separable, so it costs 2n exp() and n² products. Writes n² values (index i·n + j, i along x).
 void rbf_features(int n, double screen, double x, double y, double* phi);
 
+// The separable rbf features (engine/policy/rbf_field.hpp) at p, as the vector path computes them:
+// window length m per axis, first centre indices i0 (x) and j0 (y), and the m normalised values
+// per axis; φ_ij = gx[i − i0]·gy[j − j0] inside the window, 0 outside. support = R in grid
+// spacings (agents.<name>.rbf_support), 0 = dense (m = n, i0 = j0 = 0).
+struct RbfWindows {
+  int m = 0, i0 = 0, j0 = 0;
+  double gx[64] = {}, gy[64] = {};
+};
+void rbf_separable_features(int n, double support, double screen, double x, double y, RbfWindows* out);
+
+// θ(p) = fxᵀ W fy of the separable form, bit for bit as the vector path.
+double rbf_separable_field(const double* weights, int n, double support, double screen, Vec2 p);
+
+// log π and ∇_w log π of the rbf family in the separable form with support R (0 = dense): the
+// vector path's policy, for the finite-difference tests.
+double rbf_separable_log_density(const double* weights, int n, double support, double screen, Vec2 p,
+                                 double beta_plus_eta, Vec2 d, Vec2 a, double sigma);
+void rbf_separable_grad_log_density(const double* weights, int n, double support, double screen, Vec2 p,
+                                    double beta_plus_eta, Vec2 d, Vec2 a, double sigma, double* grad);
+
 // log N(a; μ, Σ I₂) of the joystick policy for the parameters θ (H) at cursor p: the function the
 // analytic score is tested against. `rbf_grid` = 0 means the rotation family.
 double angle_policy_log_density(const double* theta, int rbf_grid, double screen, Vec2 p, double beta_plus_eta,

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <numbers>
 
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
 #include "engine/scenarios/joystick_kernel.hpp"
 #include "engine/policy/angle_policy.hpp"
+#include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"
 
 namespace hmco {
@@ -21,7 +24,41 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   step_score.setZero(n);
   step_remaining2.setZero(n);
   const AgentLanes& agent = lanes_.agents.at(0);
-  features.setZero(n, agent.params);
+  const char* path = std::getenv("HMCO_RBF_PATH");
+  rbf_reference_ = path != nullptr && std::strcmp(path, "reference") == 0;
+  const int grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(agent.params))));
+  if (rbf_reference_) features.setZero(n, agent.params);
+  for (Eigen::ArrayXd* a : {&rbf_gx, &rbf_gy}) a->setZero(static_cast<Eigen::Index>(grid) * n);
+  for (Eigen::ArrayXd* a : {&rbf_first_x, &rbf_first_y, &twist0_, &twist_delta_, &twist_kind_, &scratch_spacing_,
+                            &scratch_inv2w2_, &scratch_radius2_, &scratch_sum_x_, &scratch_sum_y_, &scratch_psi_})
+    a->setZero(n);
+  rbf_.grid = grid;
+  rbf_.window = grid;
+  rbf_.stride = n;
+  rbf_.seed = lanes_.seed;
+  rbf_.stream = lanes_.stream_id.data();
+  rbf_.position = lanes_.run_steps.data();
+  rbf_.twist = twist0_.data();
+  rbf_.twist_delta = twist_delta_.data();
+  rbf_.twist_kind = twist_kind_.data();
+  rbf_.screen = screen.data();
+  rbf_.cursor_x = cursor_x.data();
+  rbf_.cursor_y = cursor_y.data();
+  rbf_.weights = agent.theta.data();
+  rbf_.spacing = scratch_spacing_.data();
+  rbf_.inv_two_width2 = scratch_inv2w2_.data();
+  rbf_.radius2 = scratch_radius2_.data();
+  rbf_.sum_x = scratch_sum_x_.data();
+  rbf_.sum_y = scratch_sum_y_.data();
+  rbf_.psi = scratch_psi_.data();
+  rbf_.first_x = rbf_first_x.data();
+  rbf_.first_y = rbf_first_y.data();
+  rbf_.gx = rbf_gx.data();
+  rbf_.gy = rbf_gy.data();
+  rbf_.cos_psi = cos_psi.data();
+  rbf_.sin_psi = sin_psi.data();
+  rbf_.step_score = step_score.data();
+  rbf_.score = lanes_.agents[0].score.data();
   // The kernel's arrays never move after this point.
   kernel_.seed = lanes_.seed;
   kernel_.stream = lanes_.stream_id.data();
@@ -71,10 +108,20 @@ void JoystickScenario::start_run(int lane) {
   const JoystickOptions& o = cell.joystick;
   const AgentOptions& agent = cell.agents.at(0);
   rbf_grid_ = agent.policy == PolicyFamily::kRbf ? agent.rbf_grid : 0;
+  rbf_support_ = agent.policy == PolicyFamily::kRbf ? agent.rbf_support : 0.0;
+  if (rbf_grid_ > 0) {
+    rbf_.support = rbf_support_;
+    rbf_.window = rbf_window(rbf_grid_, rbf_support_);
+  }
+  twist0_[lane] = o.twist_rad;
+  twist_delta_[lane] = o.twist_end_rad - o.twist_rad;
+  twist_kind_[lane] = o.twist_field == TwistField::kLinearX ? 1.0 : (o.twist_field == TwistField::kVortex ? 2.0 : 0.0);
+  const bool was_noisy = human_noise[lane] != 0.0;
   screen[lane] = o.screen;
   dt[lane] = cell.learning.dt;
   reach2[lane] = o.reach_radius * o.reach_radius;
   human_noise[lane] = o.human_noise_rad;
+  noisy_lanes_ += static_cast<int>(o.human_noise_rad != 0.0) - static_cast<int>(was_noisy);
   const bool was_fast = fast[lane];
   fast[lane] = o.twist_field == TwistField::kUniform && o.human_noise_rad == 0.0 && rbf_grid_ == 0;
   slow_lanes_ += static_cast<int>(was_fast) - static_cast<int>(fast[lane]);
@@ -128,7 +175,20 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
   }
 }
 
+void JoystickScenario::step_rbf(int begin, int end) {
+  rbf_.human_noise = noisy_lanes_ > 0 ? human_noise.data() : nullptr;
+  const Isa isa = active_isa();
+  joystick_rbf_prepare_kernel(isa, rbf_, begin, end);
+  joystick_step_kernel(isa, kernel_, begin, end);
+  const double* __restrict remaining2 = step_remaining2.data();
+  const double* __restrict r2 = reach2.data();
+  std::uint8_t* __restrict done = lanes_.done.data();
+  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= r2[lane];
+  joystick_rbf_score_kernel(isa, rbf_, begin, end);  // z += φ(p)·∂ log π/∂θ(p), φ at the pre-step cursor
+}
+
 void JoystickScenario::step(int begin, int end) {
+  if (rbf_grid_ > 0 && !(rbf_reference_ && rbf_support_ == 0.0)) return step_rbf(begin, end);
   if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
   joystick_step_kernel(active_isa(), kernel_, begin, end);

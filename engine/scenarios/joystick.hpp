@@ -40,7 +40,10 @@ class JoystickScenario final : public Scenario {
   // cos ψ, sin ψ of the step: cached by policy_changed for fast lanes, recomputed each step for the others.
   Eigen::ArrayXd cos_psi, sin_psi;  // (lanes)
 
-  RowArray features;                // φ(p) at the pre-step cursor, rbf family (lanes × H)
+  RowArray features;                // φ(p) at the pre-step cursor, rbf family, reference path only (lanes × H)
+  // rbf family, vector path (engine/policy/rbf_field.hpp): the pre-step cursor's separable features.
+  Eigen::ArrayXd rbf_gx, rbf_gy;    // normalised features of the window per axis (n × lanes, row-major, window rows used)
+  Eigen::ArrayXd rbf_first_x, rbf_first_y;  // first centre index of the window (lanes)
   Eigen::ArrayXd step_score;        // ∂ log π/∂θ(p) of the step (lanes)
   Eigen::ArrayXd step_remaining2;   // ‖q − p'‖² after the step [units²] (lanes)
 
@@ -49,10 +52,21 @@ class JoystickScenario final : public Scenario {
   // cos ψ, sin ψ (and φ(p)) of this step for lanes whose ψ varies: twist field, human noise, rbf.
   void prepare_slow_lanes(int begin, int end);
 
+  // rbf family: features, θ(p), ψ (vector path) before the step kernel; the score after it.
+  void step_rbf(int begin, int end);
+
   Lanes& lanes_;
   JoystickKernelArrays kernel_;     // pointers into the arrays above and into Lanes
+  JoystickRbfArrays rbf_;           // pointers into the rbf arrays, the scratch below and Lanes
   int rbf_grid_ = 0;                // 0 = rotation family; n for rbf (same in every cell)
+  double rbf_support_ = 0.0;        // R [grid spacings], 0 = dense (same in every cell: not sweepable)
   int slow_lanes_ = 0;              // lanes with fast = 0
+  int noisy_lanes_ = 0;             // lanes whose run has human noise
+  // HMCO_RBF_PATH=reference: the dense rbf family on the scalar per-lane path of before the vector
+  // path (std::exp, n² features per step), for tests and benchmarks that compare the two.
+  bool rbf_reference_ = false;
+  Eigen::ArrayXd twist0_, twist_delta_, twist_kind_;  // β₀, β₁ − β₀, field (0 uniform, 1 linear_x, 2 vortex) (lanes)
+  Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
 };
 
 }  // namespace hmco

@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "engine/fast_math.hpp"
 #include "engine/policy/angle_policy.hpp"
+#include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"
 
 namespace hmco {
@@ -66,6 +69,145 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
   joystick_step_body(HMCO_JOYSTICK_KERNEL_CALL);
 }
 
+
+// The rbf prepare pass: passes 1–3 and 5 are across lanes (vectorised), pass 4 (θ(p), m² products)
+// is per lane, vectorised along the window's rows. Per lane every value is computed by the same
+// operations in the same order as rbf_separable_features / rbf_field_value (angle_policy.cpp).
+[[gnu::always_inline]] inline void rbf_prepare_body(const JoystickRbfArrays& k, int begin, int end) {
+  const int n = k.grid, m = k.window, stride = k.stride;
+  const double support = k.support;
+  const double* __restrict cx = k.cursor_x;
+  const double* __restrict cy = k.cursor_y;
+  const double* __restrict side = k.screen;
+  double* __restrict spacing = k.spacing;
+  double* __restrict inv2w2 = k.inv_two_width2;
+  double* __restrict radius2 = k.radius2;
+  double* __restrict sx = k.sum_x;
+  double* __restrict sy = k.sum_y;
+  double* __restrict psi = k.psi;
+  double* __restrict fx0 = k.first_x;
+  double* __restrict fy0 = k.first_y;
+  const double* __restrict b0 = k.twist;
+  const double* __restrict db = k.twist_delta;
+  const double* __restrict kind = k.twist_kind;
+  // 1. Per-lane axis constants, window starts and β(p) + η (the same expressions as JoystickScenario::twist_at).
+  for (int lane = begin; lane < end; ++lane) {
+    const RbfAxis a = rbf_axis(n, support, side[lane]);
+    spacing[lane] = a.spacing;
+    inv2w2[lane] = a.inv_two_width2;
+    radius2[lane] = a.radius2;
+    fx0[lane] = rbf_window_start(a, n, m, cx[lane]);
+    fy0[lane] = rbf_window_start(a, n, m, cy[lane]);
+    sx[lane] = 0.0;
+    sy[lane] = 0.0;
+    const double x = cx[lane], y = cy[lane], l = side[lane];
+    const double linear = b0[lane] + db[lane] * x / l;
+    const double half = 0.5 * l;
+    const double r = std::sqrt((x - half) * (x - half) + (y - half) * (y - half)) / (half * std::numbers::sqrt2);
+    const double vortex = b0[lane] + db[lane] * r;
+    psi[lane] = kind[lane] == 1.0 ? linear : (kind[lane] == 2.0 ? vortex : b0[lane]);
+  }
+  if (k.human_noise != nullptr) {
+    const double* __restrict noise = k.human_noise;
+    for (int lane = begin; lane < end; ++lane) {  // η from word 2 of the step's block, as the main pass re-derives it
+      const Philox4x32Block w = draw_block(k.seed, k.stream[lane], k.position[lane], DrawPurpose::kStep0);
+      psi[lane] = psi[lane] + noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
+    }
+  }
+  // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
+  for (int t = 0; t < m; ++t) {
+    double* __restrict gx = k.gx + static_cast<std::int64_t>(t) * stride;
+    double* __restrict gy = k.gy + static_cast<std::int64_t>(t) * stride;
+    for (int lane = begin; lane < end; ++lane) {
+      const RbfAxis a{spacing[lane], inv2w2[lane], radius2[lane], support};
+      const double ex = rbf_raw_feature(a, fx0[lane] + t, cx[lane]);
+      const double ey = rbf_raw_feature(a, fy0[lane] + t, cy[lane]);
+      gx[lane] = ex;
+      gy[lane] = ey;
+      sx[lane] += ex;
+      sy[lane] += ey;
+    }
+  }
+  // 3. Normalise each axis.
+  for (int lane = begin; lane < end; ++lane) {
+    sx[lane] = 1.0 / sx[lane];
+    sy[lane] = 1.0 / sy[lane];
+  }
+  for (int t = 0; t < m; ++t) {
+    double* __restrict gx = k.gx + static_cast<std::int64_t>(t) * stride;
+    double* __restrict gy = k.gy + static_cast<std::int64_t>(t) * stride;
+    for (int lane = begin; lane < end; ++lane) {
+      gx[lane] *= sx[lane];
+      gy[lane] *= sy[lane];
+    }
+  }
+  // 4. ψ = β(p) + η − θ(p).
+  const std::int64_t h = static_cast<std::int64_t>(n) * n;
+  if (m == 1 && n == 1) {  // one centre: rbf_field_value's arithmetic, written across lanes
+    const double* __restrict w = k.weights;
+    const double* __restrict gx = k.gx;
+    const double* __restrict gy = k.gy;
+    for (int lane = begin; lane < end; ++lane) {
+      const double s0 = 0.0 + (gx[lane] * w[lane]) * gy[lane];
+      psi[lane] = psi[lane] - ((s0 + 0.0) + (0.0 + 0.0));
+    }
+  } else {
+    for (int lane = begin; lane < end; ++lane) {
+      double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
+      for (int t = 0; t < m; ++t) {
+        gx[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
+        gy[t] = k.gy[static_cast<std::int64_t>(t) * stride + lane];
+      }
+      const double theta_p = rbf_field_value(k.weights + lane * h, n, m, static_cast<int>(fx0[lane]),
+                                             static_cast<int>(fy0[lane]), gx, gy);
+      psi[lane] = psi[lane] - theta_p;
+    }
+  }
+  // 5. cos ψ, sin ψ (Eqs. 5.1–5.3).
+  double* __restrict cpsi = k.cos_psi;
+  double* __restrict spsi = k.sin_psi;
+  for (int lane = begin; lane < end; ++lane) sincos_radians(psi[lane], &spsi[lane], &cpsi[lane]);
+}
+
+[[gnu::always_inline]] inline void rbf_score_body(const JoystickRbfArrays& k, int begin, int end) {
+  const int n = k.grid, m = k.window, stride = k.stride;
+  const double* __restrict s = k.step_score;
+  if (m == 1 && n == 1) {  // rbf_add_score's arithmetic across lanes; z is (lanes × 1)
+    double* __restrict z = k.score;
+    const double* __restrict gx = k.gx;
+    const double* __restrict gy = k.gy;
+    for (int lane = begin; lane < end; ++lane) z[lane] += (s[lane] * gx[lane]) * gy[lane];
+    return;
+  }
+  const std::int64_t h = static_cast<std::int64_t>(n) * n;
+  for (int lane = begin; lane < end; ++lane) {
+    double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
+    for (int t = 0; t < m; ++t) {
+      gx[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
+      gy[t] = k.gy[static_cast<std::int64_t>(t) * stride + lane];
+    }
+    rbf_add_score(k.score + lane * h, n, m, static_cast<int>(k.first_x[lane]), static_cast<int>(k.first_y[lane]), gx, gy,
+                  s[lane]);
+  }
+}
+
+void rbf_prepare_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_prepare_body(k, begin, end); }
+[[gnu::target("avx2")]] void rbf_prepare_avx2(const JoystickRbfArrays& k, int begin, int end) {
+  rbf_prepare_body(k, begin, end);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_prepare_avx512(const JoystickRbfArrays& k, int begin,
+                                                                              int end) {
+  rbf_prepare_body(k, begin, end);
+}
+void rbf_score_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_score_body(k, begin, end); }
+[[gnu::target("avx2")]] void rbf_score_avx2(const JoystickRbfArrays& k, int begin, int end) {
+  rbf_score_body(k, begin, end);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_score_avx512(const JoystickRbfArrays& k, int begin,
+                                                                            int end) {
+  rbf_score_body(k, begin, end);
+}
+
 }  // namespace
 
 void joystick_step_kernel(Isa isa, HMCO_JOYSTICK_KERNEL_ARGS) {
@@ -80,6 +222,24 @@ void joystick_step_kernel(Isa isa, HMCO_JOYSTICK_KERNEL_ARGS) {
 void joystick_step_kernel(Isa isa, const JoystickKernelArrays& k, int begin, int end) {
   joystick_step_kernel(isa, begin, end, k.seed, k.stream, k.position, k.cos_psi, k.sin_psi, k.sigma_sqrt, k.dt,
                        k.screen, k.target_x, k.target_y, k.cursor_x, k.cursor_y, k.reward, k.remaining2, k.score);
+}
+
+void joystick_rbf_prepare_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end) {
+  switch (isa) {
+    case Isa::kAvx512: return rbf_prepare_avx512(arrays, begin, end);
+    case Isa::kAvx2: return rbf_prepare_avx2(arrays, begin, end);
+    case Isa::kBaseline: break;
+  }
+  rbf_prepare_baseline(arrays, begin, end);
+}
+
+void joystick_rbf_score_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end) {
+  switch (isa) {
+    case Isa::kAvx512: return rbf_score_avx512(arrays, begin, end);
+    case Isa::kAvx2: return rbf_score_avx2(arrays, begin, end);
+    case Isa::kBaseline: break;
+  }
+  rbf_score_baseline(arrays, begin, end);
 }
 
 }  // namespace hmco

@@ -31,6 +31,46 @@ struct JoystickKernelArrays {
 
 void joystick_step_kernel(Isa isa, const JoystickKernelArrays& arrays, int begin, int end);
 
+// The rbf family's arrays (engine/policy/rbf_field.hpp): the separable features of the step, the
+// field θ(p) = fxᵀ W fy and ψ, then the score's rank-1 update. Arrays are (lanes) long unless said;
+// "(window × lanes)" arrays are row-major with row stride `stride`.
+struct JoystickRbfArrays {
+  int grid = 0;                              // n, the grid is n×n (H = n²)
+  int window = 0;                            // m, centres per axis a step touches: n (dense) or min(⌊2R⌋ + 1, n)
+  double support = 0.0;                      // R, support radius [grid spacings]; 0 = dense features
+  int stride = 0;                            // row stride of gx, gy (≥ lanes)
+  std::uint64_t seed = 0;                    // Philox key, for η (engine/MODEL.md §2a)
+  const std::uint64_t* stream = nullptr;     // Philox stream id of the lane's run
+  const std::uint64_t* position = nullptr;   // draw position of the step
+  const double* human_noise = nullptr;       // η_max [rad]; nullptr = no lane has human noise (η = 0, no draw)
+  const double* twist = nullptr;             // β₀ [rad] (β at x = 0 / at the centre)
+  const double* twist_delta = nullptr;       // β₁ − β₀ [rad]
+  const double* twist_kind = nullptr;        // 0 uniform, 1 linear_x, 2 vortex
+  const double* screen = nullptr;            // L [units]
+  const double* cursor_x = nullptr;          // pre-step cursor p [units]
+  const double* cursor_y = nullptr;
+  const double* weights = nullptr;           // W, row-major n×n per lane (lanes × H, row stride H = n²)
+  double* spacing = nullptr;                 // scratch: L/n
+  double* inv_two_width2 = nullptr;          // scratch: 1/(2 spacing²)
+  double* radius2 = nullptr;                 // scratch: (R·spacing)², +inf when dense
+  double* sum_x = nullptr;                   // scratch: Σ of the raw x features, then its inverse
+  double* sum_y = nullptr;
+  double* psi = nullptr;                     // scratch: β(p) + η, then ψ [rad]
+  double* first_x = nullptr;                 // out: first centre index of the x window (a whole number)
+  double* first_y = nullptr;
+  double* gx = nullptr;                      // out: normalised x features of the window (window × lanes)
+  double* gy = nullptr;
+  double* cos_psi = nullptr;                 // out: cos ψ, ψ = β(p) + η − θ(p)
+  double* sin_psi = nullptr;
+  const double* step_score = nullptr;        // in (score pass): ∂ log π/∂θ(p) of the step
+  double* score = nullptr;                   // in/out (score pass): z += step_score·φ(p) (lanes × H)
+};
+
+// Features, θ(p), ψ and cos/sin ψ of lanes [begin, end) (before joystick_step_kernel).
+void joystick_rbf_prepare_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
+// z += ∂ log π/∂θ(p)·φ(p) over each lane's window (after joystick_step_kernel).
+void joystick_rbf_score_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
+
 // The same with the arrays as arguments, in the struct's order (cpsi = cos_psi, spsi = sin_psi,
 // sd = sigma_sqrt, dts = dt, side = screen, tx/ty = target_x/y, cx/cy = cursor_x/y, score_out = score).
 void joystick_step_kernel(Isa isa, int begin, int end, std::uint64_t seed, const std::uint64_t* stream,

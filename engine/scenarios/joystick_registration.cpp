@@ -1,6 +1,7 @@
 // The joystick's registration (engine/scenarios/registry.hpp): its kind, keys, builders and rules.
 // Its options are JoystickOptions; their ranges and screen rules are in engine/options.cpp.
 #include <limits>
+#include <sstream>
 
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/registry.hpp"
@@ -30,6 +31,7 @@ void build(const ConfigValues& t, CellOptions* cell) {
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
   a->policy = t.enum_at<PolicyFamily>(prefix + ".policy");
   a->rbf_grid = static_cast<int>(t.number(prefix + ".rbf_grid"));
+  a->rbf_support = t.number(prefix + ".rbf_support");
   const int params = a->policy == PolicyFamily::kRotation ? 1 : a->rbf_grid * a->rbf_grid;
   const double init = t.number(prefix + ".init.theta_deg") * kDegToRad;
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
@@ -49,6 +51,11 @@ std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<con
   for (const std::string& prefix : agents) {
     PolicyFamily policy = AgentOptions{}.policy;
     if (t.has(prefix + ".policy")) policy = t.enum_at<PolicyFamily>(prefix + ".policy");
+    if (policy != PolicyFamily::kRbf && t.has(prefix + ".rbf_support") && t.number(prefix + ".rbf_support") != 0)
+      return OptionViolation{prefix + ".rbf_support", prefix + ".rbf_support is only used with " + prefix +
+                                                          ".policy = \"" + std::string(to_string(PolicyFamily::kRbf)) +
+                                                          "\" (this agent's policy is \"" +
+                                                          std::string(to_string(policy)) + "\")"};
     if (policy == PolicyFamily::kRbf || !t.has(prefix + ".rbf_grid") || t.number(prefix + ".rbf_grid") == 1) continue;
     return OptionViolation{prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix + ".policy = \"" +
                                                      std::string(to_string(PolicyFamily::kRbf)) +
@@ -68,6 +75,18 @@ void derive_defaults(ConfigValues& t, const std::set<std::string>& swept) {
   }
 }
 
+// A compact support below one grid spacing could leave a cursor with no feature.
+std::optional<OptionViolation> check(const CellOptions& cell) {
+  for (const AgentOptions& a : cell.agents) {
+    if (a.rbf_support == 0.0 || a.rbf_support >= 1.0) continue;
+    std::ostringstream value;
+    value << a.rbf_support;
+    return OptionViolation{"agents." + a.name + ".rbf_support", "agents." + a.name + ".rbf_support = " + value.str() +
+                                                                    " is out of range: allowed 0 (dense) or [1, 64]"};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 // GCC 12 warns about designated initializers that leave defaulted members out; leaving them out is
@@ -79,7 +98,9 @@ ScenarioRegistration joystick_registration() {
   r.name = "joystick";
   r.reference = "engine/MODEL.md §6.1";
   r.make = &make;
-  // No check beyond engine/options.cpp. JoystickScenario steers with the first agent only: a study
+  // One check beyond engine/options.cpp: rbf_support is 0 or at least 1.
+  r.check = &check;
+  // JoystickScenario steers with the first agent only: a study
   // with more agents is valid (tests/engine/test_options.cpp builds one) but its other agents get
   // no score. What several joystick machines would mean is a model question (engine/MODEL.md §6.1).
   r.build = &build;
@@ -108,6 +129,9 @@ ScenarioRegistration joystick_registration() {
        .sweepable = false, .doc = "policy family: one angle θ, or an n×n RBF grid of angles"},
       {.path = "agents.*.rbf_grid", .type = VT::kInt, .def = "1", .sweepable = false,
        .doc = "n of the RBF grid (H = n²); only with policy = \"rbf\""},
+      {.path = "agents.*.rbf_support", .def = "0.0", .range_doc = "0 (dense) or [1, 64]", .sweepable = false,
+       .doc = "compact support of the RBF features [grid spacings]: a step touches only the centres within it "
+              "(engine/MODEL.md §6.1); 0 = dense; only with policy = \"rbf\""},
       {.path = "agents.*.init.theta_deg", .def = "0.0", .doc = "initial θ [deg], every parameter; chosen here (0°)"},
       {.path = "agents.*.bounds.theta_deg", .type = VT::kNumberPair, .ordered = true, .def_doc = "none",
        .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on every θ [deg]"},

@@ -1,6 +1,6 @@
 hmco_add_gtest(test_engine
   SOURCES test_rng.cpp test_angle_policy.cpp test_estimator.cpp test_update.cpp test_joystick.cpp
-          test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp test_isa.cpp
+          test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp test_isa.cpp test_rbf.cpp
   LIBS hmco_engine)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR})
 # engine/options: enum name tables and hmco::is_valid (its own binary: cheap to build and run).

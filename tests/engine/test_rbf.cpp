@@ -1,0 +1,341 @@
+// The rbf family on the vector path (engine/policy/rbf_field.hpp, engine/MODEL.md §6.1): the vector
+// exp, the kernels bit-identical across ISA levels and to the scalar reference, the score against
+// finite differences (dense and compact support), the reassociation bound against the scalar path
+// it replaced (per step and over whole runs), and the truncation bound of compact support.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "engine/fast_math.hpp"
+#include "engine/isa.hpp"
+#include "engine/policy/angle_policy.hpp"
+#include "engine/policy/rbf_field.hpp"
+#include "engine/rng.hpp"
+#include "engine/runner.hpp"
+#include "engine/scenarios/joystick_kernel.hpp"
+#include "record_compare.hpp"
+#include "study_fixtures.hpp"
+
+namespace hmco {
+namespace {
+
+constexpr double kU = 0x1p-53;  // unit roundoff of double
+
+double uniform(std::uint64_t stream, std::uint64_t i, int word = 0) {
+  return uniform_open(draw_block(77, stream, i, DrawPurpose::kStep0)[word]);
+}
+
+TEST(FastMath, ExpWithinAnUlpOfLibm) {
+  for (std::uint32_t i = 0; i < 400000; ++i) {
+    // Half the draws in the features' range [−n²/2, 0], the rest over the whole clamp range.
+    const double x = i % 2 ? -512.0 * uniform(1, i) : -708.0 + 1417.0 * uniform(2, i);
+    const double ref = std::exp(x);
+    ASSERT_LE(std::fabs(exp_bounded(x) - ref), 2 * 0x1p-52 * ref) << x;
+  }
+  EXPECT_EQ(exp_bounded(0.0), 1.0);
+  EXPECT_EQ(exp_bounded(-800.0), exp_bounded(-708.0));  // clamped: a normal number, not 0
+  EXPECT_TRUE(std::isnan(exp_bounded(std::nan(""))));
+}
+
+TEST(RbfField, WindowStartHoldsEveryCentreWithinTheSupport) {
+  for (int n : {1, 3, 16, 32})
+    for (double r : {1.0, 1.5, 2.0, 3.7, 40.0}) {
+      const int m = rbf_window(n, r);
+      const RbfAxis a = rbf_axis(n, r, 70.0);
+      for (int i = 0; i < 2000; ++i) {
+        const double x = i == 0 ? 0.0 : (i == 1 ? 70.0 : 70.0 * uniform(3, i));
+        const int first = static_cast<int>(rbf_window_start(a, n, m, x));
+        ASSERT_GE(first, 0);
+        ASSERT_LE(first + m, n);
+        int kept = 0;
+        for (int c = 0; c < n; ++c) {
+          const bool within = std::fabs(x - (c + 0.5) * a.spacing) <= r * a.spacing;
+          if (within) {
+            ASSERT_TRUE(c >= first && c < first + m) << "n " << n << " R " << r << " x " << x << " c " << c;
+          }
+          kept += within;
+        }
+        ASSERT_GE(kept, 1);
+      }
+    }
+}
+
+// Central difference of the separable family's log π in w_h (as test_angle_policy.cpp).
+void check_separable_fd(int n, double support) {
+  const int h_count = n * n;
+  const double screen = 70.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<double> w(h_count);
+    for (int h = 0; h < h_count; ++h) w[h] = 3.0 * (uniform(10 + trial, h) - 0.5);
+    const Vec2 p{screen * uniform(4, trial, 0), screen * uniform(4, trial, 1)};
+    const double angle = 6.283 * uniform(4, trial, 2);
+    const Vec2 d{std::cos(angle), std::sin(angle)};
+    const Vec2 a{2.0 * uniform(4, trial, 3) - 1.0, 2.0 * uniform(5, trial, 0) - 1.0};
+    const double beta = 2.0 * uniform(5, trial, 1);
+    const double sigma = 0.05 + uniform(5, trial, 2);
+    std::vector<double> grad(h_count);
+    rbf_separable_grad_log_density(w.data(), n, support, screen, p, beta, d, a, sigma, grad.data());
+    for (int h = 0; h < h_count; ++h) {
+      const double eps = 1e-5;
+      std::vector<double> up = w, down = w;
+      up[h] += eps;
+      down[h] -= eps;
+      const double fd = (rbf_separable_log_density(up.data(), n, support, screen, p, beta, d, a, sigma) -
+                         rbf_separable_log_density(down.data(), n, support, screen, p, beta, d, a, sigma)) /
+                        (2 * eps);
+      ASSERT_LT(std::fabs(grad[h] - fd) / std::max(1.0, std::fabs(fd)), 1e-6)
+          << "n " << n << " R " << support << " trial " << trial << " h " << h;
+    }
+  }
+}
+
+TEST(RbfField, DenseScoreMatchesFiniteDifferences) {
+  check_separable_fd(1, 0.0);
+  check_separable_fd(3, 0.0);
+}
+TEST(RbfField, CompactScoreMatchesFiniteDifferences) {
+  check_separable_fd(8, 1.0);
+  check_separable_fd(8, 2.5);
+}
+
+// The separable features and field against the scalar path they replaced (rbf_features, a
+// sequential Σ_h w_h φ_h, std::exp). First-order worst-case bounds, u = 2⁻⁵³:
+//   features  |gx_i·gy_j − φ_ij| ≤ (2n + 12)·u·φ_ij (+1e-300 where φ underflows)       (exp ≤ 2u each, the axis sums ≤ n·u,
+//                                                           the division and products u each)
+//   field     |θ_new − θ_old| ≤ (H + 7n + 24)·u·Σ_h |w_h| φ_h   (old: the sequential sum ≤ H·u;
+//                                                           new: u_b ≤ n·u, the 4-way sum ≤ (n/4 + 2)·u)
+TEST(RbfField, SeparableEqualsTheDenseScalarPathWithinReassociation) {
+  double worst_feature = 0, worst_field = 0;
+  for (int n : {1, 2, 5, 16, 32}) {
+    const int h_count = n * n;
+    std::vector<double> phi(h_count), w(h_count);
+    for (int trial = 0; trial < 300; ++trial) {
+      for (int h = 0; h < h_count; ++h) w[h] = 4.0 * (uniform(20 + trial, h) - 0.5) + (trial % 3 == 0 ? 1.0 : 0.0);
+      const double x = trial < 2 ? 70.0 * trial : 70.0 * uniform(6, trial, 0), y = 70.0 * uniform(6, trial, 1);
+      rbf_features(n, 70.0, x, y, phi.data());
+      RbfWindows f;
+      rbf_separable_features(n, 0.0, 70.0, x, y, &f);
+      ASSERT_EQ(f.m, n);
+      double old_theta = 0, abs_sum = 0;
+      for (int h = 0; h < h_count; ++h) {
+        old_theta += w[h] * phi[h];
+        abs_sum += std::fabs(w[h]) * phi[h];
+      }
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          // Far corners underflow (φ ~ e^−992 at n = 32): there only the absolute error is defined.
+          const double diff = std::fabs(f.gx[i] * f.gy[j] - phi[i * n + j]);
+          if (phi[i * n + j] > 1e-290) worst_feature = std::max(worst_feature, diff / (kU * phi[i * n + j] * (2 * n + 12)));
+          ASSERT_LE(diff, (2 * n + 12) * kU * phi[i * n + j] + 1e-300) << "n " << n << " i " << i << " j " << j;
+        }
+      const double new_theta = rbf_separable_field(w.data(), n, 0.0, 70.0, {x, y});
+      const double err = std::fabs(new_theta - old_theta) / (kU * abs_sum);
+      worst_field = std::max(worst_field, err / (h_count + 7 * n + 24));
+      ASSERT_LE(err, h_count + 7 * n + 24) << "n " << n << " trial " << trial;
+    }
+  }
+  std::printf("largest error / bound: features %.3f, field %.3f\n", worst_feature, worst_field);
+}
+
+// Compact support R (grid spacings) against dense features, same W: truncating and renormalising
+// each axis moves at most a mass δ_x (δ_y) of that axis' distribution, so the joint moves at most
+// δ_x + δ_y, and θ(p), an average of W under it, by at most (δ_x + δ_y)·(max W − min W), with
+// δ ≤ 2 e^{1/8} Σ_{k≥0} e^{−(R+k)²/2} (dropped centres lie beyond R spacings on either side, one spacing
+// apart; the kept sum is ≥ e^{−1/8}, a centre within half a spacing). engine/MODEL.md §6.1 gives the values.
+double truncation_delta(double r) {
+  double tail = 0;
+  for (int k = 0; k < 64; ++k) tail += std::exp(-(r + k) * (r + k) / 2);
+  return 2.0 * std::exp(0.125) * tail;
+}
+
+TEST(RbfField, CompactSupportTruncationIsBounded) {
+  for (int n : {8, 16, 32})
+    for (double r : {1.0, 1.5, 2.0, 3.0, 4.0}) {
+      const int h_count = n * n;
+      std::vector<double> w(h_count);
+      double worst = 0;
+      for (int trial = 0; trial < 200; ++trial) {
+        double lo = 1e300, hi = -1e300;
+        for (int h = 0; h < h_count; ++h) {
+          w[h] = trial % 2 ? 3.0 * (uniform(30 + trial, h) - 0.5) : (h % 2 ? 1.0 : -1.0);  // random, checkerboard
+          lo = std::min(lo, w[h]);
+          hi = std::max(hi, w[h]);
+        }
+        const Vec2 p{70.0 * uniform(7, trial, 0), 70.0 * uniform(7, trial, 1)};
+        const double dense = rbf_separable_field(w.data(), n, 0.0, 70.0, p);
+        const double compact = rbf_separable_field(w.data(), n, r, 70.0, p);
+        const double bound = 2.0 * truncation_delta(r) * (hi - lo) + 1e-12;
+        worst = std::max(worst, std::fabs(compact - dense) / bound);
+        ASSERT_LE(std::fabs(compact - dense), bound) << "n " << n << " R " << r;
+      }
+      if (n == 32) std::printf("R %.1f: δ(R) = %.3g, largest |Δθ| / bound %.3f\n", r, truncation_delta(r), worst);
+    }
+}
+
+// The two kernels at every ISA level: same bits as each other and as the scalar reference.
+TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
+  const int lanes = 203;  // odd: vector bodies and scalar tails both run
+  for (auto [n, support] : {std::pair{1, 0.0}, std::pair{5, 0.0}, std::pair{16, 2.5}, std::pair{6, 1.0}}) {
+    const int h_count = n * n;
+    std::vector<std::uint64_t> stream(lanes), position(lanes);
+    std::vector<double> noise(lanes), twist(lanes), delta(lanes), kind(lanes), side(lanes), x(lanes), y(lanes),
+        w(static_cast<std::size_t>(lanes) * h_count), step_score(lanes);
+    for (int l = 0; l < lanes; ++l) {
+      stream[l] = 31u * l;
+      position[l] = 1000u + l;
+      noise[l] = l % 3 ? 0.1 : 0.0;
+      twist[l] = 2.0 * uniform(8, l, 0) - 1.0;
+      delta[l] = uniform(8, l, 1);
+      kind[l] = l % 3;
+      side[l] = l % 4 ? 70.0 : 10.0;
+      x[l] = l % 7 == 0 ? 0.0 : side[l] * uniform(8, l, 2);
+      y[l] = l % 11 == 0 ? side[l] : side[l] * uniform(8, l, 3);
+      step_score[l] = 2.0 * uniform(9, l, 0) - 1.0;
+      for (int h = 0; h < h_count; ++h) w[static_cast<std::size_t>(l) * h_count + h] = 2.0 * uniform(40 + l, h) - 1.0;
+    }
+    std::vector<std::vector<double>> outputs;
+    for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
+      if (!isa_supported(isa)) continue;
+      std::vector<double> s1(lanes), s2(lanes), s3(lanes), s4(lanes), s5(lanes), psi(lanes), fx(lanes), fy(lanes),
+          gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes), c(lanes), s(lanes),
+          z(static_cast<std::size_t>(lanes) * h_count, 0.25);
+      JoystickRbfArrays k;
+      k.grid = n;
+      k.window = rbf_window(n, support);
+      k.support = support;
+      k.stride = lanes;
+      k.seed = 3;
+      k.stream = stream.data();
+      k.position = position.data();
+      k.human_noise = noise.data();
+      k.twist = twist.data();
+      k.twist_delta = delta.data();
+      k.twist_kind = kind.data();
+      k.screen = side.data();
+      k.cursor_x = x.data();
+      k.cursor_y = y.data();
+      k.weights = w.data();
+      k.spacing = s1.data();
+      k.inv_two_width2 = s2.data();
+      k.radius2 = s3.data();
+      k.sum_x = s4.data();
+      k.sum_y = s5.data();
+      k.psi = psi.data();
+      k.first_x = fx.data();
+      k.first_y = fy.data();
+      k.gx = gx.data();
+      k.gy = gy.data();
+      k.cos_psi = c.data();
+      k.sin_psi = s.data();
+      k.step_score = step_score.data();
+      k.score = z.data();
+      joystick_rbf_prepare_kernel(isa, k, 0, lanes);
+      joystick_rbf_score_kernel(isa, k, 0, lanes);
+      for (int l = 0; l < lanes; ++l) {  // the scalar reference, lane by lane
+        const double theta_p = rbf_separable_field(w.data() + static_cast<std::size_t>(l) * h_count, n, support,
+                                                   side[l], {x[l], y[l]});
+        RbfWindows f;
+        rbf_separable_features(n, support, side[l], x[l], y[l], &f);
+        std::vector<double> zr(h_count, 0.25);
+        rbf_add_score(zr.data(), n, f.m, f.i0, f.j0, f.gx, f.gy, step_score[l]);
+        ASSERT_EQ(std::memcmp(zr.data(), z.data() + static_cast<std::size_t>(l) * h_count, h_count * sizeof(double)), 0)
+            << isa_name(isa) << " n " << n << " lane " << l;
+        const double linear = twist[l] + delta[l] * x[l] / side[l];
+        const double half = 0.5 * side[l];
+        const double r =
+            std::sqrt((x[l] - half) * (x[l] - half) + (y[l] - half) * (y[l] - half)) / (half * std::numbers::sqrt2);
+        double base = kind[l] == 1 ? linear : (kind[l] == 2 ? twist[l] + delta[l] * r : twist[l]);
+        const auto b = draw_block(3, stream[l], position[l], DrawPurpose::kStep0);
+        base = base + noise[l] * (2.0 * uniform_open(b[2]) - 1.0);
+        ASSERT_EQ(psi[l], base - theta_p) << isa_name(isa) << " n " << n << " lane " << l;
+      }
+      std::vector<double> all;
+      for (const auto* v : {&psi, &fx, &fy, &gx, &gy, &c, &s, &z}) all.insert(all.end(), v->begin(), v->end());
+      outputs.push_back(all);
+    }
+    for (std::size_t l = 1; l < outputs.size(); ++l)
+      EXPECT_EQ(std::memcmp(outputs[0].data(), outputs[l].data(), outputs[0].size() * sizeof(double)), 0)
+          << "level " << l << " differs from baseline, n " << n;
+  }
+}
+
+// A study of rbf runs; `support` 0 = dense.
+Study rbf_study(int grid, double support, int replicates, int max_updates, double twist_deg = 40.0) {
+  CellOptions c = testing::joystick_cell(twist_deg, 0.0, grid);
+  c.agents[0].rbf_support = support;
+  c.joystick.start = StartMode::kRandom;
+  c.joystick.human_noise_rad = 0.05;
+  c.learning.n_min = 5;
+  c.learning.n_max = 12;
+  c.learning.max_updates = max_updates;
+  return testing::single_cell_study(c, replicates, 3);
+}
+
+std::map<std::int64_t, RunRecord> run_with_path(const Study& study, const char* path) {
+  if (path) setenv("HMCO_RBF_PATH", path, 1);
+  auto out = run_all(study, 1, 64);
+  unsetenv("HMCO_RBF_PATH");
+  return out;
+}
+
+TEST(RbfRunner, CompactSupportBatchedEqualsSerial) {
+  Study s = rbf_study(6, 1.5, 6, 6);
+  check_batched_equals_serial(s);
+}
+
+// Whole runs on the vector path against the scalar path it replaced (same streams): the per-step
+// differences above (≲ 1e-15 relative) pass through the learning dynamics; over a short run the θ
+// traces stay within 1e-9 relative (measured ≲ 1e-13; a run whose reach test or wall clamp flips
+// would differ macroscopically, and none does here).
+TEST(RbfRunner, VectorPathFollowsTheScalarPathOverShortRuns) {
+  for (int grid : {1, 4}) {
+    const Study s = rbf_study(grid, 0.0, 24, 5);
+    const auto ref = run_with_path(s, "reference");
+    const auto vec = run_with_path(s, nullptr);
+    double worst = 0;
+    bool any_differ = false;
+    for (const auto& [run, a] : ref) {
+      const RunRecord& b = vec.at(run);
+      ASSERT_EQ(a.n_steps, b.n_steps) << "run " << run;
+      ASSERT_EQ(a.theta.size(), b.theta.size());
+      for (std::size_t i = 0; i < a.theta.size(); ++i) {
+        const double scale = std::max(1.0, std::fabs(a.theta[i]));
+        worst = std::max(worst, std::fabs(a.theta[i] - b.theta[i]) / scale);
+      }
+      any_differ = any_differ || !same_bits(a.theta, b.theta);
+    }
+    std::printf("grid %d: largest θ trace difference %.3g (relative to max(1, |θ|))\n", grid, worst);
+    EXPECT_LE(worst, 1e-9);
+    EXPECT_TRUE(any_differ || grid == 1) << "the reference path did not run";
+  }
+}
+
+// Over many longer runs, the final θ of the two paths agree far inside the runs' spread: the
+// mean over runs differs by < 1% of its standard error.
+TEST(RbfRunner, FinalThetaAgreesStatisticallyWithTheScalarPath) {
+  const Study s = rbf_study(2, 0.0, 200, 25);
+  const auto ref = run_with_path(s, "reference");
+  const auto vec = run_with_path(s, nullptr);
+  const int h_count = 4;
+  for (int h = 0; h < h_count; ++h) {
+    double mean_ref = 0, mean_vec = 0, sq = 0;
+    for (const auto& [run, a] : ref) {
+      mean_ref += a.theta_final[h];
+      mean_vec += vec.at(run).theta_final[h];
+      sq += a.theta_final[h] * a.theta_final[h];
+    }
+    const double count = static_cast<double>(ref.size());
+    mean_ref /= count;
+    mean_vec /= count;
+    const double se = std::sqrt((sq / count - mean_ref * mean_ref) / (count - 1));
+    EXPECT_LT(std::fabs(mean_vec - mean_ref), 0.01 * se) << "w" << h << " mean " << mean_ref;
+  }
+}
+
+}  // namespace
+}  // namespace hmco
