@@ -25,6 +25,7 @@ BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(
   ended_scratch_.reserve(lanes_.agents.size());
   updated_scratch_.reserve(lanes_.agents.size());
   grad_scratch_.reserve(params_);
+  ready_zeta_sum_.assign(static_cast<std::size_t>(lanes_.count) * lanes_.agents.size(), 0.0);
 }
 
 std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink,
@@ -147,6 +148,8 @@ void BlockRunner::end_episode(int lane) {
   for (int a = 0; a < static_cast<int>(lanes_.agents.size()); ++a) {
     AgentLanes& agent = lanes_.agents[a];
     if (agent.status[lane] != Status::kPending) continue;
+    // sync: a loop that has ended waits with the sums it had (engine/MODEL.md §6.3); never set here without sync.
+    if (agent.loop_ready[lane]) continue;
     const double* z = agent.score.row(lane).data();
     bool converged = true;
     const int n = agent.loop_episodes[lane] + 1;
@@ -174,6 +177,7 @@ void BlockRunner::end_episode(int lane) {
     agent.loop_length_sum[lane] += lanes_.episode_steps[lane];
     if ((n >= learning.n_min && converged) || n >= learning.n_max) {
       agent.loop_ready[lane] = 1;
+      ready_zeta_sum_[static_cast<std::size_t>(lane) * lanes_.agents.size() + a] = agent.loop_zeta_sum[lane];
       ended.push_back(a);
     }
     all_ready = all_ready && agent.loop_ready[lane];
@@ -223,7 +227,10 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     if (updated.empty()) {  // the row's loop statistics come from the first agent that updates
       return_mean = agent.loop_return_sum[lane] / n;
       loop_episodes = n;
-      if (tracks_zeta_) zeta_mean = agent.loop_zeta_sum[lane] / agent.loop_length_sum[lane];
+      // ζ of the loop's own steps: the step loop keeps adding ζ while a sync loop waits.
+      if (tracks_zeta_)
+        zeta_mean = ready_zeta_sum_[static_cast<std::size_t>(lane) * lanes_.agents.size() + a] /
+                    agent.loop_length_sum[lane];
     }
     if (!converged && !learning.update_on_nmax) {  // thesis-literal: discard the loop, keep θ
       lanes_.run_skipped[lane] += 1;

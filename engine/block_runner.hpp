@@ -61,6 +61,9 @@ class BlockRunner {
   std::vector<int> ended_scratch_;  // agents whose loop ended at this episode
   std::vector<int> updated_scratch_;  // agents that updated at this loop end
   std::vector<double> grad_scratch_;  // (P) the row's gradients, NaN for agents that did not update
+  // sync: each agent's loop ζ sum when its loop ended (lanes × agents); the step loop keeps adding ζ
+  // to loop_zeta_sum while the agent waits (engine/MODEL.md §6.3).
+  std::vector<double> ready_zeta_sum_;
 };
 
 }  // namespace hmco
