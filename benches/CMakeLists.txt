@@ -13,6 +13,7 @@ function(hmco_add_bench name)
 endfunction()
 
 hmco_add_bench(bench_env_step)
+hmco_add_bench(bench_rbf)
 hmco_add_bench(bench_policy_update)
 hmco_add_bench(bench_study)
 hmco_add_bench(bench_scalar hmco_scalar_reference)
@@ -22,5 +23,5 @@ add_executable(bench_memory_driver bench_memory_driver.cpp)
 target_include_directories(bench_memory_driver PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_memory_driver PRIVATE hmco_engine)
 
-add_custom_target(hmco_benches DEPENDS bench_env_step bench_policy_update bench_study bench_scalar
+add_custom_target(hmco_benches DEPENDS bench_env_step bench_rbf bench_policy_update bench_study bench_scalar
                                        bench_memory_driver)

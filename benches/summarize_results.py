@@ -73,7 +73,8 @@ def main():
     d = pathlib.Path(args.dir)
     g = {}
     context = {}
-    for f in ["bench_env_step", "bench_scalar", "bench_study", "bench_policy_update", "bench_env_step_native"]:
+    for f in ["bench_env_step", "bench_scalar", "bench_study", "bench_policy_update", "bench_env_step_native",
+              "bench_rbf"]:
         p = d / f"{f}.json"
         if p.exists() and p.stat().st_size:
             runs, ctx = load_gbench(p)
@@ -291,6 +292,27 @@ def main():
     summary["targets"]["peak RSS < 1 GiB"] = {"measured_kib": rss_kib, "met": rss_ok}
     md.append(f"| peak RSS of 10⁶ runs < 1 GiB | {rss_kib / 1024 if rss_kib else float('nan'):.0f} MiB | {'yes' if rss_ok else 'NO'} |")
     md.append("")
+
+    # The rbf rows (bench_rbf): ns per env-step per process-CPU second, and ratios within the run.
+    rot = rate("env_step_rbf/rotation")
+    if rot:
+        md += ["## The rbf family (bench_rbf: one thread, 256 lanes, K = 50)", "",
+               "ns per env-step (process CPU); 'reference' = the scalar per-lane path (HMCO_RBF_PATH=reference); "
+               "ratios within this run.", "",
+               "| H | dense, vector | dense, reference | reference / vector | compact R = 3, vector | dense vector / rotation |",
+               "|---|---|---|---|---|---|"]
+        summary["rbf"] = {"rotation_ns": 1e9 / rot, "rows": {}}
+        for h in [1, 16, 256, 1024]:
+            vec = rate(f"env_step_rbf/H:{h}/support:0/path:1")
+            ref = rate(f"env_step_rbf/H:{h}/support:0/path:0")
+            cmp_ = rate(f"env_step_rbf/H:{h}/support:3/path:1")
+            ns = {k: (1e9 / v if v else None) for k, v in [("vector", vec), ("reference", ref), ("compact", cmp_)]}
+            summary["rbf"]["rows"][h] = ns
+            f = lambda x: f"{x:.1f}" if x else "—"
+            r = lambda a, b: f"{a / b:.2f}×" if a and b else "—"
+            md.append(f"| {h} | {f(ns['vector'])} | {f(ns['reference'])} | {r(ns['reference'], ns['vector'])} | "
+                      f"{f(ns['compact'])} | {r(ns['vector'], 1e9 / rot)} |")
+        md += ["", f"Rotation in the same process: {1e9 / rot:.1f} ns per env-step.", ""]
 
     summary["raw"] = {k: {kk: vv for kk, vv in v.items() if not isinstance(vv, (dict, list))} for k, v in g.items()}
     summary["numpy"] = numpy_res

@@ -61,16 +61,18 @@ void angle_policy_grad_log_density(const double* theta, int rbf_grid, double scr
 }
 
 void rbf_separable_features(int n, double support, double screen, double x, double y, RbfWindows* out) {
-  const RbfAxis axis = rbf_axis(n, support, screen);
+  const double spacing = rbf_spacing(n, screen);
+  const double inv2w2 = rbf_inv_two_width2(spacing), radius2 = rbf_radius2(support, spacing);
   const int m = rbf_window(n, support);
   out->m = m;
-  const double first_x = rbf_window_start(axis, n, m, x), first_y = rbf_window_start(axis, n, m, y);
+  const double first_x = rbf_window_start(spacing, support, n, m, x);
+  const double first_y = rbf_window_start(spacing, support, n, m, y);
   out->i0 = static_cast<int>(first_x);
   out->j0 = static_cast<int>(first_y);
   double sx = 0.0, sy = 0.0;
   for (int t = 0; t < m; ++t) {
-    out->gx[t] = rbf_raw_feature(axis, first_x + t, x);
-    out->gy[t] = rbf_raw_feature(axis, first_y + t, y);
+    out->gx[t] = rbf_raw_feature(spacing, inv2w2, radius2, first_x + t, x);
+    out->gy[t] = rbf_raw_feature(spacing, inv2w2, radius2, first_y + t, y);
     sx += out->gx[t];
     sy += out->gy[t];
   }

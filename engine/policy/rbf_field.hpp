@@ -30,35 +30,35 @@ inline double floor_exact(double v) {
   return k > v ? k - 1.0 : k;
 }
 
-// Per-axis constants of a lane: grid spacing L/n, 1/(2·width²) with width = spacing, and the
-// squared support radius (R·spacing)² (+inf for dense features).
-struct RbfAxis {
-  double spacing, inv_two_width2, radius2, support;
-};
-
-inline RbfAxis rbf_axis(int n, double support, double screen) {
+// Per-axis constants of a lane (scalars, not a struct: GCC vectorises loops over them): grid
+// spacing L/n, 1/(2·width²) with width = spacing, and the squared support radius (R·spacing)²
+// (+inf for dense features).
+inline double rbf_spacing(int n, double screen) {
   const double l = screen > 0.0 ? screen : 1.0;  // lanes that never held a run have screen 0
-  const double spacing = l / n;
+  return l / n;
+}
+inline double rbf_inv_two_width2(double spacing) { return 1.0 / (2.0 * spacing * spacing); }
+inline double rbf_radius2(double support, double spacing) {
   const double r = support * spacing;
-  return {spacing, 1.0 / (2.0 * spacing * spacing), support > 0.0 ? r * r : std::numeric_limits<double>::infinity(), support};
+  return support > 0.0 ? r * r : std::numeric_limits<double>::infinity();
 }
 
 // First centre index of the window at coordinate x (as a double): ⌈x/spacing − ½ − R⌉ clamped to
 // [0, n − m]; that window holds every centre within R spacings of x (0 for dense features).
-inline double rbf_window_start(const RbfAxis& a, int n, int m, double x) {
-  if (a.support <= 0.0) return 0.0;
-  const double v = x / a.spacing - 0.5 - a.support;
+inline double rbf_window_start(double spacing, double support, int n, int m, double x) {
+  const double v = x / spacing - 0.5 - support;
   const double ceil_v = -floor_exact(-v);
   const double hi = static_cast<double>(n - m);
-  return ceil_v < 0.0 ? 0.0 : (ceil_v > hi ? hi : ceil_v);
+  const double start = ceil_v < 0.0 ? 0.0 : (ceil_v > hi ? hi : ceil_v);
+  return support > 0.0 ? start : 0.0;
 }
 
 // exp(−(x − c)²/(2 width²)) of centre `index` (a double), 0 outside the support. The same
 // argument, bit for bit, as the dense rbf_features (angle_policy.cpp).
-inline double rbf_raw_feature(const RbfAxis& a, double index, double x) {
-  const double c = (index + 0.5) * a.spacing;
-  const double e = exp_bounded(-(x - c) * (x - c) * a.inv_two_width2);
-  return (x - c) * (x - c) <= a.radius2 ? e : 0.0;
+inline double rbf_raw_feature(double spacing, double inv_two_width2, double radius2, double index, double x) {
+  const double c = (index + 0.5) * spacing;
+  const double e = exp_bounded(-(x - c) * (x - c) * inv_two_width2);
+  return (x - c) * (x - c) <= radius2 ? e : 0.0;
 }
 
 // θ(p) = Σ_ab gx_a W[(i0 + a)·n + j0 + b] gy_b over the m×m window of the row-major n×n weights w.

@@ -70,6 +70,48 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
 }
 
 
+// Raw features of centre (first + t) per lane, added to the axis sum (a separate function with
+// restrict arguments: GCC vectorises it across lanes, the same loop inlined in rbf_prepare_body not).
+[[gnu::always_inline]] inline void rbf_feature_row(int begin, int end, const double* __restrict spacing,
+                                                   const double* __restrict inv2w2, const double* __restrict radius2,
+                                                   const double* __restrict first, const double* __restrict x, int t,
+                                                   double* __restrict g, double* __restrict sum) {
+  for (int lane = begin; lane < end; ++lane) {
+    const double e = rbf_raw_feature(spacing[lane], inv2w2[lane], radius2[lane], first[lane] + t, x[lane]);
+    g[lane] = e;
+    sum[lane] += e;
+  }
+}
+
+[[gnu::always_inline]] inline void rbf_lane_setup(
+    int begin, int end, int n, int m, double support, const double* __restrict side, const double* __restrict cx,
+    const double* __restrict cy, const double* __restrict b0, const double* __restrict db,
+    const double* __restrict kind, double* __restrict spacing, double* __restrict inv2w2, double* __restrict radius2,
+    double* __restrict fx0, double* __restrict fy0, double* __restrict sx, double* __restrict sy,
+    double* __restrict psi) {
+  for (int lane = begin; lane < end; ++lane) {
+    const double s = rbf_spacing(n, side[lane]);
+    spacing[lane] = s;
+    inv2w2[lane] = rbf_inv_two_width2(s);
+    radius2[lane] = rbf_radius2(support, s);
+    fx0[lane] = rbf_window_start(s, support, n, m, cx[lane]);
+    fy0[lane] = rbf_window_start(s, support, n, m, cy[lane]);
+    sx[lane] = 0.0;
+    sy[lane] = 0.0;
+    const double x = cx[lane], y = cy[lane], l = side[lane];
+    const double linear = b0[lane] + db[lane] * x / l;
+    const double half = 0.5 * l;
+    const double r = std::sqrt((x - half) * (x - half) + (y - half) * (y - half)) / (half * std::numbers::sqrt2);
+    const double vortex = b0[lane] + db[lane] * r;
+    psi[lane] = kind[lane] == 1.0 ? linear : (kind[lane] == 2.0 ? vortex : b0[lane]);
+  }
+}
+
+[[gnu::always_inline]] inline void rbf_sincos(int begin, int end, const double* __restrict psi,
+                                              double* __restrict spsi, double* __restrict cpsi) {
+  for (int lane = begin; lane < end; ++lane) sincos_radians(psi[lane], &spsi[lane], &cpsi[lane]);
+}
+
 // The rbf prepare pass: passes 1–3 and 5 are across lanes (vectorised), pass 4 (θ(p), m² products)
 // is per lane, vectorised along the window's rows. Per lane every value is computed by the same
 // operations in the same order as rbf_separable_features / rbf_field_value (angle_policy.cpp).
@@ -91,22 +133,7 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
   const double* __restrict db = k.twist_delta;
   const double* __restrict kind = k.twist_kind;
   // 1. Per-lane axis constants, window starts and β(p) + η (the same expressions as JoystickScenario::twist_at).
-  for (int lane = begin; lane < end; ++lane) {
-    const RbfAxis a = rbf_axis(n, support, side[lane]);
-    spacing[lane] = a.spacing;
-    inv2w2[lane] = a.inv_two_width2;
-    radius2[lane] = a.radius2;
-    fx0[lane] = rbf_window_start(a, n, m, cx[lane]);
-    fy0[lane] = rbf_window_start(a, n, m, cy[lane]);
-    sx[lane] = 0.0;
-    sy[lane] = 0.0;
-    const double x = cx[lane], y = cy[lane], l = side[lane];
-    const double linear = b0[lane] + db[lane] * x / l;
-    const double half = 0.5 * l;
-    const double r = std::sqrt((x - half) * (x - half) + (y - half) * (y - half)) / (half * std::numbers::sqrt2);
-    const double vortex = b0[lane] + db[lane] * r;
-    psi[lane] = kind[lane] == 1.0 ? linear : (kind[lane] == 2.0 ? vortex : b0[lane]);
-  }
+  rbf_lane_setup(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0, sx, sy, psi);
   if (k.human_noise != nullptr) {
     const double* __restrict noise = k.human_noise;
     for (int lane = begin; lane < end; ++lane) {  // η from word 2 of the step's block, as the main pass re-derives it
@@ -116,17 +143,8 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
   }
   // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
   for (int t = 0; t < m; ++t) {
-    double* __restrict gx = k.gx + static_cast<std::int64_t>(t) * stride;
-    double* __restrict gy = k.gy + static_cast<std::int64_t>(t) * stride;
-    for (int lane = begin; lane < end; ++lane) {
-      const RbfAxis a{spacing[lane], inv2w2[lane], radius2[lane], support};
-      const double ex = rbf_raw_feature(a, fx0[lane] + t, cx[lane]);
-      const double ey = rbf_raw_feature(a, fy0[lane] + t, cy[lane]);
-      gx[lane] = ex;
-      gy[lane] = ey;
-      sx[lane] += ex;
-      sy[lane] += ey;
-    }
+    rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
+    rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
   }
   // 3. Normalise each axis.
   for (int lane = begin; lane < end; ++lane) {
@@ -166,7 +184,7 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
   // 5. cos ψ, sin ψ (Eqs. 5.1–5.3).
   double* __restrict cpsi = k.cos_psi;
   double* __restrict spsi = k.sin_psi;
-  for (int lane = begin; lane < end; ++lane) sincos_radians(psi[lane], &spsi[lane], &cpsi[lane]);
+  rbf_sincos(begin, end, psi, spsi, cpsi);
 }
 
 [[gnu::always_inline]] inline void rbf_score_body(const JoystickRbfArrays& k, int begin, int end) {

@@ -46,15 +46,15 @@ TEST(RbfField, WindowStartHoldsEveryCentreWithinTheSupport) {
   for (int n : {1, 3, 16, 32})
     for (double r : {1.0, 1.5, 2.0, 3.7, 40.0}) {
       const int m = rbf_window(n, r);
-      const RbfAxis a = rbf_axis(n, r, 70.0);
+      const double spacing = rbf_spacing(n, 70.0);
       for (int i = 0; i < 2000; ++i) {
         const double x = i == 0 ? 0.0 : (i == 1 ? 70.0 : 70.0 * uniform(3, i));
-        const int first = static_cast<int>(rbf_window_start(a, n, m, x));
+        const int first = static_cast<int>(rbf_window_start(spacing, r, n, m, x));
         ASSERT_GE(first, 0);
         ASSERT_LE(first + m, n);
         int kept = 0;
         for (int c = 0; c < n; ++c) {
-          const bool within = std::fabs(x - (c + 0.5) * a.spacing) <= r * a.spacing;
+          const bool within = std::fabs(x - (c + 0.5) * spacing) <= r * spacing;
           if (within) {
             ASSERT_TRUE(c >= first && c < first + m) << "n " << n << " R " << r << " x " << x << " c " << c;
           }
