@@ -10,6 +10,30 @@
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
+namespace {
+
+// How to size a cluster job (MPI ranks, or shards): the work, what one rank needs, and how to turn
+// the work into time with a rate measured on the cluster's own cores.
+std::string job_sizing_text(const Study& study) {
+  double steps = 0;
+  for (const CellOptions& cell : study.cells)
+    steps += static_cast<double>(study.replicates) * static_cast<double>(config::episode_bound(cell)) *
+             cell.learning.horizon;
+  const ResourceBounds one = resource_bounds(study, 1, 0);
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "sizing a job (mpirun -n P hmco run ... --threads T, or --shard I/N + hmco merge):\n"
+                "  work: %lld runs, ≤ %.3g env-steps (an upper bound: runs that converge stop early)\n"
+                "  each extra rank with --threads 1: memory ≤ %s (engine and its record queue); only rank 0 writes "
+                "files\n"
+                "  time ≤ env-steps / (env-steps/s per core × cores); measure the rate on the cluster's cores with a "
+                "short run, e.g. --set study.replicates=2 (its last line prints env-steps/s)\n",
+                static_cast<long long>(study.num_runs()), steps,
+                human_bytes(one.engine_bytes + one.queue_bytes).c_str());
+  return buf;
+}
+
+}  // namespace
 
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides) {
   try {
@@ -23,6 +47,7 @@ int plan_command(const std::string& study_path, const std::vector<std::string>& 
     const ResourceBounds bounds = resource_bounds(study, 0, 0);
     std::fputs(resource_plan_text(bounds, available_memory_bytes(), available_disk_bytes(directory), directory).c_str(),
                stdout);
+    std::fputs(job_sizing_text(study).c_str(), stdout);
     return kExitOk;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "hmco plan: %s\n", e.what());

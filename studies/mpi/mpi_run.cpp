@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -83,13 +84,45 @@ void wait_polling(MPI_Request* request) {
   }
 }
 
-void send(const std::vector<unsigned char>& bytes, int to, int tag) {
-  if (bytes.size() > static_cast<std::size_t>(INT_MAX))
-    throw std::runtime_error("a message of " + std::to_string(bytes.size()) + " bytes is larger than MPI can send in one");
-  MPI_Request request;
-  MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request);
-  wait_polling(&request);
-}
+// Messages on their way out. Never a blocking send: a message above the eager limit (a few KiB: a
+// run record, a large batch) completes only once the receiver posts its receive, so two ranks each
+// blocked sending to the other would wait for ever; every loop keeps receiving while this drains.
+// MPI keeps messages between two ranks in the order they were posted.
+class Outbox {
+ public:
+  void post(std::vector<unsigned char> bytes, int to, int tag) {
+    if (bytes.size() > static_cast<std::size_t>(INT_MAX))
+      throw std::runtime_error("a message of " + std::to_string(bytes.size()) + " bytes is larger than MPI sends in one");
+    auto p = std::make_unique<Pending>();
+    p->bytes = std::move(bytes);
+    MPI_Isend(p->bytes.data(), static_cast<int>(p->bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD, &p->request);
+    pending_.push_back(std::move(p));
+  }
+  // Forgets the messages that have gone; true if any did.
+  bool progress() {
+    const std::size_t before = pending_.size();
+    std::erase_if(pending_, [](const std::unique_ptr<Pending>& p) {
+      int done = 0;
+      MPI_Test(&p->request, &done, MPI_STATUS_IGNORE);
+      return done != 0;
+    });
+    return pending_.size() != before;
+  }
+  std::size_t size() const { return pending_.size(); }
+  // Waits until every message has gone (the receivers are receiving), at most `seconds`.
+  bool flush(double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (progress(), !pending_.empty() && std::chrono::steady_clock::now() < until) nap();
+    return pending_.empty();
+  }
+
+ private:
+  struct Pending {
+    std::vector<unsigned char> bytes;  // stays put until the send completes
+    MPI_Request request;
+  };
+  std::vector<std::unique_ptr<Pending>> pending_;
+};
 
 struct Message {
   int source = -1, tag = 0;
@@ -265,6 +298,7 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   std::vector<WorkerSummary> summaries(static_cast<std::size_t>(ranks));
   std::int64_t remote_steps = 0;
   std::string remote_error;
+  Outbox outbox;
   Message m;
   // Until every rank's engine has stopped, or at once when the study stops early.
   while (!stop.load() && !(workers_done == workers && local_done.load())) {
@@ -277,8 +311,8 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
       busy = true;
       const std::size_t r = static_cast<std::size_t>(m.source);
       if (m.tag == kTagRequest) {
-        send(bytes_vector(dealer.empty() ? std::vector<std::int64_t>{} : dealer.deal(value_of<std::int64_t>(m.bytes))),
-             m.source, kTagBatch);
+        outbox.post(bytes_vector(dealer.empty() ? std::vector<std::int64_t>{} : dealer.deal(value_of<std::int64_t>(m.bytes))),
+                    m.source, kTagBatch);
       } else if (m.tag == kTagRecord) {
         try {
           RunRecord rec = results::decode_run_record(m.bytes.data(), m.bytes.size(), shape,
@@ -299,11 +333,12 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
         stop.store(true);
       }
     }
+    if (outbox.progress()) busy = true;
     if (!busy) nap();
   }
   if (stop.load()) {
     for (int r = 1; r < ranks; ++r)
-      if (!done[static_cast<std::size_t>(r)]) send({}, r, kTagStop);
+      if (!done[static_cast<std::size_t>(r)]) outbox.post({}, r, kTagStop);
   }
   inbox.end();
   if (engine) engine->join();
@@ -337,12 +372,13 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   // The journal is closed or the file published: let the workers go (the ones still alive).
   const auto stopped_at = std::chrono::steady_clock::now();
   while (workers_done < workers && seconds_since(stopped_at) < kStopGraceSeconds) {
+    outbox.progress();
     if (!try_receive(&m)) {
       nap();
       continue;
     }
     const std::size_t r = static_cast<std::size_t>(m.source);
-    if (m.tag == kTagRequest) send(bytes_vector(std::vector<std::int64_t>{}), m.source, kTagBatch);
+    if (m.tag == kTagRequest) outbox.post(bytes_vector(std::vector<std::int64_t>{}), m.source, kTagBatch);
     if (m.tag == kTagDone && !done[r]) {
       done[r] = true;
       ++workers_done;
@@ -350,10 +386,11 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   }
   const std::int32_t final_code = code;
   for (int r = 1; r < ranks; ++r)
-    if (done[static_cast<std::size_t>(r)]) send(bytes_of(final_code), r, kTagFinal);
+    if (done[static_cast<std::size_t>(r)]) outbox.post(bytes_of(final_code), r, kTagFinal);
+  if (!outbox.flush(kStopGraceSeconds) && workers_done == workers) workers_done = -1;  // one stopped receiving
   if (workers_done < workers) {
     std::fprintf(stderr, "hmco run: %d of %d worker ranks did not answer (a rank died, or was killed)\n",
-                 workers - workers_done, workers);
+                 workers_done < 0 ? 1 : workers - workers_done, workers);
     std::fflush(stderr);
     setup.lock.reset();  // the journal is closed: give up the output before leaving without MPI_Finalize
     std::_Exit(code == kExitOk ? kExitFailure : code);  // MPI_Finalize would wait for them
@@ -371,12 +408,14 @@ int work(const RunArgs& args, const Study& study) {
                     [&](RunRecord&& rec) { finished.push(std::move(rec)); }, stop, [&] { finished.producers_done(); });
   const std::int64_t lanes = lanes_of(args);
   bool asked = false, told_stop = false;
+  Outbox outbox;
+  constexpr std::size_t kRecordsInFlight = 64;  // records posted and not yet received by rank 0
   Message m;
   RunRecord rec;
   while (!finished.drained()) {
-    bool busy = false;
+    bool busy = outbox.progress();
     if (!asked && !inbox.ended() && inbox.waiting() == 0 && !stop.load()) {
-      send(bytes_of(lanes), 0, kTagRequest);
+      outbox.post(bytes_of(lanes), 0, kTagRequest);
       asked = true;
     }
     while (try_receive(&m, 0)) {
@@ -397,13 +436,16 @@ int work(const RunArgs& args, const Study& study) {
       inbox.end();
       finished.close();  // runs in flight are dropped, never half-sent
     }
-    if (finished.pop_for(&rec, std::chrono::milliseconds(busy ? 0 : 1)) && !stop.load())
-      send(results::encode_run_record(rec), 0, kTagRecord);
+    if (outbox.size() >= kRecordsInFlight) {
+      if (!busy) nap();
+    } else if (finished.pop_for(&rec, std::chrono::milliseconds(busy ? 0 : 1)) && !stop.load()) {
+      outbox.post(results::encode_run_record(rec), 0, kTagRecord);
+    }
   }
   engine.join();
   if (engine.error()) {
     std::string what = what_of(engine.error());
-    send(std::vector<unsigned char>(what.begin(), what.end()), 0, kTagError);
+    outbox.post(std::vector<unsigned char>(what.begin(), what.end()), 0, kTagError);
   }
   WorkerSummary s;
   s.runs_done = engine.summary().runs_done;
@@ -412,13 +454,17 @@ int work(const RunArgs& args, const Study& study) {
   s.threads = engine.summary().threads_used;
   s.lanes = engine.summary().lanes_used;
   s.interrupted = stop.load() && !told_stop && !engine.error();
-  send(bytes_of(s), 0, kTagDone);
+  outbox.post(bytes_of(s), 0, kTagDone);
   for (;;) {  // rank 0's verdict (mpirun ends this rank if rank 0 dies first)
+    outbox.progress();
     if (!try_receive(&m, 0)) {
       nap();
       continue;
     }
-    if (m.tag == kTagFinal) return value_of<std::int32_t>(m.bytes);
+    if (m.tag == kTagFinal) {
+      outbox.flush(kStopGraceSeconds);
+      return value_of<std::int32_t>(m.bytes);
+    }
     if (m.tag == kTagStop) stop.store(true);
   }
 }
