@@ -111,6 +111,10 @@ bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<b
   rec.zeta.reserve(rows);
   append_trace_row(lane, {}, {}, kNaN, 0, kNaN);  // row 0: the initial policy
   scenario_->start_run(lane);
+  if (const double human = scenario_->human_state(lane); !std::isnan(human)) {  // row 0 of the human's trace
+    rec.human_kp.reserve(rows);
+    rec.human_kp.push_back(human);
+  }
   return true;
 }
 
@@ -135,6 +139,7 @@ void BlockRunner::clear_episode(int lane) {
 void BlockRunner::end_episode(int lane) {
   const CellOptions& cell = *lanes_.cell[lane];
   const LearningOptions& learning = cell.learning;
+  scenario_->end_episode(lane);  // an adapting human learns from the episode (engine/MODEL.md §6.4)
   const double G = lanes_.episode_return[lane];
   RunRecord& rec = lanes_.record[lane];
   if (cell.record_episodes) rec.episode_returns.push_back(G);
@@ -288,6 +293,8 @@ void BlockRunner::append_trace_row(int lane, const std::vector<int>& updated, co
   rec.loop_episodes.push_back(loop_episodes);
   for (const AgentLanes& agent : lanes_.agents) rec.sigma.push_back(agent.sigma[lane]);
   rec.zeta.push_back(zeta_mean);
+  if (rec.rows > 0)  // row 0's human state is taken after start_run (assign_next_run)
+    if (const double human = scenario_->human_state(lane); !std::isnan(human)) rec.human_kp.push_back(human);
   rec.rows += 1;
 }
 
@@ -299,6 +306,7 @@ void BlockRunner::finish_run(int lane, Status status) {
   rec.n_steps = static_cast<std::int64_t>(lanes_.run_steps[lane]);
   rec.n_skipped = lanes_.run_skipped[lane];
   rec.theta_final.assign(rec.theta.end() - params_, rec.theta.end());
+  rec.human_kp_final = scenario_->human_state(lane);
   lanes_.active[lane] = 0;
   (*sink_)(std::move(rec));
   rec = RunRecord{};

@@ -3,6 +3,7 @@
 // run (a RunRecord). The study layer builds Studies from TOML; the io layer writes RunRecords.
 #include <cstdint>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include "engine/options.hpp"
@@ -70,6 +71,11 @@ struct RunRecord {
   std::vector<double> zeta;         // (rows) mean damping ratio ζ of that loop (seesaw); NaN else
   std::vector<double> episode_returns;  // (n_episodes) when record.episodes = true
   std::vector<double> theta_final;  // (P) last finite θ
+  // The adapting human (engine/MODEL.md §6.4): its state (the seesaw's k_ph [N m/rad]) after each
+  // row's update, row 0 = its initial value; empty when the run's human does not adapt (the file
+  // then holds NaN).
+  std::vector<double> human_kp;     // (rows) or empty
+  double human_kp_final = std::numeric_limits<double>::quiet_NaN();  // at the end of the run
 };
 
 }  // namespace hmco

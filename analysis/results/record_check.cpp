@@ -64,7 +64,7 @@ std::string record_problem(const RunRecord& r, const RecordShape& shape) {
        {sized("theta", r.theta.size(), rows * p, false), sized("grad", r.grad.size(), rows * p, true),
         sized("return_mean", r.return_mean.size(), rows, true), sized("loop_episodes", r.loop_episodes.size(), rows, true),
         sized("sigma", r.sigma.size(), rows * a, true), sized("zeta", r.zeta.size(), rows, true),
-        sized("theta_final", r.theta_final.size(), p, false)})
+        sized("theta_final", r.theta_final.size(), p, false), sized("human_kp", r.human_kp.size(), rows, true)})
     if (!problem.empty()) return who + problem;
   if (static_cast<std::int64_t>(r.episode_returns.size()) > shape.episodes)
     return who + std::to_string(r.episode_returns.size()) + " episode returns, the file holds at most " +

@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include <limits>
+#include <type_traits>
+
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/reserved_names.hpp"
@@ -13,6 +16,14 @@
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
+
+// The fill of an optional variable a file does not hold (schema.hpp is_optional): NaN, or −1 for integers.
+template <class T>
+static T optional_fill() {
+  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::quiet_NaN();
+  else return static_cast<T>(-1);
+}
+
 namespace {
 
 class Reader {
@@ -138,6 +149,15 @@ void Reader::read_static_variables() {
 template <class T>
 void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
   const RunVariable& v = run_variable(id);
+  if (is_optional(id) && !has_link(file_.get(), std::string(v.h5_name), path_)) {  // an older schema-2 file
+    std::size_t n = 1;
+    for (int i = 0; i < v.rank; ++i) {
+      const Dim d = v.dims[static_cast<std::size_t>(i)];
+      n *= static_cast<std::size_t>(d == Dim::kRun ? out_.runs : d == Dim::kUpdate ? out_.updates : 1);
+    }
+    out.assign(n, optional_fill<T>());
+    return;
+  }
   std::vector<hsize_t> shape;
   std::size_t size = 1;
   for (int i = 0; i < v.rank; ++i) {

@@ -57,6 +57,8 @@ struct ResultFile {
   std::vector<std::int32_t> n_loop_episodes;          // (runs × updates)
   std::vector<double> sigma;                          // (runs × updates × agents)
   std::vector<double> episode_return;                 // (runs × episodes), empty without episodes
+  std::vector<double> human_kp;                       // (runs × updates) adapting human's k_ph; NaN = fixed human
+  std::vector<double> human_kp_final;                 // (runs)
 
   std::size_t trace_index(std::int64_t run, std::int64_t update) const {
     return static_cast<std::size_t>(run * updates + update);

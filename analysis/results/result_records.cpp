@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include <limits>
+#include <type_traits>
+
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/result_file.hpp"
@@ -10,6 +13,14 @@
 #include "analysis/results/schema.hpp"
 
 namespace hmco::results {
+
+// The fill of an optional variable a file does not hold (schema.hpp is_optional): NaN, or −1 for integers.
+template <class T>
+static T optional_fill() {
+  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::quiet_NaN();
+  else return static_cast<T>(-1);
+}
+
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
@@ -34,6 +45,12 @@ template <class T>
 void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n, std::vector<T>& out,
                const ResultInfo& info, const std::string& path) {
   const std::string where = path + ": " + std::string(v.name);
+  if (is_optional(v.id) && !has_link(file, std::string(v.h5_name), where)) {  // an older schema-2 file: NaN
+    std::uint64_t row = 1;
+    for (int i = 1; i < v.rank; ++i) row *= static_cast<std::uint64_t>(v.dims[static_cast<std::size_t>(i)] == Dim::kUpdate ? info.updates : 1);
+    out.assign(static_cast<std::size_t>(static_cast<std::uint64_t>(n) * row), optional_fill<T>());
+    return;
+  }
   if (!has_link(file, std::string(v.h5_name), where)) fail(path, "variable '" + std::string(v.name) + "' missing");
   const H5Handle ds = open_dataset(file, std::string(v.h5_name), where);
   std::vector<hsize_t> shape = dataset_shape(ds.get(), where);

@@ -66,6 +66,10 @@ void for_each_run_column(Scalar&& scalar, Row&& row) {
   row(RowColumn<double>{RunVar::kEpisodeReturn,
                         [](RunRecord& r) -> std::vector<double>& { return r.episode_returns; },
                         &ResultFile::episode_return});
+  row(RowColumn<double>{RunVar::kHumanKp, [](RunRecord& r) -> std::vector<double>& { return r.human_kp; },
+                        &ResultFile::human_kp});
+  scalar(ScalarColumn<double>{RunVar::kHumanKpFinal, [](RunRecord& r) -> double& { return r.human_kp_final; },
+                              &ResultFile::human_kp_final});
 }
 
 // What a reader may skip: the traces (dimension `update`) and the optional episode returns.

@@ -116,6 +116,12 @@ std::vector<unsigned char> encode_run(const RunRecord& r) {
   e.put_array(r.zeta);
   e.put_array(r.theta_final);
   e.put_array(r.episode_returns);
+  // Optional trailer (engine/MODEL.md §6.4): only a run whose human adapts has it, so every other
+  // record is byte-for-byte what it was before.
+  if (!r.human_kp.empty()) {
+    e.put_array(r.human_kp);
+    e.put(r.human_kp_final);
+  }
   return e.bytes;
 }
 
@@ -123,7 +129,8 @@ std::vector<unsigned char> encode_run(const RunRecord& r) {
 std::uint64_t max_run_payload(const RecordShape& s) {
   const std::uint64_t u = static_cast<std::uint64_t>(s.updates), p = static_cast<std::uint64_t>(s.params),
                       a = static_cast<std::uint64_t>(s.agents), e = static_cast<std::uint64_t>(s.episodes);
-  return kRunFixedBytes + kRunArrays * 8 + 8 * (2 * u * p + 2 * u + u * a + p + e) + 4 * u;
+  // + the adapting human's trailer: its array (length word + u values) and final value.
+  return kRunFixedBytes + kRunArrays * 8 + 8 * (2 * u * p + 2 * u + u * a + p + e) + 4 * u + 8 * (u + 2);
 }
 
 RunRecord decode_run(Decoder& d, const JournalHeader& h, const std::string& where) {
@@ -152,6 +159,11 @@ RunRecord decode_run(Decoder& d, const JournalHeader& h, const std::string& wher
   d.get_array(r.zeta, rows);
   d.get_array(r.theta_final, p);
   d.get_array(r.episode_returns, static_cast<std::uint64_t>(s.episodes));
+  if (d.at != d.end) {  // the adapting human's trailer
+    d.get_array(r.human_kp, rows);
+    r.human_kp_final = d.get<double>();
+    if (r.human_kp.empty()) throw FormatError(where + ": an adapting human's trace without rows");
+  }
   if (d.at != d.end) throw FormatError(where + ": record longer than its contents");
   const std::string problem = record_problem(r, s);
   if (!problem.empty()) throw FormatError(where + ": " + problem);

@@ -4,6 +4,7 @@
 // actions from their Gaussian policies, moves the environment, writes reward / done / ζ into
 // Lanes, and adds ∇_θ log π(a|s) into each agent's episode score. Everything about episodes,
 // loops, estimators, updates and run termination is the runner's, shared by all scenarios.
+#include <limits>
 #include <memory>
 
 #include "engine/lanes.hpp"
@@ -21,6 +22,12 @@ class Scenario {
   virtual void policy_changed(int lane) = 0;
   // Advance lanes [begin, end) by one step. Must not allocate, throw or branch on other lanes.
   virtual void step(int begin, int end) = 0;
+  // The episode in `lane` has just ended (called by the runner before it folds the episode): a
+  // scenario whose human adapts after every episode updates the human here (engine/MODEL.md §6.4).
+  virtual void end_episode(int /*lane*/) {}
+  // The adapting human's recorded state in `lane` (the seesaw's k_ph, engine/MODEL.md §6.4), or NaN
+  // when the human of the lane's run does not adapt. The runner records it with every trace row.
+  virtual double human_state(int /*lane*/) const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 // The scenario of `kind` over `lanes` (which must outlive it).

@@ -2,15 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/isa.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 
 namespace hmco {
 
 SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lanes->count) {
   const int n = lanes_.count;
   for (Eigen::ArrayXd* a : {&angle, &rate, &inertia, &dt, &human_kp, &human_kd, &human_noise, &fall_angle, &torque_,
-                            &total_kp_, &total_kd_, &noise_torque_})
+                            &total_kp_, &total_kd_, &noise_torque_, &human_adapts, &episode_abs_angle})
     a->setZero(n);
   const CellOptions& cell = *lanes_.cell.at(0);
   const int agents = static_cast<int>(cell.agents.size());
@@ -86,6 +88,10 @@ void SeesawScenario::start_run(int lane) {
   falling_lanes_ += (o.fall_angle > 0.0) - (fall_angle[lane] > 0.0);
   if (o.fall_angle <= 0.0) lanes_.done[lane] = 0;
   fall_angle[lane] = o.fall_angle;
+  const double adapts = seesaw_human(cell) ? 1.0 : 0.0;
+  adapting_lanes_ += (adapts > 0.0) - (human_adapts[lane] > 0.0);
+  human_adapts[lane] = adapts;
+  episode_abs_angle[lane] = 0.0;
   for (std::size_t a = 0; a < cell.agents.size(); ++a) {
     const AgentOptions& agent = cell.agents[a];
     fixed_kp[a][lane] = agent.fixed_kp;
@@ -96,6 +102,19 @@ void SeesawScenario::start_run(int lane) {
 }
 
 void SeesawScenario::start_episode(int lane) { draw_start(lane, DrawPurpose::kEpisodeStart); }
+
+void SeesawScenario::end_episode(int lane) {
+  if (human_adapts[lane] == 0.0) return;
+  const SeesawHumanOptions& h = *seesaw_human(*lanes_.cell[lane]);
+  const double steps = lanes_.episode_steps[lane];
+  const double error = steps > 0 ? episode_abs_angle[lane] / steps : 0.0;  // E_n, engine/MODEL.md §6.4
+  human_kp[lane] = adapt_human_kp(h, human_kp[lane], error);
+  episode_abs_angle[lane] = 0.0;
+}
+
+double SeesawScenario::human_state(int lane) const {
+  return human_adapts[lane] != 0.0 ? human_kp[lane] : std::numeric_limits<double>::quiet_NaN();
+}
 
 void SeesawScenario::step(int begin, int end) {
   kernel_.human_torque_noise = nullptr;
@@ -108,6 +127,8 @@ void SeesawScenario::step(int begin, int end) {
     kernel_.human_torque_noise = noise_torque_.data();
   }
   seesaw_step_kernel(isa, kernel_, begin, end);
+  if (adapting_lanes_ > 0)  // E_n's sum: |φ'| of every step (a lane without adaptation never reads it)
+    for (int lane = begin; lane < end; ++lane) episode_abs_angle[lane] += std::fabs(angle[lane]);
   if (falling_lanes_ == 0) return;  // no lane can fall: done stays 0
   for (int lane = begin; lane < end; ++lane)
     lanes_.done[lane] = fall_angle[lane] > 0.0 && std::fabs(angle[lane]) > fall_angle[lane];

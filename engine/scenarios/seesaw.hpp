@@ -21,6 +21,8 @@ class SeesawScenario final : public Scenario {
   void start_episode(int lane) override;
   void policy_changed(int) override {}
   void step(int begin, int end) override;
+  void end_episode(int lane) override;           // the adapting human's update (engine/MODEL.md §6.4)
+  double human_state(int lane) const override;   // k_ph when the human adapts, else NaN
 
   // Environment state is public, as in MuJoCo's mjData: tests and tools read and set it.
   Eigen::ArrayXd angle;             // beam angle φ [rad] (lanes)
@@ -34,6 +36,9 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd fall_angle;        // |φ| beyond this ends the episode; 0 = never [rad] (lanes)
   std::vector<Eigen::ArrayXd> fixed_kp, fixed_kd;  // per agent: the gains it does not learn (lanes)
   std::vector<Eigen::ArrayXd> gain_exploration;    // per agent: 1 = explores in gain space (lanes)
+  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/seesaw_human.hpp).
+  Eigen::ArrayXd human_adapts;      // 1 = the lane's human adapts after every episode (lanes)
+  Eigen::ArrayXd episode_abs_angle; // Σ |φ'| over the episode's steps so far [rad] (lanes)
   Isa isa = active_isa();           // instruction-set level of the kernel (tests set it)
 
  private:
@@ -45,7 +50,8 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd normals_;          // exploration normals of the step (normals × lanes)
   Eigen::ArrayXd torque_, total_kp_, total_kd_, noise_torque_;  // step scratch (lanes)
   int noisy_lanes_ = 0;             // lanes whose human has torque noise
-  int falling_lanes_ = 0;           // lanes with a fall angle (episodes that can end early)
+  int falling_lanes_ = 0;
+  int adapting_lanes_ = 0;          // lanes whose human adapts           // lanes with a fall angle (episodes that can end early)
 };
 
 }  // namespace hmco

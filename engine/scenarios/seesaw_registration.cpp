@@ -2,11 +2,13 @@
 // the ζ statistic. Its options are SeesawOptions; their ranges and gain-layout rules are in
 // engine/options.cpp.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 
 #include "engine/scenarios/registry.hpp"
 #include "engine/scenarios/seesaw.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco {
@@ -39,6 +41,32 @@ void build(const ConfigValues& t, CellOptions* cell) {
   s.angle0_max = t.number("scenario.angle0_max");
   s.angle0 = t.number("scenario.angle0");
   s.fall_angle = t.number("scenario.fall_angle");
+  // The adapting human (engine/MODEL.md §6.4): only a cell whose human adapts carries options, so a
+  // study without [human] (or with adapt = "none") builds exactly the cells it built before.
+  SeesawHumanOptions h;
+  h.adapt = t.enum_at<HumanAdapt>("human.adapt");
+  if (h.adapt == HumanAdapt::kNone) return;
+  h.retention = t.number("human.retention");
+  h.rate = t.number("human.rate");
+  h.kp_min = t.number("human.kp_min");
+  h.kp_max = t.number("human.kp_max");
+  cell->registered = AnyOptions(h);
+}
+
+// The adapting human's rules, for studies built in code too (hmco::is_valid calls it).
+std::optional<OptionViolation> check(const CellOptions& cell) {
+  const SeesawHumanOptions* h = cell.registered.get<SeesawHumanOptions>();
+  if (!h) return std::nullopt;
+  if (!is_named(h->adapt)) return OptionViolation{"human.adapt", "human.adapt is not a known mode"};
+  if (!(h->retention > 0.0 && h->retention <= 1.0))
+    return OptionViolation{"human.retention", "human.retention = " + bound_text(h->retention) + " is out of range: allowed (0, 1]"};
+  if (!(h->rate >= 0.0 && std::isfinite(h->rate)))
+    return OptionViolation{"human.rate", "human.rate = " + bound_text(h->rate) + " is out of range: allowed [0, inf)"};
+  if (!(h->kp_min >= 0.0 && h->kp_min <= h->kp_max && std::isfinite(h->kp_max)))
+    return OptionViolation{"human.kp_min", "human.kp_min, human.kp_max: need 0 ≤ kp_min ≤ kp_max < inf"};
+  if (cell.seesaw.human_kp < h->kp_min || cell.seesaw.human_kp > h->kp_max)
+    return OptionViolation{"scenario.human_kp", "scenario.human_kp must lie in [human.kp_min, human.kp_max] when the human adapts"};
+  return std::nullopt;
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
@@ -111,6 +139,7 @@ ScenarioRegistration seesaw_registration() {
   r.reference = "engine/MODEL.md §6.2";
   r.make = &make;
   r.records_zeta = true;  // the damping ratio of the applied gains (engine/MODEL.md §6.2)
+  r.check = &check;
   r.build = &build;
   r.build_agent = &build_agent;
   r.check_config = &check_config;
@@ -135,6 +164,17 @@ ScenarioRegistration seesaw_registration() {
        .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on a learned k_p"},
       {.path = "agents.*.bounds.kd", .type = VT::kNumberPair, .ordered = true, .def_doc = "none",
        .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on a learned k_d (thesis: [1, 250])"},
+      // [human] — the adapting human (engine/MODEL.md §6.4); "none" = the fixed human of §6.2.
+      {.path = "human.adapt", .type = VT::kEnum, .choices = choices_of<HumanAdapt>(), .def = "\"none\"",
+       .doc = "human adaptation after every episode: none (fixed gains) or error_effort, "
+              "k_ph ← clamp(f·k_ph + g·E_n, kp_min, kp_max), E_n = mean |φ| (Emken et al. 2007)"},
+      {.path = "human.retention", .lo = 0.0, .hi = 1.0, .lo_open = true, .def = "0.95",
+       .doc = "f, per-episode retention of k_ph (1 − f = effort-saving forgetting); chosen here"},
+      {.path = "human.rate", .lo = 0.0, .def = "5.0",
+       .doc = "g [N m/rad per rad], error gain; chosen here: k_ph = 10 is the fixed point at the thesis start "
+              "(g·E/(1 − f) with E ≈ 0.1 rad at k_dm = 1)"},
+      {.path = "human.kp_min", .lo = 0.0, .def = "0.0", .doc = "lower clamp of the adapting k_ph [N m/rad]"},
+      {.path = "human.kp_max", .lo = 0.0, .hi = 1e6, .def = "1000.0", .doc = "upper clamp of the adapting k_ph [N m/rad]"},
   };
   return r;
 }

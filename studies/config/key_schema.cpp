@@ -53,7 +53,9 @@ std::string_view insert_after(std::string_view path) {
   if (path.rfind("scenario.", 0) == 0) return "scenario.dt";
   if (path.rfind("agents.*.init.", 0) == 0 || path.rfind("agents.*.bounds.", 0) == 0) return "agents.*.sigma_decay";
   if (path.rfind("agents.*.", 0) == 0) return "agents.*.name";
-  throw std::logic_error("key schema: a scenario's key " + std::string(path) + " must be in [scenario] or [[agents]]");
+  if (path.rfind("human.", 0) == 0) return "learning.sync";  // [human] (engine/MODEL.md §6.4) after [learning]
+  throw std::logic_error("key schema: a scenario's key " + std::string(path) +
+                         " must be in [scenario], [[agents]] or [human]");
 }
 
 }  // namespace

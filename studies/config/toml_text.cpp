@@ -106,7 +106,7 @@ static void section_body(std::ostringstream& os, const toml::table& tbl, const s
 
 std::string config_text(const toml::table& root, ScenarioKind kind) {
   std::ostringstream os;
-  for (const char* section : {"study", "scenario", "learning", "record"}) {
+  for (const char* section : {"study", "scenario", "learning", "human", "record"}) {
     if (const toml::table* t = root[section].as_table()) {
       os << "[" << section << "]\n";
       section_body(os, *t, section, kind);

@@ -14,14 +14,14 @@ namespace hmco::config {
 
 namespace {
 
-constexpr std::string_view kSections[] = {"study", "scenario", "agents", "learning", "record", "sweep"};
+constexpr std::string_view kSections[] = {"study", "scenario", "agents", "learning", "human", "record", "sweep"};
 
 void check_top_level(const toml::table& root) {
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
     if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections)) {
       throw ConfigError(key, key + " is not a known key: allowed top-level sections [study], [scenario], "
-                                   "[[agents]], [learning], [record], [sweep]");
+                                   "[[agents]], [learning], [human], [record], [sweep]");
     }
     if (key == "agents") {
       const toml::array* a = v.as_array();
@@ -123,7 +123,7 @@ ScenarioKind scenario_kind(const toml::table& root) {
 
 void validate_tree(const toml::table& root, ScenarioKind kind) {
   check_top_level(root);
-  for (const char* section : {"study", "scenario", "learning", "record"})
+  for (const char* section : {"study", "scenario", "learning", "human", "record"})
     if (const toml::table* t = root[section].as_table()) walk(*t, section, section, kind);
 
   // Agent by agent, each followed by the scenario's study-file rules over the agents so far, so the

@@ -250,6 +250,32 @@ def _seesaw_gains(ds, outdir, study):
     return _save(fig, outdir, study, "gains", title, "")
 
 
+def _human_gains(ds, outdir, study):
+    """Beyond the thesis (engine/MODEL.md §6.4): the adapting human's k_ph and the machine's k_dm per
+    update, median and IQR band per cell (a fixed human's k_ph is flat at scenario.human_kp)."""
+    names = [str(n) for n in ds["param_name"].values]
+    kd_col = max(i for i, n in enumerate(names) if n.endswith("kd"))
+    kp0 = io.per_run(ds, "scenario.human_kp").astype(float)
+    human = ds["human_kp"].values
+    human = np.where(np.isfinite(human) | ~np.isfinite(ds["theta"].values[:, :, kd_col]), human, kp0[:, None])
+    fig, axes = _grid(len(_cells(ds)))
+    for ax, (c, m) in zip(axes, _cells(ds)):
+        U = _valid_updates(ds, m)
+        x = np.arange(U)
+        for i, (label, values) in enumerate((("human k_ph [N m/rad]", human[m][:, :U]),
+                                             ("machine k_dm [N m s/rad]", ds["theta"].values[m][:, :U, kd_col]))):
+            q = _col_quantiles(values)
+            ax.plot(x, q[1], color=f"C{i}", lw=1.6, label=f"{label} median")
+            ax.fill_between(x, q[0], q[2], color=f"C{i}", alpha=0.25, lw=0)
+        ax.set_xlabel("policy update t")
+        ax.set_ylabel("gain (median, IQR band)")
+        ax.set_title(_cell_title(ds, c, m), fontsize=9)
+        ax.legend(fontsize=7)
+    title = f"{study}: human stiffness and machine damping per update ({ds.sizes['run']} runs)"
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
+    return _save(fig, outdir, study, "human_gains", title, "")
+
+
 def _seesaw_response(ds, outdir, study, seconds=5.0):
     cfg = ds.attrs["config"]["scenario"]
     dt = float(cfg.get("dt", 1 / 60))
@@ -400,6 +426,8 @@ def figures_for(ds, outdir, max_cells=MAX_CELLS):
         figs.append(_seesaw_gains(ds, outdir, study))
         figs.append(_grad(ds, outdir, study, "5.17, 5.18" if duo else "5.12"))
         figs.append(_seesaw_response(ds, outdir, study))
+        if "human_kp" in ds.variables and np.isfinite(ds["human_kp"].values).any():
+            figs.append(_human_gains(ds, outdir, study))
     return figs
 
 

@@ -106,10 +106,15 @@ RUN_VARIABLES = {
     "sigma": (("run", "update", "agent"), "f", 8, _NAN),
     "zeta": (("run", "update"), "f", 8, _NAN),
     "episode_return": (("run", "episode"), "f", 8, _NAN),  # exactly when the episode dimension exists
+    # The adapting human (engine/MODEL.md §6.4), added to schema 2 later: checked when present, NaN when
+    # an older file lacks them (load adds them), NaN for a run whose human does not adapt.
+    "human_kp": (("run", "update"), "f", 8, _NAN),
+    "human_kp_final": (("run",), "f", 8, _NAN),
 }
+OPTIONAL_VARIABLES = ("episode_return", "human_kp", "human_kp_final")
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
 # Variables with a leading `run` dimension that every schema-v2 file has (episode_return is optional).
-REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n != "episode_return") + tuple(STRING_VARIABLES)
+REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 # HDF5 dataset names that differ from the NetCDF names (NetCDF-4 non-coordinate convention).
 _H5_NAME = {"cell": "_nc4_non_coord_cell"}
 # Attributes by which xarray would change the values it reads; the schema has none of them.
@@ -339,7 +344,8 @@ class _Checker:
     def variables(self, lengths: dict[str, int]) -> dict[str, object]:
         import h5py
 
-        wanted = [n for n in RUN_VARIABLES if n != "episode_return" or "episode" in lengths]
+        wanted = [n for n in RUN_VARIABLES if (n != "episode_return" or "episode" in lengths)
+                  and (n not in ("human_kp", "human_kp_final") or self.dataset(n) is not None)]
         if "episode" not in lengths and self.dataset("episode_return") is not None:
             raise self.fail("variable 'episode_return' exists but dimension 'episode' does not")
         found = {n: self.dataset(_H5_NAME.get(n, n)) for n in (*wanted, *STRING_VARIABLES)}
@@ -530,6 +536,8 @@ def _check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str]) -> N
     for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
         if name == "episode_return" and "episode" not in lengths:
             continue
+        if name in ("human_kp", "human_kp_final") and name not in ds.variables:  # an older schema-2 file
+            continue
         decoded = np.dtype(np.float64) if fill is not None else np.dtype(f"{kind}{size}")
         expected[name] = (dims, lambda dt, want=decoded: dt == want, decoded.name)
     for name, dims in STRING_VARIABLES.items():
@@ -594,6 +602,10 @@ def load(path, verify_checksum: bool = True) -> "xarray.Dataset":
     except Exception as e:  # h5netcdf raises various types for damaged files
         raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
     _check_dataset(path, ds, lengths, axes)
+    for name in ("human_kp", "human_kp_final"):  # older schema-2 files: a fixed human everywhere (NaN)
+        if name not in ds.variables:
+            dims = RUN_VARIABLES[name][0]
+            ds[name] = (dims, np.full(tuple(lengths[d] for d in dims), np.nan))
 
     ds.attrs["config"] = config
     ds.attrs["path"] = path

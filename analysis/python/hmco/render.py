@@ -90,7 +90,15 @@ def pages(results, figs, errors, studies, results_dir, reference, out_dir):
         h.append(f"<p class='meta'>Unreadable: {html.escape(e)}</p>")
         md.append(f"Unreadable: {e}\n")
 
+    beyond_started = False
     for c, r in results:
+        if c.get("part") == "beyond" and not beyond_started:  # issue 12: questions the thesis could not ask
+            beyond_started = True
+            intro = ("Questions the thesis could not ask (data/beyond_reference.toml): each claim is a "
+                     "hypothesis; reproduced = the data support it, not reproduced = they refute it, "
+                     "partly = undecided or true over part of the range.")
+            h.append(f"<h1 id='beyond'>Beyond the thesis</h1><p class='meta'>{html.escape(intro)}</p>")
+            md += ["# Beyond the thesis", "", intro, ""]
         h.append(f"<h2 id='{c['id']}'>{html.escape(c['title'])} <span class='v {_vclass(r['verdict'])}'>"
                  f"{r['verdict']}</span></h2>")
         h.append(f"<p><b>Thesis</b> ({html.escape(c['source'])}): {html.escape(c['statement'])} "

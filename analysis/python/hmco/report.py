@@ -31,6 +31,8 @@ __all__ = ["DEFAULT_BENCH_DIR", "DEFAULT_REFERENCE", "NOT", "PARTLY", "PENDING",
 _REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 DEFAULT_REFERENCE = os.path.join(_REPO, "data", "thesis_reference.toml")
 DEFAULT_BENCH_DIR = os.path.join(_REPO, "benches", "results")
+# The "Beyond the thesis" part (issue 12): claims of the same form, judged after the thesis' claims.
+DEFAULT_BEYOND = os.path.join(_REPO, "data", "beyond_reference.toml")
 
 
 def load_reference(path=DEFAULT_REFERENCE):
@@ -58,8 +60,10 @@ def _judge(claim, get, errors, bench_dir):
                        "match the claim.")
 
 
-def evaluate(results_dir, reference=DEFAULT_REFERENCE, bench_dir=DEFAULT_BENCH_DIR, figures_dir=None):
-    """Evaluate every claim; returns ([(claim, Result)], {study: figure records}, {study: error},
+def evaluate(results_dir, reference=DEFAULT_REFERENCE, bench_dir=DEFAULT_BENCH_DIR, figures_dir=None,
+             beyond=DEFAULT_BEYOND):
+    """Evaluate every claim (those of `beyond`, if it exists, after the thesis' ones, each marked
+    claim["part"] = "beyond"); returns ([(claim, Result)], {study: figure records}, {study: error},
     {study: dataset or None})."""
     from . import figures as figmod
 
@@ -81,7 +85,10 @@ def evaluate(results_dir, reference=DEFAULT_REFERENCE, bench_dir=DEFAULT_BENCH_D
         return ds
 
     out = []
-    for claim in load_reference(reference):
+    claims = list(load_reference(reference))
+    if beyond and os.path.exists(beyond):
+        claims += [dict(c, part="beyond") for c in load_reference(beyond)]
+    for claim in claims:
         res = _judge(claim, get, errors, bench_dir)
         res.setdefault("table", [])
         out.append((claim, res))

@@ -14,6 +14,7 @@ from .local_minima import rule_joystick_stuck, rule_twist_sweep
 from .lm_speedup import rule_lm_speedup
 from .seesaw import rule_seesaw_gain_values
 from .sensitivity import rule_seesaw_sensitivity
+from .slacking import rule_slacking
 
 RULES = {
     "joystick_reach": rule_joystick_reach,
@@ -25,6 +26,7 @@ RULES = {
     "duo": rule_duo,
     "lm_speedup": rule_lm_speedup,
     "seesaw_sensitivity": rule_seesaw_sensitivity,
+    "slacking": rule_slacking,  # beyond the thesis (data/beyond_reference.toml)
 }
 
 __all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",

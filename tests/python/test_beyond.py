@@ -1,0 +1,75 @@
+"""Beyond the thesis (issue 12): the fixed human ("none", the default) leaves today's results
+bit-identical to the golden files; the adapting seesaw human's variables in the file, in hmco.load
+(older files read as NaN), in its rule and its figure.
+
+Input: HMCO_EXE (set by ctest); the tests that run hmco skip without it."""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import hmco
+from hmco import figures, report
+from hmco.rules import RULES
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+GOLDEN = os.path.join(REPO, "data", "golden")
+EXE = os.environ.get("HMCO_EXE")
+needs_exe = pytest.mark.skipif(not EXE, reason="HMCO_EXE not set")
+VALUES = ("status", "n_updates", "n_episodes", "n_steps", "n_skipped_loops", "theta_final", "theta", "grad",
+          "return_mean", "n_loop_episodes", "sigma", "zeta")
+
+
+def _run(study, out, *sets):
+    cmd = [EXE, "run", study, "-o", str(out), "--overwrite", "--threads", "1", "-q"]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return out
+
+
+@needs_exe
+@pytest.mark.parametrize("name", ["seesaw_tiny", "seesaw_duo_tiny", "joystick_tiny", "joystick_fail"])
+def test_default_human_is_bit_identical_to_the_golden_files(tmp_path, name):
+    import h5py
+
+    new = _run(os.path.join(GOLDEN, name + ".toml"), tmp_path / "new.h5")
+    with h5py.File(os.path.join(GOLDEN, name + ".h5"), "r") as a, h5py.File(new, "r") as b:
+        for v in VALUES:
+            x, y = a[v][()], b[v][()]
+            assert x.dtype == y.dtype and x.shape == y.shape, v
+            assert x.tobytes() == y.tobytes(), f"{name}: {v} differs from the golden file"
+        assert np.isnan(b["human_kp"][()]).all() and np.isnan(b["human_kp_final"][()]).all()
+        assert "human_kp" not in a  # the golden files predate the variable
+
+
+def test_older_files_read_the_human_as_nan():
+    ds = hmco.load(os.path.join(GOLDEN, "seesaw_tiny.h5"))
+    assert ds["human_kp"].dims == ("run", "update") and np.isnan(ds["human_kp"].values).all()
+    assert ds["human_kp_final"].dims == ("run",) and np.isnan(ds["human_kp_final"].values).all()
+
+
+@needs_exe
+def test_slacking_preset_records_the_adapting_human_and_its_rule_and_figure(tmp_path):
+    out = _run(os.path.join(REPO, "studies", "beyond", "seesaw_slacking.toml"), tmp_path / "s.h5",
+               "study.replicates=4", "learning.max_updates=6", "learning.n_max=20")
+    ds = hmco.load(out)
+    adapt = hmco.io.per_cell(ds, "human.adapt").astype(str)
+    cells = ds["cell"].values.astype(int)
+    n = ds["n_updates"].values
+    for r in range(ds.sizes["run"]):
+        h = ds["human_kp"].values[r]
+        if adapt[cells[r]] == "none":
+            assert np.isnan(h).all() and np.isnan(ds["human_kp_final"].values[r])
+        else:
+            assert h[0] == 10.0  # row 0: scenario.human_kp
+            assert np.isfinite(h[: n[r] + 1]).all() and np.isnan(h[n[r] + 1:]).all()
+            assert np.isfinite(ds["human_kp_final"].values[r])
+    claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["seesaw_slacking"]
+    res = RULES[claim["rule"]["kind"]]([ds], dict(claim["rule"], B=200))
+    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert len(res["table"]) == 5  # header + 2 human models × 2 exploration modes
+    names = [f["name"] for f in figures.figures_for(ds, str(tmp_path / "fig"))]
+    assert "human_gains" in names
+
