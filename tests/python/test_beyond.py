@@ -1,6 +1,6 @@
 """Beyond the thesis (issue 12): the fixed human ("none", the default) leaves today's results
 bit-identical to the golden files; the adapting seesaw human's variables in the file, in hmco.load
-(older files read as NaN), in its rule and its figure.
+(older files read as NaN), in its rule and its figure; the LM-λ rule on a small grid.
 
 Input: HMCO_EXE (set by ctest); the tests that run hmco skip without it."""
 import os
@@ -73,3 +73,15 @@ def test_slacking_preset_records_the_adapting_human_and_its_rule_and_figure(tmp_
     names = [f["name"] for f in figures.figures_for(ds, str(tmp_path / "fig"))]
     assert "human_gains" in names
 
+
+@needs_exe
+def test_lm_lambda_rule_names_the_lambda_range(tmp_path):
+    out = _run(os.path.join(REPO, "studies", "beyond", "lm_lambda.toml"), tmp_path / "l.h5",
+               "study.replicates=3", "learning.max_updates=10", 'sweep."learning.lm_lambda0"=[0.1, 1.0]',
+               'sweep."learning.lm_lambda_decay"=[0.9]', 'sweep."scenario.twist_deg"=[10]')
+    ds = hmco.load(out)
+    claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["lm_lambda"]
+    res = RULES["lm_lambda"]([ds], dict(claim["rule"], B=100))
+    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert len(res["table"]) == 1 + 2  # header + 2 λ0 × 1 decay × 1 β
+    assert "λ0 0.1" in res["reason"] and "λ0 1" in res["reason"]

@@ -11,6 +11,7 @@ from .config import rule_config_match
 from .convergence import rule_joystick_reach, rule_joystick_reward_compare
 from .duo import rule_duo
 from .local_minima import rule_joystick_stuck, rule_twist_sweep
+from .lm_lambda import rule_lm_lambda
 from .lm_speedup import rule_lm_speedup
 from .seesaw import rule_seesaw_gain_values
 from .sensitivity import rule_seesaw_sensitivity
@@ -27,6 +28,7 @@ RULES = {
     "lm_speedup": rule_lm_speedup,
     "seesaw_sensitivity": rule_seesaw_sensitivity,
     "slacking": rule_slacking,  # beyond the thesis (data/beyond_reference.toml)
+    "lm_lambda": rule_lm_lambda,
 }
 
 __all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",

@@ -1,0 +1,60 @@
+"""Beyond the thesis (issue 12, part 4): over which λ of the LM rule (λ_t = λ0·decay^(t−1), engine/
+MODEL.md §4) does "LM settles 3.20× faster than SGA" (thesis §6.3.1) hold? For every (λ0, decay) of
+the study and every twist β, the lm_speedup test (hmco.rules.lm_speedup: each rule at its best α0,
+bootstrap CI of the SGA/LM ratio of median settle episodes) is repeated on the cells of that λ.
+Per λ: reproduced when every β is, not reproduced when no β has a ratio CI above 1, else partly.
+Overall: reproduced if every λ reproduces, not reproduced if none does anything, else partly; the
+reason names the λ range where the claim holds and where it fails."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import io, stats
+from .base import NOT, PARTLY, REPRODUCED, Result, g
+from .lm_speedup import _ratio, best_alpha
+
+
+def rule_lm_lambda(files, rule):
+    ds = files[0]
+    _, se = stats.settle(ds)
+    kept = stats.kept_runs(ds)
+    cells = ds["cell"].values.astype(int)
+    beta = io.per_cell(ds, "scenario.twist_deg").astype(float)
+    alpha = io.per_cell(ds, "learning.alpha0").astype(float)
+    lam0 = io.per_cell(ds, "learning.lm_lambda0").astype(float)
+    decay = io.per_cell(ds, "learning.lm_lambda_decay").astype(float)
+    t = rule["thesis_ratio"]
+    table = [["λ0", "decay", "β [deg]", f"best α0 {rule['slower']} / {rule['faster']}",
+              "median settle episodes", "ratio (95% CI)", "verdict"]]
+    holds, fails, per_lambda = [], [], []
+    for l0 in sorted(set(lam0)):
+        for d in sorted(set(decay)):
+            lam_sel = np.isclose(lam0, l0) & np.isclose(decay, d)
+            verdicts = []
+            for b in sorted(set(beta)):
+                sel = lam_sel & np.isclose(beta, b)
+                slow = best_alpha(ds, rule, rule["slower"], sel, se)
+                fast = best_alpha(ds, rule, rule["faster"], sel, se)
+                if slow is None or fast is None:
+                    verdicts.append(NOT)
+                    table.append([g(l0), g(d), g(b), "none" if slow is None else g(alpha[slow[0]]),
+                                  "n/a", "n/a", NOT])
+                    continue
+                r, lo, hi = _ratio(ds, rule, se, (cells == slow[0]) & kept, (cells == fast[0]) & kept)
+                v = REPRODUCED if (lo <= t <= hi) or abs(r - t) <= rule["rel_tol"] * t else PARTLY if lo > 1 else NOT
+                verdicts.append(v)
+                table.append([g(l0), g(d), g(b), f"{g(alpha[slow[0]])} / {g(alpha[fast[0]])}",
+                              f"{slow[1]:.4g} / {fast[1]:.4g}", f"{r:.2f} [{lo:.2f}, {hi:.2f}]", v])
+            v = REPRODUCED if all(x == REPRODUCED for x in verdicts) else NOT if all(x == NOT for x in verdicts) \
+                else PARTLY
+            per_lambda.append(v)
+            (holds if v == REPRODUCED else fails).append(f"(λ0 {g(l0)}, decay {g(d)}: {v})")
+    if all(v == REPRODUCED for v in per_lambda):
+        verdict = REPRODUCED
+    elif all(v == NOT for v in per_lambda):
+        verdict = NOT
+    else:
+        verdict = PARTLY
+    reason = (f"the {t:g}× claim holds (every β) for {', '.join(holds) or 'no λ'}; it does not for "
+              f"{', '.join(fails) or 'no λ'}. hmco's defaults are λ0 = 0.1, decay = 0.9.")
+    return Result(verdict=verdict, reason=reason, table=table)
