@@ -31,9 +31,8 @@ if(NOT step_output MATCHES "4/4 runs finished")
   message(FATAL_ERROR "hmco summarize of the consumer's file: ${step_output}")
 endif()
 file(STRINGS ${SOURCE_DIR}/VERSION version LIMIT_COUNT 1)
-step(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/lib/python3/dist-packages ${PYTHON} -c
-     "import hmco, sys; ds = hmco.load(sys.argv[1]); print(hmco.__version__, ds.attrs['hmco_version'], ds.sizes['run'])"
-     ${WORK_DIR}/consumer.h5)
+step(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/lib/python3/dist-packages
+     ${PYTHON} ${SOURCE_DIR}/tests/install/read_back.py ${WORK_DIR}/consumer.h5)
 if(NOT step_output STREQUAL "${version} ${version} 4\n")
   message(FATAL_ERROR "installed Python package: expected '${version} ${version} 4', got '${step_output}'")
 endif()
