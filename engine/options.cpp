@@ -105,7 +105,7 @@ const Rule kRules[] = {
 
     {{"agents.*.rbf_grid", closed(1, 32), 1.0, true}, For::kJoystick, nullptr,
      [](const AgentOptions& a) { return double(a.rbf_grid); }},
-    {{"agents.*.rbf_support", closed(0, 64)}, For::kJoystick, nullptr,
+    {{"agents.*.rbf_support", closed(0, 32), 1.0, true}, For::kJoystick, nullptr,
      [](const AgentOptions& a) { return a.rbf_support; }},
     {{"agents.*.sigma", open_lo(0, 1e6)}, For::kAll, nullptr, [](const AgentOptions& a) { return a.sigma; }},
     {{"agents.*.sigma_min", open_lo(0, 1e6)}, For::kAll, nullptr, [](const AgentOptions& a) { return a.sigma_min; }},

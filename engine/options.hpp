@@ -157,7 +157,7 @@ struct AgentOptions {
   std::string name = "machine";
   PolicyFamily policy = PolicyFamily::kRotation;
   int rbf_grid = 1;                 // n for the n×n RBF grid (H = n²)
-  double rbf_support = 0.0;         // compact support radius of the RBF features [grid spacings]; 0 = dense
+  double rbf_support = 0.0;         // compact support radius of the RBF features [grid spacings]; 0 = dense (config: an integer)
   Exploration exploration = Exploration::kAction;  // seesaw only
   std::vector<int> learns;          // seesaw: gains learned, as Gain values (0 = kp, 1 = kd), ascending
   double fixed_kp = 0.0;            // seesaw: gains this agent applies but does not learn

@@ -1,7 +1,6 @@
 // The joystick's registration (engine/scenarios/registry.hpp): its kind, keys, builders and rules.
 // Its options are JoystickOptions; their ranges and screen rules are in engine/options.cpp.
 #include <limits>
-#include <sstream>
 
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/registry.hpp"
@@ -75,18 +74,6 @@ void derive_defaults(ConfigValues& t, const std::set<std::string>& swept) {
   }
 }
 
-// A compact support below one grid spacing could leave a cursor with no feature.
-std::optional<OptionViolation> check(const CellOptions& cell) {
-  for (const AgentOptions& a : cell.agents) {
-    if (a.rbf_support == 0.0 || a.rbf_support >= 1.0) continue;
-    std::ostringstream value;
-    value << a.rbf_support;
-    return OptionViolation{"agents." + a.name + ".rbf_support", "agents." + a.name + ".rbf_support = " + value.str() +
-                                                                    " is out of range: allowed 0 (dense) or [1, 64]"};
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 // GCC 12 warns about designated initializers that leave defaulted members out; leaving them out is
@@ -98,9 +85,7 @@ ScenarioRegistration joystick_registration() {
   r.name = "joystick";
   r.reference = "engine/MODEL.md §6.1";
   r.make = &make;
-  // One check beyond engine/options.cpp: rbf_support is 0 or at least 1.
-  r.check = &check;
-  // JoystickScenario steers with the first agent only: a study
+  // No check beyond engine/options.cpp. JoystickScenario steers with the first agent only: a study
   // with more agents is valid (tests/engine/test_options.cpp builds one) but its other agents get
   // no score. What several joystick machines would mean is a model question (engine/MODEL.md §6.1).
   r.build = &build;
@@ -129,7 +114,7 @@ ScenarioRegistration joystick_registration() {
        .sweepable = false, .doc = "policy family: one angle θ, or an n×n RBF grid of angles"},
       {.path = "agents.*.rbf_grid", .type = VT::kInt, .def = "1", .sweepable = false,
        .doc = "n of the RBF grid (H = n²); only with policy = \"rbf\""},
-      {.path = "agents.*.rbf_support", .def = "0.0", .range_doc = "0 (dense) or [1, 64]", .sweepable = false,
+      {.path = "agents.*.rbf_support", .type = VT::kInt, .def = "0", .sweepable = false,
        .doc = "compact support of the RBF features [grid spacings]: a step touches only the centres within it "
               "(engine/MODEL.md §6.1); 0 = dense; only with policy = \"rbf\""},
       {.path = "agents.*.init.theta_deg", .def = "0.0", .doc = "initial θ [deg], every parameter; chosen here (0°)"},

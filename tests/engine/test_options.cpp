@@ -265,6 +265,10 @@ const std::map<std::string, Setter>& setters() {
          c.agents[0] = joystick_agent("machine", 0.0, 0.1, n > 0 ? n : 1);
          c.agents[0].rbf_grid = n;
        }}},
+      {"agents.*.rbf_support", {K::kJoystick, [](CellOptions& c, double v) {
+         c.agents[0] = joystick_agent("machine", 0.0, 0.1, 4);
+         c.agents[0].rbf_support = v;
+       }}},
       {"agents.*.sigma", {K::kJoystick, [](CellOptions& c, double v) {
          c.agents[0].sigma = v;
          if (inside("agents.*.sigma_min", v)) c.agents[0].sigma_min = std::min(c.agents[0].sigma_min, v);
