@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "engine/scenarios/registry.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 
 namespace hmco {
 
@@ -62,6 +63,13 @@ constexpr Interval open_lo(double lo, double hi) { return {lo, hi, true, false};
 constexpr Interval open_hi(double lo, double hi) { return {lo, hi, false, true}; }  // [lo, hi)
 
 using CellField = double (*)(const CellOptions&);
+
+// The cell's [human] options (engine/scenarios/seesaw_human.hpp); the defaults for a fixed human.
+const SeesawHumanOptions& human_of(const CellOptions& c) {
+  static const SeesawHumanOptions kFixed;
+  const SeesawHumanOptions* h = c.registered.get<SeesawHumanOptions>();
+  return h ? *h : kFixed;
+}
 using AgentField = double (*)(const AgentOptions&);
 
 // One numeric option: its range and where it lives. A rule with neither field is per learned
@@ -141,6 +149,15 @@ const Rule kRules[] = {
      [](const CellOptions& c) { return double(c.learning.patience); }, nullptr},
     {{"learning.theta_abs_max", open_lo(0, 1e300)}, For::kAll,
      [](const CellOptions& c) { return c.learning.theta_abs_max; }, nullptr},
+
+    // [human] (engine/MODEL.md §6.4): the seesaw's adapting human, in CellOptions::registered.
+    {{"human.retention", open_lo(0, 1)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).retention; },
+     nullptr},
+    {{"human.rate", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).rate; }, nullptr},
+    {{"human.kp_min", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).kp_min; },
+     nullptr},
+    {{"human.kp_max", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).kp_max; },
+     nullptr},
 };
 
 const OptionRange& range_of(std::string_view key) {

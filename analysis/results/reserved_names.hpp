@@ -15,10 +15,14 @@ namespace hmco::results {
 // Every dimension, every per-run variable (its name and its HDF5 dataset name), the string
 // variables. Names may repeat (most variables have name == h5_name).
 inline constexpr auto kReservedNames = [] {
-  std::array<std::string_view, kNumDims + 2 * kRunVariables.size() + 3> names{};
+  std::array<std::string_view, kNumDims + 2 * kNumRunVars + 3> names{};
   std::size_t n = 0;
   for (std::string_view d : kDimNames) names[n++] = d;
   for (const RunVariable& v : kRunVariables) {
+    names[n++] = v.name;
+    names[n++] = v.h5_name;
+  }
+  for (const RunVariable& v : kHumanRunVariables) {  // reserved whether or not a file holds them
     names[n++] = v.name;
     names[n++] = v.h5_name;
   }

@@ -11,6 +11,7 @@
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/reserved_names.hpp"
 #include "analysis/results/run_columns.hpp"
@@ -87,7 +88,8 @@ ResultLayout::ResultLayout(const std::string& path, const Study& study, const Ru
   create_file();
   create_dimensions();
   create_static_variables(study);
-  create_run_variables();
+  create_run_variables(std::any_of(study.cells.begin(), study.cells.end(),
+                                   [](const CellOptions& c) { return seesaw_human(c) != nullptr; }));
   write_root_attributes(study, meta);
 }
 
@@ -188,8 +190,13 @@ void ResultLayout::create_static_variables(const Study& study) {
   }
 }
 
-void ResultLayout::create_run_variables() {
-  for (const RunVariable& v : kRunVariables) {
+void ResultLayout::create_run_variables(bool human) {
+  std::vector<const RunVariable*> all;
+  for (const RunVariable& v : kRunVariables) all.push_back(&v);
+  if (human)
+    for (const RunVariable& v : kHumanRunVariables) all.push_back(&v);
+  for (const RunVariable* each : all) {
+    const RunVariable& v = *each;
     if (v.id == RunVar::kEpisodeReturn && length(Dim::kEpisode) == 0) continue;
     const std::string name(v.h5_name);
     std::vector<hsize_t> dims(static_cast<std::size_t>(v.rank));
@@ -284,7 +291,7 @@ void ResultLayout::write_rows(RunVar id, std::int64_t first, const std::vector<c
 // prefix of the file's (traces are row-major (update, ·) in both); the rest stays at the fill value.
 void ResultLayout::write_columns(std::int64_t first, const std::vector<const RunRecord*>& records, bool status) {
   const auto scalar = [&]<class T>(const ScalarColumn<T>& c) {
-    if ((c.id == RunVar::kStatus) != status) return;
+    if ((c.id == RunVar::kStatus) != status || !vars_[static_cast<std::size_t>(c.id)].valid()) return;
     write_rows<T>(c.id, first, records, [&](const RunRecord& r, T* row) { *row = c.field(const_cast<RunRecord&>(r)); });
   };
   const auto row = [&]<class T>(const RowColumn<T>& c) {
@@ -295,6 +302,7 @@ void ResultLayout::write_columns(std::int64_t first, const std::vector<const Run
     });
   };
   for_each_run_column(scalar, row);
+  for_each_human_column(scalar, row);
 }
 
 void ResultLayout::write_runs(std::int64_t first, const std::vector<const RunRecord*>& records) {

@@ -47,7 +47,7 @@ class ResultLayout {
   void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
   H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);
   void create_static_variables(const hmco::Study& study);
-  void create_run_variables();
+  void create_run_variables(bool human);  // human: also kHumanRunVariables
   void write_root_attributes(const hmco::Study& study, const RunMetadata& meta);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const hmco::RunRecord*>& records, FillRow fill_row);
@@ -58,7 +58,7 @@ class ResultLayout {
   std::int64_t block_runs_ = 1;
   H5Handle file_;
   std::array<H5Handle, kNumDims> scales_;             // dimension-scale datasets by Dim
-  std::array<H5Handle, kRunVariables.size()> vars_;   // per-run datasets by RunVar
+  std::array<H5Handle, kNumRunVars> vars_;   // per-run datasets by RunVar
 };
 
 }  // namespace hmco::results

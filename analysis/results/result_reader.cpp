@@ -177,10 +177,12 @@ void Reader::read_run_variables(const ReadOptions& options) {
   const auto wanted = [&](RunVar id) {
     return is_episodes(id) ? options.episodes && out_.episodes > 0 : !is_trace(id) || options.traces;
   };
-  for_each_run_column([&](const auto& c) { read_run_variable(c.id, out_.*c.file); },
-                      [&](const auto& c) {
-                        if (wanted(c.id)) read_run_variable(c.id, out_.*c.file);
-                      });
+  const auto scalar = [&](const auto& c) { read_run_variable(c.id, out_.*c.file); };
+  const auto row = [&](const auto& c) {
+    if (wanted(c.id)) read_run_variable(c.id, out_.*c.file);
+  };
+  for_each_run_column(scalar, row);
+  for_each_human_column(scalar, row);  // NaN when the file has none (no adapting human)
   for (const Status s : out_.status) {
     const int code = static_cast<int>(s);
     if (code < -1 || code > 3) fail("variable 'status' holds " + std::to_string(code) + ", outside the flag values -1..3");
@@ -211,6 +213,7 @@ void Reader::check_runs(const ReadOptions& options) const {
                         all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
     };
     for_each_run_column(scalar, row);
+    for_each_human_column(scalar, row);
     if (options.traces) {
       r.rows = static_cast<int>(out_.updates);
     } else {

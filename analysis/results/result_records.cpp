@@ -138,6 +138,7 @@ RecordsReport for_each_record(const std::string& path, const Study& study, const
         if (c.id != RunVar::kStatus) read_runs(f, run_variable(c.id), lo, n, b.*c.file, info, path);
       };
       for_each_run_column(read, read);
+      for_each_human_column(read, read);  // NaN when the shard has none
     } catch (const FormatError&) {
       throw;
     } catch (const std::runtime_error& e) {
@@ -160,6 +161,7 @@ RecordsReport for_each_record(const std::string& path, const Study& study, const
                           all.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
       };
       for_each_run_column(scalar, row);
+      for_each_human_column(scalar, row);
       r.rows = static_cast<int>(info.updates);
       const std::string problem = record_problem(r, shape);
       if (!problem.empty()) fail(path, problem);

@@ -66,6 +66,12 @@ void for_each_run_column(Scalar&& scalar, Row&& row) {
   row(RowColumn<double>{RunVar::kEpisodeReturn,
                         [](RunRecord& r) -> std::vector<double>& { return r.episode_returns; },
                         &ResultFile::episode_return});
+}
+
+// The adapting human's columns (schema.hpp kHumanRunVariables), in schema order; a file holds them
+// only when its study has an adapting human.
+template <class Scalar, class Row>
+void for_each_human_column(Scalar&& scalar, Row&& row) {
   row(RowColumn<double>{RunVar::kHumanKp, [](RunRecord& r) -> std::vector<double>& { return r.human_kp; },
                         &ResultFile::human_kp});
   scalar(ScalarColumn<double>{RunVar::kHumanKpFinal, [](RunRecord& r) -> double& { return r.human_kp_final; },

@@ -42,7 +42,7 @@ enum class Element { kInt8, kInt32, kInt64, kFloat64 };
 enum class RunVar {
   kCell, kReplicate, kStatus, kNUpdates, kNEpisodes, kNSteps, kNSkippedLoops, kThetaFinal,
   kTheta, kGrad, kReturnMean, kNLoopEpisodes, kSigma, kZeta, kEpisodeReturn,
-  kHumanKp, kHumanKpFinal,  // added in schema 2 (additive; files without them read as NaN, is_optional)
+  kHumanKp, kHumanKpFinal,  // kHumanRunVariables: added to schema 2 later, present only when a human adapts
 };
 struct RunVariable {
   RunVar id;
@@ -59,7 +59,7 @@ struct RunVariable {
 inline constexpr std::string_view kParamUnitsNote =
     "engine units, see param_units(param); angles in rad";
 
-inline constexpr std::array<RunVariable, 17> kRunVariables{{
+inline constexpr std::array<RunVariable, 15> kRunVariables{{
     {RunVar::kCell, "cell", "_nc4_non_coord_cell", 1, {Dim::kRun}, Element::kInt32, false,
      "cell index of the run (cell-major: run = cell*replicates + replicate)", ""},
     {RunVar::kReplicate, "replicate", "replicate", 1, {Dim::kRun}, Element::kInt32, false,
@@ -92,15 +92,19 @@ inline constexpr std::array<RunVariable, 17> kRunVariables{{
      "mean damping ratio of the loop (seesaw; NaN otherwise)", "1"},
     {RunVar::kEpisodeReturn, "episode_return", "episode_return", 2, {Dim::kRun, Dim::kEpisode},
      Element::kFloat64, true, "return G of every episode, in simulation order", ""},
+}};
+// The adapting human's variables (engine/MODEL.md §6.4), added to schema 2 after its first files: a
+// file has them exactly when some cell of its study has an adapting human (as episode_return exists
+// exactly with record.episodes), and a reader fills them with NaN when they are absent.
+inline constexpr std::array<RunVariable, 2> kHumanRunVariables{{
     {RunVar::kHumanKp, "human_kp", "human_kp", 2, {Dim::kRun, Dim::kUpdate}, Element::kFloat64, true,
      "stiffness k_ph of the adapting human after the update (seesaw human.adapt, engine/MODEL.md 6.4; NaN for a "
      "fixed human)", "N m/rad"},
     {RunVar::kHumanKpFinal, "human_kp_final", "human_kp_final", 1, {Dim::kRun}, Element::kFloat64, true,
      "stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)", "N m/rad"},
 }};
-// Variables added to schema 2 after its first files: a file without them is still a schema-2 file and
-// reads them as their fill value (NaN).
 constexpr bool is_optional(RunVar id) { return id == RunVar::kHumanKp || id == RunVar::kHumanKpFinal; }
+inline constexpr std::size_t kNumRunVars = kRunVariables.size() + kHumanRunVariables.size();
 const RunVariable& run_variable(RunVar id);
 
 // Per-parameter / per-agent string variables; per-cell sweep-axis variables are named by the study.

@@ -53,17 +53,15 @@ void build(const ConfigValues& t, CellOptions* cell) {
   cell->registered = AnyOptions(h);
 }
 
-// The adapting human's rules, for studies built in code too (hmco::is_valid calls it).
+// The adapting human's cross-field rules, for studies built in code too (hmco::is_valid calls it
+// after the shared rules, which hold the [human] ranges: engine/options.cpp).
 std::optional<OptionViolation> check(const CellOptions& cell) {
   const SeesawHumanOptions* h = cell.registered.get<SeesawHumanOptions>();
   if (!h) return std::nullopt;
   if (!is_named(h->adapt)) return OptionViolation{"human.adapt", "human.adapt is not a known mode"};
-  if (!(h->retention > 0.0 && h->retention <= 1.0))
-    return OptionViolation{"human.retention", "human.retention = " + bound_text(h->retention) + " is out of range: allowed (0, 1]"};
-  if (!(h->rate >= 0.0 && std::isfinite(h->rate)))
-    return OptionViolation{"human.rate", "human.rate = " + bound_text(h->rate) + " is out of range: allowed [0, inf)"};
-  if (!(h->kp_min >= 0.0 && h->kp_min <= h->kp_max && std::isfinite(h->kp_max)))
-    return OptionViolation{"human.kp_min", "human.kp_min, human.kp_max: need 0 ≤ kp_min ≤ kp_max < inf"};
+  if (!(h->kp_min <= h->kp_max))
+    return OptionViolation{"human.kp_min", "human.kp_min = " + bound_text(h->kp_min) + " exceeds human.kp_max = " +
+                                               bound_text(h->kp_max) + ": allowed kp_min ≤ kp_max"};
   if (cell.seesaw.human_kp < h->kp_min || cell.seesaw.human_kp > h->kp_max)
     return OptionViolation{"scenario.human_kp", "scenario.human_kp must lie in [human.kp_min, human.kp_max] when the human adapts"};
   return std::nullopt;
@@ -168,13 +166,13 @@ ScenarioRegistration seesaw_registration() {
       {.path = "human.adapt", .type = VT::kEnum, .choices = choices_of<HumanAdapt>(), .def = "\"none\"",
        .doc = "human adaptation after every episode: none (fixed gains) or error_effort, "
               "k_ph ← clamp(f·k_ph + g·E_n, kp_min, kp_max), E_n = mean |φ| (Emken et al. 2007)"},
-      {.path = "human.retention", .lo = 0.0, .hi = 1.0, .lo_open = true, .def = "0.95",
+      {.path = "human.retention", .def = "0.95",
        .doc = "f, per-episode retention of k_ph (1 − f = effort-saving forgetting); chosen here"},
-      {.path = "human.rate", .lo = 0.0, .def = "5.0",
+      {.path = "human.rate", .def = "5.0",
        .doc = "g [N m/rad per rad], error gain; chosen here: k_ph = 10 is the fixed point at the thesis start "
               "(g·E/(1 − f) with E ≈ 0.1 rad at k_dm = 1)"},
-      {.path = "human.kp_min", .lo = 0.0, .def = "0.0", .doc = "lower clamp of the adapting k_ph [N m/rad]"},
-      {.path = "human.kp_max", .lo = 0.0, .hi = 1e6, .def = "1000.0", .doc = "upper clamp of the adapting k_ph [N m/rad]"},
+      {.path = "human.kp_min", .def = "0.0", .doc = "lower clamp of the adapting k_ph [N m/rad]"},
+      {.path = "human.kp_max", .def = "1000.0", .doc = "upper clamp of the adapting k_ph [N m/rad]"},
   };
   return r;
 }

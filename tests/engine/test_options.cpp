@@ -15,6 +15,7 @@
 
 #include "engine/options.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco {
@@ -235,6 +236,16 @@ bool inside(std::string_view key, double engine_value) {
       engine_value);
 }
 
+// A seesaw cell's [human] options with one field changed by `change` (an adapting human).
+template <class F>
+void set_human(CellOptions& c, F change) {
+  const SeesawHumanOptions* old = c.registered.get<SeesawHumanOptions>();
+  SeesawHumanOptions h = old ? *old : SeesawHumanOptions{};
+  h.adapt = HumanAdapt::kErrorEffort;
+  change(h);
+  c.registered = AnyOptions(h);
+}
+
 const std::map<std::string, Setter>& setters() {
   using K = ScenarioKind;
   static const std::map<std::string, Setter> s = {
@@ -260,6 +271,21 @@ const std::map<std::string, Setter>& setters() {
       {"scenario.angle0_max", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.angle0_max = v; }}},
       {"scenario.angle0", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.angle0 = v; }}},
       {"scenario.fall_angle", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.fall_angle = v; }}},
+      // [human] (engine/MODEL.md §6.4): the clamp and scenario.human_kp follow, so only the probed bound decides.
+      {"human.retention", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
+                             h.retention = v;
+                           }); }}},
+      {"human.rate", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
+                        h.rate = v;
+                      }); }}},
+      {"human.kp_min", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
+                          h.kp_min = v;
+                          if (v >= 0 && v <= 1e6) h.kp_max = std::max(h.kp_max, v), c.seesaw.human_kp = std::max(c.seesaw.human_kp, v);
+                        }); }}},
+      {"human.kp_max", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
+                          h.kp_max = v;
+                          if (v >= 0 && v <= 1e6) h.kp_min = std::min(h.kp_min, v), c.seesaw.human_kp = std::min(c.seesaw.human_kp, v);
+                        }); }}},
       {"agents.*.rbf_grid", {K::kJoystick, [](CellOptions& c, double v) {
          const int n = int(v);
          c.agents[0] = joystick_agent("machine", 0.0, 0.1, n > 0 ? n : 1);

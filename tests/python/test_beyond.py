@@ -40,8 +40,8 @@ def test_default_human_is_bit_identical_to_the_golden_files(tmp_path, name):
             x, y = a[v][()], b[v][()]
             assert x.dtype == y.dtype and x.shape == y.shape, v
             assert x.tobytes() == y.tobytes(), f"{name}: {v} differs from the golden file"
-        assert np.isnan(b["human_kp"][()]).all() and np.isnan(b["human_kp_final"][()]).all()
-        assert "human_kp" not in a  # the golden files predate the variable
+        # a study without an adapting human has no human variables (as the golden files, which predate them)
+        assert "human_kp" not in a and "human_kp" not in b and "human_kp_final" not in b
 
 
 def test_older_files_read_the_human_as_nan():
