@@ -5,6 +5,7 @@
   created with a 512-byte user block, exactly as analysis/results/file_checksum.cpp does.
 * `variant(good, dst, mutate)`: copies `good` to `dst`, lets `mutate(h5py.File opened r+)` change
   it, and re-stamps the checksum, so the change reaches the schema checks behind the checksum.
+* `set_final(f, run, values)`, `make_pending(f, run)`: edits of one run inside `mutate`.
 """
 import os
 import shutil
@@ -73,3 +74,24 @@ def replace_dataset(f, name, data, dims=None, **kwargs):
     for i, dim in enumerate(dims or ()):
         ds.dims[i].attach_scale(f[dim])
     return ds
+
+
+def set_final(f, run, values):
+    """θ_final of `run` and its trace row n_updates (the reader requires them bitwise equal)."""
+    n = int(f["n_updates"][run])
+    theta = f["theta"][run]
+    theta[n, :] = values
+    f["theta"][run] = theta
+    f["theta_final"][run] = values
+
+
+def make_pending(f, run):
+    """`run` as not yet written: status −1 and the fill values."""
+    f["status"][run] = -1
+    for name in ("_nc4_non_coord_cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops"):
+        f[name][run] = -1
+    for name in ("theta", "grad", "return_mean", "sigma", "zeta"):
+        d = f[name]
+        d[run] = np.full(d.shape[1:], np.nan)
+    f["n_loop_episodes"][run] = np.full(f["n_loop_episodes"].shape[1:], -1)
+    f["theta_final"][run] = np.full(f["theta_final"].shape[1:], np.nan)

@@ -6,7 +6,6 @@ import math
 import os
 import sys
 
-import numpy as np
 import pytest
 
 pytest.importorskip("h5py")
@@ -30,35 +29,15 @@ def rule_of(claim_id):
     return {c["id"]: c for c in report.load_reference(REFERENCE)}[claim_id]["rule"]
 
 
-def set_final(f, run, values):
-    """θ_final of `run` and its trace row n_updates (the reader requires them equal)."""
-    n = int(f["n_updates"][run])
-    theta = f["theta"][run]
-    theta[n, :] = values
-    f["theta"][run] = theta
-    f["theta_final"][run] = values
-
-
-def make_pending(f, run):
-    """`run` as not yet written: status −1 and the fill values."""
-    f["status"][run] = -1
-    for name in ("_nc4_non_coord_cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops"):
-        f[name][run] = -1
-    for name in ("theta", "grad", "return_mean", "sigma", "zeta"):
-        d = f[name]
-        d[run] = np.full(d.shape[1:], np.nan)
-    f["n_loop_episodes"][run] = np.full(f["n_loop_episodes"].shape[1:], -1)
-    f["theta_final"][run] = np.full(f["theta_final"].shape[1:], np.nan)
-
 
 def joystick_variant(tmp_path):
     """joystick_tiny (β = 10°, cells fixed/random start, 8 runs each, all near β) with cell 0's runs
     0, 1 diverged 90° away from β and cell 1's run 8 diverged on the alias β + 360°, run 9 pending."""
     def mutate(f):
         for run, deg in ((0, 100.0), (1, -80.0), (8, 370.0)):
-            set_final(f, run, [math.radians(deg)])
+            hmco_testfiles.set_final(f, run, [math.radians(deg)])
             f["status"][run] = DIVERGED
-        make_pending(f, 9)
+        hmco_testfiles.make_pending(f, 9)
     return hmco.load(hmco_testfiles.variant(hmco_testfiles.golden("joystick_tiny"), tmp_path / "joy.h5", mutate))
 
 
@@ -112,7 +91,7 @@ def test_reward_compare_uses_kept_runs(tmp_path):
 
 def test_seesaw_gain_values_drop_a_diverged_run(tmp_path):
     def mutate(f):  # seesaw_tiny: Σ = 1 in runs 0–5, Σ = 3 in runs 6–11; run 2's k_d runs away
-        set_final(f, 2, [1e5])
+        hmco_testfiles.set_final(f, 2, [1e5])
         f["status"][2] = DIVERGED
         for run in range(6, 12):
             f["status"][run] = DIVERGED

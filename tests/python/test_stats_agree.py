@@ -227,26 +227,6 @@ def rad_for(d, beta):
     raise AssertionError(f"no double gives d = {d!r}")
 
 
-def set_final(f, run, values):
-    """θ_final of `run` and its trace row n_updates (they must be bitwise equal)."""
-    n = int(f["n_updates"][run])
-    theta = f["theta"][run]
-    theta[n, :] = values
-    f["theta"][run] = theta
-    f["theta_final"][run] = values
-
-
-def make_pending(f, run):
-    """`run` as not written: status −1 and the fill values."""
-    f["status"][run] = -1
-    for name in ("_nc4_non_coord_cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops"):
-        f[name][run] = -1
-    for name in ("theta", "grad", "return_mean", "sigma", "zeta"):
-        d = f[name]
-        d[run] = np.full(d.shape[1:], np.nan)
-    f["n_loop_episodes"][run] = np.full(f["n_loop_episodes"].shape[1:], -1)
-    f["theta_final"][run] = np.full(f["theta_final"].shape[1:], np.nan)
-
 
 ABOVE_180 = float(np.nextafter(180.0, 200.0))
 
@@ -255,10 +235,10 @@ def joystick_mutation(f):
     # cell 0 (β = 10°): half turns d = 180, −180, 540, just above 180; a diverged run whose θ is near β
     # (in no statistic all the same); a pending run. cell 1: every run diverged but one.
     for run, d in ((0, 180.0), (1, -180.0), (2, 540.0), (3, ABOVE_180)):
-        set_final(f, run, [rad_for(d, 10.0)])
-    set_final(f, 4, [rad_for(0.5, 10.0)])
+        hmco_testfiles.set_final(f, run, [rad_for(d, 10.0)])
+    hmco_testfiles.set_final(f, 4, [rad_for(0.5, 10.0)])
     f["status"][4] = 3
-    make_pending(f, 5)
+    hmco_testfiles.make_pending(f, 5)
     for run in range(8, 15):
         f["status"][run] = 3
 
@@ -282,7 +262,7 @@ def test_diverged_pending_and_half_turns_agree(tmp_path):
 
 def seesaw_mutation(f):
     f["status"][0] = 3
-    make_pending(f, 7)
+    hmco_testfiles.make_pending(f, 7)
     for run in range(6, 12):  # cell 1: all diverged or pending
         if run != 7:
             f["status"][run] = 3

@@ -36,6 +36,13 @@ def combine(flags):
     return NOT if not any(flags) else PARTLY
 
 
+def unanimous(verdicts):
+    """Every verdict reproduced → reproduced, every one not reproduced → not reproduced, else partly."""
+    if all(v == REPRODUCED for v in verdicts):
+        return REPRODUCED
+    return NOT if all(v == NOT for v in verdicts) else PARTLY
+
+
 def by_threshold(x, reproduced, partly):
     """reproduced if x ≥ reproduced, partly if x ≥ partly, else not reproduced (NaN → not)."""
     return REPRODUCED if x >= reproduced else PARTLY if x >= partly else NOT

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, g
-from .lm_speedup import _ratio, best_alpha
+from .base import NOT, REPRODUCED, Result, g, unanimous
+from .lm_speedup import _ratio, best_alpha, ratio_verdict
 
 
 def rule_lm_lambda(files, rule):
@@ -41,20 +41,14 @@ def rule_lm_lambda(files, rule):
                                   "n/a", "n/a", NOT])
                     continue
                 r, lo, hi = _ratio(ds, rule, se, (cells == slow[0]) & kept, (cells == fast[0]) & kept)
-                v = REPRODUCED if (lo <= t <= hi) or abs(r - t) <= rule["rel_tol"] * t else PARTLY if lo > 1 else NOT
+                v = ratio_verdict(r, lo, hi, rule)
                 verdicts.append(v)
                 table.append([g(l0), g(d), g(b), f"{g(alpha[slow[0]])} / {g(alpha[fast[0]])}",
                               f"{slow[1]:.4g} / {fast[1]:.4g}", f"{r:.2f} [{lo:.2f}, {hi:.2f}]", v])
-            v = REPRODUCED if all(x == REPRODUCED for x in verdicts) else NOT if all(x == NOT for x in verdicts) \
-                else PARTLY
+            v = unanimous(verdicts)
             per_lambda.append(v)
             (holds if v == REPRODUCED else fails).append(f"(λ0 {g(l0)}, decay {g(d)}: {v})")
-    if all(v == REPRODUCED for v in per_lambda):
-        verdict = REPRODUCED
-    elif all(v == NOT for v in per_lambda):
-        verdict = NOT
-    else:
-        verdict = PARTLY
+    verdict = unanimous(per_lambda)
     reason = (f"the {t:g}× claim holds (every β) for {', '.join(holds) or 'no λ'}; it does not for "
               f"{', '.join(fails) or 'no λ'}. hmco's defaults are λ0 = 0.1, decay = 0.9.")
     return Result(verdict=verdict, reason=reason, table=table)

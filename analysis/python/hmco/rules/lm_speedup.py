@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, g, pct
+from .base import NOT, PARTLY, REPRODUCED, Result, g, pct, unanimous
 from .reach import cell_shares
 
 
@@ -38,6 +38,14 @@ def _ratio(ds, rule, se, a_runs, b_runs):
     return stats.bootstrap_ratio_of_medians_ci(se[a_runs], se[b_runs], B=rule.get("B", 2000))
 
 
+def ratio_verdict(r, lo, hi, rule):
+    """The thesis ratio inside the CI or within rel_tol of r → reproduced; a CI above 1 → partly."""
+    t = rule["thesis_ratio"]
+    if (lo <= t <= hi) or abs(r - t) <= rule["rel_tol"] * t:
+        return REPRODUCED
+    return PARTLY if lo > 1 else NOT
+
+
 def rule_lm_speedup(files, rule):
     """Per β: the slower/faster ratio of median settle episodes at each rule's best α0 must contain
     thesis_ratio in its CI (or be within rel_tol of it); partly if the faster rule is faster at all."""
@@ -63,22 +71,10 @@ def rule_lm_speedup(files, rule):
             continue
         r, lo, hi = _ratio(ds, rule, se, (cells == slow[0]) & kept, (cells == fast[0]) & kept)
         t = rule["thesis_ratio"]
-        if (lo <= t <= hi) or abs(r - t) <= rule["rel_tol"] * t:
-            v = REPRODUCED
-        elif lo > 1:
-            v = PARTLY
-        else:
-            v = NOT
-        verdicts.append(v)
+        verdicts.append(ratio_verdict(r, lo, hi, rule))
         sentences.append(f"β = {b:g}°: {rule['slower']}/{rule['faster']} settle-episode ratio {r:.2f} "
                          f"(95% CI [{lo:.2f}, {hi:.2f}]) at best α0 {alpha[slow[0]]:g} / {alpha[fast[0]]:g}")
         table.append([g(b), g(alpha[slow[0]]), g(alpha[fast[0]]), f"{slow[1]:.4g} / {fast[1]:.4g}",
                       f"{r:.2f} [{lo:.2f}, {hi:.2f}]", g(t)])
-    if all(v == REPRODUCED for v in verdicts):
-        verdict = REPRODUCED
-    elif all(v == NOT for v in verdicts):
-        verdict = NOT
-    else:
-        verdict = PARTLY
-    return Result(verdict=verdict, reason="; ".join(sentences) + f" (thesis {rule['thesis_ratio']:g}).",
+    return Result(verdict=unanimous(verdicts), reason="; ".join(sentences) + f" (thesis {rule['thesis_ratio']:g}).",
                   table=table)

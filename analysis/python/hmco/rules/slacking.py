@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells
+from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, unanimous
 
 
 def settling_time(kp, kd, J=1.0, phi0=0.5, dt=1.0 / 60, horizon_s=20.0, band=0.02):
@@ -77,6 +77,5 @@ def rule_slacking(files, rule):
                 sentences.append(f"Δk_ph = {g(dk[0])}, CI [{g(dk[1])}, {g(dk[2])}] straddles −{g(drop)}: "
                                  "undecided")
     # Every adapting cell slacks → reproduced; none does, every CI above → not reproduced; else partly.
-    verdict = REPRODUCED if verdicts and all(v == REPRODUCED for v in verdicts) else \
-        NOT if verdicts and all(v == NOT for v in verdicts) else PARTLY
+    verdict = unanimous(verdicts) if verdicts else PARTLY
     return Result(verdict=verdict, reason="; ".join(sentences) + ".", table=table)
