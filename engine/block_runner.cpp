@@ -266,7 +266,9 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     agent.sigma[lane] = std::max(options.sigma_min, agent.sigma[lane] * options.sigma_decay);  // §4.4.1
     agent.sigma_sqrt[lane] = std::sqrt(agent.sigma[lane]);
     scenario_->policy_changed(lane);
-    if (agent.calm_updates[lane] >= learning.patience) agent.status[lane] = Status::kConverged;
+    // A run converges only on a task that has stopped changing (engine/MODEL.md §6.5).
+    if (agent.calm_updates[lane] >= learning.patience && t >= scenario_->task_settled_update(lane))
+      agent.status[lane] = Status::kConverged;
     else if (t >= learning.max_updates) agent.status[lane] = Status::kMaxUpdates;
     for (int h = 0; h < h_count; ++h) grads[agent.offset + h] = g[h];
     updated.push_back(a);

@@ -96,6 +96,12 @@ const Rule kRules[] = {
      [](const CellOptions& c) { return c.joystick.reach_radius; }, nullptr},
     {{"scenario.human_noise_deg", open_hi(0, 180), kDegToRad}, For::kJoystick,
      [](const CellOptions& c) { return c.joystick.human_noise_rad; }, nullptr},
+    {{"scenario.twist_change_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick,
+     [](const CellOptions& c) { return c.joystick.twist_change_rad; }, nullptr},
+    {{"scenario.twist_change_update", closed(1, 100000), 1.0, true}, For::kJoystick,
+     [](const CellOptions& c) { return double(c.joystick.twist_change_update); }, nullptr},
+    {{"scenario.twist_change_span", closed(1, 100000), 1.0, true}, For::kJoystick,
+     [](const CellOptions& c) { return double(c.joystick.twist_change_span); }, nullptr},
     {{"scenario.inertia", open_lo(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.inertia; },
      nullptr},
     {{"scenario.human_kp", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.human_kp; },
@@ -310,6 +316,15 @@ Result check_scenario(const CellOptions& c) {
       return violation("scenario.reach_radius", "scenario.reach_radius = " + value_text(j.reach_radius, reach) +
                                                     " exceeds the screen: allowed " + lower_end(reach) +
                                                     ", scenario.screen = " + value_text(j.screen, screen) + "]");
+    }
+    // A change after the last update would never be learned, and its run judged against a task it
+    // never saw: the change must leave at least one policy update after it.
+    if (j.twist_change_rad != 0.0 && j.twist_change_update >= c.learning.max_updates) {
+      return violation("scenario.twist_change_update",
+                       "scenario.twist_change_update = " + std::to_string(j.twist_change_update) +
+                           " leaves no policy update after the task change (scenario.twist_change_deg ≠ 0): "
+                           "allowed [1, learning.max_updates − 1 = " + std::to_string(c.learning.max_updates - 1) +
+                           "]");
     }
   } else if (c.scenario == ScenarioKind::kSeesaw) {
     if (auto v = check_enum(cell, "scenario.start", c.seesaw.start, std::span<const StartMode>(kSeesawStartModes)))

@@ -134,6 +134,11 @@ struct JoystickOptions {
   double start_y = 35.0;
   double reach_radius = 1.0;        // target reached when ‖q − p'‖ ≤ this [units]; chosen here
   double human_noise_rad = 0.0;     // η ~ U(−η_max, η_max) on the human's direction [rad]; thesis §6.3
+  // A task that changes (engine/MODEL.md §6.5): after the run's t-th policy update β is shifted by
+  // twist_change_rad · clamp((t − twist_change_update + 1) / twist_change_span, 0, 1).
+  double twist_change_rad = 0.0;    // Δβ [rad]; 0 = a stationary task (default)
+  int twist_change_update = 1;      // u: the first update after which the shift applies
+  int twist_change_span = 1;        // D: updates over which Δβ is reached (1 = a step, more = a drift)
 
   bool operator==(const JoystickOptions&) const = default;  // field by field (tests)
 };

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "engine/scenarios/twist_schedule.hpp"
+
 namespace hmco::summary {
 
 namespace {
@@ -28,19 +30,26 @@ std::pair<std::int64_t, double> wind(double d_deg) {
   return {static_cast<std::int64_t>(k), d_deg - 360.0 * k};
 }
 
+double TwistChange::beta_after(double beta_deg, long long updates) const {
+  if (delta_deg == 0.0) return beta_deg;
+  return beta_deg + delta_deg * twist_change_fraction(updates, update, span);
+}
+
 OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamInfo>& info,
-                         const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg) {
+                         const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg,
+                         const TwistChange& change) {
   OptimumError e = no_optimum();
   e.optimum = Optimum::kTwist;
-  e.value = beta_deg;
+  e.value = change.beta_after(beta_deg, twist_settled_update(change.update, change.span));
   e.tolerance = tolerance_deg;
   for (std::int64_t r : kept) {
+    const double beta_run = change.beta_after(beta_deg, f.n_updates[static_cast<std::size_t>(r)]);
     double worst = -1, worst_wrap = kNaN;
     std::int64_t worst_k = 0;
     bool finite = true;
     for (std::int64_t h = 0; h < f.params; ++h) {
       if (!info[static_cast<std::size_t>(h)].angle) continue;
-      const double d = final_theta(f, r, h) * kDegPerRad - beta_deg;
+      const double d = final_theta(f, r, h) * kDegPerRad - beta_run;
       // β comes from the file (a sweep axis or config_toml): beyond ±1e15° a winding number is
       // meaningless (and would not fit an integer), so such a run is not judged.
       if (!std::isfinite(d) || std::fabs(d) > kMaxWindableDeg) {

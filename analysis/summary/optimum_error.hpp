@@ -26,9 +26,19 @@ OptimumError no_optimum();
 // Winding number and wrapped error of d = θ − β [deg]: k = ⌈(d − 180)/360⌉, wrap = d − 360 k ∈ (−180, 180].
 std::pair<std::int64_t, double> wind(double d_deg);
 
-// Joystick with a uniform twist β [deg]: per run the angle parameter with the largest |wrap|.
+// The joystick's task change of a cell (engine/MODEL.md §6.5): β shifts by delta_deg from update
+// `update` on, over `span` updates. A run is judged against the β in force after its last update.
+struct TwistChange {
+  double delta_deg = 0.0;
+  long long update = 1, span = 1;
+  double beta_after(double beta_deg, long long updates) const;  // β [deg] after `updates` updates
+};
+
+// Joystick with a uniform twist β [deg] (shifted per run by `change`): per run the angle parameter
+// with the largest |wrap|. `value` is β after the whole change.
 OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamInfo>& info,
-                         const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg);
+                         const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg,
+                         const TwistChange& change = {});
 
 // Seesaw whose agents learn k_d: the distance to critical damping, k_d* from the cell's config
 // (K_p fixed) or per run (some agent learns k_p: the critical manifold).

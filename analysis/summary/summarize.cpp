@@ -158,8 +158,13 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
 
     OptimumError e = no_optimum();
     if (any_angle && config.text(c, "scenario.twist_field").value_or("uniform") == "uniform") {
-      if (const std::optional<double> beta = config.number(c, "scenario.twist_deg"))
-        e = twist_error(f, info, kept, *beta, o.angle_tolerance_deg);
+      if (const std::optional<double> beta = config.number(c, "scenario.twist_deg")) {
+        TwistChange change;  // engine/MODEL.md §6.5; absent keys: a stationary task
+        change.delta_deg = config.number_or(c, "scenario.twist_change_deg", 0.0);
+        change.update = static_cast<long long>(config.number_or(c, "scenario.twist_change_update", 1.0));
+        change.span = static_cast<long long>(config.number_or(c, "scenario.twist_change_span", 1.0));
+        e = twist_error(f, info, kept, *beta, o.angle_tolerance_deg, change);
+      }
     } else if (learns_kd) {
       e = critical_damping_error(f, info, kept, config, c, o.gain_tolerance_rel);
     }

@@ -9,6 +9,7 @@
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
 #include "engine/scenarios/joystick_kernel.hpp"
+#include "engine/scenarios/twist_schedule.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"
@@ -79,17 +80,31 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
 
 double JoystickScenario::twist_at(int lane, double x, double y) const {
   const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  const double beta0 = twist0_[lane], delta = twist_delta_[lane];  // = twist_rad, twist_end_rad − twist_rad unshifted
   switch (o.twist_field) {
-    case TwistField::kUniform: return o.twist_rad;
-    case TwistField::kLinearX: return o.twist_rad + (o.twist_end_rad - o.twist_rad) * x / o.screen;
+    case TwistField::kUniform: return beta0;
+    case TwistField::kLinearX: return beta0 + delta * x / o.screen;
     case TwistField::kVortex: {
       // β grows with the distance from the centre, from twist_deg there to twist_deg_end at a corner.
       const double half = 0.5 * o.screen;
       const double r = std::sqrt((x - half) * (x - half) + (y - half) * (y - half)) / (half * std::numbers::sqrt2);
-      return o.twist_rad + (o.twist_end_rad - o.twist_rad) * r;
+      return beta0 + delta * r;
     }
   }
-  return o.twist_rad;
+  return beta0;
+}
+
+void JoystickScenario::apply_twist_change(int lane) {
+  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  if (o.twist_change_rad == 0.0) return;  // twist0_ stays twist_rad: a stationary task keeps its bits
+  const double share = twist_change_fraction(lanes_.agents[0].updates[lane], o.twist_change_update, o.twist_change_span);
+  twist0_[lane] = o.twist_rad + o.twist_change_rad * share;  // the whole field shifts (linear_x, vortex too)
+}
+
+int JoystickScenario::task_settled_update(int lane) const {
+  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  if (o.twist_change_rad == 0.0) return 0;
+  return static_cast<int>(twist_settled_update(o.twist_change_update, o.twist_change_span));
 }
 
 void JoystickScenario::draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor) {
@@ -149,8 +164,9 @@ void JoystickScenario::start_episode(int lane) {
 }
 
 void JoystickScenario::policy_changed(int lane) {
+  apply_twist_change(lane);  // an update may also move the task (engine/MODEL.md §6.5)
   if (!fast[lane]) return;
-  const double psi = lanes_.cell[lane]->joystick.twist_rad - lanes_.agents[0].theta(lane, 0);
+  const double psi = twist0_[lane] - lanes_.agents[0].theta(lane, 0);
   sincos_radians(psi, &sin_psi[lane], &cos_psi[lane]);
 }
 

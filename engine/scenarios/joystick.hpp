@@ -20,8 +20,10 @@ class JoystickScenario final : public Scenario {
   void start_episode(int lane) override;
   void policy_changed(int lane) override;
   void step(int begin, int end) override;
+  int task_settled_update(int lane) const override;
 
-  // The twist β(p) of the lane's cell at cursor (x, y) [rad].
+  // The twist β(p) in force in the lane at cursor (x, y) [rad]: the cell's field, shifted by the
+  // task change of the run's current update (engine/MODEL.md §6.5).
   double twist_at(int lane, double x, double y) const;
 
   // Environment state is public, as in MuJoCo's mjData: tests and tools read and set it.
@@ -49,6 +51,8 @@ class JoystickScenario final : public Scenario {
 
  private:
   void draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor);
+  // β₀ of the run's current update into twist0_ (a changing task only; engine/MODEL.md §6.5).
+  void apply_twist_change(int lane);
   // cos ψ, sin ψ (and φ(p)) of this step for lanes whose ψ varies: twist field, human noise, rbf.
   void prepare_slow_lanes(int begin, int end);
 
@@ -65,7 +69,8 @@ class JoystickScenario final : public Scenario {
   // HMCO_RBF_PATH=reference: the dense rbf family on the scalar per-lane path of before the vector
   // path (std::exp, n² features per step), for tests and benchmarks that compare the two.
   bool rbf_reference_ = false;
-  Eigen::ArrayXd twist0_, twist_delta_, twist_kind_;  // β₀, β₁ − β₀, field (0 uniform, 1 linear_x, 2 vortex) (lanes)
+  // β₀ (shifted by the task change in force), β₁ − β₀, field (0 uniform, 1 linear_x, 2 vortex) (lanes)
+  Eigen::ArrayXd twist0_, twist_delta_, twist_kind_;
   Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
 };
 

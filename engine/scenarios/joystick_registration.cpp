@@ -25,6 +25,9 @@ void build(const ConfigValues& t, CellOptions* cell) {
   j.start_y = pos.at(1);
   j.reach_radius = t.number("scenario.reach_radius");
   j.human_noise_rad = t.number("scenario.human_noise_deg") * kDegToRad;
+  j.twist_change_rad = t.number("scenario.twist_change_deg") * kDegToRad;
+  j.twist_change_update = static_cast<int>(t.number("scenario.twist_change_update"));
+  j.twist_change_span = static_cast<int>(t.number("scenario.twist_change_span"));
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
@@ -109,6 +112,14 @@ ScenarioRegistration joystick_registration() {
        .doc = "target reached within this distance; chosen here"},
       {.path = "scenario.human_noise_deg", .def = "0.0",
        .doc = "human direction noise η_max [deg], η ~ U(−η_max, η_max); thesis §6.3"},
+      {.path = "scenario.twist_change_deg", .def = "0.0",
+       .doc = "task change: β shifts by this much [deg] after update twist_change_update (engine/MODEL.md §6.5); "
+              "0 = a stationary task"},
+      {.path = "scenario.twist_change_update", .type = VT::kInt, .def = "1",
+       .range_doc = "[{lo}, max_updates − 1] when twist_change_deg ≠ 0",
+       .doc = "the update after which the task change starts (engine/MODEL.md §6.5)"},
+      {.path = "scenario.twist_change_span", .type = VT::kInt, .def = "1",
+       .doc = "updates over which the change is reached: 1 = a step, more = a linear drift"},
       {.path = "agents.*.policy", .type = VT::kEnum,
        .choices = choices_of(std::span<const PolicyFamily>(kJoystickPolicies)), .def = "\"rotation\"",
        .sweepable = false, .doc = "policy family: one angle θ, or an n×n RBF grid of angles"},

@@ -28,6 +28,10 @@ class Scenario {
   // The adapting human's recorded state in `lane` (the seesaw's k_ph, engine/MODEL.md §6.4), or NaN
   // when the human of the lane's run does not adapt. The runner records it with every trace row.
   virtual double human_state(int /*lane*/) const { return std::numeric_limits<double>::quiet_NaN(); }
+  // The update count from which the lane's task no longer changes (engine/MODEL.md §6.5); 0 for a
+  // stationary task. The runner lets no run converge before it: calm updates before a scheduled
+  // change say nothing about the task that follows.
+  virtual int task_settled_update(int /*lane*/) const { return 0; }
 };
 
 // The scenario of `kind` over `lanes` (which must outlive it).

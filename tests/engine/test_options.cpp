@@ -264,6 +264,10 @@ const std::map<std::string, Setter>& setters() {
          if (inside("scenario.screen", v)) c.joystick.screen = std::max(c.joystick.screen, v);
        }}},
       {"scenario.human_noise_deg", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.human_noise_rad = v; }}},
+      {"scenario.twist_change_deg", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_rad = v; }}},
+      {"scenario.twist_change_update",
+       {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_update = int(v); }}},
+      {"scenario.twist_change_span", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_span = int(v); }}},
       {"scenario.inertia", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.inertia = v; }}},
       {"scenario.human_kp", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.human_kp = v; }}},
       {"scenario.human_kd", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.human_kd = v; }}},

@@ -85,3 +85,25 @@ def test_lm_lambda_rule_names_the_lambda_range(tmp_path):
     assert res["verdict"] in ("reproduced", "partly", "not reproduced")
     assert len(res["table"]) == 1 + 2  # header + 2 λ0 × 1 decay × 1 β
     assert "λ0 0.1" in res["reason"] and "λ0 1" in res["reason"]
+
+
+@needs_exe
+def test_twist_change_preset_and_its_rule(tmp_path):
+    # The preset on a small grid: harmonic vs constant, a change after update 5 or 25 of 30.
+    out = _run(os.path.join(REPO, "studies", "beyond", "twist_change.toml"), tmp_path / "t.h5",
+               "study.replicates=4", "learning.max_updates=30", 'sweep."learning.alpha0"=[0.9]',
+               'sweep."learning.alpha_schedule"=["harmonic", "constant"]', 'sweep."scenario.twist_change_update"=[5, 25]',
+               'sweep."scenario.twist_change_deg"=[90.0]', 'sweep."scenario.twist_change_span"=[1]')
+    ds = hmco.load(str(out))
+    assert (ds["n_updates"].values == 30).all()  # patience > max_updates: every run is judged at the end
+    np.testing.assert_array_equal(hmco.stats.joystick_beta_deg(ds), 100.0)
+    trace = hmco.stats.joystick_beta_trace_deg(ds, 0, 31)
+    u = int(ds["twist_change_update_run"].values[0])
+    assert (trace[:u] == 10.0).all() and (trace[u:] == 100.0).all()
+    claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["twist_change"]
+    res = RULES["twist_change"]([ds], claim["rule"])
+    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert len(res["table"]) == 1 + 4 and "after update 25" in res["reason"]
+    for row in res["table"][1:]:
+        assert row[-1] in ("tracks", "fails", "undecided")
+    assert "theta_traces" in claim["figures"]

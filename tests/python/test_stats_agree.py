@@ -311,3 +311,22 @@ def test_quantiles_and_t_interval_definitions():
     assert stats.t_quantile(0.025, 3) == -stats.t_quantile(0.975, 3)
     p, lo, hi = stats.wilson(0, 5)
     assert (p, lo) == (0.0, 0.0) and stats.wilson(5, 5)[2] == 1.0
+
+
+@needs_exe
+def test_a_task_that_changes_agrees(tmp_path):
+    # A step and a drift of β (engine/MODEL.md §6.5): both sides judge each run against the β after its
+    # last update; runs cut short by the episode budget (status budget) end before the change is complete.
+    study = tmp_path / "change.toml"
+    study.write_text('[study]\nname = "change"\nreplicates = 6\n[scenario]\nkind = "joystick"\ntwist_deg = 10.0\n'
+                     'twist_change_deg = 60.0\ntwist_change_update = 3\n[[agents]]\nname = "machine"\n'
+                     '[learning]\nn_min = 10\nn_max = 20\nmax_updates = 12\n'
+                     '[sweep]\n"scenario.twist_change_span" = [1, 6]\n"learning.max_episodes" = [60, 1000000]\n')
+    out = tmp_path / "change.h5"
+    subprocess.run([EXE, "run", str(study), "-o", str(out), "-q"], check=True, capture_output=True, timeout=300)
+    ds = hmco.load(str(out))
+    n = ds["n_updates"].values
+    want = 10.0 + 60.0 * np.clip((n - 3 + 1) / ds["twist_change_span_run"].values, 0, 1)
+    np.testing.assert_array_equal(stats.joystick_beta_deg(ds), want)
+    assert (n < 8).any() and (n == 12).any(), "the study should hold budget-cut and full runs"
+    compare_file(out, tmp_path)

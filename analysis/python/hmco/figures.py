@@ -109,7 +109,12 @@ def _joystick_traces(ds, outdir, study, n_show=10):
             ax.plot(np.arange(U), np.degrees(ds["theta"].values[r, :U, 0]), lw=1,
                     label="runs" if j == 0 else None, color=plt.cm.viridis(j / max(len(idx) - 1, 1)))
         b = beta[idx[0]] if idx.size else np.nan
-        ax.axhline(b, color="k", ls="--", lw=1.2, label=f"true β = {b:g}°")
+        trace = stats.joystick_beta_trace_deg(ds, int(idx[0]), U) if idx.size else np.full(U, np.nan)
+        if np.all(trace == trace[0]):
+            ax.axhline(b, color="k", ls="--", lw=1.2, label=f"true β = {b:g}°")
+        else:  # a task that changes (engine/MODEL.md §6.5): β after each update
+            ax.step(np.arange(U), trace, where="post", color="k", ls="--", lw=1.2,
+                    label=f"true β: {trace[0]:g}° → {trace[-1]:g}°")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("θ [deg]")
         ax.set_title(_cell_title(ds, c, m), fontsize=9)

@@ -14,7 +14,7 @@ order, and tests/python/test_stats_agree.py requires equal numbers on every gold
 * `wind_deg(d)`: k = ceil((d − 180)/360), wrap = d − 360k ∈ (−180, 180] — round(d/360) with half
   turns toward −∞ (d = 180 → k = 0, d = −180 → k = −1, d = 540 → k = 1), the one rounding for
   which d = wrap + 360k. `wrap_deg(x)` is its wrap, `winding(theta, beta)` its k. The joystick error
-  is d = θ_final,deg − β [deg] with β = scenario.twist_deg (per cell) for a uniform twist field;
+  is d = θ_final,deg − β [deg] with β = scenario.twist_deg (per cell; shifted by a task change, §6.5) for a uniform twist field;
   other fields have no analytic optimum (NaN). Several angle parameters: the run's error / k are
   those of the parameter with the largest |wrap| (the first of equals).
 * Seesaw (`seesaw_kd_error`): K_p = k_ph + Σ_agents k_p, kd_other = k_dh + Σ fixed k_d of the agents
@@ -333,9 +333,50 @@ def _per_run_or(ds, key, default):
         return np.full(ds.sizes["run"], float(default))
 
 
-def joystick_beta_deg(ds) -> np.ndarray:
-    """Per-run twist β [deg] (scenario.twist_deg, sweep axis first), exactly as configured."""
-    return io.per_run(ds, "scenario.twist_deg").astype(float)
+def twist_change_fraction(t, change_update, span):
+    """Share of the task change Δβ in force after t policy updates: clamp((t − u + 1)/D, 0, 1)
+    (engine/MODEL.md §6.5; the C++ twin is engine/scenarios/twist_schedule.hpp)."""
+    t = np.asarray(t, dtype=float)
+    u = np.asarray(change_update, dtype=float)
+    d = np.maximum(np.asarray(span, dtype=float), 1.0)
+    return np.clip((t - u + 1.0) / d, 0.0, 1.0)
+
+
+def _twist_change(ds):
+    """Per run (Δβ [deg], u, D) of the task change; Δβ = 0 for a stationary task (no such keys)."""
+    return (_per_run_or(ds, "scenario.twist_change_deg", 0.0), _per_run_or(ds, "scenario.twist_change_update", 1.0),
+            _per_run_or(ds, "scenario.twist_change_span", 1.0))
+
+
+def joystick_beta_deg(ds, updates=None) -> np.ndarray:
+    """Per-run twist β [deg] (scenario.twist_deg, sweep axis first) as the run's final policy faces it:
+    shifted by the task change in force after the run's last update (engine/MODEL.md §6.5), or after
+    `updates` updates (a number or one per run). Exactly as configured for a stationary task."""
+    beta = io.per_run(ds, "scenario.twist_deg").astype(float)
+    delta, u, d = _twist_change(ds)
+    if not np.any(delta != 0):
+        return beta
+    t = ds["n_updates"].values if updates is None else updates
+    return np.where(delta != 0, beta + delta * twist_change_fraction(t, u, d), beta)
+
+
+def joystick_beta_trace_deg(ds, run: int, updates: int) -> np.ndarray:
+    """β [deg] in force after t = 0 … updates−1 policy updates of `run` (engine/MODEL.md §6.5)."""
+    beta = float(io.per_run(ds, "scenario.twist_deg").astype(float)[run])
+    delta, u, d = (float(a[run]) for a in _twist_change(ds))
+    if delta == 0:
+        return np.full(updates, beta)
+    return beta + delta * twist_change_fraction(np.arange(updates), u, d)
+
+
+def joystick_beta_final_per_cell(ds) -> np.ndarray:
+    """Per cell β [deg] after the whole task change (β + Δβ; β for a stationary task)."""
+    beta = io.per_cell(ds, "scenario.twist_deg").astype(float)
+    try:
+        delta = io.per_cell(ds, "scenario.twist_change_deg").astype(float)
+    except KeyError:
+        return beta
+    return np.where(delta != 0, beta + delta, beta)
 
 
 def joystick_beta_rad(ds) -> np.ndarray:
@@ -588,7 +629,7 @@ def cell_table(ds, tol=None, B=2000, seed=0, level=LEVEL):
                 cell_uniform = bool(uniform[m][0]) if m.any() else True
                 if cell_uniform:
                     optimum[c] = "twist"
-                    optimum_value[c] = float(io.per_cell(ds, "scenario.twist_deg").astype(float)[c])
+                    optimum_value[c] = float(joystick_beta_final_per_cell(ds)[c])
                     tolerance[c] = ANGLE_TOL_DEG
             run_hit = np.abs(run_err) <= ANGLE_TOL_DEG
     elif kind == "seesaw" and seesaw_optimum(ds) != "none":
@@ -661,7 +702,7 @@ def cell_table(ds, tol=None, B=2000, seed=0, level=LEVEL):
             row["winding"] = None
         if kind == "joystick":
             try:
-                row["beta_deg"] = float(io.per_cell(ds, "scenario.twist_deg").astype(float)[c])
+                row["beta_deg"] = float(joystick_beta_final_per_cell(ds)[c])
             except KeyError:
                 row["beta_deg"] = math.nan
         else:

@@ -16,6 +16,7 @@ from .lm_speedup import rule_lm_speedup
 from .seesaw import rule_seesaw_gain_values
 from .sensitivity import rule_seesaw_sensitivity
 from .slacking import rule_slacking
+from .twist_change import rule_twist_change
 
 RULES = {
     "joystick_reach": rule_joystick_reach,
@@ -29,6 +30,7 @@ RULES = {
     "seesaw_sensitivity": rule_seesaw_sensitivity,
     "slacking": rule_slacking,  # beyond the thesis (data/beyond_reference.toml)
     "lm_lambda": rule_lm_lambda,
+    "twist_change": rule_twist_change,
 }
 
 __all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",

@@ -1,0 +1,111 @@
+"""Beyond the thesis (issue 12, part 3; engine/MODEL.md §6.5): a task that changes. After update u the
+twist β steps (span D = 1) or drifts over D updates to β + Δβ. Does each step-size schedule follow the
+change, and how far off does it end?
+
+Per cell (α schedule × α0 × change update × Δβ × span), over the kept runs: the share of runs whose
+final wrapped error wrap(θ_final − β_final) is within tol_deg (Wilson CI), the median final wrapped
+error and its IQR across runs, and the late jitter — the median over runs of the standard deviation of
+the tracking error wrap(θ_t − β_t) over its last `jitter_updates` updates (what a schedule that keeps
+its step size pays in final noise, and a drift's lag). A cell *tracks* when the within-share's CI lies above min_share, *fails* when it lies below,
+else it is undecided.
+
+Verdict on the hypothesis of engine/MODEL.md §6.5 ("with the harmonic step size late changes cannot
+be followed; constant and power schedules can"), judged at the latest change time of the study:
+reproduced when every harmonic cell there fails and, for every (Δβ, span), some constant and some
+power cell (some α0) tracks; not reproduced when some harmonic cell there tracks, or neither constant
+nor power tracks any; partly otherwise. The reason names, per schedule, the change times and sizes it
+tracks and fails."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import io, stats
+from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells
+
+_AXES = ("learning.alpha_schedule", "learning.alpha0", "scenario.twist_change_update", "scenario.twist_change_deg",
+         "scenario.twist_change_span")
+
+
+def _per_cell(ds, key, default):
+    try:
+        return io.per_cell(ds, key)
+    except KeyError:
+        return np.full(io.n_cells(ds), default)
+
+
+def late_jitter_deg(ds, mask, updates):
+    """Median over the runs of `mask` of the std [deg] of the tracking error wrap(θ_t − β_t) over each
+    run's last `updates` rows (β_t: the twist in force after update t)."""
+    theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
+    n = ds["n_updates"].values
+    out = []
+    for r in np.flatnonzero(mask):
+        rows = int(n[r]) + 1
+        if rows >= 2:
+            first = max(0, rows - updates)
+            beta = stats.joystick_beta_trace_deg(ds, int(r), rows)[first:]
+            out.append(np.std(stats.wrap_deg(theta[r, first:rows] - beta)))
+    return float(np.median(out)) if out else float("nan")
+
+
+def rule_twist_change(files, rule):
+    ds = files[0]
+    tol = rule.get("tol_deg", 5.0)
+    min_share = rule.get("min_share", 0.5)
+    jitter_updates = rule.get("jitter_updates", 20)
+    err, _ = stats.joystick_errors(ds)  # against β after each run's last update
+    sched = _per_cell(ds, "learning.alpha_schedule", "harmonic").astype(str)
+    alpha0 = _per_cell(ds, "learning.alpha0", 0.9).astype(float)
+    at = _per_cell(ds, "scenario.twist_change_update", 1.0).astype(float)
+    size = _per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float)
+    span = _per_cell(ds, "scenario.twist_change_span", 1.0).astype(float)
+    table = [["α schedule", "α0", "change after update", "Δβ [deg]", "span [updates]", "runs",
+              f"within {g(tol)}° (95% CI)", "median error [deg] (IQR)", f"late jitter [deg] (last {jitter_updates})",
+              "tracks?"]]
+    outcome = {}
+    for c, mask in kept_cells(ds):
+        e = err[mask]
+        e = e[np.isfinite(e)]
+        p, lo, hi = stats.wilson(int((np.abs(e) <= tol).sum()), e.size)
+        verdict = "tracks" if lo > min_share else "fails" if hi < min_share else "undecided"
+        outcome[c] = verdict
+        q1, med, q3 = (np.percentile(e, [25, 50, 75]) if e.size else (np.nan,) * 3)
+        table.append([sched[c], fmt(alpha0[c]), fmt(int(at[c])), fmt(size[c]), fmt(int(span[c])), int(e.size),
+                      f"{100 * p:.0f}% [{100 * lo:.0f}, {100 * hi:.0f}]" if e.size else "n/a",
+                      f"{g(med)} ({g(q3 - q1)})", g(late_jitter_deg(ds, mask, jitter_updates)), verdict])
+    cells = list(outcome)
+    if not cells or not np.any(size != 0):
+        return Result(verdict=PARTLY, reason="the study has no task change (scenario.twist_change_deg = 0)",
+                      table=table)
+    latest = max(at[c] for c in cells if size[c] != 0)
+    late = [c for c in cells if at[c] == latest and size[c] != 0]
+    harmonic_late = [outcome[c] for c in late if sched[c] == "harmonic"]
+    changes = sorted({(size[c], span[c]) for c in late})
+
+    def tracks_every_change(name):
+        return all(any(outcome[c] == "tracks" for c in late if sched[c] == name and (size[c], span[c]) == ch)
+                   for ch in changes)
+
+    def tracks_any(name):
+        return any(outcome[c] == "tracks" for c in late if sched[c] == name)
+
+    others = [s for s in ("constant", "power") if any(sched[c] == s for c in late)]
+    if "tracks" in harmonic_late or (others and not any(tracks_any(s) for s in others)):
+        verdict = NOT
+    elif harmonic_late and all(v == "fails" for v in harmonic_late) and others and all(
+            tracks_every_change(s) for s in others):
+        verdict = REPRODUCED
+    else:
+        verdict = PARTLY
+    sentences = []
+    for s in sorted(set(sched[c] for c in cells)):
+        parts = []
+        for u in sorted(set(at[c] for c in cells if sched[c] == s and size[c] != 0)):
+            group = [c for c in cells if sched[c] == s and at[c] == u and size[c] != 0]
+            n_track = sum(outcome[c] == "tracks" for c in group)
+            n_fail = sum(outcome[c] == "fails" for c in group)
+            parts.append(f"after update {fmt(int(u))} tracks {n_track}/{len(group)}, fails {n_fail}/{len(group)}")
+        sentences.append(f"{s}: " + ", ".join(parts))
+    reason = (f"judged at the latest change (after update {fmt(int(latest))}), within {g(tol)}° of the final β; "
+              + "; ".join(sentences) + ".")
+    return Result(verdict=verdict, reason=reason, table=table)
