@@ -1,7 +1,15 @@
+# hmco_cli: the subcommands and the steps of `hmco run`, shared by the program and the Python
+# module (studies/python); the program adds main() and the MPI dispatch (run_dispatch.cpp).
 file(GLOB HMCO_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(hmco ${HMCO_CLI_SOURCES})
-target_link_libraries(hmco PRIVATE hmco_config hmco_summary hmco_results hmco_engine CLI11::CLI11 Threads::Threads
-                                   HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+list(REMOVE_ITEM HMCO_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run_dispatch.cpp)
+add_library(hmco_cli STATIC ${HMCO_CLI_SOURCES})
+target_include_directories(hmco_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hmco_cli PUBLIC hmco_config hmco_summary hmco_results hmco_engine Threads::Threads
+                                      HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+target_compile_definitions(hmco_cli PRIVATE HMCO_VERSION="${PROJECT_VERSION}" HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}")
+
+add_executable(hmco ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run_dispatch.cpp)
+target_link_libraries(hmco PRIVATE hmco_cli CLI11::CLI11)
 target_compile_definitions(hmco PRIVATE HMCO_VERSION="${PROJECT_VERSION}" HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}"
                                         HMCO_PRESETS_DIR="${PROJECT_SOURCE_DIR}/studies")
 # The program sits at the top of the build tree: build/release/hmco.

@@ -2,12 +2,20 @@
 // The `hmco` subcommands. Each returns the process exit code: 0 ok, 1 runtime failure,
 // 2 bad usage or config, 130 interrupted (DESIGN.md "Command line").
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace hmco::cli {
 
 constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitInterrupted = 130;
+
+// Bounds of the engine options of hmco run and hmco.run (far above what helps; they exist so that
+// no number overflows).
+inline constexpr std::int64_t kMaxThreads = 1024;
+inline constexpr std::int64_t kMaxLanes = std::int64_t{1} << 20;
+inline constexpr double kMaxCheckpointSeconds = 1e6;
+inline constexpr std::int64_t kMaxCheckpointRuns = 1000000000000;  // 1e12
 
 struct RunArgs {
   std::string study_path;
@@ -24,6 +32,12 @@ struct RunArgs {
   bool quiet = false;
   bool ignore_resource_limits = false;  // run even if the memory/disk bound exceeds what is available
   std::string command_line;
+  // For a run started from Python (studies/python): the study as TOML text instead of the file
+  // study_path (which then only names it in messages), the way to resume shown instead of the
+  // `hmco run ... --resume` command, and where messages go instead of stderr.
+  std::string study_text;
+  std::string resume_hint;
+  std::function<void(const std::string&)> report;
 };
 
 struct SimulateArgs {

@@ -5,7 +5,7 @@
 namespace hmco::cli {
 
 AppendOutcome append_finished_runs(RecordQueue& queue, results::JournalWriter& journal, results::JournalScan* scan,
-                                   CheckpointPolicy checkpoint, Progress& progress, std::atomic<bool>& stop,
+                                   CheckpointPolicy checkpoint, ProgressSink& progress, std::atomic<bool>& stop,
                                    std::int64_t already_done) {
   AppendOutcome out;
   out.done = already_done;

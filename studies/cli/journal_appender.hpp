@@ -29,7 +29,7 @@ struct AppendOutcome {
 // Until the queue drains: append, index the record in `scan`, sync when due, show progress. A
 // failure to write sets `stop` and closes the queue (the engine then stops dispatching).
 AppendOutcome append_finished_runs(RecordQueue& queue, results::JournalWriter& journal, results::JournalScan* scan,
-                                   CheckpointPolicy checkpoint, Progress& progress, std::atomic<bool>& stop,
+                                   CheckpointPolicy checkpoint, ProgressSink& progress, std::atomic<bool>& stop,
                                    std::int64_t already_done);
 
 }  // namespace hmco::cli

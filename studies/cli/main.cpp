@@ -26,12 +26,7 @@ namespace {
 using namespace hmco::cli;
 namespace config = hmco::config;
 
-// Bounds of the engine options (far above what helps; they exist so that no number overflows).
-constexpr std::int64_t kMaxThreads = 1024;
-constexpr std::int64_t kMaxLanes = std::int64_t{1} << 20;
-constexpr double kMaxCheckpointSeconds = 1e6;
-constexpr std::int64_t kMaxCheckpointRuns = 1000000000000;  // 1e12
-constexpr std::int64_t kMaxSimulateSteps = 1000000;          // = the largest scenario.horizon
+constexpr std::int64_t kMaxSimulateSteps = 1000000;  // --steps of hmco simulate: the largest scenario.horizon
 
 // An exception that escapes a thread other than main's (std::terminate): still a message and exit 1.
 [[noreturn]] void on_terminate() {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "studies/cli/commands.hpp"
+#include "studies/cli/plan_report.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 
@@ -15,10 +16,7 @@ namespace {
 // How to size a cluster job (MPI ranks, or shards): the work, what one rank needs, and how to turn
 // the work into time with a rate measured on the cluster's own cores.
 std::string job_sizing_text(const Study& study) {
-  double steps = 0;
-  for (const CellOptions& cell : study.cells)
-    steps += static_cast<double>(study.replicates) * static_cast<double>(config::episode_bound(cell)) *
-             cell.learning.horizon;
+  const double steps = env_step_bound(study);
   const ResourceBounds one = resource_bounds(study, 1, 0);
   char buf[1024];
   std::snprintf(buf, sizeof buf,
@@ -35,19 +33,33 @@ std::string job_sizing_text(const Study& study) {
 
 }  // namespace
 
+double env_step_bound(const Study& study) {
+  double steps = 0;
+  for (const CellOptions& cell : study.cells)
+    steps += static_cast<double>(study.replicates) * static_cast<double>(config::episode_bound(cell)) *
+             cell.learning.horizon;
+  return steps;
+}
+
+std::string working_directory() {
+  std::error_code error;
+  const std::filesystem::path here = std::filesystem::current_path(error);
+  return error ? "." : here.string();
+}
+
+std::string plan_report(const Study& study, const std::string& directory) {
+  // What `hmco run` with its default threads and lanes would need, against what the output
+  // directory and this machine have now.
+  const ResourceBounds bounds = resource_bounds(study, 0, 0);
+  return config::plan_text(study) +
+         resource_plan_text(bounds, available_memory_bytes(), available_disk_bytes(directory), directory) +
+         job_sizing_text(study);
+}
+
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides) {
   try {
     const Study study = config::load_study_file(study_path, overrides);
-    std::fputs(config::plan_text(study).c_str(), stdout);
-    // What `hmco run` with its default threads and lanes would need, against what the default output
-    // directory (the working directory) and this machine have now.
-    std::error_code error;
-    const std::filesystem::path here = std::filesystem::current_path(error);
-    const std::string directory = error ? "." : here.string();
-    const ResourceBounds bounds = resource_bounds(study, 0, 0);
-    std::fputs(resource_plan_text(bounds, available_memory_bytes(), available_disk_bytes(directory), directory).c_str(),
-               stdout);
-    std::fputs(job_sizing_text(study).c_str(), stdout);
+    std::fputs(plan_report(study, working_directory()).c_str(), stdout);
     return kExitOk;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "hmco plan: %s\n", e.what());

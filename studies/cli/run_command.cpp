@@ -35,9 +35,6 @@
 #include "studies/cli/run_steps.hpp"
 #include "studies/cli/stop_signals.hpp"
 #include "studies/config/study_loader.hpp"
-#ifdef HMCO_MPI
-#include "studies/mpi/mpi_run.hpp"
-#endif
 
 namespace hmco::cli {
 
@@ -53,10 +50,16 @@ std::string what_of(const std::exception_ptr& error) {
   }
 }
 
+void say(const RunArgs& args, const std::string& message) {
+  if (args.report) args.report(message);
+  else std::fprintf(stderr, "%s\n", message.c_str());
+}
+
 Study load_study(const RunArgs& args) {
   std::vector<std::string> overrides = args.overrides;
   if (args.seed >= 0) overrides.push_back("study.seed=" + std::to_string(args.seed));
   try {
+    if (!args.study_text.empty()) return config::load_study_text(args.study_text, overrides, args.study_path);
     return config::load_study_file(args.study_path, overrides);
   } catch (const config::ConfigError& e) {
     throw CommandError(kExitUsage, e.what());
@@ -81,9 +84,10 @@ void check_resources_for(const RunArgs& args, const Study& study, const std::str
   if (!refusal.empty()) throw CommandError(kExitUsage, refusal);
 }
 
-// Runs `runs` on the engine's threads while this thread appends each finished one to the journal.
+}  // namespace
+
 Outcome compute_and_append(const RunArgs& args, const Study& study, const std::vector<std::int64_t>& runs,
-                           RunJournal& journal, ShardRange shard) {
+                           RunJournal& journal, ShardRange shard, ProgressSink& progress) {
   std::atomic<bool>& stop = stop_flag();
   Outcome out;
   RecordQueue queue(kRecordQueueCapacity);
@@ -97,7 +101,6 @@ Outcome compute_and_append(const RunArgs& args, const Study& study, const std::v
     }
     queue.producers_done();
   });
-  Progress progress(shard.runs(), args.quiet);
   const std::int64_t already = shard.runs() - static_cast<std::int64_t>(runs.size());
   out.appended = append_finished_runs(queue, *journal.writer, &journal.scan,
                                       {args.checkpoint_seconds, args.checkpoint_runs}, progress, stop, already);
@@ -106,10 +109,12 @@ Outcome compute_and_append(const RunArgs& args, const Study& study, const std::v
   return out;
 }
 
+namespace {
+
 // The study stopped early (signal, engine error, journal write failure): keep the time spent, make
 // every appended run durable, and say how to continue.
-int report_early_stop(Outcome& out, RunJournal& journal, const results::OutputFiles& files, ShardRange shard,
-                      const results::RunMetadata& meta, const std::string& how_to_resume) {
+int report_early_stop(const RunArgs& args, Outcome& out, RunJournal& journal, const results::OutputFiles& files,
+                      ShardRange shard, const results::RunMetadata& meta, const std::string& how_to_resume) {
   std::string& failure = out.appended.failure;
   try {
     if (!journal.writer->failed())
@@ -118,17 +123,17 @@ int report_early_stop(Outcome& out, RunJournal& journal, const results::OutputFi
   } catch (const std::exception& e) {
     if (failure.empty()) failure = e.what();
   }
-  const long long done = out.appended.done;
+  const std::int64_t done = out.appended.done;
   if (!failure.empty() || out.engine_error) {
     const std::string why =
         out.engine_error ? what_of(out.engine_error) : "writing " + files.journal + " failed: " + failure;
-    std::fprintf(stderr, "hmco run: %s\nhmco run: the %lld finished runs before the failure are safe in %s; once "
-                 "the problem is fixed (e.g. disk space freed), resume with:\n  %s\n",
-                 why.c_str(), done, files.journal.c_str(), how_to_resume.c_str());
+    say(args, "hmco run: " + why + "\nhmco run: the " + std::to_string(done) +
+                  " finished runs before the failure are safe in " + files.journal +
+                  "; once the problem is fixed (e.g. disk space freed), resume with:\n  " + how_to_resume);
     return kExitFailure;
   }
-  std::fprintf(stderr, "hmco run: interrupted after %lld of %lld runs; finished runs saved in %s\nhmco run: resume with:\n  %s\n",
-               done, static_cast<long long>(shard.runs()), files.journal.c_str(), how_to_resume.c_str());
+  say(args, "hmco run: interrupted after " + std::to_string(done) + " of " + std::to_string(shard.runs()) +
+                " runs; finished runs saved in " + files.journal + "\nhmco run: resume with:\n  " + how_to_resume);
   return kExitInterrupted;
 }
 
@@ -145,16 +150,16 @@ int publish_result(const RunArgs& args, const Study& study, RunJournal& journal,
     results::publish(files.building, files.final_path, args.overwrite);
   } catch (const results::UsageError& e) {
     results::remove_file_quietly(files.building);
-    std::fprintf(stderr, "hmco run: %s\nhmco run: the finished runs are safe in %s\n", e.what(), files.journal.c_str());
+    say(args, "hmco run: " + std::string(e.what()) + "\nhmco run: the finished runs are safe in " + files.journal);
     return kExitUsage;
   } catch (const std::exception& e) {
     results::remove_file_quietly(files.building);
     const bool interrupted = stop.load();
-    std::fprintf(stderr, "hmco run: %s %s: %s\nhmco run: all %lld runs are safe in %s; %s, resume with:\n  %s\n",
-                 interrupted ? "interrupted while writing" : "writing", files.final_path.c_str(), e.what(),
-                 static_cast<long long>(shard.runs()), files.journal.c_str(),
-                 interrupted ? "to write the result file" : "once the problem is fixed (e.g. disk space freed)",
-                 how_to_resume.c_str());
+    say(args, std::string("hmco run: ") + (interrupted ? "interrupted while writing " : "writing ") + files.final_path +
+                  ": " + e.what() + "\nhmco run: all " + std::to_string(shard.runs()) + " runs are safe in " +
+                  files.journal + "; " +
+                  (interrupted ? "to write the result file" : "once the problem is fixed (e.g. disk space freed)") +
+                  ", resume with:\n  " + how_to_resume);
     return interrupted ? kExitInterrupted : kExitFailure;
   }
   try {
@@ -163,8 +168,8 @@ int publish_result(const RunArgs& args, const Study& study, RunJournal& journal,
     results::sync_parent_directory(files.journal);
   } catch (const std::exception& e) {
     // The result file is complete and in place; only a stale journal is left.
-    std::fprintf(stderr, "hmco run: warning: %s is complete, but its journal could not be deleted (%s); delete %s\n",
-                 files.final_path.c_str(), e.what(), files.journal.c_str());
+    say(args, "hmco run: warning: " + files.final_path + " is complete, but its journal could not be deleted (" +
+                  e.what() + "); delete " + files.journal);
   }
   return kExitOk;
 }
@@ -185,7 +190,7 @@ RunSetup prepare_run(const RunArgs& args) {
   }
   // From here on this process owns every file of the output.
   check_output_state(args, s.files);
-  s.how_to_resume = resume_command(args, s.output);
+  s.how_to_resume = args.resume_hint.empty() ? resume_command(args, s.output) : args.resume_hint;
   check_resources_for(args, s.study, s.output);
 
   s.meta.version = HMCO_VERSION;
@@ -207,43 +212,35 @@ int finish_run(const RunArgs& args, RunSetup& s, Outcome& out, const std::string
   s.meta.wall_seconds = s.journal.scan.progress.wall_seconds + summary.wall_seconds;
   s.meta.env_steps = s.journal.scan.progress.env_steps + summary.env_steps;
   if (!out.appended.failure.empty() || out.engine_error || stop_flag().load())
-    return report_early_stop(out, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
+    return report_early_stop(args, out, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
   const int code = publish_result(args, s.study, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
-  if (code == kExitOk && !args.quiet)
-    std::fprintf(stderr, "hmco run: wrote %s (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, %s)\n",
-                 s.output.c_str(), static_cast<long long>(out.appended.done), static_cast<double>(summary.env_steps),
-                 summary.wall_seconds, summary.env_steps / std::max(1e-9, summary.wall_seconds), resources.c_str());
+  if (code == kExitOk && !args.quiet) {
+    char numbers[160];
+    std::snprintf(numbers, sizeof numbers, " (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, ",
+                  static_cast<long long>(out.appended.done), static_cast<double>(summary.env_steps),
+                  summary.wall_seconds, summary.env_steps / std::max(1e-9, summary.wall_seconds));
+    say(args, "hmco run: wrote " + s.output + numbers + resources + ")");
+  }
   return code;
 }
 
-namespace {
-
-int run(const RunArgs& args) {
+int run_in_process(const RunArgs& args, ProgressSink* progress) {
   RunSetup s = prepare_run(args);
-  Outcome out = compute_and_append(args, s.study, s.runs, s.journal, s.shard);
+  Progress on_stderr(s.shard.runs(), args.quiet);
+  Outcome out = compute_and_append(args, s.study, s.runs, s.journal, s.shard, progress ? *progress : on_stderr);
   const std::string resources = std::to_string(out.summary.threads_used) + " threads, " +
                                 std::to_string(out.summary.lanes_used) + " lanes";
   return finish_run(args, s, out, resources);
 }
 
-}  // namespace
-
 int run_one_process(const RunArgs& args) {
   install_stop_signals();
   try {
-    return run(args);
+    return run_in_process(args, nullptr);
   } catch (const CommandError& e) {
     std::fprintf(stderr, "hmco run: %s\n", e.what());
     return e.exit_code();
   }
-}
-
-int run_command(const RunArgs& args) {
-#ifdef HMCO_MPI
-  // Started by an MPI launcher (mpirun, srun): one study over every rank (studies/mpi/mpi_run.hpp).
-  if (launched_by_mpi()) return mpi_run_command(args);
-#endif
-  return run_one_process(args);
 }
 
 }  // namespace hmco::cli

@@ -5,6 +5,7 @@
 
 #include "analysis/results/result_reader.hpp"
 #include "studies/cli/command_error.hpp"
+#include "studies/cli/run_steps.hpp"
 
 namespace hmco::cli {
 namespace {
@@ -55,13 +56,13 @@ RunJournal resume_journal(const RunArgs& args, const Study& study, const results
     throw CommandError(kExitUsage, "--resume: cannot resume " + files.journal + ": " + mismatch);
   const results::JournalScan& scan = j.scan;
   if (!scan.tail_problem.empty())
-    std::fprintf(stderr, "hmco run: --resume: %s: reading stopped at %s; the %lld bytes from there on are cut off "
-                 "and the runs they held computed again\n", files.journal.c_str(), scan.tail_problem.c_str(),
-                 static_cast<long long>(scan.file_bytes - scan.valid_bytes));
+    say(args, "hmco run: --resume: " + files.journal + ": reading stopped at " + scan.tail_problem + "; the " +
+                  std::to_string(scan.file_bytes - scan.valid_bytes) +
+                  " bytes from there on are cut off and the runs they held computed again");
   j.writer.emplace(results::JournalWriter::reopen(files.journal, scan));
-  std::fprintf(stderr, "hmco run: resuming %s: %lld of %lld runs already done, computing the other %lld\n",
-               files.journal.c_str(), static_cast<long long>(scan.runs_done), static_cast<long long>(shard.runs()),
-               static_cast<long long>(shard.runs() - scan.runs_done));  // even with --quiet: say what resumed
+  say(args, "hmco run: resuming " + files.journal + ": " + std::to_string(scan.runs_done) + " of " +
+                std::to_string(shard.runs()) + " runs already done, computing the other " +
+                std::to_string(shard.runs() - scan.runs_done));  // even with --quiet: say what resumed
   return j;
 }
 

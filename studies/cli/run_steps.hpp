@@ -13,11 +13,15 @@
 #include "engine/runner.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/journal_appender.hpp"
+#include "studies/cli/progress.hpp"
 #include "studies/cli/run_journal_setup.hpp"
 
 namespace hmco::cli {
 
-// The study of `args` (its file, --set, --seed); CommandError(kExitUsage) for a config error.
+// A message of the run (one or more lines, no final newline): to args.report, else to stderr.
+void say(const RunArgs& args, const std::string& message);
+
+// The study of `args` (its file or text, --set, --seed); CommandError(kExitUsage) for a config error.
 Study load_study(const RunArgs& args);
 // --threads/--lanes/--checkpoint-* in range; CommandError(kExitUsage) else.
 void check_numbers(const RunArgs& args);
@@ -52,7 +56,18 @@ RunSetup prepare_run(const RunArgs& args);
 // ("2 threads, 512 lanes").
 int finish_run(const RunArgs& args, RunSetup& setup, Outcome& out, const std::string& resources);
 
-// `hmco run` in this one process (what run_command does when not launched by MPI).
+// Runs `runs` on the engine's threads while this thread appends each finished one to the journal,
+// showing progress on `progress`. Stops early when stop_flag() is set.
+Outcome compute_and_append(const RunArgs& args, const Study& study, const std::vector<std::int64_t>& runs,
+                           RunJournal& journal, ShardRange shard, ProgressSink& progress);
+
+// prepare_run, compute_and_append, finish_run: the whole run in this process, with progress on
+// `progress` (nullptr: on stderr unless args.quiet). Returns the exit code; CommandError as
+// prepare_run. hmco.run (studies/python) calls this with its own sink and stop poll.
+int run_in_process(const RunArgs& args, ProgressSink* progress);
+
+// `hmco run` in this one process (what run_command does when not launched by MPI): the stop
+// signals installed, run_in_process, a CommandError printed.
 int run_one_process(const RunArgs& args);
 
 }  // namespace hmco::cli

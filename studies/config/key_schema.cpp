@@ -302,31 +302,41 @@ static std::string table_cell(const std::string& text) {
   return out;
 }
 
-std::string describe_keys() {
-  std::ostringstream md;
-  md << "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
+std::vector<KeyRow> key_rows() {
+  std::vector<KeyRow> rows;
   for (const KeySpec& s : key_schema()) {
-    std::string key(s.path);
-    if (key.rfind("agents.*.", 0) == 0) key = "agents.<name>." + key.substr(9);
-    std::string def;
+    KeyRow row;
+    row.key = std::string(s.path);
+    if (row.key.rfind("agents.*.", 0) == 0) row.key = "agents.<name>." + row.key.substr(9);
+    row.type = type_name(s.type);
     if (!s.def_doc.empty()) {
-      def = std::string(s.def_doc);
+      row.default_value = std::string(s.def_doc);
     } else if (!s.kind_defaults.empty()) {  // "joystick 50, seesaw 120": each kind's default
       const std::span<const ScenarioRegistration> all = scenarios();
       for (std::size_t i = 0; i < all.size(); ++i) {
-        if (!def.empty()) def += ", ";
-        def += all[i].name;
-        def += ' ';
-        def += default_literal(s, static_cast<ScenarioKind>(i));
+        if (!row.default_value.empty()) row.default_value += ", ";
+        row.default_value += all[i].name;
+        row.default_value += ' ';
+        row.default_value += default_literal(s, static_cast<ScenarioKind>(i));
       }
     } else {
-      def = std::string(s.def);
+      row.default_value = std::string(s.def);
     }
+    row.allowed = allowed_text(s);
     const std::string scope =
         s.scope == Scope::kAll ? "" : "(" + std::string(kind_name(static_cast<ScenarioKind>(s.scope))) + ") ";
-    md << "| `" << key << "` | " << type_name(s.type) << " | `" << def << "` | " << table_cell(allowed_text(s))
-       << " | " << scope << table_cell(std::string(s.doc)) << (s.sweepable ? "" : " — not sweepable") << " |\n";
+    row.meaning = scope + std::string(s.doc) + (s.sweepable ? "" : " — not sweepable");
+    rows.push_back(std::move(row));
   }
+  return rows;
+}
+
+std::string describe_keys() {
+  std::ostringstream md;
+  md << "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
+  for (const KeyRow& r : key_rows())
+    md << "| `" << r.key << "` | " << r.type << " | `" << r.default_value << "` | " << table_cell(r.allowed) << " | "
+       << table_cell(r.meaning) << " |\n";
   return md.str();
 }
 

@@ -60,6 +60,14 @@ const char* kind_name(ScenarioKind kind);
 // The kinds that know the key or table `schema_path` ("seesaw", "joystick or seesaw"), for messages.
 std::string owner_kinds_text(std::string_view schema_path);
 
+// One row of the key table as `hmco keys` shows it (plain text; "agents.<name>.sigma" for agent
+// keys; `meaning` starts with the scenario kind of a kind's key and ends "— not sweepable" for a
+// key that cannot be swept). hmco.keys() returns these rows.
+struct KeyRow {
+  std::string key, type, default_value, allowed, meaning;
+};
+std::vector<KeyRow> key_rows();
+
 // The key table as Markdown (key, type, default, allowed, meaning), for the README.
 std::string describe_keys();
 
