@@ -8,6 +8,15 @@ option(HMCO_NATIVE "Tune for this CPU (-march=native); off so the default build 
 option(HMCO_BUILD_TESTS "Build the GoogleTest suite and register pytest with ctest" ON)
 option(HMCO_BUILD_BENCHES "Build the Google Benchmark suites" ON)
 option(HMCO_MPI "hmco run across the ranks of an MPI job (Open MPI: libopenmpi-dev); off = the serial build" OFF)
+# The Python module hmco._core (studies/python). Off by default under the sanitizers: an
+# instrumented module cannot be loaded into an uninstrumented python3.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(hmco_python_module_default OFF)
+else()
+  set(hmco_python_module_default ON)
+endif()
+option(HMCO_PYTHON_MODULE "Build hmco._core (hmco.run from Python) when Python's headers and pybind11 are found"
+       ${hmco_python_module_default})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -36,6 +45,21 @@ find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(HMCO_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+set(HMCO_BUILD_PYTHON_MODULE OFF)
+if(HMCO_PYTHON_MODULE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)  # Debian: pybind11-dev, /usr/lib/cmake/pybind11
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND)
+    set(HMCO_BUILD_PYTHON_MODULE ON)
+    # The module links the static libraries: position-independent code, without the cost of
+    # interposable calls (-fno-semantic-interposition keeps the inlining of a non-PIC build).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  else()
+    message(STATUS "hmco: the Python module hmco._core is not built (needs python3-dev and pybind11-dev; "
+                   "-DHMCO_PYTHON_MODULE=OFF silences this)")
+  endif()
 endif()
 
 # The git commit is stamped into every result file.

@@ -1,6 +1,7 @@
 # cmake --install BUILD --prefix P: P/bin/hmco; P/lib/libhmco_engine.a, libhmco_results.a; their
 # headers under P/include/hmco (included as "engine/study.hpp", as in the tree); the Python package
-# under P/lib/python3/dist-packages/hmco (with the VERSION it reads); and P/lib/cmake/hmco with the
+# under P/lib/python3/dist-packages/hmco (with the VERSION it reads, and its native module _core when
+# it was built); and P/lib/cmake/hmco with the
 # imported targets hmco::engine and hmco::results, which carry their Eigen, TBB, HDF5 and zlib
 # dependencies (hmcoConfig.cmake finds them again in the consumer).
 include(GNUInstallDirs)
@@ -21,8 +22,11 @@ install(FILES ${PROJECT_SOURCE_DIR}/engine/MODEL.md ${PROJECT_SOURCE_DIR}/analys
 set(HMCO_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
     "Where cmake --install puts the Python package hmco (relative to the prefix)")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/analysis/python/hmco DESTINATION ${HMCO_PYTHON_DIR}
-        PATTERN "__pycache__" EXCLUDE)
+        PATTERN "__pycache__" EXCLUDE PATTERN "_core*.so" EXCLUDE)  # the in-tree copy: the target's own below
 install(FILES ${PROJECT_SOURCE_DIR}/VERSION DESTINATION ${HMCO_PYTHON_DIR}/hmco)
+if(TARGET hmco_python)  # the native module hmco._core, in the package it belongs to
+  install(TARGETS hmco_python LIBRARY DESTINATION ${HMCO_PYTHON_DIR}/hmco)
+endif()
 
 install(EXPORT hmcoTargets NAMESPACE hmco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hmcoConfig.cmake.in

@@ -1,5 +1,8 @@
 add_subdirectory(config)
 add_subdirectory(cli)
+if(HMCO_BUILD_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 if(HMCO_MPI)
   add_subdirectory(mpi)
 endif()

@@ -4,6 +4,9 @@
 #   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES fixture_name)     # ctest FIXTURES_SETUP name
 # A pytest file whose input variable is unset skips (so `pytest tests/python` by hand still runs).
 set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "HMCO_EXE=$<TARGET_FILE:hmco>")  # test_stats_agree.py
+if(TARGET hmco_python)  # test_python_*.py: this build's hmco._core (they skip without it)
+  set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "HMCO_CORE=$<TARGET_FILE:hmco_python>")
+endif()
 get_property(pytest_environment GLOBAL PROPERTY HMCO_PYTEST_ENVIRONMENT)
 get_property(pytest_fixtures GLOBAL PROPERTY HMCO_PYTEST_FIXTURES)
 get_filename_component(hmco_python_package ${CMAKE_CURRENT_SOURCE_DIR}/../../analysis/python ABSOLUTE)

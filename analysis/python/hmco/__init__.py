@@ -4,6 +4,16 @@ reproduction report.
 Needs Debian's numpy, scipy, h5py, xarray, h5netcdf, matplotlib (use /usr/bin/python3) and
 `PYTHONPATH=analysis/python`.
 
+Running (hmco.study; needs the native module hmco._core, built with the project when python3-dev
+and pybind11-dev are installed — without it `import hmco` works and these raise ImportError)
+    study = hmco.Study.from_file("studies/thesis/joystick_beta10.toml", set={"study.replicates": 20})
+    print(study.plan())                      # `hmco plan`'s text; study.plan().runs, .env_steps_bound, ...
+    ds = hmco.run(study, threads=0, out="b10.h5")   # `hmco run`: the same file; returns hmco.load of it
+    ds = hmco.run({"scenario": {"kind": "joystick"}}, set={"study.replicates": 5})   # out=None: a temp file
+    hmco.run(study, out="b10.h5", resume=True)      # after Ctrl-C (KeyboardInterrupt; the journal is kept)
+    hmco.keys()                              # `hmco keys` as dicts (key, type, default, allowed, meaning)
+    hmco.ConfigError (.key), hmco.UsageError, hmco.RunError   # `hmco run`'s refusals and failures
+
 Loading
     ds = hmco.load("out.h5")          # xarray.Dataset, fully in memory; hmco.FormatError on bad files
     ds.attrs["config"]                 # resolved study config (dict, from the root attr config_toml)
@@ -33,12 +43,15 @@ hmco.report drives them, hmco.render writes the pages, hmco.complexity_fit is th
 report and benches/summarize_results.py share.
 """
 from ._version import __version__
+from .errors import ConfigError, UsageError, RunError
+from .study import Study, Plan, run, keys, engine_version, native_available
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
 from .stats import (wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table,
                     critical_kd, rollout)
 
-__all__ = ["__version__", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+__all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
+           "native_available", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
            "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "critical_kd",
            "rollout"]

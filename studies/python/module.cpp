@@ -1,0 +1,104 @@
+// hmco._core: the native half of `hmco` in Python (analysis/python/hmco/study.py wraps it). It adds
+// no logic of its own: studies load through the config layer, plans are `hmco plan`'s text, the key
+// table is `hmco keys`' rows, and runs go through the CLI's run steps (python_run.hpp).
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "studies/cli/plan_report.hpp"
+#include "studies/cli/resource_bounds.hpp"
+#include "studies/config/key_schema.hpp"
+#include "studies/config/study_loader.hpp"
+#include "studies/python/python_errors.hpp"
+#include "studies/python/python_run.hpp"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace hmco::python {
+namespace {
+
+// A study file (text empty) or TOML text named `source`, with --set overrides; ConfigError else.
+Study load(const std::string& source, const std::string& text, const std::vector<std::string>& overrides) {
+  try {
+    return text.empty() ? config::load_study_file(source, overrides) : config::load_study_text(text, overrides, source);
+  } catch (const config::ConfigError& e) {
+    raise_config_error(e);
+  }
+}
+
+py::dict plan_numbers(const Study& s) {
+  const cli::ResourceBounds b = cli::resource_bounds(s, 0, 0);
+  return py::dict("cells"_a = s.cells.size(), "replicates"_a = s.replicates, "runs"_a = s.num_runs(),
+                  "env_steps_bound"_a = cli::env_step_bound(s), "memory_bytes"_a = b.memory_bytes,
+                  "disk_bytes"_a = b.disk_bytes, "threads"_a = b.threads, "lanes"_a = b.lanes);
+}
+
+py::list key_table() {
+  py::list rows;
+  for (const config::KeyRow& r : config::key_rows())
+    rows.append(py::dict("key"_a = r.key, "type"_a = r.type, "default"_a = r.default_value, "allowed"_a = r.allowed,
+                         "meaning"_a = r.meaning));
+  return rows;
+}
+
+}  // namespace
+}  // namespace hmco::python
+
+PYBIND11_MODULE(_core, m) {
+  using namespace hmco;
+  using namespace hmco::python;
+  m.doc() = "hmco's engine: load and plan studies, run them into result files (use hmco.Study / hmco.run)";
+  m.attr("__version__") = HMCO_VERSION;
+  m.attr("git_commit") = HMCO_GIT_COMMIT;
+
+  py::class_<Study>(m, "NativeStudy", "A validated, expanded study (hmco::Study)")
+      .def_readonly("name", &Study::name)
+      .def_readonly("seed", &Study::seed)
+      .def_readonly("replicates", &Study::replicates)
+      .def_readonly("config_toml", &Study::resolved_toml)
+      .def_property_readonly("runs", &Study::num_runs)
+      .def_property_readonly("cells", [](const Study& s) { return s.cells.size(); })
+      .def_property_readonly("param_names", &Study::param_names)
+      .def("plan_text", [](const Study& s, const std::string& directory) { return cli::plan_report(s, directory); },
+           "directory"_a)
+      .def("plan_numbers", &plan_numbers);
+
+  m.def("load_study", &load, "source"_a, "text"_a, "overrides"_a,
+        "The study file `source` (text empty) or TOML `text` named `source`, with key=value overrides; "
+        "hmco.errors.ConfigError as `hmco run` would report it");
+  m.def("working_directory", &cli::working_directory);
+  m.def("keys", &key_table, "The rows of `hmco keys`: dicts with key, type, default, allowed, meaning");
+
+  py::class_<RunResult>(m, "RunResult")
+      .def_readonly("code", &RunResult::code)
+      .def_readonly("messages", &RunResult::messages)
+      .def_readonly("pending", &RunResult::pending);
+  m.def(
+      "run",
+      [](const std::string& study_path, const std::string& study_text, const std::vector<std::string>& overrides,
+         const std::string& output, int threads, int lanes, bool overwrite, bool resume, double checkpoint_seconds,
+         std::int64_t checkpoint_runs, bool ignore_resource_limits, bool quiet, const std::string& command_line,
+         const std::string& resume_hint, py::object progress) {
+        cli::RunArgs a;
+        a.study_path = study_path;
+        a.study_text = study_text;
+        a.overrides = overrides;
+        a.output = output;
+        a.threads = threads;
+        a.lanes = lanes;
+        a.overwrite = overwrite;
+        a.resume = resume;
+        a.checkpoint_seconds = checkpoint_seconds;
+        a.checkpoint_runs = checkpoint_runs;
+        a.ignore_resource_limits = ignore_resource_limits;
+        a.quiet = quiet;
+        a.command_line = command_line;
+        a.resume_hint = resume_hint;
+        return run_study_file(std::move(a), std::move(progress));
+      },
+      "study_path"_a, "study_text"_a, "overrides"_a, "output"_a, "threads"_a, "lanes"_a, "overwrite"_a, "resume"_a,
+      "checkpoint_seconds"_a, "checkpoint_runs"_a, "ignore_resource_limits"_a, "quiet"_a, "command_line"_a,
+      "resume_hint"_a, "progress"_a,
+      "`hmco run` into `output` with the GIL released; returns its exit code, messages and the exception "
+      "(KeyboardInterrupt) that stopped it");
+}
