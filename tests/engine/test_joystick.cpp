@@ -151,10 +151,12 @@ TEST(JoystickTwist, FieldsInterpolate) {
   CellOptions& cell = j.study.cells[0];
   cell.joystick.twist_end_rad = deg(50.0);
   cell.joystick.twist_field = TwistField::kLinearX;
+  j.joystick.start_run(0);  // the lane copies its cell's field at run start
   EXPECT_NEAR(j.joystick.twist_at(0, 0.0, 5.0), deg(10.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 35.0, 5.0), deg(30.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 70.0, 5.0), deg(50.0), 1e-15);
   cell.joystick.twist_field = TwistField::kVortex;
+  j.joystick.start_run(0);
   EXPECT_NEAR(j.joystick.twist_at(0, 35.0, 35.0), deg(10.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 70.0, 70.0), deg(50.0), 1e-12);
 }
