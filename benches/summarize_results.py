@@ -186,12 +186,13 @@ def main():
            "step; on a machine whose other load takes a core, wall-clock scaling cannot reach 2×.", ""]
 
     # Policy update fit.
-    rows = []
+    rows, compact = [], []  # dense features (support 0, or files from before the support axis); compact
     for name, e in g.items():
-        m = re.match(r"policy_update/K:(\d+)/H:(\d+)$", name)
+        m = re.match(r"policy_update/K:(\d+)/H:(\d+)(?:/support:(\d+))?$", name)
         if m and "error" not in e and "seconds_per_update" in e:
-            rows.append({"K": int(m.group(1)), "H": int(m.group(2)), "wall": e["seconds_per_update"],
-                         "cpu": cpu_seconds_per_update(e)})
+            row = {"K": int(m.group(1)), "H": int(m.group(2)), "wall": e["seconds_per_update"],
+                   "cpu": cpu_seconds_per_update(e), "support": int(m.group(3) or 0)}
+            (rows if row["support"] == 0 else compact).append(row)
     if len(rows) >= 4:
         fits = {key: fit_exponents(rows, key) for key in ["cpu", "wall"]}
         # The same fit restricted to H ≥ 16, where the O(H) per-step work dominates the fixed per-step cost.
@@ -243,6 +244,24 @@ def main():
                   "for this implementation: the time is K × (fixed per-step cost + O(H))."
                   if fits["cpu_K_gt_H"]["c_H"] > 3 * fits["cpu_K_gt_H"]["se_c"] + 0.1 else
                   "The measured H exponent is compatible with 0: the thesis' claim holds here."), ""]
+
+    # The same grid with compact features (a step touches at most (2R+1)² weights).
+    if len(compact) >= 4:
+        R = compact[0]["support"]
+        kh_c = [r for r in compact if thesis_regime(r["K"], r["H"])]
+        fc, fc_kh = fit_exponents(compact, "cpu"), fit_exponents(kh_c, "cpu")
+        summary["policy_update_compact"] = {"support": R, "grid": compact, "fits": {"cpu": fc, "cpu_K_gt_H": fc_kh}}
+        Ks = sorted({r["K"] for r in compact})
+        Hs = sorted({r["H"] for r in compact})
+        tab = {(r["K"], r["H"]): r["cpu"] for r in compact}
+        md += [f"## Time per policy update, compact features (rbf_support = {R}), CPU seconds", "",
+               "| K \\ H | " + " | ".join(str(h) for h in Hs) + " |", "|---|" + "---|" * len(Hs)]
+        for k in Ks:
+            md.append(f"| {k} | " + " | ".join(f"{tab[(k, h)] * 1e3:.3g} ms" if (k, h) in tab else "—" for h in Hs) + " |")
+        md += ["", "| data | b (K exponent) | c (H exponent) | R² |", "|---|---|---|---|",
+               f"| all {len(compact)} points | {fc['b_K']:.3f} ± {fc['se_b']:.3f} | {fc['c_H']:.3f} ± {fc['se_c']:.3f} | {fc['r2']:.4f} |",
+               f"| K > H only ({len(kh_c)} points) | {fc_kh['b_K']:.3f} ± {fc_kh['se_b']:.3f} | {fc_kh['c_H']:.3f} ± {fc_kh['se_c']:.3f} | {fc_kh['r2']:.4f} |",
+               "", "Compact features predict T = O(M·N·K + M·H): b ≈ 1 and c ≈ 0 where K > H, the thesis' claim.", ""]
 
     # Memory.
     if rss_kib:

@@ -133,6 +133,25 @@ def test_complexity_from_benchmark_json(tmp_path):
     assert report.rule_complexity(str(tmp_path), rule)["verdict"] == "not reproduced"
 
 
+def test_complexity_is_judged_per_feature_family(tmp_path):
+    # Dense features T ∝ K·H, compact features T ∝ K (support:3 entries): not reproduced for dense,
+    # reproduced for compact, partly overall, and the reason names both.
+    rows = []
+    for K in (10, 50, 200):
+        for H in (1, 4, 8):
+            for support, t in ((0, 3.0 * K * H), (3, 3.0 * K)):
+                rows.append({"name": f"policy_update/K:{K}/H:{H}/support:{support}", "run_type": "iteration",
+                             "real_time": t, "time_unit": "us"})
+    (tmp_path / "b.json").write_text(json.dumps({"benchmarks": rows}))
+    assert len(report.read_policy_update_benchmarks(str(tmp_path), support=3)) == 9
+    rule = {r["id"]: r for r in report.load_reference(REFERENCE)}["complexity"]["rule"]
+    res = report.rule_complexity(str(tmp_path), rule)
+    assert res["verdict"] == "partly"
+    assert "dense (O(K·H) predicted)" in res["reason"] and "→ not reproduced" in res["reason"]
+    assert "compact (rbf_support = 3) (O(K + H) predicted)" in res["reason"] and "→ reproduced" in res["reason"]
+    assert {row[0] for row in res["table"][1:]} == {"dense", "compact (rbf_support = 3)"}
+
+
 def test_seesaw_rules_run_on_goldens(tmp_path):
     res = _verdicts(report.evaluate(_results(tmp_path, {"seesaw_human": "seesaw_tiny", "seesaw_duo": "seesaw_duo_tiny"}),
                                     REFERENCE, bench_dir=None)[0])

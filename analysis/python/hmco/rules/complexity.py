@@ -7,7 +7,7 @@ import json
 import os
 
 from ..complexity_fit import cpu_seconds_per_update, exponent_text, fit_power_law, fit_thesis_regime, k_above_h
-from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, g, pending
+from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, g, unanimous
 
 _RANK = {"median": 0, "mean": 1, None: 2}  # which entry of a (K, H) wins; stddev/cv never
 
@@ -21,8 +21,9 @@ def _entries(data):
     return [b for b in entries or [] if isinstance(b, dict)]
 
 
-def read_policy_update_benchmarks(bench_dir, prefix="policy_update/"):
-    """[(K, H, CPU seconds per update)] from every *.json in bench_dir.
+def read_policy_update_benchmarks(bench_dir, prefix="policy_update/", support=0):
+    """[(K, H, CPU seconds per update)] of the rbf features with `support` (0 = dense; entries
+    without a support field, from before it existed, are dense) from every *.json in bench_dir.
 
     Per (K, H) the median aggregate wins, then the mean, then the average of plain iterations;
     stddev/cv aggregates are ignored. The time is complexity_fit.cpu_seconds_per_update, the one the
@@ -45,6 +46,8 @@ def read_policy_update_benchmarks(bench_dir, prefix="policy_update/"):
             fields = dict(part.split(":", 1) for part in name[len(prefix):].split("/") if ":" in part)
             try:
                 K, H = float(fields["K"]), float(fields["H"])
+                if float(fields.get("support", 0)) != support:
+                    continue
             except (KeyError, ValueError):
                 continue
             t = cpu_seconds_per_update(b)
@@ -64,29 +67,49 @@ def fit_complexity(points):
     return None if fit is None else fit.coef
 
 
-def rule_complexity(bench_dir, rule):
-    """The exponent c of H fitted where K > H decides: |c| ≤ no_impact_max → reproduced,
-    c ≥ linear_min (cost ∝ H) → not reproduced, between → partly. Without K > H points the fit over
-    all points stands in."""
-    points = read_policy_update_benchmarks(bench_dir, rule["benchmark_prefix"]) if bench_dir else []
-    if not points:
-        return pending(f"benchmark results not found ({bench_dir}/*.json with "
-                       f"{rule['benchmark_prefix']}K:…/H:… entries); run the benchmarks first.")
+def _judge(points, rule, label, predicted):
+    """(verdict, table rows, sentence) of one feature family's points."""
     full, sub = fit_power_law(points), fit_thesis_regime(points)
     n_sub = len(k_above_h(points))
-    table = [["points", "fit", "a", "b (exponent of K)", "c (exponent of H)"]]
-    for n, label, fit in ((len(points), "all", full), (n_sub, "K > H", sub)):
+    rows = []
+    for n, which, fit in ((len(points), "all", full), (n_sub, "K > H", sub)):
         if fit:
             a, b, c = fit.coef
-            table.append([n, label, g(a), exponent_text(b, fit.se[1]), exponent_text(c, fit.se[2])])
+            rows.append([label, n, which, g(a), exponent_text(b, fit.se[1]), exponent_text(c, fit.se[2])])
     fit = sub or full
     if fit is None:
-        return Result(verdict=PENDING, table=table,
-                      reason=f"{len(points)} benchmark points do not determine a fit in K and H.")
+        return PENDING, rows, f"{label}: {len(points)} timings do not determine a fit in K and H"
     c = fit.c
     v = REPRODUCED if abs(c) <= rule["no_impact_max"] else NOT if c >= rule["linear_min"] else PARTLY
     n_fit = n_sub if sub else len(points)
-    reason = (f"Fit of the time per update (CPU time where reported), {n_fit} of {len(points)} policy-update timings"
-              f"{' (those with K > H)' if sub else ''}: T ∝ {fit.exponents()}; the thesis expects H^0 "
-              "when K > H, a dense H-parameter policy predicts H^1.")
-    return Result(verdict=v, reason=reason, table=table)
+    return v, rows, (f"{label} ({predicted} predicted): {n_fit} of {len(points)} timings"
+                     f"{' with K > H' if sub else ''}, T ∝ {fit.exponents()} → {v}")
+
+
+def rule_complexity(bench_dir, rule):
+    """The exponent c of H fitted where K > H decides, per feature family (`families` of the rule:
+    dense and compact rbf features; without it, dense only): |c| ≤ no_impact_max → reproduced,
+    c ≥ linear_min (cost ∝ H) → not reproduced, between → partly. Without K > H points the fit over
+    all points stands in. Overall: the families' verdicts, unanimous (a family without timings is
+    left out; none → pending)."""
+    families = rule.get("families") or [{"label": "dense", "support": 0, "predicted": "O(K·H)"}]
+    table = [["features", "points", "fit", "a", "b (exponent of K)", "c (exponent of H)"]]
+    verdicts, sentences = [], []
+    for fam in families:
+        points = read_policy_update_benchmarks(bench_dir, rule["benchmark_prefix"], fam["support"]) if bench_dir else []
+        if not points:
+            sentences.append(f"{fam['label']}: no timings")
+            continue
+        v, rows, sentence = _judge(points, rule, fam["label"], fam["predicted"])
+        table += rows
+        sentences.append(sentence)
+        if v != PENDING:
+            verdicts.append(v)
+    if not verdicts:
+        return Result(verdict=PENDING, table=table,
+                      reason=f"benchmark results not found or insufficient ({bench_dir}/*.json with "
+                             f"{rule['benchmark_prefix']}K:…/H:… entries; " + "; ".join(sentences) +
+                             "); run the benchmarks first.")
+    reason = ("Fit of the time per update (CPU time where reported) log T = a + b log K + c log H; the thesis "
+              "expects H^0 when K > H. " + "; ".join(sentences) + ".")
+    return Result(verdict=unanimous(verdicts), reason=reason, table=table)
