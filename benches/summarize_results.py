@@ -84,6 +84,7 @@ def main():
             context = context or ctx
     numpy_res = json.loads((d / "numpy_peer.json").read_text()) if (d / "numpy_peer.json").exists() else {"results": []}
     memory = json.loads((d / "memory.json").read_text()) if (d / "memory.json").exists() else {}
+    whole = json.loads((d / "whole_process.json").read_text()) if (d / "whole_process.json").exists() else {}
     rss_kib = None
     tv = d / "memory.time"
     if tv.exists():
@@ -262,6 +263,21 @@ def main():
                f"| all {len(compact)} points | {fc['b_K']:.3f} ± {fc['se_b']:.3f} | {fc['c_H']:.3f} ± {fc['se_c']:.3f} | {fc['r2']:.4f} |",
                f"| K > H only ({len(kh_c)} points) | {fc_kh['b_K']:.3f} ± {fc_kh['se_b']:.3f} | {fc_kh['c_H']:.3f} ± {fc_kh['se_c']:.3f} | {fc_kh['r2']:.4f} |",
                "", "Compact features predict T = O(M·N·K + M·H): b ≈ 1 and c ≈ 0 where K > H, the thesis' claim.", ""]
+
+    # Whole process (benches/whole_process.py): what a user measures with `hmco run --threads 1`.
+    if whole.get("whole_process"):
+        wp = whole["whole_process"]
+        rot = next((r for r in wp if r["name"] == "rotation"), None)
+        summary["whole_process"] = wp
+        md += [f"## Whole process: `hmco run {whole.get('study', '')} --threads 1` "
+               f"(medians of {whole.get('repeats')}, min–max)", "",
+               "| policy | H | ns per env-step (CPU) | spread | ns per env-step (wall) | vs rotation (CPU) |",
+               "|---|---|---|---|---|---|"]
+        for r in wp:
+            ratio = r["ns_per_step_cpu"] / rot["ns_per_step_cpu"] if rot else float("nan")
+            md.append(f"| {r['name']} | {r['H']} | {r['ns_per_step_cpu']:.1f} | "
+                      f"{r['cpu_spread'][0]:.1f}–{r['cpu_spread'][1]:.1f} | {r['ns_per_step_wall']:.1f} | {ratio:.2f}× |")
+        md.append("")
 
     # Memory.
     if rss_kib:
