@@ -137,8 +137,8 @@ def test_complexity_is_judged_per_feature_family(tmp_path):
     # Dense features T ∝ K·H, compact features T ∝ K (support:3 entries): not reproduced for dense,
     # reproduced for compact, partly overall, and the reason names both.
     rows = []
-    for K in (10, 50, 200):
-        for H in (1, 4, 8):
+    for K in (100, 500, 2000):
+        for H in (64, 256, 1024):
             for support, t in ((0, 3.0 * K * H), (3, 3.0 * K)):
                 rows.append({"name": f"policy_update/K:{K}/H:{H}/support:{support}", "run_type": "iteration",
                              "real_time": t, "time_unit": "us"})
@@ -148,8 +148,8 @@ def test_complexity_is_judged_per_feature_family(tmp_path):
     res = report.rule_complexity(str(tmp_path), rule)
     assert res["verdict"] == "partly"
     assert "dense (O(K·H) predicted)" in res["reason"] and "→ not reproduced" in res["reason"]
-    assert "compact (rbf_support = 3) (O(K + H) predicted)" in res["reason"] and "→ reproduced" in res["reason"]
-    assert {row[0] for row in res["table"][1:]} == {"dense", "compact (rbf_support = 3)"}
+    assert "compact (rbf_support = 3, H ≥ 64) (O(K + H) predicted)" in res["reason"] and "→ reproduced" in res["reason"]
+    assert {row[0] for row in res["table"][1:]} == {"dense", "compact (rbf_support = 3, H ≥ 64)"}
 
 
 def test_seesaw_rules_run_on_goldens(tmp_path):

@@ -88,7 +88,7 @@ def _judge(points, rule, label, predicted):
 
 def rule_complexity(bench_dir, rule):
     """The exponent c of H fitted where K > H decides, per feature family (`families` of the rule:
-    dense and compact rbf features; without it, dense only): |c| ≤ no_impact_max → reproduced,
+    dense and compact rbf features, each from its `min_h` on; without it, dense only): |c| ≤ no_impact_max → reproduced,
     c ≥ linear_min (cost ∝ H) → not reproduced, between → partly. Without K > H points the fit over
     all points stands in. Overall: the families' verdicts, unanimous (a family without timings is
     left out; none → pending)."""
@@ -97,6 +97,7 @@ def rule_complexity(bench_dir, rule):
     verdicts, sentences = [], []
     for fam in families:
         points = read_policy_update_benchmarks(bench_dir, rule["benchmark_prefix"], fam["support"]) if bench_dir else []
+        points = [p for p in points if p[1] >= fam.get("min_h", 0)]
         if not points:
             sentences.append(f"{fam['label']}: no timings")
             continue
