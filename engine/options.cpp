@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "engine/scenarios/registry.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw_human.hpp"
 
 namespace hmco {
@@ -68,6 +69,12 @@ using CellField = double (*)(const CellOptions&);
 const SeesawHumanOptions& human_of(const CellOptions& c) {
   static const SeesawHumanOptions kFixed;
   const SeesawHumanOptions* h = c.registered.get<SeesawHumanOptions>();
+  return h ? *h : kFixed;
+}
+// The cell's joystick [human] options (engine/scenarios/joystick_human.hpp); the defaults for a fixed human.
+const JoystickHumanOptions& aim_human_of(const CellOptions& c) {
+  static const JoystickHumanOptions kFixed;
+  const JoystickHumanOptions* h = c.registered.get<JoystickHumanOptions>();
   return h ? *h : kFixed;
 }
 using AgentField = double (*)(const AgentOptions&);
@@ -164,6 +171,17 @@ const Rule kRules[] = {
      nullptr},
     {{"human.kp_max", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).kp_max; },
      nullptr},
+    // The joystick's adapting human (two-state model): retentions and rates in [0, 1].
+    {{"human.retention_fast", closed(0, 1)}, For::kJoystick,
+     [](const CellOptions& c) { return aim_human_of(c).retention_fast; }, nullptr},
+    {{"human.rate_fast", closed(0, 1)}, For::kJoystick, [](const CellOptions& c) { return aim_human_of(c).rate_fast; },
+     nullptr},
+    {{"human.retention_slow", closed(0, 1)}, For::kJoystick,
+     [](const CellOptions& c) { return aim_human_of(c).retention_slow; }, nullptr},
+    {{"human.rate_slow", closed(0, 1)}, For::kJoystick, [](const CellOptions& c) { return aim_human_of(c).rate_slow; },
+     nullptr},
+    {{"human.x0_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick,
+     [](const CellOptions& c) { return aim_human_of(c).x0_rad; }, nullptr},
 };
 
 const OptionRange& range_of(std::string_view key) {

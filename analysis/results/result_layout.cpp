@@ -11,6 +11,7 @@
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw_human.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/reserved_names.hpp"
@@ -89,7 +90,7 @@ ResultLayout::ResultLayout(const std::string& path, const Study& study, const Ru
   create_dimensions();
   create_static_variables(study);
   create_run_variables(std::any_of(study.cells.begin(), study.cells.end(),
-                                   [](const CellOptions& c) { return seesaw_human(c) != nullptr; }));
+                                   [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); }));
   write_root_attributes(study, meta);
 }
 

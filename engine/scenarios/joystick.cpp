@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <numbers>
 
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/joystick_kernel.hpp"
 #include "engine/scenarios/twist_schedule.hpp"
 #include "engine/policy/angle_policy.hpp"
@@ -24,6 +26,9 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   fast.setOnes(n);  // lanes without a run count as fast: nothing to prepare
   step_score.setZero(n);
   step_remaining2.setZero(n);
+  human_adapts.setZero(n);
+  for (Eigen::ArrayXd* a : {&human_fast, &human_slow, &episode_error, &episode_moves, &aim0_, &prev_x_, &prev_y_})
+    a->setZero(n);
   const AgentLanes& agent = lanes_.agents.at(0);
   const char* path = std::getenv("HMCO_RBF_PATH");
   rbf_reference_ = path != nullptr && std::strcmp(path, "reference") == 0;
@@ -39,7 +44,7 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   rbf_.seed = lanes_.seed;
   rbf_.stream = lanes_.stream_id.data();
   rbf_.position = lanes_.run_steps.data();
-  rbf_.twist = twist0_.data();
+  rbf_.twist = aim0_.data();  // β₀ − x: the human's aim rotates the whole field
   rbf_.twist_delta = twist_delta_.data();
   rbf_.twist_kind = twist_kind_.data();
   rbf_.screen = screen.data();
@@ -140,10 +145,34 @@ void JoystickScenario::start_run(int lane) {
   const bool was_fast = fast[lane];
   fast[lane] = o.twist_field == TwistField::kUniform && o.human_noise_rad == 0.0 && rbf_grid_ == 0;
   slow_lanes_ += static_cast<int>(was_fast) - static_cast<int>(fast[lane]);
+  const JoystickHumanOptions* human = joystick_human(cell);
+  adapting_lanes_ += static_cast<int>(human != nullptr) - static_cast<int>(human_adapts[lane]);
+  human_adapts[lane] = human != nullptr;
+  human_fast[lane] = 0.0;
+  human_slow[lane] = human ? human->x0_rad : 0.0;
+  episode_error[lane] = 0.0;
+  episode_moves[lane] = 0.0;
   cursor_x[lane] = o.start_x;
   cursor_y[lane] = o.start_y;
   draw_cursor_and_target(lane, DrawPurpose::kRunStart, o.start == StartMode::kRandom);
   policy_changed(lane);
+}
+
+void JoystickScenario::end_episode(int lane) {
+  if (!human_adapts[lane]) return;
+  const JoystickHumanOptions& h = *joystick_human(*lanes_.cell[lane]);
+  // e_n (engine/MODEL.md §6.4); an episode without movement teaches nothing.
+  const double error = episode_moves[lane] > 0 ? episode_error[lane] / episode_moves[lane] : 0.0;
+  const TwoState x = adapt_two_state(h, {human_fast[lane], human_slow[lane]}, error);
+  human_fast[lane] = x.fast;
+  human_slow[lane] = x.slow;
+  episode_error[lane] = 0.0;
+  episode_moves[lane] = 0.0;
+  refresh_aim(lane);  // x changed: a fast lane's ψ is constant only between the human's updates
+}
+
+double JoystickScenario::human_state(int lane) const {
+  return human_adapts[lane] ? human_fast[lane] + human_slow[lane] : std::numeric_limits<double>::quiet_NaN();
 }
 
 void JoystickScenario::start_episode(int lane) {
@@ -165,9 +194,33 @@ void JoystickScenario::start_episode(int lane) {
 
 void JoystickScenario::policy_changed(int lane) {
   apply_twist_change(lane);  // an update may also move the task (engine/MODEL.md §6.5)
+  refresh_aim(lane);
+}
+
+void JoystickScenario::refresh_aim(int lane) {
+  aim0_[lane] = twist0_[lane] - (human_fast[lane] + human_slow[lane]);  // x = 0: β₀ exactly
   if (!fast[lane]) return;
-  const double psi = twist0_[lane] - lanes_.agents[0].theta(lane, 0);
+  const double psi = aim0_[lane] - lanes_.agents[0].theta(lane, 0);
   sincos_radians(psi, &sin_psi[lane], &cos_psi[lane]);
+}
+
+void JoystickScenario::keep_pre_step_cursor(int begin, int end) {
+  if (adapting_lanes_ == 0) return;  // the fixed human's path: no copy
+  prev_x_.segment(begin, end - begin) = cursor_x.segment(begin, end - begin);
+  prev_y_.segment(begin, end - begin) = cursor_y.segment(begin, end - begin);
+}
+
+void JoystickScenario::accumulate_error(int begin, int end) {
+  for (int lane = begin; lane < end; ++lane) {
+    if (!human_adapts[lane]) continue;
+    const double px = prev_x_[lane], py = prev_y_[lane];
+    const double mx = cursor_x[lane] - px, my = cursor_y[lane] - py;
+    const double dx = target_x[lane] - px, dy = target_y[lane] - py;
+    // A pinned cursor, or one on the target (d undefined), has no direction error.
+    if (std::sqrt(mx * mx + my * my) <= 1e-12 || (dx == 0.0 && dy == 0.0)) continue;
+    episode_error[lane] += signed_angle(dx, dy, mx, my);
+    episode_moves[lane] += 1.0;
+  }
 }
 
 void JoystickScenario::prepare_slow_lanes(int begin, int end) {
@@ -187,7 +240,9 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
       theta_p = 0.0;
       for (int h = 0; h < params; ++h) theta_p += weights[h] * phi[h];
     }
-    sincos_radians(twist_at(lane, px, py) + eta - theta_p, &sin_psi[lane], &cos_psi[lane]);  // Eqs. 5.1–5.3
+    // Eqs. 5.1–5.3, the human's aim −x included (§6.4; x = 0 leaves the bits of before)
+    const double aim = human_fast[lane] + human_slow[lane];
+    sincos_radians((twist_at(lane, px, py) - aim) + eta - theta_p, &sin_psi[lane], &cos_psi[lane]);
   }
 }
 
@@ -195,7 +250,9 @@ void JoystickScenario::step_rbf(int begin, int end) {
   rbf_.human_noise = noisy_lanes_ > 0 ? human_noise.data() : nullptr;
   const Isa isa = active_isa();
   joystick_rbf_prepare_kernel(isa, rbf_, begin, end);
+  keep_pre_step_cursor(begin, end);
   joystick_step_kernel(isa, kernel_, begin, end);
+  if (adapting_lanes_ > 0) accumulate_error(begin, end);
   const double* __restrict remaining2 = step_remaining2.data();
   const double* __restrict r2 = reach2.data();
   std::uint8_t* __restrict done = lanes_.done.data();
@@ -207,7 +264,9 @@ void JoystickScenario::step(int begin, int end) {
   if (rbf_grid_ > 0 && !(rbf_reference_ && rbf_support_ == 0.0)) return step_rbf(begin, end);
   if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
+  keep_pre_step_cursor(begin, end);
   joystick_step_kernel(active_isa(), kernel_, begin, end);
+  if (adapting_lanes_ > 0) accumulate_error(begin, end);
   const double* __restrict remaining2 = step_remaining2.data();
   const double* __restrict r2 = reach2.data();
   // Kept out of the loop above: a byte-sized store there stops it from vectorising.

@@ -20,6 +20,8 @@ class JoystickScenario final : public Scenario {
   void start_episode(int lane) override;
   void policy_changed(int lane) override;
   void step(int begin, int end) override;
+  void end_episode(int lane) override;           // the adapting human's update (engine/MODEL.md §6.4)
+  double human_state(int lane) const override;   // x [rad] when the human adapts, else NaN
   int task_settled_update(int lane) const override;
 
   // The twist β(p) in force in the lane at cursor (x, y) [rad]: the cell's field, shifted by the
@@ -49,12 +51,23 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd step_score;        // ∂ log π/∂θ(p) of the step (lanes)
   Eigen::ArrayXd step_remaining2;   // ‖q − p'‖² after the step [units²] (lanes)
 
+  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/joystick_human.hpp).
+  ArrayXu8 human_adapts;            // 1 = the lane's human adapts after every episode (lanes)
+  Eigen::ArrayXd human_fast, human_slow;  // x_f, x_s [rad]; x = x_f + x_s, 0 for a fixed human (lanes)
+  Eigen::ArrayXd episode_error;     // Σ signed angle(d, Δp) over the episode's moving steps [rad] (lanes)
+  Eigen::ArrayXd episode_moves;     // the number of those steps (lanes)
+
  private:
   void draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor);
   // β₀ of the run's current update into twist0_ (a changing task only; engine/MODEL.md §6.5).
   void apply_twist_change(int lane);
   // cos ψ, sin ψ (and φ(p)) of this step for lanes whose ψ varies: twist field, human noise, rbf.
   void prepare_slow_lanes(int begin, int end);
+  // aim0_ = β₀ − x and, on a fast lane, cos ψ, sin ψ: after θ, β₀ or x changed.
+  void refresh_aim(int lane);
+  // e_n's sums over lanes [begin, end) whose human adapts, from the pre-step cursor in prev_x_/prev_y_.
+  void accumulate_error(int begin, int end);
+  void keep_pre_step_cursor(int begin, int end);  // into prev_x_/prev_y_, only while some human adapts
 
   // rbf family: features, θ(p), ψ (vector path) before the step kernel; the score after it.
   void step_rbf(int begin, int end);
@@ -71,6 +84,11 @@ class JoystickScenario final : public Scenario {
   bool rbf_reference_ = false;
   // β₀ (shifted by the task change in force), β₁ − β₀, field (0 uniform, 1 linear_x, 2 vortex) (lanes)
   Eigen::ArrayXd twist0_, twist_delta_, twist_kind_;
+  // β₀ − x, the twist as the adapting human's aim leaves it (= twist0_ bit for bit when x = 0): the
+  // β₀ that ψ is formed from, so a fast lane's cached ψ and the rbf kernel see the human (lanes).
+  Eigen::ArrayXd aim0_;
+  Eigen::ArrayXd prev_x_, prev_y_;  // the pre-step cursor, kept only while some lane's human adapts (lanes)
+  int adapting_lanes_ = 0;          // lanes whose human adapts
   Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
 };
 

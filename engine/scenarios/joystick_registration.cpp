@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/registry.hpp"
 #include "engine/study_builders.hpp"
 
@@ -28,6 +29,24 @@ void build(const ConfigValues& t, CellOptions* cell) {
   j.twist_change_rad = t.number("scenario.twist_change_deg") * kDegToRad;
   j.twist_change_update = static_cast<int>(t.number("scenario.twist_change_update"));
   j.twist_change_span = static_cast<int>(t.number("scenario.twist_change_span"));
+  // The adapting human (engine/MODEL.md §6.4): only a cell whose human adapts carries options, so a
+  // study without [human] (or with adapt = "none") builds exactly the cells it built before.
+  JoystickHumanOptions h;
+  h.adapt = t.enum_at<JoystickAdapt>("human.adapt");
+  if (h.adapt == JoystickAdapt::kNone) return;
+  h.retention_fast = t.number("human.retention_fast");
+  h.rate_fast = t.number("human.rate_fast");
+  h.retention_slow = t.number("human.retention_slow");
+  h.rate_slow = t.number("human.rate_slow");
+  h.x0_rad = t.number("human.x0_deg") * kDegToRad;
+  cell->registered = AnyOptions(h);
+}
+
+// The adapting human's enum, for studies built in code too (its ranges are engine/options.cpp's).
+std::optional<OptionViolation> check(const CellOptions& cell) {
+  const JoystickHumanOptions* h = cell.registered.get<JoystickHumanOptions>();
+  if (h && !is_named(h->adapt)) return OptionViolation{"human.adapt", "human.adapt is not a known mode"};
+  return std::nullopt;
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
@@ -91,6 +110,7 @@ ScenarioRegistration joystick_registration() {
   // No check beyond engine/options.cpp. JoystickScenario steers with the first agent only: a study
   // with more agents is valid (tests/engine/test_options.cpp builds one) but its other agents get
   // no score. What several joystick machines would mean is a model question (engine/MODEL.md §6.1).
+  r.check = &check;
   r.build = &build;
   r.build_agent = &build_agent;
   r.check_config = &check_config;
@@ -131,6 +151,17 @@ ScenarioRegistration joystick_registration() {
       {.path = "agents.*.init.theta_deg", .def = "0.0", .doc = "initial θ [deg], every parameter; chosen here (0°)"},
       {.path = "agents.*.bounds.theta_deg", .type = VT::kNumberPair, .ordered = true, .def_doc = "none",
        .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on every θ [deg]"},
+      // [human] — the adapting human (engine/MODEL.md §6.4); "none" = the fixed human of §6.1.
+      {.path = "human.adapt", .type = VT::kEnum, .choices = choices_of<JoystickAdapt>(), .def = "\"none\"",
+       .doc = "human adaptation to the twist after every episode (Smith et al. 2006): none, one_state (slow "
+              "process only) or two_state; the human aims with −x, x = x_f + x_s, x_i ← A_i x_i + B_i e_n"},
+      {.path = "human.retention_fast", .def = "0.59", .doc = "A_f, per-episode retention of the fast process; Smith et al. 2006"},
+      {.path = "human.rate_fast", .def = "0.21",
+       .doc = "B_f, learning rate of the fast process (per rad of mean direction error); Smith et al. 2006; "
+              "unused with one_state"},
+      {.path = "human.retention_slow", .def = "0.992", .doc = "A_s, per-episode retention of the slow process; Smith et al. 2006"},
+      {.path = "human.rate_slow", .def = "0.02", .doc = "B_s, learning rate of the slow process; Smith et al. 2006"},
+      {.path = "human.x0_deg", .def = "0.0", .doc = "initial compensation x [deg], held by the slow process; chosen here"},
   };
   return r;
 }

@@ -15,6 +15,7 @@
 
 #include "engine/options.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw_human.hpp"
 #include "engine/study_builders.hpp"
 
@@ -246,6 +247,16 @@ void set_human(CellOptions& c, F change) {
   c.registered = AnyOptions(h);
 }
 
+// A joystick cell's [human] options with one field changed by `change` (a two-state human).
+template <class F>
+void set_aim_human(CellOptions& c, F change) {
+  const JoystickHumanOptions* old = c.registered.get<JoystickHumanOptions>();
+  JoystickHumanOptions h = old ? *old : JoystickHumanOptions{};
+  h.adapt = JoystickAdapt::kTwoState;
+  change(h);
+  c.registered = AnyOptions(h);
+}
+
 const std::map<std::string, Setter>& setters() {
   using K = ScenarioKind;
   static const std::map<std::string, Setter> s = {
@@ -290,6 +301,16 @@ const std::map<std::string, Setter>& setters() {
                           h.kp_max = v;
                           if (v >= 0 && v <= 1e6) h.kp_min = std::min(h.kp_min, v), c.seesaw.human_kp = std::min(c.seesaw.human_kp, v);
                         }); }}},
+      {"human.retention_fast", {K::kJoystick, [](CellOptions& c, double v) {
+                                  set_aim_human(c, [&](JoystickHumanOptions& h) { h.retention_fast = v; }); }}},
+      {"human.rate_fast", {K::kJoystick, [](CellOptions& c, double v) {
+                             set_aim_human(c, [&](JoystickHumanOptions& h) { h.rate_fast = v; }); }}},
+      {"human.retention_slow", {K::kJoystick, [](CellOptions& c, double v) {
+                                  set_aim_human(c, [&](JoystickHumanOptions& h) { h.retention_slow = v; }); }}},
+      {"human.rate_slow", {K::kJoystick, [](CellOptions& c, double v) {
+                             set_aim_human(c, [&](JoystickHumanOptions& h) { h.rate_slow = v; }); }}},
+      {"human.x0_deg", {K::kJoystick, [](CellOptions& c, double v) {
+                          set_aim_human(c, [&](JoystickHumanOptions& h) { h.x0_rad = v; }); }}},
       {"agents.*.rbf_grid", {K::kJoystick, [](CellOptions& c, double v) {
          const int n = int(v);
          c.agents[0] = joystick_agent("machine", 0.0, 0.1, n > 0 ? n : 1);
