@@ -107,3 +107,38 @@ def test_twist_change_preset_and_its_rule(tmp_path):
     for row in res["table"][1:]:
         assert row[-1] in ("tracks", "fails", "undecided")
     assert "theta_traces" in claim["figures"]
+
+
+def test_older_joystick_files_read_the_human_x_as_nan():
+    ds = hmco.load(os.path.join(GOLDEN, "joystick_tiny.h5"))
+    assert ds["human_x"].dims == ("run", "update") and np.isnan(ds["human_x"].values).all()
+    assert ds["human_x_final"].dims == ("run",) and np.isnan(ds["human_x_final"].values).all()
+    assert ds["human_x"].attrs["units"] == "rad"
+
+
+@needs_exe
+def test_joystick_adapting_human_preset_and_its_rule(tmp_path):
+    # The preset on a small grid: the fixed vs the two-state human, a learning vs a frozen machine.
+    out = _run(os.path.join(REPO, "studies", "beyond", "joystick_adapting_human.toml"), tmp_path / "j.h5",
+               "study.replicates=6", "learning.max_updates=12", 'sweep."learning.alpha0"=[0.9]',
+               'sweep."human.rate_slow"=[0.02]')
+    ds = hmco.load(str(out))
+    adapt = hmco.io.per_cell(ds, "human.adapt").astype(str)
+    cells = ds["cell"].values.astype(int)
+    assert (ds["n_updates"].values == 12).all()  # patience > max_updates
+    for r in range(ds.sizes["run"]):
+        x = ds["human_x"].values[r]
+        if adapt[cells[r]] == "none":
+            assert np.isnan(x).all() and np.isnan(ds["human_x_final"].values[r])
+        else:
+            assert x[0] == 0.0 and np.isfinite(x[:13]).all()  # row 0: human.x0_deg
+            assert ds["human_x_final"].values[r] == x[12]
+            assert 0.0 < x[1] < np.radians(40.0)  # the human learns towards β from the first update
+    claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["joystick_adapting_human"]
+    res = RULES["adapting_human"]([ds], claim["rule"])
+    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert len(res["table"]) == 1 + 4  # header + adapt × bounds
+    assert "than the machine alone" in res["reason"] and "than the human alone" in res["reason"]
+    frozen_human = [row for row in res["table"][1:] if "[0.0, 0.0]" in row[0] and "two_state" in row[0]]
+    assert frozen_human and frozen_human[0][2].startswith("0%")  # the human alone does not reach β in 12 updates
+

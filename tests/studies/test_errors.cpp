@@ -92,6 +92,18 @@ std::vector<BadConfig> bad_configs() {
       {"human_noise_deg_180", kJoy + "human_noise_deg = 180\n", {}, {"scenario.human_noise_deg = 180", "[0, 180)"}},
       {"dt_zero", kJoy + "dt = 0\n", {}, {"scenario.dt = 0", "(0, 1]"}},
       {"init_table_as_value", kJoy + "[[agents]]\ninit = 3\n", {}, {"agents.machine.init", "must be a table"}},
+      // The joystick's adapting human (engine/MODEL.md §6.4): its modes and every key's range.
+      {"joystick_human_seesaw_mode", kJoy + "[human]\nadapt = \"error_effort\"\n", {},
+       {"human.adapt", "\"none\", \"one_state\", \"two_state\""}},
+      {"seesaw_human_joystick_mode", kSee + "[human]\nadapt = \"two_state\"\n", {}, {"human.adapt", "\"error_effort\""}},
+      {"joystick_human_rate_fast", kJoy + "[human]\nadapt = \"two_state\"\nrate_fast = 1.5\n", {},
+       {"human.rate_fast = 1.5", "[0, 1]"}},
+      {"joystick_human_retention_slow", kJoy + "[human]\nadapt = \"one_state\"\nretention_slow = -0.1\n", {},
+       {"human.retention_slow = -0.1", "[0, 1]"}},
+      {"joystick_human_x0", kJoy + "[human]\nadapt = \"two_state\"\nx0_deg = 4000\n", {},
+       {"human.x0_deg = 4000", "[-3600, 3600]"}},
+      {"joystick_human_key_in_seesaw", kSee + "[human]\nadapt = \"error_effort\"\nrate_slow = 0.1\n", {},
+       {"human.rate_slow", "joystick key"}},
   };
 }
 

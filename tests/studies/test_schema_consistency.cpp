@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw_human.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/value_check.hpp"
@@ -206,10 +207,14 @@ std::map<std::string, EnumKey> enum_keys() {
       {"learning.update", {K::kJoystick, all_names<UpdateRule>(), [=](const Study& s) {
                              return std::string(to_string(cell(s).learning.update));
                            }}},
-      {"human.adapt", {K::kSeesaw, all_names<HumanAdapt>(), [=](const Study& s) {  // engine/MODEL.md §6.4
-                         const SeesawHumanOptions* h = cell(s).registered.get<SeesawHumanOptions>();
-                         return std::string(to_string(h ? h->adapt : HumanAdapt::kNone));
-                       }}},
+      {"human.adapt/seesaw", {K::kSeesaw, all_names<HumanAdapt>(), [=](const Study& s) {  // engine/MODEL.md §6.4
+                                const SeesawHumanOptions* h = cell(s).registered.get<SeesawHumanOptions>();
+                                return std::string(to_string(h ? h->adapt : HumanAdapt::kNone));
+                              }}},
+      {"human.adapt/joystick", {K::kJoystick, all_names<JoystickAdapt>(), [=](const Study& s) {
+                                  const JoystickHumanOptions* h = cell(s).registered.get<JoystickHumanOptions>();
+                                  return std::string(to_string(h ? h->adapt : JoystickAdapt::kNone));
+                                }}},
   };
 }
 

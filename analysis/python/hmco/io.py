@@ -606,6 +606,12 @@ def load(path, verify_checksum: bool = True) -> "xarray.Dataset":
         if name not in ds.variables:
             dims = RUN_VARIABLES[name][0]
             ds[name] = (dims, np.full(tuple(lengths[d] for d in dims), np.nan))
+    # The joystick human's state is its compensation x [rad] (engine/MODEL.md §6.4), stored in the
+    # scenario-neutral human_kp / human_kp_final (analysis/results/FORMAT.md); named for what it is here.
+    if config.get("scenario", {}).get("kind") == "joystick":
+        for name, source in (("human_x", "human_kp"), ("human_x_final", "human_kp_final")):
+            ds[name] = (ds[source].dims, ds[source].values.copy(),
+                        {"long_name": "compensation x = x_f + x_s of the adapting joystick human", "units": "rad"})
 
     ds.attrs["config"] = config
     ds.attrs["path"] = path

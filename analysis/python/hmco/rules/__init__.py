@@ -5,6 +5,7 @@ A rule takes the loaded study files of its claim and the claim's [claim.rule] ta
 live in the TOML, not here) and returns a Result: verdict, reason, table. The complexity rule is
 separate (`rule_complexity(bench_dir, rule)`): it reads benchmark JSON, not study files.
 """
+from .adapting_human import rule_adapting_human
 from .base import NOT, PARTLY, PENDING, REPRODUCED, Result
 from .complexity import fit_complexity, read_policy_update_benchmarks, rule_complexity
 from .config import rule_config_match
@@ -31,6 +32,7 @@ RULES = {
     "slacking": rule_slacking,  # beyond the thesis (data/beyond_reference.toml)
     "lm_lambda": rule_lm_lambda,
     "twist_change": rule_twist_change,
+    "adapting_human": rule_adapting_human,
 }
 
 __all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",
