@@ -90,7 +90,8 @@ ResultLayout::ResultLayout(const std::string& path, const Study& study, const Ru
   create_dimensions();
   create_static_variables(study);
   create_run_variables(std::any_of(study.cells.begin(), study.cells.end(),
-                                   [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); }));
+                                   [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); }),
+                       !study.cells.empty() && study.cells[0].scenario == ScenarioKind::kJoystick);
   write_root_attributes(study, meta);
 }
 
@@ -191,7 +192,7 @@ void ResultLayout::create_static_variables(const Study& study) {
   }
 }
 
-void ResultLayout::create_run_variables(bool human) {
+void ResultLayout::create_run_variables(bool human, bool joystick) {
   std::vector<const RunVariable*> all;
   for (const RunVariable& v : kRunVariables) all.push_back(&v);
   if (human)
@@ -218,8 +219,14 @@ void ResultLayout::create_run_variables(bool human) {
       case Element::kFloat64: create(fill_value<double>()); break;
     }
     attach(ds.get(), name, v.rank, v.dims.data());
-    write_string_attribute(ds.get(), "long_name", std::string(v.long_name), where(name));
-    if (!v.units.empty()) write_string_attribute(ds.get(), "units", std::string(v.units), where(name));
+    // The human's variables hold the joystick human's x in a joystick file (one pair for both scenarios).
+    const bool x = joystick && (v.id == RunVar::kHumanKp || v.id == RunVar::kHumanKpFinal);
+    const std::string long_name = x ? std::string("compensation x = x_f + x_s of the adapting joystick human ") +
+                                          (v.id == RunVar::kHumanKp ? "after the update" : "at the end of the run") +
+                                          " (human.adapt, engine/MODEL.md 6.4; NaN for a fixed human)"
+                                    : std::string(v.long_name);
+    write_string_attribute(ds.get(), "long_name", long_name, where(name));
+    if (!v.units.empty()) write_string_attribute(ds.get(), "units", x ? std::string("rad") : std::string(v.units), where(name));
     if (v.id == RunVar::kStatus) {
       std::vector<std::int8_t> flags;
       std::string meanings;

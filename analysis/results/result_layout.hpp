@@ -47,7 +47,8 @@ class ResultLayout {
   void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
   H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);
   void create_static_variables(const hmco::Study& study);
-  void create_run_variables(bool human);  // human: also kHumanRunVariables
+  // human: also kHumanRunVariables, described as the joystick's x [rad] in a joystick study (engine/MODEL.md §6.4).
+  void create_run_variables(bool human, bool joystick);
   void write_root_attributes(const hmco::Study& study, const RunMetadata& meta);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const hmco::RunRecord*>& records, FillRow fill_row);
