@@ -26,11 +26,12 @@ def read_policy_update_benchmarks(bench_dir, prefix="policy_update/", support=0)
     without a support field, from before it existed, are dense) from every *.json in bench_dir.
 
     Per (K, H) the median aggregate wins, then the mean, then the average of plain iterations;
-    stddev/cv aggregates are ignored. The time is complexity_fit.cpu_seconds_per_update, the one the
+    stddev/cv aggregates are ignored; between files of the same rank the newest wins (files are read
+    newest first by name: run_all names them <date>-<cpu>). The time is complexity_fit.cpu_seconds_per_update, the one the
     benchmark summary fits too.
     """
     best = {}
-    for path in sorted(glob.glob(os.path.join(bench_dir, "*.json"))):
+    for path in sorted(glob.glob(os.path.join(bench_dir, "*.json")), reverse=True):
         try:
             with open(path) as f:
                 data = json.load(f)
