@@ -43,7 +43,11 @@ OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamIn
   e.value = change.beta_after(beta_deg, twist_settled_update(change.update, change.span));
   e.tolerance = tolerance_deg;
   for (std::int64_t r : kept) {
-    const double beta_run = change.beta_after(beta_deg, f.n_updates[static_cast<std::size_t>(r)]);
+    double beta_run = change.beta_after(beta_deg, f.n_updates[static_cast<std::size_t>(r)]);
+    // An adapting human holds x of the compensation (engine/MODEL.md §6.4): θ's optimum is β − x.
+    const std::size_t ri = static_cast<std::size_t>(r);
+    if (ri < f.human_kp_final.size() && std::isfinite(f.human_kp_final[ri]))
+      beta_run -= f.human_kp_final[ri] * kDegPerRad;
     double worst = -1, worst_wrap = kNaN;
     std::int64_t worst_k = 0;
     bool finite = true;

@@ -35,7 +35,8 @@ struct TwistChange {
 };
 
 // Joystick with a uniform twist β [deg] (shifted per run by `change`): per run the angle parameter
-// with the largest |wrap|. `value` is β after the whole change.
+// with the largest |wrap| of θ + x − β, x the adapting human's final compensation (0 for a fixed
+// human). `value` is β after the whole change.
 OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamInfo>& info,
                          const std::vector<std::int64_t>& kept, double beta_deg, double tolerance_deg,
                          const TwistChange& change = {});

@@ -19,7 +19,8 @@
 // - Joystick with a uniform twist field: β [deg] per cell from the sweep axis `scenario.twist_deg`
 //   if swept, else the config's scenario.twist_deg. A task that changes (scenario.twist_change_*,
 //   engine/MODEL.md §6.5): each run against the β in force after its last update, and the β column
-//   shows β after the whole change. For each angle d = θ_final,deg − β [deg]:
+//   shows β after the whole change. An adapting joystick human (§6.4) holds x_final of the
+//   compensation: d = θ_final,deg + x_final,deg − β. For each angle d = θ_final,deg − β [deg]:
 //   winding k = ⌈(d − 180)/360⌉ and wrapped error wrap = d − 360 k ∈ (−180°, 180°] — §6.1's
 //   k = round(d/360) with half turns rounded toward −∞ (d = 180 → k = 0; d = −180 → k = −1;
 //   d = 540 → k = 1), the one rounding for which d = wrap + 360 k with wrap in that interval. With

@@ -330,3 +330,22 @@ def test_a_task_that_changes_agrees(tmp_path):
     np.testing.assert_array_equal(stats.joystick_beta_deg(ds), want)
     assert (n < 8).any() and (n == 12).any(), "the study should hold budget-cut and full runs"
     compare_file(out, tmp_path)
+
+
+@needs_exe
+def test_an_adapting_joystick_human_is_part_of_the_correction(tmp_path):
+    # The optimum is θ + x = β (engine/MODEL.md §6.4): both sides judge θ_final + x_final against β.
+    out = tmp_path / "human.h5"
+    subprocess.run([EXE, "run", os.path.join(REPO, "studies", "beyond", "joystick_adapting_human.toml"), "-o",
+                    str(out), "-q", "--set", "study.replicates=4", "--set", "learning.max_updates=20",
+                    "--set", 'sweep."learning.alpha0"=[0.9]', "--set", 'sweep."human.rate_slow"=[0.05]'],
+                   check=True, capture_output=True, timeout=300)
+    ds = hmco.load(str(out))
+    x = ds["human_kp_final"].values
+    adapting = np.isfinite(x)
+    assert adapting.any() and (~adapting).any()
+    err, _ = stats.joystick_errors(ds)
+    d = ds["theta_final"].values[:, 0] * stats.DEG_PER_RAD + np.where(adapting, x, 0) * stats.DEG_PER_RAD \
+        - stats.joystick_beta_deg(ds)
+    np.testing.assert_allclose(err, stats.wind_deg(d)[1], rtol=0, atol=1e-9)
+    compare_file(out, tmp_path)

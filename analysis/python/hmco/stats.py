@@ -395,9 +395,13 @@ def joystick_uniform_twist(ds) -> np.ndarray:
 
 def joystick_errors(ds, p=0):
     """(wrapped error [deg], winding number k) per run for parameter p against β (every run, whatever
-    its status): d = θ_final[p]·DEG_PER_RAD − β_deg, (k, wrap) = wind_deg(d). NaN where the twist
+    its status): d = θ_final[p]·DEG_PER_RAD − β_deg (+ x_final·DEG_PER_RAD with an adapting human,
+    whose compensation x is part of the correction), (k, wrap) = wind_deg(d). NaN where the twist
     field is not uniform (no analytic optimum)."""
     d = ds["theta_final"].values[:, p] * DEG_PER_RAD - joystick_beta_deg(ds)
+    if "human_kp_final" in ds:  # an adapting human holds x of the compensation (MODEL §6.4): θ + x − β
+        x = ds["human_kp_final"].values.astype(float)
+        d = np.where(np.isfinite(x), d + x * DEG_PER_RAD, d)
     d = np.where(joystick_uniform_twist(ds), d, np.nan)
     k, err = wind_deg(d)
     return err, k
