@@ -1,6 +1,8 @@
 // Embedding hmco: a one-cell seesaw study built in code, run on the engine, written as a result
 // file through hmco::results. Usage: hmco_consumer OUT.h5 (prints the runs and env-steps done).
 #include <cstdio>
+#include <mutex>
+#include <vector>
 
 #include "analysis/results/result_writer.hpp"
 #include "engine/runner.hpp"
@@ -30,9 +32,19 @@ int main(int argc, char** argv) {
   hmco::results::ResultWriter writer(argv[1], study, meta);
   std::vector<std::int64_t> runs;
   for (std::int64_t r = 0; r < study.num_runs(); ++r) runs.push_back(r);
+  // The sink is called from the engine's worker threads, concurrently; the writer is single-threaded
+  // (libhdf5 is not thread-safe). So the sink only collects, under a lock, and this thread writes.
+  // (hmco run hands records to its writer thread through a queue instead: studies/cli/record_queue.hpp.)
+  std::mutex finished_lock;
+  std::vector<hmco::RunRecord> finished;
   hmco::EngineSummary summary;
   hmco::run_study(study, runs, {/*threads=*/2, /*lanes=*/0},
-                  [&](hmco::RunRecord&& rec) { writer.write(std::move(rec)); }, nullptr, &summary);
+                  [&](hmco::RunRecord&& rec) {
+                    const std::lock_guard<std::mutex> hold(finished_lock);
+                    finished.push_back(std::move(rec));
+                  },
+                  nullptr, &summary);
+  for (hmco::RunRecord& rec : finished) writer.write(std::move(rec));
   meta.wall_seconds = summary.wall_seconds;
   meta.env_steps = summary.env_steps;
   meta.threads = summary.threads_used;
