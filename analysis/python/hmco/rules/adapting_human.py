@@ -23,17 +23,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, unanimous
+from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or, unanimous
 
 _HUMAN_KEYS = ("human.adapt", "human.retention_fast", "human.rate_fast", "human.retention_slow", "human.rate_slow",
                "human.x0_deg")
-
-
-def _per_cell(ds, key, default):
-    try:
-        return io.per_cell(ds, key)
-    except KeyError:
-        return np.full(io.n_cells(ds), default)
 
 
 def human_x(ds):
@@ -107,10 +100,10 @@ def rule_adapting_human(files, rule):
     machine_share = (theta_final - 360.0 * k) / beta
     human_share = x_final / beta
     settle, never = settle_episodes(ds, tol)
-    adapt = _per_cell(ds, "human.adapt", "none").astype(str)
+    adapt = per_cell_or(ds, "human.adapt", "none").astype(str)
     frozen = _frozen_cells(ds)
-    alpha0 = _per_cell(ds, "learning.alpha0", np.nan)
-    human_of = [tuple(str(v) for v in vals) for vals in zip(*[_per_cell(ds, key, "") for key in _HUMAN_KEYS])]
+    alpha0 = per_cell_or(ds, "learning.alpha0", np.nan)
+    human_of = [tuple(str(v) for v in vals) for vals in zip(*[per_cell_or(ds, key, "") for key in _HUMAN_KEYS])]
     axes = io.sweep_axes(ds)
     label = lambda c: ", ".join(f"{a} = {fmt(ds[a].values[c])}" for a in axes) or "all runs"  # noqa: E731
     ci = lambda m: f"{g(m[0])} [{g(m[1])}, {g(m[2])}]"  # noqa: E731

@@ -69,6 +69,14 @@ def fmt(x):
     return str(x)
 
 
+def per_cell_or(ds, key, default):
+    """Per-cell values of a sweep axis / config key, `default` in every cell where the study has none."""
+    try:
+        return io.per_cell(ds, key)
+    except KeyError:
+        return np.full(io.n_cells(ds), default)
+
+
 def kept_cells(ds):
     """[(cell, mask of its kept runs)] for every cell of the study."""
     cells = ds["cell"].values.astype(int)

@@ -20,17 +20,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells
+from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or
 
 _AXES = ("learning.alpha_schedule", "learning.alpha0", "scenario.twist_change_update", "scenario.twist_change_deg",
          "scenario.twist_change_span")
-
-
-def _per_cell(ds, key, default):
-    try:
-        return io.per_cell(ds, key)
-    except KeyError:
-        return np.full(io.n_cells(ds), default)
 
 
 def late_jitter_deg(ds, mask, updates):
@@ -54,11 +47,11 @@ def rule_twist_change(files, rule):
     min_share = rule.get("min_share", 0.5)
     jitter_updates = rule.get("jitter_updates", 20)
     err, _ = stats.joystick_errors(ds)  # against β after each run's last update
-    sched = _per_cell(ds, "learning.alpha_schedule", "harmonic").astype(str)
-    alpha0 = _per_cell(ds, "learning.alpha0", 0.9).astype(float)
-    at = _per_cell(ds, "scenario.twist_change_update", 1.0).astype(float)
-    size = _per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float)
-    span = _per_cell(ds, "scenario.twist_change_span", 1.0).astype(float)
+    sched = per_cell_or(ds, "learning.alpha_schedule", "harmonic").astype(str)
+    alpha0 = per_cell_or(ds, "learning.alpha0", 0.9).astype(float)
+    at = per_cell_or(ds, "scenario.twist_change_update", 1.0).astype(float)
+    size = per_cell_or(ds, "scenario.twist_change_deg", 0.0).astype(float)
+    span = per_cell_or(ds, "scenario.twist_change_span", 1.0).astype(float)
     table = [["α schedule", "α0", "change after update", "Δβ [deg]", "span [updates]", "runs",
               f"within {g(tol)}° (95% CI)", "median error [deg] (IQR)", f"late jitter [deg] (last {jitter_updates})",
               "tracks?"]]
