@@ -19,12 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import io, stats
+from .. import stats
 from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or
-
-_AXES = ("learning.alpha_schedule", "learning.alpha0", "scenario.twist_change_update", "scenario.twist_change_deg",
-         "scenario.twist_change_span")
-
 
 def late_jitter_deg(ds, mask, updates):
     """Median over the runs of `mask` of the std [deg] of the tracking error wrap(θ_t − β_t) over each
