@@ -106,7 +106,8 @@ def test_twist_change_preset_and_its_rule(tmp_path):
     assert len(res["table"]) == 1 + 4 and "after update 25" in res["reason"]
     for row in res["table"][1:]:
         assert row[-1] in ("tracks", "fails", "undecided")
-    assert "theta_traces" in claim["figures"]
+    figs = {f["name"] for f in figures.figures_for(ds, str(tmp_path / "figs"))}
+    assert set(claim["figures"]) <= figs and "tracking" in figs
 
 
 def test_older_joystick_files_read_the_human_x_as_nan():
@@ -142,3 +143,5 @@ def test_joystick_adapting_human_preset_and_its_rule(tmp_path):
     frozen_human = [row for row in res["table"][1:] if "[0.0, 0.0]" in row[0] and "two_state" in row[0]]
     assert frozen_human and frozen_human[0][2].startswith("0%")  # the human alone does not reach β in 12 updates
 
+    figs = {f["name"]: f for f in figures.figures_for(ds, str(tmp_path / "figs"))}
+    assert set(claim["figures"]) <= set(figs) and os.path.getsize(figs["human_compensation"]["png"]) > 0

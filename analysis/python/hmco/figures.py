@@ -29,6 +29,7 @@ import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import io, stats  # noqa: E402
+from .rules.base import per_cell_or as rules_per_cell  # noqa: E402
 
 MAX_CELLS = 6
 
@@ -281,6 +282,65 @@ def _human_gains(ds, outdir, study):
     return _save(fig, outdir, study, "human_gains", title, "")
 
 
+def _joystick_human(ds, outdir, study, max_panels=12):
+    """Beyond the thesis (engine/MODEL.md §6.4): who carries the compensation. Per adapting cell the
+    human's x, the machine's θ and their sum θ + x [deg] per update (median, IQR band), against β."""
+    human = ds["human_kp"].values * stats.DEG_PER_RAD
+    theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
+    beta = stats.joystick_beta_deg(ds)
+    cells = [(c, m) for c, m in _cells(ds) if m.any() and np.isfinite(human[m][:, 0]).any()][:max_panels]
+    fig, axes = _grid(len(cells))
+    for ax, (c, m) in zip(axes, cells):
+        U = _valid_updates(ds, m)
+        x = np.arange(U)
+        for i, (label, values) in enumerate((("human x", human[m][:, :U]), ("machine θ", theta[m][:, :U]),
+                                             ("θ + x", theta[m][:, :U] + human[m][:, :U]))):
+            q = _col_quantiles(values)
+            ax.plot(x, q[1], color=f"C{i}", lw=1.6, label=f"{label} median")
+            ax.fill_between(x, q[0], q[2], color=f"C{i}", alpha=0.2, lw=0)
+        ax.axhline(beta[m][0], color="k", ls="--", lw=1.0, label=f"β = {beta[m][0]:g}°")
+        ax.set_xlabel("policy update t")
+        ax.set_ylabel("angle [deg] (median, IQR band)")
+        ax.set_title(_wrap(_cell_title(ds, c, m), 60), fontsize=7)
+        ax.legend(fontsize=7)
+    title = f"{study}: the adapting human's x, the machine's θ and θ + x per update"
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
+    return _save(fig, outdir, study, "human_compensation", title, "")
+
+
+def _tracking(ds, outdir, study, span=1):
+    """Beyond the thesis (engine/MODEL.md §6.5): tracking after a change. One panel per (change update,
+    Δβ) with steps (span 1): the median |wrap(θ_t − β_t)| [deg] per update of each α schedule × α0."""
+    theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
+    cells = ds["cell"].values.astype(int)
+    at = rules_per_cell(ds, "scenario.twist_change_update", 1.0).astype(float)
+    size = rules_per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float)
+    spans = rules_per_cell(ds, "scenario.twist_change_span", 1.0).astype(float)
+    sched = rules_per_cell(ds, "learning.alpha_schedule", "harmonic").astype(str)
+    alpha0 = rules_per_cell(ds, "learning.alpha0", 0.9).astype(float)
+    panels = sorted({(at[c], size[c]) for c in range(len(at)) if spans[c] == span and size[c] != 0})
+    fig, axes = _grid(len(panels))
+    for ax, (u, d) in zip(axes, panels):
+        lines = [c for c in range(len(at)) if at[c] == u and size[c] == d and spans[c] == span]
+        for i, c in enumerate(sorted(lines, key=lambda c: (sched[c], -alpha0[c]))):
+            m = cells == c
+            U = _valid_updates(ds, m)
+            err = np.array([np.abs(stats.wrap_deg(theta[r, :U] - stats.joystick_beta_trace_deg(ds, int(r), U)))
+                            for r in np.flatnonzero(m)])
+            ax.plot(np.arange(U), _col_quantiles(err)[1], color=f"C{i}", lw=1.3,
+                    label=f"{sched[c]}, α0 = {alpha0[c]:g}")
+        ax.axvline(u, color="k", ls=":", lw=1.0)
+        ax.set_yscale("symlog", linthresh=1.0)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("policy update t")
+        ax.set_ylabel("median |θ − β_t| [deg]")
+        ax.set_title(f"Δβ = {d:g}° after update {u:g}", fontsize=9)
+        ax.legend(fontsize=7)
+    title = f"{study}: tracking after a step change of β (median wrapped error per update)"
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
+    return _save(fig, outdir, study, "tracking", title, "")
+
+
 def _seesaw_response(ds, outdir, study, seconds=5.0):
     cfg = ds.attrs["config"]["scenario"]
     dt = float(cfg.get("dt", 1 / 60))
@@ -415,6 +475,11 @@ def figures_for(ds, outdir, max_cells=MAX_CELLS):
     study = io.study_name(ds)
     kind = io.scenario_kind(ds)
     figs = []
+    # Beyond the thesis: drawn whatever the number of cells (engine/MODEL.md §6.4, §6.5).
+    if kind == "joystick" and "human_kp" in ds.variables and np.isfinite(ds["human_kp"].values).any():
+        figs.append(_joystick_human(ds, outdir, study))
+    if kind == "joystick" and np.any(rules_per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float) != 0):
+        figs.append(_tracking(ds, outdir, study))
     if io.n_cells(ds) > max_cells and io.sweep_axes(ds):
         figs += _sweep_figures(ds, outdir, study)
         return figs
