@@ -325,8 +325,8 @@ def _tracking(ds, outdir, study, span=1):
         for i, c in enumerate(sorted(lines, key=lambda c: (sched[c], -alpha0[c]))):
             m = cells == c
             U = _valid_updates(ds, m)
-            err = np.array([np.abs(stats.wrap_deg(theta[r, :U] - stats.joystick_beta_trace_deg(ds, int(r), U)))
-                            for r in np.flatnonzero(m)])
+            runs = np.flatnonzero(m)
+            err = np.abs(stats.wrap_deg(theta[runs, :U] - stats.joystick_beta_traces_deg(ds, runs, U)))
             ax.plot(np.arange(U), _col_quantiles(err)[1], color=f"C{i}", lw=1.3,
                     label=f"{sched[c]}, α0 = {alpha0[c]:g}")
         ax.axvline(u, color="k", ls=":", lw=1.0)

@@ -360,13 +360,18 @@ def joystick_beta_deg(ds, updates=None) -> np.ndarray:
     return np.where(delta != 0, beta + delta * twist_change_fraction(t, u, d), beta)
 
 
+def joystick_beta_traces_deg(ds, runs, updates: int) -> np.ndarray:
+    """(len(runs) × updates) β [deg] in force after t = 0 … updates−1 policy updates of each of `runs`
+    (engine/MODEL.md §6.5); the config is read once for all of them."""
+    runs = np.asarray(runs, dtype=int)
+    beta = io.per_run(ds, "scenario.twist_deg").astype(float)[runs][:, None]
+    delta, u, d = (a[runs][:, None] for a in _twist_change(ds))
+    return beta + delta * twist_change_fraction(np.arange(updates)[None, :], u, d)
+
+
 def joystick_beta_trace_deg(ds, run: int, updates: int) -> np.ndarray:
     """β [deg] in force after t = 0 … updates−1 policy updates of `run` (engine/MODEL.md §6.5)."""
-    beta = float(io.per_run(ds, "scenario.twist_deg").astype(float)[run])
-    delta, u, d = (float(a[run]) for a in _twist_change(ds))
-    if delta == 0:
-        return np.full(updates, beta)
-    return beta + delta * twist_change_fraction(np.arange(updates), u, d)
+    return joystick_beta_traces_deg(ds, [run], updates)[0]
 
 
 def joystick_beta_final_per_cell(ds) -> np.ndarray:

@@ -27,13 +27,14 @@ def late_jitter_deg(ds, mask, updates):
     run's last `updates` rows (β_t: the twist in force after update t)."""
     theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
     n = ds["n_updates"].values
+    runs = np.flatnonzero(mask)
+    betas = stats.joystick_beta_traces_deg(ds, runs, int(n[runs].max()) + 1) if runs.size else None
     out = []
-    for r in np.flatnonzero(mask):
+    for i, r in enumerate(runs):
         rows = int(n[r]) + 1
         if rows >= 2:
             first = max(0, rows - updates)
-            beta = stats.joystick_beta_trace_deg(ds, int(r), rows)[first:]
-            out.append(np.std(stats.wrap_deg(theta[r, first:rows] - beta)))
+            out.append(np.std(stats.wrap_deg(theta[r, first:rows] - betas[i, first:rows])))
     return float(np.median(out)) if out else float("nan")
 
 
