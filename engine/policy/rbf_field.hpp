@@ -61,21 +61,74 @@ inline double rbf_raw_feature(double spacing, double inv_two_width2, double radi
   return (x - c) * (x - c) <= radius2 ? e : 0.0;
 }
 
+// Eight and four doubles as one value (GCC vector extensions): elementwise IEEE + and × only, so a
+// block computes the bits its elements would one by one, at any ISA level (SSE2 splits a block into
+// xmm registers, AVX-512 keeps it in one). Blocks keep partial sums in registers across a loop.
+typedef double RbfBlock8 __attribute__((vector_size(64)));
+typedef double RbfBlock4 __attribute__((vector_size(32)));
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // blocks pass only through always-inline functions: no call ABI
+#endif
+// A block at any double of an array (memcpy: no alignment or aliasing assumption).
+template <class B>
+[[gnu::always_inline]] inline B rbf_load(const double* p) {
+  B v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class B>
+[[gnu::always_inline]] inline void rbf_store(double* p, const B& v) {
+  __builtin_memcpy(p, &v, sizeof v);
+}
+// u_b = Σ_a gx_a W_ab for the columns b ∈ [b0, b0 + 32) of the window, a in order: four independent
+// sums in flight, so the loop is not bound by the latency of one addition.
+[[gnu::always_inline]] inline void rbf_column_sums32(const double* __restrict row, std::int64_t n, int m, int b0,
+                                                     const double* __restrict gx, double* __restrict u) {
+  const double* r = row + b0;
+  RbfBlock8 c0 = gx[0] * rbf_load<RbfBlock8>(r), c1 = gx[0] * rbf_load<RbfBlock8>(r + 8);
+  RbfBlock8 c2 = gx[0] * rbf_load<RbfBlock8>(r + 16), c3 = gx[0] * rbf_load<RbfBlock8>(r + 24);
+  for (int a = 1; a < m; ++a) {
+    r += n;
+    const double g = gx[a];
+    c0 += g * rbf_load<RbfBlock8>(r);
+    c1 += g * rbf_load<RbfBlock8>(r + 8);
+    c2 += g * rbf_load<RbfBlock8>(r + 16);
+    c3 += g * rbf_load<RbfBlock8>(r + 24);
+  }
+  rbf_store(u + b0, c0);
+  rbf_store(u + b0 + 8, c1);
+  rbf_store(u + b0 + 16, c2);
+  rbf_store(u + b0 + 24, c3);
+}
+
+// The same for the columns [b0, b0 + width of B).
+template <class B>
+[[gnu::always_inline]] inline void rbf_column_sums(const double* __restrict row, std::int64_t n, int m, int b0,
+                                                   const double* __restrict gx, double* __restrict u) {
+  B acc = gx[0] * rbf_load<B>(row + b0);
+  for (int a = 1; a < m; ++a) acc += gx[a] * rbf_load<B>(row + a * n + b0);
+  rbf_store(u + b0, acc);
+}
+
 // θ(p) = Σ_ab gx_a W[(i0 + a)·n + j0 + b] gy_b over the m×m window of the row-major n×n weights w.
-// u_b = Σ_a gx_a W_ab is summed over a in order (elementwise in b: vectorises, same bits at any
-// width); Σ_b u_b gy_b in four interleaved partial sums combined as (s0 + s1) + (s2 + s3).
+// u_b = Σ_a gx_a W_ab is summed over a in order (columns in blocks of 8, 4, 1: each u_b gets the same
+// bits whatever its block: 32, 8, 4 or 1 wide); Σ_b u_b gy_b in four interleaved partial sums combined as (s0 + s1) + (s2 + s3).
 [[gnu::always_inline]] inline double rbf_field_value(const double* __restrict w, int n, int m, int i0, int j0,
                                                      const double* __restrict gx, const double* __restrict gy) {
   double u[kRbfMaxWindow];
   const double* row = w + static_cast<std::int64_t>(i0) * n + j0;
-  for (int b = 0; b < m; ++b) u[b] = gx[0] * row[b];
-  for (int a = 1; a < m; ++a) {
-    const double* r = row + static_cast<std::int64_t>(a) * n;
-    const double g = gx[a];
-    for (int b = 0; b < m; ++b) u[b] += g * r[b];
+  int b = 0;
+  for (; b + 32 <= m; b += 32) rbf_column_sums32(row, n, m, b, gx, u);
+  for (; b + 8 <= m; b += 8) rbf_column_sums<RbfBlock8>(row, n, m, b, gx, u);
+  for (; b + 4 <= m; b += 4) rbf_column_sums<RbfBlock4>(row, n, m, b, gx, u);
+  for (; b < m; ++b) {
+    double acc = gx[0] * row[b];
+    for (int a = 1; a < m; ++a) acc += gx[a] * row[static_cast<std::int64_t>(a) * n + b];
+    u[b] = acc;
   }
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int b = 0;
+  b = 0;
   for (; b + 4 <= m; b += 4) {
     s0 += u[b] * gy[b];
     s1 += u[b + 1] * gy[b + 1];
@@ -97,5 +150,73 @@ inline double rbf_raw_feature(double spacing, double inv_two_width2, double radi
     for (int b = 0; b < m; ++b) r[b] += sa * gy[b];
   }
 }
+
+// Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).
+inline constexpr int kRbfScoreBatch = 16;
+
+// z_ab += Σ_k (s_k·gx_ka)·gy_kb over `steps` buffered steps of a dense n×n field, k in order: the bits
+// of rbf_add_score called once per step, with z read and written once per batch instead of once per
+// step. Step k's features are f + 2nk (gx, n values, then gy, n values); its score is s[k].
+[[gnu::always_inline]] inline void rbf_add_scores(double* __restrict z, int n, int steps, const double* __restrict f,
+                                                  const double* __restrict s) {
+  double sgx[kRbfScoreBatch * kRbfMaxWindow];  // s_k·gx_ka, as rbf_add_score forms it
+  for (int k = 0; k < steps; ++k)
+    for (int a = 0; a < n; ++a) sgx[k * n + a] = s[k] * f[2 * k * n + a];
+  const double* gy = f + n;
+  const std::int64_t two_n = 2 * static_cast<std::int64_t>(n);
+  int b = 0;
+  for (; b + 16 <= n; b += 16) {  // four rows × sixteen columns in registers across the steps: eight sums in flight
+    int a = 0;
+    for (; a + 4 <= n; a += 4) {
+      double* r = z + static_cast<std::int64_t>(a) * n + b;
+      RbfBlock8 c[8];
+      for (int i = 0; i < 4; ++i) {
+        c[2 * i] = rbf_load<RbfBlock8>(r + i * n);
+        c[2 * i + 1] = rbf_load<RbfBlock8>(r + i * n + 8);
+      }
+      for (int k = 0; k < steps; ++k) {
+        const RbfBlock8 g0 = rbf_load<RbfBlock8>(gy + k * two_n + b), g1 = rbf_load<RbfBlock8>(gy + k * two_n + b + 8);
+        const double* sa = sgx + k * n + a;
+        for (int i = 0; i < 4; ++i) {
+          c[2 * i] += sa[i] * g0;
+          c[2 * i + 1] += sa[i] * g1;
+        }
+      }
+      for (int i = 0; i < 4; ++i) {
+        rbf_store(r + i * n, c[2 * i]);
+        rbf_store(r + i * n + 8, c[2 * i + 1]);
+      }
+    }
+    for (; a < n; ++a) {
+      double* r = z + static_cast<std::int64_t>(a) * n + b;
+      RbfBlock8 c0 = rbf_load<RbfBlock8>(r), c1 = rbf_load<RbfBlock8>(r + 8);
+      for (int k = 0; k < steps; ++k) {
+        c0 += sgx[k * n + a] * rbf_load<RbfBlock8>(gy + k * two_n + b);
+        c1 += sgx[k * n + a] * rbf_load<RbfBlock8>(gy + k * two_n + b + 8);
+      }
+      rbf_store(r, c0);
+      rbf_store(r + 8, c1);
+    }
+  }
+  for (; b + 4 <= n; b += 4) {  // column blocks of four
+    for (int a = 0; a < n; ++a) {
+      double* r = z + static_cast<std::int64_t>(a) * n + b;
+      RbfBlock4 c = rbf_load<RbfBlock4>(r);
+      for (int k = 0; k < steps; ++k) c += sgx[k * n + a] * rbf_load<RbfBlock4>(gy + k * two_n + b);
+      rbf_store(r, c);
+    }
+  }
+  for (; b < n; ++b) {
+    for (int a = 0; a < n; ++a) {
+      double c = z[static_cast<std::int64_t>(a) * n + b];
+      for (int k = 0; k < steps; ++k) c += sgx[k * n + a] * gy[k * two_n + b];
+      z[static_cast<std::int64_t>(a) * n + b] = c;
+    }
+  }
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace hmco

@@ -132,7 +132,17 @@ void JoystickScenario::start_run(int lane) {
   if (rbf_grid_ > 0) {
     rbf_.support = rbf_support_;
     rbf_.window = rbf_window(rbf_grid_, rbf_support_);
+    if (rbf_.window == rbf_grid_ && rbf_grid_ > 1 && rbf_buffered_.size() == 0) {  // a full window: buffer the scores
+      const Eigen::Index lanes = lanes_.count;
+      rbf_step_features_.setZero(lanes * kRbfScoreBatch * 2 * rbf_grid_);
+      rbf_step_scores_.setZero(lanes * kRbfScoreBatch);
+      rbf_buffered_.setZero(lanes);
+      rbf_.step_features = rbf_step_features_.data();
+      rbf_.step_scores = rbf_step_scores_.data();
+      rbf_.buffered = rbf_buffered_.data();
+    }
   }
+  if (rbf_buffered_.size() > 0) rbf_buffered_[lane] = 0;
   twist0_[lane] = o.twist_rad;
   twist_delta_[lane] = o.twist_end_rad - o.twist_rad;
   twist_kind_[lane] = o.twist_field == TwistField::kLinearX ? 1.0 : (o.twist_field == TwistField::kVortex ? 2.0 : 0.0);
@@ -159,6 +169,7 @@ void JoystickScenario::start_run(int lane) {
 }
 
 void JoystickScenario::end_episode(int lane) {
+  if (rbf_.buffered != nullptr) joystick_rbf_flush_kernel(active_isa(), rbf_, lane, lane + 1);  // z is read next
   if (!human_adapts[lane]) return;
   const JoystickHumanOptions& h = *joystick_human(*lanes_.cell[lane]);
   // e_n (engine/MODEL.md §6.4); an episode without movement teaches nothing.
@@ -176,6 +187,7 @@ double JoystickScenario::human_state(int lane) const {
 }
 
 void JoystickScenario::start_episode(int lane) {
+  if (rbf_.buffered != nullptr) rbf_buffered_[lane] = 0;  // z was cleared: nothing of the last episode is pending
   const JoystickOptions& o = lanes_.cell[lane]->joystick;
   switch (o.start) {
     case StartMode::kFixed:

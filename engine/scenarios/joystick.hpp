@@ -89,6 +89,9 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd aim0_;
   Eigen::ArrayXd prev_x_, prev_y_;  // the pre-step cursor, kept only while some lane's human adapts (lanes)
   int adapting_lanes_ = 0;          // lanes whose human adapts
+  // Dense rbf: each lane's buffered steps (JoystickRbfArrays::step_features); sized at the first run.
+  Eigen::ArrayXd rbf_step_features_, rbf_step_scores_;
+  Eigen::ArrayXi rbf_buffered_;
   Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
 };
 

@@ -83,6 +83,38 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
   }
 }
 
+// The same for centres first + t … first + t + 3 of both axes in one loop: eight independent
+// exponentials in flight (one Taylor chain is latency-bound when a block has few lanes); each axis
+// sum still adds its features in centre order.
+[[gnu::always_inline]] inline void rbf_feature_rows4(int begin, int end, const double* __restrict spacing,
+                                                     const double* __restrict inv2w2, const double* __restrict radius2,
+                                                     const double* __restrict first_x, const double* __restrict first_y,
+                                                     const double* __restrict x, const double* __restrict y, int t,
+                                                     double* __restrict gx0, double* __restrict gx1,
+                                                     double* __restrict gx2, double* __restrict gx3,
+                                                     double* __restrict gy0, double* __restrict gy1,
+                                                     double* __restrict gy2, double* __restrict gy3,
+                                                     double* __restrict sum_x, double* __restrict sum_y) {
+  for (int lane = begin; lane < end; ++lane) {
+    const double s = spacing[lane], w = inv2w2[lane], r2 = radius2[lane];
+    const double fx = first_x[lane] + t, fy = first_y[lane] + t, px = x[lane], py = y[lane];
+    const double ex0 = rbf_raw_feature(s, w, r2, fx, px), ex1 = rbf_raw_feature(s, w, r2, fx + 1, px);
+    const double ex2 = rbf_raw_feature(s, w, r2, fx + 2, px), ex3 = rbf_raw_feature(s, w, r2, fx + 3, px);
+    const double ey0 = rbf_raw_feature(s, w, r2, fy, py), ey1 = rbf_raw_feature(s, w, r2, fy + 1, py);
+    const double ey2 = rbf_raw_feature(s, w, r2, fy + 2, py), ey3 = rbf_raw_feature(s, w, r2, fy + 3, py);
+    gx0[lane] = ex0;
+    gx1[lane] = ex1;
+    gx2[lane] = ex2;
+    gx3[lane] = ex3;
+    gy0[lane] = ey0;
+    gy1[lane] = ey1;
+    gy2[lane] = ey2;
+    gy3[lane] = ey3;
+    sum_x[lane] = (((sum_x[lane] + ex0) + ex1) + ex2) + ex3;
+    sum_y[lane] = (((sum_y[lane] + ey0) + ey1) + ey2) + ey3;
+  }
+}
+
 [[gnu::always_inline]] inline void rbf_lane_setup(
     int begin, int end, int n, int m, double support, const double* __restrict side, const double* __restrict cx,
     const double* __restrict cy, const double* __restrict b0, const double* __restrict db,
@@ -142,7 +174,13 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
     }
   }
   // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
-  for (int t = 0; t < m; ++t) {
+  const auto row = [stride](double* g, int t) { return g + static_cast<std::int64_t>(t) * stride; };
+  int t0 = 0;
+  for (; t0 + 4 <= m; t0 += 4)
+    rbf_feature_rows4(begin, end, spacing, inv2w2, radius2, fx0, fy0, cx, cy, t0, row(k.gx, t0), row(k.gx, t0 + 1),
+                      row(k.gx, t0 + 2), row(k.gx, t0 + 3), row(k.gy, t0), row(k.gy, t0 + 1), row(k.gy, t0 + 2),
+                      row(k.gy, t0 + 3), sx, sy);
+  for (int t = t0; t < m; ++t) {
     rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
     rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
   }
@@ -168,6 +206,16 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
     for (int lane = begin; lane < end; ++lane) {
       const double s0 = 0.0 + (gx[lane] * w[lane]) * gy[lane];
       psi[lane] = psi[lane] - ((s0 + 0.0) + (0.0 + 0.0));
+    }
+  } else if (k.step_features != nullptr) {  // dense: the features go to the lane's score buffer, θ(p) reads them there
+    const std::int64_t two_n = 2 * static_cast<std::int64_t>(n);
+    for (int lane = begin; lane < end; ++lane) {
+      double* __restrict f = k.step_features + (static_cast<std::int64_t>(lane) * kRbfScoreBatch + k.buffered[lane]) * two_n;
+      for (int t = 0; t < n; ++t) {
+        f[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
+        f[n + t] = k.gy[static_cast<std::int64_t>(t) * stride + lane];
+      }
+      psi[lane] = psi[lane] - rbf_field_value(k.weights + lane * h, n, n, 0, 0, f, f + n);
     }
   } else {
     for (int lane = begin; lane < end; ++lane) {
@@ -198,6 +246,19 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
     return;
   }
   const std::int64_t h = static_cast<std::int64_t>(n) * n;
+  if (k.step_features != nullptr) {  // dense: buffer the step, add a full batch
+    for (int lane = begin; lane < end; ++lane) {
+      const std::int64_t first = static_cast<std::int64_t>(lane) * kRbfScoreBatch;
+      int c = k.buffered[lane];
+      k.step_scores[first + c] = s[lane];
+      if (++c == kRbfScoreBatch) {
+        rbf_add_scores(k.score + lane * h, n, c, k.step_features + first * 2 * n, k.step_scores + first);
+        c = 0;
+      }
+      k.buffered[lane] = c;
+    }
+    return;
+  }
   for (int lane = begin; lane < end; ++lane) {
     double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
     for (int t = 0; t < m; ++t) {
@@ -206,6 +267,18 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
     }
     rbf_add_score(k.score + lane * h, n, m, static_cast<int>(k.first_x[lane]), static_cast<int>(k.first_y[lane]), gx, gy,
                   s[lane]);
+  }
+}
+
+[[gnu::always_inline]] inline void rbf_flush_body(const JoystickRbfArrays& k, int begin, int end) {
+  if (k.step_features == nullptr) return;
+  const int n = k.grid;
+  const std::int64_t h = static_cast<std::int64_t>(n) * n;
+  for (int lane = begin; lane < end; ++lane) {
+    const std::int64_t first = static_cast<std::int64_t>(lane) * kRbfScoreBatch;
+    if (k.buffered[lane] > 0)
+      rbf_add_scores(k.score + lane * h, n, k.buffered[lane], k.step_features + first * 2 * n, k.step_scores + first);
+    k.buffered[lane] = 0;
   }
 }
 
@@ -224,6 +297,15 @@ void rbf_score_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_sc
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_score_avx512(const JoystickRbfArrays& k, int begin,
                                                                             int end) {
   rbf_score_body(k, begin, end);
+}
+
+void rbf_flush_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_flush_body(k, begin, end); }
+[[gnu::target("avx2")]] void rbf_flush_avx2(const JoystickRbfArrays& k, int begin, int end) {
+  rbf_flush_body(k, begin, end);
+}
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_flush_avx512(const JoystickRbfArrays& k, int begin,
+                                                                            int end) {
+  rbf_flush_body(k, begin, end);
 }
 
 }  // namespace
@@ -258,6 +340,15 @@ void joystick_rbf_score_kernel(Isa isa, const JoystickRbfArrays& arrays, int beg
     case Isa::kBaseline: break;
   }
   rbf_score_baseline(arrays, begin, end);
+}
+
+void joystick_rbf_flush_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end) {
+  switch (isa) {
+    case Isa::kAvx512: return rbf_flush_avx512(arrays, begin, end);
+    case Isa::kAvx2: return rbf_flush_avx2(arrays, begin, end);
+    case Isa::kBaseline: break;
+  }
+  rbf_flush_baseline(arrays, begin, end);
 }
 
 }  // namespace hmco

@@ -64,12 +64,20 @@ struct JoystickRbfArrays {
   double* sin_psi = nullptr;
   const double* step_score = nullptr;        // in (score pass): ∂ log π/∂θ(p) of the step
   double* score = nullptr;                   // in/out (score pass): z += step_score·φ(p) (lanes × H)
+  // Dense features (window = grid > 1) buffer kRbfScoreBatch steps per lane (rbf_field.hpp) and add
+  // them to z together: z is read and written once per batch, not once per step. nullptr otherwise.
+  double* step_features = nullptr;           // the buffered steps' gx then gy (lanes × kRbfScoreBatch × 2n)
+  double* step_scores = nullptr;             // their ∂ log π/∂θ(p) (lanes × kRbfScoreBatch)
+  int* buffered = nullptr;                   // steps buffered, < kRbfScoreBatch between steps (lanes)
 };
 
 // Features, θ(p), ψ and cos/sin ψ of lanes [begin, end) (before joystick_step_kernel).
 void joystick_rbf_prepare_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
-// z += ∂ log π/∂θ(p)·φ(p) over each lane's window (after joystick_step_kernel).
+// z += ∂ log π/∂θ(p)·φ(p) over each lane's window (after joystick_step_kernel); dense features
+// buffer the step and add a full batch.
 void joystick_rbf_score_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
+// Adds the steps lanes [begin, end) have buffered to z: before anything reads z (episode end).
+void joystick_rbf_flush_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
 
 // The same with the arrays as arguments, in the struct's order (cpsi = cos_psi, spsi = sin_psi,
 // sd = sigma_sqrt, dts = dt, side = screen, tx/ty = target_x/y, cx/cy = cursor_x/y, score_out = score).

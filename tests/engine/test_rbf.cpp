@@ -1,5 +1,6 @@
 // The rbf family on the vector path (engine/policy/rbf_field.hpp, engine/MODEL.md §6.1): the vector
-// exp, the kernels bit-identical across ISA levels and to the scalar reference, the score against
+// exp, the kernels bit-identical across ISA levels and to the scalar reference (the blocked field
+// value and the batched dense scores to the plain loops they replaced), the score against
 // finite differences (dense and compact support), the reassociation bound against the scalar path
 // it replaced (per step and over whole runs), and the truncation bound of compact support.
 #include <gtest/gtest.h>
@@ -261,6 +262,150 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
     for (std::size_t l = 1; l < outputs.size(); ++l)
       EXPECT_EQ(std::memcmp(outputs[0].data(), outputs[l].data(), outputs[0].size() * sizeof(double)), 0)
           << "level " << l << " differs from baseline, n " << n;
+  }
+}
+
+// rbf_field_value's blocked columns (32, 8, 4, 1 wide) against the plain loops they replaced: u_b
+// summed over rows in order, then the four interleaved partial sums. Same bits for every window.
+double field_value_plain(const double* w, int n, int m, int i0, int j0, const double* gx, const double* gy) {
+  double u[kRbfMaxWindow];
+  const double* row = w + static_cast<std::int64_t>(i0) * n + j0;
+  for (int b = 0; b < m; ++b) u[b] = gx[0] * row[b];
+  for (int a = 1; a < m; ++a)
+    for (int b = 0; b < m; ++b) u[b] += gx[a] * row[static_cast<std::int64_t>(a) * n + b];
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int b = 0;
+  for (; b + 4 <= m; b += 4) {
+    s0 += u[b] * gy[b];
+    s1 += u[b + 1] * gy[b + 1];
+    s2 += u[b + 2] * gy[b + 2];
+    s3 += u[b + 3] * gy[b + 3];
+  }
+  for (; b < m; ++b) s0 += u[b] * gy[b];
+  return (s0 + s1) + (s2 + s3);
+}
+
+TEST(RbfField, BlockedFieldValueEqualsThePlainLoops) {
+  for (int n : {1, 2, 3, 4, 5, 7, 8, 9, 12, 16, 17, 31, 32, 33, 40, 64}) {
+    std::vector<double> w(static_cast<std::size_t>(n) * n);
+    for (std::size_t h = 0; h < w.size(); ++h) w[h] = 2.0 * uniform(50 + n, h) - 1.0;
+    for (int m : {1, 3, 4, 7, 8, 11, 32, 33, n}) {
+      if (m > n) continue;
+      double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
+      for (int t = 0; t < m; ++t) {
+        gx[t] = uniform(60 + m, t, 0);
+        gy[t] = uniform(60 + m, t, 1);
+      }
+      for (int i0 : {0, n - m})
+        for (int j0 : {0, (n - m) / 2}) {
+          const double blocked = rbf_field_value(w.data(), n, m, i0, j0, gx, gy);
+          const double plain = field_value_plain(w.data(), n, m, i0, j0, gx, gy);
+          ASSERT_EQ(std::memcmp(&blocked, &plain, sizeof(double)), 0) << "n " << n << " m " << m << " i0 " << i0;
+        }
+    }
+  }
+}
+
+// rbf_add_scores (a batch of buffered steps, z read once) against rbf_add_score once per step:
+// the same bits for every grid size (blocked rows and columns, and their tails) and batch length.
+TEST(RbfField, BatchedScoresEqualOneUpdatePerStep) {
+  for (int n : {2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 20, 31, 32}) {
+    const int h_count = n * n;
+    for (int steps : {1, 2, 5, kRbfScoreBatch - 1, kRbfScoreBatch}) {
+      std::vector<double> f(static_cast<std::size_t>(steps) * 2 * n), s(steps), z(h_count), zr(h_count);
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = uniform(70 + n, i, steps % 4);
+      for (int k = 0; k < steps; ++k) s[k] = 4.0 * uniform(71, k, n % 4) - 2.0;
+      for (int h = 0; h < h_count; ++h) z[h] = zr[h] = uniform(72, h) - 0.5;
+      rbf_add_scores(z.data(), n, steps, f.data(), s.data());
+      for (int k = 0; k < steps; ++k)
+        rbf_add_score(zr.data(), n, n, 0, 0, f.data() + 2 * k * n, f.data() + 2 * k * n + n, s[k]);
+      ASSERT_EQ(std::memcmp(z.data(), zr.data(), h_count * sizeof(double)), 0) << "n " << n << " steps " << steps;
+    }
+  }
+}
+
+// Dense features buffer their scores in the kernel (JoystickRbfArrays::step_features): over more
+// steps than a batch, flushed at the end, z and ψ of every lane get the scalar reference's bits,
+// at every ISA level.
+TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
+  const int lanes = 13;  // one vector body and a tail at every width
+  for (int n : {2, 5, 8, 17, 32}) {
+    const int h_count = n * n;
+    for (int steps : {1, kRbfScoreBatch, 2 * kRbfScoreBatch + 3}) {
+      std::vector<std::uint64_t> stream(lanes), position(lanes);
+      std::vector<double> twist(lanes), delta(lanes, 0.0), kind(lanes, 0.0), side(lanes, 70.0),
+          w(static_cast<std::size_t>(lanes) * h_count);
+      for (int l = 0; l < lanes; ++l) {
+        twist[l] = 2.0 * uniform(8, l, 0) - 1.0;
+        for (int h = 0; h < h_count; ++h) w[static_cast<std::size_t>(l) * h_count + h] = 2.0 * uniform(40 + l, h) - 1.0;
+      }
+      std::vector<double> reference(static_cast<std::size_t>(lanes) * h_count, 0.25);
+      bool make_reference = true;  // the reference is built during the first level's steps
+      for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
+        if (!isa_supported(isa)) continue;
+        std::vector<double> s1(lanes), s2(lanes), s3(lanes), s4(lanes), s5(lanes), psi(lanes), fx(lanes), fy(lanes),
+            gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes), c(lanes), s(lanes),
+            x(lanes), y(lanes), step_score(lanes), z(static_cast<std::size_t>(lanes) * h_count, 0.25),
+            features(static_cast<std::size_t>(lanes) * kRbfScoreBatch * 2 * n), scores(lanes * kRbfScoreBatch);
+        std::vector<int> buffered(lanes, 0);
+        JoystickRbfArrays k;
+        k.grid = n;
+        k.window = n;
+        k.stride = lanes;
+        k.seed = 3;
+        k.stream = stream.data();
+        k.position = position.data();
+        k.twist = twist.data();
+        k.twist_delta = delta.data();
+        k.twist_kind = kind.data();
+        k.screen = side.data();
+        k.cursor_x = x.data();
+        k.cursor_y = y.data();
+        k.weights = w.data();
+        k.spacing = s1.data();
+        k.inv_two_width2 = s2.data();
+        k.radius2 = s3.data();
+        k.sum_x = s4.data();
+        k.sum_y = s5.data();
+        k.psi = psi.data();
+        k.first_x = fx.data();
+        k.first_y = fy.data();
+        k.gx = gx.data();
+        k.gy = gy.data();
+        k.cos_psi = c.data();
+        k.sin_psi = s.data();
+        k.step_score = step_score.data();
+        k.score = z.data();
+        k.step_features = features.data();
+        k.step_scores = scores.data();
+        k.buffered = buffered.data();
+        for (int step = 0; step < steps; ++step) {
+          for (int l = 0; l < lanes; ++l) {
+            x[l] = 70.0 * uniform(90 + step, l, 0);
+            y[l] = 70.0 * uniform(90 + step, l, 1);
+            step_score[l] = 2.0 * uniform(91 + step, l, 2) - 1.0;
+          }
+          joystick_rbf_prepare_kernel(isa, k, 0, lanes);
+          joystick_rbf_score_kernel(isa, k, 0, lanes);
+          for (int l = 0; l < lanes; ++l) {
+            ASSERT_LT(buffered[l], kRbfScoreBatch);
+            const double* wl = w.data() + static_cast<std::size_t>(l) * h_count;
+            ASSERT_EQ(psi[l], twist[l] - rbf_separable_field(wl, n, 0.0, 70.0, {x[l], y[l]}))
+                << isa_name(isa) << " n " << n << " step " << step << " lane " << l;
+            if (!make_reference) continue;
+            RbfWindows f;
+            rbf_separable_features(n, 0.0, 70.0, x[l], y[l], &f);
+            rbf_add_score(reference.data() + static_cast<std::size_t>(l) * h_count, n, f.m, f.i0, f.j0, f.gx, f.gy,
+                          step_score[l]);
+          }
+        }
+        joystick_rbf_flush_kernel(isa, k, 0, lanes);
+        for (int l = 0; l < lanes; ++l) ASSERT_EQ(buffered[l], 0);
+        ASSERT_EQ(std::memcmp(z.data(), reference.data(), z.size() * sizeof(double)), 0)
+            << isa_name(isa) << " n " << n << " steps " << steps;
+        make_reference = false;
+      }
+    }
   }
 }
 
