@@ -4,7 +4,7 @@
 // full inner loop (sampling, features, θ(p), score, estimator folding, updates). support 0 = dense
 // features, 3 = compact support of 3 grid spacings (agents.<name>.rbf_support). path 1 = the vector
 // path (default), path 0 = the scalar per-lane path it replaced (HMCO_RBF_PATH=reference; dense
-// only). Items = env-steps, so 1/items_per_second is the time per env-step; the rotation row
+// only; at H = 1 both paths are the rotation path, engine/MODEL.md §6.1). Items = env-steps, so 1/items_per_second is the time per env-step; the rotation row
 // env_step_rbf/rotation runs in the same process, so ratios are measured in one run.
 #include <benchmark/benchmark.h>
 

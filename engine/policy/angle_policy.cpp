@@ -9,6 +9,10 @@
 namespace hmco {
 
 void rbf_features(int n, double screen, double x, double y, double* phi) {
+  if (n == 1) {  // one normalised feature is 1 everywhere: rbf_grid = 1 is the rotation family, bit for bit
+    phi[0] = 1.0;
+    return;
+  }
   constexpr int kMaxGrid = 64;
   std::array<double, kMaxGrid> fx{}, fy{};
   const double spacing = screen / n;
@@ -69,6 +73,10 @@ void rbf_separable_features(int n, double support, double screen, double x, doub
   const double first_y = rbf_window_start(spacing, support, n, m, y);
   out->i0 = static_cast<int>(first_x);
   out->j0 = static_cast<int>(first_y);
+  if (n == 1) {  // one normalised feature is 1 everywhere (as in rbf_features)
+    out->gx[0] = out->gy[0] = 1.0;
+    return;
+  }
   double sx = 0.0, sy = 0.0;
   for (int t = 0; t < m; ++t) {
     out->gx[t] = rbf_raw_feature(spacing, inv2w2, radius2, first_x + t, x);

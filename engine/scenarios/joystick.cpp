@@ -153,7 +153,8 @@ void JoystickScenario::start_run(int lane) {
   human_noise[lane] = o.human_noise_rad;
   noisy_lanes_ += static_cast<int>(o.human_noise_rad != 0.0) - static_cast<int>(was_noisy);
   const bool was_fast = fast[lane];
-  fast[lane] = o.twist_field == TwistField::kUniform && o.human_noise_rad == 0.0 && rbf_grid_ == 0;
+  // rbf_grid = 1 is the rotation family (one normalised feature is 1): it takes the rotation path.
+  fast[lane] = o.twist_field == TwistField::kUniform && o.human_noise_rad == 0.0 && rbf_grid_ <= 1;
   slow_lanes_ += static_cast<int>(was_fast) - static_cast<int>(fast[lane]);
   const JoystickHumanOptions* human = joystick_human(cell);
   adapting_lanes_ += static_cast<int>(human != nullptr) - static_cast<int>(human_adapts[lane]);
@@ -245,7 +246,7 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
     const Philox4x32Block w = draw_block(lanes_.seed, lanes_.stream_id[lane], lanes_.run_steps[lane], DrawPurpose::kStep0);
     const double eta = human_noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
     double theta_p = agent.theta(lane, 0);
-    if (rbf_grid_ > 0) {
+    if (rbf_grid_ > 1) {
       double* phi = features.row(lane).data();
       rbf_features(rbf_grid_, screen[lane], px, py, phi);
       const double* weights = agent.theta.row(lane).data();
@@ -273,7 +274,7 @@ void JoystickScenario::step_rbf(int begin, int end) {
 }
 
 void JoystickScenario::step(int begin, int end) {
-  if (rbf_grid_ > 0 && !(rbf_reference_ && rbf_support_ == 0.0)) return step_rbf(begin, end);
+  if (rbf_grid_ > 1 && !(rbf_reference_ && rbf_support_ == 0.0)) return step_rbf(begin, end);
   if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
   keep_pre_step_cursor(begin, end);
@@ -284,7 +285,7 @@ void JoystickScenario::step(int begin, int end) {
   // Kept out of the loop above: a byte-sized store there stops it from vectorising.
   std::uint8_t* __restrict done = lanes_.done.data();
   for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= r2[lane];
-  if (rbf_grid_ == 0) {  // rotation: z is (lanes × 1)
+  if (rbf_grid_ <= 1) {  // rotation (and rbf_grid = 1, φ = 1): z is (lanes × 1)
     agent.score.col(0).segment(begin, end - begin) += step_score.segment(begin, end - begin);
     return;
   }

@@ -173,28 +173,32 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTI
       psi[lane] = psi[lane] + noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
     }
   }
-  // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
-  const auto row = [stride](double* g, int t) { return g + static_cast<std::int64_t>(t) * stride; };
-  int t0 = 0;
-  for (; t0 + 4 <= m; t0 += 4)
-    rbf_feature_rows4(begin, end, spacing, inv2w2, radius2, fx0, fy0, cx, cy, t0, row(k.gx, t0), row(k.gx, t0 + 1),
-                      row(k.gx, t0 + 2), row(k.gx, t0 + 3), row(k.gy, t0), row(k.gy, t0 + 1), row(k.gy, t0 + 2),
-                      row(k.gy, t0 + 3), sx, sy);
-  for (int t = t0; t < m; ++t) {
-    rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
-    rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
-  }
-  // 3. Normalise each axis.
-  for (int lane = begin; lane < end; ++lane) {
-    sx[lane] = 1.0 / sx[lane];
-    sy[lane] = 1.0 / sy[lane];
-  }
-  for (int t = 0; t < m; ++t) {
-    double* __restrict gx = k.gx + static_cast<std::int64_t>(t) * stride;
-    double* __restrict gy = k.gy + static_cast<std::int64_t>(t) * stride;
+  if (n == 1) {  // one normalised feature is 1 everywhere (rbf_separable_features)
+    for (int lane = begin; lane < end; ++lane) k.gx[lane] = k.gy[lane] = 1.0;
+  } else {
+    // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
+    const auto row = [stride](double* g, int t) { return g + static_cast<std::int64_t>(t) * stride; };
+    int t0 = 0;
+    for (; t0 + 4 <= m; t0 += 4)
+      rbf_feature_rows4(begin, end, spacing, inv2w2, radius2, fx0, fy0, cx, cy, t0, row(k.gx, t0), row(k.gx, t0 + 1),
+                        row(k.gx, t0 + 2), row(k.gx, t0 + 3), row(k.gy, t0), row(k.gy, t0 + 1), row(k.gy, t0 + 2),
+                        row(k.gy, t0 + 3), sx, sy);
+    for (int t = t0; t < m; ++t) {
+      rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
+      rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
+    }
+    // 3. Normalise each axis.
     for (int lane = begin; lane < end; ++lane) {
-      gx[lane] *= sx[lane];
-      gy[lane] *= sy[lane];
+      sx[lane] = 1.0 / sx[lane];
+      sy[lane] = 1.0 / sy[lane];
+    }
+    for (int t = 0; t < m; ++t) {
+      double* __restrict gx = k.gx + static_cast<std::int64_t>(t) * stride;
+      double* __restrict gy = k.gy + static_cast<std::int64_t>(t) * stride;
+      for (int lane = begin; lane < end; ++lane) {
+        gx[lane] *= sx[lane];
+        gy[lane] *= sy[lane];
+      }
     }
   }
   // 4. ψ = β(p) + η − θ(p).

@@ -437,8 +437,31 @@ TEST(RbfRunner, CompactSupportBatchedEqualsSerial) {
 // differences above (≲ 1e-15 relative) pass through the learning dynamics; over a short run the θ
 // traces stay within 1e-9 relative (measured ≲ 1e-13; a run whose reach test or wall clamp flips
 // would differ macroscopically, and none does here).
+// rbf_grid = 1 is the rotation family: its one normalised feature is 1, so w0 plays θ bit for bit,
+// on fast lanes (uniform twist, ψ cached per update) and on slow ones (human noise, a linear field).
+TEST(RbfRunner, OneCentreIsTheRotationFamilyBitForBit) {
+  for (bool slow : {false, true}) {
+    CellOptions rotation = testing::joystick_cell(40.0, 5.0, 0);
+    if (slow) {
+      rotation.joystick.human_noise_rad = 0.05;
+      rotation.joystick.twist_field = TwistField::kLinearX;
+      rotation.joystick.twist_end_rad = testing::deg(80.0);
+    }
+    rotation.learning.n_min = 5;
+    rotation.learning.n_max = 12;
+    rotation.learning.max_updates = 8;
+    CellOptions one_centre = rotation;
+    one_centre.agents[0].policy = PolicyFamily::kRbf;
+    one_centre.agents[0].rbf_grid = 1;
+    const auto a = run_all(testing::single_cell_study(rotation, 20, 5), 1, 8);
+    const auto b = run_all(testing::single_cell_study(one_centre, 20, 5), 1, 8);
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [run, rec] : a) expect_identical(rec, b.at(run));
+  }
+}
+
 TEST(RbfRunner, VectorPathFollowsTheScalarPathOverShortRuns) {
-  for (int grid : {1, 4}) {
+  for (int grid : {2, 4}) {
     const Study s = rbf_study(grid, 0.0, 24, 5);
     const auto ref = run_with_path(s, "reference");
     const auto vec = run_with_path(s, nullptr);
@@ -456,7 +479,7 @@ TEST(RbfRunner, VectorPathFollowsTheScalarPathOverShortRuns) {
     }
     std::printf("grid %d: largest θ trace difference %.3g (relative to max(1, |θ|))\n", grid, worst);
     EXPECT_LE(worst, 1e-9);
-    EXPECT_TRUE(any_differ || grid == 1) << "the reference path did not run";
+    EXPECT_TRUE(any_differ) << "the reference path did not run";
   }
 }
 
