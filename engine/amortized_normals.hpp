@@ -44,11 +44,12 @@ class NormalCache {
 
 namespace amortized_detail {
 
+template <bool kWide>
 [[gnu::always_inline]] inline void draw_blocks(int count, std::uint64_t seed, const std::uint64_t* __restrict stream,
                                                const std::uint64_t* __restrict block, double* __restrict n0,
                                                double* __restrict n1, double* __restrict n2, double* __restrict n3) {
   for (int t = 0; t < count; ++t) {
-    const Philox4x32Block w = draw_block(seed, stream[t], block[t], DrawPurpose::kStep0);
+    const auto w = draw_block_for<kWide>(seed, stream[t], block[t], DrawPurpose::kStep0);
     box_muller(w[0], w[1], &n0[t], &n1[t]);
     box_muller(w[2], w[3], &n2[t], &n3[t]);
   }
@@ -67,6 +68,8 @@ namespace amortized_detail {
 }  // namespace amortized_detail
 
 // This step's N normals for lanes [begin, end): normal i into out + i·out_stride. N ∈ {1, 2, 4}.
+// kWide: Philox on 64-bit words (rng.hpp; the AVX-512 level).
+template <bool kWide>
 [[gnu::always_inline]] inline void draw_amortized_normals(const NormalCacheArrays& c, int normals_per_step,
                                                           std::uint64_t seed, const std::uint64_t* stream,
                                                           const std::uint64_t* position, int begin, int end,
@@ -83,7 +86,7 @@ namespace amortized_detail {
     c.refill_block[t] = position[lane] * n / 4;
   }
   double* fresh = c.refill_normals;
-  amortized_detail::draw_blocks(count, seed, c.refill_stream, c.refill_block, fresh, fresh + c.lanes,
+  amortized_detail::draw_blocks<kWide>(count, seed, c.refill_stream, c.refill_block, fresh, fresh + c.lanes,
                                 fresh + 2 * c.lanes, fresh + 3 * c.lanes);
   for (int t = 0; t < count; ++t)
     for (int e = 0; e < 4; ++e) c.cache[e * c.lanes + c.refill_lane[t]] = fresh[e * c.lanes + t];

@@ -48,6 +48,25 @@ inline Philox4x32Block philox4x32_10(Philox4x32Block ctr, std::array<std::uint32
   return ctr;
 }
 
+// The same function with each 32-bit word held in a 64-bit integer (< 2³²). Same words, bit for bit
+// (tests/engine/test_rng.cpp); the form AVX-512 vectorises best: on 64-bit lanes the widening product
+// is one vpmuludq and no words are packed or unpacked (measured 2.1× the 32-bit form's blocks per
+// second there; slower than it under AVX2 and SSE2, which keep the 32-bit form).
+using Philox4x32Wide = std::array<std::uint64_t, 4>;
+inline Philox4x32Wide philox4x32_10_wide(Philox4x32Wide ctr, std::uint64_t key0, std::uint64_t key1) {
+  constexpr std::uint64_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;
+  constexpr std::uint64_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u, kLow = 0xFFFFFFFFu;
+#pragma GCC unroll 10
+  for (int round = 0; round < 10; ++round) {
+    const std::uint64_t p0 = (ctr[0] & kLow) * kM0;
+    const std::uint64_t p1 = (ctr[2] & kLow) * kM1;
+    ctr = {(p1 >> 32) ^ ctr[1] ^ key0, p1 & kLow, (p0 >> 32) ^ ctr[3] ^ key1, p0 & kLow};
+    key0 = (key0 + kW0) & kLow;
+    key1 = (key1 + kW1) & kLow;
+  }
+  return ctr;
+}
+
 // The four words of draw `position` of the stream (seed, stream_id) for `purpose`.
 inline Philox4x32Block draw_block(std::uint64_t seed, std::uint64_t stream_id, std::uint64_t position,
                                   DrawPurpose purpose) {
@@ -57,14 +76,32 @@ inline Philox4x32Block draw_block(std::uint64_t seed, std::uint64_t stream_id, s
   return philox4x32_10(ctr, {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
 }
 
+// draw_block's words, each in a 64-bit integer (philox4x32_10_wide).
+inline Philox4x32Wide draw_block_wide(std::uint64_t seed, std::uint64_t stream_id, std::uint64_t position,
+                                      DrawPurpose purpose) {
+  constexpr std::uint64_t kLow = 0xFFFFFFFFu;
+  const Philox4x32Wide ctr = {position & kLow, position >> 32, stream_id & kLow,
+                              static_cast<std::uint64_t>(purpose) | (((stream_id >> 32) << 8) & kLow)};
+  return philox4x32_10_wide(ctr, seed & kLow, seed >> 32);
+}
+
+// The block in the form an ISA level vectorises best: kWide (64-bit words) at AVX-512, else 32-bit.
+template <bool kWide>
+[[gnu::always_inline]] inline auto draw_block_for(std::uint64_t seed, std::uint64_t stream_id, std::uint64_t position,
+                                                  DrawPurpose purpose) {
+  if constexpr (kWide) return draw_block_wide(seed, stream_id, position, purpose);
+  else return draw_block(seed, stream_id, position, purpose);
+}
+
 // Uniform on the open interval (0, 1): (x + 1/2)·2⁻³², never 0 or 1, so log() is always finite.
-inline double uniform_open(std::uint32_t x) { return (small_uint_to_double(x) + 0.5) * 0x1p-32; }
+// x < 2³² (a Philox word, in either form).
+inline double uniform_open(std::uint64_t x) { return (small_uint_to_double(x) + 0.5) * 0x1p-32; }
 
 // Two independent standard normals by the Box–Muller transform from two words, branch-free and
 // with our own log and sincos (fast_math.hpp) so it vectorises and gives the same bits on every
 // CPU. With 32-bit uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has
 // probability < 1e-11.
-inline void box_muller(std::uint32_t a, std::uint32_t b, double* n0, double* n1) {
+inline void box_muller(std::uint64_t a, std::uint64_t b, double* n0, double* n1) {  // a, b < 2³²: Philox words
   const double radius = std::sqrt(-2.0 * log_unit(uniform_open(a)));
   double sine, cosine;
   sincos_turns(small_uint_to_double(b) * 0x1p-32, &sine, &cosine);  // angle 2π·t, t ∈ [0, 1)

@@ -14,7 +14,9 @@ namespace hmco {
 namespace {
 
 // The joystick step of lanes [begin, end) with ψ given per lane: one branch-free pass over raw
-// arrays (no calls, no byte stores) that the compiler vectorises across lanes.
+// arrays (no calls, no byte stores) that the compiler vectorises across lanes. kWide: Philox on
+// 64-bit words (rng.hpp; the AVX-512 level), same numbers.
+template <bool kWide>
 [[gnu::always_inline]] inline void joystick_step_body(int begin, int end, std::uint64_t seed, const std::uint64_t* __restrict stream,
                           const std::uint64_t* __restrict position, const double* __restrict cpsi,
                           const double* __restrict spsi, const double* __restrict sd, const double* __restrict dts,
@@ -29,7 +31,7 @@ namespace {
     const double inv_dist = dist > 0.0 ? 1.0 / (dist > 0.0 ? dist : 1.0) : 0.0;
     const Vec2 d{dx * inv_dist, dy * inv_dist};  // Eq. 5.1, unit speed
 
-    const Philox4x32Block w = draw_block(seed, stream[lane], position[lane], DrawPurpose::kStep0);
+    const auto w = draw_block_for<kWide>(seed, stream[lane], position[lane], DrawPurpose::kStep0);
     double noise_x, noise_y;
     box_muller(w[0], w[1], &noise_x, &noise_y);
 
@@ -63,10 +65,12 @@ namespace {
 #define HMCO_JOYSTICK_KERNEL_CALL \
   begin, end, seed, stream, position, cpsi, spsi, sd, dts, side, tx, ty, cx, cy, reward, remaining2, score_out
 
-void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTICK_KERNEL_CALL); }
-[[gnu::target("avx2")]] void kernel_avx2(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body(HMCO_JOYSTICK_KERNEL_CALL); }
+void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL); }
+[[gnu::target("avx2")]] void kernel_avx2(HMCO_JOYSTICK_KERNEL_ARGS) {
+  joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL);
+}
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void kernel_avx512(HMCO_JOYSTICK_KERNEL_ARGS) {
-  joystick_step_body(HMCO_JOYSTICK_KERNEL_CALL);
+  joystick_step_body<true>(HMCO_JOYSTICK_KERNEL_CALL);
 }
 
 

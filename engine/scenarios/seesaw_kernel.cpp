@@ -11,25 +11,27 @@
 namespace hmco {
 namespace {
 
+template <bool kWide>
 [[gnu::always_inline]] inline void draw_normal_pair(int begin, int end, std::uint64_t seed, DrawPurpose block, int word,
                                                     const std::uint64_t* __restrict stream,
                                                     const std::uint64_t* __restrict position,
                                                     double* __restrict first, double* __restrict second) {
   for (int lane = begin; lane < end; ++lane) {
-    const Philox4x32Block w = draw_block(seed, stream[lane], position[lane], block);
-    const std::uint32_t a = word == 0 ? w[0] : w[2], b = word == 0 ? w[1] : w[3];
+    const auto w = draw_block_for<kWide>(seed, stream[lane], position[lane], block);
+    const std::uint64_t a = word == 0 ? w[0] : w[2], b = word == 0 ? w[1] : w[3];
     box_muller(a, b, &first[lane], &second[lane]);
   }
 }
 
-// Pair j comes from words (2j mod 4, +1) of step block j/2.
+// Pair j comes from words (2j mod 4, +1) of step block j/2. kWide: Philox on 64-bit words (rng.hpp).
+template <bool kWide>
 [[gnu::always_inline]] inline void draw_normals(const SeesawKernelArrays& k, int begin, int end) {
   if (k.amortized)
-    return draw_amortized_normals(*k.cache, k.normals_per_step, k.seed, k.stream, k.position, begin, end, k.normals,
+    return draw_amortized_normals<kWide>(*k.cache, k.normals_per_step, k.seed, k.stream, k.position, begin, end, k.normals,
                                   k.lanes);
   for (int pair = 0; pair < k.normal_pairs; ++pair) {
     double* first = k.normals + static_cast<std::ptrdiff_t>(2 * pair) * k.lanes;
-    draw_normal_pair(begin, end, k.seed, step_block(pair / 2), 2 * (pair % 2), k.stream, k.position, first,
+    draw_normal_pair<kWide>(begin, end, k.seed, step_block(pair / 2), 2 * (pair % 2), k.stream, k.position, first,
                      first + k.lanes);
   }
 }
@@ -110,8 +112,9 @@ template <bool kLearnsKp, bool kLearnsKd>
   }
 }
 
+template <bool kWide>
 [[gnu::always_inline]] inline void seesaw_step_body(const SeesawKernelArrays& k, int begin, int end) {
-  draw_normals(k, begin, end);
+  draw_normals<kWide>(k, begin, end);
   start_sums(begin, end, k.human_kp, k.human_kd, k.angle, k.rate, k.human_torque_noise, k.torque, k.total_kp,
              k.total_kd);
   for (const SeesawAgentArrays& a : k.agents) {
@@ -123,13 +126,13 @@ template <bool kLearnsKp, bool kLearnsKd>
   advance(begin, end, k.torque, k.total_kp, k.total_kd, k.inertia, k.dt, k.angle, k.rate, k.reward, k.zeta);
 }
 
-void kernel_baseline(const SeesawKernelArrays& k, int begin, int end) { seesaw_step_body(k, begin, end); }
+void kernel_baseline(const SeesawKernelArrays& k, int begin, int end) { seesaw_step_body<false>(k, begin, end); }
 [[gnu::target("avx2")]] void kernel_avx2(const SeesawKernelArrays& k, int begin, int end) {
-  seesaw_step_body(k, begin, end);
+  seesaw_step_body<false>(k, begin, end);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void kernel_avx512(const SeesawKernelArrays& k, int begin,
                                                                            int end) {
-  seesaw_step_body(k, begin, end);
+  seesaw_step_body<true>(k, begin, end);
 }
 
 }  // namespace

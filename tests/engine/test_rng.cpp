@@ -19,6 +19,25 @@ TEST(Philox, MatchesRandom123OnManyCounters) {
   }
 }
 
+// The 64-bit-word form gives the 32-bit form's words, for counters and keys over the whole range
+// (the top bits of stream ids and seeds included), and draw_block_wide = draw_block.
+TEST(Philox, WideWordsEqualTheThirtyTwoBitForm) {
+  for (std::uint32_t i = 0; i < 5000; ++i) {
+    const Philox4x32Block c = {i * 2654435761u, ~i, i ^ 0xdeadbeefu, 0xffffffffu - i * 7u};
+    const std::array<std::uint32_t, 2> k = {i * 40503u, 0xfedcba98u + i};
+    const Philox4x32Block want = philox4x32_10(c, k);
+    const Philox4x32Wide got = philox4x32_10_wide({c[0], c[1], c[2], c[3]}, k[0], k[1]);
+    for (int j = 0; j < 4; ++j) ASSERT_EQ(got[j], want[j]) << "counter " << i << " word " << j;
+    const std::uint64_t seed = 0x9e3779b97f4a7c15ull * (i + 1), stream = 0xff00ff00ff00ffull * i + (1ull << 63) * (i & 1);
+    const std::uint64_t position = 0x123456789abcull * i;
+    for (DrawPurpose p : {DrawPurpose::kStep0, DrawPurpose::kStep1, DrawPurpose::kRunStart}) {
+      const Philox4x32Block a = draw_block(seed, stream, position, p);
+      const Philox4x32Wide b = draw_block_wide(seed, stream, position, p);
+      for (int j = 0; j < 4; ++j) ASSERT_EQ(b[j], a[j]) << "draw " << i << " word " << j;
+    }
+  }
+}
+
 TEST(Philox, KnownAnswerOfTheRandom123Paper) {
   // Random123 kat_vectors: philox4x32 10 rounds, counter and key all zero.
   const Philox4x32Block got = philox4x32_10({0, 0, 0, 0}, {0, 0});
