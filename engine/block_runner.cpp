@@ -49,6 +49,8 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
   bookkeeping.done = lanes_.done.data();
   ending_.assign(n, 0);
   bookkeeping.ending = ending_.data();
+  ends_now_.assign(n, 0);
+  bookkeeping.ends_now = ends_now_.data();
   while (active > 0) {
     if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
     scenario_->step(0, n);

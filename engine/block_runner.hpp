@@ -58,6 +58,7 @@ class BlockRunner {
   bool tracks_zeta_ = false;        // the scenario's registration records ζ (ScenarioRegistration::records_zeta)
   Isa isa_ = active_isa();          // instruction-set level of the bookkeeping kernel
   std::vector<int> ending_;         // lanes whose episode ends at this step (lanes)
+  std::vector<std::uint8_t> ends_now_;  // 1 = the lane's episode ends at this step (lanes)
   std::vector<int> ended_scratch_;  // agents whose loop ended at this episode
   std::vector<int> updated_scratch_;  // agents that updated at this loop end
   std::vector<double> grad_scratch_;  // (P) the row's gradients, NaN for agents that did not update

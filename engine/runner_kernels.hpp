@@ -21,6 +21,7 @@ struct StepBookkeeping {
   const std::uint8_t* active = nullptr;  // lane holds a run (lanes)
   const std::uint8_t* done = nullptr;    // the scenario ended the episode (lanes)
   int* ending = nullptr;                 // out: the lanes whose episode ends now, ascending (lanes)
+  std::uint8_t* ends_now = nullptr;      // scratch: 1 = the lane's episode ends now (lanes)
 };
 
 // Advances returns and counters by one step; lists in `ending` the active lanes whose episode ends

@@ -266,10 +266,7 @@ void JoystickScenario::step_rbf(int begin, int end) {
   keep_pre_step_cursor(begin, end);
   joystick_step_kernel(isa, kernel_, begin, end);
   if (adapting_lanes_ > 0) accumulate_error(begin, end);
-  const double* __restrict remaining2 = step_remaining2.data();
-  const double* __restrict r2 = reach2.data();
-  std::uint8_t* __restrict done = lanes_.done.data();
-  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= r2[lane];
+  joystick_finish_kernel(isa, step_remaining2.data(), reach2.data(), lanes_.done.data(), nullptr, nullptr, begin, end);
   joystick_rbf_score_kernel(isa, rbf_, begin, end);  // z += φ(p)·∂ log π/∂θ(p), φ at the pre-step cursor
 }
 
@@ -278,17 +275,14 @@ void JoystickScenario::step(int begin, int end) {
   if (slow_lanes_ > 0) prepare_slow_lanes(begin, end);
   AgentLanes& agent = lanes_.agents[0];
   keep_pre_step_cursor(begin, end);
-  joystick_step_kernel(active_isa(), kernel_, begin, end);
+  const Isa isa = active_isa();
+  joystick_step_kernel(isa, kernel_, begin, end);
   if (adapting_lanes_ > 0) accumulate_error(begin, end);
-  const double* __restrict remaining2 = step_remaining2.data();
-  const double* __restrict r2 = reach2.data();
-  // Kept out of the loop above: a byte-sized store there stops it from vectorising.
-  std::uint8_t* __restrict done = lanes_.done.data();
-  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= r2[lane];
-  if (rbf_grid_ <= 1) {  // rotation (and rbf_grid = 1, φ = 1): z is (lanes × 1)
-    agent.score.col(0).segment(begin, end - begin) += step_score.segment(begin, end - begin);
-    return;
-  }
+  // Kept out of the step kernel's loop: a byte-sized store there stops it from vectorising.
+  // Rotation (and rbf_grid = 1, φ = 1): z is (lanes × 1) and gets the step's score here too.
+  joystick_finish_kernel(isa, step_remaining2.data(), reach2.data(), lanes_.done.data(), step_score.data(),
+                         rbf_grid_ <= 1 ? agent.score.data() : nullptr, begin, end);
+  if (rbf_grid_ <= 1) return;
   const int params = agent.params;
   for (int lane = begin; lane < end; ++lane) {  // z += φ(p)·∂ log π/∂θ(p), φ at the pre-step cursor
     double* z = agent.score.row(lane).data();

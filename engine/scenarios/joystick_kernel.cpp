@@ -74,6 +74,24 @@ void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body<false>(HMCO
 }
 
 
+[[gnu::always_inline]] inline void finish_body(const double* __restrict remaining2, const double* __restrict reach2,
+                                               std::uint8_t* __restrict done, const double* __restrict step_score,
+                                               double* __restrict score, int begin, int end) {
+  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= reach2[lane];
+  if (score != nullptr)
+    for (int lane = begin; lane < end; ++lane) score[lane] += step_score[lane];
+}
+
+#define HMCO_FINISH_ARGS                                                                                       \
+  const double *remaining2, const double *reach2, std::uint8_t *done, const double *step_score, double *score, \
+      int begin, int end
+#define HMCO_FINISH_CALL remaining2, reach2, done, step_score, score, begin, end
+void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
+[[gnu::target("avx2")]] void finish_avx2(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
+[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void finish_avx512(HMCO_FINISH_ARGS) {
+  finish_body(HMCO_FINISH_CALL);
+}
+
 // Raw features of centre (first + t) per lane, added to the axis sum (a separate function with
 // restrict arguments: GCC vectorises it across lanes, the same loop inlined in rbf_prepare_body not).
 [[gnu::always_inline]] inline void rbf_feature_row(int begin, int end, const double* __restrict spacing,
@@ -357,6 +375,15 @@ void joystick_rbf_flush_kernel(Isa isa, const JoystickRbfArrays& arrays, int beg
     case Isa::kBaseline: break;
   }
   rbf_flush_baseline(arrays, begin, end);
+}
+
+void joystick_finish_kernel(Isa isa, HMCO_FINISH_ARGS) {
+  switch (isa) {
+    case Isa::kAvx512: return finish_avx512(HMCO_FINISH_CALL);
+    case Isa::kAvx2: return finish_avx2(HMCO_FINISH_CALL);
+    case Isa::kBaseline: break;
+  }
+  finish_baseline(HMCO_FINISH_CALL);
 }
 
 }  // namespace hmco

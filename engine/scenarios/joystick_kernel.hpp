@@ -31,6 +31,12 @@ struct JoystickKernelArrays {
 
 void joystick_step_kernel(Isa isa, const JoystickKernelArrays& arrays, int begin, int end);
 
+// After the step of lanes [begin, end): done = ‖q − p'‖² ≤ reach² and, when score is not null,
+// z += ∂ log π/∂θ (the rotation family's one parameter; z has stride 1). Compiled per ISA level:
+// a byte store from a compare stays scalar at the baseline level.
+void joystick_finish_kernel(Isa isa, const double* remaining2, const double* reach2, std::uint8_t* done,
+                            const double* step_score, double* score, int begin, int end);
+
 // The rbf family's arrays (engine/policy/rbf_field.hpp): the separable features of the step, the
 // field θ(p) = fxᵀ W fy and ψ, then the score's rank-1 update. Arrays are (lanes) long unless said;
 // "(window × lanes)" arrays are row-major with row stride `stride`.
