@@ -10,6 +10,7 @@
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/joystick_human.hpp"
+#include "tests/engine/one_joystick_lane.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"
 
@@ -30,20 +31,9 @@ JoystickHumanOptions human(JoystickAdapt adapt, double af, double bf, double as,
 }
 
 // One scenario over one lane of `cell`, its run started.
-struct OneLane {
-  explicit OneLane(const CellOptions& cell, double sigma)
-      : study(testing::single_cell_study(cell, 1)), lanes(make_lanes(study, 1)), joystick(&lanes) {
-    lanes.cell[0] = &study.cells[0];
-    lanes.agents[0].sigma_sqrt[0] = std::sqrt(sigma);
-    joystick.start_run(0);
-  }
-  void step() {
-    joystick.step(0, 1);
-    lanes.run_steps[0] += 1;
-  }
-  Study study;
-  Lanes lanes;
-  JoystickScenario joystick;
+// θ = 0: the machine holds still while the human adapts.
+struct OneLane : testing::OneJoystickLane {
+  OneLane(const CellOptions& cell, double sigma) : OneJoystickLane(cell, 0.0, sigma) {}
 };
 
 TEST(JoystickHuman, UpdateFollowsTheHandRecursionOverTheSimulatedCursorSteps) {

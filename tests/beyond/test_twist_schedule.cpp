@@ -12,6 +12,7 @@
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/twist_schedule.hpp"
+#include "tests/engine/one_joystick_lane.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"
 
@@ -32,23 +33,8 @@ TEST(TwistChange, FractionIsAStepOrALinearDrift) {
 }
 
 // One lane of `cell` driven by hand: start the run, then set the update count and tell the scenario.
-struct OneLane {
-  Study study;
-  Lanes lanes;
-  JoystickScenario joystick;
-  explicit OneLane(const CellOptions& cell)
-      : study(testing::single_cell_study(cell, 1)), lanes(make_lanes(study, 1)), joystick(&lanes) {
-    lanes.cell[0] = &study.cells[0];
-    lanes.active[0] = 1;
-    lanes.agents[0].theta(0, 0) = 0.25;
-    lanes.agents[0].sigma[0] = 0.1;
-    lanes.agents[0].sigma_sqrt[0] = std::sqrt(0.1);
-    joystick.start_run(0);
-  }
-  void after_update(int t) {
-    lanes.agents[0].updates[0] = t;
-    joystick.policy_changed(0);
-  }
+struct OneLane : testing::OneJoystickLane {
+  explicit OneLane(const CellOptions& cell) : OneJoystickLane(cell, 0.25, 0.1) {}
 };
 
 TEST(TwistChange, TheJoystickAppliesTheShiftedFieldAfterEveryUpdate) {

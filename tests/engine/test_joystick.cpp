@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "engine/scenarios/joystick.hpp"
+#include "tests/engine/one_joystick_lane.hpp"
 #include "study_fixtures.hpp"
 
 namespace hmco {
@@ -13,37 +14,15 @@ namespace {
 using testing::deg;
 
 // One lane of the joystick with a nearly deterministic policy (Σ = 1e-24: a = μ to 1e-12).
-struct OneLane {
+struct OneLane : testing::OneJoystickLane {
   explicit OneLane(double twist_deg, double theta_deg, double sigma = 1e-24, StartMode start = StartMode::kFixed)
-      : study(testing::single_cell_study(make_cell(twist_deg, theta_deg, sigma, start), 1)),
-        lanes(make_lanes(study, 1)),
-        joystick(&lanes) {
-    lanes.cell[0] = &study.cells[0];
-    lanes.active[0] = 1;
-    lanes.agents[0].theta(0, 0) = study.cells[0].agents[0].init[0];
-    lanes.agents[0].sigma[0] = sigma;
-    lanes.agents[0].sigma_sqrt[0] = std::sqrt(sigma);
-    joystick.start_run(0);
-  }
+      : OneJoystickLane(make_cell(twist_deg, theta_deg, sigma, start), deg(theta_deg), sigma) {}
   static CellOptions make_cell(double twist_deg, double theta_deg, double sigma, StartMode start) {
     CellOptions c = testing::joystick_cell(twist_deg, theta_deg);
     c.agents[0].sigma = sigma;
     c.joystick.start = start;
     return c;
   }
-  void place(double px, double py, double qx, double qy) {
-    joystick.cursor_x[0] = px;
-    joystick.cursor_y[0] = py;
-    joystick.target_x[0] = qx;
-    joystick.target_y[0] = qy;
-  }
-  void step() {
-    joystick.step(0, 1);
-    lanes.run_steps[0] += 1;
-  }
-  Study study;
-  Lanes lanes;
-  JoystickScenario joystick;
 };
 
 TEST(JoystickReward, TwoWhenMovingStraightAtTheTarget) {
