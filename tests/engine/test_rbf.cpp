@@ -178,6 +178,54 @@ TEST(RbfField, CompactSupportTruncationIsBounded) {
     }
 }
 
+// The rbf kernels' scratch and outputs for `lanes` lanes of an n×n grid (z starts at 0.25).
+struct RbfOutputs {
+  RbfOutputs(int lanes, int n)
+      : spacing(lanes), inv2w2(lanes), radius2(lanes), sum_x(lanes), sum_y(lanes), psi(lanes), first_x(lanes),
+        first_y(lanes), gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes),
+        cos_psi(lanes), sin_psi(lanes), z(static_cast<std::size_t>(lanes) * n * n, 0.25) {}
+  void attach(JoystickRbfArrays* k) {
+    k->spacing = spacing.data();
+    k->inv_two_width2 = inv2w2.data();
+    k->radius2 = radius2.data();
+    k->sum_x = sum_x.data();
+    k->sum_y = sum_y.data();
+    k->psi = psi.data();
+    k->first_x = first_x.data();
+    k->first_y = first_y.data();
+    k->gx = gx.data();
+    k->gy = gy.data();
+    k->cos_psi = cos_psi.data();
+    k->sin_psi = sin_psi.data();
+    k->score = z.data();
+  }
+  std::vector<double> spacing, inv2w2, radius2, sum_x, sum_y, psi, first_x, first_y, gx, gy, cos_psi, sin_psi, z;
+};
+
+// The kernels' inputs, one lane per entry (seed 3; no human noise, no step score yet).
+JoystickRbfArrays rbf_inputs(int n, double support, const std::vector<std::uint64_t>& stream,
+                             const std::vector<std::uint64_t>& position, const std::vector<double>& twist,
+                             const std::vector<double>& delta, const std::vector<double>& kind,
+                             const std::vector<double>& side, const std::vector<double>& x,
+                             const std::vector<double>& y, const std::vector<double>& w) {
+  JoystickRbfArrays k;
+  k.grid = n;
+  k.window = rbf_window(n, support);
+  k.support = support;
+  k.stride = static_cast<int>(stream.size());
+  k.seed = 3;
+  k.stream = stream.data();
+  k.position = position.data();
+  k.twist = twist.data();
+  k.twist_delta = delta.data();
+  k.twist_kind = kind.data();
+  k.screen = side.data();
+  k.cursor_x = x.data();
+  k.cursor_y = y.data();
+  k.weights = w.data();
+  return k;
+}
+
 // The two kernels at every ISA level: same bits as each other and as the scalar reference.
 TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
   const int lanes = 203;  // odd: vector bodies and scalar tails both run
@@ -202,39 +250,11 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
     std::vector<std::vector<double>> outputs;
     for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
       if (!isa_supported(isa)) continue;
-      std::vector<double> s1(lanes), s2(lanes), s3(lanes), s4(lanes), s5(lanes), psi(lanes), fx(lanes), fy(lanes),
-          gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes), c(lanes), s(lanes),
-          z(static_cast<std::size_t>(lanes) * h_count, 0.25);
-      JoystickRbfArrays k;
-      k.grid = n;
-      k.window = rbf_window(n, support);
-      k.support = support;
-      k.stride = lanes;
-      k.seed = 3;
-      k.stream = stream.data();
-      k.position = position.data();
+      RbfOutputs out(lanes, n);
+      JoystickRbfArrays k = rbf_inputs(n, support, stream, position, twist, delta, kind, side, x, y, w);
       k.human_noise = noise.data();
-      k.twist = twist.data();
-      k.twist_delta = delta.data();
-      k.twist_kind = kind.data();
-      k.screen = side.data();
-      k.cursor_x = x.data();
-      k.cursor_y = y.data();
-      k.weights = w.data();
-      k.spacing = s1.data();
-      k.inv_two_width2 = s2.data();
-      k.radius2 = s3.data();
-      k.sum_x = s4.data();
-      k.sum_y = s5.data();
-      k.psi = psi.data();
-      k.first_x = fx.data();
-      k.first_y = fy.data();
-      k.gx = gx.data();
-      k.gy = gy.data();
-      k.cos_psi = c.data();
-      k.sin_psi = s.data();
       k.step_score = step_score.data();
-      k.score = z.data();
+      out.attach(&k);
       joystick_rbf_prepare_kernel(isa, k, 0, lanes);
       joystick_rbf_score_kernel(isa, k, 0, lanes);
       for (int l = 0; l < lanes; ++l) {  // the scalar reference, lane by lane
@@ -244,7 +264,7 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
         rbf_separable_features(n, support, side[l], x[l], y[l], &f);
         std::vector<double> zr(h_count, 0.25);
         rbf_add_score(zr.data(), n, f.m, f.i0, f.j0, f.gx, f.gy, step_score[l]);
-        ASSERT_EQ(std::memcmp(zr.data(), z.data() + static_cast<std::size_t>(l) * h_count, h_count * sizeof(double)), 0)
+        ASSERT_EQ(std::memcmp(zr.data(), out.z.data() + static_cast<std::size_t>(l) * h_count, h_count * sizeof(double)), 0)
             << isa_name(isa) << " n " << n << " lane " << l;
         const double linear = twist[l] + delta[l] * x[l] / side[l];
         const double half = 0.5 * side[l];
@@ -253,10 +273,11 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
         double base = kind[l] == 1 ? linear : (kind[l] == 2 ? twist[l] + delta[l] * r : twist[l]);
         const auto b = draw_block(3, stream[l], position[l], DrawPurpose::kStep0);
         base = base + noise[l] * (2.0 * uniform_open(b[2]) - 1.0);
-        ASSERT_EQ(psi[l], base - theta_p) << isa_name(isa) << " n " << n << " lane " << l;
+        ASSERT_EQ(out.psi[l], base - theta_p) << isa_name(isa) << " n " << n << " lane " << l;
       }
       std::vector<double> all;
-      for (const auto* v : {&psi, &fx, &fy, &gx, &gy, &c, &s, &z}) all.insert(all.end(), v->begin(), v->end());
+      for (const auto* v : {&out.psi, &out.first_x, &out.first_y, &out.gx, &out.gy, &out.cos_psi, &out.sin_psi, &out.z})
+        all.insert(all.end(), v->begin(), v->end());
       outputs.push_back(all);
     }
     for (std::size_t l = 1; l < outputs.size(); ++l)
@@ -343,39 +364,13 @@ TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
       bool make_reference = true;  // the reference is built during the first level's steps
       for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
         if (!isa_supported(isa)) continue;
-        std::vector<double> s1(lanes), s2(lanes), s3(lanes), s4(lanes), s5(lanes), psi(lanes), fx(lanes), fy(lanes),
-            gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes), c(lanes), s(lanes),
-            x(lanes), y(lanes), step_score(lanes), z(static_cast<std::size_t>(lanes) * h_count, 0.25),
+        std::vector<double> x(lanes), y(lanes), step_score(lanes),
             features(static_cast<std::size_t>(lanes) * kRbfScoreBatch * 2 * n), scores(lanes * kRbfScoreBatch);
         std::vector<int> buffered(lanes, 0);
-        JoystickRbfArrays k;
-        k.grid = n;
-        k.window = n;
-        k.stride = lanes;
-        k.seed = 3;
-        k.stream = stream.data();
-        k.position = position.data();
-        k.twist = twist.data();
-        k.twist_delta = delta.data();
-        k.twist_kind = kind.data();
-        k.screen = side.data();
-        k.cursor_x = x.data();
-        k.cursor_y = y.data();
-        k.weights = w.data();
-        k.spacing = s1.data();
-        k.inv_two_width2 = s2.data();
-        k.radius2 = s3.data();
-        k.sum_x = s4.data();
-        k.sum_y = s5.data();
-        k.psi = psi.data();
-        k.first_x = fx.data();
-        k.first_y = fy.data();
-        k.gx = gx.data();
-        k.gy = gy.data();
-        k.cos_psi = c.data();
-        k.sin_psi = s.data();
+        RbfOutputs out(lanes, n);
+        JoystickRbfArrays k = rbf_inputs(n, 0.0, stream, position, twist, delta, kind, side, x, y, w);
         k.step_score = step_score.data();
-        k.score = z.data();
+        out.attach(&k);
         k.step_features = features.data();
         k.step_scores = scores.data();
         k.buffered = buffered.data();
@@ -390,7 +385,7 @@ TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
           for (int l = 0; l < lanes; ++l) {
             ASSERT_LT(buffered[l], kRbfScoreBatch);
             const double* wl = w.data() + static_cast<std::size_t>(l) * h_count;
-            ASSERT_EQ(psi[l], twist[l] - rbf_separable_field(wl, n, 0.0, 70.0, {x[l], y[l]}))
+            ASSERT_EQ(out.psi[l], twist[l] - rbf_separable_field(wl, n, 0.0, 70.0, {x[l], y[l]}))
                 << isa_name(isa) << " n " << n << " step " << step << " lane " << l;
             if (!make_reference) continue;
             RbfWindows f;
@@ -401,7 +396,7 @@ TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
         }
         joystick_rbf_flush_kernel(isa, k, 0, lanes);
         for (int l = 0; l < lanes; ++l) ASSERT_EQ(buffered[l], 0);
-        ASSERT_EQ(std::memcmp(z.data(), reference.data(), z.size() * sizeof(double)), 0)
+        ASSERT_EQ(std::memcmp(out.z.data(), reference.data(), out.z.size() * sizeof(double)), 0)
             << isa_name(isa) << " n " << n << " steps " << steps;
         make_reference = false;
       }
