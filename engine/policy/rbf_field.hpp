@@ -66,9 +66,13 @@ inline double rbf_raw_feature(double spacing, double inv_two_width2, double radi
 // xmm registers, AVX-512 keeps it in one). Blocks keep partial sums in registers across a loop.
 typedef double RbfBlock8 __attribute__((vector_size(64)));
 typedef double RbfBlock4 __attribute__((vector_size(32)));
-#if defined(__GNUC__) && !defined(__clang__)
+// Blocks pass only through always-inline functions: no call ABI, so -Wpsabi's note does not apply.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
 #pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // blocks pass only through always-inline functions: no call ABI
+#pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 // A block at any double of an array (memcpy: no alignment or aliasing assumption).
 template <class B>
@@ -215,7 +219,9 @@ inline constexpr int kRbfScoreBatch = 16;
   }
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#elif defined(__GNUC__)
 #pragma GCC diagnostic pop
 #endif
 
