@@ -70,7 +70,7 @@ int plan_command(const std::string& study_path, const std::vector<std::string>& 
 int presets_command(const std::string& presets_dir) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
-  for (const char* group : {"thesis", "sweeps"}) {
+  for (const char* group : {"thesis", "sweeps", "beyond"}) {
     const fs::path dir = fs::path(presets_dir) / group;
     if (!fs::is_directory(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir))

@@ -70,6 +70,8 @@ TEST(Cli, PresetsAllLoad) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("thesis/joystick_beta10.toml"), std::string::npos);
   EXPECT_NE(r.output.find("thesis/seesaw_duo.toml"), std::string::npos);
+  EXPECT_NE(r.output.find("sweeps/twist_sweep.toml"), std::string::npos);
+  EXPECT_NE(r.output.find("beyond/twist_change.toml"), std::string::npos);
   EXPECT_EQ(r.output.find("INVALID"), std::string::npos) << r.output;
 }
 
