@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -16,8 +17,11 @@
 
 #include "analysis/results/schema.hpp"
 #include "engine/lanes.hpp"
+#include "engine/policy/rbf_field.hpp"
 #include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
 
 namespace hmco::cli {
 namespace {
@@ -135,6 +139,13 @@ i64 string_variable_bytes(const std::vector<std::string>& values) {
   return bytes;
 }
 
+// Some cell's human adapts: records, journal records and the result file carry the human's trace
+// (human_kp over the updates and human_kp_final; analysis/results/schema.hpp kHumanRunVariables).
+bool human_adapts(const Study& study) {
+  return std::any_of(study.cells.begin(), study.cells.end(),
+                     [](const CellOptions& c) { return seesaw_human(c) != nullptr || joystick_human(c) != nullptr; });
+}
+
 // ---- the engine (engine/lanes.cpp, engine/block_runner.cpp, engine/scenarios/, engine/update.cpp) ----
 struct EngineTerms {
   i64 lane = 0, block = 0;
@@ -161,6 +172,7 @@ EngineTerms engine_terms(const Study& study) {
                                heap(mul(rows, i32)))),                 // loop_episodes (rows)
                        add(heap(mul(rows, agents, f64)),               // sigma (rows × A)
                            heap(mul(params, f64))));                   // theta_final (P)
+  if (human_adapts(study)) t.record_trace = add(t.record_trace, heap(mul(rows, f64)));  // human_kp (rows)
   t.record_episodes = heap(mul(grown_capacity(episode_rows), f64));    // episode_returns
 
   LaneArrays soa;
@@ -184,8 +196,9 @@ EngineTerms engine_terms(const Study& study) {
     soa.array(sizeof(Status));         // status
     soa.array(u8);                     // loop_ready
   }
-  // BlockRunner: ending_ (lanes); scratch reserved once per block.
+  // BlockRunner: ending_, ends_now_ (lanes); scratch reserved once per block.
   soa.array(i32);
+  soa.array(u8);
   block = add(block, add(mul(2, heap(mul(agents, i32))), heap(mul(params, f64))));  // ended_, updated_, grad_scratch_
   // end_loop and update_step, one lane at a time: g, δ, next, the LDLT's matrix, transpositions and
   // temporary, the solve's result — at most 8 vectors of H and 4 H×H matrices (natural gradient).
@@ -197,9 +210,19 @@ EngineTerms engine_terms(const Study& study) {
   if (first.scenario == ScenarioKind::kJoystick) {  // JoystickScenario::JoystickScenario
     block = add(block, heap(sizeof(JoystickScenario)));
     soa.array(f64, 10);                // cursor_x/y, target_x/y, screen, dt, reach2, human_noise, cos_psi, sin_psi
-    soa.array(u8);                     // fast
+    soa.array(u8, 2);                  // fast, human_adapts
     soa.array(f64, 2);                 // step_score, step_remaining2
-    soa.array(mul(sz(first.agents.at(0).init.size()), f64));  // features (lanes × H)
+    soa.array(f64, 7);                 // human_fast, human_slow, episode_error, episode_moves, aim0_, prev_x_, prev_y_
+    soa.array(f64, 11);                // rbf_first_x/y, twist0_, twist_delta_, twist_kind_, six scratch arrays
+    const i64 h = sz(first.agents.at(0).init.size());
+    const i64 grid = std::llround(std::sqrt(static_cast<double>(h)));
+    soa.array(mul(h, f64));            // features (lanes × H; the reference path only, counted always)
+    soa.array(mul(grid, f64), 2);      // rbf_gx, rbf_gy (n × lanes)
+    if (grid > 1) {                    // a full window's score buffer (dense features; counted whatever R)
+      soa.array(mul(kRbfScoreBatch * 2 * grid, f64));  // rbf_step_features_ (lanes × batch × 2n)
+      soa.array(kRbfScoreBatch * f64);                 // rbf_step_scores_
+      soa.array(i32);                                  // rbf_buffered_
+    }
   } else {                             // SeesawScenario::SeesawScenario
     block = add(block, heap(sizeof(SeesawScenario)));
     soa.array(f64, 12);                // angle, rate, inertia, dt, human_kp/kd, human_noise, fall_angle, 4 scratch
@@ -219,7 +242,7 @@ EngineTerms engine_terms(const Study& study) {
 }
 
 // ---- the result file (analysis/results/schema.hpp, result_writer.cpp) ----
-i64 result_file_bytes(const Study& study, bool episodes) {
+i64 result_file_bytes(const Study& study, bool episodes, bool human) {
   using results::Dim;
   const std::uint64_t runs = static_cast<std::uint64_t>(std::max<i64>(study.num_runs(), 1));
   std::vector<std::uint64_t> length(results::kNumDims);
@@ -264,12 +287,15 @@ i64 result_file_bytes(const Study& study, bool episodes) {
     for (int i = 0; i < v.rank; ++i) dims.push_back(length[static_cast<std::size_t>(v.dims[static_cast<std::size_t>(i)])]);
     return dims;
   };
-  for (const results::RunVariable& v : results::kRunVariables) {
-    if (v.id == results::RunVar::kEpisodeReturn && !episodes) continue;
+  const auto add_variable = [&](const results::RunVariable& v) {
     const std::vector<std::uint64_t> dims = shape_of(v);
     const std::vector<std::uint64_t> chunk = results::chunk_shape(dims, element_bytes(v.element));
     bytes = add(bytes, chunked_dataset_bytes(dims, element_bytes(v.element), chunk));
-  }
+  };
+  for (const results::RunVariable& v : results::kRunVariables)
+    if (v.id != results::RunVar::kEpisodeReturn || episodes) add_variable(v);
+  if (human)  // present exactly when some cell's human adapts (result_layout.cpp create_run_variables)
+    for (const results::RunVariable& v : results::kHumanRunVariables) add_variable(v);
   return bytes;
 }
 
@@ -308,12 +334,16 @@ constexpr i64 kNoLimit = i64{1} << 62;
 
 }  // namespace
 
-std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents, std::int64_t episodes) {
+std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents, std::int64_t episodes,
+                                  bool human) {
   // theta, grad (rows × P f64), return_mean, zeta (rows f64), loop_episodes (rows i32),
-  // sigma (rows × A f64), theta_final (P f64), episode_returns (episodes f64).
+  // sigma (rows × A f64), theta_final (P f64), episode_returns (episodes f64); an adapting human's
+  // trailer (run_journal.cpp encode_run): human_kp (its count, rows f64) and human_kp_final.
   const i64 per_row = add(mul(16, params), add(8 + 8 + 4, mul(8, agents)));
-  return add(add(kJournalFrameBytes + kJournalFixedBytes + 8 * kJournalArrays, mul(rows, per_row)),
-             add(mul(8, params), mul(8, episodes)));
+  const i64 trailer = human ? add(8 + 8, mul(8, rows)) : 0;
+  return add(add(add(kJournalFrameBytes + kJournalFixedBytes + 8 * kJournalArrays, mul(rows, per_row)),
+                 add(mul(8, params), mul(8, episodes))),
+             trailer);
 }
 
 ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
@@ -347,7 +377,8 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
 
   const i64 rows = study.max_trace_rows(), params = study.num_params(), agents = study.num_agents();
   const i64 episode_rows = episodes ? study.max_episode_rows() : 0;
-  b.journal_record_bytes = journal_record_bytes(rows, params, agents, episode_rows);
+  const bool human = human_adapts(study);
+  b.journal_record_bytes = journal_record_bytes(rows, params, agents, episode_rows, human);
 
   // Writers. The writer thread holds the record it popped; the journal encodes a record into one
   // buffer (run_journal.cpp encode_run) and reads one back the same way; the result writer buffers one block of ≤ kMaxRunsPerChunk consecutive
@@ -357,7 +388,8 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
   // scan's offsets (i64).
   constexpr i64 kMapNodeBytes = 48 + kMallocOverhead;
   const i64 block = std::min(results::kMaxRunsPerChunk, runs);
-  const i64 open_datasets = results::kNumDims + sz(results::kRunVariables.size());
+  const i64 open_datasets =
+      results::kNumDims + sz(results::kRunVariables.size()) + (human ? sz(results::kHumanRunVariables.size()) : 0);
   i64 writer = add(b.record_bytes, mul(2, heap(b.journal_record_bytes)));
   writer = add(writer, mul(add(block, 1), add(b.record_bytes, kMapNodeBytes)));
   writer = add(writer, heap(mul(block, mul(rows, std::max(params, agents)), 8)));
@@ -369,7 +401,7 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
   b.memory_bytes = add(b.engine_bytes, add(b.queue_bytes, b.writer_bytes));
 
   b.journal_bytes = add(add(kJournalHeaderBytes, sz(study.resolved_toml.size())), mul(runs, b.journal_record_bytes));
-  b.result_file_bytes = result_file_bytes(study, episodes);
+  b.result_file_bytes = result_file_bytes(study, episodes, human);
   b.disk_bytes = add(b.journal_bytes, b.result_file_bytes);
   return b;
 }

@@ -17,6 +17,7 @@
 
 #include "engine/block_runner.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/study_builders.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
@@ -47,8 +48,9 @@ Study joystick_study(int rbf_grid, int max_updates, int replicates, bool episode
 // The bytes one run puts in the journal, written out from the record layout (run_journal.hpp):
 // 32 framing + 64 fixed + 8 counts of 8 B, then theta, grad (rows·P f64), return_mean, zeta
 // (rows f64), loop_episodes (rows i32), sigma (rows·A f64), theta_final (P f64), episodes (f64).
-i64 journal_formula(i64 rows, i64 p, i64 a, i64 e) {
-  return 32 + 64 + 8 * 8 + rows * (8 * p + 8 * p + 8 + 8 + 4 + 8 * a) + 8 * p + 8 * e;
+// An adapting human adds a trailer: human_kp (a count, rows f64) and human_kp_final.
+i64 journal_formula(i64 rows, i64 p, i64 a, i64 e, bool human = false) {
+  return 32 + 64 + 8 * 8 + rows * (8 * p + 8 * p + 8 + 8 + 4 + 8 * a) + 8 * p + 8 * e + (human ? 16 + 8 * rows : 0);
 }
 
 // The trace bytes of a padded run (result file per row: theta, grad, return_mean, n_loop_episodes,
@@ -60,7 +62,7 @@ i64 reserved_bytes(const RunRecord& r) {
   return static_cast<i64>(sizeof(RunRecord)) +
          static_cast<i64>(8 * (r.theta.capacity() + r.grad.capacity() + r.return_mean.capacity() +
                                r.sigma.capacity() + r.zeta.capacity() + r.theta_final.capacity() +
-                               r.episode_returns.capacity()) +
+                               r.episode_returns.capacity() + r.human_kp.capacity()) +
                           4 * r.loop_episodes.capacity());
 }
 
@@ -352,7 +354,8 @@ void expect_engine_within_bounds(const Study& study, int lanes) {
     records_reserved = std::max(records_reserved, reserved_bytes(rec));
     EXPECT_LE(reserved_bytes(rec), b.record_bytes) << "run " << rec.spec.run;
     EXPECT_LE(static_cast<i64>(rec.theta.capacity()), study.max_trace_rows() * p);
-    const i64 journal = journal_formula(rec.rows, p, a, static_cast<i64>(rec.episode_returns.size()));
+    const i64 journal =
+        journal_formula(rec.rows, p, a, static_cast<i64>(rec.episode_returns.size()), !rec.human_kp.empty());
     EXPECT_LE(journal, b.journal_record_bytes) << "run " << rec.spec.run;
   };
   const i64 baseline = heap_in_use();
@@ -380,6 +383,26 @@ TEST(ResourceBounds, JoystickRbfEngineStaysWithinTheBound) {
   Study small = joystick_study(2, 60, 9, true, 5000);  // P = 4: small arrays, in the arena
   small.cells[0].learning.theta_tol = 1e9;
   expect_engine_within_bounds(small, 4);
+}
+
+// A human who adapts (engine/MODEL.md §6.4) adds its trace to the record, the journal record and the
+// result file; the joystick's human state and the rbf score buffer are in the lane bound.
+TEST(ResourceBounds, AdaptingHumanIsCountedAndStaysWithinTheBound) {
+  Study fixed = joystick_study(4, 300, 12);
+  fixed.cells[0].learning.theta_tol = 1e9;
+  fixed.cells[0].joystick.start = StartMode::kRandom;
+  CellOptions cell = fixed.cells[0];
+  JoystickHumanOptions h;
+  h.adapt = JoystickAdapt::kTwoState;
+  cell.registered = AnyOptions(h);
+  const Study adapting = single_cell_study(cell, 12, 1, "bounds");
+  const ResourceBounds a = resource_bounds(fixed, 1, 4), b = resource_bounds(adapting, 1, 4);
+  const i64 rows = adapting.max_trace_rows();
+  EXPECT_EQ(b.journal_record_bytes, journal_formula(rows, 16, 1, 0, true));
+  EXPECT_EQ(b.journal_record_bytes - a.journal_record_bytes, 16 + 8 * rows);
+  EXPECT_GE(b.record_trace_bytes - a.record_trace_bytes, 8 * rows);
+  EXPECT_GE(b.result_file_bytes - a.result_file_bytes, 12 * 8 * (rows + 1));  // human_kp (run × update), human_kp_final
+  expect_engine_within_bounds(adapting, 4);
 }
 
 TEST(ResourceBounds, SeesawNaturalTwoAgentsEngineStaysWithinTheBound) {
