@@ -90,6 +90,8 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd prev_x_, prev_y_;  // the pre-step cursor, kept only while some lane's human adapts (lanes)
   int adapting_lanes_ = 0;          // lanes whose human adapts
   // Dense rbf: each lane's buffered steps (JoystickRbfArrays::step_features); sized at the first run.
+  // The agent's z then lags by up to kRbfScoreBatch − 1 steps: end_episode adds them before the
+  // runner reads z, so z is complete at every episode end (not between steps).
   Eigen::ArrayXd rbf_step_features_, rbf_step_scores_;
   Eigen::ArrayXi rbf_buffered_;
   Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
