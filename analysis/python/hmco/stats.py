@@ -398,17 +398,22 @@ def joystick_uniform_twist(ds) -> np.ndarray:
     return np.array([str(f) == "uniform" for f in field], dtype=bool)
 
 
+def _joystick_deviations_deg(ds, params):
+    """(runs × len(params)) θ_final[p]·DEG_PER_RAD − β_deg (+ x_final·DEG_PER_RAD with an adapting
+    human), NaN where the twist field is not uniform; β, x and the field read once for all params."""
+    d = ds["theta_final"].values[:, params] * DEG_PER_RAD - joystick_beta_deg(ds)[:, None]
+    if "human_kp_final" in ds:  # an adapting human holds x of the compensation (MODEL §6.4): θ + x − β
+        x = ds["human_kp_final"].values.astype(float)[:, None]
+        d = np.where(np.isfinite(x), d + x * DEG_PER_RAD, d)
+    return np.where(joystick_uniform_twist(ds)[:, None], d, np.nan)
+
+
 def joystick_errors(ds, p=0):
     """(wrapped error [deg], winding number k) per run for parameter p against β (every run, whatever
     its status): d = θ_final[p]·DEG_PER_RAD − β_deg (+ x_final·DEG_PER_RAD with an adapting human,
     whose compensation x is part of the correction), (k, wrap) = wind_deg(d). NaN where the twist
     field is not uniform (no analytic optimum)."""
-    d = ds["theta_final"].values[:, p] * DEG_PER_RAD - joystick_beta_deg(ds)
-    if "human_kp_final" in ds:  # an adapting human holds x of the compensation (MODEL §6.4): θ + x − β
-        x = ds["human_kp_final"].values.astype(float)
-        d = np.where(np.isfinite(x), d + x * DEG_PER_RAD, d)
-    d = np.where(joystick_uniform_twist(ds), d, np.nan)
-    k, err = wind_deg(d)
+    k, err = wind_deg(_joystick_deviations_deg(ds, [p])[:, 0])
     return err, k
 
 
@@ -419,8 +424,7 @@ def joystick_run_errors(ds):
     R = ds.sizes["run"]
     if angles.size == 0:
         return np.full(R, np.nan), np.full(R, np.nan)
-    wraps, ks = zip(*(joystick_errors(ds, int(p)) for p in angles))
-    ks, wraps = np.stack(ks, axis=1), np.stack(wraps, axis=1)
+    ks, wraps = wind_deg(_joystick_deviations_deg(ds, angles))
     with np.errstate(invalid="ignore"):
         pick = np.argmax(np.abs(wraps), axis=1)
     rows = np.arange(R)
