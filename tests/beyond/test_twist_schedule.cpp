@@ -11,6 +11,7 @@
 #include "engine/fast_math.hpp"
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/twist_schedule.hpp"
 #include "tests/engine/one_joystick_lane.hpp"
 #include "tests/engine/record_compare.hpp"
@@ -70,6 +71,41 @@ TEST(TwistChange, TheJoystickAppliesTheShiftedFieldAfterEveryUpdate) {
     }
     EXPECT_EQ(one.joystick.task_settled_update(0), 4);
   }
+}
+
+// A task that changes and a human who adapts, together: after every update and every human update
+// a fast lane's cached ψ is (β₀ + Δβ·f(t)) − x − θ, the shifted twist less the human's compensation.
+TEST(TwistChange, AnAdaptingHumanAimsAtTheShiftedTwist) {
+  const double beta0 = 0.5, delta = 1.0, theta = 0.25;  // [rad]
+  CellOptions cell = testing::joystick_cell(0.0);
+  cell.joystick.twist_rad = cell.joystick.twist_end_rad = beta0;
+  cell.joystick.twist_change_rad = delta;
+  cell.joystick.twist_change_update = 2;
+  cell.joystick.twist_change_span = 3;
+  cell.joystick.start = StartMode::kRandom;
+  JoystickHumanOptions h;
+  h.adapt = JoystickAdapt::kTwoState;
+  h.x0_rad = 0.1;
+  cell.registered = AnyOptions(h);
+  testing::OneJoystickLane one(cell, theta, 0.1);
+  const auto expect_psi = [&](int t, const char* when) {
+    const double x = one.joystick.human_state(0);
+    double s = 0, c = 0;
+    sincos_radians((beta0 + delta * twist_change_fraction(t, 2, 3)) - x - theta, &s, &c);
+    EXPECT_EQ(one.joystick.sin_psi[0], s) << when << ", t " << t;
+    EXPECT_EQ(one.joystick.cos_psi[0], c) << when << ", t " << t;
+  };
+  double last_x = one.joystick.human_state(0);
+  for (int t = 0; t <= 6; ++t) {
+    one.after_update(t);
+    expect_psi(t, "after the update");
+    for (int k = 0; k < 20; ++k) one.step();  // an episode the human learns from
+    one.joystick.end_episode(0);
+    EXPECT_NE(one.joystick.human_state(0), last_x) << "the human did not adapt, t " << t;
+    last_x = one.joystick.human_state(0);
+    expect_psi(t, "after the human's update");
+  }
+  EXPECT_EQ(one.joystick.task_settled_update(0), 4);
 }
 
 // After the whole change a lane steps exactly as a lane of the stationary task β₀ + Δβ with the same
