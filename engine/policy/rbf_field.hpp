@@ -116,8 +116,9 @@ template <class B>
 }
 
 // θ(p) = Σ_ab gx_a W[(i0 + a)·n + j0 + b] gy_b over the m×m window of the row-major n×n weights w.
-// u_b = Σ_a gx_a W_ab is summed over a in order (columns in blocks of 8, 4, 1: each u_b gets the same
-// bits whatever its block: 32, 8, 4 or 1 wide); Σ_b u_b gy_b in four interleaved partial sums combined as (s0 + s1) + (s2 + s3).
+// u_b = Σ_a gx_a W_ab is summed over a in order (columns in blocks of 32, 8, 4 and 1: each u_b gets
+// the same bits whatever its block); Σ_b u_b gy_b in four interleaved partial sums combined as
+// (s0 + s1) + (s2 + s3).
 [[gnu::always_inline]] inline double rbf_field_value(const double* __restrict w, int n, int m, int i0, int j0,
                                                      const double* __restrict gx, const double* __restrict gy) {
   double u[kRbfMaxWindow];
