@@ -11,8 +11,22 @@
 #include <string>
 
 #include "engine/block_runner.hpp"
+#include "engine/policy/rbf_field.hpp"
 
 namespace hmco {
+
+int default_lanes_per_thread(const Study& study) {
+  constexpr std::int64_t kLanes = 256, kCacheBytes = 384 * 1024;
+  std::int64_t lane_bytes = 0;
+  for (const CellOptions& cell : study.cells)
+    for (const AgentOptions& agent : cell.agents)
+      if (agent.policy == PolicyFamily::kRbf && agent.rbf_support == 0.0) {
+        const std::int64_t n = agent.rbf_grid, h = n * n;
+        lane_bytes = std::max(lane_bytes, 8 * (2 * h + kRbfScoreBatch * 2 * n));  // W, z, step_features
+      }
+  if (lane_bytes == 0) return static_cast<int>(kLanes);
+  return static_cast<int>(std::clamp<std::int64_t>(kCacheBytes / lane_bytes / 8 * 8, 8, kLanes));
+}
 
 void run_study(const Study& study, const std::vector<std::int64_t>& runs, const EngineOptions& options,
                const RecordSink& sink, const std::atomic<bool>* stop, EngineSummary* summary) {
@@ -24,7 +38,8 @@ void run_study(const Study& study, const std::vector<std::int64_t>& runs, const 
   }
   const auto t0 = std::chrono::steady_clock::now();
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  const std::int64_t wanted = options.lanes > 0 ? options.lanes : 256LL * threads;
+  const std::int64_t wanted =
+      options.lanes > 0 ? options.lanes : static_cast<std::int64_t>(default_lanes_per_thread(study)) * threads;
   // Never more lanes than runs, and one block per thread: each block pulls from the shared queue.
   const int lanes = static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(wanted, runs.size())));
   const int blocks = std::min(threads, lanes);

@@ -13,8 +13,15 @@ namespace hmco {
 
 struct EngineOptions {
   int threads = 0;                  // worker threads; 0 = all hardware threads
-  int lanes = 0;                    // runs in flight in total; 0 = 256 per thread (chosen by benches)
+  int lanes = 0;                    // runs in flight in total; 0 = default_lanes_per_thread per thread
 };
+
+// Lanes per thread when none are asked for: 256 (benches: within a few % of the best count for the
+// joystick and seesaw), fewer for a dense rbf policy whose per-lane n×n state (weights, score,
+// buffered features) would outgrow a 384 KiB share of the core's L2 — every step reads each lane's
+// weights, and a block bigger than the cache streams them from L3 (measured at H = 1024: 16 lanes
+// 440 ns per env-step, 128 lanes 520). At least 8 lanes (one AVX-512 vector), a multiple of 8.
+int default_lanes_per_thread(const Study& study);
 
 struct EngineSummary {
   int threads_used = 0;

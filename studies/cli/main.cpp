@@ -88,7 +88,7 @@ int run_main(int argc, char** argv) {
   run_cmd->add_option("--set", run.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
   run_cmd->add_option("--threads", run_threads, "Worker threads, 0 to 1024 (0 = all cores)")
       ->type_name("INT")->default_str("0");
-  run_cmd->add_option("--lanes", run_lanes, "Runs in flight in total, 0 to 1048576 (0 = 256 per thread)")
+  run_cmd->add_option("--lanes", run_lanes, "Runs in flight in total, 0 to 1048576 (0 = 256 per thread; fewer for a dense rbf policy with many parameters, 16 at H = 1024)")
       ->type_name("INT")->default_str("0");
   CLI::Option* seed_opt = run_cmd->add_option("--seed", run_seed, "Override study.seed: an integer in [0, 2^63-1]")
       ->type_name("INT");

@@ -18,6 +18,7 @@
 #include "analysis/results/schema.hpp"
 #include "engine/lanes.hpp"
 #include "engine/policy/rbf_field.hpp"
+#include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/joystick_human.hpp"
 #include "engine/scenarios/seesaw.hpp"
@@ -350,7 +351,7 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
   ResourceBounds b;
   // run_study (engine/runner.cpp): the same resolution, with every run of the study to compute.
   b.threads = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
-  const i64 wanted = lanes > 0 ? lanes : 256LL * b.threads;
+  const i64 wanted = lanes > 0 ? lanes : static_cast<i64>(default_lanes_per_thread(study)) * b.threads;
   const i64 runs = study.num_runs();
   b.lanes = static_cast<int>(std::max<i64>(1, std::min<i64>(wanted, runs)));
   b.blocks = std::min(b.threads, b.lanes);

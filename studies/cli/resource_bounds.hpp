@@ -24,7 +24,7 @@ inline constexpr std::int64_t kRecordQueueCapacity = 4096;
 
 struct ResourceBounds {
   // Resolved as run_study does (engine/runner.cpp): 0 threads = all hardware threads, 0 lanes =
-  // 256 per thread, never more lanes than runs, one block of lanes per thread.
+  // default_lanes_per_thread per thread, never more lanes than runs, one block of lanes per thread.
   int threads = 0;
   int lanes = 0;
   int blocks = 0;

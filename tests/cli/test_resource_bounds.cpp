@@ -98,6 +98,11 @@ TEST(ResourceBounds, ResolvesThreadsAndLanesLikeTheEngine) {
   EXPECT_EQ(b.threads, tbb::this_task_arena::max_concurrency());
   EXPECT_EQ(b.lanes, std::min<i64>(10, 256LL * b.threads));
 
+  // A dense rbf policy at H = 1024 defaults to 16 lanes per thread (engine/runner.hpp).
+  b = resource_bounds(joystick_study(32, 10, 1000), 2, 0);
+  EXPECT_EQ(b.lanes, 32);
+  EXPECT_EQ(b.lanes, 2 * default_lanes_per_thread(joystick_study(32, 10, 1000)));
+
   const Study big = joystick_study(0, 10, 100000);
   b = resource_bounds(big, 2, 0);
   EXPECT_EQ(b.lanes, 512);
@@ -170,11 +175,11 @@ TEST(ResourceBounds, TheIssueConfigsAreRefused) {
   // rbf_grid = 32, max_updates = 100000: 1.6 GB of trace reserved per lane.
   const Study rbf = joystick_study(32, 100000, 512);
   const ResourceBounds b = resource_bounds(rbf, 2, 0);
-  EXPECT_EQ(b.lanes, 512);
+  EXPECT_EQ(b.lanes, 32);  // dense H = 1024: 16 lanes per thread (engine/runner.hpp default_lanes_per_thread)
   EXPECT_GE(b.engine_lane_bytes, 2 * i64{100001} * 1024 * 8);
   EXPECT_LE(b.engine_lane_bytes, 2 * i64{100001} * 1024 * 8 * 105 / 100);
   const std::string m = check_resources(b, i64{22} << 30, i64{1} << 50, "/data");
-  EXPECT_NE(m.find("per lane × 512 lanes"), std::string::npos) << m;
+  EXPECT_NE(m.find("per lane × 32 lanes"), std::string::npos) << m;
   EXPECT_NE(m.find("of memory"), std::string::npos) << m;
   EXPECT_NE(m.find("22.0 GiB available"), std::string::npos) << m;
   EXPECT_NE(m.find("learning.max_updates"), std::string::npos) << m;

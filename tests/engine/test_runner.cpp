@@ -168,5 +168,45 @@ TEST(Runner, StopFlagDropsRunsInFlight) {
   EXPECT_TRUE(summary.interrupted);
 }
 
+// Default lanes: 256 per thread, fewer for a dense rbf policy so a block's n×n state stays within
+// 384 KiB (8 bytes × (2n² + 32n) per lane), at least 8 and a multiple of 8; compact features keep 256.
+TEST(Runner, DefaultLanesShrinkOnlyForLargeDenseRbfPolicies) {
+  const auto lanes = [](int grid, double support) {
+    Study s = two_cell_study(grid);
+    for (CellOptions& c : s.cells) c.agents[0].rbf_support = support;
+    return default_lanes_per_thread(s);
+  };
+  EXPECT_EQ(default_lanes_per_thread(two_cell_study()), 256);  // rotation
+  EXPECT_EQ(lanes(1, 0.0), 256);
+  EXPECT_EQ(lanes(4, 0.0), 256);                                // 8·(32 + 128) = 1280 B per lane
+  EXPECT_EQ(lanes(16, 0.0), 48);                                // 8·(512 + 512) = 8 KiB per lane
+  EXPECT_EQ(lanes(32, 0.0), 16);                                // 8·(2048 + 1024) = 24 KiB → 16
+  EXPECT_EQ(lanes(64, 0.0), 8);                                 // 80 KiB → 4, raised to one vector
+  EXPECT_EQ(lanes(32, 3.0), 256);                               // compact: a step touches a window
+  for (int grid = 1; grid <= 64; ++grid) {
+    const int l = lanes(grid, 0.0);
+    EXPECT_EQ(l % 8, 0) << grid;
+    EXPECT_GE(l, 8) << grid;
+    EXPECT_LE(l, 256) << grid;
+    const std::int64_t lane_bytes = 8LL * (2LL * grid * grid + 32LL * grid);
+    if (l > 8) {
+      EXPECT_LE(l * lane_bytes, 384 * 1024) << grid;
+    }
+    if (l < 256) {
+      EXPECT_GT((l + 8) * lane_bytes, 384 * 1024) << grid;  // the largest such multiple of 8
+    }
+  }
+  // run_study uses it when no lanes are asked for, and an explicit count wins.
+  Study s = two_cell_study(32);
+  std::vector<std::int64_t> ids(s.num_runs());
+  for (std::int64_t r = 0; r < s.num_runs(); ++r) ids[r] = r;
+  std::atomic<bool> stop{true};
+  EngineSummary summary;
+  run_study(s, ids, EngineOptions{1, 0}, [](RunRecord&&) {}, &stop, &summary);
+  EXPECT_EQ(summary.lanes_used, 16);
+  run_study(s, ids, EngineOptions{1, 18}, [](RunRecord&&) {}, &stop, &summary);
+  EXPECT_EQ(summary.lanes_used, 18);
+}
+
 }  // namespace
 }  // namespace hmco
