@@ -14,6 +14,7 @@ endfunction()
 
 hmco_add_bench(bench_env_step)
 hmco_add_bench(bench_rbf)
+hmco_add_bench(bench_rbf_bound)
 hmco_add_bench(bench_policy_update)
 hmco_add_bench(bench_study)
 hmco_add_bench(bench_scalar hmco_scalar_reference)
@@ -23,5 +24,5 @@ add_executable(bench_memory_driver bench_memory_driver.cpp)
 target_include_directories(bench_memory_driver PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_memory_driver PRIVATE hmco_engine)
 
-add_custom_target(hmco_benches DEPENDS bench_env_step bench_rbf bench_policy_update bench_study bench_scalar
-                                       bench_memory_driver)
+add_custom_target(hmco_benches DEPENDS bench_env_step bench_rbf bench_rbf_bound bench_policy_update bench_study
+                                       bench_scalar bench_memory_driver)

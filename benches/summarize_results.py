@@ -17,6 +17,7 @@ import json
 import math
 import pathlib
 import re
+import statistics
 import sys
 
 import numpy as np
@@ -74,7 +75,7 @@ def main():
     g = {}
     context = {}
     for f in ["bench_env_step", "bench_scalar", "bench_study", "bench_policy_update", "bench_env_step_native",
-              "bench_rbf"]:
+              "bench_rbf", "bench_rbf_bound"]:
         p = d / f"{f}.json"
         if p.exists() and p.stat().st_size:
             runs, ctx = load_gbench(p)
@@ -85,6 +86,8 @@ def main():
     numpy_res = json.loads((d / "numpy_peer.json").read_text()) if (d / "numpy_peer.json").exists() else {"results": []}
     memory = json.loads((d / "memory.json").read_text()) if (d / "memory.json").exists() else {}
     whole = json.loads((d / "whole_process.json").read_text()) if (d / "whole_process.json").exists() else {}
+    whole_native = (json.loads((d / "whole_process_native.json").read_text())
+                    if (d / "whole_process_native.json").exists() else {})
     rss_kib = None
     tv = d / "memory.time"
     if tv.exists():
@@ -249,8 +252,11 @@ def main():
     # The same grid with compact features (a step touches at most (2R+1)² weights).
     if len(compact) >= 4:
         R = compact[0]["support"]
-        kh_c = [r for r in compact if thesis_regime(r["K"], r["H"])]
-        fc, fc_kh = fit_exponents(compact, "cpu"), fit_exponents(kh_c, "cpu")
+        # Below H = 64 the (2R + 1)² window covers the whole grid: compact is dense there (the report's
+        # rule fits the same points, data/thesis_reference.toml min_h).
+        wide = [r for r in compact if r["H"] >= 64]
+        kh_c = [r for r in wide if thesis_regime(r["K"], r["H"])]
+        fc, fc_kh = fit_exponents(wide, "cpu"), fit_exponents(kh_c, "cpu")
         summary["policy_update_compact"] = {"support": R, "grid": compact, "fits": {"cpu": fc, "cpu_K_gt_H": fc_kh}}
         Ks = sorted({r["K"] for r in compact})
         Hs = sorted({r["H"] for r in compact})
@@ -260,8 +266,8 @@ def main():
         for k in Ks:
             md.append(f"| {k} | " + " | ".join(f"{tab[(k, h)] * 1e3:.3g} ms" if (k, h) in tab else "—" for h in Hs) + " |")
         md += ["", "| data | b (K exponent) | c (H exponent) | R² |", "|---|---|---|---|",
-               f"| all {len(compact)} points | {fc['b_K']:.3f} ± {fc['se_b']:.3f} | {fc['c_H']:.3f} ± {fc['se_c']:.3f} | {fc['r2']:.4f} |",
-               f"| K > H only ({len(kh_c)} points) | {fc_kh['b_K']:.3f} ± {fc_kh['se_b']:.3f} | {fc_kh['c_H']:.3f} ± {fc_kh['se_c']:.3f} | {fc_kh['r2']:.4f} |",
+               f"| all {len(wide)} points with H ≥ 64 | {fc['b_K']:.3f} ± {fc['se_b']:.3f} | {fc['c_H']:.3f} ± {fc['se_c']:.3f} | {fc['r2']:.4f} |",
+               f"| K > H, H ≥ 64 ({len(kh_c)} points) | {fc_kh['b_K']:.3f} ± {fc_kh['se_b']:.3f} | {fc_kh['c_H']:.3f} ± {fc_kh['se_c']:.3f} | {fc_kh['r2']:.4f} |",
                "", "Compact features predict T = O(M·N·K + M·H): b ≈ 1 and c ≈ 0 where K > H, the thesis' claim.", ""]
 
     # Whole process (benches/whole_process.py): what a user measures with `hmco run --threads 1`.
@@ -277,6 +283,16 @@ def main():
             ratio = r["ns_per_step_cpu"] / rot["ns_per_step_cpu"] if rot else float("nan")
             md.append(f"| {r['name']} | {r['H']} | {r['ns_per_step_cpu']:.1f} | "
                       f"{r['cpu_spread'][0]:.1f}–{r['cpu_spread'][1]:.1f} | {r['ns_per_step_wall']:.1f} | {ratio:.2f}× |")
+        md.append("")
+        for label, w in [("default build", whole), ("HMCO_NATIVE=ON", whole_native)]:
+            pairs = w.get("scalar_pairs")
+            if pairs:
+                q = sorted(p["ratio"] for p in pairs)
+                summary.setdefault("whole_process_vs_scalar", {})[label] = {"pairs": pairs, "median": w["scalar_ratio_median"]}
+                md.append(f"Rotation, {label}, against the scalar reference run right after it ({len(pairs)} pairs): "
+                          f"median {w['scalar_ratio_median']:.2f}× (pairs {q[0]:.2f}–{q[-1]:.2f}×; rotation "
+                          f"{statistics.median(p['rotation_cpu_rate'] for p in pairs) / 1e6:.1f} M/s, scalar "
+                          f"{statistics.median(p['scalar_cpu_rate'] for p in pairs) / 1e6:.1f} M/s per CPU second).")
         md.append("")
 
     # Memory.
@@ -321,6 +337,28 @@ def main():
         met = val is not None and val >= want
         summary["targets"][name] = {"measured": val, "wanted": want, "met": met}
         md.append(f"| {name} | {fmt_ratio(val)} | {'yes' if met else 'NO'} |")
+    # Issue 10's whole-process targets (ratios from interleaved pairs; ns per env-step per CPU second).
+    wp = {(r["name"], r["H"]): r["ns_per_step_cpu"] for r in whole.get("whole_process", [])}
+    rot_ns = wp.get(("rotation", 1))
+    d1, d16, d1024 = wp.get(("rbf dense", 1)), wp.get(("rbf dense", 16)), wp.get(("rbf dense", 1024))
+    upper = [  # (name, measured, limit, unit): met when measured ≤ limit
+        ("whole process: rbf_grid = 1 ≤ 1.5× rotation", d1 / rot_ns if d1 and rot_ns else None, 1.5, "×"),
+        ("whole process: rbf dense H = 1024 ≤ 150 ns per env-step", d1024, 150.0, " ns"),
+        ("whole process: marginal cost ≤ 0.15 ns per parameter ((H 1024 − H 16)/1008)",
+         (d1024 - d16) / 1008 if d1024 and d16 else None, 0.15, " ns"),
+    ]
+    lower = [
+        ("whole process: rotation ≥ 8× scalar (default build)", whole.get("scalar_ratio_median"), 8.0),
+        ("whole process: rotation ≥ 10× scalar (HMCO_NATIVE=ON)", whole_native.get("scalar_ratio_median"), 10.0),
+    ]
+    for name, val, want in lower:
+        met = val is not None and val >= want
+        summary["targets"][name] = {"measured": val, "wanted": want, "met": met}
+        md.append(f"| {name} | {fmt_ratio(val)} | {'yes' if met else 'NO'} |")
+    for name, val, limit, unit in upper:
+        met = val is not None and val <= limit
+        summary["targets"][name] = {"measured": val, "limit": limit, "met": met}
+        md.append(f"| {name} | {'—' if val is None else f'{val:.3g}{unit}'} | {'yes' if met else 'NO'} |")
     summary["targets"]["512 lanes within 10% of best"] = {"met": bool(lane_ok)}
     md.append(f"| 512 lanes within 10% of the best lane count (both scenarios) | see lane scan | {'yes' if lane_ok else 'NO'} |")
     rss_ok = rss_kib is not None and rss_kib < 1024 * 1024
@@ -348,6 +386,21 @@ def main():
             md.append(f"| {h} | {f(ns['vector'])} | {f(ns['reference'])} | {r(ns['reference'], ns['vector'])} | "
                       f"{f(ns['compact'])} | {r(ns['vector'], 1e9 / rot)} |")
         md += ["", f"Rotation in the same process: {1e9 / rot:.1f} ns per env-step.", ""]
+
+    # The floor under the dense path (bench_rbf_bound): the arithmetic a dense step cannot avoid.
+    parts = {0: "field θ(p)", 1: "score batch", 2: "field + score", 3: "2n exponentials"}
+    bound = {(p, h, L): rate(f"rbf_bound/part:{p}/H:{h}/lanes:{L}") for p in parts for h in (256, 1024) for L in (4, 256)}
+    if any(bound.values()):
+        summary["rbf_bound_ns"] = {f"{parts[p]}/H:{h}/lanes:{L}": 1e9 / v for (p, h, L), v in bound.items() if v}
+        md += ["## The floor under dense rbf (bench_rbf_bound: only the unavoidable arithmetic, ns per lane-step)", "",
+               "The engine's own field, score and feature functions on its data layout, nothing else (no "
+               "environment, sampling or estimator). 4 lanes keep W and z in L1/L2; 256 lanes stream them.", "",
+               "| part | H = 256, 4 lanes | H = 256, 256 lanes | H = 1024, 4 lanes | H = 1024, 256 lanes |",
+               "|---|---|---|---|---|"]
+        for p, name in parts.items():
+            cells = [f"{1e9 / bound[(p, h, L)]:.1f}" if bound[(p, h, L)] else "—" for h in (256, 1024) for L in (4, 256)]
+            md.append(f"| {name} | " + " | ".join(cells) + " |")
+        md.append("")
 
     summary["raw"] = {k: {kk: vv for kk, vv in v.items() if not isinstance(vv, (dict, list))} for k, v in g.items()}
     summary["numpy"] = numpy_res
