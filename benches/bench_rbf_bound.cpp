@@ -4,8 +4,8 @@
 //   field  θ(p) = gxᵀ W gy for every lane (rbf_field_value; W is the lane's n×n weights),
 //   score  z += s·gx gyᵀ, buffered kRbfScoreBatch steps per lane (rbf_add_scores),
 //   exp    the 2n raw features of both axes across lanes (rbf_raw_feature, as the prepare pass).
-// Lanes 4 keep every lane's W and z in L1/L2; 256 is what bench_rbf and a default block use (W and
-// z then stream from L2/L3 each step). Items = lane-steps, so 1/items_per_second is ns per
+// Lanes 4 keep every lane's W and z in L1/L2; 16 is the default block at H = 1024 (engine/runner.hpp);
+// 256 is what bench_rbf uses (W and z then stream from L3 each step). Items = lane-steps, so 1/items_per_second is ns per
 // env-step that the part alone costs: env_step_rbf's dense rows can be no faster than field + score
 // + exp. Kernels are compiled per ISA level like the engine's and the active level is used.
 #include <benchmark/benchmark.h>
@@ -138,7 +138,7 @@ void rows(benchmark::internal::Benchmark* b) {
   b->ArgNames({"part", "H", "lanes"});
   for (int part : {kField, kScore, kFieldAndScore, kExp})
     for (int h : {256, 1024})
-      for (int lanes : {4, 256}) b->Args({part, h, lanes});
+      for (int lanes : {4, 16, 256}) b->Args({part, h, lanes});
   b->MeasureProcessCPUTime()->UseRealTime()->MinTime(0.3);
 }
 

@@ -389,17 +389,27 @@ def main():
 
     # The floor under the dense path (bench_rbf_bound): the arithmetic a dense step cannot avoid.
     parts = {0: "field θ(p)", 1: "score batch", 2: "field + score", 3: "2n exponentials"}
-    bound = {(p, h, L): rate(f"rbf_bound/part:{p}/H:{h}/lanes:{L}") for p in parts for h in (256, 1024) for L in (4, 256)}
+    lane_counts = (4, 16, 256)
+    bound = {(p, h, L): rate(f"rbf_bound/part:{p}/H:{h}/lanes:{L}") for p in parts for h in (256, 1024)
+             for L in lane_counts}
     if any(bound.values()):
         summary["rbf_bound_ns"] = {f"{parts[p]}/H:{h}/lanes:{L}": 1e9 / v for (p, h, L), v in bound.items() if v}
         md += ["## The floor under dense rbf (bench_rbf_bound: only the unavoidable arithmetic, ns per lane-step)", "",
                "The engine's own field, score and feature functions on its data layout, nothing else (no "
-               "environment, sampling or estimator). 4 lanes keep W and z in L1/L2; 256 lanes stream them.", "",
-               "| part | H = 256, 4 lanes | H = 256, 256 lanes | H = 1024, 4 lanes | H = 1024, 256 lanes |",
-               "|---|---|---|---|---|"]
+               "environment, sampling or estimator). 4 lanes keep W and z in L1/L2; 16 is the default block at "
+               "H = 1024; 256 lanes stream W and z from L3.", "",
+               "| part | " + " | ".join(f"H = {h}, {L} lanes" for h in (256, 1024) for L in lane_counts) + " |",
+               "|---|" + "---|" * (2 * len(lane_counts))]
         for p, name in parts.items():
-            cells = [f"{1e9 / bound[(p, h, L)]:.1f}" if bound[(p, h, L)] else "—" for h in (256, 1024) for L in (4, 256)]
+            cells = [f"{1e9 / bound[(p, h, L)]:.1f}" if bound[(p, h, L)] else "—" for h in (256, 1024) for L in lane_counts]
             md.append(f"| {name} | " + " | ".join(cells) + " |")
+        floor = {L: (1e9 / bound[(2, 1024, L)] + 1e9 / bound[(3, 1024, L)]) if bound[(2, 1024, L)] and bound[(3, 1024, L)]
+                 else None for L in lane_counts}
+        if all(floor.values()):
+            summary["rbf_bound_floor_1024_ns"] = floor
+            md += ["", "Field + score + exponentials at H = 1024: " +
+                   ", ".join(f"{floor[L]:.0f} ns at {L} lanes" for L in lane_counts) +
+                   " per env-step — the least a dense step at this H can cost on this machine with this arithmetic."]
         md.append("")
 
     summary["raw"] = {k: {kk: vv for kk, vv in v.items() if not isinstance(vv, (dict, list))} for k, v in g.items()}
