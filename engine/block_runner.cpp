@@ -14,6 +14,21 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// One episode's score z (P components) and return G into a lane's five sums (Algorithm 3 lines
+// 18–23, exact form): a loop of its own over restrict pointers, so it vectorises along the
+// components (a dense rbf policy has up to thousands); each sum gets the operations it had.
+void fold_episode(int params, const double* __restrict z, double G, double* __restrict z2g, double* __restrict z2,
+                  double* __restrict zg, double* __restrict zs, double* __restrict z2g2) {
+  for (int h = 0; h < params; ++h) {
+    const double zz = z[h] * z[h];
+    z2g[h] += zz * G;
+    z2[h] += zz;
+    zg[h] += z[h] * G;
+    zs[h] += z[h];
+    z2g2[h] += zz * G * G;
+  }
+}
+
 }  // namespace
 
 BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(make_lanes(study, lanes)) {
@@ -158,21 +173,15 @@ void BlockRunner::end_episode(int lane) {
     // sync: a loop that has ended waits with the sums it had (engine/MODEL.md §6.3); never set here without sync.
     if (agent.loop_ready[lane]) continue;
     const double* z = agent.score.row(lane).data();
-    bool converged = true;
     const int n = agent.loop_episodes[lane] + 1;
-    for (int h = 0; h < agent.params; ++h) {
-      const double z2 = z[h] * z[h];
-      agent.sum_z2g(lane, h) += z2 * G;
-      agent.sum_z2(lane, h) += z2;
-      agent.sum_zg(lane, h) += z[h] * G;
-      agent.sum_z(lane, h) += z[h];
-      agent.sum_z2g2(lane, h) += z2 * G * G;
-      if (converged && n >= learning.n_min) {
-        const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
-                              agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
-        converged = component_converged(n, learning.n_min, estimate_component(n, s), learning.grad_rel_tol,
-                                        learning.grad_abs_tol);
-      }
+    fold_episode(agent.params, z, G, agent.sum_z2g.row(lane).data(), agent.sum_z2.row(lane).data(),
+                 agent.sum_zg.row(lane).data(), agent.sum_z.row(lane).data(), agent.sum_z2g2.row(lane).data());
+    bool converged = true;  // every component's SE test, up to the first that fails
+    for (int h = 0; converged && n >= learning.n_min && h < agent.params; ++h) {
+      const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
+                            agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
+      converged = component_converged(n, learning.n_min, estimate_component(n, s), learning.grad_rel_tol,
+                                      learning.grad_abs_tol);
     }
     if (agent.fisher_needed) {
       double* f = agent.sum_zzt.row(lane).data();
