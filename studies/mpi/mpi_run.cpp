@@ -223,9 +223,9 @@ class RankEngine {
 };
 
 // The smallest batch that keeps this rank's lanes full (run_study's own defaults).
-std::int64_t lanes_of(const RunArgs& args) {
+std::int64_t lanes_of(const RunArgs& args, const Study& study) {
   const int threads = args.threads > 0 ? args.threads : tbb::this_task_arena::max_concurrency();
-  return args.lanes > 0 ? args.lanes : 256LL * threads;
+  return args.lanes > 0 ? args.lanes : static_cast<std::int64_t>(default_lanes_per_thread(study)) * threads;
 }
 
 // Guided self-scheduling: half of an even share of what is left, but at least a rank's lanes (or
@@ -290,7 +290,7 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
                                           [&] { local_done.store(true); });
   else
     local_done.store(true);
-  const std::int64_t local_lanes = lanes_of(args);
+  const std::int64_t local_lanes = lanes_of(args, setup.study);
   const results::RecordShape shape = results::record_shape(setup.study);
 
   std::vector<bool> done(static_cast<std::size_t>(ranks), false);
@@ -406,7 +406,7 @@ int work(const RunArgs& args, const Study& study) {
   BatchInbox inbox;
   RankEngine engine(study, EngineOptions{args.threads, args.lanes}, inbox,
                     [&](RunRecord&& rec) { finished.push(std::move(rec)); }, stop, [&] { finished.producers_done(); });
-  const std::int64_t lanes = lanes_of(args);
+  const std::int64_t lanes = lanes_of(args, study);
   bool asked = false, told_stop = false;
   Outbox outbox;
   constexpr std::size_t kRecordsInFlight = 64;  // records posted and not yet received by rank 0
