@@ -6,11 +6,14 @@ add_library(hmco_cli STATIC ${HMCO_CLI_SOURCES})
 target_include_directories(hmco_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hmco_cli PUBLIC hmco_config hmco_summary hmco_results hmco_engine Threads::Threads
                                       HDF5::HDF5 ${HDF5_HL_LIBRARIES})
-target_compile_definitions(hmco_cli PRIVATE HMCO_VERSION="${PROJECT_VERSION}" HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}")
+target_compile_definitions(hmco_cli PRIVATE HMCO_VERSION="${PROJECT_VERSION}")
+# The commit reaches one file only (build_info.hpp says why).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp PROPERTIES
+                            COMPILE_DEFINITIONS HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}")
 
 add_executable(hmco ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run_dispatch.cpp)
 target_link_libraries(hmco PRIVATE hmco_cli CLI11::CLI11)
-target_compile_definitions(hmco PRIVATE HMCO_VERSION="${PROJECT_VERSION}" HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}"
+target_compile_definitions(hmco PRIVATE HMCO_VERSION="${PROJECT_VERSION}"
                                         HMCO_PRESETS_DIR="${PROJECT_SOURCE_DIR}/studies")
 # The program sits at the top of the build tree: build/release/hmco.
 set_target_properties(hmco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

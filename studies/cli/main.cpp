@@ -20,6 +20,7 @@
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/study_loader.hpp"
+#include "studies/cli/build_info.hpp"
 
 namespace {
 
@@ -77,7 +78,7 @@ std::string shard_problem(const std::string& shard) {
 int run_main(int argc, char** argv) {
   CLI::App app{"hmco " HMCO_VERSION " — batched Monte-Carlo studies of human–machine co-adaptation by policy gradient"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hmco " HMCO_VERSION " (" HMCO_GIT_COMMIT ")");
+  app.set_version_flag("--version", std::string("hmco " HMCO_VERSION " (") + git_commit() + ")");
 
   // Numeric options are read as text and converted below (strictly, with the range in the message).
   RunArgs run;

@@ -16,6 +16,7 @@
 #include "analysis/results/result_writer.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/study_loader.hpp"
+#include "studies/cli/build_info.hpp"
 
 namespace hmco::cli {
 
@@ -54,7 +55,7 @@ int merge_command(const MergeArgs& args) {
   }
   results::RunMetadata meta;
   meta.version = HMCO_VERSION;
-  meta.git_commit = HMCO_GIT_COMMIT;
+  meta.git_commit = git_commit();
   meta.command_line = args.command_line;
   try {
     results::remove_file(files.building);

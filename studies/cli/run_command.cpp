@@ -35,6 +35,7 @@
 #include "studies/cli/run_steps.hpp"
 #include "studies/cli/stop_signals.hpp"
 #include "studies/config/study_loader.hpp"
+#include "studies/cli/build_info.hpp"
 
 namespace hmco::cli {
 
@@ -194,7 +195,7 @@ RunSetup prepare_run(const RunArgs& args) {
   check_resources_for(args, s.study, s.output);
 
   s.meta.version = HMCO_VERSION;
-  s.meta.git_commit = HMCO_GIT_COMMIT;
+  s.meta.git_commit = git_commit();
   s.meta.command_line = args.command_line;
   s.meta.shard = args.shard;
   RunJournal journal = open_run_journal(args, s.study, s.files, s.meta, s.shard, s.how_to_resume);

@@ -6,7 +6,7 @@ file(GLOB HMCO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 # NO_EXTRAS: no LTO (the engine's objects are the program's, compiled once) and no strip.
 pybind11_add_module(hmco_python MODULE NO_EXTRAS ${HMCO_PYTHON_SOURCES})
 target_link_libraries(hmco_python PRIVATE hmco_cli)
-target_compile_definitions(hmco_python PRIVATE HMCO_VERSION="${PROJECT_VERSION}" HMCO_GIT_COMMIT="${HMCO_GIT_COMMIT}")
+target_compile_definitions(hmco_python PRIVATE HMCO_VERSION="${PROJECT_VERSION}")
 set_target_properties(hmco_python PROPERTIES OUTPUT_NAME _core
                                              LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/hmco)
 add_custom_command(TARGET hmco_python POST_BUILD

@@ -10,6 +10,7 @@
 #include "studies/config/study_loader.hpp"
 #include "studies/python/python_errors.hpp"
 #include "studies/python/python_run.hpp"
+#include "studies/cli/build_info.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -49,7 +50,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace hmco::python;
   m.doc() = "hmco's engine: load and plan studies, run them into result files (use hmco.Study / hmco.run)";
   m.attr("__version__") = HMCO_VERSION;
-  m.attr("git_commit") = HMCO_GIT_COMMIT;
+  m.attr("git_commit") = hmco::cli::git_commit();
 
   py::class_<Study>(m, "NativeStudy", "A validated, expanded study (hmco::Study)")
       .def_readonly("name", &Study::name)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include "tests/test_paths.hpp"
 
 namespace hmco::testing {
 
@@ -15,7 +16,7 @@ struct ProcessResult {
 };
 
 inline ProcessResult run_hmco(const std::string& args) {
-  const std::string command = std::string(HMCO_EXE) + " " + args + " 2>&1";
+  const std::string command = std::string(hmco::test::hmco_exe()) + " " + args + " 2>&1";
   ProcessResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -29,12 +30,12 @@ inline ProcessResult run_hmco(const std::string& args) {
 
 // A fresh empty directory under the build tree for one test.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(HMCO_BINARY_DIR) / "test_scratch" / name;
+  const std::filesystem::path dir = std::filesystem::path(hmco::test::binary_dir()) / "test_scratch" / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
 }
 
-inline std::string preset(const std::string& relative) { return std::string(HMCO_SOURCE_DIR) + "/studies/" + relative; }
+inline std::string preset(const std::string& relative) { return std::string(hmco::test::source_dir()) + "/studies/" + relative; }
 
 }  // namespace hmco::testing

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "cli_process.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco {
 namespace {
@@ -302,7 +303,7 @@ TEST(CliInputs, SimulateOutputIsCheckedAndAppearsOnlyComplete) {
   EXPECT_EQ(run_shell("h5ls " + (dir / "r.h5").string() + " > /dev/null").exit_code, 0);
   const std::string before = read_text(csv);
   for (const std::string& target : {csv.string() + " --overwrite", (dir / "big.csv").string(), (dir / "big.h5").string()}) {
-    const ProcessResult r = run_shell("ulimit -f 64; trap '' XFSZ; exec " + std::string(HMCO_EXE) + " simulate " +
+    const ProcessResult r = run_shell("ulimit -f 64; trap '' XFSZ; exec " + std::string(hmco::test::hmco_exe()) + " simulate " +
                                       study.string() + " --steps 100000 -o " + target);
     EXPECT_EQ(r.exit_code, 1) << target << ": " << r.output;
     EXPECT_NE(r.output.find("hmco simulate: cannot write"), std::string::npos) << r.output;
@@ -353,7 +354,7 @@ TEST(CliInputs, OutOfMemoryExitsOneWithAMessage) {
   GTEST_SKIP() << "sanitizers reserve more address space than the limit allows";
 #else
   // A 10^6-step rollout needs 48 MB for its six columns alone: more than a 40 MB address space.
-  const ProcessResult r = run_shell("(ulimit -v 40000; exec " + std::string(HMCO_EXE) + " simulate " +
+  const ProcessResult r = run_shell("(ulimit -v 40000; exec " + std::string(hmco::test::hmco_exe()) + " simulate " +
                                     preset("thesis/seesaw_human.toml") + " --steps 1000000 > /dev/null)");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("hmco: out of memory"), std::string::npos) << r.output;

@@ -22,6 +22,7 @@
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 #include "tests/cli/cli_process.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::cli {
 namespace {
@@ -320,7 +321,7 @@ TEST(ResourceBounds, AvailableOnThisMachine) {
               std::ifstream in("/proc/meminfo");
               return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
             }()) + (i64{1} << 30));  // never more than MemAvailable (which moves a little meanwhile)
-  EXPECT_GT(available_disk_bytes(HMCO_BINARY_DIR), 0);
+  EXPECT_GT(available_disk_bytes(hmco::test::binary_dir()), 0);
   EXPECT_EQ(available_disk_bytes("/no/such/directory/for/hmco"), -1);
 }
 
@@ -449,7 +450,7 @@ TEST(ResourceBounds, RecordsFromRunStudyFitTheRecordBound) {
 
 // `hmco plan` prints the bounds (skipped when the program is not built yet).
 TEST(ResourceBounds, PlanPrintsTheBounds) {
-  if (!fs::exists(HMCO_EXE)) GTEST_SKIP() << HMCO_EXE << " not built";
+  if (!fs::exists(hmco::test::hmco_exe())) GTEST_SKIP() << hmco::test::hmco_exe() << " not built";
   const auto r = testing::run_hmco("plan " + testing::preset("thesis/joystick_beta10.toml"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("runs: 200"), std::string::npos) << r.output;

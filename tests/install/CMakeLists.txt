@@ -1,7 +1,7 @@
 # find_package(hmco) from an installed prefix (check_consumer.cmake). The build tree must be complete
 # (cmake --install installs the built program and libraries), as after `cmake --build`. Only in a
-# plain build: the consumer is compiled without sanitizer flags, and the mpi preset builds only hmco.
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR HMCO_MPI)
+# plain build: the consumer is compiled without sanitizer flags.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   return()
 endif()
 add_test(NAME install_consumer

@@ -1,8 +1,11 @@
 # MPI: `mpirun -n P hmco run` gives the one-process file for P = 1, 2, 3 and any --threads; SIGTERM
-# to mpirun mid-study, a rank killed mid-study, and --resume with another P. Only with HMCO_MPI=ON
-# (included from the top-level CMakeLists.txt). The tests start mpirun (MPIEXEC_EXECUTABLE) on HMCO_EXE.
+# to mpirun mid-study, a rank killed mid-study, and --resume with another P. Only in a build with MPI
+# (included from the top-level CMakeLists.txt). The tests start mpirun (MPIEXEC_EXECUTABLE) on this
+# build's hmco, each up to 3 ranks on the machine's cores: one at a time (RESOURCE_LOCK).
 hmco_add_gtest(test_mpi
   SOURCES test_mpi_run.cpp
-  LIBS hmco_results HDF5::HDF5)
+  LIBS hmco_results HDF5::HDF5
+  LABELS mpi processes
+  PROPERTIES RESOURCE_LOCK mpi)
 target_compile_definitions(test_mpi PRIVATE HMCO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_mpi hmco)

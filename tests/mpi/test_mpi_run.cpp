@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "tests/reliability/study_fixtures.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 namespace {
@@ -96,7 +97,7 @@ TEST_P(MpiIdentity, SameDatasetsAsOneProcess) {
   const Layout& layout = GetParam();
   const fs::path dir = scratch_dir();
   const fs::path out = output_in(dir);
-  std::vector<std::string> argv = joined(mpirun(layout.ranks), {HMCO_EXE, "run", small_study().toml, "-o", out.string(), "-q"});
+  std::vector<std::string> argv = joined(mpirun(layout.ranks), {hmco::test::hmco_exe(), "run", small_study().toml, "-o", out.string(), "-q"});
   argv = joined(argv, layout.engine);
   const Outcome o = run(argv, dir, "mpirun", joined(kMpiEnv, layout.env));
   ASSERT_TRUE(exited_cleanly(o));
@@ -131,7 +132,7 @@ fs::path longer_reference() {
   return shared_file(root / ("reference-mpi-longer-" + build_stamp() + ".h5"), [&](const fs::path& tmp) {
     const fs::path work = root / ("reference-mpi-work-" + std::to_string(getpid()));
     fs::create_directories(work);
-    const Outcome o = run(joined({HMCO_EXE, "run", long_study().toml, "-o", (work / "ref.h5").string(), "-q",
+    const Outcome o = run(joined({hmco::test::hmco_exe(), "run", long_study().toml, "-o", (work / "ref.h5").string(), "-q",
                                   "--threads", "2"}, kLonger), work, "reference");
     ASSERT_EQ(o.code, 0) << o.err;
     fs::rename(work / "ref.h5", tmp);
@@ -148,7 +149,7 @@ struct Caught {
 std::optional<Caught> act_mid_study(const fs::path& dir, const fs::path& out, int ranks,
                                     const std::function<void(Child&)>& act, std::int64_t min_runs = 20) {
   const std::vector<std::string> argv =
-      joined(joined(mpirun(ranks), {HMCO_EXE, "run", long_study().toml, "-o", out.string(), "--threads", "1", "--lanes",
+      joined(joined(mpirun(ranks), {hmco::test::hmco_exe(), "run", long_study().toml, "-o", out.string(), "--threads", "1", "--lanes",
                                     "1", "-q", "--checkpoint-runs", "10", "--checkpoint-seconds", "0.2"}),
              kLonger);
   Child child(argv, dir, "interrupted", kMpiEnv);

@@ -1,5 +1,5 @@
 #pragma once
-// Child processes for the reliability tests: start a program (usually HMCO_EXE) with its stdout and
+// Child processes for the reliability tests: start a program (usually this build's hmco, test_paths.hpp) with its stdout and
 // stderr captured in files, ask whether it still runs, signal it, wait for it with a generous
 // timeout; plus a scratch directory per test.
 //
@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 
@@ -49,7 +50,7 @@ inline fs::path scratch_dir() {
   std::string name = std::string(info->test_suite_name()) + "." + info->name();
   for (char& c : name)
     if (c == '/') c = '_';
-  const fs::path dir = fs::path(HMCO_BINARY_DIR) / "tests" / "reliability" / "scratch" / name;
+  const fs::path dir = fs::path(hmco::test::binary_dir()) / "tests" / "reliability" / "scratch" / name;
   std::error_code ignored;
   if (geteuid() == 0 && fs::is_directory(dir, ignored))
     for (const auto& entry : fs::directory_iterator(dir, ignored))

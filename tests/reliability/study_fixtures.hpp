@@ -13,6 +13,7 @@
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "tests/reliability/child_process.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 
@@ -24,10 +25,10 @@ struct Study {
 };
 
 // 2 cells × 60 replicates of a short joystick study (about 1 s in Release on 2 threads).
-inline Study small_study() { return {std::string(HMCO_SOURCE_DIR) + "/tests/reliability/data/small_study.toml", 120}; }
+inline Study small_study() { return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/small_study.toml", 120}; }
 // The same study with 150 replicates, for a machine so fast that the small one ends before a test
 // can act on it while it runs.
-inline Study long_study() { return {std::string(HMCO_SOURCE_DIR) + "/tests/reliability/data/long_study.toml", 300}; }
+inline Study long_study() { return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/long_study.toml", 300}; }
 
 // A study and the --threads/--lanes it runs with (the result never depends on them).
 struct Pace {
@@ -53,7 +54,7 @@ inline std::vector<Pace> steady_paces() {
 // journal_sync fault always falls at the same run.
 inline std::vector<std::string> hmco_run(const Pace& pace, const fs::path& out, const std::vector<std::string>& extra = {},
                                          const std::string& checkpoint_seconds = "1000") {
-  std::vector<std::string> argv{HMCO_EXE, "run", pace.study.toml, "-o", out.string()};
+  std::vector<std::string> argv{hmco::test::hmco_exe(), "run", pace.study.toml, "-o", out.string()};
   argv.insert(argv.end(), pace.args.begin(), pace.args.end());
   for (const char* a : {"-q", "--checkpoint-runs", "10", "--checkpoint-seconds"}) argv.emplace_back(a);
   argv.push_back(checkpoint_seconds);
@@ -124,15 +125,15 @@ inline std::vector<std::int64_t> record_offsets(const results::JournalScan& scan
 // ---- shared results, computed once per build of hmco ----
 
 inline fs::path shared_dir() {
-  const fs::path root = fs::path(HMCO_BINARY_DIR) / "tests" / "reliability" / "scratch";
+  const fs::path root = fs::path(hmco::test::binary_dir()) / "tests" / "reliability" / "scratch";
   fs::create_directories(root);
   return root;
 }
 
 // A name that changes whenever hmco is rebuilt.
 inline std::string build_stamp() {
-  return std::to_string(fs::last_write_time(HMCO_EXE).time_since_epoch().count()) + "-" +
-         std::to_string(fs::file_size(HMCO_EXE));
+  return std::to_string(fs::last_write_time(hmco::test::hmco_exe()).time_since_epoch().count()) + "-" +
+         std::to_string(fs::file_size(hmco::test::hmco_exe()));
 }
 
 // Makes `path` once: `make(tmp)` writes it under a temporary name, then it is renamed into place, so

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "tests/reliability/mid_study.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 namespace {
@@ -20,7 +21,7 @@ using ::testing::HasSubstr;
 // accept it, and it equals the uninterrupted run.
 void expect_intact_result(const fs::path& out, const fs::path& dir, const Study& study) {
   EXPECT_NO_THROW(results::read_results(out.string()));
-  const Outcome summary = run({HMCO_EXE, "summarize", out.string()}, dir, "summarize_final");
+  const Outcome summary = run({hmco::test::hmco_exe(), "summarize", out.string()}, dir, "summarize_final");
   EXPECT_EQ(summary.code, 0) << summary.err;
   expect_identical(out, dir, study);
   EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5"));
@@ -35,7 +36,7 @@ const Contender kContenders[] = {
     {"RunOverwrite", [](const Pace& pace, const fs::path& out) { return hmco_run(pace, out, {"--overwrite"}); }},
     {"RunResume", [](const Pace& pace, const fs::path& out) { return hmco_run(pace, out, {"--resume"}); }},
     {"Merge", [](const Pace&, const fs::path& out) {
-       return std::vector<std::string>{HMCO_EXE, "merge", "-o", out.string(), reference_result().string()};
+       return std::vector<std::string>{hmco::test::hmco_exe(), "merge", "-o", out.string(), reference_result().string()};
      }},
 };
 
@@ -60,7 +61,7 @@ TEST_P(SecondWriter, IsRefusedNamingTheOwnerWhoFinishesIntact) {
     ASSERT_TRUE(exited_cleanly(second));
     EXPECT_EQ(second.code, 2) << second.err;
     EXPECT_THAT(second.err, HasSubstr("is in use by process " + std::to_string(first.pid())));
-    EXPECT_THAT(second.err, HasSubstr(std::string(HMCO_EXE) + " run"));  // and its command line
+    EXPECT_THAT(second.err, HasSubstr(std::string(hmco::test::hmco_exe()) + " run"));  // and its command line
     expect_intact_result(out, dir, pace.study);
     return;
   }
@@ -118,7 +119,7 @@ TEST(ReadWhileWriting, ScanAndSummarizeOfTheJournalSeeAGrowingConsistentPrefix) 
         EXPECT_FALSE(fs::exists(journal)) << "scan failed while the journal exists: " << e.what();
       }
       if (!summarize_works) continue;
-      const Outcome s = run({HMCO_EXE, "summarize", journal.string()}, dir, "summarize");
+      const Outcome s = run({hmco::test::hmco_exe(), "summarize", journal.string()}, dir, "summarize");
       if (s.code != 0 && !fs::exists(journal)) break;  // finished and the journal deleted meanwhile
       const std::int64_t k = summarized_runs(s.out, runs);
       EXPECT_EQ(s.code, 0) << s.err;

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "tests/reliability/study_fixtures.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 namespace {
@@ -175,7 +176,7 @@ TEST(RealDiskFull, MergeOntoATinyFileSystemLeavesNothing) {
   const fs::path dir = scratch_dir(), input = reference_result();
   Tmpfs small(dir / "mnt", "128k");  // smaller than the merged file
   REQUIRE_TMPFS(small);
-  const Outcome o = run({HMCO_EXE, "merge", "-o", (dir / "mnt" / "m.h5").string(), input.string()}, dir, "merge");
+  const Outcome o = run({hmco::test::hmco_exe(), "merge", "-o", (dir / "mnt" / "m.h5").string(), input.string()}, dir, "merge");
   EXPECT_TRUE(exited_cleanly(o));
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_THAT(o.err, HasSubstr("No space left on device"));

@@ -8,6 +8,7 @@
 
 #include "analysis/results/file_checksum.hpp"
 #include "tests/reliability/study_fixtures.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
 namespace {
@@ -168,7 +169,7 @@ TEST(HostileConfigs, RejectedBeforeAnyWork) {
   for (const auto& [text, needle] : cases) {
     const fs::path study = dir / ("bad_" + std::to_string(index++) + ".toml");
     std::ofstream(study, std::ios::binary) << text;
-    const Outcome o = run({HMCO_EXE, "run", study.string(), "-o", out.string(), "-q"}, dir, "bad");
+    const Outcome o = run({hmco::test::hmco_exe(), "run", study.string(), "-o", out.string(), "-q"}, dir, "bad");
     EXPECT_TRUE(exited_cleanly(o));
     EXPECT_EQ(o.code, 2) << study << ": " << o.err;
     EXPECT_THAT(o.err, HasSubstr("hmco run: ")) << study;

@@ -16,6 +16,7 @@
 #include "studies/config/key_schema.hpp"
 #include "studies/config/toml_limits.hpp"
 #include "study_test_util.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::config::testing {
 namespace {
@@ -288,7 +289,7 @@ TEST(TomlLimits, FirstComment) {
 
 TEST(TomlLimits, EveryShippedStudyIsWithinTheLimits) {
   int files = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(HMCO_SOURCE_DIR) + "/studies")) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(hmco::test::source_dir()) + "/studies")) {
     if (entry.path().extension() != ".toml") continue;
     std::ifstream in(entry.path(), std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -330,7 +331,7 @@ TEST(StudyInputLimits, DeepOverridesAreConfigErrors) {
 }
 
 TEST(StudyInputLimits, HugeStudyFileIsRefusedWithoutReadingItAll) {
-  const std::filesystem::path path = std::filesystem::path(HMCO_BINARY_DIR) / "test_scratch" / "huge_study.toml";
+  const std::filesystem::path path = std::filesystem::path(hmco::test::binary_dir()) / "test_scratch" / "huge_study.toml";
   std::filesystem::create_directories(path.parent_path());
   {
     std::ofstream out(path, std::ios::binary);

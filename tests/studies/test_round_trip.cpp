@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "study_test_util.hpp"
+#include "tests/test_paths.hpp"
 
 namespace hmco::config::testing {
 namespace {
@@ -94,7 +95,7 @@ bounds = { kd = [1, inf] }
 class ThesisPreset : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ThesisPreset, LoadsAndRoundTrips) {
-  const std::string path = std::string(HMCO_SOURCE_DIR) + "/studies/thesis/" + GetParam() + ".toml";
+  const std::string path = std::string(hmco::test::source_dir()) + "/studies/thesis/" + GetParam() + ".toml";
   const Study s = load_study_file(path, {});
   EXPECT_EQ(s.name, GetParam());
   EXPECT_EQ(s.replicates, 100);
@@ -114,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, ThesisPreset,
 
 TEST(ThesisPresets, TwistAndStartPerFigure) {
   constexpr double kDeg = std::numbers::pi / 180.0;
-  const std::string dir = std::string(HMCO_SOURCE_DIR) + "/studies/thesis/";
+  const std::string dir = std::string(hmco::test::source_dir()) + "/studies/thesis/";
   const Study b10 = load_study_file(dir + "joystick_beta10.toml", {});
   ASSERT_EQ(b10.cells.size(), 2u);
   EXPECT_EQ(b10.cells[0].joystick.start, StartMode::kFixed);
