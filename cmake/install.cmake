@@ -29,6 +29,7 @@ if(TARGET hmco_python)  # the native module hmco._core, in the package it belong
 endif()
 
 install(EXPORT hmcoTargets NAMESPACE hmco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)
+set(HMCO_HDF5_LINK_LIBRARIES "${HDF5_C_LIBRARIES}")  # hmcoConfig.cmake's hmco::hdf5
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hmcoConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/hmcoConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hmco)

@@ -1,4 +1,5 @@
 include(GoogleTest)
+option(HMCO_TEST_PCH "Precompile the GoogleTest/GoogleMock headers of each test binary" ON)
 # This build's paths, in one object every test binary links (tests/test_paths.hpp): the test sources
 # carry no absolute path, so the compiler cache serves them to a clone at another path.
 add_library(hmco_test_paths OBJECT test_paths.cpp)
@@ -6,9 +7,10 @@ target_include_directories(hmco_test_paths PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hmco_test_paths PRIVATE
   HMCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HMCO_BINARY_DIR="${PROJECT_BINARY_DIR}" HMCO_EXE="$<TARGET_FILE:hmco>")
 
-# hmco_add_gtest(NAME SOURCES... LIBS ... [LABELS ...] [PROPERTIES ...]): one GoogleTest binary, its
-# tests registered with ctest under LABELS (default `unit`) and with the extra test PROPERTIES. The
-# labels the passes of .ci/test select on:
+# hmco_add_gtest(NAME SOURCES... LIBS ... [LABELS ...] [STATISTICAL filter] [PROPERTIES ...]): one
+# GoogleTest binary, its tests registered with ctest under LABELS (default `unit`) and with the extra
+# test PROPERTIES; the tests that the gtest filter STATISTICAL matches are labelled `statistical`
+# instead. The labels the passes of .ci/test select on:
 #   unit         fast checks of one piece; every pass runs them (Release, ASan+UBSan, TSan where built);
 #   statistical  estimators and learning curves against their expectations: pure arithmetic the
 #                sanitizers add nothing to, run by the Release pass only;
@@ -16,15 +18,26 @@ target_compile_definitions(hmco_test_paths PRIVATE
 #                .ci/stress repeats under load; every pass runs them;
 #   mpi          mpirun over 1-3 ranks (release tree only, one test at a time: RESOURCE_LOCK mpi).
 function(hmco_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "STATISTICAL" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hmco_test_paths GTest::gtest_main GTest::gmock)
+  if(HMCO_TEST_PCH)
+    # GoogleTest and GoogleMock parsed once per binary, not once per source file.
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
+  endif()
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${labels}" ${ARG_PROPERTIES})
+  if(ARG_STATISTICAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${ARG_STATISTICAL}"
+                         PROPERTIES TIMEOUT 600 LABELS statistical ${ARG_PROPERTIES})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${ARG_STATISTICAL}"
+                         PROPERTIES TIMEOUT 600 LABELS "${labels}" ${ARG_PROPERTIES})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${labels}" ${ARG_PROPERTIES})
+  endif()
 endfunction()
 
 add_subdirectory(engine)

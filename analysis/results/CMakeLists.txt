@@ -2,7 +2,14 @@
 # journal of unfinished runs, the ownership/publishing of output files, and the `hmco simulate` file.
 # HDF5 stays private: the public headers do not include <hdf5.h>.
 find_package(ZLIB REQUIRED)  # CRC-32 for the journal and the whole-file checksum (already an HDF5 dependency)
+# The writer's run buffer needs neither HDF5's headers nor its library: its own object library, which
+# hmco_results and run_buffer_test (built without HDF5) share.
+add_library(hmco_run_buffer OBJECT run_buffer.cpp)
+target_include_directories(hmco_run_buffer PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(hmco_run_buffer PUBLIC hmco_engine)
+
 add_library(hmco_results STATIC
+  $<TARGET_OBJECTS:hmco_run_buffer>
   fault_injection.cpp
   file_checksum.cpp
   h5_handle.cpp
@@ -16,8 +23,11 @@ add_library(hmco_results STATIC
   result_records.cpp
   result_writer.cpp
   rollout_file.cpp
-  run_buffer.cpp
   run_journal.cpp
   schema.cpp)
 target_include_directories(hmco_results PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
-target_link_libraries(hmco_results PUBLIC hmco_engine PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES} ZLIB::ZLIB)
+# Installed, the HDF5 libraries are hmco::hdf5, the paths this build linked (hmcoConfig.cmake): a
+# consumer needs no find_package(HDF5), whose FindHDF5 needs the C language (a project(x CXX) fails).
+target_link_libraries(hmco_results PUBLIC hmco_engine
+                                   PRIVATE $<BUILD_INTERFACE:HDF5::HDF5> $<INSTALL_INTERFACE:hmco::hdf5>
+                                           ${HDF5_HL_LIBRARIES} ZLIB::ZLIB)

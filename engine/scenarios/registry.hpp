@@ -3,7 +3,7 @@
 // layer know about it, so neither names a concrete scenario (EnvPool-style: one header, one
 // registration per environment). A scenario is its files plus
 //   const ScenarioKind kMine = register_scenario(&mine_registration);   // at namespace scope
-// in one of them (tests/scenarios/point_mass_registration.cpp is a complete small example). The
+// in one of them (tests/scenarios/gaussian_bandit.cpp is a complete small example). The
 // built-in joystick and seesaw are listed in registry.cpp instead, because the linker drops an
 // object file of a static library that nothing references.
 //

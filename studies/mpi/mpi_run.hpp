@@ -1,5 +1,5 @@
 #pragma once
-// `hmco run` over the ranks of an MPI job (built with -DHMCO_MPI=ON; DESIGN.md "Scaling out").
+// `hmco run` over the ranks of an MPI job (built when MPI is found, HMCO_MPI; DESIGN.md "Scaling out").
 //
 // Rank 0 owns the output exactly as one process does (studies/cli/run_steps.hpp: lock, checks,
 // journal with checkpoints, --resume, the result file built and published from the journal) and

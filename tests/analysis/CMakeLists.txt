@@ -10,9 +10,7 @@ hmco_add_gtest(results_test
   LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
 
 # The writer's buffering on its own, built without HDF5 (neither its headers nor its library).
-hmco_add_gtest(run_buffer_test
-  SOURCES run_buffer_test.cpp ${PROJECT_SOURCE_DIR}/analysis/results/run_buffer.cpp
-  LIBS hmco_engine)
+hmco_add_gtest(run_buffer_test SOURCES run_buffer_test.cpp LIBS hmco_run_buffer hmco_engine)
 
 # Sweep-axis names against the schema's reserved names, with the config layer alone (no hmco_results).
 hmco_add_gtest(sweep_axis_names_test SOURCES sweep_axis_names_test.cpp LIBS hmco_config)
@@ -33,5 +31,5 @@ set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES hmco_sample_results)
 
 # `hmco summarize` (analysis/summary): per-cell statistics checked against hand-computed values.
 hmco_add_gtest(summary_test
-  SOURCES summarize_test.cpp ${PROJECT_SOURCE_DIR}/studies/cli/summarize_command.cpp
-  LIBS hmco_summary hmco_config hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+  SOURCES summarize_test.cpp
+  LIBS hmco_cli hmco_results_sample HDF5::HDF5 ${HDF5_HL_LIBRARIES})

@@ -329,8 +329,16 @@ TEST(ResourceBounds, AvailableOnThisMachine) {
 
 // Heap bytes in use by this process (main arena + mmapped blocks); −1 where glibc's allocator is
 // absent or replaced (AddressSanitizer and ThreadSanitizer bring their own, which mallinfo2 does not see).
-i64 heap_in_use() {
+#if defined(__has_feature)  // clang says so by __has_feature, gcc by __SANITIZE_*__
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define HMCO_OWN_ALLOCATOR 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define HMCO_OWN_ALLOCATOR 1
+#endif
+i64 heap_in_use() {
+#if defined(HMCO_OWN_ALLOCATOR)
   return -1;
 #elif defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
   const struct mallinfo2 m = mallinfo2();

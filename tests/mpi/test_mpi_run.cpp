@@ -1,4 +1,4 @@
-// `mpirun -n P hmco run` (HMCO_MPI=ON): one result file, dataset for dataset the one-process file,
+// `mpirun -n P hmco run` (a build with MPI): one result file, dataset for dataset the one-process file,
 // for P = 1, 2, 3 and any --threads; SIGTERM mid-study (to mpirun, and to every rank as a scheduler
 // sends it) keeps the finished runs and prints the resume command; a rank killed mid-study is
 // reported and the finished runs are kept; --resume with another P completes the uninterrupted file.

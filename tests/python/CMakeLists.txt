@@ -1,4 +1,5 @@
-# pytest over this whole folder, as one ctest test. A test directory that produces inputs for a
+# pytest, one ctest test per test file (pytest_<file>, label python), so that ctest -j runs them
+# side by side with each other and with the GoogleTest binaries. A test directory that produces inputs for a
 # pytest file registers them before this folder is added (tests/CMakeLists.txt order):
 #   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "NAME=value")   # env var for pytest
 #   set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES fixture_name)     # ctest FIXTURES_SETUP name
@@ -11,10 +12,21 @@ get_property(pytest_environment GLOBAL PROPERTY HMCO_PYTEST_ENVIRONMENT)
 get_property(pytest_fixtures GLOBAL PROPERTY HMCO_PYTEST_FIXTURES)
 get_filename_component(hmco_python_package ${CMAKE_CURRENT_SOURCE_DIR}/../../analysis/python ABSOLUTE)
 
-add_test(NAME pytest_python
-         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
-         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(pytest_python PROPERTIES
-  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${hmco_python_package};${pytest_environment}"
-  FIXTURES_REQUIRED "${pytest_fixtures}"
-  TIMEOUT 600)
+file(GLOB pytest_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(file ${pytest_files})
+  get_filename_component(stem ${file} NAME_WE)
+  # A file that starts processes or sends signals is also part of the timing-sensitive set (.ci/stress).
+  file(READ ${file} text)
+  set(labels python)
+  if(text MATCHES "subprocess|os\\.kill|signal\\.")
+    list(APPEND labels processes)
+  endif()
+  add_test(NAME pytest_${stem}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(pytest_${stem} PROPERTIES
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${hmco_python_package};${pytest_environment}"
+    FIXTURES_REQUIRED "${pytest_fixtures}"
+    LABELS "${labels}"
+    TIMEOUT 600)
+endforeach()

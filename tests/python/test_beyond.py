@@ -1,4 +1,4 @@
-"""Beyond the thesis (issue 12): the fixed human ("none", the default) leaves today's results
+"""Beyond the thesis (engine/MODEL.md §6.4–§6.5): the fixed human ("none", the default) leaves today's results
 bit-identical to the golden files; the adapting seesaw human's variables in the file, in hmco.load
 (older files read as NaN), in its rule and its figure; the LM-λ rule on a small grid.
 

@@ -92,7 +92,7 @@ def pages(results, figs, errors, studies, results_dir, reference, out_dir):
 
     beyond_started = False
     for c, r in results:
-        if c.get("part") == "beyond" and not beyond_started:  # issue 12: questions the thesis could not ask
+        if c.get("part") == "beyond" and not beyond_started:  # questions the thesis could not ask
             beyond_started = True
             intro = ("Questions the thesis could not ask (data/beyond_reference.toml): each claim is a "
                      "hypothesis; reproduced = the data support it, not reproduced = they refute it, "

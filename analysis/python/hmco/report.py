@@ -31,7 +31,7 @@ __all__ = ["DEFAULT_BENCH_DIR", "DEFAULT_REFERENCE", "NOT", "PARTLY", "PENDING",
 _REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 DEFAULT_REFERENCE = os.path.join(_REPO, "data", "thesis_reference.toml")
 DEFAULT_BENCH_DIR = os.path.join(_REPO, "benches", "results")
-# The "Beyond the thesis" part (issue 12): claims of the same form, judged after the thesis' claims.
+# The "Beyond the thesis" part (README "Beyond the thesis"): claims of the same form, judged after the thesis' claims.
 DEFAULT_BEYOND = os.path.join(_REPO, "data", "beyond_reference.toml")
 
 

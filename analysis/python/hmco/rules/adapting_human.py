@@ -1,4 +1,4 @@
-"""Beyond the thesis (issue 12, part 1; engine/MODEL.md §6.4): a joystick human who adapts to the
+"""Beyond the thesis (engine/MODEL.md §6.4): a joystick human who adapts to the
 twist by the two-state model (Smith et al. 2006) next to the learning machine. The optimum is the set
 θ + x = β + 2πk; the rule asks, per cell, over the kept runs:
 

@@ -1,4 +1,4 @@
-"""Beyond the thesis (issue 12, part 4): over which λ of the LM rule (λ_t = λ0·decay^(t−1), engine/
+"""Beyond the thesis: over which λ of the LM rule (λ_t = λ0·decay^(t−1), engine/
 MODEL.md §4) does "LM settles 3.20× faster than SGA" (thesis §6.3.1) hold? For every (λ0, decay) of
 the study and every twist β, the lm_speedup test (hmco.rules.lm_speedup: each rule at its best α0,
 bootstrap CI of the SGA/LM ratio of median settle episodes) is repeated on the cells of that λ.

@@ -1,4 +1,4 @@
-"""Beyond the thesis (issue 12, part 2; engine/MODEL.md §6.4): an error-and-effort adapting human on
+"""Beyond the thesis (engine/MODEL.md §6.4): an error-and-effort adapting human on
 the seesaw (Emken et al. 2007). Does the human slack — does k_ph fall while the machine learns its
 damping — and where does the coupled system settle (k_ph, k_dm, ζ, settling time)?
 

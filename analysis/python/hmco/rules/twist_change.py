@@ -1,4 +1,4 @@
-"""Beyond the thesis (issue 12, part 3; engine/MODEL.md §6.5): a task that changes. After update u the
+"""Beyond the thesis (engine/MODEL.md §6.5): a task that changes. After update u the
 twist β steps (span D = 1) or drifts over D updates to β + Δβ. Does each step-size schedule follow the
 change, and how far off does it end?
 
