@@ -5,8 +5,10 @@ find_package(ZLIB REQUIRED)  # CRC-32 for the journal and the whole-file checksu
 add_library(hmco_results STATIC
   fault_injection.cpp
   file_checksum.cpp
+  file_identity.cpp
   h5_handle.cpp
   h5_io.cpp
+  output_claim.cpp
   output_files.cpp
   record_check.cpp
   result_file.cpp

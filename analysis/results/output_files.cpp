@@ -14,42 +14,11 @@
 #include <system_error>
 
 #include "analysis/results/fault_injection.hpp"
+#include "analysis/results/file_identity.hpp"
 
 namespace hmco::results {
 namespace fs = std::filesystem;
 namespace {
-
-constexpr const char* kJournalSuffix = ".partial";
-constexpr const char* kBuildingSuffix = ".building";
-constexpr const char* kLockSuffix = ".lock";
-constexpr std::size_t kLongestSuffix = 9;  // ".building"
-
-// The directory must exist and be a directory; the file name (plus `suffix_room`) must fit NAME_MAX.
-void check_place(const std::string& path, std::size_t suffix_room) {
-  if (path.empty()) throw UsageError("the output path is empty");
-  if (path.size() + suffix_room >= PATH_MAX)
-    throw UsageError(path.substr(0, 80) + "...: the path is longer than the " + std::to_string(PATH_MAX) + "-byte limit");
-  const std::string name = fs::path(path).filename().string();
-  if (name.empty() || name == "." || name == "..") throw UsageError(path + ": names a directory, not a file");
-  if (name.size() + suffix_room > NAME_MAX)
-    throw UsageError(path + ": the file name has " + std::to_string(name.size()) + " bytes; with the '" +
-                     std::string(kBuildingSuffix) + "' of the file written before it is complete it must stay within " +
-                     std::to_string(NAME_MAX - suffix_room) + " bytes");
-  const std::string dir = parent_directory(path);
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0)
-    throw UsageError(path + ": its directory " + dir + " cannot be used: " + std::strerror(errno));
-  if (!S_ISDIR(st.st_mode)) throw UsageError(path + ": " + dir + " is not a directory");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw UsageError(path + ": cannot write in " + dir + ": " + std::strerror(errno));
-  if (::lstat(path.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw UsageError(path + ": is a directory");
-  } else if (errno != ENOENT) {
-    throw UsageError(path + ": " + std::strerror(errno));
-  }
-  struct stat target {};
-  if (::stat(path.c_str(), &target) != 0 && errno == ELOOP) throw UsageError(path + ": " + std::strerror(ELOOP));
-}
 
 std::string read_all_fd(int fd) {
   std::string text;
@@ -94,59 +63,56 @@ bool path_exists(const std::string& path) {
 }
 
 OutputFiles output_file_names(const std::string& final_path) {
-  return {final_path, final_path + kJournalSuffix, final_path + kBuildingSuffix, final_path + kLockSuffix};
-}
-
-OutputFiles output_files(const std::string& final_path) {
-  check_place(final_path, kLongestSuffix);
-  return output_file_names(final_path);
+  return {final_path, final_path + std::string(kJournalSuffix), final_path + std::string(kBuildingSuffix),
+          final_path + std::string(kLockSuffix)};
 }
 
 std::string output_of_journal(const std::string& journal) {
-  const std::size_t n = std::strlen(kJournalSuffix);
+  const std::size_t n = kJournalSuffix.size();
   return journal.size() > n && journal.ends_with(kJournalSuffix) ? journal.substr(0, journal.size() - n) : journal;
 }
 
-void check_output_path(const std::string& path, bool overwrite) {
-  check_place(path, kLongestSuffix);
-  if (path_exists(path) && !overwrite) throw UsageError(path + " exists; pass --overwrite to replace it");
+// Why the file a lock was taken on belongs to something else ("" if it is a lock file): only a
+// regular file with one name, empty (just created, or its holder died before writing) or holding a
+// holder's description, is ever truncated and rewritten as a lock.
+namespace {
+std::string not_a_lock_file(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return std::strerror(errno);
+  if (!S_ISREG(st.st_mode)) return "it is not a regular file";
+  if (st.st_nlink != 1)
+    return "it has " + std::to_string(st.st_nlink) + " names (hard links): the file is also something else";
+  const std::string text = read_all_fd(fd);
+  if (!text.empty() && text.rfind("pid ", 0) != 0) return "it holds something other than the description of a lock holder";
+  return "";
 }
-
-void check_not_an_input(const std::string& output, const std::vector<std::string>& inputs) {
-  for (const std::string& input : inputs) {
-    for (const std::string& taken : {input, input + kJournalSuffix, input + kBuildingSuffix}) {
-      std::error_code error;
-      const bool same = fs::exists(output, error) && fs::exists(taken, error) && fs::equivalent(output, taken, error);
-      const bool same_name = fs::weakly_canonical(output, error) == fs::weakly_canonical(taken, error);
-      if (same || same_name)
-        throw UsageError(output + " is " + (taken == input ? "an input of this command (" + input + ")"
-                                                            : "a working file of the input " + input) +
-                         "; write the output somewhere else");
-    }
-    // The output must not be the journal whose result is an input either (x.h5 vs x.h5.partial).
-    if (output_of_journal(input) != input && output == output_of_journal(input))
-      throw UsageError(output + " is the result file of the input journal " + input + "; write the output somewhere else");
-  }
-}
+}  // namespace
 
 OutputLock::OutputLock(const std::string& lock_path, const std::string& command_line) : path_(lock_path) {
+  const std::string output = lock_path.substr(0, lock_path.size() - kLockSuffix.size());
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    struct stat before {};
+    if (::lstat(lock_path.c_str(), &before) == 0 && !S_ISREG(before.st_mode))
+      throw UsageError(lock_path + " is not a lock file hmco made (it is not a regular file); hmco does not touch it: "
+                       "remove it or write the output " + output + " somewhere else");
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
     if (fd < 0) throw UsageError(lock_path + ": cannot create the output's lock file: " + std::strerror(errno));
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       const std::string holder = error == EWOULDBLOCK ? describe_holder(read_all_fd(fd)) : "";
       ::close(fd);
       if (error == EWOULDBLOCK)
-        throw UsageError("the output " + lock_path.substr(0, lock_path.size() - std::strlen(kLockSuffix)) +
-                         " is in use by " + holder + "; wait for it to finish or stop it first");
+        throw UsageError("the output " + output + " is in use by " + holder + "; wait for it to finish or stop it first");
       throw UsageError(lock_path + ": cannot lock: " + std::strerror(error));
     }
     // The previous holder may have removed the file between our open and our lock: then we locked
     // an unlinked inode and must try again with the file now at the path.
-    struct stat held {}, now {};
-    if (::fstat(fd, &held) == 0 && ::lstat(lock_path.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
-        held.st_dev == now.st_dev) {
+    if (file_id_of(fd) == file_id(lock_path, false)) {
+      if (const std::string why = not_a_lock_file(fd); !why.empty()) {
+        ::close(fd);
+        throw UsageError(lock_path + " is not a lock file hmco made (" + why + "); hmco does not touch it: remove "
+                         "it or write the output " + output + " somewhere else");
+      }
       char stamp[32];
       const std::time_t t = std::time(nullptr);
       std::tm tm{};
@@ -159,6 +125,7 @@ OutputLock::OutputLock(const std::string& lock_path, const std::string& command_
         (void)ignored;  // the holder's description is a courtesy; the lock is what protects
       }
       fd_ = fd;
+      id_ = file_id_of(fd);
       return;
     }
     ::close(fd);
@@ -168,9 +135,11 @@ OutputLock::OutputLock(const std::string& lock_path, const std::string& command_
 
 OutputLock::~OutputLock() {
   if (fd_ < 0) return;
-  ::unlink(path_.c_str());  // while still holding the lock (see the constructor's re-check)
+  remove_if_same(path_, id_);  // while still holding the lock (see the constructor's re-check)
   ::close(fd_);
 }
+
+bool OutputLock::held() const { return fd_ >= 0 && file_id(path_, false) == id_; }
 
 std::string lock_holder(const std::string& lock_path) {
   const int fd = ::open(lock_path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -204,60 +173,6 @@ void publish(const std::string& building, const std::string& final_path, bool ov
     ::unlink(building.c_str());
   }
   sync_parent_directory(final_path);
-}
-
-void write_file_atomically(const std::string& path, const std::string& content, bool overwrite) {
-  check_output_path(path, overwrite);
-  const std::string temporary = path + kBuildingSuffix;
-  remove_file(temporary);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) io_failure(temporary, "cannot create");
-  const auto fail = [&](const char* what) {
-    const int error = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    io_failure(path, what, error);
-  };
-  for (std::size_t done = 0; done < content.size();) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) fail("cannot write");
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("cannot write (fsync)");
-  if (::close(fd) != 0) {
-    ::unlink(temporary.c_str());
-    io_failure(path, "cannot write (close)");
-  }
-  try {
-    publish(temporary, path, overwrite);
-  } catch (...) {
-    ::unlink(temporary.c_str());
-    throw;
-  }
-}
-
-void write_file_via(const std::string& path, bool overwrite, const std::function<void(const std::string&)>& write) {
-  // mkstemp finds a fresh name without a lock (write_file_atomically's fixed name needs the caller
-  // to own the output); the name is freed again so that `write` can create it exclusively itself.
-  std::string temporary = (fs::path(parent_directory(path)) / ".hmco-building-XXXXXX").string();
-  const int reserved = ::mkstemp(temporary.data());
-  if (reserved < 0) io_failure(path, "cannot create a temporary file in " + parent_directory(path));
-  ::close(reserved);
-  ::unlink(temporary.c_str());
-  try {
-    write(temporary);
-    const int fd = ::open(temporary.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) io_failure(path, "cannot write (open for fsync)");
-    const bool synced = ::fsync(fd) == 0;
-    const int error = errno;
-    ::close(fd);
-    if (!synced) io_failure(path, "cannot write (fsync)", error);
-    publish(temporary, path, overwrite);
-  } catch (...) {
-    ::unlink(temporary.c_str());
-    throw;
-  }
 }
 
 void remove_file(const std::string& path) {

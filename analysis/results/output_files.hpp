@@ -9,12 +9,13 @@
 //   OUT.h5.partial   the run journal of an unfinished `hmco run` (run_journal.hpp)
 //   OUT.h5.building  the result file while it is written; deleted on failure, renamed when done
 //   OUT.h5.lock      the lock
-// Every path is checked before any work starts (a directory, a missing parent, a file name too long
-// for the longest of these names, a symlink loop) and refused with the path and the reason.
-#include <functional>
+// A command takes an output through output_claim.hpp, which checks the path and the command's
+// inputs first; this file holds the mechanisms (names, lock, publish) the claim is made of.
 #include <stdexcept>
 #include <string>
-#include <vector>
+#include <string_view>
+
+#include "analysis/results/file_identity.hpp"
 
 namespace hmco::results {
 
@@ -24,14 +25,15 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The working files of an output OUT are OUT + these suffixes (".building" is the longest).
+inline constexpr std::string_view kJournalSuffix = ".partial", kBuildingSuffix = ".building", kLockSuffix = ".lock";
+
 struct OutputFiles {
   std::string final_path, journal, building, lock;
 };
 
-// The names of the files of output `final_path` (no checks: also for readers of a journal).
+// The names of the files of output `final_path` (no checks: output_claim.hpp checks them).
 OutputFiles output_file_names(const std::string& final_path);
-// The same, for an output about to be written: throws UsageError if any of them cannot be created.
-OutputFiles output_files(const std::string& final_path);
 // The output a journal path `OUT.h5.partial` belongs to (`OUT.h5`); `journal` itself otherwise.
 std::string output_of_journal(const std::string& journal);
 
@@ -40,27 +42,25 @@ std::string parent_directory(const std::string& path);
 // True if something (a file, a directory, a dangling symlink) is at `path`; symlinks not followed.
 bool path_exists(const std::string& path);
 
-// Checks that a plain output file (CSV, a simulation) can be written at `path`: its directory
-// exists, its name fits, it is not a directory, and it exists only if `overwrite`. UsageError else.
-void check_output_path(const std::string& path, bool overwrite);
-
-// UsageError if `output` is one of `inputs` (the same file by any name: links, symlinks, `.`/`..`)
-// or an input's journal / building file.
-void check_not_an_input(const std::string& output, const std::vector<std::string>& inputs);
-
 // Holds the exclusive lock of one output for its lifetime; released (and the lock file removed) by
 // the destructor, or by the kernel if the process dies.
 class OutputLock {
  public:
-  // Throws UsageError naming the holder if another process owns the output.
+  // Throws UsageError naming the holder if another process owns the output, and — before writing
+  // anything into it — if the file at `lock_path` is not a lock file (a regular file with one name
+  // that is empty or holds a holder's description): then it belongs to something else.
   OutputLock(const std::string& lock_path, const std::string& command_line);
-  ~OutputLock();
+  ~OutputLock();  // removes the lock file only while it is still the one locked
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
+  // True while the file at the lock's path is the one this object locked (nobody removed or
+  // replaced it: only then does the lock still keep other commands out).
+  bool held() const;
 
  private:
   std::string path_;
   int fd_ = -1;
+  FileId id_;
 };
 
 // "" if nobody holds `lock_path`; else e.g. "process 4242 (hmco run s.toml -o o.h5)".
@@ -70,16 +70,6 @@ std::string lock_holder(const std::string& lock_path);
 // existing file only if `overwrite` — and makes the rename durable. UsageError if final_path exists
 // and !overwrite; std::runtime_error on I/O failure (`building` is then left for the caller).
 void publish(const std::string& building, const std::string& final_path, bool overwrite);
-
-// Writes `content` to `path` through a temporary file in the same directory and an atomic rename,
-// so a reader sees the old file or the whole new one. Same rules as check_output_path.
-void write_file_atomically(const std::string& path, const std::string& content, bool overwrite);
-
-// The same for content written piece by piece (too large to hold in memory): `write(temporary)`
-// must create `temporary` exclusively (a fresh name in the directory of `path`; nothing is there)
-// and fill it; the file is then fsynced and published as above. Whatever fails, `write` throwing
-// included, `temporary` is deleted. The caller checks `path` first (check_output_path or its own).
-void write_file_via(const std::string& path, bool overwrite, const std::function<void(const std::string&)>& write);
 
 // Deletes `path` if it exists (a symlink itself, never its target); throws on other failures.
 void remove_file(const std::string& path);

@@ -9,7 +9,7 @@ namespace hmco::results {
 
 std::int64_t write_result_from_journal(const std::string& journal_path, const JournalScan& scan, const Study& study,
                                        const RunMetadata& meta, const std::string& out_path, bool complete,
-                                       const std::atomic<bool>* stop) {
+                                       const std::atomic<bool>* stop, FileId* created) {
   if (record_shape(study).runs != scan.header.shape.runs)
     throw FormatError(journal_path + ": the journal does not belong to this study (run counts differ)");
   ResultWriter writer(out_path, study, meta);
@@ -24,6 +24,7 @@ std::int64_t write_result_from_journal(const std::string& journal_path, const Jo
     ++written;
   }
   writer.finish(meta, !complete);
+  if (created != nullptr) *created = writer.file_id();
   return written;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "analysis/results/file_identity.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/study.hpp"
@@ -15,11 +16,12 @@ namespace hmco::results {
 // at `out_path` (which must not exist) and stamps its checksum. `complete`: every run of the
 // journal's range must be there (else std::runtime_error); otherwise missing runs stay pending.
 // `stop` (may be null) is polled between runs: when it turns true the build is abandoned and
-// std::runtime_error("interrupted") thrown. On any failure `out_path` is deleted; the journal is
-// only read. Returns the number of runs written.
+// std::runtime_error("interrupted") thrown. On any failure the file it created at `out_path` is
+// deleted; the journal is only read. Returns the number of runs written; `*created` (if not null)
+// is the file written.
 std::int64_t write_result_from_journal(const std::string& journal_path, const JournalScan& scan,
                                        const hmco::Study& study, const RunMetadata& meta,
                                        const std::string& out_path, bool complete,
-                                       const std::atomic<bool>* stop = nullptr);
+                                       const std::atomic<bool>* stop = nullptr, FileId* created = nullptr);
 
 }  // namespace hmco::results

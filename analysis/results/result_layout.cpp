@@ -80,13 +80,14 @@ void check_storable(const std::string& path, const Study& s) {
 
 }  // namespace
 
-ResultLayout::ResultLayout(const std::string& path, const Study& study, const RunMetadata& meta) : path_(path) {
+ResultLayout::ResultLayout(const std::string& path, const Study& study, const RunMetadata& meta, FileId* created)
+    : path_(path) {
   check_storable(path, study);
   const RecordShape shape = record_shape(study);
   lengths_ = {static_cast<hsize_t>(shape.runs),   static_cast<hsize_t>(shape.updates),
               static_cast<hsize_t>(shape.params), static_cast<hsize_t>(study.cells.size()),
               static_cast<hsize_t>(shape.agents), static_cast<hsize_t>(shape.episodes)};
-  create_file();
+  create_file(created);
   create_dimensions();
   create_static_variables(study);
   create_run_variables(std::any_of(study.cells.begin(), study.cells.end(),
@@ -99,7 +100,7 @@ std::string ResultLayout::where(std::string_view object) const {
   return object.empty() ? path_ : path_ + ": " + std::string(object);
 }
 
-void ResultLayout::create_file() {
+void ResultLayout::create_file(FileId* created) {
   H5Handle fcpl(check_id(H5Pcreate(H5P_FILE_CREATE), where(), "H5Pcreate(fcpl)"));
   // Creation order tracked as netCDF-4 does, so tools list variables and attributes in write order.
   check(H5Pset_link_creation_order(fcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), where(),
@@ -120,6 +121,8 @@ void ResultLayout::create_file() {
     const std::string reason = take_hdf5_error();
     throw std::runtime_error("cannot create result file '" + path_ + "'" + (reason.empty() ? "" : ": " + reason));
   }
+  // Exclusively created just now: the file at the path is ours (the caller holds the output's lock).
+  *created = file_id(path_, false);
 }
 
 void ResultLayout::create_dimensions() {

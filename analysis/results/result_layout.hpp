@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/results/h5_handle.hpp"
+#include "analysis/results/file_identity.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "analysis/results/schema.hpp"
 #include "engine/study.hpp"
@@ -22,8 +23,9 @@ class ResultLayout {
  public:
   // Throws std::invalid_argument (nothing created) if the study cannot be stored in the schema;
   // else creates `path` exclusively (never truncating or following an existing file) with the whole
-  // layout. HDF5 and I/O failures throw std::runtime_error; `path` may then exist (the caller deletes it).
-  ResultLayout(const std::string& path, const hmco::Study& study, const RunMetadata& meta);
+  // layout, and sets `*created` to the file it created. HDF5 and I/O failures throw
+  // std::runtime_error; the file `*created` may then exist (the caller deletes it, and only it).
+  ResultLayout(const std::string& path, const hmco::Study& study, const RunMetadata& meta, FileId* created);
   ResultLayout(const ResultLayout&) = delete;
   ResultLayout& operator=(const ResultLayout&) = delete;
 
@@ -42,7 +44,7 @@ class ResultLayout {
  private:
   hsize_t length(Dim d) const { return lengths_[static_cast<std::size_t>(d)]; }
   std::string where(std::string_view object = {}) const;
-  void create_file();
+  void create_file(FileId* created);
   void create_dimensions();
   void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
   H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);

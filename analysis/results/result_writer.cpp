@@ -1,6 +1,5 @@
 #include "analysis/results/result_writer.hpp"
 
-#include <filesystem>
 #include <functional>
 #include <stdexcept>
 
@@ -16,14 +15,15 @@ namespace hmco::results {
 // The layout writes, the buffer decides when; this is the API's policy: checks, poisoning, deletion.
 struct ResultWriter::Impl {
   std::string path;
+  FileId created;  // the file this writer created at `path`: the only one it ever deletes
   ResultLayout layout;
   RecordShape shape;
   RunBuffer buffer;
   std::string failure;  // non-empty after a failed write
   bool finished = false;
 
-  Impl(const std::string& file_path, const Study& study, const RunMetadata& meta)
-      : path(file_path), layout(file_path, study, meta), shape(record_shape(study)),
+  Impl(const std::string& file_path, const Study& study, const RunMetadata& meta, FileId* made)
+      : path(file_path), layout(file_path, study, meta, made), shape(record_shape(study)),
         buffer(layout.runs(), layout.block_runs()) {}
 
   RunBuffer::StretchSink sink() {
@@ -58,15 +58,15 @@ void ResultWriter::Impl::guard(const std::function<void()>& body) {
 
 ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta) {
   const QuietHdf5Errors quiet;
-  std::error_code ignored;
-  const bool existed = std::filesystem::symlink_status(path, ignored).type() != std::filesystem::file_type::not_found;
+  FileId made;
   try {
-    impl_ = std::make_unique<Impl>(path, study, meta);
+    impl_ = std::make_unique<Impl>(path, study, meta, &made);
+    impl_->created = made;
   } catch (const std::invalid_argument&) {
     throw;  // a bad study: nothing was created
   } catch (...) {
-    // H5F_ACC_EXCL refused an existing file; anything else at `path` was created by us.
-    if (!existed) std::filesystem::remove(path, ignored);
+    // H5F_ACC_EXCL refused an existing file (`made` stays empty: it is not ours) or we created one.
+    remove_if_same(path, made);
     throw;
   }
 }
@@ -75,8 +75,7 @@ ResultWriter::~ResultWriter() {
   if (!impl_ || impl_->finished) return;
   const QuietHdf5Errors quiet;
   impl_->layout.close_quietly();
-  std::error_code ignored;
-  std::filesystem::remove(impl_->path, ignored);
+  remove_if_same(impl_->path, impl_->created);
 }
 
 void ResultWriter::write(const RunRecord& record) { write(RunRecord(record)); }
@@ -121,5 +120,6 @@ void ResultWriter::expect_runs(std::int64_t first, std::int64_t end) {
 
 std::int64_t ResultWriter::runs_received() const { return impl_->buffer.received_count(); }
 const std::string& ResultWriter::path() const { return impl_->path; }
+const FileId& ResultWriter::file_id() const { return impl_->created; }
 
 }  // namespace hmco::results

@@ -9,9 +9,10 @@
 // consecutive runs is present (run_buffer.hpp), then writes it in one hyperslab per variable
 // (result_layout.hpp): memory is O(out-of-order window + one block). finish() closes the file and
 // stamps the whole-file checksum (file_checksum.hpp); the caller then publishes it under its final
-// name (output_files.hpp).
-// A writer destroyed before finish() (an error) deletes its unfinished file: nothing half-written
-// is ever left behind, and the journal still holds every run.
+// name (output_claim.hpp).
+// A writer destroyed before finish() (an error) deletes its unfinished file — the file it created,
+// by identity, never another found under that name: nothing half-written is ever left behind, and
+// the journal still holds every run.
 //
 // Every chunked dataset carries HDF5's Fletcher-32 filter, so other tools (h5py, xarray, netCDF)
 // detect a damaged data chunk as well; hmco's own readers check the whole-file checksum first.
@@ -24,6 +25,7 @@
 #include <memory>
 #include <string>
 
+#include "analysis/results/file_identity.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/study.hpp"
 
@@ -57,6 +59,7 @@ class ResultWriter {
   std::int64_t runs_received() const;  // runs handed to write()
   bool received(std::int64_t run) const;  // run handed to write()
   const std::string& path() const;
+  const FileId& file_id() const;  // the file it created at path()
 
  private:
   struct Impl;

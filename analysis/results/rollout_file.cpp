@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "analysis/results/h5_handle.hpp"
-#include "analysis/results/output_files.hpp"
 
 namespace hmco::results {
 namespace {
@@ -83,12 +82,18 @@ bool write_rollout_csv(std::FILE* out, const SeesawRollout& r) {
   return std::fflush(out) == 0 && !std::ferror(out);
 }
 
-void write_rollout_file(const std::string& path, const SeesawRollout& rollout, bool overwrite) {
+void write_rollout_file(OutputClaim& claim, const SeesawRollout& rollout) {
+  const std::string& path = claim.files().final_path;
   const bool h5 = path.size() > 3 && path.ends_with(".h5");
-  write_file_via(path, overwrite, [&](const std::string& temporary) {
+  claim.write_via([&](const std::string& temporary) {
     if (h5) write_h5_file(temporary, path, rollout);
     else write_csv_file(temporary, path, rollout);
   });
+}
+
+void write_rollout_file(const std::string& path, const SeesawRollout& rollout, bool overwrite) {
+  OutputClaim claim({path, "", {}, overwrite, ""});
+  write_rollout_file(claim, rollout);
 }
 
 }  // namespace hmco::results

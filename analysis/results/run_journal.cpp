@@ -380,10 +380,11 @@ RunRecord read_journal_record(const std::string& path, const JournalScan& scan, 
 // ---- writing ----
 
 JournalWriter::JournalWriter(std::string path, int fd, std::int64_t bytes, RecordShape shape)
-    : path_(std::move(path)), fd_(fd), bytes_(bytes), shape_(shape) {}
+    : path_(std::move(path)), fd_(fd), id_(results::file_id_of(fd)), bytes_(bytes), shape_(shape) {}
 
 JournalWriter::JournalWriter(JournalWriter&& o) noexcept
-    : path_(std::move(o.path_)), fd_(o.fd_), bytes_(o.bytes_), shape_(o.shape_), failure_(std::move(o.failure_)) {
+    : path_(std::move(o.path_)), fd_(o.fd_), id_(o.id_), bytes_(o.bytes_), shape_(o.shape_),
+      failure_(std::move(o.failure_)) {
   o.fd_ = -1;
 }
 
@@ -412,7 +413,7 @@ JournalWriter JournalWriter::create(const std::string& path, const JournalHeader
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
       const int error = errno;
-      ::unlink(path.c_str());
+      remove_if_same(path, w.file_id());
       system_failure(path, "cannot write the run journal's header", error);
     }
     done += static_cast<std::size_t>(n);
@@ -421,7 +422,7 @@ JournalWriter JournalWriter::create(const std::string& path, const JournalHeader
   try {
     w.sync();
   } catch (...) {
-    ::unlink(path.c_str());  // a journal that is not durable from its first byte is not started
+    remove_if_same(path, w.file_id());  // a journal that is not durable from its first byte is not started
     throw;
   }
   return w;

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/results/file_identity.hpp"
 #include "analysis/results/record_check.hpp"
 #include "engine/study.hpp"
 
@@ -124,6 +125,9 @@ class JournalWriter {
   bool failed() const { return !failure_.empty(); }
   const std::string& path() const { return path_; }
   std::int64_t bytes() const { return bytes_; }
+  // The file written (by its descriptor, so also after close()): the journal at path() is still
+  // this one unless something removed or replaced it.
+  const FileId& file_id() const { return id_; }
 
  private:
   JournalWriter(std::string path, int fd, std::int64_t bytes, RecordShape shape);
@@ -131,6 +135,7 @@ class JournalWriter {
 
   std::string path_;
   int fd_ = -1;
+  FileId id_;
   std::int64_t bytes_ = 0;            // end of the last whole record
   RecordShape shape_;
   std::string failure_;

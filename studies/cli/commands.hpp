@@ -3,6 +3,7 @@
 // 2 bad usage or config, 130 interrupted (DESIGN.md "Command line").
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,8 @@ inline constexpr std::int64_t kMaxCheckpointRuns = 1000000000000;  // 1e12
 
 struct RunArgs {
   std::string study_path;
-  std::string output;               // default: <study name>.h5 in the working directory
+  std::optional<std::string> output;  // none: <study name>.h5 in the working directory
+  std::string output_option = "-o";   // how refusals name the output (hmco.run: "out=")
   std::vector<std::string> overrides;  // --set key=value
   int threads = 0;                  // 0 = all hardware threads
   int lanes = 0;                    // 0 = engine default
@@ -48,7 +50,7 @@ struct SimulateArgs {
   int steps = 0;                    // 0 = the study's horizon
   double angle0 = 0.0;              // start angle [rad] when angle0_set
   bool angle0_set = false;
-  std::string output;               // .csv or .h5; empty = CSV on stdout
+  std::optional<std::string> output;  // .csv or .h5; none = CSV on stdout
   bool overwrite = false;           // replace an existing output (never the study file itself)
 };
 
@@ -62,7 +64,8 @@ struct MergeArgs {
 int run_command(const RunArgs& args);
 int merge_command(const MergeArgs& args);
 int simulate_command(const SimulateArgs& args);
-int summarize_command(const std::string& path, const std::string& csv_path, bool overwrite);
+// `csv_path`: none = no CSV.
+int summarize_command(const std::string& path, const std::optional<std::string>& csv_path, bool overwrite);
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
 int presets_command(const std::string& presets_dir);
 

@@ -6,12 +6,14 @@
 #include <CLI/CLI.hpp>
 #include <hdf5.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <limits>
 #include <new>
+#include <optional>
 
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/summary/summarize.hpp"
@@ -63,7 +65,8 @@ bool to_int(const char* sub, const char* option, const std::string& text, std::i
 
 // --shard I/N: both parts plain non-negative integers, I < N (N ≤ the study's runs is checked by run).
 std::string shard_problem(const std::string& shard) {
-  const std::string rule = "--shard " + config::shown(shard) + ": expected I/N with integers 0 ≤ I < N ≤ 2^63-1";
+  const std::string rule = "--shard " + (shard.empty() ? std::string("\"\"") : config::shown(shard)) +
+                           ": expected I/N with integers 0 ≤ I < N ≤ 2^63-1";
   const auto slash = shard.find('/');
   if (slash == std::string::npos) return rule;
   std::int64_t index = 0, count = 0;
@@ -81,11 +84,13 @@ int run_main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hmco " HMCO_VERSION " (") + git_commit() + ")");
 
   // Numeric options are read as text and converted below (strictly, with the range in the message).
+  // A path option given as "" is passed on as an empty path (refused, output_claim.hpp), never
+  // taken for the option's absence.
   RunArgs run;
-  std::string run_threads = "0", run_lanes = "0", run_seed, run_ckpt_seconds = "5", run_ckpt_runs = "1000";
+  std::string run_output, run_threads = "0", run_lanes = "0", run_seed, run_ckpt_seconds = "5", run_ckpt_runs = "1000";
   CLI::App* run_cmd = app.add_subcommand("run", "Run a study and write every run into one HDF5 file");
   run_cmd->add_option("study", run.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("-o,--output", run.output, "Result file (default: <study name>.h5)");
+  CLI::Option* run_output_opt = run_cmd->add_option("-o,--output", run_output, "Result file (default: <study name>.h5)");
   run_cmd->add_option("--set", run.overrides, "Override a config key: key=value (repeatable)")->allow_extra_args(false);
   run_cmd->add_option("--threads", run_threads, "Worker threads, 0 to 1024 (0 = all cores)")
       ->type_name("INT")->default_str("0");
@@ -93,7 +98,8 @@ int run_main(int argc, char** argv) {
       ->type_name("INT")->default_str("0");
   CLI::Option* seed_opt = run_cmd->add_option("--seed", run_seed, "Override study.seed: an integer in [0, 2^63-1]")
       ->type_name("INT");
-  run_cmd->add_option("--shard", run.shard, "I/N: compute only shard I of N (runs [I·R/N, (I+1)·R/N)); join with hmco merge");
+  CLI::Option* shard_opt = run_cmd->add_option(
+      "--shard", run.shard, "I/N: compute only shard I of N (runs [I·R/N, (I+1)·R/N)); join with hmco merge");
   run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing result file");
   run_cmd->add_flag("--ignore-resource-limits", run.ignore_resource_limits,
                     "Run even if the study's memory or disk bound (hmco plan) exceeds what is available");
@@ -123,13 +129,15 @@ int run_main(int argc, char** argv) {
   CLI::Option* angle0 = sim_cmd->add_option("--angle0", sim_angle0,
                                             "Start angle [rad], like scenario.angle0 (default: angle0, or angle0_max for random starts)")
       ->type_name("FLOAT");
-  sim_cmd->add_option("-o,--output", sim.output, "Output file (.csv or .h5; default CSV on stdout)");
+  std::string sim_output;
+  CLI::Option* sim_output_opt =
+      sim_cmd->add_option("-o,--output", sim_output, "Output file (.csv or .h5; default CSV on stdout)");
   sim_cmd->add_flag("--overwrite", sim.overwrite, "Replace an existing output file");
 
   std::string summary_path, summary_csv;
   CLI::App* summary_cmd = app.add_subcommand("summarize", "Per-cell table of a result file: statuses, θ statistics, errors, settle");
   summary_cmd->add_option("result", summary_path, "Result file (.h5), or the journal .h5.partial of an unfinished or running study")->required();
-  summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
+  CLI::Option* summary_csv_opt = summary_cmd->add_option("--csv", summary_csv, "Also write the table as CSV to this file");
   bool summary_overwrite = false;
   summary_cmd->add_flag("--overwrite", summary_overwrite, "Replace an existing CSV file");
 
@@ -167,8 +175,9 @@ int run_main(int argc, char** argv) {
                                                        kMaxCheckpointSeconds, true, false, &ckpt_seconds)) ||
         !ok_or_report("run", config::parse_int_arg("--checkpoint-runs", run_ckpt_runs, 1, kMaxCheckpointRuns,
                                                     &ckpt_runs, "[1, 1e12]")) ||
-        (!run.shard.empty() && !ok_or_report("run", shard_problem(run.shard))))
+        (shard_opt->count() > 0 && !ok_or_report("run", shard_problem(run.shard))))
       return kExitUsage;
+    if (run_output_opt->count() > 0) run.output = run_output;
     run.checkpoint_seconds = ckpt_seconds;
     run.checkpoint_runs = ckpt_runs;
     return run_command(run);
@@ -186,6 +195,7 @@ int run_main(int argc, char** argv) {
                                                             angle_spec.lo_open, angle_spec.hi_open, &sim.angle0))))
       return kExitUsage;
     sim.angle0_set = angle0->count() > 0;
+    if (sim_output_opt->count() > 0) sim.output = sim_output;
     return simulate_command(sim);
   }
   if (*presets_cmd) return presets_command(presets_dir);
@@ -193,7 +203,9 @@ int run_main(int argc, char** argv) {
     std::fputs(hmco::config::describe_keys().c_str(), stdout);
     return kExitOk;
   }
-  if (*summary_cmd) return summarize_command(summary_path, summary_csv, summary_overwrite);
+  if (*summary_cmd)
+    return summarize_command(summary_path, summary_csv_opt->count() > 0 ? std::optional(summary_csv) : std::nullopt,
+                             summary_overwrite);
   return kExitUsage;
 }
 
@@ -202,6 +214,11 @@ int run_main(int argc, char** argv) {
 int main(int argc, char** argv) {
   // HDF5's own atexit cleanup crashes when a close fails (a full disk); hmco closes its files itself.
   H5dont_atexit();
+  // A reader that goes away (`hmco run ... 2>&1 | head -c1`) must not kill a study by SIGPIPE half
+  // way (lock and journal left behind): writes to a closed pipe fail with EPIPE instead, messages
+  // and progress are then simply not seen, and the command runs to its normal end. A table or CSV
+  // on stdout ends quietly there too (exit 0, as if the reader had read it all).
+  std::signal(SIGPIPE, SIG_IGN);
   std::set_terminate(on_terminate);
   // Test-only: the reliability tests make a chosen write fail (analysis/results/fault_injection.hpp).
   if (const char* fault = std::getenv("HMCO_TEST_FAULT")) hmco::results::configure_fault_injection(fault);

@@ -2,15 +2,16 @@
 // Runs are copied, not recomputed; a run's data depend only on (config, seed, run index), so the
 // merged file equals an unsharded run of the study, dataset for dataset.
 //
-// Data safety: the output is locked and checked before anything is read (it may not be one of the
-// inputs, nor exist without --overwrite); every input is verified (checksum, schema, every run's
-// values) as it is copied; the merged file is built as OUT.h5.building and renamed into place only
-// when complete, and deleted on any failure, so a failed merge leaves nothing behind.
+// Data safety: the output is claimed (analysis/results/output_claim.hpp: checked and locked) before
+// anything is read (it may not be one of the inputs or another output's working file, nor exist
+// without --overwrite); every input is verified (checksum, schema, every run's values) as it is
+// copied; the merged file is built as OUT.h5.building and renamed into place only when complete,
+// and deleted on any failure, so a failed merge leaves nothing behind.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 
-#include "analysis/results/output_files.hpp"
+#include "analysis/results/output_claim.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/result_records.hpp"
 #include "analysis/results/result_writer.hpp"
@@ -21,17 +22,17 @@
 namespace hmco::cli {
 
 int merge_command(const MergeArgs& args) {
-  results::OutputFiles files;
-  std::unique_ptr<results::OutputLock> lock;
+  std::unique_ptr<results::OutputClaim> claim;
   try {
-    files = results::output_files(args.output);
-    results::check_not_an_input(args.output, args.inputs);
-    lock = std::make_unique<results::OutputLock>(files.lock, args.command_line);
-    results::check_output_path(args.output, args.overwrite);
+    std::vector<results::OutputInput> inputs;
+    for (const std::string& path : args.inputs) inputs.push_back({path, ""});
+    claim = std::make_unique<results::OutputClaim>(
+        results::OutputRequest{args.output, "-o", inputs, args.overwrite, args.command_line});
   } catch (const results::UsageError& e) {
     std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   }
+  const results::OutputFiles& files = claim->files();
   std::vector<results::ResultInfo> infos;
   try {
     for (const std::string& path : args.inputs) infos.push_back(results::inspect_result(path));
@@ -58,7 +59,7 @@ int merge_command(const MergeArgs& args) {
   meta.git_commit = git_commit();
   meta.command_line = args.command_line;
   try {
-    results::remove_file(files.building);
+    claim->remove_leftover(files.building);
     results::ResultWriter writer(files.building, study, meta);
     for (std::size_t i = 0; i < args.inputs.size(); ++i) {
       const std::string& path = args.inputs[i];
@@ -71,19 +72,20 @@ int merge_command(const MergeArgs& args) {
       meta.wall_seconds += infos[i].wall_seconds;
     }
     writer.finish(meta);
-    results::publish(files.building, files.final_path, args.overwrite);
+    claim->created(files.building, writer.file_id());
+    claim->publish();
     std::fprintf(stderr, "hmco merge: wrote %s (%lld runs from %zu files)\n", args.output.c_str(),
                  static_cast<long long>(writer.runs_received()), args.inputs.size());
   } catch (const results::FormatError& e) {
-    results::remove_file_quietly(files.building);
+    claim->discard(files.building);
     std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   } catch (const results::UsageError& e) {
-    results::remove_file_quietly(files.building);
+    claim->discard(files.building);
     std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   } catch (const std::exception& e) {
-    results::remove_file_quietly(files.building);
+    claim->discard(files.building);
     std::fprintf(stderr, "hmco merge: %s (nothing was written; the inputs are unchanged)\n", e.what());
     return kExitFailure;
   }

@@ -1,9 +1,11 @@
 // `hmco run`: validate the study, run it on the engine's worker threads, and stream every finished
 // run to the one writer thread (this thread).
 //
-// Data safety (analysis/results/output_files.hpp, run_journal.hpp):
-// - The output is owned: the lock OUT.h5.lock is taken before any file is looked at or touched, so
-//   a second `hmco run` (or `--overwrite`) on the same output is refused, naming the first.
+// Data safety (analysis/results/output_claim.hpp, run_journal.hpp):
+// - The output is claimed: checked against the study file and other outputs' working files, and
+//   locked (OUT.h5.lock) before any file is looked at or touched, so a second `hmco run` (or
+//   `--overwrite`) on the same output is refused, naming the first. Only files this run created
+//   are published or deleted, and a message says runs are safe only after reading them back.
 // - Every finished run is appended at once to the journal OUT.h5.partial (append-only, one CRC'd
 //   record per run) and made durable (fdatasync) at least every --checkpoint-seconds and every
 //   --checkpoint-runs runs; a crash or a full disk can lose only the runs not yet appended.
@@ -112,60 +114,84 @@ Outcome compute_and_append(const RunArgs& args, const Study& study, const std::v
 
 namespace {
 
+// What replaces "the runs are safe in OUT.partial" when journal_unsafe() says they are not.
+std::string not_safe(const std::string& unsafe) {
+  return "the finished runs are not safe: " + unsafe + "; the study has to be run again";
+}
+
 // The study stopped early (signal, engine error, journal write failure): keep the time spent, make
 // every appended run durable, and say how to continue.
-int report_early_stop(const RunArgs& args, Outcome& out, RunJournal& journal, const results::OutputFiles& files,
-                      ShardRange shard, const results::RunMetadata& meta, const std::string& how_to_resume) {
+int report_early_stop(const RunArgs& args, RunSetup& s, Outcome& out) {
   std::string& failure = out.appended.failure;
+  RunJournal& journal = s.journal;
   try {
     if (!journal.writer->failed())
-      journal.writer->append_progress({out.summary.wall_seconds, out.summary.env_steps, meta.threads, meta.lanes});
+      journal.writer->append_progress({out.summary.wall_seconds, out.summary.env_steps, s.meta.threads, s.meta.lanes});
     journal.writer->close();
   } catch (const std::exception& e) {
     if (failure.empty()) failure = e.what();
   }
   const std::int64_t done = out.appended.done;
-  if (!failure.empty() || out.engine_error) {
-    const std::string why =
-        out.engine_error ? what_of(out.engine_error) : "writing " + files.journal + " failed: " + failure;
-    say(args, "hmco run: " + why + "\nhmco run: the " + std::to_string(done) +
-                  " finished runs before the failure are safe in " + files.journal +
-                  "; once the problem is fixed (e.g. disk space freed), resume with:\n  " + how_to_resume);
+  const std::string unsafe = journal_unsafe(s);
+  const std::string cause =
+      out.engine_error ? what_of(out.engine_error)
+      : !failure.empty() ? "writing " + s.files.journal + " failed: " + failure
+                         : "interrupted after " + std::to_string(done) + " of " + std::to_string(s.shard.runs()) + " runs";
+  if (!unsafe.empty()) {
+    say(args, "hmco run: " + cause + "\nhmco run: " + not_safe(unsafe));
     return kExitFailure;
   }
-  say(args, "hmco run: interrupted after " + std::to_string(done) + " of " + std::to_string(shard.runs()) +
-                " runs; finished runs saved in " + files.journal + "\nhmco run: resume with:\n  " + how_to_resume);
+  if (!failure.empty() || out.engine_error) {
+    say(args, "hmco run: " + cause + "\nhmco run: the " + std::to_string(done) +
+                  " finished runs before the failure are safe in " + s.files.journal +
+                  "; once the problem is fixed (e.g. disk space freed), resume with:\n  " + s.how_to_resume);
+    return kExitFailure;
+  }
+  say(args, "hmco run: " + cause + "; finished runs saved in " + s.files.journal + "\nhmco run: resume with:\n  " +
+                s.how_to_resume);
   return kExitInterrupted;
 }
 
 // Every run is in the journal: write the result file from it, publish it, then drop the journal.
-int publish_result(const RunArgs& args, const Study& study, RunJournal& journal, const results::OutputFiles& files,
-                   ShardRange shard, const results::RunMetadata& meta, const std::string& how_to_resume) {
+int publish_result(const RunArgs& args, RunSetup& s) {
   std::atomic<bool>& stop = stop_flag();
+  const results::OutputFiles& files = s.files;
+  results::OutputClaim& claim = *s.claim;
   try {
-    journal.writer->close();
-    if (journal.scan.runs_done != shard.runs())
-      throw std::runtime_error(files.journal + ": holds " + std::to_string(journal.scan.runs_done) + " of " +
-                               std::to_string(shard.runs()) + " runs after the study ended");
-    results::write_result_from_journal(files.journal, journal.scan, study, meta, files.building, true, &stop);
-    results::publish(files.building, files.final_path, args.overwrite);
+    s.journal.writer->close();
+    if (s.journal.scan.runs_done != s.shard.runs())
+      throw std::runtime_error(files.journal + ": holds " + std::to_string(s.journal.scan.runs_done) + " of " +
+                               std::to_string(s.shard.runs()) + " runs after the study ended");
+    if (!claim.ours(files.journal))
+      throw std::runtime_error(files.journal + " is no longer the journal this run wrote (something removed or "
+                               "replaced it)");
+    results::FileId built;
+    results::write_result_from_journal(files.journal, s.journal.scan, s.study, s.meta, files.building, true, &stop,
+                                       &built);
+    claim.created(files.building, built);
+    claim.publish();
   } catch (const results::UsageError& e) {
-    results::remove_file_quietly(files.building);
-    say(args, "hmco run: " + std::string(e.what()) + "\nhmco run: the finished runs are safe in " + files.journal);
-    return kExitUsage;
+    claim.discard(files.building);
+    const std::string unsafe = journal_unsafe(s);
+    say(args, "hmco run: " + std::string(e.what()) + "\nhmco run: " +
+                  (unsafe.empty() ? "the finished runs are safe in " + files.journal : not_safe(unsafe)));
+    return unsafe.empty() ? kExitUsage : kExitFailure;
   } catch (const std::exception& e) {
-    results::remove_file_quietly(files.building);
+    claim.discard(files.building);
     const bool interrupted = stop.load();
+    const std::string unsafe = journal_unsafe(s);
     say(args, std::string("hmco run: ") + (interrupted ? "interrupted while writing " : "writing ") + files.final_path +
-                  ": " + e.what() + "\nhmco run: all " + std::to_string(shard.runs()) + " runs are safe in " +
-                  files.journal + "; " +
-                  (interrupted ? "to write the result file" : "once the problem is fixed (e.g. disk space freed)") +
-                  ", resume with:\n  " + how_to_resume);
-    return interrupted ? kExitInterrupted : kExitFailure;
+                  ": " + e.what() + "\nhmco run: " +
+                  (unsafe.empty() ? "all " + std::to_string(s.shard.runs()) + " runs are safe in " + files.journal + "; " +
+                                        (interrupted ? "to write the result file"
+                                                     : "once the problem is fixed (e.g. disk space freed)") +
+                                        ", resume with:\n  " + s.how_to_resume
+                                  : not_safe(unsafe)));
+    return interrupted && unsafe.empty() ? kExitInterrupted : kExitFailure;
   }
   try {
     results::inject_fault("journal_remove");
-    results::remove_file(files.journal);
+    claim.remove_created(files.journal);
     results::sync_parent_directory(files.journal);
   } catch (const std::exception& e) {
     // The result file is complete and in place; only a stale journal is left.
@@ -177,15 +203,33 @@ int publish_result(const RunArgs& args, const Study& study, RunJournal& journal,
 
 }  // namespace
 
+std::string journal_unsafe(const RunSetup& s) {
+  const std::string& journal = s.files.journal;
+  if (!s.claim || !s.claim->ours(journal))
+    return journal + " is no longer the journal this run wrote (something removed or replaced it)";
+  try {
+    const results::JournalScan now = results::scan_journal(journal);
+    if (now.runs_done != s.journal.scan.runs_done)
+      return journal + " reads back with " + std::to_string(now.runs_done) + " runs, not the " +
+             std::to_string(s.journal.scan.runs_done) + " this run wrote";
+  } catch (const std::exception& e) {
+    return "reading " + journal + " back failed: " + e.what();
+  }
+  return "";
+}
+
 RunSetup prepare_run(const RunArgs& args) {
   RunSetup s;
   s.study = load_study(args);
   s.shard = shard_range(args.shard, s.study.num_runs());
   check_numbers(args);
-  s.output = args.output.empty() ? s.study.name + ".h5" : args.output;
+  s.output = args.output ? *args.output : s.study.name + ".h5";
   try {
-    s.files = results::output_files(s.output);
-    s.lock = std::make_unique<results::OutputLock>(s.files.lock, args.command_line);
+    std::vector<results::OutputInput> inputs;
+    if (args.study_text.empty()) inputs.push_back({args.study_path, "the study file itself"});
+    s.claim = std::make_unique<results::OutputClaim>(
+        results::OutputRequest{s.output, args.output_option, inputs, args.overwrite, args.command_line});
+    s.files = s.claim->files();
   } catch (const results::UsageError& e) {
     throw CommandError(kExitUsage, e.what());
   }
@@ -198,7 +242,7 @@ RunSetup prepare_run(const RunArgs& args) {
   s.meta.git_commit = git_commit();
   s.meta.command_line = args.command_line;
   s.meta.shard = args.shard;
-  RunJournal journal = open_run_journal(args, s.study, s.files, s.meta, s.shard, s.how_to_resume);
+  RunJournal journal = open_run_journal(args, s.study, *s.claim, s.meta, s.shard, s.how_to_resume);
   s.journal.scan = std::move(journal.scan);
   s.journal.writer.emplace(std::move(*journal.writer));  // a JournalWriter moves, but is not assigned
   for (std::int64_t r = s.shard.first; r < s.shard.end; ++r)
@@ -213,8 +257,8 @@ int finish_run(const RunArgs& args, RunSetup& s, Outcome& out, const std::string
   s.meta.wall_seconds = s.journal.scan.progress.wall_seconds + summary.wall_seconds;
   s.meta.env_steps = s.journal.scan.progress.env_steps + summary.env_steps;
   if (!out.appended.failure.empty() || out.engine_error || stop_flag().load())
-    return report_early_stop(args, out, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
-  const int code = publish_result(args, s.study, s.journal, s.files, s.shard, s.meta, s.how_to_resume);
+    return report_early_stop(args, s, out);
+  const int code = publish_result(args, s);
   if (code == kExitOk && !args.quiet) {
     char numbers[160];
     std::snprintf(numbers, sizeof numbers, " (%lld runs, %.3g env-steps in %.2f s = %.3g env-steps/s, ",

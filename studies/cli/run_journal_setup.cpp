@@ -1,5 +1,7 @@
 #include "studies/cli/run_journal_setup.hpp"
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <sstream>
 
@@ -41,8 +43,8 @@ std::string resume_mismatch(const results::JournalHeader& h, const Study& study,
   return "";
 }
 
-RunJournal resume_journal(const RunArgs& args, const Study& study, const results::OutputFiles& files,
-                          ShardRange shard) {
+RunJournal resume_journal(const RunArgs& args, const Study& study, results::OutputClaim& claim, ShardRange shard) {
+  const results::OutputFiles& files = claim.files();
   RunJournal j;
   try {
     j.scan = results::scan_journal(files.journal);
@@ -60,16 +62,18 @@ RunJournal resume_journal(const RunArgs& args, const Study& study, const results
                   std::to_string(scan.file_bytes - scan.valid_bytes) +
                   " bytes from there on are cut off and the runs they held computed again");
   j.writer.emplace(results::JournalWriter::reopen(files.journal, scan));
+  claim.created(files.journal, j.writer->file_id());  // taken over: this run appends to it from now on
   say(args, "hmco run: resuming " + files.journal + ": " + std::to_string(scan.runs_done) + " of " +
                 std::to_string(shard.runs()) + " runs already done, computing the other " +
                 std::to_string(shard.runs() - scan.runs_done));  // even with --quiet: say what resumed
   return j;
 }
 
-RunJournal new_journal(const Study& study, const results::OutputFiles& files, const results::RunMetadata& meta,
+RunJournal new_journal(const Study& study, results::OutputClaim& claim, const results::RunMetadata& meta,
                        ShardRange shard) {
+  const results::OutputFiles& files = claim.files();
   RunJournal j;
-  results::remove_file(files.journal);  // --overwrite: a symlink is removed, never followed
+  claim.remove_leftover(files.journal);  // --overwrite: a symlink is removed, never followed
   results::JournalHeader header;
   header.hmco_version = meta.version;
   header.git_commit = meta.git_commit;
@@ -80,6 +84,7 @@ RunJournal new_journal(const Study& study, const results::OutputFiles& files, co
   header.first_run = shard.first;
   header.end_run = shard.end;
   j.writer.emplace(results::JournalWriter::create(files.journal, header));
+  claim.created(files.journal, j.writer->file_id());
   j.scan.header = header;
   j.scan.offsets.assign(static_cast<std::size_t>(header.shape.runs), -1);
   return j;
@@ -100,23 +105,33 @@ ShardRange shard_range(const std::string& shard, std::int64_t study_runs) {
 
 void check_output_state(const RunArgs& args, const results::OutputFiles& files) {
   const auto exists = results::path_exists;
-  if (exists(files.final_path) && !args.overwrite)
-    throw CommandError(kExitUsage, files.final_path + " exists; pass --overwrite to replace it");
   if (!args.resume && !args.overwrite && exists(files.journal))
     throw CommandError(kExitUsage, files.journal + " exists (the journal of an interrupted run of this output); pass "
                                    "--resume to continue it, or --overwrite to discard it and start over");
   if (args.resume && !exists(files.journal))
     throw CommandError(kExitUsage,
                        "--resume: no journal " + files.journal + " to resume; run without --resume to start");
+  // Appending through a second name would change a file that is also something else (another
+  // output's journal, a copy kept elsewhere).
+  struct stat st {};
+  if (args.resume && ::lstat(files.journal.c_str(), &st) == 0 && (S_ISLNK(st.st_mode) || st.st_nlink != 1))
+    throw CommandError(kExitUsage, "--resume: " + files.journal +
+                                       (S_ISLNK(st.st_mode) ? " is a symbolic link"
+                                                            : " has " + std::to_string(st.st_nlink) + " names (hard links)") +
+                                       "; hmco appends only to a journal that is this output's file alone: put the "
+                                       "journal itself there, or start over with --overwrite");
 }
 
-RunJournal open_run_journal(const RunArgs& args, const Study& study, const results::OutputFiles& files,
+RunJournal open_run_journal(const RunArgs& args, const Study& study, results::OutputClaim& claim,
                             const results::RunMetadata& meta, ShardRange shard, const std::string& how_to_resume) {
+  const results::OutputFiles& files = claim.files();
   try {
-    results::remove_file(files.building);  // a result file left half-written by a killed run
-    return args.resume ? resume_journal(args, study, files, shard) : new_journal(study, files, meta, shard);
+    claim.remove_leftover(files.building);  // a result file left half-written by a killed run
+    return args.resume ? resume_journal(args, study, claim, shard) : new_journal(study, claim, meta, shard);
   } catch (const CommandError&) {
     throw;
+  } catch (const results::UsageError& e) {
+    throw CommandError(kExitUsage, e.what());
   } catch (const std::exception& e) {
     if (args.resume)
       throw CommandError(kExitFailure, std::string(e.what()) + "\nhmco run: " + files.journal +

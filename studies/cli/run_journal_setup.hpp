@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "analysis/results/output_files.hpp"
+#include "analysis/results/output_claim.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/study.hpp"
@@ -22,8 +22,9 @@ struct ShardRange {
 // --shard I/N: runs [I·R/N, (I+1)·R/N) of the study's R runs; empty: all of them.
 ShardRange shard_range(const std::string& shard, std::int64_t study_runs);
 
-// Refuses what would replace or discard a file without --overwrite / --resume saying so. Call with
-// the output's lock held.
+// Refuses what would discard a journal without --overwrite, or resume none, or resume through a
+// link (output_claim.hpp refused an existing result file without --overwrite). Call with the
+// output claimed.
 void check_output_state(const RunArgs& args, const results::OutputFiles& files);
 
 struct RunJournal {
@@ -32,8 +33,9 @@ struct RunJournal {
 };
 
 // --resume: the journal read back (a damaged tail cut off), checked against this study and shard;
-// otherwise a new journal. Removes a half-written OUT.h5.building first.
-RunJournal open_run_journal(const RunArgs& args, const Study& study, const results::OutputFiles& files,
+// otherwise a new journal. Removes a half-written OUT.h5.building first. The journal is
+// registered with the claim as this run's.
+RunJournal open_run_journal(const RunArgs& args, const Study& study, results::OutputClaim& claim,
                             const results::RunMetadata& meta, ShardRange shard, const std::string& how_to_resume);
 
 }  // namespace hmco::cli

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/results/output_files.hpp"
+#include "analysis/results/output_claim.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/runner.hpp"
 #include "studies/cli/commands.hpp"
@@ -35,13 +35,14 @@ struct Outcome {
   EngineSummary summary;
 };
 
-// One output, owned: its study, files and lock, the open journal and the runs still to compute.
+// One output, owned: its study, files and claim (the lock), the open journal and the runs still to
+// compute.
 struct RunSetup {
   Study study;
   ShardRange shard;
   std::string output;
   results::OutputFiles files;
-  std::unique_ptr<results::OutputLock> lock;
+  std::unique_ptr<results::OutputClaim> claim;
   std::string how_to_resume;
   results::RunMetadata meta;
   RunJournal journal;
@@ -50,6 +51,11 @@ struct RunSetup {
 
 // Everything before the engine starts; CommandError with the message and exit code.
 RunSetup prepare_run(const RunArgs& args);
+
+// Why the finished runs cannot be said to be safe in the journal ("" when they are): it must still
+// be the file this run wrote (not removed or replaced) and read back with every run of its index.
+// Every message that tells the user the runs are safe checks this first.
+std::string journal_unsafe(const RunSetup& setup);
 
 // The study ended (every run appended) or stopped early: publish the result file, or report the
 // stop and print the resume command. Returns the exit code. `resources` ends the success line

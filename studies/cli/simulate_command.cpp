@@ -1,18 +1,16 @@
 // `hmco simulate`: a deterministic rollout (no exploration, no human noise) of a seesaw study's cell
 // with given gains, for time-response figures (thesis Figs. 5.13, 5.19). CSV to stdout or -o FILE
-// (.csv or .h5, analysis/results/rollout_file.hpp). The output path is checked before any work (a
-// directory, a missing directory, a too-long name, the study file itself, an existing file without
-// --overwrite are refused, exit 2); the file appears only complete (written under a temporary name,
-// then published atomically).
-#include <unistd.h>
-
+// (.csv or .h5, analysis/results/rollout_file.hpp). The output is claimed before any work
+// (analysis/results/output_claim.hpp: a directory, a missing directory, a too-long name, the study
+// file itself, another output's working file, an existing file without --overwrite are refused,
+// exit 2); the file appears only complete (written as OUT.building, then published atomically).
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
+#include <memory>
 
-#include "analysis/results/output_files.hpp"
+#include "analysis/results/output_claim.hpp"
 #include "analysis/results/rollout_file.hpp"
 #include "engine/simulate.hpp"
 #include "studies/cli/commands.hpp"
@@ -22,8 +20,6 @@
 
 namespace hmco::cli {
 namespace {
-
-constexpr std::size_t kMaxFileNameBytes = 255;  // NAME_MAX of Linux file systems
 
 // "kd=6.32" or "machine.kd=6.32" → column of the cell's parameter layout. The value must be finite
 // and inside the parameter's box (agents.<name>.bounds.<gain> when the config has one) and the
@@ -81,41 +77,16 @@ bool assign_param(const CellOptions& cell, const std::string& text, std::vector<
   return true;
 }
 
-// An output path that cannot work is refused before any work: "" when `output` is usable.
-std::string output_problem(const SimulateArgs& args) {
-  namespace fs = std::filesystem;
-  const fs::path out(args.output);
-  const std::string shown = config::shown(args.output);
-  std::error_code ec;
-  const fs::file_status st = fs::status(out, ec);
-  if (fs::is_directory(st) || !out.has_filename() || out.filename() == "." || out.filename() == "..")
-    return "-o " + shown + " is a directory; give a file name (.csv or .h5)";
-  if (out.filename().native().size() > kMaxFileNameBytes) {
-    return "-o " + shown + ": the file name is " + std::to_string(out.filename().native().size()) +
-           " bytes long, at most " + std::to_string(kMaxFileNameBytes) + " allowed";
-  }
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const fs::file_status pst = fs::status(parent, ec);
-  if (!fs::exists(pst)) return "-o " + shown + ": the directory " + config::shown(parent.string()) + " does not exist";
-  if (!fs::is_directory(pst)) return "-o " + shown + ": " + config::shown(parent.string()) + " is not a directory";
-  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
-    return "-o " + shown + ": cannot write in " + config::shown(parent.string()) + ": " + std::strerror(errno);
-  }
-  if (fs::exists(fs::symlink_status(out, ec))) {
-    if (fs::exists(st) && fs::equivalent(out, args.study_path, ec))
-      return "-o " + shown + " is the study file itself; give another output file";
-    if (!fs::is_regular_file(st)) return "-o " + shown + " exists and is not a regular file";
-    if (!args.overwrite) return "-o " + shown + " exists; pass --overwrite to replace it";
-  }
-  return "";
-}
-
 }  // namespace
 
 int simulate_command(const SimulateArgs& args) {
-  if (!args.output.empty()) {
-    if (const std::string problem = output_problem(args); !problem.empty()) {
-      std::fprintf(stderr, "hmco simulate: %s\n", problem.c_str());
+  std::unique_ptr<results::OutputClaim> claim;
+  if (args.output) {
+    try {
+      claim = std::make_unique<results::OutputClaim>(results::OutputRequest{
+          *args.output, "-o", {{args.study_path, "the study file itself"}}, args.overwrite, ""});
+    } catch (const results::UsageError& e) {
+      std::fprintf(stderr, "hmco simulate: %s\n", e.what());
       return kExitUsage;
     }
   }
@@ -149,9 +120,10 @@ int simulate_command(const SimulateArgs& args) {
   const double angle0 = args.angle0_set ? args.angle0
                         : cell.seesaw.start == StartMode::kFixed ? cell.seesaw.angle0 : cell.seesaw.angle0_max;
   const SeesawRollout rollout = simulate_seesaw(cell, theta, steps, angle0);
-  if (args.output.empty()) {
+  if (!claim) {
     errno = 0;
     if (!results::write_rollout_csv(stdout, rollout)) {
+      if (errno == EPIPE) return kExitOk;  // the reader closed the pipe (`| head`): it wanted no more
       std::fprintf(stderr, "hmco simulate: cannot write the CSV to stdout%s\n",
                    errno ? (std::string(": ") + std::strerror(errno)).c_str() : "");
       return kExitFailure;
@@ -159,8 +131,8 @@ int simulate_command(const SimulateArgs& args) {
     return kExitOk;
   }
   try {
-    results::write_rollout_file(args.output, rollout, args.overwrite);
-  } catch (const results::UsageError& e) {  // the output appeared since output_problem() looked
+    results::write_rollout_file(*claim, rollout);
+  } catch (const results::UsageError& e) {  // the output appeared since the claim looked
     std::fprintf(stderr, "hmco simulate: %s\n", e.what());
     return kExitUsage;
   } catch (const std::runtime_error& e) {

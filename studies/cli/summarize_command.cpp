@@ -4,16 +4,18 @@
 // FILE may be a finished result file or the journal `OUT.h5.partial` of a run that is unfinished or
 // still running: a journal is append-only, so reading it while `hmco run` appends gives a consistent
 // set of finished runs; they are written to a temporary snapshot result file (the same code that
-// writes the final file) and summarized from there. The CSV is written atomically and never over an
-// input or an existing file without --overwrite.
+// writes the final file) and summarized from there. The CSV output is claimed before anything is
+// read (analysis/results/output_claim.hpp: never the input, another output's working file, or an
+// existing file without --overwrite) and written atomically.
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
-#include "analysis/results/output_files.hpp"
+#include "analysis/results/output_claim.hpp"
 #include "analysis/results/result_from_journal.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/run_journal.hpp"
@@ -75,14 +77,12 @@ results::ResultFile read_journal_snapshot(const std::string& path, const results
 
 }  // namespace
 
-int summarize_command(const std::string& path, const std::string& csv_path, bool overwrite) {
+int summarize_command(const std::string& path, const std::optional<std::string>& csv_path, bool overwrite) {
+  std::unique_ptr<results::OutputClaim> csv;
   try {
-    if (!csv_path.empty()) {
-      results::check_not_an_input(csv_path, {path});
-      results::check_output_path(csv_path, overwrite);
-    }
+    if (csv_path) csv = std::make_unique<results::OutputClaim>(results::OutputRequest{*csv_path, "--csv", {{path, ""}}, overwrite, ""});
   } catch (const results::UsageError& e) {
-    std::cerr << "hmco summarize: --csv " << e.what() << '\n';
+    std::cerr << "hmco summarize: " << e.what() << '\n';
     return kExitUsage;
   }
   std::vector<summary::CellSummary> cells;
@@ -109,15 +109,15 @@ int summarize_command(const std::string& path, const std::string& csv_path, bool
     return kExitFailure;
   }
   std::cout << summary::format_table(cells, {}, title);
-  std::cout.flush();
-  if (!csv_path.empty()) {
+  std::cout.flush();  // a reader that closed stdout (`| head`) just stops reading: not an error
+  if (csv) {
     try {
-      results::write_file_atomically(csv_path, summary::format_csv(cells), overwrite);
+      csv->write(summary::format_csv(cells));
     } catch (const results::UsageError& e) {
       std::cerr << "hmco summarize: --csv " << e.what() << '\n';
       return kExitUsage;
     } catch (const std::exception& e) {
-      std::cerr << "hmco summarize: cannot write " << csv_path << ": " << e.what() << '\n';
+      std::cerr << "hmco summarize: cannot write " << *csv_path << ": " << e.what() << '\n';
       return kExitFailure;
     }
   }

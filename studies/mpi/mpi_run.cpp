@@ -392,7 +392,7 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
     std::fprintf(stderr, "hmco run: %d of %d worker ranks did not answer (a rank died, or was killed)\n",
                  workers_done < 0 ? 1 : workers - workers_done, workers);
     std::fflush(stderr);
-    setup.lock.reset();  // the journal is closed: give up the output before leaving without MPI_Finalize
+    setup.claim.reset();  // the journal is closed: give up the output before leaving without MPI_Finalize
     std::_Exit(code == kExitOk ? kExitFailure : code);  // MPI_Finalize would wait for them
   }
   return code;
@@ -511,8 +511,11 @@ int mpi_run(const RunArgs& args, int rank, int ranks) {
   if (any_problem) {
     if (rank != 0) return kExitFailure;
     setup->journal.writer->close();
-    std::fprintf(stderr, "hmco run: nothing was computed; %s is kept, resume with:\n  %s\n", setup->files.journal.c_str(),
-                 setup->how_to_resume.c_str());
+    if (const std::string unsafe = journal_unsafe(*setup); !unsafe.empty())
+      std::fprintf(stderr, "hmco run: nothing was computed, and %s\n", unsafe.c_str());
+    else
+      std::fprintf(stderr, "hmco run: nothing was computed; %s is kept, resume with:\n  %s\n",
+                   setup->files.journal.c_str(), setup->how_to_resume.c_str());
     return kExitFailure;
   }
   if (rank == 0) return coordinate(args, *setup, ranks);

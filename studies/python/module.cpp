@@ -77,25 +77,22 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "run",
       [](const std::string& study_path, const std::string& study_text, const std::vector<std::string>& overrides,
-         const std::string& output, int threads, int lanes, bool overwrite, bool resume, double checkpoint_seconds,
-         std::int64_t checkpoint_runs, bool ignore_resource_limits, bool quiet, const std::string& command_line,
-         const std::string& resume_hint, py::object progress) {
+         const std::string& output, py::object threads, py::object lanes, bool overwrite, bool resume,
+         py::object checkpoint_seconds, py::object checkpoint_runs, bool ignore_resource_limits, bool quiet,
+         const std::string& command_line, const std::string& resume_hint, py::object progress) {
         cli::RunArgs a;
         a.study_path = study_path;
         a.study_text = study_text;
         a.overrides = overrides;
         a.output = output;
-        a.threads = threads;
-        a.lanes = lanes;
+        a.output_option = "out=";
         a.overwrite = overwrite;
         a.resume = resume;
-        a.checkpoint_seconds = checkpoint_seconds;
-        a.checkpoint_runs = checkpoint_runs;
         a.ignore_resource_limits = ignore_resource_limits;
         a.quiet = quiet;
         a.command_line = command_line;
         a.resume_hint = resume_hint;
-        return run_study_file(std::move(a), std::move(progress));
+        return run_study_file(std::move(a), {threads, lanes, checkpoint_seconds, checkpoint_runs}, std::move(progress));
       },
       "study_path"_a, "study_text"_a, "overrides"_a, "output"_a, "threads"_a, "lanes"_a, "overwrite"_a, "resume"_a,
       "checkpoint_seconds"_a, "checkpoint_runs"_a, "ignore_resource_limits"_a, "quiet"_a, "command_line"_a,

@@ -13,18 +13,38 @@ namespace py = pybind11;
 namespace hmco::python {
 namespace {
 
+// The decimal text of an integer argument (any size: the range check reads the text); TypeError
+// for anything that is not an integer (a bool neither).
+std::string int_text(const py::object& value, const char* name) {
+  if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(std::string(name) + " must be an int, not " + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  return py::str(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()))).cast<std::string>();
+}
+
+// The text of a real-number argument (an int or a float).
+std::string real_text(const py::object& value, const char* name) {
+  if (!PyBool_Check(value.ptr()) && PyIndex_Check(value.ptr())) return int_text(value, name);
+  if (PyBool_Check(value.ptr()) || !PyFloat_Check(value.ptr()))
+    throw py::type_error(std::string(name) + " must be a number, not " + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  return py::repr(value).cast<std::string>();
+}
+
 // The option checks main.cpp makes for hmco run, in its words (hmco.run's names for the options).
-std::string option_problem(const cli::RunArgs& a) {
-  std::int64_t v = 0;
-  double x = 0;
+std::string take_numbers(const PythonNumbers& n, cli::RunArgs* a) {
+  std::int64_t threads = 0, lanes = 0, runs = 0;
+  double seconds = 0;
   for (const std::string& m :
-       {config::parse_int_arg("threads", std::to_string(a.threads), 0, cli::kMaxThreads, &v),
-        config::parse_int_arg("lanes", std::to_string(a.lanes), 0, cli::kMaxLanes, &v),
-        config::parse_number_arg("checkpoint_seconds", std::to_string(a.checkpoint_seconds), 0,
-                                 cli::kMaxCheckpointSeconds, true, false, &x),
-        config::parse_int_arg("checkpoint_runs", std::to_string(a.checkpoint_runs), 1, cli::kMaxCheckpointRuns, &v,
-                              "[1, 1e12]")})
+       {config::parse_int_arg("threads", int_text(n.threads, "threads"), 0, cli::kMaxThreads, &threads),
+        config::parse_int_arg("lanes", int_text(n.lanes, "lanes"), 0, cli::kMaxLanes, &lanes),
+        config::parse_number_arg("checkpoint_seconds", real_text(n.checkpoint_seconds, "checkpoint_seconds"), 0,
+                                 cli::kMaxCheckpointSeconds, true, false, &seconds),
+        config::parse_int_arg("checkpoint_runs", int_text(n.checkpoint_runs, "checkpoint_runs"), 1,
+                              cli::kMaxCheckpointRuns, &runs, "[1, 1e12]")})
     if (!m.empty()) return m;
+  a->threads = static_cast<int>(threads);
+  a->lanes = static_cast<int>(lanes);
+  a->checkpoint_seconds = seconds;
+  a->checkpoint_runs = runs;
   return "";
 }
 
@@ -32,9 +52,9 @@ std::mutex g_one_run;
 
 }  // namespace
 
-RunResult run_study_file(cli::RunArgs args, py::object progress) {
+RunResult run_study_file(cli::RunArgs args, const PythonNumbers& numbers, py::object progress) {
   RunResult result;
-  if (const std::string problem = option_problem(args); !problem.empty()) {
+  if (const std::string problem = take_numbers(numbers, &args); !problem.empty()) {
     result.code = cli::kExitUsage;
     result.messages.push_back("hmco run: " + problem);
     result.pending = py::none();

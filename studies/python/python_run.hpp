@@ -14,8 +14,16 @@ struct RunResult {
   pybind11::object pending;              // the exception that stopped the run (KeyboardInterrupt), or None
 };
 
+// The numeric arguments of hmco.run as Python gave them (any int, float or object): checked here
+// against the CLI's ranges, so an out-of-range value is exit code 2 with the CLI's message (hmco's
+// UsageError), not a failed conversion at the binding.
+struct PythonNumbers {
+  pybind11::object threads, lanes, checkpoint_seconds, checkpoint_runs;
+};
+
 // Runs with the GIL released. `progress(runs_done, env_steps, final)` or None is called from this
 // thread with the GIL held. One run at a time per process: they share the CLI's stop request.
-RunResult run_study_file(cli::RunArgs args, pybind11::object progress);
+// TypeError (raised) for a number argument of the wrong type.
+RunResult run_study_file(cli::RunArgs args, const PythonNumbers& numbers, pybind11::object progress);
 
 }  // namespace hmco::python

@@ -205,6 +205,9 @@ def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = 
     when stderr is a terminal. set / seed: as --set / --seed. checkpoint_seconds / checkpoint_runs /
     ignore_resource_limits: as the options of those names.
     """
+    for name, flag in (("overwrite", overwrite), ("resume", resume), ("ignore_resource_limits", ignore_resource_limits)):
+        if not isinstance(flag, bool):  # overwrite="no" must not mean True
+            raise TypeError(f"{name} must be True or False, not {type(flag).__name__}")
     if not isinstance(study, Study) or set is not None or seed is not None:
         study = Study(study, set=set, seed=seed)
     temporary = None
@@ -218,7 +221,7 @@ def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = 
     callback, close = _progress_bar(study, progress)
     try:
         result = _core().run(study._path, study._text, study._overrides, out, threads, lanes, overwrite, resume,
-                             float(checkpoint_seconds), checkpoint_runs, ignore_resource_limits, callback is None,
+                             checkpoint_seconds, checkpoint_runs, ignore_resource_limits, callback is None,
                              f"{sys.executable}: {call})", f"{call}, resume=True)", callback)
     finally:
         close()
