@@ -89,7 +89,8 @@ bool same_file(const std::string& a, const std::string& b) {
   return !ea && !eb && ca == cb;
 }
 
-// No file of the output is an input, nor the result file of an input that is a working file.
+// No file of the output is an input (so neither is the result file of an input journal: its
+// journal would be).
 void check_not_an_input(const OutputFiles& files, const std::string& shown, const std::vector<OutputInput>& inputs) {
   for (const OutputInput& input : inputs) {
     const std::string role = input.role.empty() ? "an input of this command" : input.role;
@@ -100,22 +101,28 @@ void check_not_an_input(const OutputFiles& files, const std::string& shown, cons
       throw UsageError(shown + ": its working file " + mine + " is " + role + " (" + input.path +
                        "); write the output somewhere else");
     }
-    const std::string suffix = working_file_suffix(fs::path(input.path).filename().string());
-    if (suffix.empty()) continue;
-    const std::string owner = input.path.substr(0, input.path.size() - suffix.size());
-    if (same_file(files.final_path, owner))
-      throw UsageError(shown + " is the result file of the input " + input.path + "; write the output somewhere else");
   }
 }
 
-// The output is not another output's working file, by its name or the name a symlink leads to.
+// The names a chain of symlinks at `path` leads through, dangling ones included (at most 40, the
+// kernel's limit).
+std::vector<std::string> link_targets(const std::string& path) {
+  std::vector<std::string> names;
+  fs::path at = path;
+  std::error_code error;
+  for (int hop = 0; hop < 40 && fs::is_symlink(fs::symlink_status(at, error)); ++hop) {
+    const fs::path target = fs::read_symlink(at, error);
+    if (error) break;
+    at = target.is_absolute() ? target : at.parent_path() / target;
+    names.push_back(at.string());
+  }
+  return names;
+}
+
+// The output is not another output's working file, by its name or a name a symlink leads to.
 void check_not_a_working_file(const std::string& path, const std::string& shown) {
   std::vector<std::string> names{path};
-  std::error_code error;
-  if (fs::is_symlink(fs::symlink_status(path, error))) {
-    const fs::path resolved = fs::weakly_canonical(path, error);
-    if (!error) names.push_back(resolved.string());
-  }
+  for (const std::string& target : link_targets(path)) names.push_back(target);
   for (const std::string& name : names) {
     const std::string suffix = working_file_suffix(fs::path(name).filename().string());
     if (suffix.empty()) continue;

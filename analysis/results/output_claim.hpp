@@ -7,7 +7,7 @@
 //     a directory or another non-regular file;
 //   - no file of the output (OUT and its OUT.partial, OUT.building, OUT.lock) is one of the
 //     command's inputs — the same file by identity (file_identity.hpp), under any spelling, through
-//     a symlink or a hard link — nor the result file whose journal is an input;
+//     a symlink or a hard link (so OUT is not the result file of an input journal OUT.partial);
 //   - OUT is not itself another output's working file: a name ending in .partial, .building or
 //     .lock (also after resolving a symlink) is never an output;
 //   - then the output's lock (output_files.hpp OutputLock): a second command on the same output is

@@ -454,7 +454,7 @@ TEST(SummarizeCommand, PrintsTableAndWritesCsv) {
 int command_exit(const std::string& path, std::string* err) {
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
-  const int rc = cli::summarize_command(path, "", false);
+  const int rc = cli::summarize_command(path, std::nullopt, false);
   ::testing::internal::GetCapturedStdout();
   *err = ::testing::internal::GetCapturedStderr();
   return rc;

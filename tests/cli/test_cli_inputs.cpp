@@ -284,10 +284,11 @@ TEST(CliInputs, SimulateOutputIsCheckedAndAppearsOnlyComplete) {
   const std::string long_name(256, 'n');
   const std::vector<std::pair<std::string, std::string>> bad = {
       {dir.string(), " is a directory"},
-      {dir.string() + "/", " is a directory"},
+      {dir.string() + "/", " names a directory, not a file"},
       {(dir / "missing" / "x.csv").string(), "the directory " + (dir / "missing").string() + " does not exist"},
       {(csv / "x.csv").string(), csv.string() + " is not a directory"},
-      {(dir / (long_name + ".csv")).string(), "the file name is 260 bytes long, at most 255 allowed"},
+      // NAME_MAX less the room for ".building", the name the file has until it is complete
+      {(dir / (long_name + ".csv")).string(), "the file name has 260 bytes; with the '.building'"},
       {"/dev/null", "/dev/null exists and is not a regular file"},
   };
   for (const auto& [path, message] : bad) {

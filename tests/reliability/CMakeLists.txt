@@ -1,9 +1,10 @@
 # Reliability: interrupt / kill / resume of `hmco run`, concurrent writers and readers of one output,
-# injected and real disk-full faults, damaged journals, unusable output paths, hostile files and
-# configs. The tests spawn the hmco program (HMCO_EXE), so it must be built first. Progress of a
-# running study is read from its journal with results::scan_journal (hence hmco_results).
+# injected and real disk-full faults, damaged journals, unusable output paths, commands aimed at
+# files that belong to something else, hostile files and configs. The tests spawn the hmco program
+# (HMCO_EXE), so it must be built first. Progress of a running study is read from its journal with
+# results::scan_journal (hence hmco_results).
 hmco_add_gtest(test_reliability
   SOURCES test_interrupt_resume.cpp test_concurrent_access.cpp test_faults.cpp test_journal_recovery.cpp
-          test_output_paths.cpp test_hostile_inputs.cpp
+          test_output_paths.cpp test_output_ownership.cpp test_hostile_inputs.cpp
   LIBS hmco_results HDF5::HDF5)
 add_dependencies(test_reliability hmco)

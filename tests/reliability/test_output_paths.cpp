@@ -55,7 +55,8 @@ TEST(OutputPath, UnderAFileOrInAMissingDirectoryIsRefused) {
   fs::create_directories(o);
   std::ofstream(o / "plain") << "x";
   expect_refused_before_any_work(o / "plain" / "out.h5", dir, o, "is not a directory");
-  expect_refused_before_any_work(o / "no" / "such" / "dir" / "out.h5", dir, o, "cannot be used");
+  expect_refused_before_any_work(o / "no" / "such" / "dir" / "out.h5", dir, o,
+                                 "the directory " + (o / "no" / "such" / "dir").string() + " does not exist");
   EXPECT_EQ(read_text(o / "plain"), "x");
 }
 
@@ -80,12 +81,12 @@ TEST(OutputPath, OverwriteNeverWritesThroughSymlinks) {
   fs::create_symlink(dir / "precious_result", out);
   fs::create_symlink(dir / "precious_journal", journal);
   // Without --overwrite the journal link is refused as an existing journal; with --resume it is
-  // read (through the link) and refused as no journal.
+  // refused as a link: appending through it would change the file it points at.
   fs::remove(out);
   expect_refused_before_any_work(out, dir, out.parent_path(), "pass --resume to continue it");
   const Outcome resumed = run(hmco_run(fast(), out, {"--resume"}), dir, "resume");
   EXPECT_EQ(resumed.code, 2) << resumed.err;
-  EXPECT_THAT(resumed.err, HasSubstr("not an hmco run journal"));
+  EXPECT_THAT(resumed.err, HasSubstr(journal.string() + " is a symbolic link"));
   fs::create_symlink(dir / "precious_result", out);
   const Outcome o = run(hmco_run(fast(), out, {"--overwrite"}), dir, "overwrite");
   ASSERT_TRUE(exited_cleanly(o));
