@@ -72,10 +72,11 @@ std::string output_of_journal(const std::string& journal) {
   return journal.size() > n && journal.ends_with(kJournalSuffix) ? journal.substr(0, journal.size() - n) : journal;
 }
 
+namespace {
+
 // Why the file a lock was taken on belongs to something else ("" if it is a lock file): only a
 // regular file with one name, empty (just created, or its holder died before writing) or holding a
 // holder's description, is ever truncated and rewritten as a lock.
-namespace {
 std::string not_a_lock_file(int fd) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) return std::strerror(errno);
@@ -86,6 +87,7 @@ std::string not_a_lock_file(int fd) {
   if (!text.empty() && text.rfind("pid ", 0) != 0) return "it holds something other than the description of a lock holder";
   return "";
 }
+
 }  // namespace
 
 OutputLock::OutputLock(const std::string& lock_path, const std::string& command_line) : path_(lock_path) {
@@ -142,8 +144,14 @@ OutputLock::~OutputLock() {
 bool OutputLock::held() const { return fd_ >= 0 && file_id(path_, false) == id_; }
 
 std::string lock_holder(const std::string& lock_path) {
-  const int fd = ::open(lock_path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO at the name must not hang the question (it is no lock: nobody holds it).
+  const int fd = ::open(lock_path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return {};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return {};
+  }
   std::string holder;
   if (::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) holder = describe_holder(read_all_fd(fd));
   ::close(fd);
@@ -174,11 +182,5 @@ void publish(const std::string& building, const std::string& final_path, bool ov
   }
   sync_parent_directory(final_path);
 }
-
-void remove_file(const std::string& path) {
-  if (::unlink(path.c_str()) != 0 && errno != ENOENT) io_failure(path, "cannot delete");
-}
-
-void remove_file_quietly(const std::string& path) noexcept { ::unlink(path.c_str()); }
 
 }  // namespace hmco::results

@@ -71,12 +71,6 @@ std::string lock_holder(const std::string& lock_path);
 // and !overwrite; std::runtime_error on I/O failure (`building` is then left for the caller).
 void publish(const std::string& building, const std::string& final_path, bool overwrite);
 
-// Deletes `path` if it exists (a symlink itself, never its target); throws on other failures.
-void remove_file(const std::string& path);
-
-// The same, ignoring every failure (for clean-up on error paths).
-void remove_file_quietly(const std::string& path) noexcept;
-
 // Makes a directory entry change (create, rename, unlink) in the directory of `path` durable.
 void sync_parent_directory(const std::string& path);
 

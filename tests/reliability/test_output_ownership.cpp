@@ -189,6 +189,22 @@ TEST(OutputOwnership, AFailedPublishDeletesNoFileItDidNotCreate) {
   expect_identical(out, dir, attempt->pace.study);
 }
 
+// The lock file removed under a running study (so a second command could now take the output): the
+// study does not publish, says its runs are safe (they are: read back), and --resume finishes.
+TEST(OutputOwnership, ARunWhoseLockWasRemovedDoesNotPublish) {
+  const fs::path dir = scratch_dir(), out = output_in(dir);
+  const std::string lock = out.string() + ".lock";
+  const auto attempt = interrupt_mid_study(dir, out, [&](Child&) { fs::remove(lock); });
+  ASSERT_TRUE(attempt.has_value()) << "every pace ended before the lock could be removed";
+  EXPECT_EQ(attempt->outcome.code, 1) << attempt->outcome.err;
+  EXPECT_THAT(attempt->outcome.err, HasSubstr(lock + " was removed or replaced while this command held it"));
+  EXPECT_THAT(attempt->outcome.err, HasSubstr("all " + std::to_string(attempt->pace.study.runs) + " runs are safe in"));
+  EXPECT_THAT(files_in(out.parent_path()), ElementsAre("out.h5.partial"));
+  const Outcome resumed = run(hmco_run(attempt->pace, out, {"--resume"}), dir, "resumed");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  expect_identical(out, dir, attempt->pace.study);
+}
+
 // The journal replaced or removed under a running study: it never says the runs are safe, and
 // it deletes neither the file now at the journal's name nor publishes a result.
 struct JournalSwap {
@@ -248,6 +264,8 @@ TEST(OutputOwnership, ALockFileThatIsSomethingElseIsNeitherWrittenNorRemoved) {
   fs::remove(lock);
   ASSERT_EQ(mkfifo(lock.c_str(), 0644), 0);
   expect_refused(hmco({"run", study.string(), "-q", "-o", out.string()}), dir, "is not a lock file hmco made");
+  // Asking who holds it (for a refusal naming the owner) does not wait on the FIFO either.
+  expect_refused(hmco({"run", study.string(), "-q", "-o", out.string() + ".partial"}), dir, "has the name of");
   EXPECT_TRUE(fs::is_fifo(lock));
 }
 
