@@ -73,7 +73,14 @@ RunJournal new_journal(const Study& study, results::OutputClaim& claim, const re
                        ShardRange shard) {
   const results::OutputFiles& files = claim.files();
   RunJournal j;
-  claim.remove_leftover(files.journal);  // --overwrite: a symlink is removed, never followed
+  // --overwrite discards an old journal, nothing else that has its name (a symlink is removed,
+  // never followed).
+  struct stat st {};
+  if (::lstat(files.journal.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+      !results::is_journal(files.journal))
+    throw CommandError(kExitUsage, files.journal + " exists and is not an hmco run journal; --overwrite discards only "
+                                   "a journal: move that file away, or write the output somewhere else");
+  claim.remove_leftover(files.journal);
   results::JournalHeader header;
   header.hmco_version = meta.version;
   header.git_commit = meta.git_commit;

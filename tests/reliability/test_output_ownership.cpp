@@ -295,6 +295,21 @@ TEST(OutputOwnership, AWorkingFileThatIsNotARegularFileIsRefused) {
   }
 }
 
+// --overwrite discards the old journal of the output, not another file that has its name.
+TEST(OutputOwnership, OverwriteDiscardsOnlyAJournal) {
+  const fs::path root = scratch_dir(), dir = root / "w";
+  fs::create_directories(dir);
+  const fs::path study = study_copy(root), out = dir / "o.h5", journal = dir / "o.h5.partial";
+  std::ofstream(journal) << kPrecious;
+  expect_refused(hmco({"run", study.string(), "-q", "--overwrite", "-o", out.string()}), dir,
+                 journal.string() + " exists and is not an hmco run journal");
+  EXPECT_EQ(read_text(journal), kPrecious);
+  fs::copy_file(complete_journal(), journal, fs::copy_options::overwrite_existing);  // a journal: discarded
+  const Outcome o = run(hmco({"run", study.string(), "-q", "--overwrite", "-o", out.string()}), root, "overwrite");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(files_in(dir), ElementsAre("o.h5"));
+}
+
 TEST(OutputOwnership, EmptyPathsAreRefused) {
   const fs::path root = scratch_dir(), dir = root / "w";
   fs::create_directories(dir);
