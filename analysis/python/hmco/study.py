@@ -9,7 +9,9 @@ Everything goes through the native module hmco._core (studies/python), which run
 code: the same validation and messages (hmco.ConfigError, hmco.UsageError, hmco.RunError), and the
 same result file as `hmco run` with that config and seed, with its guarantees — the output's lock,
 the journal OUT.h5.partial, the atomic publish, no existing file replaced without overwrite=True,
-resume=True to continue an interrupted run. The GIL is released while the engine runs. Ctrl-C stops
+never the study file or another output's working file as out= (not even with overwrite=True),
+resume=True to continue an interrupted run. Numbers out of range raise hmco.UsageError naming the
+argument and its range, as the CLI's options do. The GIL is released while the engine runs. Ctrl-C stops
 the study as SIGINT stops `hmco run` (the finished runs stay in the journal) and then raises
 KeyboardInterrupt, with a note saying how to resume.
 
