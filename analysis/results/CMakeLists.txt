@@ -12,8 +12,10 @@ add_library(hmco_results STATIC
   $<TARGET_OBJECTS:hmco_run_buffer>
   fault_injection.cpp
   file_checksum.cpp
+  file_identity.cpp
   h5_handle.cpp
   h5_io.cpp
+  output_claim.cpp
   output_files.cpp
   record_check.cpp
   result_file.cpp

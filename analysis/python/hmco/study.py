@@ -9,7 +9,9 @@ Everything goes through the native module hmco._core (studies/python), which run
 code: the same validation and messages (hmco.ConfigError, hmco.UsageError, hmco.RunError), and the
 same result file as `hmco run` with that config and seed, with its guarantees — the output's lock,
 the journal OUT.h5.partial, the atomic publish, no existing file replaced without overwrite=True,
-resume=True to continue an interrupted run. The GIL is released while the engine runs. Ctrl-C stops
+never the study file or another output's working file as out= (not even with overwrite=True),
+resume=True to continue an interrupted run. Numbers out of range raise hmco.UsageError naming the
+argument and its range, as the CLI's options do. The GIL is released while the engine runs. Ctrl-C stops
 the study as SIGINT stops `hmco run` (the finished runs stay in the journal) and then raises
 KeyboardInterrupt, with a note saying how to resume.
 
@@ -205,6 +207,9 @@ def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = 
     when stderr is a terminal. set / seed: as --set / --seed. checkpoint_seconds / checkpoint_runs /
     ignore_resource_limits: as the options of those names.
     """
+    for name, flag in (("overwrite", overwrite), ("resume", resume), ("ignore_resource_limits", ignore_resource_limits)):
+        if not isinstance(flag, bool):  # overwrite="no" must not mean True
+            raise TypeError(f"{name} must be True or False, not {type(flag).__name__}")
     if not isinstance(study, Study) or set is not None or seed is not None:
         study = Study(study, set=set, seed=seed)
     temporary = None
@@ -218,7 +223,7 @@ def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = 
     callback, close = _progress_bar(study, progress)
     try:
         result = _core().run(study._path, study._text, study._overrides, out, threads, lanes, overwrite, resume,
-                             float(checkpoint_seconds), checkpoint_runs, ignore_resource_limits, callback is None,
+                             checkpoint_seconds, checkpoint_runs, ignore_resource_limits, callback is None,
                              f"{sys.executable}: {call})", f"{call}, resume=True)", callback)
     finally:
         close()
