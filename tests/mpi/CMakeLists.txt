@@ -6,6 +6,6 @@ hmco_add_gtest(test_mpi
   SOURCES test_mpi_run.cpp
   LIBS hmco_results HDF5::HDF5
   LABELS mpi processes
-  PROPERTIES RESOURCE_LOCK mpi)
+  PROPERTIES RESOURCE_LOCK mpi COST 100)  # COST: scheduled first on a cold tree, beside the rest
 target_compile_definitions(test_mpi PRIVATE HMCO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_mpi hmco)

@@ -28,5 +28,6 @@ foreach(file ${pytest_files})
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${hmco_python_package};${pytest_environment}"
     FIXTURES_REQUIRED "${pytest_fixtures}"
     LABELS "${labels}"
+    COST 50  # a pytest file outlasts most GoogleTest cases: started early on a cold tree
     TIMEOUT 600)
 endforeach()
