@@ -1,203 +1,33 @@
 #include "engine/options.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/option_groups.hpp"
 #include "engine/scenarios/registry.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
 
 namespace hmco {
 
-// ---- Number texts -------------------------------------------------------------------------------
-
-// Bounds as people write them: 100000 not 1e+05, 1e12 not 1000000000000.
-std::string bound_text(double v) {
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  if (v == std::floor(v) && std::fabs(v) < 1e6) return std::to_string(static_cast<long long>(v));
-  const double e = std::log10(std::fabs(v));
-  if (e == std::floor(e) && e >= 6) return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(static_cast<int>(e));
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string interval_text(const Interval& r) {
-  // An infinite end is never included, whatever the flag says.
-  return std::string(r.lo_open || std::isinf(r.lo) ? "(" : "[") + bound_text(r.lo) + ", " + bound_text(r.hi) +
-         (r.hi_open || std::isinf(r.hi) ? ")" : "]");
-}
-
-std::string float_literal(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v < 0 ? "-inf" : "inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s;
-}
-
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// ---- The range rules ----------------------------------------------------------------------------
-
-// The scenario kinds a rule applies to: all, or one built-in kind. A scenario registered elsewhere
-// brings its own rules (ScenarioRegistration::check).
-enum class For { kAll, kJoystick, kSeesaw };
-
-bool applies(For scope, ScenarioKind kind) {
-  switch (scope) {
-    case For::kAll: return true;
-    case For::kJoystick: return kind == ScenarioKind::kJoystick;
-    case For::kSeesaw: return kind == ScenarioKind::kSeesaw;
-  }
-  return false;
-}
-
-constexpr Interval closed(double lo, double hi) { return {lo, hi, false, false}; }   // [lo, hi]
-constexpr Interval open_lo(double lo, double hi) { return {lo, hi, true, false}; }  // (lo, hi]
-constexpr Interval open_hi(double lo, double hi) { return {lo, hi, false, true}; }  // [lo, hi)
-
-using CellField = double (*)(const CellOptions&);
-
-// The cell's [human] options (engine/scenarios/seesaw_human.hpp); the defaults for a fixed human.
-const SeesawHumanOptions& human_of(const CellOptions& c) {
-  static const SeesawHumanOptions kFixed;
-  const SeesawHumanOptions* h = c.registered.get<SeesawHumanOptions>();
-  return h ? *h : kFixed;
-}
-// The cell's joystick [human] options (engine/scenarios/joystick_human.hpp); the defaults for a fixed human.
-const JoystickHumanOptions& aim_human_of(const CellOptions& c) {
-  static const JoystickHumanOptions kFixed;
-  const JoystickHumanOptions* h = c.registered.get<JoystickHumanOptions>();
-  return h ? *h : kFixed;
-}
-using AgentField = double (*)(const AgentOptions&);
-
-// One numeric option: its range and where it lives. A rule with neither field is per learned
-// parameter (agents.*.init.*) and is checked with the agent's parameter layout.
-struct Rule {
-  OptionRange option;
-  For scope;
-  CellField cell;
-  AgentField agent;
-};
-
-// Ranges follow the user contract (DESIGN.md "Study config", engine/MODEL.md §8); key-schema order.
-const Rule kRules[] = {
-    {{"scenario.horizon", closed(1, 1e6), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.horizon); }, nullptr},
-    {{"scenario.dt", open_lo(0, 1)}, For::kAll, [](const CellOptions& c) { return c.learning.dt; }, nullptr},
-    {{"scenario.screen", open_lo(0, 1e9)}, For::kJoystick, [](const CellOptions& c) { return c.joystick.screen; },
-     nullptr},
-    {{"scenario.twist_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick,
-     [](const CellOptions& c) { return c.joystick.twist_rad; }, nullptr},
-    {{"scenario.twist_deg_end", closed(-3600, 3600), kDegToRad}, For::kJoystick,
-     [](const CellOptions& c) { return c.joystick.twist_end_rad; }, nullptr},
-    {{"scenario.reach_radius", open_lo(0, 1e9)}, For::kJoystick,
-     [](const CellOptions& c) { return c.joystick.reach_radius; }, nullptr},
-    {{"scenario.human_noise_deg", open_hi(0, 180), kDegToRad}, For::kJoystick,
-     [](const CellOptions& c) { return c.joystick.human_noise_rad; }, nullptr},
-    {{"scenario.twist_change_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick,
-     [](const CellOptions& c) { return c.joystick.twist_change_rad; }, nullptr},
-    {{"scenario.twist_change_update", closed(1, 100000), 1.0, true}, For::kJoystick,
-     [](const CellOptions& c) { return double(c.joystick.twist_change_update); }, nullptr},
-    {{"scenario.twist_change_span", closed(1, 100000), 1.0, true}, For::kJoystick,
-     [](const CellOptions& c) { return double(c.joystick.twist_change_span); }, nullptr},
-    {{"scenario.inertia", open_lo(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.inertia; },
-     nullptr},
-    {{"scenario.human_kp", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.human_kp; },
-     nullptr},
-    {{"scenario.human_kd", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.human_kd; },
-     nullptr},
-    {{"scenario.human_noise", closed(0, 1e6)}, For::kSeesaw,
-     [](const CellOptions& c) { return c.seesaw.human_noise; }, nullptr},
-    {{"scenario.angle0_max", closed(0, 3.14159)}, For::kSeesaw,
-     [](const CellOptions& c) { return c.seesaw.angle0_max; }, nullptr},
-    {{"scenario.angle0", closed(-3.14159, 3.14159)}, For::kSeesaw,
-     [](const CellOptions& c) { return c.seesaw.angle0; }, nullptr},
-    {{"scenario.fall_angle", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return c.seesaw.fall_angle; },
-     nullptr},
-
-    {{"agents.*.rbf_grid", closed(1, 32), 1.0, true}, For::kJoystick, nullptr,
-     [](const AgentOptions& a) { return double(a.rbf_grid); }},
-    {{"agents.*.rbf_support", closed(0, 32), 1.0, true}, For::kJoystick, nullptr,
-     [](const AgentOptions& a) { return a.rbf_support; }},
-    {{"agents.*.sigma", open_lo(0, 1e6)}, For::kAll, nullptr, [](const AgentOptions& a) { return a.sigma; }},
-    {{"agents.*.sigma_min", open_lo(0, 1e6)}, For::kAll, nullptr, [](const AgentOptions& a) { return a.sigma_min; }},
-    {{"agents.*.sigma_decay", open_lo(0, 1)}, For::kAll, nullptr, [](const AgentOptions& a) { return a.sigma_decay; }},
-    {{"agents.*.init.theta_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick, nullptr, nullptr},
-    {{"agents.*.init.kp", closed(-1e6, 1e6)}, For::kSeesaw, nullptr, nullptr},
-    {{"agents.*.init.kd", closed(-1e6, 1e6)}, For::kSeesaw, nullptr, nullptr},
-
-    {{"learning.gamma", open_hi(0, 1)}, For::kAll, [](const CellOptions& c) { return c.learning.gamma; }, nullptr},
-    {{"learning.alpha0", open_lo(0, 1e12)}, For::kAll, [](const CellOptions& c) { return c.learning.alpha0; },
-     nullptr},
-    {{"learning.alpha_power", open_lo(0, 10)}, For::kAll,
-     [](const CellOptions& c) { return c.learning.alpha_power; }, nullptr},
-    {{"learning.lm_lambda0", closed(0, 1e12)}, For::kAll, [](const CellOptions& c) { return c.learning.lm_lambda0; },
-     nullptr},
-    {{"learning.lm_lambda_decay", open_lo(0, 1)}, For::kAll,
-     [](const CellOptions& c) { return c.learning.lm_lambda_decay; }, nullptr},
-    {{"learning.n_min", closed(2, 1e7), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.n_min); }, nullptr},
-    {{"learning.n_max", closed(2, 1e7), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.n_max); }, nullptr},
-    {{"learning.grad_rel_tol", closed(0, 1e6)}, For::kAll,
-     [](const CellOptions& c) { return c.learning.grad_rel_tol; }, nullptr},
-    {{"learning.grad_abs_tol", closed(0, 1e12)}, For::kAll,
-     [](const CellOptions& c) { return c.learning.grad_abs_tol; }, nullptr},
-    {{"learning.max_updates", closed(1, 100000), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.max_updates); }, nullptr},
-    {{"learning.max_episodes", closed(1, 1e12), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.max_episodes); }, nullptr},
-    {{"learning.theta_tol", open_lo(0, 1e12)}, For::kAll, [](const CellOptions& c) { return c.learning.theta_tol; },
-     nullptr},
-    {{"learning.patience", closed(1, 1e6), 1.0, true}, For::kAll,
-     [](const CellOptions& c) { return double(c.learning.patience); }, nullptr},
-    {{"learning.theta_abs_max", open_lo(0, 1e300)}, For::kAll,
-     [](const CellOptions& c) { return c.learning.theta_abs_max; }, nullptr},
-
-    // [human] (engine/MODEL.md §6.4): the seesaw's adapting human, in CellOptions::registered.
-    {{"human.retention", open_lo(0, 1)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).retention; },
-     nullptr},
-    {{"human.rate", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).rate; }, nullptr},
-    {{"human.kp_min", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).kp_min; },
-     nullptr},
-    {{"human.kp_max", closed(0, 1e6)}, For::kSeesaw, [](const CellOptions& c) { return human_of(c).kp_max; },
-     nullptr},
-    // The joystick's adapting human (two-state model): retentions and rates in [0, 1].
-    {{"human.retention_fast", closed(0, 1)}, For::kJoystick,
-     [](const CellOptions& c) { return aim_human_of(c).retention_fast; }, nullptr},
-    {{"human.rate_fast", closed(0, 1)}, For::kJoystick, [](const CellOptions& c) { return aim_human_of(c).rate_fast; },
-     nullptr},
-    {{"human.retention_slow", closed(0, 1)}, For::kJoystick,
-     [](const CellOptions& c) { return aim_human_of(c).retention_slow; }, nullptr},
-    {{"human.rate_slow", closed(0, 1)}, For::kJoystick, [](const CellOptions& c) { return aim_human_of(c).rate_slow; },
-     nullptr},
-    {{"human.x0_deg", closed(-3600, 3600), kDegToRad}, For::kJoystick,
-     [](const CellOptions& c) { return aim_human_of(c).x0_rad; }, nullptr},
-};
-
-const OptionRange& range_of(std::string_view key) {
-  const OptionRange* r = find_option_range(key);
-  if (!r) std::abort();  // a key of this file that is not in kRules: a programming error
-  return *r;
-}
 
 // ---- Messages -----------------------------------------------------------------------------------
 
+// The field of `key` in a cell of `kind`: the rules below name keys of the built-in scenarios, whose
+// registrations describe them, so a missing one is a programming error.
+const Field& field_of(ScenarioKind kind, std::string_view key) {
+  const Field* f = find_field(kind, key);
+  if (!f) std::abort();
+  return *f;
+}
+
 // An engine value in the units of its config key. Degrees come back from radians with 15
 // significant digits, so 20° shows as 20.0, not 19.999999999999996.
-std::string value_text(double engine_value, const OptionRange& r) {
-  if (r.integer) return std::to_string(static_cast<long long>(engine_value));
-  double x = engine_value / r.to_engine;
-  if (r.to_engine != 1.0 && std::isfinite(x)) {
+std::string value_text(double engine_value, const Field& f) {
+  if (f.type == FieldType::kInt) return std::to_string(static_cast<long long>(engine_value));
+  const double k = f.to_engine();
+  double x = engine_value / k;
+  if (k != 1.0 && std::isfinite(x)) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.15g", x);
     x = std::strtod(buf, nullptr);
@@ -207,10 +37,10 @@ std::string value_text(double engine_value, const OptionRange& r) {
 
 // The range in engine units: bound × to_engine, the same product the config layer forms, so every
 // value the config accepted is accepted here.
-bool in_range(const OptionRange& r, double engine_value) {
-  if (r.to_engine == 1.0) return r.range.contains(engine_value);
-  return Interval{r.range.lo * r.to_engine, r.range.hi * r.to_engine, r.range.lo_open, r.range.hi_open}.contains(
-      engine_value);
+bool in_range(const Field& f, double engine_value) {
+  const double k = f.to_engine();
+  if (k == 1.0) return f.range.contains(engine_value);
+  return Interval{f.range.lo * k, f.range.hi * k, f.range.lo_open, f.range.hi_open}.contains(engine_value);
 }
 
 // Appended, not "\"" + …: GCC 12 raises a false -Wrestrict on the latter.
@@ -221,10 +51,9 @@ std::string quoted(std::string_view s) {
   return out;
 }
 
-template <NamedEnum E>
-std::string choices_text(std::span<const E> allowed) {
+std::string choices_text(std::span<const EnumChoice> choices) {
   std::string out;
-  for (E e : allowed) out += (out.empty() ? "" : ", ") + quoted(to_string(e));
+  for (const EnumChoice& c : choices) out += (out.empty() ? "" : ", ") + quoted(c.name);
   return out;
 }
 
@@ -235,9 +64,10 @@ std::string choices_text() {
   return out;
 }
 
-template <NamedEnum E>
-std::string enum_text(E e) {
-  return is_named(e) ? quoted(to_string(e)) : std::to_string(static_cast<long long>(e));
+// An enum value as the message shows it: its name, or the integer of a value outside the table.
+std::string enum_text(const Field& f, std::int64_t value) {
+  const std::string_view name = f.name_of(value);
+  return name.empty() ? std::to_string(static_cast<long long>(value)) : quoted(name);
 }
 
 using Result = std::optional<OptionViolation>;
@@ -263,39 +93,64 @@ struct Where {
   }
 };
 
-Result check_range(const Where& where, std::string_view tail, double engine_value, const OptionRange& r) {
-  if (in_range(r, engine_value)) return std::nullopt;
+Result check_range(const Where& where, std::string_view tail, double engine_value, const Field& f) {
+  if (in_range(f, engine_value)) return std::nullopt;
   const std::string key = where.key(tail);
-  return violation(key, key + " = " + value_text(engine_value, r) + " is out of range: allowed " +
-                            interval_text(r.range));
+  return violation(key, key + " = " + value_text(engine_value, f) + " is out of range: allowed " +
+                            interval_text(f.range));
 }
 
-// An enum field: a named value, and one of `allowed` (a subset of the table) when given.
-template <NamedEnum E>
-Result check_enum(const Where& where, std::string_view tail, E value, std::span<const E> allowed = {}) {
-  bool ok = is_named(value);
-  if (ok && !allowed.empty()) {
-    ok = false;
-    for (E a : allowed) ok = ok || a == value;
+// The rule a description states for one field: numbers within the range, enums among the allowed
+// values. A pair's rule involves other fields (start inside the screen, lo ≤ hi): its owner's.
+Result check_field(const Where& where, const Field& f, const void* options) {
+  switch (f.type) {
+    case FieldType::kFloat:
+    case FieldType::kInt:
+      return check_range(where, f.key, field_number(f.get(options)), f);
+    case FieldType::kEnum: {
+      const std::int64_t value = std::get<std::int64_t>(f.get(options));
+      if (f.allows(value)) return std::nullopt;
+      const std::string key = where.key(f.key);
+      return violation(key, key + " = " + enum_text(f, value) + " is not an allowed value: allowed " +
+                                choices_text(f.allowed));
+    }
+    default:
+      return std::nullopt;
   }
-  if (ok) return std::nullopt;
-  const std::string key = where.key(tail);
-  return violation(key, key + " = " + enum_text(value) + " is not an allowed value: allowed " +
-                            (allowed.empty() ? choices_text<E>() : choices_text(allowed)));
+}
+
+// Every described rule of the groups the cell keeps, in description order: the cell's groups, or
+// (with `agent`) the agent's.
+Result check_groups(std::span<const OptionsGroup> groups, const CellOptions& c, const AgentOptions* agent,
+                    const Where& where) {
+  static const AgentOptions kNoAgent;
+  for (const OptionsGroup& g : groups) {
+    if (!g.kept || g.per_agent != (agent != nullptr)) continue;
+    const void* options = g.in(c, agent ? *agent : kNoAgent);
+    for (const Field& f : g.fields)
+      if (auto v = check_field(where, f, options)) return v;
+  }
+  return std::nullopt;
+}
+
+// The groups of the cell's registration (none for an unregistered kind).
+std::span<const OptionsGroup> registered_options(const CellOptions& c) {
+  const ScenarioRegistration* r = find_scenario(c.scenario);
+  return r ? std::span<const OptionsGroup>(r->options) : std::span<const OptionsGroup>();
 }
 
 // "(0" / "[2": the lower end of a range, for a rule whose upper end is another field.
-std::string lower_end(const OptionRange& r) {
-  std::string out = r.range.lo_open || std::isinf(r.range.lo) ? "(" : "[";
-  out += bound_text(r.range.lo);
+std::string lower_end(const Field& f) {
+  std::string out = f.range.lo_open || std::isinf(f.range.lo) ? "(" : "[";
+  out += bound_text(f.range.lo);
   return out;
 }
 
-std::string pair_text(double a, double b, const OptionRange& r) {
+std::string pair_text(double a, double b, const Field& f) {
   std::string out = "[";
-  out += value_text(a, r);
+  out += value_text(a, f);
   out += ", ";
-  out += value_text(b, r);
+  out += value_text(b, f);
   out += ']';
   return out;
 }
@@ -313,16 +168,11 @@ std::string learns_text(const std::vector<int>& learns) {
 
 Result check_scenario(const CellOptions& c) {
   const Where cell;
-  if (auto v = check_enum(cell, "scenario.kind", c.scenario)) return v;
-  for (const Rule& rule : kRules) {
-    if (!rule.cell || !applies(rule.scope, c.scenario)) continue;
-    if (auto v = check_range(cell, rule.option.key, rule.cell(c), rule.option)) return v;
-  }
+  if (auto v = check_groups(shared_options(), c, nullptr, cell)) return v;  // scenario.kind first
+  if (auto v = check_groups(registered_options(c), c, nullptr, cell)) return v;
   if (c.scenario == ScenarioKind::kJoystick) {
     const JoystickOptions& j = c.joystick;
-    if (auto v = check_enum(cell, "scenario.twist_field", j.twist_field)) return v;
-    if (auto v = check_enum(cell, "scenario.start", j.start)) return v;
-    static const OptionRange& screen = range_of("scenario.screen");
+    static const Field& screen = field_of(ScenarioKind::kJoystick, "scenario.screen");
     const Interval on_screen = closed(0, j.screen);
     if (!on_screen.contains(j.start_x) || !on_screen.contains(j.start_y)) {
       return violation("scenario.start_pos", "scenario.start_pos = " + pair_text(j.start_x, j.start_y, screen) +
@@ -330,7 +180,7 @@ Result check_scenario(const CellOptions& c) {
                                                  "scenario.screen = " + value_text(j.screen, screen) + "]");
     }
     if (j.reach_radius > j.screen) {
-      static const OptionRange& reach = range_of("scenario.reach_radius");
+      static const Field& reach = field_of(ScenarioKind::kJoystick, "scenario.reach_radius");
       return violation("scenario.reach_radius", "scenario.reach_radius = " + value_text(j.reach_radius, reach) +
                                                     " exceeds the screen: allowed " + lower_end(reach) +
                                                     ", scenario.screen = " + value_text(j.screen, screen) + "]");
@@ -344,20 +194,13 @@ Result check_scenario(const CellOptions& c) {
                            "allowed [1, learning.max_updates − 1 = " + std::to_string(c.learning.max_updates - 1) +
                            "]");
     }
-  } else if (c.scenario == ScenarioKind::kSeesaw) {
-    if (auto v = check_enum(cell, "scenario.start", c.seesaw.start, std::span<const StartMode>(kSeesawStartModes)))
-      return v;
   }
   return std::nullopt;
 }
 
 Result check_learning(const LearningOptions& l) {
-  const Where cell;
-  if (auto v = check_enum(cell, "learning.return", l.return_kind)) return v;
-  if (auto v = check_enum(cell, "learning.alpha_schedule", l.alpha_schedule)) return v;
-  if (auto v = check_enum(cell, "learning.update", l.update)) return v;
   if (l.n_min > l.n_max) {
-    static const OptionRange& n_min = range_of("learning.n_min");
+    static const Field& n_min = *learning_fields().find("learning.n_min");
     return violation("learning.n_min", "learning.n_min = " + std::to_string(l.n_min) + " exceeds learning.n_max = " +
                                            std::to_string(l.n_max) + ": allowed n_min in " + lower_end(n_min) +
                                            ", n_max]");
@@ -395,13 +238,20 @@ Result check_learns(const Where& where, const AgentOptions& a) {
                             choices_text<Gain>() + " (AgentOptions::learns holds gain indices, ascending)");
 }
 
+const Field& theta_field() {
+  static const Field& f = field_of(ScenarioKind::kJoystick, "agents.*.init.theta_deg");
+  return f;
+}
+const Field& gain_field(Gain g) {
+  static const Field& kp = field_of(ScenarioKind::kSeesaw, "agents.*.init.kp");
+  static const Field& kd = field_of(ScenarioKind::kSeesaw, "agents.*.init.kd");
+  return g == Gain::kKp ? kp : kd;
+}
+
 // The range rule and the config keys of learned parameter h (theta_deg, or the gain it learns).
-const OptionRange& param_range(const AgentOptions& a, std::size_t h) {
-  static const OptionRange& theta = range_of("agents.*.init.theta_deg");
-  static const OptionRange& kp = range_of("agents.*.init.kp");
-  static const OptionRange& kd = range_of("agents.*.init.kd");
-  if (a.policy != PolicyFamily::kGains) return theta;
-  return static_cast<Gain>(a.learns[h]) == Gain::kKp ? kp : kd;
+const Field& param_field(const AgentOptions& a, std::size_t h) {
+  if (a.policy != PolicyFamily::kGains) return theta_field();
+  return gain_field(static_cast<Gain>(a.learns[h]));
 }
 
 std::string param_config_name(const AgentOptions& a, std::size_t h) {
@@ -413,24 +263,19 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
   const Where where{&a, index};
   const bool joystick = c.scenario == ScenarioKind::kJoystick;
   const bool seesaw = c.scenario == ScenarioKind::kSeesaw;
-  if (joystick) {
-    if (auto v = check_enum(where, ".policy", a.policy, std::span<const PolicyFamily>(kJoystickPolicies))) return v;
-  } else if (seesaw) {
-    if (a.policy != PolicyFamily::kGains) {
-      const std::string key = where.key(".policy");
-      return violation(key, key + " = " + enum_text(a.policy) + " is not allowed in a seesaw study: allowed " +
-                                quoted(to_string(PolicyFamily::kGains)) + " (the learned controller gains)");
-    }
-    if (auto v = check_enum(where, ".exploration", a.exploration)) return v;
+  if (seesaw && a.policy != PolicyFamily::kGains) {
+    const std::string key = where.key(".policy");
+    const std::string policy =
+        is_named(a.policy) ? quoted(to_string(a.policy)) : std::to_string(static_cast<int>(a.policy));
+    return violation(key, key + " = " + policy + " is not allowed in a seesaw study: allowed " +
+                              quoted(to_string(PolicyFamily::kGains)) + " (the learned controller gains)");
   }
-  for (const Rule& rule : kRules) {
-    if (!rule.agent || !applies(rule.scope, c.scenario)) continue;
-    if (auto v = check_range(where, rule.option.key, rule.agent(a), rule.option)) return v;
-  }
+  if (auto v = check_groups(shared_options(), c, &a, where)) return v;
+  if (auto v = check_groups(registered_options(c), c, &a, where)) return v;
   if (a.sigma_min > a.sigma) {
-    static const OptionRange& sigma = range_of("agents.*.sigma");
+    static const Field& sigma = *agent_fields().find("agents.*.sigma");
+    static const Field& sigma_min = *agent_fields().find("agents.*.sigma_min");
     const std::string prefix = agent_key(a, index);
-    static const OptionRange& sigma_min = range_of("agents.*.sigma_min");
     return violation(prefix + ".sigma_min", prefix + ".sigma_min = " + value_text(a.sigma_min, sigma_min) +
                                                 " exceeds " + prefix + ".sigma = " + value_text(a.sigma, sigma) +
                                                 ": allowed " + lower_end(sigma_min) + ", sigma]");
@@ -461,8 +306,12 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
   for (std::size_t h = 0; h < params; ++h) {
     const double init = a.init[h], lo = a.lower[h], hi = a.upper[h];
     // A registered scenario's own check holds the range of its parameters; the box is shared.
-    static const OptionRange unbounded{"agents.*.init", {}};
-    const OptionRange& range = joystick || seesaw ? param_range(a, h) : unbounded;
+    static const Field unbounded = [] {
+      Field f;
+      f.key = "agents.*.init";
+      return f;
+    }();
+    const Field& range = joystick || seesaw ? param_field(a, h) : unbounded;
     const bool box_ok = lo <= hi;  // false for NaN too
     if (in_range(range, init) && box_ok && init >= lo && init <= hi) continue;
     const std::string name = joystick || seesaw ? param_config_name(a, h) : a.param_names[h];
@@ -477,32 +326,15 @@ Result check_agent(const CellOptions& c, const AgentOptions& a, std::size_t inde
                               pair_text(lo, hi, range) + ": allowed init within the bounds");
   }
   if (seesaw) {  // the gains it applies but does not learn
-    static const OptionRange& kp = range_of("agents.*.init.kp");
-    static const OptionRange& kd = range_of("agents.*.init.kd");
     if (!learns_gain(a, Gain::kKp))
-      if (auto v = check_range(where, ".init.kp", a.fixed_kp, kp)) return v;
+      if (auto v = check_range(where, ".init.kp", a.fixed_kp, gain_field(Gain::kKp))) return v;
     if (!learns_gain(a, Gain::kKd))
-      if (auto v = check_range(where, ".init.kd", a.fixed_kd, kd)) return v;
+      if (auto v = check_range(where, ".init.kd", a.fixed_kd, gain_field(Gain::kKd))) return v;
   }
   return std::nullopt;
 }
 
 }  // namespace
-
-std::span<const OptionRange> option_ranges() {
-  static const std::vector<OptionRange> ranges = [] {
-    std::vector<OptionRange> out;
-    for (const Rule& r : kRules) out.push_back(r.option);
-    return out;
-  }();
-  return ranges;
-}
-
-const OptionRange* find_option_range(std::string_view key) {
-  for (const OptionRange& r : option_ranges())
-    if (r.key == key) return &r;
-  return nullptr;
-}
 
 std::optional<OptionViolation> find_violation(const CellOptions& c) {
   if (auto v = check_scenario(c)) return v;

@@ -5,65 +5,24 @@
 // and run_study apply it, so a study built in code is held to the same rules as a study file.
 // Angles are radians here; the config speaks degrees (`*_deg`). Defaults say where they come from.
 //
-// Every enum has one name table next to it (Ceres' XToString / StringToX): to_string(E) and
-// parse(std::string_view, E*) read it, and so do the key schema's allowed choices. A new value is
-// added to the enum and to its table, nowhere else.
-#include <concepts>
+// Each struct is described field by field (key, range, unit, meaning; engine/fields.hpp) in
+// engine/option_fields.cpp, a scenario's in its registration: the key table, the study-file reader
+// and the range rules read those descriptions, and a member's initialiser is its default.
+//
+// Every enum has one name table next to it (engine/enum_names.hpp): to_string, parse and the
+// descriptions' choices read it. A new value is added to the enum and to its table, nowhere else.
 #include <cstdint>
-#include <limits>
-#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
-#include <type_traits>
 #include <vector>
 
 #include "engine/any_options.hpp"
+#include "engine/enum_names.hpp"
+#include "engine/fields.hpp"
 
 namespace hmco {
-
-// One row of an enum's name table.
-template <class E>
-struct EnumName {
-  E value;
-  std::string_view name;  // as the study file writes it
-};
-
-// An enum with a name table: `enum_names(E)` (found by argument-dependent lookup) returns it.
-template <class E>
-concept NamedEnum = std::is_enum_v<E> && requires(E e) {
-  { enum_names(e) } -> std::convertible_to<std::span<const EnumName<E>>>;
-};
-
-// The name of `value`; "unknown" for a value outside the table (an integer cast to the enum).
-// Table names are string literals, so the view is null-terminated.
-template <NamedEnum E>
-constexpr std::string_view to_string(E value) {
-  for (const EnumName<E>& n : enum_names(value))
-    if (n.value == value) return n.name;
-  return "unknown";
-}
-
-// The value named `name` (exact, case-sensitive). False for an unknown name, and *value is left
-// unchanged: there is no fall-through to some default value.
-template <NamedEnum E>
-constexpr bool parse(std::string_view name, E* value) {
-  for (const EnumName<E>& n : enum_names(E{}))
-    if (n.name == name) {
-      *value = n.value;
-      return true;
-    }
-  return false;
-}
-
-// True when `value` is a value of the table (not an out-of-range cast).
-template <NamedEnum E>
-constexpr bool is_named(E value) {
-  for (const EnumName<E>& n : enum_names(value))
-    if (n.value == value) return true;
-  return false;
-}
 
 // The scenario of a cell. Its name table is the scenario registry's (engine/scenarios/registry.hpp):
 // the two built-ins have these values, a scenario registered elsewhere gets the next one.
@@ -120,8 +79,6 @@ constexpr std::span<const EnumName<Streams>> enum_names(Streams) { return kStrea
 enum class Gain { kKp = 0, kKd = 1 };
 inline constexpr EnumName<Gain> kGainNames[] = {{Gain::kKp, "kp"}, {Gain::kKd, "kd"}};
 constexpr std::span<const EnumName<Gain>> enum_names(Gain) { return kGainNames; }
-
-inline constexpr double kDegToRad = std::numbers::pi / 180.0;  // config degrees → engine radians
 
 // Joystick, indirect shared control (engine/MODEL.md §6.1, thesis §5.1).
 struct JoystickOptions {
@@ -225,31 +182,13 @@ int total_params(const CellOptions& cell);
 inline constexpr int kMaxParams = 4096;         // total learned parameters of a cell
 inline constexpr int kMaxNaturalParams = 256;   // natural update factorises an H×H Fisher per update
 
+// The descriptions of the shared structs (engine/option_fields.cpp): scenario.kind and record.episodes,
+// [learning] with scenario.horizon and scenario.dt, and an agent's name and exploration variance.
+const FieldList<CellOptions>& cell_fields();
+const FieldList<LearningOptions>& learning_fields();
+const FieldList<AgentOptions>& agent_fields();
+
 // ---- Validation (Ceres-style: one validator naming the field, its value and the violated bound) ----
-
-// A numeric range; an open end excludes its bound. contains() is false for NaN.
-struct Interval {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-
-  constexpr bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
-};
-
-// The allowed range of one numeric option, in the units of its config key (degrees for `*_deg`).
-// The key schema (studies/config/key_schema.cpp) takes these ranges; they are written only here.
-struct OptionRange {
-  std::string_view key;     // config key; agent keys with `*` for the name: "agents.*.sigma"
-  Interval range;
-  double to_engine = 1.0;   // engine value = config value × to_engine (kDegToRad for `*_deg` keys)
-  bool integer = false;     // an integer option (TOML integer)
-};
-
-// Every numeric option that has a range rule, in key-schema order.
-std::span<const OptionRange> option_ranges();
-// The range rule of a config key ("learning.gamma", "agents.*.init.kd"), or nullptr.
-const OptionRange* find_option_range(std::string_view key);
 
 // The first rule a cell violates: the offending field as its config key (agents by name, or
 // "agents[i]" when unnamed) and a message that starts with that key, names the value and the bound:
@@ -265,12 +204,5 @@ std::optional<OptionViolation> find_violation(const CellOptions& options);
 // init within its box, n_min ≤ n_max, sigma_min ≤ sigma, start and reach inside the screen, the
 // parameter limits). Otherwise false, with the message of the first violation in *why (if given).
 bool is_valid(const CellOptions& options, std::string* why);
-
-// Number texts of the messages and the docs, shared with the config layer:
-// a bound as people write it (100000, 1e12, 0.5, -inf); an interval ("[0, 1)", "(0, inf)"; an
-// infinite end is never included); a float as a TOML literal (0.1, 70.0, 1e+300, nan, -inf).
-std::string bound_text(double v);
-std::string interval_text(const Interval& range);
-std::string float_literal(double v);
 
 }  // namespace hmco

@@ -33,6 +33,7 @@ struct SweepAxis {
 
 struct Study {
   std::string name = "study";
+  std::string description;          // free text of the study file (study.description)
   std::uint64_t seed = 1;
   Streams streams = Streams::kIndependent;
   int replicates = 1;
@@ -52,6 +53,9 @@ struct Study {
   std::vector<std::string> param_units() const;
   std::vector<std::string> agent_names() const;
 };
+
+// The description of the study-level keys ([study]; engine/fields.hpp, engine/option_fields.cpp).
+const FieldList<Study>& study_fields();
 
 // The result of one run. Traces are row-major (row = update index, 0 = initial policy), `rows`
 // rows are filled; the writer pads the rest with NaN. Shapes in the comments.

@@ -3,7 +3,10 @@
 // TOML: the config layer (studies/config/toml_values.*) implements this over its parsed tree. Paths
 // are user paths ("scenario.screen", "agents.machine.init.kd"); readers are called on keys the
 // schema has validated, so a missing key or a wrong type is a programming error (std::logic_error).
+// A registration reads its options structs whole, by their descriptions (read); the single-key
+// readers serve its study-file rules and derived defaults.
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,6 +19,14 @@ namespace hmco {
 class ConfigValues {
  public:
   virtual ~ConfigValues() = default;
+  // Every field of `fields` into *options, in engine units (degrees become radians); agents.* keys
+  // are read below `agent` ("agents.machine"). An absent optional field keeps its value.
+  template <class T>
+  void read(const FieldList<T>& fields, T* options, std::string_view agent = {}) const {
+    read_fields(fields.fields(), options, agent);
+  }
+  virtual void read_fields(std::span<const Field> fields, void* options, std::string_view agent) const = 0;
+
   virtual bool has(std::string_view path) const = 0;
   virtual double number(std::string_view path) const = 0;                   // integer or float
   virtual std::string text(std::string_view path) const = 0;                // a string

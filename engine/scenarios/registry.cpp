@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
 
 namespace hmco {
 
@@ -46,7 +45,6 @@ const Registry& registry() {
       const auto kind = static_cast<ScenarioKind>(i);
       for (const EnumName<ScenarioKind>& n : out.names)
         if (n.name == reg.name) fail("scenario \"" + std::string(reg.name) + "\" registered twice");
-      for (KeySpec& k : reg.keys) k.scope = scope_of(kind);
       out.names.push_back({kind, reg.name});
       out.entries.push_back(std::move(reg));
     }
@@ -56,11 +54,6 @@ const Registry& registry() {
 }
 
 }  // namespace
-
-std::string_view intern(std::string text) {
-  static std::deque<std::string> pool;  // a deque never moves its elements
-  return pool.emplace_back(std::move(text));
-}
 
 ScenarioKind register_scenario(ScenarioRegistration (*describe)()) {
   Pending& p = pending();

@@ -18,17 +18,11 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/option_groups.hpp"
 #include "engine/scenarios/config_values.hpp"
 #include "engine/scenarios/scenario.hpp"
-#include "engine/scenarios/scenario_keys.hpp"
 
 namespace hmco {
-
-// A shared key's default for this scenario ({"scenario.horizon", "120"}).
-struct KeyDefault {
-  std::string_view path;
-  std::string_view literal;         // a TOML literal
-};
 
 struct ScenarioRegistration {
   // ---- Identity ----
@@ -44,15 +38,20 @@ struct ScenarioRegistration {
   // Rules of a cell beyond the shared ones (hmco::is_valid calls it last): the first violation.
   std::optional<OptionViolation> (*check)(const CellOptions& cell) = nullptr;
 
+  // ---- Options ----
+  // Its options structs, each described field by field (engine/fields.hpp) and where the cell keeps
+  // it (engine/option_groups.hpp): its keys, their ranges, defaults and meanings. In `hmco keys`,
+  // `scenario.*` keys follow the shared scenario keys, `human.*` keys the [learning] keys,
+  // `agents.*.init.*` / `.bounds.*` keys the shared agent keys and other `agents.*` keys precede them.
+  std::vector<OptionsGroup> options;
+  // Its defaults of shared options where they are not the structs' initialisers (the seesaw's
+  // horizon 120): applied to a default cell and agent (hmco::default_cell, default_agent).
+  void (*defaults)(CellOptions* cell, AgentOptions* agent) = nullptr;
+
   // ---- Config ----
-  // Its keys: `scenario.*` rows follow the shared scenario keys, `agents.*.init.*` / `.bounds.*`
-  // rows follow the shared agent keys, other `agents.*` rows precede them (`hmco keys` order). A
-  // numeric row whose path has a range in hmco::option_ranges takes that range.
-  std::vector<KeySpec> keys;
-  std::vector<KeyDefault> defaults; // its defaults of shared keys
-  // config → engine options: the scenario section into the cell, and the agent `prefix`
-  // ("agents.machine") into its parameter layout (policy, init, box, names and units). Throw
-  // OptionError for a broken study-file rule.
+  // config → engine options: the scenario's structs into the cell (ConfigValues::read), and the
+  // agent `prefix` ("agents.machine") into its parameter layout (policy, init, box, names and
+  // units). Throw OptionError for a broken study-file rule.
   void (*build)(const ConfigValues& config, CellOptions* cell) = nullptr;
   void (*build_agent)(const ConfigValues& config, const std::string& prefix, AgentOptions* agent) = nullptr;
   // Study-file rules the engine cannot see (before defaults are filled; `agents` are the prefixes).

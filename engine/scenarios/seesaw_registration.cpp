@@ -1,7 +1,8 @@
-// The seesaw's registration (engine/scenarios/registry.hpp): its kind, keys, builders, rules and
-// the ζ statistic. Its options are SeesawOptions; their ranges and gain-layout rules are in
-// engine/options.cpp.
+// The seesaw's registration (engine/scenarios/registry.hpp): its kind, its options described field by
+// field (keys, ranges, units, meanings; engine/fields.hpp), builders, rules and the ζ statistic. Its
+// gain-layout rules are in engine/options.cpp.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -14,51 +15,123 @@
 namespace hmco {
 namespace {
 
-using VT = ValueType;
-
-constexpr Gain kDefaultLearns[] = {Gain::kKd};  // agents.*.learns when the file does not say
-
 std::unique_ptr<Scenario> make(Lanes* lanes) { return std::make_unique<SeesawScenario>(lanes); }
 
-std::string_view learns_literal() {
-  std::string out = "[";
-  for (Gain g : kDefaultLearns) {
-    out += out.size() > 1 ? ", \"" : "\"";
-    out += to_string(g);
-    out += '"';
-  }
-  out += ']';
-  return intern(std::move(out));
+// GCC 12 warns about designated initializers that leave defaulted members out; leaving them out is
+// the point of the defaults, so the warning is off for the descriptions only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
+// [scenario]: SeesawOptions (engine/options.hpp).
+const FieldList<SeesawOptions>& seesaw_fields() {
+  using S = SeesawOptions;
+  static const FieldList<S> fields = {
+      field<&S::inertia>({.key = "scenario.inertia", .unit = "kg m²", .range = open_lo(0, 1e6),
+                          .meaning = "J, the beam's inertia; thesis §5.2.2"}),
+      field<&S::human_kp>({.key = "scenario.human_kp", .unit = "N m/rad", .range = closed(0, 1e6),
+                           .meaning = "fixed human stiffness k_ph; thesis §5.2.2"}),
+      field<&S::human_kd>({.key = "scenario.human_kd", .unit = "N m s/rad", .range = closed(0, 1e6),
+                           .meaning = "fixed human damping k_dh; thesis §5.2.2"}),
+      field<&S::human_noise>({.key = "scenario.human_noise", .unit = "N m", .range = closed(0, 1e6),
+                              .meaning = "human torque noise U(−a, a); chosen here"}),
+      field<&S::start>({.key = "scenario.start", .meaning = "episode start: φ ~ U(−angle0_max, angle0_max) or φ = angle0"},
+                       std::span<const StartMode>(kSeesawStartModes)),
+      field<&S::angle0_max>({.key = "scenario.angle0_max", .unit = "rad", .range = closed(0, 3.14159),
+                             .meaning = "random start bound; chosen here"}),
+      field<&S::angle0>({.key = "scenario.angle0", .unit = "rad", .range = closed(-3.14159, 3.14159),
+                         .meaning = "fixed start angle"}),
+      field<&S::fall_angle>({.key = "scenario.fall_angle", .unit = "rad", .range = closed(0, 1e6),
+                             .meaning = "episode ends when |φ| exceeds this; 0 = never"}),
+  };
+  return fields;
+}
+
+// The seesaw's key of an agent's exploration (an AgentOptions member).
+const FieldList<AgentOptions>& exploration_fields() {
+  static const FieldList<AgentOptions> fields = {
+      field<&AgentOptions::exploration>({.key = "agents.*.exploration",
+                                         .meaning = "Gaussian noise on the torque (Eq. 5.11) or on the gains"}),
+  };
+  return fields;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// An agent's gains as the study file states them; build_agent turns them into the learned
+// parameters (init, box) and the fixed gains of AgentOptions.
+struct AgentGains {
+  std::vector<Gain> learns{Gain::kKd};  // the gains it learns; the others stay at their init
+  double init_kp = 0.0;             // initial (learned) or fixed k_p [N m/rad]
+  double init_kd = 1.0;             // initial (learned) or fixed k_d [N m s/rad]; chosen here (k_dm = 1)
+  std::array<double, 2> bounds_kp{-kInf, kInf};  // box on a learned k_p; none
+  std::array<double, 2> bounds_kd{-kInf, kInf};  // box on a learned k_d; none
+
+  bool operator==(const AgentGains&) const = default;
+};
+
+const FieldList<AgentGains>& gain_fields() {
+  using G = AgentGains;
+  static const FieldList<G> fields = {
+      field<&G::learns>({.key = "agents.*.learns", .sweepable = false,
+                         .meaning = "gains this agent learns; the others stay at init"}),
+      field<&G::init_kp>({.key = "agents.*.init.kp", .unit = "N m/rad", .range = closed(-1e6, 1e6),
+                          .meaning = "initial (learned) or fixed k_p"}),
+      field<&G::init_kd>({.key = "agents.*.init.kd", .unit = "N m s/rad", .range = closed(-1e6, 1e6),
+                          .meaning = "initial (learned) or fixed k_d; chosen here (k_dm = 1)"}),
+      field<&G::bounds_kp>({.key = "agents.*.bounds.kp", .unit = "N m/rad", .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)",
+                            .default_doc = "none", .ordered = true, .optional = true, .meaning = "box on a learned k_p"}),
+      field<&G::bounds_kd>({.key = "agents.*.bounds.kd", .unit = "N m s/rad",
+                            .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .default_doc = "none", .ordered = true,
+                            .optional = true, .meaning = "box on a learned k_d (thesis: [1, 250])"}),
+  };
+  return fields;
+}
+
+// [human]: the adapting human (engine/MODEL.md §6.4); "none" = the fixed human of §6.2.
+const FieldList<SeesawHumanOptions>& human_fields() {
+  using H = SeesawHumanOptions;
+  static const FieldList<H> fields = {
+      field<&H::adapt>({.key = "human.adapt",
+                        .meaning = "human adaptation after every episode: none (fixed gains) or error_effort, k_ph ← "
+                                   "clamp(f·k_ph + g·E_n, kp_min, kp_max), E_n = mean |φ| (Emken et al. 2007)"}),
+      field<&H::retention>({.key = "human.retention", .range = open_lo(0, 1),
+                            .meaning = "f, per-episode retention of k_ph (1 − f = effort-saving forgetting); chosen "
+                                       "here"}),
+      field<&H::rate>({.key = "human.rate", .unit = "N m/rad per rad", .range = closed(0, 1e6),
+                       .meaning = "g, error gain; chosen here: k_ph = 10 is the fixed point at the thesis start "
+                                  "(g·E/(1 − f) with E ≈ 0.1 rad at k_dm = 1)"}),
+      field<&H::kp_min>({.key = "human.kp_min", .unit = "N m/rad", .range = closed(0, 1e6),
+                         .meaning = "lower clamp of the adapting k_ph"}),
+      field<&H::kp_max>({.key = "human.kp_max", .unit = "N m/rad", .range = closed(0, 1e6),
+                         .meaning = "upper clamp of the adapting k_ph"}),
+  };
+  return fields;
+}
+
+#pragma GCC diagnostic pop
+
+// A seesaw's defaults of shared options (thesis §5.2.2 and chosen here): a longer episode, a larger
+// exploration variance and a longer discount horizon than the joystick's.
+void defaults(CellOptions* cell, AgentOptions* agent) {
+  cell->learning.horizon = 120;
+  cell->learning.gamma = 0.95;
+  agent->sigma = 1.0;
 }
 
 void build(const ConfigValues& t, CellOptions* cell) {
-  SeesawOptions& s = cell->seesaw;
-  s.inertia = t.number("scenario.inertia");
-  s.human_kp = t.number("scenario.human_kp");
-  s.human_kd = t.number("scenario.human_kd");
-  s.human_noise = t.number("scenario.human_noise");
-  s.start = t.enum_at<StartMode>("scenario.start");
-  s.angle0_max = t.number("scenario.angle0_max");
-  s.angle0 = t.number("scenario.angle0");
-  s.fall_angle = t.number("scenario.fall_angle");
+  t.read(seesaw_fields(), &cell->seesaw);
   // The adapting human (engine/MODEL.md §6.4): only a cell whose human adapts carries options, so a
   // study without [human] (or with adapt = "none") builds exactly the cells it built before.
   SeesawHumanOptions h;
-  h.adapt = t.enum_at<HumanAdapt>("human.adapt");
-  if (h.adapt == HumanAdapt::kNone) return;
-  h.retention = t.number("human.retention");
-  h.rate = t.number("human.rate");
-  h.kp_min = t.number("human.kp_min");
-  h.kp_max = t.number("human.kp_max");
-  cell->registered = AnyOptions(h);
+  t.read(human_fields(), &h);
+  if (h.adapt != HumanAdapt::kNone) cell->registered = AnyOptions(h);
 }
 
 // The adapting human's cross-field rules, for studies built in code too (hmco::is_valid calls it
-// after the shared rules, which hold the [human] ranges: engine/options.cpp).
+// after the rules of the descriptions, which hold the [human] ranges and choices).
 std::optional<OptionViolation> check(const CellOptions& cell) {
   const SeesawHumanOptions* h = cell.registered.get<SeesawHumanOptions>();
   if (!h) return std::nullopt;
-  if (!is_named(h->adapt)) return OptionViolation{"human.adapt", "human.adapt is not a known mode"};
   if (!(h->kp_min <= h->kp_max))
     return OptionViolation{"human.kp_min", "human.kp_min = " + bound_text(h->kp_min) + " exceeds human.kp_max = " +
                                                bound_text(h->kp_max) + ": allowed kp_min ≤ kp_max"};
@@ -68,39 +141,42 @@ std::optional<OptionViolation> check(const CellOptions& cell) {
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
+  t.read(exploration_fields(), a, prefix);
+  AgentGains g;
+  t.read(gain_fields(), &g, prefix);
   a->policy = PolicyFamily::kGains;
-  a->exploration = t.enum_at<Exploration>(prefix + ".exploration");
   const std::string learns_key = prefix + ".learns";
-  std::vector<Gain> learned;
-  for (const std::string& name : t.texts(learns_key)) {
-    Gain gain{};
-    if (!parse(name, &gain)) throw std::logic_error(learns_key + " names an unknown gain (internal: not validated)");
-    learned.push_back(gain);
-  }
   // Gains in table order (kp, kd): AgentOptions::learns is ascending whatever the file's order.
   for (const EnumName<Gain>& gain : kGainNames) {
+    const bool kp = gain.value == Gain::kKp;
     const std::string name(gain.name), bounds_key = prefix + ".bounds." + name;
-    const double init = t.number(prefix + ".init." + name);
-    if (std::find(learned.begin(), learned.end(), gain.value) != learned.end()) {
-      double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
-      if (t.has(bounds_key)) {
-        const std::vector<double> box = t.numbers(bounds_key);
-        lo = box.at(0);
-        hi = box.at(1);
-      }
+    const double init = kp ? g.init_kp : g.init_kd;
+    if (std::find(g.learns.begin(), g.learns.end(), gain.value) != g.learns.end()) {
+      const std::array<double, 2>& box = kp ? g.bounds_kp : g.bounds_kd;
       a->learns.push_back(static_cast<int>(gain.value));
       a->init.push_back(init);
-      a->lower.push_back(lo);
-      a->upper.push_back(hi);
+      a->lower.push_back(box[0]);
+      a->upper.push_back(box[1]);
       continue;
     }
     if (t.has(bounds_key)) {  // a file rule: the engine has no box for a gain it does not learn
       throw OptionError({bounds_key, bounds_key + " is set but " + learns_key + " = " + t.literal(learns_key) +
                                          " does not learn " + name + ": bounds are allowed only for learned gains"});
     }
-    (gain.value == Gain::kKp ? a->fixed_kp : a->fixed_kd) = init;
+    (kp ? a->fixed_kp : a->fixed_kd) = init;
   }
   describe_parameters(a);
+}
+
+// ["kd"]: gain names as the study file writes the list.
+std::string learns_literal(const std::vector<std::string>& names) {
+  std::string out = "[";
+  for (const std::string& name : names) {
+    out += out.size() > 1 ? ", \"" : "\"";
+    out += name;
+    out += '"';
+  }
+  return out + "]";
 }
 
 // The gains of several agents sum, so each gain has one learner.
@@ -112,8 +188,8 @@ std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<con
     if (t.has(prefix + ".learns")) {
       learns = t.texts(prefix + ".learns");
     } else {
-      for (Gain g : kDefaultLearns) learns.emplace_back(to_string(g));
-      source += " (default " + std::string(learns_literal()) + ")";
+      for (Gain g : AgentGains{}.learns) learns.emplace_back(to_string(g));
+      source += " (default " + learns_literal(learns) + ")";
     }
     for (const std::string& gain : learns) {
       if (auto [it, fresh] = learner_of.emplace(gain, prefix); !fresh) {
@@ -127,10 +203,6 @@ std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<con
 
 }  // namespace
 
-// GCC 12 warns about designated initializers that leave defaulted members out; leaving them out is
-// the point of the defaults, so the warning is off for this table only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 ScenarioRegistration seesaw_registration() {
   ScenarioRegistration r;
   r.name = "seesaw";
@@ -138,44 +210,13 @@ ScenarioRegistration seesaw_registration() {
   r.make = &make;
   r.records_zeta = true;  // the damping ratio of the applied gains (engine/MODEL.md §6.2)
   r.check = &check;
+  r.options = {member_group<&CellOptions::seesaw>(seesaw_fields()), layout_group(gain_fields()),
+               agent_group(exploration_fields()), registered_group(human_fields())};
+  r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
   r.check_config = &check_config;
-  r.defaults = {{"scenario.horizon", "120"}, {"agents.*.sigma", "1.0"}, {"learning.gamma", "0.95"}};
-  r.keys = {
-      {.path = "scenario.inertia", .def = "1.0", .doc = "J [kg m²]; thesis §5.2.2"},
-      {.path = "scenario.human_kp", .def = "10.0", .doc = "fixed human stiffness k_ph [N m/rad]; thesis §5.2.2"},
-      {.path = "scenario.human_kd", .def = "0.0", .doc = "fixed human damping k_dh [N m s/rad]; thesis §5.2.2"},
-      {.path = "scenario.human_noise", .def = "0.0", .doc = "human torque noise U(−a, a) [N m]; chosen here"},
-      {.path = "scenario.start", .type = VT::kEnum, .choices = choices_of(std::span<const StartMode>(kSeesawStartModes)),
-       .def = "\"random\"", .doc = "episode start: φ ~ U(−angle0_max, angle0_max) or φ = angle0"},
-      {.path = "scenario.angle0_max", .def = "0.5", .doc = "random start bound [rad]; chosen here"},
-      {.path = "scenario.angle0", .def = "0.5", .doc = "fixed start angle [rad]"},
-      {.path = "scenario.fall_angle", .def = "0.0", .doc = "episode ends when |φ| exceeds this [rad]; 0 = never"},
-      {.path = "agents.*.learns", .type = VT::kGainList, .choices = choices_of<Gain>(), .def = learns_literal(),
-       .sweepable = false, .doc = "gains this agent learns; the others stay at init"},
-      {.path = "agents.*.exploration", .type = VT::kEnum, .choices = choices_of<Exploration>(), .def = "\"action\"",
-       .doc = "Gaussian noise on the torque (Eq. 5.11) or on the gains"},
-      {.path = "agents.*.init.kp", .def = "0.0", .doc = "initial (learned) or fixed k_p [N m/rad]"},
-      {.path = "agents.*.init.kd", .def = "1.0", .doc = "initial (learned) or fixed k_d [N m s/rad]; chosen here (k_dm = 1)"},
-      {.path = "agents.*.bounds.kp", .type = VT::kNumberPair, .ordered = true, .def_doc = "none",
-       .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on a learned k_p"},
-      {.path = "agents.*.bounds.kd", .type = VT::kNumberPair, .ordered = true, .def_doc = "none",
-       .range_doc = "[lo, hi], lo ≤ hi (±inf allowed)", .doc = "box on a learned k_d (thesis: [1, 250])"},
-      // [human] — the adapting human (engine/MODEL.md §6.4); "none" = the fixed human of §6.2.
-      {.path = "human.adapt", .type = VT::kEnum, .choices = choices_of<HumanAdapt>(), .def = "\"none\"",
-       .doc = "human adaptation after every episode: none (fixed gains) or error_effort, "
-              "k_ph ← clamp(f·k_ph + g·E_n, kp_min, kp_max), E_n = mean |φ| (Emken et al. 2007)"},
-      {.path = "human.retention", .def = "0.95",
-       .doc = "f, per-episode retention of k_ph (1 − f = effort-saving forgetting); chosen here"},
-      {.path = "human.rate", .def = "5.0",
-       .doc = "g [N m/rad per rad], error gain; chosen here: k_ph = 10 is the fixed point at the thesis start "
-              "(g·E/(1 − f) with E ≈ 0.1 rad at k_dm = 1)"},
-      {.path = "human.kp_min", .def = "0.0", .doc = "lower clamp of the adapting k_ph [N m/rad]"},
-      {.path = "human.kp_max", .def = "1000.0", .doc = "upper clamp of the adapting k_ph [N m/rad]"},
-  };
   return r;
 }
-#pragma GCC diagnostic pop
 
 }  // namespace hmco

@@ -2,9 +2,9 @@
 // One fully resolved study tree (defaults filled, sweep values applied) → the engine's typed
 // CellOptions, checked by hmco::is_valid (engine/options.hpp): the rules that involve several keys
 // (n_min ≤ n_max, init within bounds, …) are the engine's, the same ones run_study applies. The
-// shared sections are read here, the scenario section and each agent's parameter layout by the
-// scenario's registration (ScenarioRegistration::build / build_agent). Degrees become radians on
-// the way; nothing downstream sees a `*_deg` value.
+// shared structs are read here by their descriptions (engine/option_fields.cpp), the scenario's
+// structs and each agent's parameter layout by the scenario's registration (ScenarioRegistration::
+// build / build_agent). Degrees become radians on the way; nothing downstream sees a `*_deg` value.
 #include <toml++/toml.h>
 
 #include "engine/options.hpp"

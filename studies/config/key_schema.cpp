@@ -1,17 +1,15 @@
 #include "studies/config/key_schema.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <span>
 #include <sstream>
 #include <stdexcept>
 
 #include "engine/scenarios/registry.hpp"
+#include "engine/study.hpp"
+#include "studies/config/toml_fields.hpp"
+#include "studies/config/toml_text.hpp"
 
 namespace hmco::config {
-
-using VT = ValueType;
-using SC = Scope;
 
 namespace {
 
@@ -20,32 +18,35 @@ std::string replaced(std::string text, std::string_view from, const std::string&
   return text;
 }
 
-// A numeric row whose range is the engine's: written in engine/options.cpp only, so the config and
-// hmco::is_valid cannot disagree. A range_doc may name the bounds as {lo} and {hi}.
-KeySpec ranged(KeySpec spec) {
-  const OptionRange* r = find_option_range(spec.path);
-  const bool integer = spec.type == VT::kInt;
-  if (!r || r->integer != integer || spec.lo != -kInf || spec.hi != kInf || spec.lo_open || spec.hi_open)
-    throw std::logic_error("key schema: " + std::string(spec.path) + " must take its range from hmco::option_ranges");
-  spec.lo = r->range.lo;
-  spec.hi = r->range.hi;
-  spec.lo_open = r->range.lo_open;
-  spec.hi_open = r->range.hi_open;
-  if (!spec.range_doc.empty())
-    spec.range_doc = intern(
-        replaced(replaced(std::string(spec.range_doc), "{lo}", bound_text(spec.lo)), "{hi}", bound_text(spec.hi)));
-  return spec;
+KeySpec row(const Field& f, const OptionsGroup* group, Scope scope) {
+  KeySpec s;
+  s.path = f.key;
+  s.type = f.type;
+  s.scope = scope;
+  s.lo = f.range.lo;
+  s.hi = f.range.hi;
+  s.lo_open = f.range.lo_open;
+  s.hi_open = f.range.hi_open;
+  s.ordered = f.ordered;
+  s.optional = f.optional;
+  s.sweepable = f.sweepable;
+  for (const EnumChoice& c : f.allowed) s.choices.emplace_back(c.name);
+  s.range_doc = replaced(replaced(std::string(f.range_doc), "{lo}", bound_text(s.lo)), "{hi}", bound_text(s.hi));
+  s.unit = f.unit;
+  s.doc = f.meaning;
+  s.field = &f;
+  s.group = group;
+  return s;
 }
 
-// scenario.kind's meaning: every registered scenario and where its model is written down.
-std::string_view kind_doc() {
-  std::string out = "scenario: ";
-  const std::span<const ScenarioRegistration> all = scenarios();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
-    out += std::string(all[i].name) + " (" + std::string(all[i].reference) + ")";
-  }
-  return intern(std::move(out));
+// The sections in the order `hmco keys` and the resolved config show them.
+constexpr std::string_view kSectionOrder[] = {"study", "scenario", "agents", "learning", "human", "record"};
+
+std::size_t section_index(std::string_view path) {
+  const std::string_view section = path.substr(0, path.find('.'));
+  for (std::size_t i = 0; i < std::size(kSectionOrder); ++i)
+    if (kSectionOrder[i] == section) return i;
+  throw std::logic_error("key schema: " + std::string(path) + " is in no section of a study file");
 }
 
 // Where a scenario's row goes: after the shared rows of its group (`hmco keys` order).
@@ -58,120 +59,59 @@ std::string_view insert_after(std::string_view path) {
                          " must be in [scenario], [[agents]] or [human]");
 }
 
+// The default cell and agent of each kind, built once (after the registry is complete).
+struct Defaults {
+  std::vector<CellOptions> cells;
+  std::vector<AgentOptions> agents;
+};
+
+const Defaults& defaults() {
+  static const Defaults d = [] {
+    Defaults out;
+    for (std::size_t i = 0; i < scenarios().size(); ++i) {
+      out.cells.push_back(default_cell(static_cast<ScenarioKind>(i)));
+      out.agents.push_back(default_agent(static_cast<ScenarioKind>(i)));
+    }
+    return out;
+  }();
+  return d;
+}
+
+// The struct that holds the spec's default for `kind`.
+const void* default_struct(const KeySpec& s, ScenarioKind kind) {
+  if (!s.group) {
+    static const Study kStudy;
+    return &kStudy;
+  }
+  const auto i = static_cast<std::size_t>(kind);
+  return s.group->in(defaults().cells.at(i), defaults().agents.at(i));
+}
+
+std::string value_text(const KeySpec& s, const FieldValue& v) {
+  const toml::table t = toml_value(*s.field, v);
+  return toml_value_text(*t.get("v"));
+}
+
 }  // namespace
 
-// Defaults follow the user contract (DESIGN.md "Study config", engine/MODEL.md §8); "chosen here" marks values the thesis
-// does not give. Numeric ranges of CellOptions fields are the engine's (ranged(...), from
-// hmco::option_ranges); study-level ranges are written here. Enum choices come from the enums' name
-// tables (engine/options.hpp). Keep rows grouped by section: describe_keys prints them in this order.
-// GCC 12 warns about designated initializers that leave defaulted members out; leaving them out is
-// the point of the defaults, so the warning is off for this table only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-static const std::vector<KeySpec>& shared_keys() {
-  static const std::vector<KeySpec> schema = {
-      // [study] — study-level, never swept.
-      {.path = "study.name", .type = VT::kFileName, .def_doc = "file stem", .sweepable = false,
-       .doc = "study name, stored in the result file; hmco run writes <name>.h5 unless -o is given (the default "
-              "from the file stem has other characters replaced by _)"},
-      {.path = "study.description", .type = VT::kText, .def_doc = "none", .sweepable = false,
-       .doc = "free text, kept in the resolved config"},
-      {.path = "study.replicates", .type = VT::kInt, .lo = 1, .hi = 1e7, .def = "1", .sweepable = false,
-       .doc = "runs per cell (thesis: 100)"},
-      {.path = "study.seed", .type = VT::kInt, .lo = 0, .hi = 9223372036854775807.0, .def = "1",
-       .range_doc = "[0, 2^63-1]", .sweepable = false, .doc = "study seed of the Philox streams (engine/MODEL.md §2a)"},
-      {.path = "study.streams", .type = VT::kEnum, .choices = choices_of<Streams>(), .def = "\"independent\"",
-       .sweepable = false,
-       .doc = "random stream per run, or per replicate shared by all cells (common random numbers, engine/MODEL.md §2a)"},
-
-      // [scenario]
-      {.path = "scenario.kind", .type = VT::kEnum, .choices = choices_of<ScenarioKind>(), .def_doc = "required",
-       .sweepable = false, .doc = kind_doc()},
-      ranged({.path = "scenario.horizon", .type = VT::kInt, .def = "50",
-       .doc = "K, steps per episode; chosen here, not in the thesis"}),
-      ranged({.path = "scenario.dt", .def = "0.016666666666666666",
-       .doc = "time step Δt [s]; thesis §5.1.2 (1/60)"}),
-
-      // [[agents]] — layout keys (name and the scenarios' policy keys) are fixed for all cells.
-      {.path = "agents.*.name", .type = VT::kName, .def_doc = "machine (machine2, … for later agents)",
-       .sweepable = false, .doc = "agent name; addresses the agent in --set and [sweep]"},
-      ranged({.path = "agents.*.sigma", .def = "0.1",
-       .doc = "exploration variance Σ (not std); thesis §5.1.2 (0.1), §5.2.2 (1 to 5)"}),
-      ranged({.path = "agents.*.sigma_min", .def_doc = "min(1e-3, sigma)",
-       .range_doc = "({lo}, sigma]", .doc = "floor of the decayed Σ; chosen here"}),
-      ranged({.path = "agents.*.sigma_decay", .def = "1.0",
-       .doc = "Σ ← max(Σ_min, Σ·decay) after each update; 1 = constant"}),
-
-      // [learning] — Algorithm 3 and the update rule (engine/MODEL.md §3–§5).
-      ranged({.path = "learning.gamma", .def = "0.85",
-       .doc = "discount γ; thesis §5.1.2 (0.85), §5.2.2 (0.95)"}),
-      {.path = "learning.return", .type = VT::kEnum, .choices = choices_of<ReturnKind>(), .def = "\"discounted\"",
-       .doc = "return G: discounted from step 0, or the thesis' line-8 recursion (engine/MODEL.md §2)"},
-      ranged({.path = "learning.alpha0", .def = "0.9",
-       .doc = "step size α_0; thesis §5.1.2"}),
-      {.path = "learning.alpha_schedule", .type = VT::kEnum, .choices = choices_of<AlphaSchedule>(),
-       .def = "\"harmonic\"", .doc = "α_t = α_0/t (thesis), α_0, or α_0/t^κ"},
-      ranged({.path = "learning.alpha_power", .def = "0.6",
-       .doc = "κ of the power schedule; chosen here"}),
-      {.path = "learning.update", .type = VT::kEnum, .choices = choices_of<UpdateRule>(), .def = "\"lm\"",
-       .doc = "update rule: Eq. 3.18, Eq. 4.9 (thesis), damped natural gradient (engine/MODEL.md §4)"},
-      ranged({.path = "learning.lm_lambda0", .def = "0.1", .doc = "λ_1 of the LM rule; chosen here"}),
-      ranged({.path = "learning.lm_lambda_decay", .def = "0.9",
-       .doc = "λ_t = λ_1·decay^(t−1); chosen here"}),
-      ranged({.path = "learning.n_min", .type = VT::kInt, .def = "10", .range_doc = "[{lo}, n_max]",
-       .doc = "episodes before the gradient may count as converged; chosen here"}),
-      ranged({.path = "learning.n_max", .type = VT::kInt, .def = "100", .range_doc = "[n_min, {hi}]",
-       .doc = "episodes per co-adaptation loop at most; chosen here"}),
-      ranged({.path = "learning.grad_rel_tol", .def = "0.1",
-       .doc = "gradient converged when se_h ≤ rel·|g_h| + abs; chosen here"}),
-      ranged({.path = "learning.grad_abs_tol", .def = "0.0", .doc = "see grad_rel_tol"}),
-      {.path = "learning.update_on_nmax", .type = VT::kBool, .def = "true",
-       .doc = "update with the n_max estimate (false = thesis-literal skip, engine/MODEL.md §7)"},
-      ranged({.path = "learning.max_updates", .type = VT::kInt, .def = "100",
-       .doc = "M, updates per run at most; chosen here"}),
-      ranged({.path = "learning.max_episodes", .type = VT::kInt, .def = "1000000",
-       .doc = "episode budget per run; chosen here"}),
-      ranged({.path = "learning.theta_tol", .def = "0.001",
-       .doc = "θ converged when max|Δθ| ≤ tol [engine units] …; chosen here"}),
-      ranged({.path = "learning.patience", .type = VT::kInt, .def = "3",
-       .doc = "… for this many consecutive updates; chosen here"}),
-      ranged({.path = "learning.theta_abs_max", .def = "1000000.0",
-       .doc = "|θ_h| above this = diverged; chosen here"}),
-      {.path = "learning.sync", .type = VT::kBool, .def = "false",
-       .doc = "several agents update together when all loops ended (engine/MODEL.md §6.3)"},
-
-      // [record] — what the result file keeps; per study.
-      {.path = "record.episodes", .type = VT::kBool, .def = "false", .sweepable = false,
-       .doc = "keep every episode's return (large)"},
-  };
-  return schema;
-}
-#pragma GCC diagnostic pop
-
-// The shared rows with every registration's rows placed after their group, and the registrations'
-// defaults of shared keys on those rows.
+// The study's rows, the shared structs' rows and every registration's rows placed after their group.
 const std::vector<KeySpec>& key_schema() {
   static const std::vector<KeySpec> schema = [] {
+    std::vector<KeySpec> shared;
+    for (const Field& f : study_fields().fields()) shared.push_back(row(f, nullptr, Scope::kAll));
+    for (const OptionsGroup& g : shared_options())
+      for (const Field& f : g.fields) shared.push_back(row(f, &g, Scope::kAll));
+    std::stable_sort(shared.begin(), shared.end(), [](const KeySpec& a, const KeySpec& b) {
+      return section_index(a.path) < section_index(b.path);
+    });
     std::vector<KeySpec> out;
-    for (const KeySpec& shared : shared_keys()) {
-      out.push_back(shared);
-      for (const ScenarioRegistration& r : scenarios())
-        for (const KeySpec& own : r.keys)
-          if (insert_after(own.path) == shared.path) out.push_back(find_option_range(own.path) ? ranged(own) : own);
-    }
     const std::span<const ScenarioRegistration> all = scenarios();
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      const ScenarioRegistration& r = all[i];
-      const auto kind = static_cast<ScenarioKind>(i);  // the registry's order is the kinds' order
-      for (const KeyDefault& d : r.defaults) {
-        const auto row = std::find_if(out.begin(), out.end(),
-                                      [&](const KeySpec& k) { return k.path == d.path && k.scope == Scope::kAll; });
-        if (row == out.end())
-          throw std::logic_error("key schema: " + std::string(r.name) + " sets the default of " +
-                                 std::string(d.path) + ", which is no shared key");
-        row->kind_defaults.push_back({kind, d.literal});
-        if (kind == ScenarioKind::kSeesaw) row->def_seesaw = d.literal;  // its earlier name, see KeySpec
-      }
+    for (const KeySpec& s : shared) {
+      out.push_back(s);
+      for (std::size_t i = 0; i < all.size(); ++i)
+        for (const OptionsGroup& g : all[i].options)
+          for (const Field& f : g.fields)
+            if (insert_after(f.key) == s.path) out.push_back(row(f, &g, scope_of(static_cast<ScenarioKind>(i))));
     }
     return out;
   }();
@@ -210,10 +150,30 @@ bool is_table_prefix_any(std::string_view prefix) {
   return false;
 }
 
-std::string_view default_literal(const KeySpec& spec, ScenarioKind kind) {
-  for (const KindDefault& d : spec.kind_defaults)
-    if (d.kind == kind) return d.literal;
-  return spec.def;
+std::optional<FieldValue> default_value(const KeySpec& spec, ScenarioKind kind) {
+  if (spec.optional || !spec.field->default_doc.empty()) return std::nullopt;
+  return spec.field->get(default_struct(spec, kind));
+}
+
+std::string default_text(const KeySpec& spec) {
+  const std::span<const ScenarioRegistration> all = scenarios();
+  const ScenarioKind first = spec.scope == Scope::kAll ? ScenarioKind{} : static_cast<ScenarioKind>(spec.scope);
+  if (!spec.field->default_doc.empty()) {
+    return replaced(std::string(spec.field->default_doc), "{default}",
+                    value_text(spec, spec.field->get(default_struct(spec, first))));
+  }
+  const std::optional<FieldValue> value = default_value(spec, first);
+  if (!value) return "none";
+  const std::string text = value_text(spec, *value);
+  if (spec.scope != Scope::kAll || !spec.group) return text;
+  std::string per_kind;  // "joystick 50, seesaw 120": every kind's, when some kind's differs
+  bool differs = false;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::string kind_text = value_text(spec, *default_value(spec, static_cast<ScenarioKind>(i)));
+    differs = differs || kind_text != text;
+    per_kind += (i ? ", " : "") + std::string(all[i].name) + " " + kind_text;
+  }
+  return differs ? per_kind : text;
 }
 
 std::string owner_kinds_text(std::string_view path) {
@@ -231,18 +191,6 @@ std::string owner_kinds_text(std::string_view path) {
   return out;
 }
 
-std::vector<std::string> choice_list(const KeySpec& spec) {
-  std::vector<std::string> out;
-  std::string_view rest = spec.choices;
-  while (!rest.empty()) {
-    const auto bar = rest.find('|');
-    out.emplace_back(rest.substr(0, bar));
-    if (bar == std::string_view::npos) break;
-    rest.remove_prefix(bar + 1);
-  }
-  return out;
-}
-
 std::string bound_text(double v) { return hmco::bound_text(v); }
 
 std::string interval_text(double lo, double hi, bool lo_open, bool hi_open) {
@@ -250,24 +198,24 @@ std::string interval_text(double lo, double hi, bool lo_open, bool hi_open) {
 }
 
 std::string allowed_text(const KeySpec& spec) {
-  if (!spec.range_doc.empty()) return std::string(spec.range_doc);
+  if (!spec.range_doc.empty()) return spec.range_doc;
   switch (spec.type) {
-    case VT::kInt:
-    case VT::kFloat:
+    case ValueType::kInt:
+    case ValueType::kFloat:
       return interval_text(spec.lo, spec.hi, spec.lo_open, spec.hi_open);
-    case VT::kBool: return "true, false";
-    case VT::kEnum:
-    case VT::kGainList: {
+    case ValueType::kBool: return "true, false";
+    case ValueType::kEnum:
+    case ValueType::kNameList: {
       std::string out;
-      for (const std::string& c : choice_list(spec)) out += (out.empty() ? "\"" : ", \"") + c + "\"";
-      return spec.type == VT::kGainList ? "non-empty list of unique " + out : out;
+      for (const std::string& c : spec.choices) out += (out.empty() ? "\"" : ", \"") + c + "\"";
+      return spec.type == ValueType::kNameList ? "non-empty list of unique " + out : out;
     }
-    case VT::kName: return "[A-Za-z_][A-Za-z0-9_]*";
-    case VT::kFileName:
+    case ValueType::kName: return "[A-Za-z_][A-Za-z0-9_]*";
+    case ValueType::kFileName:
       return "a plain file name: letters, digits, _ - . only, not starting with '.', 1 to " +
              std::to_string(kMaxStudyNameLength) + " characters";
-    case VT::kText: return "any string";
-    case VT::kNumberPair:
+    case ValueType::kText: return "any string";
+    case ValueType::kNumberPair:
       return "[a, b] with a, b in [" + bound_text(spec.lo) + ", " + bound_text(spec.hi) + "]" +
              (spec.ordered ? ", a ≤ b" : "");
   }
@@ -276,15 +224,15 @@ std::string allowed_text(const KeySpec& spec) {
 
 const char* type_name(ValueType t) {
   switch (t) {
-    case VT::kInt: return "integer";
-    case VT::kFloat: return "float";
-    case VT::kBool: return "boolean";
-    case VT::kEnum: return "string";
-    case VT::kName: return "string";
-    case VT::kFileName: return "string";
-    case VT::kText: return "string";
-    case VT::kNumberPair: return "array of 2 numbers";
-    case VT::kGainList: return "array of strings";
+    case ValueType::kInt: return "integer";
+    case ValueType::kFloat: return "float";
+    case ValueType::kBool: return "boolean";
+    case ValueType::kEnum: return "string";
+    case ValueType::kName: return "string";
+    case ValueType::kFileName: return "string";
+    case ValueType::kText: return "string";
+    case ValueType::kNumberPair: return "array of 2 numbers";
+    case ValueType::kNameList: return "array of strings";
   }
   return "?";
 }
@@ -309,19 +257,8 @@ std::vector<KeyRow> key_rows() {
     row.key = std::string(s.path);
     if (row.key.rfind("agents.*.", 0) == 0) row.key = "agents.<name>." + row.key.substr(9);
     row.type = type_name(s.type);
-    if (!s.def_doc.empty()) {
-      row.default_value = std::string(s.def_doc);
-    } else if (!s.kind_defaults.empty()) {  // "joystick 50, seesaw 120": each kind's default
-      const std::span<const ScenarioRegistration> all = scenarios();
-      for (std::size_t i = 0; i < all.size(); ++i) {
-        if (!row.default_value.empty()) row.default_value += ", ";
-        row.default_value += all[i].name;
-        row.default_value += ' ';
-        row.default_value += default_literal(s, static_cast<ScenarioKind>(i));
-      }
-    } else {
-      row.default_value = std::string(s.def);
-    }
+    row.unit = std::string(s.unit);
+    row.default_value = default_text(s);
     row.allowed = allowed_text(s);
     const std::string scope =
         s.scope == Scope::kAll ? "" : "(" + std::string(kind_name(static_cast<ScenarioKind>(s.scope))) + ") ";
@@ -333,10 +270,10 @@ std::vector<KeyRow> key_rows() {
 
 std::string describe_keys() {
   std::ostringstream md;
-  md << "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
+  md << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
   for (const KeyRow& r : key_rows())
-    md << "| `" << r.key << "` | " << r.type << " | `" << r.default_value << "` | " << table_cell(r.allowed) << " | "
-       << table_cell(r.meaning) << " |\n";
+    md << "| `" << r.key << "` | " << r.type << " | " << table_cell(r.unit) << " | `" << r.default_value << "` | "
+       << table_cell(r.allowed) << " | " << table_cell(r.meaning) << " |\n";
   return md.str();
 }
 

@@ -1,31 +1,23 @@
 #pragma once
-// The declarative key schema of a study file: one row per config key with its type, allowed range,
-// default and meaning. Parsing, validation, --set, sweep checks and the README key table
-// (describe_keys) all read this one table, so a key is added in exactly one place: a shared key in
-// key_schema.cpp, a scenario's key in its registration (engine/scenarios/<name>_registration.cpp). What the engine
-// also needs is defined in engine/options.hpp and read from there: the numeric ranges of CellOptions
-// fields (hmco::option_ranges), the enum choices (each enum's name table) and the cross-field rules
-// (hmco::is_valid, applied by build_cell); tests/studies/test_schema_consistency.cpp checks that the
-// defaults written here are the structs' defaults.
+// The key table of a study file, derived from the options' descriptions (engine/fields.hpp): one
+// row per described field — the study's (hmco::study_fields), the shared structs'
+// (hmco::shared_options) and every registered scenario's (ScenarioRegistration::options) — with the
+// scenario kinds that know it. Parsing, validation, --set, sweep checks, defaults and `hmco keys`
+// read these rows; nothing here restates a key, a range or a default.
 //
 // Paths are dotted; agent keys use `*` for the agent's name ("agents.*.sigma"), which the user
 // writes as the agent's name in --set and [sweep] ("agents.machine.sigma").
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "engine/options.hpp"
-#include "engine/scenarios/scenario_keys.hpp"
+#include "engine/option_groups.hpp"
 
 namespace hmco::config {
 
-// The row types are the engine's (engine/scenarios/scenario_keys.hpp), so that a scenario's
-// registration can declare its own keys.
-using hmco::KeySpec;
-using hmco::KindDefault;
-using hmco::Scope;
-using hmco::ValueType;
+using ValueType = hmco::FieldType;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -33,8 +25,33 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 // plain file name: no '/', no "..", no hidden file, short enough for any file system.
 inline constexpr std::size_t kMaxStudyNameLength = 100;
 
-// The shared rows and every registered scenario's rows (engine/scenarios/registry.hpp), in the
-// order `hmco keys` prints them: each section's shared keys, then the scenarios' keys of it.
+// Which scenario kinds know a key: all, or the one kind that registered it (its ScenarioKind value).
+enum class Scope : int { kAll = -1, kJoystick = static_cast<int>(ScenarioKind::kJoystick),
+                         kSeesaw = static_cast<int>(ScenarioKind::kSeesaw) };
+constexpr Scope scope_of(ScenarioKind kind) { return static_cast<Scope>(static_cast<int>(kind)); }
+
+// One row: a described field and what the config layer reads of it.
+struct KeySpec {
+  std::string_view path;            // the field's key
+  ValueType type = ValueType::kFloat;
+  Scope scope = Scope::kAll;
+  double lo = -kInf;                // the field's range, in the key's units (each value of a pair)
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool ordered = false;
+  bool optional = false;            // no default is filled in
+  bool sweepable = true;
+  std::vector<std::string> choices; // kEnum / kNameList: the allowed names, in order
+  std::string range_doc;            // the field's, {lo} and {hi} filled in
+  std::string_view unit;
+  std::string_view doc;             // the field's meaning
+  const Field* field = nullptr;
+  const OptionsGroup* group = nullptr;  // where a cell keeps it; nullptr for a [study] key (hmco::Study)
+};
+
+// The rows in the order `hmco keys` prints them: each section's shared keys, then the scenarios' keys
+// of it (a scenario's `agents.*` keys other than init and bounds after agents.*.name).
 const std::vector<KeySpec>& key_schema();
 
 bool in_scope(const KeySpec& spec, ScenarioKind kind);
@@ -46,15 +63,19 @@ const KeySpec* find_key_any(std::string_view schema_path);
 bool is_table_prefix(std::string_view schema_path, ScenarioKind kind);
 bool is_table_prefix_any(std::string_view schema_path);
 
-// The default literal for `kind` (empty when the key has none or a derived one).
-std::string_view default_literal(const KeySpec& spec, ScenarioKind kind);
+// The default of the key for `kind`, in engine units: its member's initialiser in a default cell and
+// agent of the kind (hmco::default_cell, default_agent) or a default Study. nullopt for an optional
+// key and for one whose default follows other keys (the field's default_doc says how).
+std::optional<FieldValue> default_value(const KeySpec& spec, ScenarioKind kind);
+// The default as the key table shows it: the TOML text ("0.85", "\"fixed\""), per kind where kinds
+// differ ("joystick 50, seesaw 120"), or the field's words.
+std::string default_text(const KeySpec& spec);
 // "[0, 1)", "\"a\", \"b\"", … — the allowed values as the error messages and the docs show them.
 std::string allowed_text(const KeySpec& spec);
 // A range bound as people write it: 100000, 1e12, 0.5, -inf (shortest round-trip otherwise).
 std::string bound_text(double v);
 // "[0, 1)", "(0, inf)": the interval notation of allowed_text, for ranges outside the schema too.
 std::string interval_text(double lo, double hi, bool lo_open, bool hi_open);
-std::vector<std::string> choice_list(const KeySpec& spec);
 const char* type_name(ValueType t);
 const char* kind_name(ScenarioKind kind);
 // The kinds that know the key or table `schema_path` ("seesaw", "joystick or seesaw"), for messages.
@@ -64,11 +85,11 @@ std::string owner_kinds_text(std::string_view schema_path);
 // keys; `meaning` starts with the scenario kind of a kind's key and ends "— not sweepable" for a
 // key that cannot be swept). hmco.keys() returns these rows.
 struct KeyRow {
-  std::string key, type, default_value, allowed, meaning;
+  std::string key, type, unit, default_value, allowed, meaning;
 };
 std::vector<KeyRow> key_rows();
 
-// The key table as Markdown (key, type, default, allowed, meaning), for the README.
+// The key table as Markdown (key, type, unit, default, allowed, meaning), for the README.
 std::string describe_keys();
 
 }  // namespace hmco::config

@@ -11,6 +11,7 @@
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/overrides.hpp"
+#include "studies/config/toml_fields.hpp"
 #include "studies/config/toml_limits.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/validate.hpp"
@@ -61,12 +62,7 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
   fill_derived_defaults(root, kind, swept);
 
   Study study;
-  study.name = *root["study"]["name"].value<std::string>();
-  study.seed = static_cast<std::uint64_t>(*root["study"]["seed"].value<std::int64_t>());
-  const std::string streams = *root["study"]["streams"].value<std::string>();
-  if (!parse(streams, &study.streams))  // validated: an unknown name here is an internal error
-    throw ConfigError("study.streams", "study.streams = \"" + shown(streams) + "\" is not an allowed value (internal)");
-  study.replicates = static_cast<int>(*root["study"]["replicates"].value<std::int64_t>());
+  read_fields(root, study_fields().fields(), "", &study);
   expand_grid(root, kind, axes, &study);
   study.resolved_toml = config_text(root, kind);
   return study;

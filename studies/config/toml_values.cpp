@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "studies/config/config_tree.hpp"
+#include "studies/config/toml_fields.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/value_check.hpp"
 
@@ -12,6 +13,10 @@ const toml::node& TomlValues::at(std::string_view path) const {
   const toml::node* n = node_at(*root_, path);
   if (!n) throw std::logic_error(std::string(path) + " is missing (internal: defaults not filled)");
   return *n;
+}
+
+void TomlValues::read_fields(std::span<const Field> fields, void* options, std::string_view agent) const {
+  config::read_fields(*root_, fields, agent, options);
 }
 
 bool TomlValues::has(std::string_view path) const { return node_at(*root_, path) != nullptr; }

@@ -12,6 +12,7 @@ class TomlValues final : public ConfigValues {
   explicit TomlValues(const toml::table& root) : root_(&root) {}
   explicit TomlValues(toml::table& root) : root_(&root), writable_(&root) {}
 
+  void read_fields(std::span<const Field> fields, void* options, std::string_view agent) const override;
   bool has(std::string_view path) const override;
   double number(std::string_view path) const override;
   std::string text(std::string_view path) const override;

@@ -5,6 +5,7 @@
 
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
+#include "studies/config/toml_fields.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/toml_values.hpp"
 #include "studies/config/value_check.hpp"
@@ -77,12 +78,6 @@ void walk(const toml::table& tbl, const std::string& key_prefix, const std::stri
 std::string agent_key(const toml::table& agent, std::size_t index) {
   if (auto n = agent["name"].value<std::string>()) return "agents." + *n;
   return "agents[" + std::to_string(index) + "]";
-}
-
-// A schema default literal as a TOML value, under key "v".
-toml::table literal_table(std::string_view literal) {
-  const std::string doc = "v = " + std::string(literal);
-  return toml::parse(std::string_view(doc));
 }
 
 }  // namespace
@@ -187,10 +182,11 @@ void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& defa
   if (!node_at(root, "study.name")) set_at(root, "study.name", toml::value<std::string>(default_name));
   const toml::array& agents = *root["agents"].as_array();
   for (const KeySpec& s : key_schema()) {
-    const std::string_view literal = default_literal(s, kind);
-    if (!in_scope(s, kind) || literal.empty()) continue;
-    const toml::table literal_value = literal_table(literal);
-    const toml::node& value = *literal_value.get("v");
+    if (!in_scope(s, kind)) continue;
+    const std::optional<FieldValue> default_of = default_value(s, kind);
+    if (!default_of) continue;
+    const toml::table default_toml = toml_value(*s.field, *default_of);
+    const toml::node& value = *default_toml.get("v");
     std::vector<std::string> paths;
     if (s.path.rfind("agents.*.", 0) == 0) {
       for (const toml::node& a : agents)

@@ -73,7 +73,7 @@ static std::string shown_string(const std::string& s) {
 }
 
 static bool is_choice(const KeySpec& spec, std::string_view s) {
-  for (const std::string& c : choice_list(spec))
+  for (const std::string& c : spec.choices)
     if (c == s) return true;
   return false;
 }
@@ -130,7 +130,7 @@ void check_value(const KeySpec& spec, const toml::node& v, const std::string& ke
       }
       return;
     }
-    case ValueType::kGainList: {
+    case ValueType::kNameList: {
       const toml::array* a = v.as_array();
       if (!a || a->empty()) {
         if (a) throw ConfigError(key, key + " = [] is empty: allowed " + allowed_text(spec));
@@ -142,7 +142,7 @@ void check_value(const KeySpec& spec, const toml::node& v, const std::string& ke
         const std::string s = e.as_string()->get();
         if (!is_choice(spec, s)) {
           throw ConfigError(key, key + " = " + toml_value_text(v) + ": \"" + s +
-                                     "\" is not a gain of the controller: allowed " + allowed_text(spec));
+                                     "\" is not an allowed name: allowed " + allowed_text(spec));
         }
         if (!seen.insert(s).second) {
           throw ConfigError(key, key + " = " + toml_value_text(v) + " lists \"" + s + "\" twice: allowed " +

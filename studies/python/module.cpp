@@ -37,7 +37,8 @@ py::dict plan_numbers(const Study& s) {
 py::list key_table() {
   py::list rows;
   for (const config::KeyRow& r : config::key_rows())
-    rows.append(py::dict("key"_a = r.key, "type"_a = r.type, "default"_a = r.default_value, "allowed"_a = r.allowed,
+    rows.append(py::dict("key"_a = r.key, "type"_a = r.type, "unit"_a = r.unit, "default"_a = r.default_value,
+                         "allowed"_a = r.allowed,
                          "meaning"_a = r.meaning));
   return rows;
 }

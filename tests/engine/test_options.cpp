@@ -1,9 +1,11 @@
-// engine/options: the enums' name tables (to_string / parse, no fall-through) and hmco::is_valid,
-// every range rule at each finite bound (just inside, just outside) and every cross-field rule.
+// engine/options: the enums' name tables (to_string / parse, no fall-through) and hmco::is_valid:
+// every range and choice a description states (engine/fields.hpp), at each finite bound (just
+// inside, just outside), set through the descriptions' own setters, and every cross-field rule.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <functional>
@@ -13,14 +15,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/option_groups.hpp"
 #include "engine/options.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
 #include "engine/study_builders.hpp"
+#include "tests/engine/option_values.hpp"
 
 namespace hmco {
 namespace {
+
+using testing::other_value;
+using testing::same_value;
+using testing::user_key;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -221,179 +227,60 @@ TEST(OptionValidity, ADefaultCellHasNoAgents) {
   EXPECT_EQ(violation_message(CellOptions{}), "agents is empty: allowed at least one agent");
 }
 
-// ---- is_valid: every range rule, table-driven ----------------------------------------------------
+// ---- is_valid: every described rule, from the descriptions --------------------------------------
 
-// Sets the option of a config key, in engine units, on a cell of its scenario kind. Fields that a
-// cross-field rule ties to it follow when the value is inside the partner's own range, so a value
-// inside the option's range gives a valid cell and one outside fails on this key.
-struct Setter {
-  ScenarioKind kind;
-  std::function<void(CellOptions&, double)> set;
-};
+// The built-in kinds and a valid cell of each: the fields' setters (hmco::set_option) change one
+// option of it at a time.
+CellOptions cell_of(ScenarioKind kind) { return kind == ScenarioKind::kJoystick ? joystick_cell() : seesaw_cell(); }
+constexpr ScenarioKind kKinds[] = {ScenarioKind::kJoystick, ScenarioKind::kSeesaw};
 
-bool inside(std::string_view key, double engine_value) {
-  const OptionRange& r = *find_option_range(key);
-  return Interval{r.range.lo * r.to_engine, r.range.hi * r.to_engine, r.range.lo_open, r.range.hi_open}.contains(
-      engine_value);
-}
-
-// A seesaw cell's [human] options with one field changed by `change` (an adapting human).
-template <class F>
-void set_human(CellOptions& c, F change) {
-  const SeesawHumanOptions* old = c.registered.get<SeesawHumanOptions>();
-  SeesawHumanOptions h = old ? *old : SeesawHumanOptions{};
-  h.adapt = HumanAdapt::kErrorEffort;
-  change(h);
-  c.registered = AnyOptions(h);
-}
-
-// A joystick cell's [human] options with one field changed by `change` (a two-state human).
-template <class F>
-void set_aim_human(CellOptions& c, F change) {
-  const JoystickHumanOptions* old = c.registered.get<JoystickHumanOptions>();
-  JoystickHumanOptions h = old ? *old : JoystickHumanOptions{};
-  h.adapt = JoystickAdapt::kTwoState;
-  change(h);
-  c.registered = AnyOptions(h);
-}
-
-const std::map<std::string, Setter>& setters() {
-  using K = ScenarioKind;
-  static const std::map<std::string, Setter> s = {
-      {"scenario.horizon", {K::kJoystick, [](CellOptions& c, double v) { c.learning.horizon = int(v); }}},
-      {"scenario.dt", {K::kJoystick, [](CellOptions& c, double v) { c.learning.dt = v; }}},
-      {"scenario.screen", {K::kJoystick, [](CellOptions& c, double v) {
-         c.joystick.screen = v;
-         if (!inside("scenario.screen", v)) return;
-         c.joystick.start_x = c.joystick.start_y = std::min(c.joystick.start_x, v);
-         c.joystick.reach_radius = std::min(c.joystick.reach_radius, v);
-       }}},
-      {"scenario.twist_deg", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_rad = v; }}},
-      {"scenario.twist_deg_end", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_end_rad = v; }}},
-      {"scenario.reach_radius", {K::kJoystick, [](CellOptions& c, double v) {
-         c.joystick.reach_radius = v;
-         if (inside("scenario.screen", v)) c.joystick.screen = std::max(c.joystick.screen, v);
-       }}},
-      {"scenario.human_noise_deg", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.human_noise_rad = v; }}},
-      {"scenario.twist_change_deg", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_rad = v; }}},
-      {"scenario.twist_change_update",
-       {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_update = int(v); }}},
-      {"scenario.twist_change_span", {K::kJoystick, [](CellOptions& c, double v) { c.joystick.twist_change_span = int(v); }}},
-      {"scenario.inertia", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.inertia = v; }}},
-      {"scenario.human_kp", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.human_kp = v; }}},
-      {"scenario.human_kd", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.human_kd = v; }}},
-      {"scenario.human_noise", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.human_noise = v; }}},
-      {"scenario.angle0_max", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.angle0_max = v; }}},
-      {"scenario.angle0", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.angle0 = v; }}},
-      {"scenario.fall_angle", {K::kSeesaw, [](CellOptions& c, double v) { c.seesaw.fall_angle = v; }}},
-      // [human] (engine/MODEL.md §6.4): the clamp and scenario.human_kp follow, so only the probed bound decides.
-      {"human.retention", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
-                             h.retention = v;
-                           }); }}},
-      {"human.rate", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
-                        h.rate = v;
-                      }); }}},
-      {"human.kp_min", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
-                          h.kp_min = v;
-                          if (v >= 0 && v <= 1e6) h.kp_max = std::max(h.kp_max, v), c.seesaw.human_kp = std::max(c.seesaw.human_kp, v);
-                        }); }}},
-      {"human.kp_max", {K::kSeesaw, [](CellOptions& c, double v) { set_human(c, [&](SeesawHumanOptions& h) {
-                          h.kp_max = v;
-                          if (v >= 0 && v <= 1e6) h.kp_min = std::min(h.kp_min, v), c.seesaw.human_kp = std::min(c.seesaw.human_kp, v);
-                        }); }}},
-      {"human.retention_fast", {K::kJoystick, [](CellOptions& c, double v) {
-                                  set_aim_human(c, [&](JoystickHumanOptions& h) { h.retention_fast = v; }); }}},
-      {"human.rate_fast", {K::kJoystick, [](CellOptions& c, double v) {
-                             set_aim_human(c, [&](JoystickHumanOptions& h) { h.rate_fast = v; }); }}},
-      {"human.retention_slow", {K::kJoystick, [](CellOptions& c, double v) {
-                                  set_aim_human(c, [&](JoystickHumanOptions& h) { h.retention_slow = v; }); }}},
-      {"human.rate_slow", {K::kJoystick, [](CellOptions& c, double v) {
-                             set_aim_human(c, [&](JoystickHumanOptions& h) { h.rate_slow = v; }); }}},
-      {"human.x0_deg", {K::kJoystick, [](CellOptions& c, double v) {
-                          set_aim_human(c, [&](JoystickHumanOptions& h) { h.x0_rad = v; }); }}},
-      {"agents.*.rbf_grid", {K::kJoystick, [](CellOptions& c, double v) {
-         const int n = int(v);
-         c.agents[0] = joystick_agent("machine", 0.0, 0.1, n > 0 ? n : 1);
-         c.agents[0].rbf_grid = n;
-       }}},
-      {"agents.*.rbf_support", {K::kJoystick, [](CellOptions& c, double v) {
-         c.agents[0] = joystick_agent("machine", 0.0, 0.1, 4);
-         c.agents[0].rbf_support = v;
-       }}},
-      {"agents.*.sigma", {K::kJoystick, [](CellOptions& c, double v) {
-         c.agents[0].sigma = v;
-         if (inside("agents.*.sigma_min", v)) c.agents[0].sigma_min = std::min(c.agents[0].sigma_min, v);
-       }}},
-      {"agents.*.sigma_min", {K::kJoystick, [](CellOptions& c, double v) {
-         c.agents[0].sigma_min = v;
-         if (inside("agents.*.sigma", v)) c.agents[0].sigma = std::max(c.agents[0].sigma, v);
-       }}},
-      {"agents.*.sigma_decay", {K::kJoystick, [](CellOptions& c, double v) { c.agents[0].sigma_decay = v; }}},
-      {"agents.*.init.theta_deg", {K::kJoystick, [](CellOptions& c, double v) { c.agents[0].init = {v}; }}},
-      {"agents.*.init.kp", {K::kSeesaw, [](CellOptions& c, double v) { c.agents[0].fixed_kp = v; }}},
-      {"agents.*.init.kd", {K::kSeesaw, [](CellOptions& c, double v) { c.agents[0].init = {v}; }}},
-      {"learning.gamma", {K::kJoystick, [](CellOptions& c, double v) { c.learning.gamma = v; }}},
-      {"learning.alpha0", {K::kJoystick, [](CellOptions& c, double v) { c.learning.alpha0 = v; }}},
-      {"learning.alpha_power", {K::kJoystick, [](CellOptions& c, double v) { c.learning.alpha_power = v; }}},
-      {"learning.lm_lambda0", {K::kJoystick, [](CellOptions& c, double v) { c.learning.lm_lambda0 = v; }}},
-      {"learning.lm_lambda_decay", {K::kJoystick, [](CellOptions& c, double v) { c.learning.lm_lambda_decay = v; }}},
-      {"learning.n_min", {K::kJoystick, [](CellOptions& c, double v) {
-         c.learning.n_min = int(v);
-         if (inside("learning.n_max", v)) c.learning.n_max = std::max(c.learning.n_max, int(v));
-       }}},
-      {"learning.n_max", {K::kJoystick, [](CellOptions& c, double v) {
-         c.learning.n_max = int(v);
-         if (inside("learning.n_min", v)) c.learning.n_min = std::min(c.learning.n_min, int(v));
-       }}},
-      {"learning.grad_rel_tol", {K::kJoystick, [](CellOptions& c, double v) { c.learning.grad_rel_tol = v; }}},
-      {"learning.grad_abs_tol", {K::kJoystick, [](CellOptions& c, double v) { c.learning.grad_abs_tol = v; }}},
-      {"learning.max_updates", {K::kJoystick, [](CellOptions& c, double v) { c.learning.max_updates = int(v); }}},
-      {"learning.max_episodes",
-       {K::kJoystick, [](CellOptions& c, double v) { c.learning.max_episodes = static_cast<std::int64_t>(v); }}},
-      {"learning.theta_tol", {K::kJoystick, [](CellOptions& c, double v) { c.learning.theta_tol = v; }}},
-      {"learning.patience", {K::kJoystick, [](CellOptions& c, double v) { c.learning.patience = int(v); }}},
-      {"learning.theta_abs_max", {K::kJoystick, [](CellOptions& c, double v) { c.learning.theta_abs_max = v; }}},
-  };
-  return s;
-}
-
-std::string user_key(std::string_view key) {  // "agents.*.sigma" → "agents.machine.sigma"
-  std::string k(key);
-  if (k.rfind("agents.*", 0) == 0) k = "agents.machine" + k.substr(8);
-  return k;
-}
-
-TEST(OptionRanges, EveryRangeHasATestSetterAndBack) {
-  std::set<std::string> keys;
-  for (const OptionRange& r : option_ranges()) {
-    EXPECT_TRUE(setters().count(std::string(r.key))) << r.key << ": add a setter to this test";
-    EXPECT_TRUE(keys.insert(std::string(r.key)).second) << r.key << " listed twice";
-    EXPECT_EQ(find_option_range(r.key), &*std::find_if(option_ranges().begin(), option_ranges().end(),
-                                                      [&](const OptionRange& o) { return o.key == r.key; }));
+// The setters reach the member the getter reads, for every field a cell keeps; a parameter layout,
+// which the cell does not keep, has none.
+TEST(OptionFields, EverySetterChangesWhatItsGetterReads) {
+  for (ScenarioKind kind : kKinds) {
+    for (const OptionsGroup* g : options_of(kind)) {
+      for (const Field& f : g->fields) {
+        if (f.key == "scenario.kind") continue;  // changes the kind, and with it which fields there are
+        CellOptions c = cell_of(kind);
+        const std::optional<FieldValue> before = get_option(c, f.key);
+        ASSERT_TRUE(before) << f.key;
+        const FieldValue changed = other_value(f, *before);
+        ASSERT_FALSE(same_value(changed, *before)) << f.key;
+        EXPECT_EQ(set_option(&c, f.key, changed), g->kept) << f.key;
+        if (g->kept) {
+          EXPECT_TRUE(same_value(*get_option(c, f.key), changed)) << f.key;
+        }
+      }
+    }
   }
-  for (const auto& [key, setter] : setters()) EXPECT_TRUE(keys.count(key)) << key << " has no range rule any more";
-  EXPECT_EQ(find_option_range("learning.gama"), nullptr);
+  CellOptions c = joystick_cell();
+  EXPECT_FALSE(set_option(&c, "learning.gama", 0.5));
+  EXPECT_FALSE(set_option(&c, "scenario.inertia", 2.0)) << "a seesaw key in a joystick cell";
+  EXPECT_FALSE(set_option(&c, "agents.*.sigma", 0.5, 1)) << "no second agent";
+  EXPECT_FALSE(set_option(&c, "learning.max_updates", 2.5)) << "an integer member";
+  EXPECT_FALSE(set_option(&c, "learning.gamma", std::string("x")));
 }
 
 // Values at each finite bound in engine units: {value, inside?}. Integers step by 1, floats by one ulp.
-std::vector<std::pair<double, bool>> probes(const OptionRange& r) {
+std::vector<std::pair<double, bool>> probes(const Field& f) {
   std::vector<std::pair<double, bool>> out;
+  const bool integer = f.type == FieldType::kInt;
   const auto step = [&](double x, double toward) {
-    return r.integer ? x + (toward > x ? 1 : -1) : std::nextafter(x, toward);
+    return integer ? x + (toward > x ? 1 : -1) : std::nextafter(x, toward);
   };
-  if (std::isfinite(r.range.lo)) {
-    const double lo = r.range.lo * r.to_engine;
-    out.push_back({lo, !r.range.lo_open});
+  if (std::isfinite(f.range.lo)) {
+    const double lo = f.range.lo * f.to_engine();
+    out.push_back({lo, !f.range.lo_open});
     out.push_back({step(lo, kInf), true});
     out.push_back({step(lo, -kInf), false});
   }
-  if (std::isfinite(r.range.hi)) {
-    const double hi = r.range.hi * r.to_engine;
-    out.push_back({hi, !r.range.hi_open});
+  if (std::isfinite(f.range.hi)) {
+    const double hi = f.range.hi * f.to_engine();
+    out.push_back({hi, !f.range.hi_open});
     out.push_back({step(hi, -kInf), true});
     out.push_back({step(hi, kInf), false});
   }
-  if (!r.integer) {
+  if (!integer) {
     out.push_back({kNaN, false});
     out.push_back({kInf, false});
     out.push_back({-kInf, false});
@@ -401,20 +288,65 @@ std::vector<std::pair<double, bool>> probes(const OptionRange& r) {
   return out;
 }
 
+// Every range a description states holds for studies built in code: one past a bound is rejected
+// with a message naming the key, the value and the range; at and inside the bound the range rule
+// passes (another rule may still name the key: n_min = 1e7 exceeds n_max).
 TEST(OptionRanges, EachBoundJustInsideAndJustOutside) {
-  for (const OptionRange& r : option_ranges()) {
-    const auto it = setters().find(std::string(r.key));
-    ASSERT_NE(it, setters().end()) << r.key;
-    for (const auto& [value, in] : probes(r)) {
-      CellOptions c = it->second.kind == ScenarioKind::kJoystick ? joystick_cell() : seesaw_cell();
-      it->second.set(c, value);
-      std::string why;
-      const bool valid = is_valid(c, &why);
-      EXPECT_EQ(valid, in) << r.key << " = " << value << " (engine units): " << why;
-      if (!in && !valid) {
-        EXPECT_EQ(violation_key(c), user_key(r.key)) << why;
-        EXPECT_EQ(why.rfind(user_key(r.key) + " = ", 0), 0u) << why;
-        EXPECT_NE(why.find("is out of range: allowed " + interval_text(r.range)), std::string::npos) << why;
+  int checked = 0;
+  for (ScenarioKind kind : kKinds) {
+    for (const OptionsGroup* g : options_of(kind)) {
+      if (!g->kept) continue;
+      for (const Field& f : g->fields) {
+        if (f.type != FieldType::kFloat && f.type != FieldType::kInt) continue;
+        ++checked;
+        for (const auto& [value, in] : probes(f)) {
+          CellOptions c = cell_of(kind);
+          ASSERT_TRUE(set_option(&c, f.key, f.type == FieldType::kInt ? FieldValue(static_cast<std::int64_t>(value))
+                                                                      : FieldValue(value)))
+              << f.key << " = " << value;
+          const std::optional<OptionViolation> v = find_violation(c);
+          const bool out_of_range = v && v->key == user_key(f.key) &&
+                                    v->message.find(" is out of range: allowed ") != std::string::npos;
+          EXPECT_EQ(out_of_range, !in) << f.key << " = " << value << " (engine units): " << (v ? v->message : "valid");
+          if (!in && v) {
+            EXPECT_EQ(v->key, user_key(f.key)) << v->message;
+            EXPECT_EQ(v->message.rfind(user_key(f.key) + " = ", 0), 0u) << v->message;
+            EXPECT_NE(v->message.find("is out of range: allowed " + interval_text(f.range)), std::string::npos)
+                << v->message;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 40) << "the built-in descriptions hold some 45 numeric fields";
+}
+
+// Every enum a cell keeps takes exactly its allowed values: each is accepted, a value outside the
+// table and a named value outside the subset are rejected naming the key and the choices.
+TEST(OptionChoices, EveryEnumFieldTakesExactlyItsAllowedValues) {
+  for (ScenarioKind kind : kKinds) {
+    for (const OptionsGroup* g : options_of(kind)) {
+      if (!g->kept) continue;
+      for (const Field& f : g->fields) {
+        if (f.type != FieldType::kEnum || f.key == "scenario.kind") continue;
+        std::string choices;
+        for (const EnumChoice& a : f.allowed)
+          choices += (choices.empty() ? "\"" : ", \"") + std::string(a.name) + "\"";
+        for (const EnumChoice& n : f.names) {
+          CellOptions c = cell_of(kind);
+          ASSERT_TRUE(set_option(&c, f.key, n.value)) << f.key;
+          const std::optional<OptionViolation> v = find_violation(c);
+          const bool rejected =
+              v && v->key == user_key(f.key) && v->message.find("not an allowed value") != std::string::npos;
+          EXPECT_EQ(rejected, !f.allows(n.value)) << f.key << " = " << n.name << ": " << (v ? v->message : "valid");
+          if (rejected) {
+            EXPECT_EQ(v->message,
+                      user_key(f.key) + " = \"" + std::string(n.name) + "\" is not an allowed value: allowed " + choices);
+          }
+        }
+        CellOptions c = cell_of(kind);
+        ASSERT_TRUE(set_option(&c, f.key, std::int64_t{99})) << f.key;
+        EXPECT_EQ(violation_message(c), user_key(f.key) + " = 99 is not an allowed value: allowed " + choices);
       }
     }
   }

@@ -42,16 +42,19 @@ def test_plan_is_hmco_plan():
 @needs_exe
 def test_keys_are_hmco_keys():
     rows = hmco.keys()
-    assert {"key", "type", "default", "allowed", "meaning"} == set(rows[0])
+    assert {"key", "type", "unit", "default", "allowed", "meaning"} == set(rows[0])
     cell = lambda text: text.replace("|", "\\|")  # noqa: E731  (how the Markdown table escapes)
-    md = "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n" + "".join(
-        f"| `{r['key']}` | {r['type']} | `{r['default']}` | {cell(r['allowed'])} | {cell(r['meaning'])} |\n"
+    md = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n" + "".join(
+        f"| `{r['key']}` | {r['type']} | {cell(r['unit'])} | `{r['default']}` | {cell(r['allowed'])} | "
+        f"{cell(r['meaning'])} |\n"
         for r in rows)
     cli = hmco_cli("keys")
     assert cli.returncode == 0
     assert md == cli.stdout
     gamma = next(r for r in rows if r["key"] == "learning.gamma")
-    assert gamma["allowed"] == "[0, 1)" and gamma["type"] == "float"
+    assert gamma["allowed"] == "[0, 1)" and gamma["type"] == "float" and gamma["unit"] == ""
+    dt = next(r for r in rows if r["key"] == "scenario.dt")
+    assert dt["unit"] == "s"
 
 
 @needs_core

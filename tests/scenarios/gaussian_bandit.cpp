@@ -29,57 +29,79 @@ void BanditScenario::step(int begin, int end) {
 
 namespace {
 
-std::optional<OptionViolation> out_of_range(const std::string& key, double value, const Interval& range) {
-  if (range.contains(value)) return std::nullopt;
-  return OptionViolation{key, key + " = " + float_literal(value) + " is out of range: allowed " + interval_text(range)};
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
+const FieldList<BanditOptions>& bandit_fields() {
+  static const FieldList<BanditOptions> fields = {
+      field<&BanditOptions::optimum>({.key = "scenario.optimum", .unit = "m", .range = closed(-1e3, 1e3),
+                                      .meaning = "c, the best action: r = −(a − c)²"}),
+  };
+  return fields;
 }
 
+const FieldList<BanditAgentParams>& param_fields() {
+  static const FieldList<BanditAgentParams> fields = {
+      field<&BanditAgentParams::action>({.key = "agents.*.init.action", .unit = "m", .range = closed(-1e3, 1e3),
+                                         .meaning = "initial θ, the mean action"}),
+  };
+  return fields;
+}
+
+#pragma GCC diagnostic pop
+
+// scenario.optimum's range is checked with the descriptions' rules; the agent's init, which the
+// cell keeps in AgentOptions::init, is checked here against its field's range.
 std::optional<OptionViolation> check(const CellOptions& c) {
-  const BanditOptions* o = c.registered.get<BanditOptions>();
-  if (!o) return OptionViolation{"scenario", "scenario: a bandit cell needs BanditOptions in CellOptions::registered"};
-  if (auto v = out_of_range("scenario.optimum", o->optimum, kOptimumRange)) return v;
+  if (!c.registered.get<BanditOptions>())
+    return OptionViolation{"scenario", "scenario: a bandit cell needs BanditOptions in CellOptions::registered"};
   if (c.agents.size() != 1)
     return OptionViolation{"agents", "agents: a bandit study has " + std::to_string(c.agents.size()) +
                                          " agents: allowed exactly one"};
   const AgentOptions& a = c.agents[0];
   if (a.init.size() != 1) return OptionViolation{"agents." + a.name + ".init", "agents." + a.name + ".init: one action"};
-  return out_of_range("agents." + a.name + ".init.action", a.init[0], kInitRange);
+  const Interval& range = param_fields().find("agents.*.init.action")->range;
+  if (range.contains(a.init[0])) return std::nullopt;
+  const std::string key = "agents." + a.name + ".init.action";
+  return OptionViolation{key, key + " = " + float_literal(a.init[0]) + " is out of range: allowed " + interval_text(range)};
 }
 
 void build(const ConfigValues& t, CellOptions* cell) {
-  cell->registered = AnyOptions(BanditOptions{t.number("scenario.optimum")});
+  BanditOptions o;
+  t.read(bandit_fields(), &o);
+  cell->registered = AnyOptions(o);
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
-  a->init = {t.number(prefix + ".init.action")};
+  BanditAgentParams p;
+  t.read(param_fields(), &p, prefix);
+  a->init = {p.action};
   a->lower = {-std::numeric_limits<double>::infinity()};
   a->upper = {std::numeric_limits<double>::infinity()};
   a->param_names = {"action"};
   a->param_units = {"m"};
 }
 
+// One step, whose reward is the return.
+void defaults(CellOptions* cell, AgentOptions*) {
+  cell->learning.horizon = 1;
+  cell->learning.gamma = 0.0;
+}
+
 }  // namespace
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 ScenarioRegistration bandit_registration() {
   ScenarioRegistration r;
   r.name = "bandit";
   r.reference = "tests/scenarios/gaussian_bandit.hpp";
   r.make = [](Lanes* lanes) -> std::unique_ptr<Scenario> { return std::make_unique<BanditScenario>(lanes); };
   r.check = &check;
+  r.options = {registered_group(bandit_fields()), layout_group(param_fields())};
+  r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
-  r.defaults = {{"scenario.horizon", "1"}, {"learning.gamma", "0.0"}};  // one step, its reward is the return
-  r.keys = {
-      {.path = "scenario.optimum", .lo = kOptimumRange.lo, .hi = kOptimumRange.hi, .def = "0.0",
-       .doc = "c, the best action: r = −(a − c)²"},
-      {.path = "agents.*.init.action", .lo = kInitRange.lo, .hi = kInitRange.hi, .def = "0.0",
-       .doc = "initial θ, the mean action"},
-  };
   return r;
 }
-#pragma GCC diagnostic pop
 
 const ScenarioKind kBandit = register_scenario(&bandit_registration);
 

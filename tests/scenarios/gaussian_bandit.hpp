@@ -11,15 +11,19 @@
 
 namespace hmco::testing {
 
+// Its options, described field by field in gaussian_bandit.cpp (keys, ranges, units, meanings).
 struct BanditOptions {
   double optimum = 0.0;             // c, the best action [m]
 
   bool operator==(const BanditOptions&) const = default;
 };
 
-// The allowed ranges, written once: the key rows and the engine check read them.
-inline constexpr Interval kOptimumRange{-1e3, 1e3};
-inline constexpr Interval kInitRange{-1e3, 1e3};
+// The agent's one parameter as the study file states it.
+struct BanditAgentParams {
+  double action = 0.0;              // initial θ, the mean action [m]
+
+  bool operator==(const BanditAgentParams&) const = default;
+};
 
 class BanditScenario final : public Scenario {
  public:

@@ -11,6 +11,7 @@
 #include "tests/engine/mean_se.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/scenarios/gaussian_bandit.hpp"
+#include "tests/studies/option_field_checks.hpp"
 
 namespace hmco::testing {
 namespace {
@@ -63,10 +64,21 @@ TEST(GaussianBandit, RegistersAsAThirdKind) {
   ASSERT_TRUE(parse("bandit", &parsed));
   EXPECT_EQ(parsed, kBandit);
   const std::string keys = config::describe_keys();
-  EXPECT_NE(keys.find("| `scenario.optimum` | float | `0.0` | [-1000, 1000] | (bandit) c, the best action"),
+  EXPECT_NE(keys.find("| `scenario.optimum` | float | m | `0.0` | [-1000, 1000] | (bandit) c, the best action"),
             std::string::npos);
   EXPECT_NE(keys.find("`joystick 50, seesaw 120, bandit 1`"), std::string::npos) << "its horizon default";
   EXPECT_NE(keys.find("\"joystick\", \"seesaw\", \"bandit\""), std::string::npos) << "scenario.kind's choices";
+}
+
+// Its options are described as the built-ins' are, and the same promises hold: defaults are its
+// structs' initialisers, every key reaches its member, its ranges reject one past their bounds,
+// `hmco keys` lists its keys once.
+TEST(GaussianBandit, ItsDescriptionsKeepTheSamePromises) {
+  config::testing::expect_defaults_are_the_initialisers(kBandit);
+  config::testing::expect_structs_round_trip(kBandit);
+  config::testing::expect_cell_round_trips(kBandit);
+  config::testing::expect_one_past_each_bound_is_rejected(kBandit);
+  config::testing::expect_key_table_lists_every_key_once();
 }
 
 TEST(GaussianBandit, TheConfigLoaderBuildsItsCells) {

@@ -201,7 +201,7 @@ TEST(StudyDefaults, IntegersAreAcceptedForFloatKeys) {
 
 TEST(StudyDefaults, DescribeKeysListsEveryKey) {
   const std::string md = describe_keys();
-  EXPECT_NE(md.find("| key | type | default | allowed | meaning |"), std::string::npos);
+  EXPECT_NE(md.find("| key | type | unit | default | allowed | meaning |"), std::string::npos);
   for (const char* key : {"`learning.gamma`", "`scenario.twist_deg`", "`agents.<name>.sigma`",
                           "`agents.<name>.init.kd`", "`record.episodes`", "`study.streams`"})
     EXPECT_NE(md.find(key), std::string::npos) << key;

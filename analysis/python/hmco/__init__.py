@@ -11,7 +11,7 @@ and pybind11-dev are installed — without it `import hmco` works and these rais
     ds = hmco.run(study, threads=0, out="b10.h5")   # `hmco run`: the same file; returns hmco.load of it
     ds = hmco.run({"scenario": {"kind": "joystick"}}, set={"study.replicates": 5})   # out=None: a temp file
     hmco.run(study, out="b10.h5", resume=True)      # after Ctrl-C (KeyboardInterrupt; the journal is kept)
-    hmco.keys()                              # `hmco keys` as dicts (key, type, default, allowed, meaning)
+    hmco.keys()                              # `hmco keys` as dicts (key, type, unit, default, allowed, meaning)
     hmco.ConfigError (.key), hmco.UsageError, hmco.RunError   # `hmco run`'s refusals and failures
 
 Loading

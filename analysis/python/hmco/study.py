@@ -73,7 +73,7 @@ def engine_version() -> str:
 
 
 def keys() -> list[dict]:
-    """Every config key as `hmco keys` shows it: dicts with key, type, default, allowed, meaning."""
+    """Every config key as `hmco keys` shows it: dicts with key, type, unit, default, allowed, meaning."""
     return _core().keys()
 
 
