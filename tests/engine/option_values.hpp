@@ -46,7 +46,7 @@ inline bool same_value(const Field& f, const FieldValue& a, const FieldValue& b)
 
 // A value of the field other than `now`, in engine units: a number a little off it, inside its range
 // (reached from a study-file value, so that degrees convert exactly), the next allowed choice, the
-// other boolean, a box, one name. Chosen small so that the cross-field rules stay met (n_min ≤ n_max,
+// other boolean, a box, other names. Chosen small so that the cross-field rules stay met (n_min ≤ n_max,
 // the start on the screen, kp_min ≤ human_kp ≤ kp_max).
 inline FieldValue other_value(const Field& f, const FieldValue& now) {
   switch (f.type) {
@@ -71,8 +71,9 @@ inline FieldValue other_value(const Field& f, const FieldValue& now) {
     case FieldType::kNumberPair: {
       const auto [a, b] = std::get<std::array<double, 2>>(now);
       const double k = f.to_engine();
+      // Two different steps, so that swapped members show.
       return std::array<double, 2>{std::isfinite(a) ? (f.to_config(a) + 1) * k : -1.0 * k,
-                                   std::isfinite(b) ? (f.to_config(b) + 1) * k : 2.0 * k};
+                                   std::isfinite(b) ? (f.to_config(b) + 2) * k : 2.0 * k};
     }
     case FieldType::kNameList: {
       const auto& names = std::get<std::vector<std::string>>(now);
