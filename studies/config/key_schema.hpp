@@ -26,8 +26,7 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr std::size_t kMaxStudyNameLength = 100;
 
 // Which scenario kinds know a key: all, or the one kind that registered it (its ScenarioKind value).
-enum class Scope : int { kAll = -1, kJoystick = static_cast<int>(ScenarioKind::kJoystick),
-                         kSeesaw = static_cast<int>(ScenarioKind::kSeesaw) };
+enum class Scope : int { kAll = -1 };
 constexpr Scope scope_of(ScenarioKind kind) { return static_cast<Scope>(static_cast<int>(kind)); }
 
 // One row: a described field and what the config layer reads of it.

@@ -1,6 +1,8 @@
-// Every default of the key table lands in the right CellOptions field, degrees become radians.
+// The defaults a study file gets beyond the initialisers: the parameter layout, the derived
+// defaults, the thesis' values; degrees become radians.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,62 +13,47 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-TEST(StudyDefaults, JoystickMinimalFillsEveryField) {
+// That every key's default is its member's initialiser is tests/studies/test_option_fields.cpp's;
+// here: the parameter layout a study without [[agents]] gets, and the study-level defaults.
+TEST(StudyDefaults, JoystickMinimalHasOneRotationAgent) {
   const Study s = load(kJoystickMinimal);
   EXPECT_EQ(s.name, "test");  // stem of the source name
-  EXPECT_EQ(s.seed, 1u);
-  EXPECT_EQ(s.streams, Streams::kIndependent);
-  EXPECT_EQ(s.replicates, 1);
   EXPECT_TRUE(s.axes.empty());
   ASSERT_EQ(s.cells.size(), 1u);
   ASSERT_EQ(s.cell_index.size(), 1u);
   const CellOptions& c = s.cells[0];
   EXPECT_EQ(c.scenario, ScenarioKind::kJoystick);
-  EXPECT_EQ(c.joystick.screen, 70.0);
-  EXPECT_EQ(c.joystick.twist_rad, 0.0);
-  EXPECT_EQ(c.joystick.twist_field, TwistField::kUniform);
-  EXPECT_EQ(c.joystick.twist_end_rad, 0.0);
-  EXPECT_EQ(c.joystick.start, StartMode::kFixed);
-  EXPECT_EQ(c.joystick.start_x, 35.0);
-  EXPECT_EQ(c.joystick.start_y, 35.0);
-  EXPECT_EQ(c.joystick.reach_radius, 1.0);
-  EXPECT_EQ(c.joystick.human_noise_rad, 0.0);
-  const LearningOptions& l = c.learning;
-  EXPECT_EQ(l.horizon, 50);
-  EXPECT_EQ(l.dt, 1.0 / 60.0);
-  EXPECT_EQ(l.gamma, 0.85);
-  EXPECT_EQ(l.return_kind, ReturnKind::kDiscounted);
-  EXPECT_EQ(l.alpha0, 0.9);
-  EXPECT_EQ(l.alpha_schedule, AlphaSchedule::kHarmonic);
-  EXPECT_EQ(l.alpha_power, 0.6);
-  EXPECT_EQ(l.update, UpdateRule::kLm);
-  EXPECT_EQ(l.lm_lambda0, 0.1);
-  EXPECT_EQ(l.lm_lambda_decay, 0.9);
-  EXPECT_EQ(l.n_min, 10);
-  EXPECT_EQ(l.n_max, 100);
-  EXPECT_EQ(l.grad_rel_tol, 0.1);
-  EXPECT_EQ(l.grad_abs_tol, 0.0);
-  EXPECT_TRUE(l.update_on_nmax);
-  EXPECT_EQ(l.max_updates, 100);
-  EXPECT_EQ(l.max_episodes, 1000000);
-  EXPECT_EQ(l.theta_tol, 1e-3);
-  EXPECT_EQ(l.patience, 3);
-  EXPECT_EQ(l.theta_abs_max, 1e6);
-  EXPECT_FALSE(l.sync);
-  EXPECT_FALSE(c.record_episodes);
+  EXPECT_EQ(c.joystick.start_x, c.joystick.screen / 2);  // the derived default: the centre
+  EXPECT_EQ(c.joystick.start_y, c.joystick.screen / 2);
+  EXPECT_EQ(c.joystick.twist_end_rad, c.joystick.twist_rad);
   ASSERT_EQ(c.agents.size(), 1u);
   const AgentOptions& a = c.agents[0];
   EXPECT_EQ(a.name, "machine");
   EXPECT_EQ(a.policy, PolicyFamily::kRotation);
-  EXPECT_EQ(a.sigma, 0.1);
-  EXPECT_EQ(a.sigma_min, 1e-3);
-  EXPECT_EQ(a.sigma_decay, 1.0);
+  EXPECT_EQ(a.sigma_min, std::min(AgentOptions{}.sigma_min, a.sigma));
   EXPECT_EQ(a.init, std::vector<double>{0.0});
   EXPECT_EQ(a.lower, std::vector<double>{-INFINITY});
   EXPECT_EQ(a.upper, std::vector<double>{INFINITY});
   EXPECT_EQ(a.param_names, std::vector<std::string>{"theta"});
   EXPECT_EQ(a.param_units, std::vector<std::string>{"rad"});
   EXPECT_EQ(s.param_names(), std::vector<std::string>{"machine.theta"});
+}
+
+// The thesis' values are the defaults where it gives them (README "Study config"): a model
+// contract, stated here from the thesis, not from the structs.
+TEST(StudyDefaults, ThesisValuesAreTheDefaults) {
+  const CellOptions joystick = load(kJoystickMinimal).cells[0];  // thesis §5.1.2
+  EXPECT_EQ(joystick.joystick.screen, 70.0);
+  EXPECT_EQ(joystick.learning.dt, 1.0 / 60.0);
+  EXPECT_EQ(joystick.learning.gamma, 0.85);
+  EXPECT_EQ(joystick.learning.alpha0, 0.9);
+  EXPECT_EQ(joystick.learning.alpha_schedule, AlphaSchedule::kHarmonic);
+  EXPECT_EQ(joystick.agents[0].sigma, 0.1);
+  const CellOptions seesaw = load(kSeesawMinimal).cells[0];  // thesis §5.2.2
+  EXPECT_EQ(seesaw.seesaw.inertia, 1.0);
+  EXPECT_EQ(seesaw.seesaw.human_kp, 10.0);
+  EXPECT_EQ(seesaw.seesaw.human_kd, 0.0);
+  EXPECT_EQ(seesaw.learning.gamma, 0.95);
 }
 
 TEST(StudyDefaults, JoystickDegreesBecomeRadiansAndDerivedDefaultsFollow) {
@@ -115,29 +102,15 @@ init = { theta_deg = 10 }
   EXPECT_EQ(s.num_params(), 9);
 }
 
-TEST(StudyDefaults, SeesawMinimalFillsEveryField) {
+TEST(StudyDefaults, SeesawMinimalLearnsKdFromOne) {
   const Study s = load(kSeesawMinimal);
   const CellOptions& c = s.cells[0];
   EXPECT_EQ(c.scenario, ScenarioKind::kSeesaw);
-  EXPECT_EQ(c.seesaw.inertia, 1.0);
-  EXPECT_EQ(c.seesaw.human_kp, 10.0);
-  EXPECT_EQ(c.seesaw.human_kd, 0.0);
-  EXPECT_EQ(c.seesaw.human_noise, 0.0);
-  EXPECT_EQ(c.seesaw.start, StartMode::kRandom);
-  EXPECT_EQ(c.seesaw.angle0_max, 0.5);
-  EXPECT_EQ(c.seesaw.angle0, 0.5);
-  EXPECT_EQ(c.seesaw.fall_angle, 0.0);
-  EXPECT_EQ(c.learning.horizon, 120);
-  EXPECT_EQ(c.learning.gamma, 0.95);
-  EXPECT_EQ(c.learning.dt, 1.0 / 60.0);
   ASSERT_EQ(c.agents.size(), 1u);
   const AgentOptions& a = c.agents[0];
   EXPECT_EQ(a.name, "machine");
   EXPECT_EQ(a.policy, PolicyFamily::kGains);
-  EXPECT_EQ(a.exploration, Exploration::kAction);
   EXPECT_EQ(a.learns, std::vector<int>{1});
-  EXPECT_EQ(a.sigma, 1.0);
-  EXPECT_EQ(a.sigma_min, 1e-3);
   EXPECT_EQ(a.init, std::vector<double>{1.0});  // k_dm = 1
   EXPECT_EQ(a.fixed_kp, 0.0);
   EXPECT_EQ(a.param_names, std::vector<std::string>{"kd"});
