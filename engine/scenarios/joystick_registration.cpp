@@ -141,17 +141,22 @@ void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions*
   describe_parameters(a);
 }
 
-// rbf_grid belongs to the rbf family: a grid given to a rotation agent is a mistake in the file.
+// rbf_grid belongs to the rbf family: a grid given to a rotation agent (other than the default) is a
+// mistake in the file.
 std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<const std::string> agents) {
   for (const std::string& prefix : agents) {
-    PolicyFamily policy = AgentOptions{}.policy;
+    const AgentOptions defaults;  // an agent's defaults: a rotation policy, no grid
+    PolicyFamily policy = defaults.policy;
     if (t.has(prefix + ".policy")) policy = t.enum_at<PolicyFamily>(prefix + ".policy");
-    if (policy != PolicyFamily::kRbf && t.has(prefix + ".rbf_support") && t.number(prefix + ".rbf_support") != 0)
+    if (policy != PolicyFamily::kRbf && t.has(prefix + ".rbf_support") &&
+        t.number(prefix + ".rbf_support") != defaults.rbf_support)
       return OptionViolation{prefix + ".rbf_support", prefix + ".rbf_support is only used with " + prefix +
                                                           ".policy = \"" + std::string(to_string(PolicyFamily::kRbf)) +
                                                           "\" (this agent's policy is \"" +
                                                           std::string(to_string(policy)) + "\")"};
-    if (policy == PolicyFamily::kRbf || !t.has(prefix + ".rbf_grid") || t.number(prefix + ".rbf_grid") == 1) continue;
+    if (policy == PolicyFamily::kRbf || !t.has(prefix + ".rbf_grid") ||
+        t.number(prefix + ".rbf_grid") == defaults.rbf_grid)
+      continue;
     return OptionViolation{prefix + ".rbf_grid", prefix + ".rbf_grid is only used with " + prefix + ".policy = \"" +
                                                      std::string(to_string(PolicyFamily::kRbf)) +
                                                      "\" (this agent's policy is \"" + std::string(to_string(policy)) +

@@ -42,7 +42,7 @@ std::string stem_of(const std::string& source_name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
   stem.erase(0, stem.find_first_not_of('.'));
   if (stem.size() > kMaxStudyNameLength) stem.resize(kMaxStudyNameLength);
-  return stem.empty() ? "study" : stem;
+  return stem.empty() ? Study{}.name : stem;
 }
 
 }  // namespace

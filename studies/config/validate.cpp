@@ -86,7 +86,7 @@ void normalize_agents(toml::table& root) {
   check_top_level(root);
   if (!root.contains("agents")) {
     toml::array agents;
-    agents.push_back(toml::table{{"name", "machine"}});
+    agents.push_back(toml::table{{"name", AgentOptions{}.name}});
     root.insert_or_assign("agents", std::move(agents));
   }
   toml::array& agents = *root["agents"].as_array();
@@ -94,7 +94,8 @@ void normalize_agents(toml::table& root) {
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     toml::table& a = *agents.get(i)->as_table();
-    if (!a.contains("name")) a.insert_or_assign("name", i == 0 ? std::string("machine") : "machine" + std::to_string(i + 1));
+    const std::string first = AgentOptions{}.name;  // "machine", then "machine2", …
+    if (!a.contains("name")) a.insert_or_assign("name", i == 0 ? first : first + std::to_string(i + 1));
     check_value(name_spec, *a.get("name"), "agents[" + std::to_string(i) + "].name");
     const std::string name = *a["name"].value<std::string>();
     if (auto [it, fresh] = seen.emplace(name, i); !fresh) {
