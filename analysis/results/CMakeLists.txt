@@ -18,6 +18,7 @@ add_library(hmco_results STATIC
   output_claim.cpp
   output_files.cpp
   record_check.cpp
+  reader_process.cpp
   result_file.cpp
   result_from_journal.cpp
   result_layout.cpp
@@ -26,7 +27,8 @@ add_library(hmco_results STATIC
   result_writer.cpp
   rollout_file.cpp
   run_journal.cpp
-  schema.cpp)
+  schema.cpp
+  study_match.cpp)
 target_include_directories(hmco_results PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 # Installed, the HDF5 libraries are hmco::hdf5, the paths this build linked (hmcoConfig.cmake): a
 # consumer needs no find_package(HDF5), whose FindHDF5 needs the C language (a project(x CXX) fails).

@@ -11,11 +11,10 @@
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/h5_io.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/reserved_names.hpp"
 #include "analysis/results/run_columns.hpp"
+#include "analysis/results/study_match.hpp"
 
 namespace hmco::results {
 namespace {
@@ -90,9 +89,7 @@ ResultLayout::ResultLayout(const std::string& path, const Study& study, const Ru
   create_file(created);
   create_dimensions();
   create_static_variables(study);
-  create_run_variables(std::any_of(study.cells.begin(), study.cells.end(),
-                                   [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); }),
-                       !study.cells.empty() && study.cells[0].scenario == ScenarioKind::kJoystick);
+  create_run_variables(has_human_columns(study), !study.cells.empty() && study.cells[0].scenario == ScenarioKind::kJoystick);
   write_root_attributes(study, meta);
 }
 

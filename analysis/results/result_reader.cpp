@@ -28,8 +28,7 @@ namespace {
 
 class Reader {
  public:
-  Reader(const std::string& path, ResultFile& out) : path_(path), out_(out) {}
-  void open(bool verify_checksum);
+  Reader(hid_t file, const std::string& path, ResultFile& out) : file_(file), path_(path), out_(out) {}
   void read_attributes();
   void read_dimensions();
   void read_static_variables();
@@ -39,25 +38,20 @@ class Reader {
  private:
   [[noreturn]] void fail(const std::string& what) const { throw FormatError(path_ + ": " + what); }
   std::string where(std::string_view object) const { return path_ + ": " + std::string(object); }
-  std::string text(const char* name) const { return read_string_attribute(file_.get(), name, path_); }
+  std::string text(const char* name) const { return read_string_attribute(file_, name, path_); }
   std::int64_t length(Dim d) const;
   H5Handle variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape,
                     const Element* element = nullptr) const;
   template <class T>
   void read_run_variable(RunVar id, std::vector<T>& out);
 
+  hid_t file_;
   std::string path_;
   ResultFile& out_;
-  H5Handle file_;
 };
 
-void Reader::open(bool verify_checksum) {
-  file_ = open_result_file(path_, verify_checksum);
-  out_.schema_version = kSchemaVersion;
-}
-
 void Reader::read_attributes() {
-  const hid_t f = file_.get();
+  const hid_t f = file_;
   out_.conventions = text(attr::kConventions);
   out_.meta.version = text(attr::kVersion);
   out_.meta.git_commit = text(attr::kGitCommit);
@@ -76,7 +70,7 @@ void Reader::read_attributes() {
   out_.cells_correlated = read_attribute<std::int32_t>(f, attr::kCellsCorrelated, path_) != 0;
 }
 
-std::int64_t Reader::length(Dim d) const { return dimension_length(file_.get(), d, path_); }
+std::int64_t Reader::length(Dim d) const { return dimension_length(file_, d, path_); }
 
 void Reader::read_dimensions() {
   out_.runs = length(Dim::kRun);
@@ -104,8 +98,8 @@ static std::string shape_text(const std::vector<hsize_t>& shape) {
 H5Handle Reader::variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape,
                           const Element* element) const {
   const std::string key(h5_name);
-  if (!has_link(file_.get(), key, path_)) fail("variable '" + std::string(name) + "' missing");
-  H5Handle ds = open_dataset(file_.get(), key, path_);
+  if (!has_link(file_, key, path_)) fail("variable '" + std::string(name) + "' missing");
+  H5Handle ds = open_dataset(file_, key, path_);
   const std::vector<hsize_t> actual = dataset_shape(ds.get(), where(name));
   if (actual != shape)
     fail("variable '" + std::string(name) + "' has shape " + shape_text(actual) + ", expected " + shape_text(shape));
@@ -149,7 +143,7 @@ void Reader::read_static_variables() {
 template <class T>
 void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
   const RunVariable& v = run_variable(id);
-  if (is_optional(id) && !has_link(file_.get(), std::string(v.h5_name), path_)) {  // an older schema-2 file
+  if (is_optional(id) && !has_link(file_, std::string(v.h5_name), path_)) {  // an older schema-2 file
     std::size_t n = 1;
     for (int i = 0; i < v.rank; ++i) {
       const Dim d = v.dims[static_cast<std::size_t>(i)];
@@ -232,16 +226,24 @@ void Reader::check_runs(const ReadOptions& options) const {
 
 }  // namespace
 
+void read_file_structure(hid_t file, const std::string& path, ResultFile& out) {
+  Reader reader(file, path, out);
+  out.schema_version = kSchemaVersion;  // open_result_file checked it
+  reader.read_attributes();
+  reader.read_dimensions();
+  reader.read_static_variables();
+  out.human_columns = has_link(file, std::string(run_variable(RunVar::kHumanKp).h5_name), path) ||
+                      has_link(file, std::string(run_variable(RunVar::kHumanKpFinal).h5_name), path);
+}
+
 ResultFile read_results(const std::string& path, const ReadOptions& options) {
   const QuietHdf5Errors quiet;
   ResultFile out;
   out.path = path;
-  Reader reader(path, out);
   try {
-    reader.open(options.verify_checksum);
-    reader.read_attributes();
-    reader.read_dimensions();
-    reader.read_static_variables();
+    const H5Handle file = open_result_file(path, options.verify_checksum);
+    read_file_structure(file.get(), path, out);
+    Reader reader(file.get(), path, out);
     reader.read_run_variables(options);
     reader.check_runs(options);
   } catch (const FormatError&) {

@@ -45,6 +45,7 @@ struct ResultFile {
   std::vector<std::string> param_names, param_units;  // (params)
   std::vector<std::string> agent_names;               // (agents)
   std::vector<CellCoordinate> axes;                   // in the study's axis order
+  bool human_columns = false;                         // the file has human_kp / human_kp_final
 
   // Per run (runs); status −1 (pending) = run not written.
   std::vector<std::int32_t> cell, replicate, n_updates, n_skipped_loops;
@@ -81,7 +82,9 @@ struct ReadOptions {
                                     // only for tests and fuzzers that probe the structural checks
 };
 
-// Throws FormatError (see above); other I/O failures throw std::runtime_error.
+// Throws FormatError (see above); other I/O failures throw std::runtime_error. libhdf5 parses the
+// file in this process: call it for a file this process wrote, or inside a reader process
+// (reader_process.hpp) for any other — a crafted file with a valid checksum can crash libhdf5.
 ResultFile read_results(const std::string& path, const ReadOptions& options = {});
 
 }  // namespace hmco::results

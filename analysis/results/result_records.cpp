@@ -1,16 +1,20 @@
 #include "analysis/results/result_records.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include <limits>
 #include <type_traits>
 
 #include "analysis/results/h5_io.hpp"
+#include "analysis/results/reader_process.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/result_file.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/result_reader.hpp"
+#include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
+#include "analysis/results/study_match.hpp"
 
 namespace hmco::results {
 
@@ -25,25 +29,98 @@ namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
 
-ResultInfo inspect_open(hid_t f, const std::string& path) {
+ResultInfo info_of(const ResultFile& f) {
   ResultInfo info;
-  info.schema_version = kSchemaVersion;  // open_result_file checked it
-  info.version = read_string_attribute(f, attr::kVersion, path);
-  info.config_toml = read_string_attribute(f, attr::kConfigToml, path);
-  info.wall_seconds = read_attribute<double>(f, attr::kWallSeconds, path);
-  info.env_steps = read_attribute<std::int64_t>(f, attr::kEnvSteps, path);
-  info.runs = dimension_length(f, Dim::kRun, path);
-  info.updates = dimension_length(f, Dim::kUpdate, path);
-  info.params = dimension_length(f, Dim::kParam, path);
-  info.agents = dimension_length(f, Dim::kAgent, path);
-  info.episodes = dimension_length(f, Dim::kEpisode, path);
+  info.schema_version = f.schema_version;
+  info.version = f.meta.version;
+  info.config_toml = f.config_toml;
+  info.wall_seconds = f.meta.wall_seconds;
+  info.env_steps = f.meta.env_steps;
+  info.runs = f.runs;
+  info.updates = f.updates;
+  info.params = f.params;
+  info.agents = f.agents;
+  info.episodes = f.episodes;
   return info;
+}
+
+// ResultInfo through the reader process' pipe: strings as u64 length + bytes, numbers raw.
+class Packer {
+ public:
+  template <class T>
+  void put(T v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void put(const std::string& s) {
+    put(static_cast<std::uint64_t>(s.size()));
+    bytes_ += s;
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Unpacker {
+ public:
+  Unpacker(std::string_view bytes, const std::string& path) : rest_(bytes), path_(path) {}
+  template <class T>
+  T get() {
+    T v{};
+    std::memcpy(&v, take(sizeof v).data(), sizeof v);
+    return v;
+  }
+  std::string text() { return std::string(take(static_cast<std::size_t>(get<std::uint64_t>()))); }
+  bool done() const { return rest_.empty(); }
+
+ private:
+  std::string_view take(std::size_t n) {
+    if (n > rest_.size()) throw FormatError(path_ + ": the reader process sent a truncated answer");
+    const std::string_view out = rest_.substr(0, n);
+    rest_.remove_prefix(n);
+    return out;
+  }
+  std::string_view rest_;
+  const std::string& path_;
+};
+
+std::string pack(const ResultInfo& i) {
+  Packer p;
+  p.put(std::int32_t{i.schema_version});
+  p.put(i.version);
+  p.put(i.config_toml);
+  for (const std::int64_t v : {i.runs, i.updates, i.params, i.agents, i.episodes, i.env_steps}) p.put(v);
+  p.put(i.wall_seconds);
+  return p.bytes();
+}
+
+ResultInfo unpack(std::string_view bytes, const std::string& path) {
+  Unpacker u(bytes, path);
+  ResultInfo i;
+  i.schema_version = u.get<std::int32_t>();
+  i.version = u.text();
+  i.config_toml = u.text();
+  for (std::int64_t* v : {&i.runs, &i.updates, &i.params, &i.agents, &i.episodes, &i.env_steps}) *v = u.get<std::int64_t>();
+  i.wall_seconds = u.get<double>();
+  if (!u.done()) throw FormatError(path + ": the reader process sent a longer answer than expected");
+  return i;
+}
+
+// Runs `body`; an HDF5 or I/O failure while reading the input is a FormatError (the input's fault,
+// exit 2), as in read_results.
+template <class Body>
+auto reading(Body body) {
+  try {
+    return body();
+  } catch (const FormatError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw FormatError(e.what());
+  }
 }
 
 // Reads runs [lo, lo + n) of one per-run variable (all its other dimensions).
 template <class T>
 void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n, std::vector<T>& out,
-               const ResultInfo& info, const std::string& path) {
+               const ResultFile& info, const std::string& path) {
   const std::string where = path + ": " + std::string(v.name);
   if (is_optional(v.id) && !has_link(file, std::string(v.h5_name), where)) {  // an older schema-2 file: NaN
     std::uint64_t row = 1;
@@ -59,7 +136,7 @@ void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n
     const Dim d = v.dims[static_cast<std::size_t>(i)];
     expected.push_back(static_cast<hsize_t>(d == Dim::kRun ? info.runs : d == Dim::kUpdate ? info.updates
                                             : d == Dim::kParam ? info.params : d == Dim::kAgent ? info.agents
-                                            : info.episodes));
+                                            : d == Dim::kCell ? info.cells : info.episodes));
   }
   if (shape != expected) fail(path, "variable '" + std::string(v.name) + "' does not have the schema's shape");
   if (!element_type_is(ds.get(), v.element, where))
@@ -90,60 +167,36 @@ std::int64_t salvage_block(hid_t file, const std::string& path) {
   return std::max<std::int64_t>(block, 1);
 }
 
-
-}  // namespace
-
-ResultInfo inspect_result(const std::string& path) {
+// In the reader process: every finished run of `path`, checked, handed to `sink` in run order.
+void read_records(const std::string& path, const Study& study, const std::function<void(const RunRecord&)>& sink) {
   const QuietHdf5Errors quiet;
-  const H5Handle file = open_result_file(path, true);
-  try {
-    return inspect_open(file.get(), path);
-  } catch (const FormatError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw FormatError(e.what());
-  }
-}
-
-RecordsReport for_each_record(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
-  const QuietHdf5Errors quiet;
-  const H5Handle file = open_result_file(path, true);
-  ResultInfo info;
+  ResultFile b;  // the structure, then one block of runs as the file holds it: every column, (runs × row) values each
+  b.path = path;
+  H5Handle file;
   std::int64_t block = 1;
-  try {
-    info = inspect_open(file.get(), path);
+  reading([&] {
+    file = open_result_file(path, true);
+    read_file_structure(file.get(), path, b);
     block = salvage_block(file.get(), path);
-  } catch (const FormatError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw FormatError(e.what());
-  }
+  });
+  check_matches_study(b, study);
   const RecordShape shape = record_shape(study);
-  if (info.runs != shape.runs || info.updates != shape.updates || info.params != shape.params ||
-      info.agents != shape.agents || info.episodes != shape.episodes)
-    fail(path, "dimensions (run " + std::to_string(info.runs) + ", update " + std::to_string(info.updates) +
-                   ", param " + std::to_string(info.params) + ", agent " + std::to_string(info.agents) +
-                   ", episode " + std::to_string(info.episodes) + ") do not match the study");
-  const bool episodes = info.episodes > 0;
-  RecordsReport report;
+  const bool episodes = b.episodes > 0;
   const hid_t f = file.get();
-  ResultFile b;  // one block of runs as the file holds it: every column, (runs × row) values each
-  for (std::int64_t lo = 0; lo < info.runs; lo += block) {
-    const std::int64_t n = std::min(block, info.runs - lo);
-    try {
-      read_runs(f, run_variable(RunVar::kStatus), lo, n, b.status, info, path);
-      if (std::all_of(b.status.begin(), b.status.end(), [](Status s) { return s == Status::kPending; })) continue;
+  for (std::int64_t lo = 0; lo < b.runs; lo += block) {
+    const std::int64_t n = std::min(block, b.runs - lo);
+    const bool any = reading([&] {
+      read_runs(f, run_variable(RunVar::kStatus), lo, n, b.status, b, path);
+      if (std::all_of(b.status.begin(), b.status.end(), [](Status s) { return s == Status::kPending; })) return false;
       const auto read = [&](const auto& c) {
         if (is_episodes(c.id) && !episodes) return;
-        if (c.id != RunVar::kStatus) read_runs(f, run_variable(c.id), lo, n, b.*c.file, info, path);
+        if (c.id != RunVar::kStatus) read_runs(f, run_variable(c.id), lo, n, b.*c.file, b, path);
       };
       for_each_run_column(read, read);
       for_each_human_column(read, read);  // NaN when the shard has none
-    } catch (const FormatError&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw FormatError(e.what());
-    }
+      return true;
+    });
+    if (!any) continue;
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t run = lo + i;
       const std::size_t k = static_cast<std::size_t>(i);
@@ -162,14 +215,53 @@ RecordsReport for_each_record(const std::string& path, const Study& study, const
       };
       for_each_run_column(scalar, row);
       for_each_human_column(scalar, row);
-      r.rows = static_cast<int>(info.updates);
+      r.rows = static_cast<int>(b.updates);
       const std::string problem = record_problem(r, shape);
       if (!problem.empty()) fail(path, problem);
-      report.env_steps += r.n_steps;
-      ++report.runs_done;
-      sink(std::move(r));
+      sink(r);
     }
   }
+}
+
+}  // namespace
+
+ResultInfo inspect_result(const std::string& path) {
+  ResultInfo info;
+  in_reader_process(
+      path,
+      [&](const SendToParent& send) {
+        const QuietHdf5Errors quiet;
+        ResultFile f;
+        f.path = path;
+        reading([&] {
+          const H5Handle file = open_result_file(path, true);
+          read_file_structure(file.get(), path, f);
+        });
+        send(pack(info_of(f)));
+      },
+      [&](std::string_view answer) { info = unpack(answer, path); });
+  return info;
+}
+
+RecordsReport for_each_record(const std::string& path, const Study& study, const std::function<void(RunRecord&&)>& sink) {
+  const RecordShape shape = record_shape(study);
+  RecordsReport report;
+  in_reader_process(
+      path,
+      [&](const SendToParent& send) {
+        read_records(path, study, [&](const RunRecord& r) {
+          const std::vector<unsigned char> bytes = encode_run_record(r);
+          send(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+        });
+      },
+      [&](std::string_view message) {
+        RunRecord r = decode_run_record(reinterpret_cast<const unsigned char*>(message.data()), message.size(), shape,
+                                        path + ": run record from the reader process");
+        r.spec = study.run_spec(r.spec.run);
+        report.env_steps += r.n_steps;
+        ++report.runs_done;
+        sink(std::move(r));
+      });
   return report;
 }
 

@@ -4,9 +4,12 @@
 // FILE may be a finished result file or the journal `OUT.h5.partial` of a run that is unfinished or
 // still running: a journal is append-only, so reading it while `hmco run` appends gives a consistent
 // set of finished runs; they are written to a temporary snapshot result file (the same code that
-// writes the final file) and summarized from there. The CSV output is claimed before anything is
-// read (analysis/results/output_claim.hpp: never the input, another output's working file, or an
-// existing file without --overwrite) and written atomically.
+// writes the final file) and summarized from there. A result file is untrusted: it is read,
+// checked against the study its own config_toml loads to (analysis/results/study_match.hpp) and
+// summarized in a reader process (analysis/results/reader_process.hpp), which sends back only the
+// table and the CSV, so a crafted file is an error (exit 2), never a crash. The CSV output is
+// claimed before anything is read (analysis/results/output_claim.hpp: never the input, another
+// output's working file, or an existing file without --overwrite) and written atomically.
 #include <unistd.h>
 
 #include <cstdio>
@@ -16,9 +19,11 @@
 #include <memory>
 
 #include "analysis/results/output_claim.hpp"
+#include "analysis/results/reader_process.hpp"
 #include "analysis/results/result_from_journal.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/run_journal.hpp"
+#include "analysis/results/study_match.hpp"
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/study_loader.hpp"
@@ -46,15 +51,37 @@ class ScratchDir {
   std::string path_;
 };
 
-// Reads the journal `path` as a result file with its finished runs (the rest pending).
-results::ResultFile read_journal_snapshot(const std::string& path, const results::ReadOptions& read, std::string* note) {
-  const results::JournalScan scan = results::scan_journal(path);
-  Study study;
+// The study a file's stored config describes; FormatError naming `path` if it does not load.
+Study stored_study(const std::string& config_toml, const std::string& path, const char* holder) {
   try {
-    study = config::load_study_text(scan.header.config_toml, {}, path);
+    return config::load_study_text(config_toml, {}, path);
   } catch (const config::ConfigError& e) {
-    throw results::FormatError(path + ": the study config stored in the journal does not load: " + e.what());
+    throw results::FormatError(path + ": the study config stored in the " + holder + " does not load: " + e.what());
   }
+}
+
+// What summarize prints and writes.
+struct Tables {
+  std::string table, csv;
+};
+
+Tables tables_of(const results::ResultFile& file, const std::string& path, const std::string& note, bool csv) {
+  const std::vector<summary::CellSummary> cells = summary::summarize(file);
+  std::int64_t finished = 0;
+  for (Status st : file.status) finished += st != Status::kPending;
+  const std::string title =
+      "study " + file.study_name + ": " + std::to_string(file.cells) + " cells × " + std::to_string(file.replicates) +
+      " replicates, " + std::to_string(finished) + "/" + std::to_string(file.runs) + " runs finished (" + path + ")" +
+      (file.cells_correlated ? "; streams paired: cells share noise per replicate (correlated)" : "") +
+      (note.empty() ? "" : "\n" + note);
+  return {summary::format_table(cells, {}, title), csv ? summary::format_csv(cells) : std::string()};
+}
+
+// Reads the journal `path` as a result file with its finished runs (the rest pending) and summarizes
+// it. The snapshot is written here from the checked records, so libhdf5 only parses hmco's own output.
+Tables journal_tables(const std::string& path, const results::ReadOptions& read, bool csv) {
+  const results::JournalScan scan = results::scan_journal(path);
+  const Study study = stored_study(scan.header.config_toml, path, "journal");
   results::RunMetadata meta;
   meta.version = scan.header.hmco_version;
   meta.git_commit = scan.header.git_commit;
@@ -68,11 +95,28 @@ results::ResultFile read_journal_snapshot(const std::string& path, const results
   results::ResultFile file = results::read_results(snapshot, read);
   file.path = path;
   const std::string holder = results::lock_holder(results::output_file_names(results::output_of_journal(path)).lock);
-  *note = "unfinished: " + std::to_string(scan.runs_done) + " of " +
-          std::to_string(scan.header.end_run - scan.header.first_run) + " runs in the journal" +
-          (holder.empty() ? " (no process is writing it; finish it with `hmco run ... --resume`)"
-                          : ", being written by " + holder);
-  return file;
+  const std::string note = "unfinished: " + std::to_string(scan.runs_done) + " of " +
+                           std::to_string(scan.header.end_run - scan.header.first_run) + " runs in the journal" +
+                           (holder.empty() ? " (no process is writing it; finish it with `hmco run ... --resume`)"
+                                           : ", being written by " + holder);
+  return tables_of(file, path, note, csv);
+}
+
+// A result file, read, checked against its own config and summarized in a reader process.
+Tables result_tables(const std::string& path, const results::ReadOptions& read, bool csv) {
+  Tables out;
+  int received = 0;
+  results::in_reader_process(
+      path,
+      [&](const results::SendToParent& send) {
+        const results::ResultFile file = results::read_results(path, read);
+        results::check_matches_study(file, stored_study(file.config_toml, path, "file"));
+        const Tables t = tables_of(file, path, "", csv);
+        send(t.table);
+        send(t.csv);
+      },
+      [&](std::string_view message) { (received++ == 0 ? out.table : out.csv) = message; });
+  return out;
 }
 
 }  // namespace
@@ -85,22 +129,12 @@ int summarize_command(const std::string& path, const std::optional<std::string>&
     std::cerr << "hmco summarize: " << e.what() << '\n';
     return kExitUsage;
   }
-  std::vector<summary::CellSummary> cells;
-  std::string title;
+  Tables tables;
   try {
     results::ReadOptions read;
     read.episodes = false;
-    std::string note;
-    const results::ResultFile file =
-        results::is_journal(path) ? read_journal_snapshot(path, read, &note) : results::read_results(path, read);
-    cells = summary::summarize(file);
-    std::int64_t finished = 0;
-    for (Status st : file.status) finished += st != Status::kPending;
-    title = "study " + file.study_name + ": " + std::to_string(file.cells) + " cells × " +
-            std::to_string(file.replicates) + " replicates, " + std::to_string(finished) + "/" +
-            std::to_string(file.runs) + " runs finished (" + path + ")" +
-            (file.cells_correlated ? "; streams paired: cells share noise per replicate (correlated)" : "") +
-            (note.empty() ? "" : "\n" + note);
+    tables = results::is_journal(path) ? journal_tables(path, read, csv != nullptr)
+                                       : result_tables(path, read, csv != nullptr);
   } catch (const results::FormatError& e) {
     std::cerr << "hmco summarize: " << e.what() << '\n';
     return kExitUsage;
@@ -108,11 +142,11 @@ int summarize_command(const std::string& path, const std::optional<std::string>&
     std::cerr << "hmco summarize: " << path << ": " << e.what() << '\n';
     return kExitFailure;
   }
-  std::cout << summary::format_table(cells, {}, title);
+  std::cout << tables.table;
   std::cout.flush();  // a reader that closed stdout (`| head`) just stops reading: not an error
   if (csv) {
     try {
-      csv->write(summary::format_csv(cells));
+      csv->write(tables.csv);
     } catch (const results::UsageError& e) {
       std::cerr << "hmco summarize: --csv " << e.what() << '\n';
       return kExitUsage;

@@ -20,6 +20,7 @@
 #include "analysis/results/file_checksum.hpp"
 #include "tests/analysis/crafted_files.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/config/study_loader.hpp"
 #include "tests/analysis/sample_results.hpp"
 #include "tests/analysis/scratch_dir.hpp"
 
@@ -427,8 +428,29 @@ TEST(SummaryStatistics, OptionsAreValidated) {
 // ---------------------------------------------------------------------------------------------
 // summarize_command: 0 with a table on stdout and the CSV written; 2 with a clear message for a
 // file of another schema version, a truncated file or a missing file.
+// The sample study's shape (sample_results.hpp: 4 cells of twist_deg and start, 3 replicates, 5
+// trace rows) as a config, so that the file matches the config it stores, as summarize requires.
+const char* kSampleToml = R"([study]
+name = "sample"
+seed = 42
+replicates = 3
+streams = "paired"
+[scenario]
+kind = "joystick"
+[learning]
+max_updates = 4
+n_min = 2
+n_max = 2
+sync = true
+[[agents]]
+name = "machine"
+[sweep]
+"scenario.twist_deg" = [10, 50]
+"scenario.start" = ["fixed", "random"]
+)";
+
 std::string valid_file(const std::filesystem::path& dir) {
-  const Study study = results::testing::sample_study(false);
+  const Study study = config::load_study_text(kSampleToml, {}, "sample.toml");
   const std::string path = (dir / "sample.h5").string();
   results::ResultWriter writer(path, study, results::testing::sample_metadata());
   for (std::int64_t r = 0; r < study.num_runs(); ++r) writer.write(results::testing::sample_record(study, r));
@@ -448,7 +470,7 @@ TEST(SummarizeCommand, PrintsTableAndWritesCsv) {
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("cell,twist_deg,start,runs,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("cell,start,twist_deg,runs,", 0), 0u) << header;  // axes in key order
 }
 
 int command_exit(const std::string& path, std::string* err) {
@@ -520,17 +542,21 @@ TEST(SummarizeCommand, MissingFileExits2) {
 }
 
 // β comes from the file: a huge twist is not judged (no winding number of 1e300°), a non-finite one
-// is refused by the reader; neither reaches undefined behaviour (the fuzzer found both).
+// is refused by the reader; neither reaches undefined behaviour (the fuzzer found both). The command
+// refuses both, the huge one as a sweep value its config does not have.
 TEST(SummarizeCommand, HugeOrNonFiniteTwistInTheFile) {
   for (const double twist : {1e300, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     const std::string path = valid_file(results::testing::scratch_dir());
     ASSERT_NO_THROW(results::testing::overwrite_element(path, "twist_deg", 0, twist));
     std::string err;
     const int rc = command_exit(path, &err);
+    EXPECT_EQ(rc, 2);
     if (std::isfinite(twist)) {
-      EXPECT_EQ(rc, 0) << err;
+      EXPECT_THAT(err, HasSubstr("does not match its own config_toml"));
+      EXPECT_THAT(err, HasSubstr("sweep axis 'twist_deg' is [1.0000000000000001e+300, 50, 10, 50] in the file but [10, 50, 10, 50]"));
+      const std::vector<CellSummary> cells = summarize(results::read_results(path));
+      EXPECT_TRUE(std::isnan(cells[0].error.median));
     } else {
-      EXPECT_EQ(rc, 2);
       EXPECT_THAT(err, HasSubstr("non-finite"));
     }
   }

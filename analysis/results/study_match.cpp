@@ -1,0 +1,118 @@
+#include "analysis/results/study_match.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "analysis/results/record_check.hpp"
+#include "engine/scenarios/joystick_human.hpp"
+#include "engine/scenarios/seesaw_human.hpp"
+
+namespace hmco::results {
+namespace {
+
+constexpr std::size_t kListShown = 6;  // values of a list named in a message
+
+std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+template <class T>
+std::string list_text(const std::vector<T>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size() && i < kListShown; ++i) {
+    if (i > 0) out += ", ";
+    if constexpr (std::is_same_v<T, std::string>) out += "\"" + values[i] + "\"";
+    else out += number_text(values[i]);
+  }
+  if (values.size() > kListShown) out += ", ... (" + std::to_string(values.size()) + " values)";
+  return out + "]";
+}
+
+std::string differs(const std::string& what, const std::string& found, const std::string& expected) {
+  return what + " is " + found + " in the file but " + expected + " by its config";
+}
+
+// The axis' value in every cell, as the writer stores it (result_layout.cpp).
+template <class T>
+std::vector<T> per_cell(const Study& s, std::size_t axis, const std::vector<T>& values) {
+  std::vector<T> out;
+  out.reserve(s.cells.size());
+  for (const std::vector<int>& index : s.cell_index) out.push_back(values[static_cast<std::size_t>(index[axis])]);
+  return out;
+}
+
+std::string axis_mismatch(const ResultFile& f, const Study& s) {
+  if (f.axes.size() != s.axes.size())
+    return differs("the number of sweep axes", std::to_string(f.axes.size()), std::to_string(s.axes.size()));
+  for (std::size_t i = 0; i < s.axes.size(); ++i) {
+    const CellCoordinate& got = f.axes[i];
+    const SweepAxis& want = s.axes[i];
+    const std::string which = "sweep axis " + std::to_string(i + 1);
+    if (got.variable != want.variable) return differs(which, "'" + got.variable + "'", "'" + want.variable + "'");
+    if (got.config_key != want.key)
+      return differs("the config_key of sweep axis '" + got.variable + "'", "'" + got.config_key + "'", "'" + want.key + "'");
+    if (got.numeric != want.numeric)
+      return differs("sweep axis '" + got.variable + "'", got.numeric ? "numeric" : "text", want.numeric ? "numeric" : "text");
+    if (want.numeric) {
+      const std::vector<double> expected = per_cell(s, i, want.numbers);
+      if (got.numbers != expected)
+        return differs("sweep axis '" + got.variable + "'", list_text(got.numbers), list_text(expected));
+    } else {
+      const std::vector<std::string> expected = per_cell(s, i, want.labels);
+      if (got.labels != expected)
+        return differs("sweep axis '" + got.variable + "'", list_text(got.labels), list_text(expected));
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+bool has_human_columns(const Study& study) {
+  return std::any_of(study.cells.begin(), study.cells.end(),
+                     [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); });
+}
+
+std::string study_mismatch(const ResultFile& f, const Study& s) {
+  const RecordShape shape = record_shape(s);
+  const auto count = [](std::int64_t v) { return std::to_string(v); };
+  const std::pair<const char*, std::pair<std::int64_t, std::int64_t>> dims[] = {
+      {"run", {f.runs, shape.runs}},       {"update", {f.updates, shape.updates}},
+      {"param", {f.params, shape.params}}, {"cell", {f.cells, static_cast<std::int64_t>(s.cells.size())}},
+      {"agent", {f.agents, shape.agents}}, {"episode", {f.episodes, shape.episodes}}};
+  for (const auto& [name, lengths] : dims)
+    if (lengths.first != lengths.second)
+      return differs(std::string("dimension '") + name + "'", count(lengths.first), count(lengths.second));
+  if (f.replicates != s.replicates)
+    return differs("root attribute 'replicates'", count(f.replicates), count(s.replicates));
+  if (f.study_name != s.name) return differs("root attribute 'study_name'", "'" + f.study_name + "'", "'" + s.name + "'");
+  if (f.seed != s.seed) return differs("root attribute 'seed'", std::to_string(f.seed), std::to_string(s.seed));
+  const std::string streams(to_string(s.streams));
+  if (f.streams != streams) return differs("root attribute 'streams'", "'" + f.streams + "'", "'" + streams + "'");
+  if (f.cells_correlated != (s.streams == Streams::kPaired))
+    return differs("root attribute 'cells_correlated'", f.cells_correlated ? "1" : "0",
+                   s.streams == Streams::kPaired ? "1" : "0");
+  if (f.param_names != s.param_names())
+    return differs("param_name", list_text(f.param_names), list_text(s.param_names()));
+  if (f.param_units != s.param_units())
+    return differs("param_units", list_text(f.param_units), list_text(s.param_units()));
+  if (f.agent_names != s.agent_names())
+    return differs("agent_name", list_text(f.agent_names), list_text(s.agent_names()));
+  if (std::string axes = axis_mismatch(f, s); !axes.empty()) return axes;
+  if (f.human_columns != has_human_columns(s))
+    return f.human_columns ? "the file has the adapting human's variables (human_kp) but its config has no adapting human"
+                           : "the file lacks the adapting human's variables (human_kp) that its config's adapting human has";
+  return "";
+}
+
+void check_matches_study(const ResultFile& file, const Study& study) {
+  const std::string problem = study_mismatch(file, study);
+  if (problem.empty()) return;
+  const std::string kind = study.cells.empty() ? "no cells" : std::string(to_string(study.cells.front().scenario));
+  throw FormatError(file.path + ": the file does not match its own config_toml (study '" + study.name + "', scenario " +
+                    kind + "): " + problem);
+}
+
+}  // namespace hmco::results
