@@ -1,6 +1,7 @@
 #include "analysis/results/reader_process.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -25,6 +26,8 @@ enum Tag : unsigned char { kMessage = 'M', kDone = 'D', kFormatError = 'F', kOth
 constexpr std::size_t kHeaderBytes = 9;
 constexpr std::size_t kReadPiece = std::size_t{1} << 20;  // a claimed length is trusted only as bytes arrive
 constexpr std::size_t kStderrShown = 200;                 // of what the dying child wrote to stderr
+constexpr int kPipeBytes = 1 << 20;  // fewer hand-overs between the processes than the default 64 KiB
+constexpr int kHeapTopPad = 64 << 20;
 
 // Writes all of [data, data + size); false if the parent is gone.
 bool write_all(int fd, const void* data, std::size_t size) {
@@ -80,6 +83,9 @@ bool read_all(int fd, void* out, std::size_t size) {
   const rlimit no_core{0, 0};
   ::setrlimit(RLIMIT_CORE, &no_core);  // a crafted file leaves no core dump behind
   if (err >= 0) ::dup2(err, STDERR_FILENO);
+  // Freed record and chunk buffers stay in the heap instead of going back to the kernel and
+  // faulting in again for the next run (glibc trims the heap top above 128 KiB by default).
+  ::mallopt(M_TOP_PAD, kHeapTopPad);
   try {
     work([out](std::string_view message) { send_frame(out, kMessage, message); });
     send_frame(out, kDone, {});
@@ -154,6 +160,7 @@ void in_reader_process(const std::string& path, const std::function<void(const S
   if (::pipe2(ends, O_CLOEXEC) != 0)
     throw std::runtime_error(path + ": cannot start the process that reads it: pipe: " + std::strerror(errno));
   Fd in{ends[0]}, out{ends[1]};
+  ::fcntl(out.fd, F_SETPIPE_SZ, kPipeBytes);  // best effort: a smaller pipe only costs time
   Fd err{::memfd_create("hmco-reader-stderr", MFD_CLOEXEC)};  // the child's stderr, for the message
   const pid_t pid = ::fork();
   if (pid < 0)

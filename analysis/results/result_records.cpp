@@ -183,6 +183,7 @@ void read_records(const std::string& path, const Study& study, const std::functi
   const RecordShape shape = record_shape(study);
   const bool episodes = b.episodes > 0;
   const hid_t f = file.get();
+  RunRecord r;  // reused: every field is set for each run, and its buffers are not allocated anew
   for (std::int64_t lo = 0; lo < b.runs; lo += block) {
     const std::int64_t n = std::min(block, b.runs - lo);
     const bool any = reading([&] {
@@ -203,7 +204,6 @@ void read_records(const std::string& path, const Study& study, const std::functi
       const int s = static_cast<int>(b.status[k]);
       if (s == -1) continue;
       if (s < -1 || s > 3) fail(path, "run " + std::to_string(run) + ": status " + std::to_string(s) + " is not a flag value");
-      RunRecord r;
       r.spec = study.run_spec(run);
       const auto scalar = [&](const auto& c) { c.field(r) = (b.*c.file)[k]; };
       const auto row = [&](const auto& c) {
