@@ -17,10 +17,10 @@ namespace {
 
 const char* link_kind(H5L_type_t type) {
   switch (type) {
-    case H5L_TYPE_HARD: return "hard link";
-    case H5L_TYPE_SOFT: return "soft link";
-    case H5L_TYPE_EXTERNAL: return "external link";
-    default: return "user-defined link";
+    case H5L_TYPE_HARD: return "a hard link";
+    case H5L_TYPE_SOFT: return "a soft link";
+    case H5L_TYPE_EXTERNAL: return "an external link";
+    default: return "a user-defined link";
   }
 }
 
@@ -62,7 +62,7 @@ void check_root_objects(hid_t file, const std::string& path) {
   check(H5Literate(file, H5_INDEX_NAME, H5_ITER_NATIVE, &at, collect_link, &links), path, "H5Literate(/)");
   for (const auto& [name, type] : links) {
     if (type != H5L_TYPE_HARD)
-      fail(path, "'" + name + "' is a " + link_kind(type) + "; a result file holds only its own datasets (hard links)");
+      fail(path, "'" + name + "' is " + link_kind(type) + "; a result file holds only its own datasets (hard links)");
     H5Handle object(check_id(H5Oopen(file, name.c_str(), H5P_DEFAULT), path, "H5Oopen '" + name + "'"));
     if (H5Iget_type(object.get()) != H5I_DATASET)
       fail(path, "'" + name + "' is not a dataset; a result file is a flat group of datasets");

@@ -6,7 +6,7 @@ target_link_libraries(hmco_results_sample PUBLIC hmco_results PRIVATE HDF5::HDF5
 
 hmco_add_gtest(results_test
   SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp
-          rollout_file_test.cpp
+          rollout_file_test.cpp reader_process_test.cpp
   LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
 
 # The writer's buffering on its own, built without HDF5 (neither its headers nor its library).
@@ -28,6 +28,10 @@ set_tests_properties(results_write_sample results_write_sample_threads8 PROPERTI
 set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT
              "HMCO_SAMPLE_RESULTS=${sample}" "HMCO_SAMPLE_RESULTS_OTHER=${sample_other}")
 set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_FIXTURES hmco_sample_results)
+
+# summarize and merge on crafted files with a valid checksum: changed HDF5 metadata (never a crash),
+# links, storage and configs that do not belong to the file (exit 2 from both).
+hmco_add_gtest(hostile_files_test SOURCES hostile_files_test.cpp LIBS hmco_cli HDF5::HDF5)
 
 # `hmco summarize` (analysis/summary): per-cell statistics checked against hand-computed values.
 hmco_add_gtest(summary_test
