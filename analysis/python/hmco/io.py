@@ -75,7 +75,7 @@ import zlib
 
 import numpy as np
 
-from . import toml_limits
+from . import reader_process, study_match, toml_limits
 
 SCHEMA_VERSION = 2
 
@@ -122,6 +122,8 @@ _DECODING_ATTRIBUTES = ("scale_factor", "add_offset", "missing_value", "_Unsigne
 STATUS_LABELS_DEFAULT = {-1: "pending", 0: "converged", 1: "max_updates", 2: "budget", 3: "diverged"}
 STATUS_CODES = tuple(STATUS_LABELS_DEFAULT)
 _THETA_BLOCK_BYTES = 8 << 20  # theta is checked this many bytes of runs at a time
+# HDF5 filters hmco writes (deflate, shuffle, Fletcher-32); a dataset behind any other is refused.
+_WRITTEN_FILTERS = {1: "deflate", 2: "shuffle", 3: "Fletcher-32"}
 
 
 class FormatError(ValueError):
@@ -289,6 +291,8 @@ class _Checker:
             raise self.fail(f"hmco result schema version {version}, but this reader supports version {SCHEMA_VERSION}")
 
     def links(self) -> None:
+        """Only the file's own plain datasets: hard links, to datasets, stored in the file (no external
+        raw data, no virtual dataset), behind no filter but hmco's."""
         import h5py
 
         for name in self.f.keys():
@@ -296,6 +300,20 @@ class _Checker:
             if not isinstance(link, h5py.HardLink):
                 raise self.fail(f"'{name}' is a {type(link).__name__}; an hmco result file holds only its own "
                                 "datasets (hard links)")
+            obj = self.f[name]
+            if not isinstance(obj, h5py.Dataset):
+                raise self.fail(f"'{name}' is not a dataset; a result file is a flat group of datasets")
+            if obj.is_virtual:
+                raise self.fail(f"'{name}' is a virtual dataset (its data would come from other files); a result "
+                                "file holds its own data")
+            dcpl = obj.id.get_create_plist()
+            if dcpl.get_external_count() > 0:
+                raise self.fail(f"'{name}' stores its data in external files; a result file holds its own data")
+            for i in range(dcpl.get_nfilters()):
+                code = dcpl.get_filter(i)[0]
+                if code not in _WRITTEN_FILTERS:
+                    raise self.fail(f"'{name}' uses HDF5 filter {code}; hmco writes only shuffle (2), deflate (1) "
+                                    "and Fletcher-32 (3)")
 
     def dimensions(self) -> dict[str, int]:
         import h5py
@@ -496,7 +514,47 @@ class _Checker:
             raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
                             f"{lengths['cell'] * replicates}")
         self.values(lengths, found, replicates)
-        return _parse_config(self.path, config_text), lengths, axes, replicates
+        config = _parse_config(self.path, config_text)
+        self.against_config(config, lengths, found, axes, replicates)
+        return config, lengths, axes, replicates
+
+    def strings(self, d, name: str) -> list[str]:
+        try:
+            return [str(v) for v in d.asstr()[...].tolist()]
+        except (UnicodeDecodeError, ValueError, TypeError) as e:
+            raise self.fail(f"variable '{name}' does not hold UTF-8 strings ({e})") from None
+
+    def against_config(self, config: dict, lengths: dict, found: dict, axes: list[str], replicates: int) -> None:
+        """The file's structure against the study its own config_toml describes (hmco.study_match)."""
+        import h5py
+
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values()}
+        try:
+            expected = study_match.Expected(config, reserved)
+        except study_match.ConfigProblem as e:
+            raise self.fail(f"root attribute 'config_toml' {e}") from None
+        attrs = self.f.attrs
+        structure = {
+            "lengths": lengths,
+            "study_name": self.attr_str(attrs, "study_name", "root attribute"),
+            "seed": self.attr_int(attrs, "seed", "root attribute"),
+            "replicates": replicates,
+            "streams": self.attr_str(attrs, "streams", "root attribute"),
+            "cells_correlated": self.attr_int(attrs, "cells_correlated", "root attribute") != 0,
+            "axes": [],
+            "human": any(self.dataset(n) is not None for n in ("human_kp", "human_kp_final")),
+        }
+        for name in STRING_VARIABLES:
+            structure[name] = self.strings(found[name], name)
+        for a in axes:
+            d = self.dataset(a)
+            values = (np.asarray(self.strings(d, a), dtype=object) if h5py.check_string_dtype(d.dtype) is not None
+                      else np.asarray(self.read(d)))
+            structure["axes"].append((a, self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute"), values))
+        problem = study_match.mismatch(structure, expected)
+        if problem:
+            raise self.fail(f"the file does not match its own config_toml (study '{expected.name}', scenario "
+                            f"{expected.kind}): {problem}")
 
 
 def _parse_config(path: str, text: str) -> dict:
@@ -585,16 +643,29 @@ def load(path, verify_checksum: bool = True) -> "xarray.Dataset":
     decorations.
 
     Raises FormatError (a ValueError) for a missing, irregular, journal, non-hmco, other-version,
-    damaged, truncated, extended or schema-violating file; the message starts with the path.
-    verify_checksum=False skips the whole-file checksum (for tests of the structural checks).
+    damaged, truncated, extended, schema-violating or crafted file (one that crashes libhdf5
+    included: it is parsed in a child process, hmco.reader_process); the message starts with the
+    path. verify_checksum=False skips the whole-file checksum (for tests of the structural checks).
     """
-    import xarray as xr
+    import h5netcdf  # noqa: F401 -- loaded here, so that the reader process (a fork) has them
+    import h5py  # noqa: F401
+    import xarray  # noqa: F401
 
     path = os.fspath(path)
     if verify_checksum:
         check_file_checksum(path)
     else:
         _refuse_journal(path)
+    return reader_process.run(path, _read_checked)
+
+
+def _read_checked(path: str):
+    """Steps 2-4 of the module docstring and the decorations; runs in the reader process."""
+    import h5py
+    import xarray as xr
+
+    if hasattr(h5py.h5pl, "set_loading_state"):  # no filter plugin is loaded on behalf of a file (and the
+        h5py.h5pl.set_loading_state(0)         # filter check of _Checker.links refuses their datasets first)
     config, lengths, axes, replicates = _check_schema(path)
     try:
         with xr.open_dataset(path, engine="h5netcdf") as raw:

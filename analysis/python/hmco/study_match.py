@@ -1,0 +1,232 @@
+"""A result file against the study its own config_toml describes (hmco.load).
+
+The checksum says the bytes are the ones that were stamped, the schema checks say the file is
+well-formed; this says its structure is the one hmco's writer gives the study of its stored config,
+so a file whose config_toml was replaced (a seesaw config in a joystick file, a replicate count that
+disagrees with the data) is refused instead of read under the wrong config. The C++ readers check
+the same facts against the study the config loads to (analysis/results/study_match.hpp); the rules
+are those of analysis/results/FORMAT.md:
+
+* dimensions: run = cells × study.replicates; cell = the product of the [sweep] axes' lengths;
+  update = max over cells of 1 + learning.max_updates × (1 if learning.sync or one agent, else the
+  number of agents); param and agent from [[agents]]; episode only with record.episodes, of length
+  max(1, max over cells of learning.max_episodes, or min(that, (update_c − 1)·learning.n_max) with
+  learning.update_on_nmax);
+* root attributes study_name, seed, replicates, streams, cells_correlated (1 with paired streams);
+* param_name / param_units: per agent in [[agents]] order, `<agent>.theta` [rad] (joystick rotation
+  policy), `<agent>.w0` … `w{n²−1}` [rad] (rbf, n = rbf_grid), the learned gains of `learns` in the
+  order kp [N m/rad], kd [N m s/rad] (seesaw); agent_name the agents' names;
+* sweep axes: in key order (as the config layer iterates [sweep]), each named by its key without
+  the section (`agents.machine.sigma` → `machine_sigma`), or by the whole key with `.` → `_` when
+  that name is reserved or shared; its config_key; numeric exactly when its values are numbers;
+  its value in every cell (first axis slowest; strings and booleans as text);
+* the adapting human's variables (human_kp, human_kp_final) exactly when some cell has
+  human.adapt other than "none" (a config without [human] predates them: none).
+A resolved config states every key; one that lacks a key needed here is refused.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+KNOWN_KINDS = ("joystick", "seesaw")
+_GAINS = (("kp", "N m/rad"), ("kd", "N m s/rad"))
+_LIST_SHOWN = 6
+_NON_COORD_PREFIX = "_nc4_non_coord_"
+
+
+class ConfigProblem(ValueError):
+    """The config lacks a key the structure depends on, or holds a value of the wrong type there."""
+
+
+_TYPES = {int: "an integer", bool: "true or false", str: "a string", list: "an array"}
+
+
+def _get(node, key: str, kind=None):
+    """Value of the dotted `key` in `node` (agents addressed by name), of type `kind` if given."""
+    for part in key.split("."):
+        if isinstance(node, list):
+            match = [a for a in node if isinstance(a, dict) and a.get("name") == part]
+            if len(match) != 1:
+                raise ConfigProblem(f"lacks '{key}' (a resolved config states every key)")
+            node = match[0]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            raise ConfigProblem(f"lacks '{key}' (a resolved config states every key)")
+    return node if kind is None else _typed(node, key, kind)
+
+
+def _typed(value, key: str, kind):
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        raise ConfigProblem(f"'{key}' is not {_TYPES[kind]}")
+    return value
+
+
+def _number_text(v) -> str:
+    return "%.17g" % v
+
+
+def _list_text(values) -> str:
+    values = list(values)
+    shown = [f'"{v}"' if isinstance(v, str) else _number_text(v) for v in values[:_LIST_SHOWN]]
+    more = f", ... ({len(values)} values)" if len(values) > _LIST_SHOWN else ""
+    return "[" + ", ".join(shown) + more + "]"
+
+
+def _differs(what: str, found: str, expected: str) -> str:
+    return f"{what} is {found} in the file but {expected} by its config"
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _label(v) -> str | None:
+    """A non-numeric sweep value as the writer stores it; None for a kind this reader does not render."""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return None
+
+
+def axis_variables(keys: list[str], reserved: set[str]) -> list[str]:
+    """Result-file variable of each sweep key (studies/config/grid.cpp axis_variables)."""
+    short = ["_".join(k.split(".")[1:]) for k in keys]
+    return [k.replace(".", "_") if s in reserved or s.startswith(_NON_COORD_PREFIX) or short.count(s) > 1 else s
+            for k, s in zip(keys, short)]
+
+
+class Expected:
+    """The structure hmco's writer gives the study of `config` (a tomllib dict)."""
+
+    def __init__(self, config: dict, reserved: set[str]):
+        self.kind = _get(config, "scenario.kind", str)
+        if self.kind not in KNOWN_KINDS:
+            raise ConfigProblem(f"'scenario.kind' = {self.kind!r} is not a scenario this reader knows "
+                                f"({', '.join(KNOWN_KINDS)})")
+        self.name = _get(config, "study.name", str)
+        self.seed = _get(config, "study.seed", int)
+        self.replicates = _get(config, "study.replicates", int)
+        self.streams = _get(config, "study.streams", str)
+        agents = _get(config, "agents", list)
+        if not agents or not all(isinstance(a, dict) for a in agents):
+            raise ConfigProblem("'agents' is not an array of agent tables")
+        self.agent_names = [_get(a, "name", str) for a in agents]
+        self._layout = [(name, self._params(a)) for a, name in zip(agents, self.agent_names)]
+        self.params = sum(len(p) if isinstance(p, list) else p[1] for _, p in self._layout)
+        sweep = config.get("sweep", {})
+        if not isinstance(sweep, dict) or not all(isinstance(v, list) and v for v in sweep.values()):
+            raise ConfigProblem("'sweep' is not a table of non-empty arrays")
+        self.axis_keys = sorted(sweep)
+        self.axis_values = [sweep[k] for k in self.axis_keys]
+        self.axis_names = axis_variables(self.axis_keys, reserved)
+        self.cells = math.prod(len(v) for v in self.axis_values)
+        self.runs = self.cells * self.replicates
+        # The grid is a product of independent axes, so the maxima over the cells are those over
+        # each key's values (no loop over the cells, whose number a config can make huge).
+        values = {key: self._values(config, sweep, key, kind) for key, kind in (
+            ("learning.max_updates", int), ("learning.sync", bool), ("learning.max_episodes", int),
+            ("learning.update_on_nmax", bool), ("learning.n_max", int), ("human.adapt", str))}
+        n_agents = len(agents)
+        unsynced = n_agents > 1 and False in values["learning.sync"]
+        self.updates = 1 + max(values["learning.max_updates"]) * (n_agents if unsynced else 1)
+        max_episodes = max(values["learning.max_episodes"])
+        bounds = [max_episodes] if False in values["learning.update_on_nmax"] else []
+        if True in values["learning.update_on_nmax"]:
+            bounds.append(min(max_episodes, (self.updates - 1) * max(values["learning.n_max"])))
+        self.episodes = max(max(bounds), 1) if _get(config, "record.episodes", bool) else 0
+        self.human = any(v != "none" for v in values["human.adapt"])
+
+    @staticmethod
+    def _values(config: dict, sweep: dict, key: str, kind) -> list:
+        """The values `key` takes over the cells (human.adapt: "none" in a config without [human])."""
+        if key in sweep:
+            return [_typed(v, f"sweep.{key}", kind) for v in sweep[key]]
+        if key == "human.adapt" and "human" not in config:
+            return ["none"]
+        return [_get(config, key, kind)]
+
+    def _params(self, agent: dict):
+        """[(name, units)] of the agent's learned parameters, or ("w", H) for an rbf field of H
+        weights (named only once H is known to match the file)."""
+        if self.kind == "seesaw":
+            learns = _get(agent, "learns", list)
+            return [(g, u) for g, u in _GAINS if g in learns]
+        if _get(agent, "policy", str) == "rotation":
+            return [("theta", "rad")]
+        return ("w", max(0, _get(agent, "rbf_grid", int)) ** 2)
+
+    def param_lists(self) -> tuple[list[str], list[str]]:
+        """param_name and param_units (call after the `param` length matched)."""
+        names, units = [], []
+        for agent, params in self._layout:
+            pairs = params if isinstance(params, list) else [(f"w{i}", "rad") for i in range(params[1])]
+            names += [f"{agent}.{p}" for p, _ in pairs]
+            units += [u for _, u in pairs]
+        return names, units
+
+    def axis_cells(self, i: int) -> list:
+        """Axis i's value in every cell, first axis slowest."""
+        sizes = [len(v) for v in self.axis_values]
+        inner = math.prod(sizes[i + 1:])
+        index = (np.arange(self.cells) // inner) % sizes[i]
+        return [self.axis_values[i][j] for j in index]
+
+
+def mismatch(found: dict, expected: Expected) -> str | None:
+    """The first difference between the file's structure `found` and `expected`, or None.
+
+    found: lengths (dict of dimension lengths, episode absent when the file has none), study_name,
+    seed, replicates, streams, cells_correlated, param_name, param_units, agent_name (lists of
+    str), axes (list of (variable, config_key, values as a numpy array)), human (bool)."""
+    lengths = found["lengths"]
+    for dim, want in (("run", expected.runs), ("update", expected.updates), ("param", expected.params),
+                      ("cell", expected.cells), ("agent", len(expected.agent_names)),
+                      ("episode", expected.episodes)):
+        got = lengths.get(dim, 0)
+        if got != want:
+            return _differs(f"dimension '{dim}'", str(got), str(want))
+    for attr, want in (("replicates", expected.replicates), ("study_name", expected.name), ("seed", expected.seed),
+                       ("streams", expected.streams)):
+        got = found[attr]
+        if got != want:
+            text = (lambda v: f"'{v}'") if isinstance(want, str) else str
+            return _differs(f"root attribute '{attr}'", text(got), text(want))
+    paired = expected.streams == "paired"
+    if found["cells_correlated"] != paired:
+        return _differs("root attribute 'cells_correlated'", str(int(found["cells_correlated"])), str(int(paired)))
+    names, units = expected.param_lists()
+    for attr, want in (("param_name", names), ("param_units", units), ("agent_name", expected.agent_names)):
+        if list(found[attr]) != want:
+            return _differs(attr, _list_text(found[attr]), _list_text(want))
+    axes = found["axes"]
+    if len(axes) != len(expected.axis_keys):
+        return _differs("the number of sweep axes", str(len(axes)), str(len(expected.axis_keys)))
+    for i, ((variable, key, values), want_name, want_key) in enumerate(zip(axes, expected.axis_names,
+                                                                        expected.axis_keys)):
+        if variable != want_name:
+            return _differs(f"sweep axis {i + 1}", f"'{variable}'", f"'{want_name}'")
+        if key != want_key:
+            return _differs(f"the config_key of sweep axis '{variable}'", f"'{key}'", f"'{want_key}'")
+        want = expected.axis_cells(i)
+        numeric_file = values.dtype.kind in "iuf"
+        numeric_config = all(_is_number(v) for v in want)
+        if numeric_file != numeric_config:
+            return _differs(f"sweep axis '{variable}'", "numeric" if numeric_file else "text",
+                            "numeric" if numeric_config else "text")
+        if numeric_file:
+            got = values.astype(np.float64)
+            if not np.array_equal(got, np.asarray(want, dtype=np.float64)):
+                return _differs(f"sweep axis '{variable}'", _list_text(got.tolist()), _list_text(want))
+        else:
+            labels = [_label(v) for v in want]
+            if all(x is not None for x in labels) and list(values) != labels:
+                return _differs(f"sweep axis '{variable}'", _list_text(values), _list_text(labels))
+    if found["human"] != expected.human:
+        return ("the file has the adapting human's variables (human_kp) but its config has no adapting human"
+                if found["human"] else
+                "the file lacks the adapting human's variables (human_kp) that its config's adapting human has")
+    return None
