@@ -514,9 +514,7 @@ class _Checker:
             raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
                             f"{lengths['cell'] * replicates}")
         self.values(lengths, found, replicates)
-        config = _parse_config(self.path, config_text)
-        self.against_config(config, lengths, found, axes, replicates)
-        return config, lengths, axes, replicates
+        return _parse_config(self.path, config_text), lengths, axes, replicates
 
     def strings(self, d, name: str) -> list[str]:
         try:
@@ -524,8 +522,9 @@ class _Checker:
         except (UnicodeDecodeError, ValueError, TypeError) as e:
             raise self.fail(f"variable '{name}' does not hold UTF-8 strings ({e})") from None
 
-    def against_config(self, config: dict, lengths: dict, found: dict, axes: list[str], replicates: int) -> None:
-        """The file's structure against the study its own config_toml describes (hmco.study_match)."""
+    def against_config(self, config: dict, lengths: dict, axes: list[str], replicates: int) -> None:
+        """The file's structure against the study its own config_toml describes (hmco.study_match);
+        after check()."""
         import h5py
 
         reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values()}
@@ -545,7 +544,7 @@ class _Checker:
             "human": any(self.dataset(n) is not None for n in ("human_kp", "human_kp_final")),
         }
         for name in STRING_VARIABLES:
-            structure[name] = self.strings(found[name], name)
+            structure[name] = self.strings(self.dataset(name), name)
         for a in axes:
             d = self.dataset(a)
             values = (np.asarray(self.strings(d, a), dtype=object) if h5py.check_string_dtype(d.dtype) is not None
@@ -575,7 +574,10 @@ def _check_schema(path: str):
         if not h5py.is_hdf5(path):
             raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
         with h5py.File(path, "r") as f:
-            return _Checker(path, f).check()
+            checker = _Checker(path, f)
+            config, lengths, axes, replicates = checker.check()
+            checker.against_config(config, lengths, axes, replicates)
+            return config, lengths, axes, replicates
     except FormatError:
         raise
     except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:
