@@ -10,8 +10,8 @@
 //   without I/O filters), and OCHK, BTLF, BTIN, FHIB, FSHD, FSSE, whose length is found as the
 //   shortest one whose lookup3 equals the 4 bytes after it;
 //   unchecksummed — GCOL global heap (its length in its header; holds the variable-length
-//   strings), TREE v1 B-tree nodes (chunk indexes), HEAP local heaps, SNOD symbol-table nodes (up to
-//   the next signature, at most 4096 bytes).
+//   strings), TREE v1 B-tree nodes (chunk indexes: the header and the entries in use), HEAP local
+//   heaps, SNOD symbol-table nodes (up to the next signature, at most 4096 bytes).
 // A checksummed region is used only if the checksum stored in the file verifies, so a wrong
 // assumption about a layout drops the region instead of producing files that fail for that reason.
 // Header-only: also compiled into the fuzzers (tests/fuzz).
@@ -93,6 +93,8 @@ inline std::vector<std::size_t> find_all(const std::vector<std::uint8_t>& b, con
 
 constexpr std::size_t kMaxSearched = 8192;  // longest checksummed structure looked for by its checksum
 constexpr std::size_t kMaxUnchecked = 4096;
+constexpr std::size_t kTreeHeader = 24;  // v1 B-tree node: signature, type, level, entries, two sibling addresses
+constexpr std::size_t kTreeKey = 48;     // the largest key: chunk size, filter mask, offsets of a rank-4 chunk + 1
 
 }  // namespace detail
 
@@ -140,7 +142,12 @@ inline std::vector<MetadataRegion> metadata_regions(const std::vector<std::uint8
   for (const std::size_t at : detail::find_all(b, "GCOL"))
     if (at + 16 <= b.size()) add("GCOL", at, std::min<std::size_t>(at + little(b, at + 8, 8), b.size()), false);
   for (const char* kind : {"TREE", "HEAP", "SNOD"})
-    for (const std::size_t at : detail::find_all(b, kind)) add(kind, at, next_start(at), false);
+    for (const std::size_t at : detail::find_all(b, kind)) {
+      std::size_t end = next_start(at);
+      if (std::strcmp(kind, "TREE") == 0 && at + 8 <= b.size())  // the entries in use (a node has room for many)
+        end = std::min(end, at + detail::kTreeHeader + little(b, at + 6, 2) * (8 + detail::kTreeKey) + detail::kTreeKey);
+      add(kind, at, end, false);
+    }
   std::sort(out.begin(), out.end(), [](const MetadataRegion& x, const MetadataRegion& y) { return x.begin < y.begin; });
   return out;
 }

@@ -6,6 +6,9 @@
 * `variant(good, dst, mutate)`: copies `good` to `dst`, lets `mutate(h5py.File opened r+)` change
   it, and re-stamps the checksum, so the change reaches the schema checks behind the checksum.
 * `set_final(f, run, values)`, `make_pending(f, run)`: edits of one run inside `mutate`.
+* `metadata_regions(data)`, `fix_checksums(data, regions)`, `crafted(good, dst, change)`: HDF5's own
+  metadata structures located in a file's bytes, changed, their lookup3 checksums recomputed and
+  the file re-stamped (the Python twin of tests/analysis/hdf5_metadata.hpp).
 """
 import os
 import shutil
@@ -95,3 +98,116 @@ def make_pending(f, run):
         d[run] = np.full(d.shape[1:], np.nan)
     f["n_loop_episodes"][run] = np.full(f["n_loop_episodes"].shape[1:], -1)
     f["theta_final"][run] = np.full(f["theta_final"].shape[1:], np.nan)
+
+
+# --- HDF5's own metadata, changed the way an attacker can (tests/analysis/hdf5_metadata.hpp) ------
+
+def lookup3(data: bytes) -> int:
+    """Bob Jenkins' lookup3 hashlittle, initval 0: HDF5's metadata checksum."""
+    mask = 0xFFFFFFFF
+
+    def rot(x, k):
+        return ((x << k) | (x >> (32 - k))) & mask
+
+    length = len(data)
+    a = b = c = (0xDEADBEEF + length) & mask
+    i = 0
+    while length - i > 12:
+        a = (a + int.from_bytes(data[i:i + 4], "little")) & mask
+        b = (b + int.from_bytes(data[i + 4:i + 8], "little")) & mask
+        c = (c + int.from_bytes(data[i + 8:i + 12], "little")) & mask
+        a = (a - c) & mask; a ^= rot(c, 4); c = (c + b) & mask
+        b = (b - a) & mask; b ^= rot(a, 6); a = (a + c) & mask
+        c = (c - b) & mask; c ^= rot(b, 8); b = (b + a) & mask
+        a = (a - c) & mask; a ^= rot(c, 16); c = (c + b) & mask
+        b = (b - a) & mask; b ^= rot(a, 19); a = (a + c) & mask
+        c = (c - b) & mask; c ^= rot(b, 4); b = (b + a) & mask
+        i += 12
+    if length == i:
+        return c
+    tail = data[i:].ljust(12, b"\0")
+    a = (a + int.from_bytes(tail[0:4], "little")) & mask
+    b = (b + int.from_bytes(tail[4:8], "little")) & mask
+    c = (c + int.from_bytes(tail[8:12], "little")) & mask
+    c ^= b; c = (c - rot(b, 14)) & mask
+    a ^= c; a = (a - rot(c, 11)) & mask
+    b ^= a; b = (b - rot(a, 25)) & mask
+    c ^= b; c = (c - rot(b, 16)) & mask
+    a ^= c; a = (a - rot(c, 4)) & mask
+    b ^= a; b = (b - rot(a, 14)) & mask
+    c ^= b; c = (c - rot(b, 24)) & mask
+    return c
+
+
+def _find_all(data: bytes, signature: bytes):
+    at = data.find(signature)
+    while at >= 0:
+        yield at
+        at = data.find(signature, at + 1)
+
+
+_TREE_HEADER = 24  # v1 B-tree node: signature, type, level, entries, two sibling addresses
+_TREE_KEY = 48     # the largest key: chunk size, filter mask, 8-byte offsets of a rank-4 chunk + 1
+
+
+def metadata_regions(data: bytes):
+    """[(kind, begin, end, checksummed)] of the file's HDF5 metadata (tests/analysis/hdf5_metadata.hpp
+    describes the structures): bytes [begin, end) may change; when checksummed, the lookup3 of them
+    is stored at `end` and a checksummed region is used only if that checksum verifies."""
+    regions = []
+
+    def add(kind, begin, end, checksummed):
+        if begin < end <= len(data) and (not checksummed or (end + 4 <= len(data) and
+                                                              lookup3(data[begin:end]) == int.from_bytes(data[end:end + 4], "little"))):
+            regions.append((kind, begin, end, checksummed))
+
+    for at in _find_all(data, b"\x89HDF\r\n\x1a\n"):
+        if at + 48 <= len(data) and data[at + 8] == 2:
+            add("SUPER", at, at + 44, True)
+    for at in _find_all(data, b"OHDR"):
+        if at + 6 > len(data) or data[at + 4] != 2:
+            continue
+        flags = data[at + 5]
+        prefix = 6 + (16 if flags & 0x20 else 0) + (4 if flags & 0x10 else 0)
+        size_bytes = 1 << (flags & 3)
+        chunk = int.from_bytes(data[at + prefix:at + prefix + size_bytes], "little")
+        add("OHDR", at, at + prefix + size_bytes + chunk, True)
+    for at in _find_all(data, b"BTHD"):
+        add("BTHD", at, at + 34, True)
+    for at in _find_all(data, b"FRHP"):
+        if data[at + 7:at + 9] == b"\0\0":  # no I/O filter: a fixed length
+            add("FRHP", at, at + 142, True)
+    starts = sorted([r[1] for r in regions] + [at for sig in (b"GCOL", b"TREE", b"HEAP", b"SNOD")
+                                                for at in _find_all(data, sig)])
+    for at in _find_all(data, b"GCOL"):
+        add("GCOL", at, min(at + int.from_bytes(data[at + 8:at + 16], "little"), len(data)), False)
+    for sig in (b"TREE", b"HEAP", b"SNOD"):
+        for at in _find_all(data, sig):
+            later = [s for s in starts if s > at]
+            end = min(later[0] if later else len(data), at + 4096, len(data))
+            if sig == b"TREE" and at + 8 <= len(data):  # the entries in use, keys of rank <= 4 at most
+                end = min(end, at + _TREE_HEADER + int.from_bytes(data[at + 6:at + 8], "little") * (8 + _TREE_KEY)
+                          + _TREE_KEY)
+            add(sig.decode(), at, end, False)
+    return sorted(regions, key=lambda r: r[1])
+
+
+def fix_checksums(data: bytearray, regions) -> None:
+    """Recomputes the stored lookup3 of every checksummed region."""
+    for _, begin, end, checksummed in regions:
+        if checksummed and end + 4 <= len(data):
+            data[end:end + 4] = lookup3(bytes(data[begin:end])).to_bytes(4, "little")
+
+
+def crafted(good, dst, change) -> str:
+    """`good` with change(bytearray, regions) applied to its bytes, HDF5's checksums of the changed
+    structures recomputed and the whole-file checksum re-stamped: a file only libhdf5's parser
+    stands against."""
+    data = bytearray(open(good, "rb").read())
+    regions = metadata_regions(bytes(data))
+    change(data, regions)
+    fix_checksums(data, regions)
+    with open(dst, "wb") as f:
+        f.write(bytes(data))
+    stamp(dst)
+    return dst
