@@ -76,7 +76,7 @@ def run(path: str, work, *args):
 
 def _start(r, w, data, err, work, path, args):
     """Starts the child; returns wait(kill) -> its return code (−signal if a signal ended it)."""
-    if hasattr(os, "fork") and (threading.active_count() == 1 or not sys.executable):
+    if can_fork():
         pid = os.fork()
         if pid == 0:  # the child: never returns into the caller's code
             try:
@@ -93,6 +93,12 @@ def _start(r, w, data, err, work, path, args):
     except BrokenPipeError:
         pass
     return _waiter(lambda: (proc.wait(), proc.returncode)[1], proc.pid, encoded=False)
+
+
+def can_fork() -> bool:
+    """True when the child is a fork of this process (no other thread is alive), else it is a fresh
+    interpreter."""
+    return hasattr(os, "fork") and (threading.active_count() == 1 or not sys.executable)
 
 
 def _anonymous_file(name: str = "hmco-reader-data") -> int:
