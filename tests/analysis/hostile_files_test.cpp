@@ -60,7 +60,7 @@ Outcome summarize(const std::string& path) {
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
   Outcome o;
-  o.exit_code = cli::summarize_command(path, "", false);
+  o.exit_code = cli::summarize_command(path, std::nullopt, false);
   ::testing::internal::GetCapturedStdout();
   o.err = ::testing::internal::GetCapturedStderr();
   return o;
