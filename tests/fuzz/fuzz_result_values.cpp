@@ -1,11 +1,14 @@
 // Structured libFuzzer target over the result reader's schema and value checks and over
 // `hmco summarize` (analysis/summary/summarize.hpp): the fuzzer input picks well-formed but hostile
 // edits, applied through the HDF5 C API to a copy of a valid result file (fuzz_result_common.hpp:
-// HMCO_FUZZ_RESULT_FILES); the copy is then re-stamped (stamp_file_checksum), so the checksum gate
-// passes and the reader's own checks are what stands between the edit and the numbers. Then
-// read_results (checksum on) and summarize + format_table + format_csv run on it. Allowed: success
-// or results::FormatError. Any other exception, a crash, a sanitizer report, or an HDF5 object left
-// open by the reader is a bug.
+// HMCO_FUZZ_RESULT_FILES), and optionally changes of HDF5's own metadata bytes after them; the copy
+// is then re-stamped (stamp_file_checksum), so the checksum gate passes and the reader's own checks
+// — and, with byte changes, libhdf5's parser — are what stands between the edit and the numbers.
+// Then read_results (checksum on) and summarize + format_table + format_csv run on it: in this
+// process when HDF5 wrote every byte of the structure (its own output), in a reader process
+// (fuzz_result_common.hpp read_untrusted, as the product does) when metadata bytes were changed.
+// Allowed: success or results::FormatError. Any other exception, a crash of this process, a
+// sanitizer report in it, or an HDF5 object left open by the in-process reader is a bug.
 //
 // Input: byte 0 picks the base file, then up to kMaxOps edits, each an op byte and its arguments
 // (all read sequentially; past the end of the input every byte is 0):
@@ -17,8 +20,14 @@
 //   5 delete / rewrite a dataset attribute  [pick][attr][flags][length u16][text]
 //   6 resize a chunked dataset              [pick][dims...]
 //   7 swap two datasets or hard-link one over another [pick][pick][flags]
+//   8 something that is not the file's own dataset [pick][kind]: an external link to another base
+//     file's dataset, a soft link, a group, data in an external file, a virtual dataset, a filter
+//     hmco does not write (scale-offset) — each refused by the reader
+//   9 change a byte of HDF5's metadata after the edits [region u16][offset u16][how][value]
+//     (fuzz_result_common.hpp edit_metadata: the global heap of the strings, object headers,
+//     B-trees, fractal heaps, the superblock, their checksums recomputed)
 // A dataset `pick` < 128 names a schema variable (kTargets), otherwise any root link.
-// Built by .ci/reliability with clang -fsanitize=fuzzer,address,undefined (not part of the CMake build).
+// Built by tests/fuzz/CMakeLists.txt (asan preset, -fsanitize=fuzzer).
 #include <hdf5.h>
 
 #include <algorithm>
@@ -439,11 +448,55 @@ void swap_or_alias(hid_t file, Input& in) {
   H5Lmove(file, "__fuzz_swap", file, b.c_str(), H5P_DEFAULT, H5P_DEFAULT);
 }
 
-void apply_edits(const std::string& path, Input& in) {
+// 8: an object that is not the file's own dataset, replacing a pick or beside it.
+void foreign_object(hid_t file, Input& in) {
+  const std::string name = pick_dataset(file, in);
+  const std::uint8_t kind = in.u8();
+  const std::string& other = hmco::fuzz::base_files(kName)[kind % hmco::fuzz::base_files(kName).size()].path;
+  const std::string target = (kind & 0x80) && exists(file, name) ? name : std::string("__fuzz_extra");
+  if (exists(file, target)) H5Ldelete(file, target.c_str(), H5P_DEFAULT);
+  const hsize_t n = 4;
+  Id space(H5Screate_simple(1, &n, nullptr));
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  switch (kind % 6) {
+    case 0: H5Lcreate_external(other.c_str(), ("/" + name).c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT); return;
+    case 1: H5Lcreate_soft(("/" + name).c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT); return;
+    case 2: {
+      Id group(H5Gcreate2(file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+      return;
+    }
+    case 3: {  // never a base file: HDF5 would write into it
+      const std::string raw = hmco::fuzz::scratch_path(kName) + ".raw";
+      const std::uint8_t zeros[n * 8] = {};
+      hmco::fuzz::write_bytes(raw, zeros, sizeof zeros);
+      H5Pset_external(dcpl.get(), raw.c_str(), 0, n * 8);
+      break;
+    }
+    case 4: H5Pset_virtual(dcpl.get(), space.get(), other.c_str(), ("/" + name).c_str(), space.get()); break;
+    default:
+      H5Pset_chunk(dcpl.get(), 1, &n);
+      H5Pset_scaleoffset(dcpl.get(), H5Z_SO_FLOAT_DSCALE, 2);
+  }
+  Id ds(H5Dcreate2(file, target.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  if (ds.ok() && kind % 6 == 5) {
+    const double zeros[4] = {};
+    H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros);
+  }
+}
+
+// One op 9: applied to the bytes after the file is closed.
+struct MetadataEdit {
+  std::uint16_t region = 0, offset = 0;
+  std::uint8_t how = 0, value = 0;
+};
+
+// Applies the HDF5-API edits; returns the metadata byte changes to make once the file is closed.
+std::vector<MetadataEdit> apply_edits(const std::string& path, Input& in) {
+  std::vector<MetadataEdit> later;
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file < 0) hmco::fuzz::fail(kName, "cannot open the copy of a valid base file: " + path);
   for (int op = 0; op < kMaxOps && !in.empty(); ++op) {
-    switch (in.u8() % 8) {
+    switch (in.u8() % 10) {
       case 0: overwrite_elements(file, in); break;
       case 1: replace_dataset(file, in); break;
       case 2: delete_root_attribute(file, in); break;
@@ -452,11 +505,35 @@ void apply_edits(const std::string& path, Input& in) {
       case 5: edit_dataset_attribute(file, in); break;
       case 6: resize_dataset(file, in); break;
       case 7: swap_or_alias(file, in); break;
+      case 8: foreign_object(file, in); break;
+      default: {
+        MetadataEdit e;
+        e.region = in.u16();
+        e.offset = in.u16();
+        e.how = in.u8();
+        e.value = in.u8();
+        later.push_back(e);
+      }
     }
   }
   const ssize_t left = H5Fget_obj_count(file, H5F_OBJ_ALL) - 1;
   if (left != 0) hmco::fuzz::fail(kName, "the harness left " + std::to_string(left) + " HDF5 objects open");
   if (H5Fclose(file) < 0) hmco::fuzz::fail(kName, "H5Fclose of the edited copy failed");
+  return later;
+}
+
+// The metadata changes of op 9, on the structures of the edited file.
+void edit_bytes(const std::string& path, const std::vector<MetadataEdit>& edits) {
+  std::vector<std::uint8_t> b = hmco::fuzz::read_bytes(path);
+  const std::vector<hmco::testing::MetadataRegion> regions = hmco::testing::metadata_regions(b);
+  for (const MetadataEdit& e : edits) hmco::fuzz::edit_metadata(b, regions, e.region, e.offset, e.how, e.value);
+  hmco::fuzz::write_bytes(path, b.data(), b.size());
+}
+
+void summarize_it(const hmco::results::ResultFile& f) {
+  const std::vector<hmco::summary::CellSummary> cells = hmco::summary::summarize(f);
+  (void)hmco::summary::format_table(cells, {}, f.study_name);
+  (void)hmco::summary::format_csv(cells);
 }
 
 }  // namespace
@@ -473,19 +550,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const hmco::fuzz::BaseFile& base = bases[in.u8() % bases.size()];
   const std::string& path = hmco::fuzz::scratch_path(kName);
   hmco::fuzz::write_bytes(path, base.bytes.data(), base.bytes.size());
-  apply_edits(path, in);
+  const std::vector<MetadataEdit> bytes_later = apply_edits(path, in);
+  if (!bytes_later.empty()) edit_bytes(path, bytes_later);
   try {
     hmco::results::stamp_file_checksum(path);
   } catch (const std::exception& e) {
     hmco::fuzz::fail(kName, std::string("stamp_file_checksum failed on an HDF5-edited copy: ") + e.what());
   }
   try {
-    hmco::results::ReadOptions options;
-    options.verify_checksum = true;
-    const hmco::results::ResultFile f = hmco::results::read_results(path, options);
-    const std::vector<hmco::summary::CellSummary> cells = hmco::summary::summarize(f);
-    (void)hmco::summary::format_table(cells, {}, f.study_name);
-    (void)hmco::summary::format_csv(cells);
+    if (!bytes_later.empty()) {  // libhdf5 may crash on these: read as the product does, in a reader process
+      hmco::fuzz::read_untrusted(path, summarize_it);
+    } else {
+      hmco::results::ReadOptions options;
+      options.verify_checksum = true;
+      summarize_it(hmco::results::read_results(path, options));
+    }
   } catch (const hmco::results::FormatError&) {
     // the expected answer to a hostile file
   } catch (const std::exception& e) {
