@@ -10,7 +10,9 @@
 // bytes [kUserBlockBytes, size). Every hmco reader verifies it before HDF5 parses anything, so a
 // changed byte anywhere in the file (data, attribute, heap or HDF5's own metadata) is a FormatError
 // instead of silently different numbers or a crash inside libhdf5. Result files are written once
-// and never modified in place, so the checksum stays valid for the file's lifetime.
+// and never modified in place, so the checksum stays valid for the file's lifetime. A checksum an
+// attacker recomputed passes, though: that file is parsed only in a reader process
+// (reader_process.hpp), where a crash of libhdf5 is a FormatError too.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -181,7 +181,8 @@ void in_reader_process(const std::string& path, const std::function<void(const S
       payload.clear();
       bool whole = true;
       while (payload.size() < length && whole) {
-        const std::size_t piece = static_cast<std::size_t>(std::min<std::uint64_t>(length - payload.size(), kReadPiece));
+        const std::size_t piece =
+            static_cast<std::size_t>(std::min<std::uint64_t>(length - payload.size(), kReadPiece));
         const std::size_t at = payload.size();
         payload.resize(at + piece);
         whole = read_all(in.fd, payload.data() + at, piece);

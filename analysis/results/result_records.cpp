@@ -98,7 +98,8 @@ ResultInfo unpack(std::string_view bytes, const std::string& path) {
   i.schema_version = u.get<std::int32_t>();
   i.version = u.text();
   i.config_toml = u.text();
-  for (std::int64_t* v : {&i.runs, &i.updates, &i.params, &i.agents, &i.episodes, &i.env_steps}) *v = u.get<std::int64_t>();
+  for (std::int64_t* v : {&i.runs, &i.updates, &i.params, &i.agents, &i.episodes, &i.env_steps})
+    *v = u.get<std::int64_t>();
   i.wall_seconds = u.get<double>();
   if (!u.done()) throw FormatError(path + ": the reader process sent a longer answer than expected");
   return i;

@@ -52,9 +52,11 @@ std::string axis_mismatch(const ResultFile& f, const Study& s) {
     const std::string which = "sweep axis " + std::to_string(i + 1);
     if (got.variable != want.variable) return differs(which, "'" + got.variable + "'", "'" + want.variable + "'");
     if (got.config_key != want.key)
-      return differs("the config_key of sweep axis '" + got.variable + "'", "'" + got.config_key + "'", "'" + want.key + "'");
+      return differs("the config_key of sweep axis '" + got.variable + "'", "'" + got.config_key + "'",
+                     "'" + want.key + "'");
     if (got.numeric != want.numeric)
-      return differs("sweep axis '" + got.variable + "'", got.numeric ? "numeric" : "text", want.numeric ? "numeric" : "text");
+      return differs("sweep axis '" + got.variable + "'", got.numeric ? "numeric" : "text",
+                     want.numeric ? "numeric" : "text");
     if (want.numeric) {
       const std::vector<double> expected = per_cell(s, i, want.numbers);
       if (got.numbers != expected)
@@ -87,7 +89,8 @@ std::string study_mismatch(const ResultFile& f, const Study& s) {
       return differs(std::string("dimension '") + name + "'", count(lengths.first), count(lengths.second));
   if (f.replicates != s.replicates)
     return differs("root attribute 'replicates'", count(f.replicates), count(s.replicates));
-  if (f.study_name != s.name) return differs("root attribute 'study_name'", "'" + f.study_name + "'", "'" + s.name + "'");
+  if (f.study_name != s.name)
+    return differs("root attribute 'study_name'", "'" + f.study_name + "'", "'" + s.name + "'");
   if (f.seed != s.seed) return differs("root attribute 'seed'", std::to_string(f.seed), std::to_string(s.seed));
   const std::string streams(to_string(s.streams));
   if (f.streams != streams) return differs("root attribute 'streams'", "'" + f.streams + "'", "'" + streams + "'");
@@ -102,8 +105,9 @@ std::string study_mismatch(const ResultFile& f, const Study& s) {
     return differs("agent_name", list_text(f.agent_names), list_text(s.agent_names()));
   if (std::string axes = axis_mismatch(f, s); !axes.empty()) return axes;
   if (f.human_columns != has_human_columns(s))
-    return f.human_columns ? "the file has the adapting human's variables (human_kp) but its config has no adapting human"
-                           : "the file lacks the adapting human's variables (human_kp) that its config's adapting human has";
+    return f.human_columns
+               ? "the file has the adapting human's variables (human_kp) but its config has no adapting human"
+               : "the file lacks the adapting human's variables (human_kp) that its config's adapting human has";
   return "";
 }
 

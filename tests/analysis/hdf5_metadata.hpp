@@ -49,9 +49,10 @@ inline std::uint32_t lookup3(const std::uint8_t* k, std::size_t length) {
   if (length == 0) return c;
   std::uint8_t tail[12] = {};
   std::memcpy(tail, k, length);
-  a += std::uint32_t{tail[0]} | std::uint32_t{tail[1]} << 8 | std::uint32_t{tail[2]} << 16 | std::uint32_t{tail[3]} << 24;
-  b += std::uint32_t{tail[4]} | std::uint32_t{tail[5]} << 8 | std::uint32_t{tail[6]} << 16 | std::uint32_t{tail[7]} << 24;
-  c += std::uint32_t{tail[8]} | std::uint32_t{tail[9]} << 8 | std::uint32_t{tail[10]} << 16 | std::uint32_t{tail[11]} << 24;
+  k = tail;
+  a += word(0);
+  b += word(4);
+  c += word(8);
   c ^= b; c -= rot(b, 14);
   a ^= c; a -= rot(c, 11);
   b ^= a; b -= rot(a, 25);
@@ -145,7 +146,8 @@ inline std::vector<MetadataRegion> metadata_regions(const std::vector<std::uint8
     for (const std::size_t at : detail::find_all(b, kind)) {
       std::size_t end = next_start(at);
       if (std::strcmp(kind, "TREE") == 0 && at + 8 <= b.size())  // the entries in use (a node has room for many)
-        end = std::min(end, at + detail::kTreeHeader + little(b, at + 6, 2) * (8 + detail::kTreeKey) + detail::kTreeKey);
+        end = std::min(end, at + detail::kTreeHeader + little(b, at + 6, 2) * (8 + detail::kTreeKey) +
+                                detail::kTreeKey);
       add(kind, at, end, false);
     }
   std::sort(out.begin(), out.end(), [](const MetadataRegion& x, const MetadataRegion& y) { return x.begin < y.begin; });

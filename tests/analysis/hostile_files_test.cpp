@@ -279,9 +279,11 @@ TEST(ForeignContent, AnExternalLinkIsRefused) {
 
 TEST(ForeignContent, ASoftLinkOrAGroupIsRefused) {
   const fs::path dir = results::testing::scratch_dir();
-  both_refuse(edited(dir, "joystick_tiny", [](hid_t f) { H5Lcreate_soft("/theta", f, "extra", H5P_DEFAULT, H5P_DEFAULT); }),
+  both_refuse(edited(dir, "joystick_tiny",
+                     [](hid_t f) { H5Lcreate_soft("/theta", f, "extra", H5P_DEFAULT, H5P_DEFAULT); }),
               dir, "'extra' is a soft link");
-  both_refuse(edited(dir, "joystick_tiny", [](hid_t f) { H5Gclose(H5Gcreate2(f, "extra", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); }),
+  both_refuse(edited(dir, "joystick_tiny",
+                     [](hid_t f) { H5Gclose(H5Gcreate2(f, "extra", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); }),
               dir, "'extra' is not a dataset");
 }
 
@@ -335,7 +337,8 @@ TEST(ForeignContent, AConfigThatDoesNotDescribeTheDataIsRefused) {
               "param_name is [\"machine.theta\"] in the file but [\"robot.theta\"] by its config");
   both_refuse(with_config(replaced_line(joystick, "\"scenario.start\" = [\"fixed\", \"random\"]",
                                         "\"scenario.start\" = [\"random\", \"fixed\"]")),
-              dir, "sweep axis 'start' is [\"fixed\", \"random\"] in the file but [\"random\", \"fixed\"] by its config");
+              dir,
+              "sweep axis 'start' is [\"fixed\", \"random\"] in the file but [\"random\", \"fixed\"] by its config");
   both_refuse(with_config(replaced_line(joystick, "seed = 7", "seed = 8")), dir,
               "root attribute 'seed' is 7 in the file but 8 by its config");
   both_refuse(with_config(replaced_line(joystick, "max_updates = 40", "max_updates = 30")), dir,
@@ -356,7 +359,8 @@ TEST(ForeignContent, EveryDamagedFileIsExit2ForBothReaders) {
   std::vector<std::uint8_t> flipped = good;
   flipped[good.size() / 2] ^= 0x10;
   file("flipped.h5", flipped, false);
-  file("truncated.h5", std::vector<std::uint8_t>(good.begin(), good.begin() + static_cast<long>(good.size() / 2)), false);
+  file("truncated.h5", std::vector<std::uint8_t>(good.begin(), good.begin() + static_cast<long>(good.size() / 2)),
+       false);
   file("journal.h5", {'H', 'M', 'C', 'O', 'J', 'R', 'N', 'L', 1, 0, 0, 0}, false);
   file("empty.h5", {}, false);
   damaged.push_back(edited(dir, "joystick_tiny", [](hid_t f) {

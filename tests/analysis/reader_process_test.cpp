@@ -29,7 +29,8 @@ using ::testing::HasSubstr;
 const std::string kPath = "/data/crafted.h5";
 
 // The message of the exception in_reader_process throws for `work` ("" if none), prefixed with its kind.
-std::string outcome(const std::function<void(const SendToParent&)>& work, std::vector<std::string>* received = nullptr) {
+std::string outcome(const std::function<void(const SendToParent&)>& work,
+                    std::vector<std::string>* received = nullptr) {
   try {
     in_reader_process(kPath, work, [&](std::string_view m) {
       if (received) received->emplace_back(m);

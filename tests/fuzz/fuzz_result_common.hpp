@@ -166,8 +166,10 @@ inline void read_untrusted(const std::string& path,
   static std::int64_t reads = 0, crashes = 0;
   static const bool registered = [] {
     std::atexit([] {
-      std::fprintf(stderr, "read_untrusted: %lld reads of crafted files, %lld of them ended in a crash of the "
-                           "reader process (contained)\n", static_cast<long long>(reads), static_cast<long long>(crashes));
+      std::fprintf(stderr,
+                   "read_untrusted: %lld reads of crafted files, %lld of them ended in a crash of the reader "
+                   "process (contained)\n",
+                   static_cast<long long>(reads), static_cast<long long>(crashes));
     });
     return true;
   }();

@@ -459,7 +459,9 @@ void foreign_object(hid_t file, Input& in) {
   Id space(H5Screate_simple(1, &n, nullptr));
   Id dcpl(H5Pcreate(H5P_DATASET_CREATE));
   switch (kind % 6) {
-    case 0: H5Lcreate_external(other.c_str(), ("/" + name).c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT); return;
+    case 0:
+      H5Lcreate_external(other.c_str(), ("/" + name).c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+      return;
     case 1: H5Lcreate_soft(("/" + name).c_str(), file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT); return;
     case 2: {
       Id group(H5Gcreate2(file, target.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));

@@ -156,9 +156,11 @@ def metadata_regions(data: bytes):
     is stored at `end` and a checksummed region is used only if that checksum verifies."""
     regions = []
 
+    def holds(begin, end):
+        return end + 4 <= len(data) and lookup3(data[begin:end]) == int.from_bytes(data[end:end + 4], "little")
+
     def add(kind, begin, end, checksummed):
-        if begin < end <= len(data) and (not checksummed or (end + 4 <= len(data) and
-                                                              lookup3(data[begin:end]) == int.from_bytes(data[end:end + 4], "little"))):
+        if begin < end <= len(data) and (not checksummed or holds(begin, end)):
             regions.append((kind, begin, end, checksummed))
 
     for at in _find_all(data, b"\x89HDF\r\n\x1a\n"):

@@ -243,7 +243,7 @@ def _seesaw_config(text):
     (lambda t: t.replace("seed = 7", "seed = 8"), "root attribute 'seed' is 7 in the file but 8 by its config"),
     (lambda t: t.replace("max_updates = 40", "max_updates = 30"),
      "dimension 'update' is 41 in the file but 31 by its config"),
-    (lambda t: t.replace('policy = "rotation"', 'policy = "rbf"\nrbf_grid_x = 1').replace("rbf_grid = 1", "rbf_grid = 2"),
+    (lambda t: t.replace('policy = "rotation"', 'policy = "rbf"').replace("rbf_grid = 1", "rbf_grid = 2"),
      "dimension 'param' is 1 in the file but 4 by its config"),
     (lambda t: t + '\n[human]\nadapt = "one_state"\n',
      "the file lacks the adapting human's variables (human_kp) that its config's adapting human has"),

@@ -21,16 +21,21 @@ The file
 Checks: load(path) raises FormatError (a ValueError; the message starts with the path and names
 the problem) at the first failure, and no other exception for a bad file:
 
-1. Checksum, before libhdf5 parses a byte (so a changed, missing or appended byte anywhere is a
-   FormatError, never a crash or silently different numbers): a regular file; a journal, a plain
-   HDF5 file (not an hmco result file of schema 2) and anything else without the block are named
-   as such; the block's text exactly as hmco writes it; `size` equal to the file's size; the CRC of
+1. Checksum, in this process, before libhdf5 parses a byte (so a changed, missing or appended
+   byte anywhere is a FormatError, never a crash or silently different numbers): a regular file; a
+   journal, a plain HDF5 file (not an hmco result file of schema 2) and anything else without the
+   block are named as such; the block's text exactly as hmco writes it; `size` equal to the file's size; the CRC of
    [512, size), read in 1 MiB pieces. The NUL padding after the text is not covered.
    `load(path, verify_checksum=False)` skips this step (tests of the checks below use it); a
    journal is still named as one.
+Steps 2-4 run in a reader process (hmco.reader_process): a checksum can be recomputed by anyone,
+and libhdf5 crashes on some malformed structures; a crash there is a FormatError ("libhdf5 failed
+while parsing the file (signal 11, ...)").
 2. Schema, with h5py, before the Dataset is built: schema version 2; only hard links in the root
-   group; every dimension a 1-D dimension scale holding 0..n-1; every required variable present
-   with its rank, shape (from the dimension lengths) and element kind/size (status int8; cell,
+   group, to datasets stored in the file (no external raw data, no virtual dataset) behind no filter
+   but shuffle, deflate and Fletcher-32; every dimension a 1-D dimension scale holding 0..n-1;
+   every required variable present with its rank, shape (from the dimension lengths) and element
+   kind/size (status int8; cell,
    replicate, n_updates, n_skipped_loops, n_loop_episodes int32; n_episodes, n_steps int64; the
    rest float64; strings for the names), `_FillValue` as the schema has it (NaN for floats, -1 for
    n_loop_episodes, none otherwise) and no scale_factor / add_offset / missing_value / _Unsigned;
@@ -43,8 +48,10 @@ the problem) at the first failure, and no other exception for a bad file:
    equal to theta[run, n_updates]; a pending run (status -1, only in shard files) holds either
    those values or the fill value -1 in cell / replicate / n_updates / the counts.
 3. config_toml: hmco.toml_limits' bounds (16 MiB of text, 16 dotted parts in one key, 16 levels of
-   nested arrays / inline tables; tomllib would otherwise hang or recurse), then tomllib. Its
-   content is not checked (scenario_kind / study_name raise KeyError for a config without them).
+   nested arrays / inline tables; tomllib would otherwise hang or recurse), then tomllib; then the
+   file must be the study its config describes (hmco.study_match: dimensions, study_name, seed,
+   streams, replicates, parameter and agent names, sweep axes and their values, the adapting
+   human's variables), so a replaced config is refused instead of read under the wrong study.
 4. After xarray (engine h5netcdf) has read the file: every schema variable has its dimensions and
    decoded dtype (n_loop_episodes becomes float64 with NaN padding).
 
