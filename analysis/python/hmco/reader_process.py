@@ -16,9 +16,11 @@ Dataset are views of that file mapped into this process (no second copy, no allo
 Warnings the child raised are raised again here. Ctrl-C is this process's: the child ignores
 SIGINT and is killed when the parent stops waiting for it.
 
-Cost (golden files and a 100 MB / 3000-run file, against reading in this process): a fork, and the
-child's first touch of memory it shares with this process, about 0.1 s of CPU per load (a fresh
-interpreter: about 0.6 s); the arrays written once more; the data exist twice while they cross.
+Cost, against reading in this process (measured on the CI microVM, where a page fault costs 20-27 µs,
+so the fork's first touches and the child's fresh memory dominate; where a fault costs ~1 µs they
+are milliseconds): a golden file 0.25 s instead of 0.07 s per load (a fresh interpreter adds 0.6 s);
+a 100 MB file of 3000 runs (165 MB of arrays) 1.5 s instead of 0.94 s; the arrays are written once
+more (into the anonymous file) and exist twice while they cross.
 """
 from __future__ import annotations
 
