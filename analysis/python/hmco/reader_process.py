@@ -167,6 +167,9 @@ def _how_it_ended(returncode, err) -> str:
 
 def _child(w, data, err, work, path, args):
     """The child's side: the answer is ("ok", value, warnings) or ("raise", exception, warnings)."""
+    import gc
+
+    gc.disable()  # no finalizer of the parent's garbage (an h5py file open for writing) runs here
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     try:
         import faulthandler
