@@ -70,8 +70,9 @@ bool read_all(int fd, void* out, std::size_t size) {
 
 // The child's side: nothing of it may return into the parent's code, so it ends with _exit (no
 // atexit handlers, no flush of the parent's stdio buffers or of HDF5 files the parent has open).
-[[noreturn]] void child_main(int out, int err, const std::function<void(const SendToParent&)>& work) {
+[[noreturn]] void child_main(pid_t parent, int out, int err, const std::function<void(const SendToParent&)>& work) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the parent
+  if (::getppid() != parent) ::_exit(1);  // the parent died before that took effect
   // A crash must end the child with its signal: no handler of the parent's (a fuzzer's, a
   // sanitizer's) may catch it, write files or continue.
   for (const int s : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS}) ::signal(s, SIG_DFL);
@@ -162,12 +163,13 @@ void in_reader_process(const std::string& path, const std::function<void(const S
   Fd in{ends[0]}, out{ends[1]};
   ::fcntl(out.fd, F_SETPIPE_SZ, kPipeBytes);  // best effort: a smaller pipe only costs time
   Fd err{::memfd_create("hmco-reader-stderr", MFD_CLOEXEC)};  // the child's stderr, for the message
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0)
     throw std::runtime_error(path + ": cannot start the process that reads it: fork: " + std::strerror(errno));
   if (pid == 0) {
     ::close(in.fd);
-    child_main(out.fd, err.fd, work);
+    child_main(parent, out.fd, err.fd, work);
   }
   ::close(out.fd);
   out.fd = -1;
