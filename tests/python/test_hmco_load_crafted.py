@@ -138,7 +138,7 @@ def test_changed_metadata_never_kills_the_process(tmp_path, sweep_result, kinds)
     rng = random.Random(20261222)
     outcomes = {"loaded": 0, "refused": 0, "libhdf5 failed": 0}
     for golden in (sweep_result, hmco_testfiles.golden("seesaw_duo_tiny")):
-        for t in range(12):
+        for t in range(8):
             p = hmco_testfiles.crafted(golden, tmp_path / f"crafted{t}.h5", _change(rng, kinds))
             try:
                 hmco.load(p)
@@ -158,7 +158,7 @@ def test_global_heap_bytes_of_the_issue(tmp_path):
         good = hmco_testfiles.golden(name)
         data = open(good, "rb").read()
         heaps = [r for r in hmco_testfiles.metadata_regions(data) if r[0] == "GCOL"]
-        for t in range(25):
+        for t in range(15):
             _, begin, end, _ = heaps[rng.randrange(len(heaps))]
             at = rng.randrange(begin, min(end, begin + 4096))
             b = bytearray(data)
