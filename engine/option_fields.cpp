@@ -4,6 +4,7 @@
 // structs in its registration (engine/scenarios/<name>_registration.cpp).
 #include <span>
 
+#include "engine/limits.hpp"
 #include "engine/options.hpp"
 #include "engine/scenarios/registry.hpp"
 #include "engine/study.hpp"
@@ -38,8 +39,8 @@ const FieldList<Study>& study_fields() {
                                       "given (the default from the file stem has other characters replaced by _)"}),
       field<&Study::description>({.key = "study.description", .default_doc = "none", .optional = true,
                                   .sweepable = false, .meaning = "free text, kept in the resolved config"}),
-      field<&Study::replicates>({.key = "study.replicates", .range = closed(1, 1e7), .sweepable = false,
-                                 .meaning = "runs per cell (thesis: 100)"}),
+      field<&Study::replicates>({.key = "study.replicates", .range = closed(1, double(limits::kMaxReplicates)),
+                                 .sweepable = false, .meaning = "runs per cell (thesis: 100)"}),
       field<&Study::seed>({.key = "study.seed", .range = closed(0, 9223372036854775807.0), .range_doc = "[0, 2^63-1]",
                            .sweepable = false, .meaning = "study seed of the Philox streams (engine/MODEL.md §2a)"}),
       field<&Study::streams>({.key = "study.streams", .sweepable = false,
@@ -94,9 +95,9 @@ const FieldList<LearningOptions>& learning_fields() {
       field<&L::update_on_nmax>({.key = "learning.update_on_nmax",
                                  .meaning = "update with the n_max estimate (false = thesis-literal skip, "
                                             "engine/MODEL.md §7)"}),
-      field<&L::max_updates>({.key = "learning.max_updates", .range = closed(1, 100000),
+      field<&L::max_updates>({.key = "learning.max_updates", .range = closed(1, double(limits::kMaxUpdates)),
                               .meaning = "M, updates per run at most; chosen here"}),
-      field<&L::max_episodes>({.key = "learning.max_episodes", .range = closed(1, 1e12),
+      field<&L::max_episodes>({.key = "learning.max_episodes", .range = closed(1, double(limits::kMaxEpisodes)),
                                .meaning = "episode budget per run; chosen here"}),
       field<&L::theta_tol>({.key = "learning.theta_tol", .range = open_lo(0, 1e12),
                             .meaning = "θ converged when max|Δθ| ≤ tol [engine units] …; chosen here"}),

@@ -340,6 +340,9 @@ std::optional<OptionViolation> find_violation(const CellOptions& c) {
   if (auto v = check_scenario(c)) return v;
   if (auto v = check_learning(c.learning)) return v;
   if (c.agents.empty()) return violation("agents", "agents is empty: allowed at least one agent");
+  if (c.agents.size() > static_cast<std::size_t>(kMaxAgents))
+    return violation("agents", "agents: " + std::to_string(c.agents.size()) + " agents: allowed at most " +
+                                   std::to_string(kMaxAgents));
   for (std::size_t i = 0; i < c.agents.size(); ++i)
     if (auto v = check_agent(c, c.agents[i], i)) return v;
   const int params = total_params(c);

@@ -21,6 +21,7 @@
 #include "engine/any_options.hpp"
 #include "engine/enum_names.hpp"
 #include "engine/fields.hpp"
+#include "engine/limits.hpp"
 
 namespace hmco {
 
@@ -179,7 +180,9 @@ struct CellOptions {
 // The total number of learned parameters of a cell (the `param` dimension).
 int total_params(const CellOptions& cell);
 
-inline constexpr int kMaxParams = 4096;         // total learned parameters of a cell
+// The study's size limits are engine/limits.hpp's; these two as the engine's int.
+inline constexpr int kMaxParams = static_cast<int>(limits::kMaxParams);  // total learned parameters of a cell
+inline constexpr int kMaxAgents = static_cast<int>(limits::kMaxAgents);  // agents of a cell
 inline constexpr int kMaxNaturalParams = 256;   // natural update factorises an H×H Fisher per update
 
 // The descriptions of the shared structs (engine/option_fields.cpp): scenario.kind and record.episodes,

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "analysis/results/input_file.hpp"
 #include "analysis/results/result_reader.hpp"
 
 namespace hmco::results {
@@ -94,14 +95,15 @@ void stamp_file_checksum(const std::string& path) {
 }
 
 void verify_file_checksum(const std::string& path) {
-  Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-  if (f.fd < 0) {
-    if (errno == ENOENT) throw FormatError(path + ": no such file");
+  InputFile input(path);  // a FIFO is refused, never waited on
+  if (!input.ok()) {
+    if (input.missing() || input.error() == 0) throw FormatError(path + ": " + input.problem());
+    errno = input.error();
     io_failure(path, "open");
   }
+  Fd f{input.release()};
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) io_failure(path, "fstat");
-  if (!S_ISREG(st.st_mode)) throw FormatError(path + ": not a regular file");
   char block[kUserBlockBytes + 1] = {};
   const ssize_t got = st.st_size >= static_cast<off_t>(kUserBlockBytes) ? ::pread(f.fd, block, kUserBlockBytes, 0) : 0;
   if (got < 0) io_failure(path, "read");

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/limits.hpp"
+
 namespace hmco::results {
 
 RecordShape record_shape(const Study& study) {
@@ -16,6 +18,23 @@ RecordShape record_shape(const Study& study) {
   s.agents = study.num_agents();
   s.episodes = episodes ? std::max<std::int64_t>(study.max_episode_rows(), 1) : 0;
   return s;
+}
+
+std::string shape_problem(const RecordShape& s) {
+  const auto outside = [](const char* name, std::int64_t value, std::int64_t lo, std::int64_t hi) -> std::string {
+    if (value >= lo && value <= hi) return {};
+    return std::string(name) + " = " + std::to_string(value) + ", allowed [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "]";
+  };
+  for (const std::string& problem :
+       {outside("runs", s.runs, 1, limits::kMaxRuns), outside("replicates", s.replicates, 1, limits::kMaxReplicates),
+        outside("updates (trace rows)", s.updates, 1, limits::kMaxTraceRows),
+        outside("params", s.params, 1, limits::kMaxParams), outside("agents", s.agents, 1, limits::kMaxAgents),
+        outside("episodes", s.episodes, 0, limits::kMaxEpisodes)})
+    if (!problem.empty()) return problem;
+  if (s.runs % s.replicates != 0)
+    return "runs = " + std::to_string(s.runs) + " is not a multiple of replicates = " + std::to_string(s.replicates);
+  return outside("cells (runs / replicates)", s.runs / s.replicates, 1, limits::kMaxCells);
 }
 
 namespace {

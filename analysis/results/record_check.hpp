@@ -19,6 +19,12 @@ struct RecordShape {
 };
 RecordShape record_shape(const hmco::Study& study);
 
+// "" if every length of `shape` lies within the study limits (engine/limits.hpp) — what a valid
+// study can produce, so the writers write nothing and the readers accept nothing beyond it — and
+// runs = cells × replicates splits evenly; else the first length outside, named with its range:
+// "agents = 5000, allowed [1, 4096]". `cells` is runs / replicates.
+std::string shape_problem(const RecordShape& shape);
+
 // "" if `r` fits `shape` and is internally consistent (a finished status; 0 ≤ n_updates < updates;
 // rows = n_updates + 1, or the padded full trace of a record read back from a file; every trace of
 // the right size; θ finite in its rows and θ_final equal to the last row; counts ≥ 0); otherwise

@@ -109,7 +109,9 @@ std::int64_t dimension_length(hid_t file, Dim d, const std::string& path) {
   const H5Handle ds = open_dataset(file, name, path);
   const std::vector<hsize_t> shape = dataset_shape(ds.get(), path + ": " + name);
   if (shape.size() != 1) fail(path, "dimension '" + name + "' is not 1-D");
-  if (shape[0] > (hsize_t{1} << 40)) fail(path, "dimension '" + name + "' has an implausible length");
+  if (shape[0] > static_cast<hsize_t>(dim_max(d)))
+    fail(path, "dimension '" + name + "' has length " + std::to_string(shape[0]) + ", allowed at most " +
+                   std::to_string(dim_max(d)) + " (the study limit)");
   return static_cast<std::int64_t>(shape[0]);
 }
 

@@ -15,6 +15,7 @@
 #include "analysis/results/reserved_names.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/study_match.hpp"
+#include "engine/limits.hpp"
 
 namespace hmco::results {
 namespace {
@@ -47,8 +48,9 @@ std::string utc_now() {
 }
 
 // Everything the layout relies on: one parameter layout for all cells, storable axis names, a
-// cell_index that fits the axes. Checked before anything is created.
-void check_storable(const std::string& path, const Study& s) {
+// cell_index that fits the axes, every length and text within the study limits (engine/limits.hpp)
+// that every reader checks. Checked before anything is created.
+void check_storable(const std::string& path, const Study& s, const RunMetadata& meta) {
   const auto fail = [&](const std::string& what) {
     throw std::invalid_argument("ResultWriter(" + path + "): study '" + s.name + "': " + what);
   };
@@ -62,6 +64,22 @@ void check_storable(const std::string& path, const Study& s) {
   for (const CellOptions& c : s.cells)
     if (total_params(c) != s.num_params() || static_cast<int>(c.agents.size()) != s.num_agents())
       fail("cells differ in their parameter layout");
+  if (const std::string problem = shape_problem(record_shape(s)); !problem.empty())
+    fail("beyond the study limits: " + problem);
+  if (s.axes.size() > static_cast<std::size_t>(limits::kMaxSweepAxes))
+    fail(std::to_string(s.axes.size()) + " sweep axes, allowed at most " + std::to_string(limits::kMaxSweepAxes));
+  const auto name_ok = [](const std::string& name) {
+    return name.size() <= static_cast<std::size_t>(limits::kMaxNameLength);
+  };
+  if (!name_ok(s.name)) fail("the study name has " + std::to_string(s.name.size()) + " bytes, allowed at most " +
+                             std::to_string(limits::kMaxNameLength));
+  for (const std::string& a : s.agent_names())
+    if (!name_ok(a)) fail("an agent name has " + std::to_string(a.size()) + " bytes, allowed at most " +
+                          std::to_string(limits::kMaxNameLength));
+  for (const std::string* text : {&s.resolved_toml, &meta.command_line, &meta.version, &meta.git_commit, &meta.shard})
+    if (text->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
+      fail("a stored text (config or command line) has " + std::to_string(text->size()) + " bytes, allowed at most " +
+           std::to_string(limits::kMaxTextBytes));
   if (s.axes.empty()) return;
   if (s.cell_index.size() != s.cells.size()) fail("cell_index does not have one entry per cell");
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
@@ -81,7 +99,7 @@ void check_storable(const std::string& path, const Study& s) {
 
 ResultLayout::ResultLayout(const std::string& path, const Study& study, const RunMetadata& meta, FileId* created)
     : path_(path) {
-  check_storable(path, study);
+  check_storable(path, study, meta);
   const RecordShape shape = record_shape(study);
   lengths_ = {static_cast<hsize_t>(shape.runs),   static_cast<hsize_t>(shape.updates),
               static_cast<hsize_t>(shape.params), static_cast<hsize_t>(study.cells.size()),

@@ -14,6 +14,7 @@
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
+#include "engine/limits.hpp"
 
 namespace hmco::results {
 
@@ -34,6 +35,7 @@ class Reader {
   void read_static_variables();
   void read_run_variables(const ReadOptions& options);
   void check_runs(const ReadOptions& options) const;
+  RecordShape shape() const { return shape_of(out_); }
 
  private:
   [[noreturn]] void fail(const std::string& what) const { throw FormatError(path_ + ": " + what); }
@@ -68,6 +70,11 @@ void Reader::read_attributes() {
   out_.seed = read_attribute<std::uint64_t>(f, attr::kSeed, path_);
   out_.replicates = read_attribute<std::int32_t>(f, attr::kReplicates, path_);
   out_.cells_correlated = read_attribute<std::int32_t>(f, attr::kCellsCorrelated, path_) != 0;
+  for (const auto& [name, value] : {std::pair{attr::kConfigToml, &out_.config_toml},
+                                    std::pair{attr::kCommandLine, &out_.meta.command_line}})
+    if (value->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
+      fail(std::string("root attribute '") + name + "' has " + std::to_string(value->size()) +
+           " bytes, allowed at most " + std::to_string(limits::kMaxTextBytes));
 }
 
 std::int64_t Reader::length(Dim d) const { return dimension_length(file_, d, path_); }
@@ -85,6 +92,12 @@ void Reader::read_dimensions() {
          ") x replicates (" + std::to_string(out_.replicates) + ")");
   if (out_.updates < 1 || out_.params < 1 || out_.agents < 1)
     fail("dimensions update, param and agent must not be empty");
+  // Within the study limits (engine/limits.hpp), as the writer keeps every file it writes.
+  if (const std::string problem = shape_problem(shape()); !problem.empty())
+    fail("beyond the study limits: " + problem);
+  if (out_.study_name.size() > static_cast<std::size_t>(limits::kMaxNameLength))
+    fail("root attribute 'study_name' has " + std::to_string(out_.study_name.size()) + " bytes, allowed at most " +
+         std::to_string(limits::kMaxNameLength));
 }
 
 static std::string shape_text(const std::vector<hsize_t>& shape) {
@@ -118,8 +131,15 @@ void Reader::read_static_variables() {
   out_.param_names = strings(kParamName, out_.params);
   out_.param_units = strings(kParamUnits, out_.params);
   out_.agent_names = strings(kAgentName, out_.agents);
+  for (const std::string& a : out_.agent_names)
+    if (a.size() > static_cast<std::size_t>(limits::kMaxNameLength))
+      fail("variable 'agent_name' holds a name of " + std::to_string(a.size()) + " bytes, allowed at most " +
+           std::to_string(limits::kMaxNameLength));
   std::istringstream names(text(attr::kSweepAxes));
   for (std::string name; names >> name;) {
+    if (out_.axes.size() == static_cast<std::size_t>(limits::kMaxSweepAxes))
+      fail("root attribute 'sweep_axes' names more than " + std::to_string(limits::kMaxSweepAxes) +
+           " axes, allowed at most " + std::to_string(limits::kMaxSweepAxes));
     if (is_reserved_name(name)) fail("sweep axis '" + name + "' uses a name the schema reserves");
     const H5Handle ds = variable(name, name, {static_cast<hsize_t>(out_.cells)});
     CellCoordinate axis;
@@ -186,13 +206,7 @@ void Reader::read_run_variables(const ReadOptions& options) {
 // Every finished run must be a record the engine could have produced (record_check.hpp), so that no
 // index, count or trace row read from the file can lead a consumer astray.
 void Reader::check_runs(const ReadOptions& options) const {
-  RecordShape shape;
-  shape.runs = out_.runs;
-  shape.replicates = out_.replicates;
-  shape.updates = out_.updates;
-  shape.params = out_.params;
-  shape.agents = out_.agents;
-  shape.episodes = out_.episodes;
+  const RecordShape shape = this->shape();
   for (std::int64_t run = 0; run < out_.runs; ++run) {
     const std::size_t i = static_cast<std::size_t>(run);
     if (out_.status[i] == Status::kPending) continue;
@@ -236,6 +250,46 @@ void read_file_structure(hid_t file, const std::string& path, ResultFile& out) {
                       has_link(file, std::string(run_variable(RunVar::kHumanKpFinal).h5_name), path);
 }
 
+RecordShape shape_of(const ResultFile& f) {
+  RecordShape shape;
+  shape.runs = f.runs;
+  shape.replicates = f.replicates;
+  shape.updates = f.updates;
+  shape.params = f.params;
+  shape.agents = f.agents;
+  shape.episodes = f.episodes;
+  return shape;
+}
+
+std::int64_t read_bytes(const RecordShape& s, const ReadOptions& options) {
+  const auto length = [&](Dim d) -> std::int64_t {
+    switch (d) {
+      case Dim::kRun: return s.runs;
+      case Dim::kUpdate: return s.updates;
+      case Dim::kParam: return s.params;
+      case Dim::kCell: return s.replicates > 0 ? s.runs / s.replicates : 0;
+      case Dim::kAgent: return s.agents;
+      case Dim::kEpisode: return s.episodes;
+    }
+    return 0;
+  };
+  const auto element = [](Element e) -> std::int64_t {
+    return e == Element::kInt8 ? 1 : e == Element::kInt32 ? 4 : 8;
+  };
+  std::int64_t total = 0;
+  const auto add_variable = [&](const RunVariable& v) {
+    if (is_episodes(v.id) ? !options.episodes || s.episodes == 0 : is_trace(v.id) && !options.traces) return;
+    std::int64_t bytes = element(v.element);
+    for (int i = 0; i < v.rank; ++i)
+      if (__builtin_mul_overflow(bytes, std::max<std::int64_t>(length(v.dims[static_cast<std::size_t>(i)]), 0), &bytes))
+        bytes = INT64_MAX;
+    if (__builtin_add_overflow(total, bytes, &total)) total = INT64_MAX;
+  };
+  for (const RunVariable& v : kRunVariables) add_variable(v);
+  for (const RunVariable& v : kHumanRunVariables) add_variable(v);  // read (as NaN) even when absent
+  return total;
+}
+
 ResultFile read_results(const std::string& path, const ReadOptions& options) {
   const QuietHdf5Errors quiet;
   ResultFile out;
@@ -243,6 +297,12 @@ ResultFile read_results(const std::string& path, const ReadOptions& options) {
   try {
     const H5Handle file = open_result_file(path, options.verify_checksum);
     read_file_structure(file.get(), path, out);
+    if (options.max_bytes >= 0) {  // before the per-run arrays are allocated
+      const std::int64_t need = read_bytes(shape_of(out), options);
+      if (need > options.max_bytes)
+        throw TooLargeError(path + ": holding its " + std::to_string(out.runs) + " runs in memory needs " +
+                            std::to_string(need) + " bytes, " + std::to_string(options.max_bytes) + " available");
+    }
     Reader reader(file.get(), path, out);
     reader.read_run_variables(options);
     reader.check_runs(options);

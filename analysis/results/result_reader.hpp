@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/results/record_check.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/study.hpp"
 
@@ -80,11 +81,28 @@ struct ReadOptions {
   bool episodes = true;             // read episode_return (when present)
   bool verify_checksum = true;      // check the whole-file checksum first (file_checksum.hpp); off
                                     // only for tests and fuzzers that probe the structural checks
+  std::int64_t max_bytes = -1;      // refuse (TooLargeError) a file whose per-run arrays need more
+                                    // memory than this, before allocating them; −1 = no bound
 };
 
-// Throws FormatError (see above); other I/O failures throw std::runtime_error. libhdf5 parses the
-// file in this process: call it for a file this process wrote, or inside a reader process
-// (reader_process.hpp) for any other — a crafted file with a valid checksum can crash libhdf5.
+// The file is valid but holding it in memory would need more than ReadOptions::max_bytes. A
+// FormatError for the commands (exit 2: this file cannot be read here), and so carried whole out of
+// a reader process (reader_process.hpp).
+class TooLargeError : public FormatError {
+ public:
+  using FormatError::FormatError;
+};
+
+// The dimension lengths of a file as the record check sees them.
+RecordShape shape_of(const ResultFile& file);
+// Bytes of the per-run arrays read_results allocates for a file of `shape` (the dimension lengths)
+// with `options` (saturating at INT64_MAX).
+std::int64_t read_bytes(const RecordShape& shape, const ReadOptions& options);
+
+// Throws FormatError (see above) or TooLargeError; other I/O failures throw std::runtime_error.
+// libhdf5 parses the file in this process: call it for a file this process wrote, or inside a
+// reader process (reader_process.hpp) for any other — a crafted file with a valid checksum can
+// crash libhdf5.
 ResultFile read_results(const std::string& path, const ReadOptions& options = {});
 
 }  // namespace hmco::results

@@ -5,8 +5,7 @@
 namespace hmco::results {
 
 RunBuffer::RunBuffer(std::int64_t runs, std::int64_t block_runs)
-    : runs_(runs), block_runs_(std::max<std::int64_t>(block_runs, 1)), end_(runs),
-      received_(static_cast<std::size_t>(runs), false) {}
+    : runs_(runs), block_runs_(std::max<std::int64_t>(block_runs, 1)), end_(runs) {}
 
 std::string RunBuffer::range_problem(std::int64_t first, std::int64_t end) const {
   if (first >= 0 && end <= runs_ && first <= end && received_count_ == 0) return "";
@@ -28,7 +27,7 @@ std::string RunBuffer::problem(std::int64_t run) const {
 }
 
 bool RunBuffer::received(std::int64_t run) const {
-  return run >= 0 && run < runs_ && received_[static_cast<std::size_t>(run)];
+  return run >= first_ && run < end_ && !received_.empty() && received_[static_cast<std::size_t>(run - first_)];
 }
 
 std::int64_t RunBuffer::first_missing() const {
@@ -39,13 +38,14 @@ std::int64_t RunBuffer::first_missing() const {
 
 void RunBuffer::add(RunRecord&& record, const StretchSink& sink) {
   const std::int64_t run = record.spec.run;
-  received_[static_cast<std::size_t>(run)] = true;
+  if (received_.empty()) received_.assign(static_cast<std::size_t>(end_ - first_), false);
+  received_[static_cast<std::size_t>(run - first_)] = true;
   ++received_count_;
   kept_.emplace(run, std::move(record));
   // The block is complete when every run of it that this file holds has arrived.
   const std::int64_t lo = run / block_runs_ * block_runs_, hi = std::min(runs_, lo + block_runs_);
   for (std::int64_t i = std::max(lo, first_); i < std::min(hi, end_); ++i)
-    if (!received_[static_cast<std::size_t>(i)]) return;
+    if (!received_[static_cast<std::size_t>(i - first_)]) return;
   hand_out(lo, hi, sink);
 }
 

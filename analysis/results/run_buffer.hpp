@@ -45,7 +45,9 @@ class RunBuffer {
   void hand_out(std::int64_t lo, std::int64_t hi, const StretchSink& sink);  // the kept runs of [lo, hi)
 
   std::int64_t runs_, block_runs_, first_ = 0, end_;
-  std::vector<bool> received_;                     // (runs) bit per run
+  // A bit per expected run, [first_, end_): a shard of a huge study costs its own runs only. Made at
+  // the first add, once the range is known.
+  std::vector<bool> received_;
   std::int64_t received_count_ = 0;
   std::map<std::int64_t, hmco::RunRecord> kept_;   // received, not yet handed out
 };

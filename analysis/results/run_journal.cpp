@@ -4,14 +4,19 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <unordered_set>
 #include <stdexcept>
 #include <system_error>
 
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
+#include "analysis/results/input_file.hpp"
 #include "analysis/results/result_reader.hpp"
+#include "engine/limits.hpp"
 
 namespace hmco::results {
 namespace {
@@ -19,13 +24,27 @@ namespace {
 constexpr char kRecordMagic[4] = {'R', 'R', 'E', 'C'};
 constexpr std::size_t kFrameBytes = 24;                  // magic, kind, length, crc, reserved
 constexpr std::uint32_t kKindRun = 1, kKindProgress = 2;
-constexpr std::uint64_t kMaxHeaderPayload = std::uint64_t{64} << 20;  // the config text is ≤ 16 MiB
+constexpr int kHeaderStrings = 5;  // hmco_version, git_commit, command_line, shard, config_toml
+constexpr int kHeaderNumbers = 8;  // the shape, first_run, end_run
+// Every header string is at most limits::kMaxTextBytes (header_problem).
+constexpr std::uint64_t kMaxHeaderPayload =
+    kHeaderStrings * (4 + static_cast<std::uint64_t>(limits::kMaxTextBytes)) + 8 * kHeaderNumbers;
 constexpr std::size_t kRunFixedBytes = 40;
 constexpr std::size_t kProgressBytes = 24;
 constexpr int kRunArrays = 8;
 
 [[noreturn]] void system_failure(const std::string& path, const std::string& what, int error = errno) {
   throw std::system_error(error, std::generic_category(), path + ": " + what);
+}
+
+// "" if a progress record is possible: a finite, non-negative wall time, counts ≥ 0.
+std::string progress_problem(const JournalProgress& p) {
+  if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0)
+    return "wall_seconds = " + std::to_string(p.wall_seconds) + ", allowed a finite number ≥ 0";
+  if (p.env_steps < 0 || p.threads < 0 || p.lanes < 0)
+    return "env_steps " + std::to_string(p.env_steps) + ", threads " + std::to_string(p.threads) + ", lanes " +
+           std::to_string(p.lanes) + ": allowed ≥ 0";
+  return "";
 }
 
 // ---- encoding ----
@@ -66,6 +85,9 @@ struct Decoder {
   }
   std::string get_string() {
     const std::uint32_t n = get<std::uint32_t>();
+    if (n > static_cast<std::uint64_t>(limits::kMaxTextBytes))
+      throw FormatError(where + ": a text of " + std::to_string(n) + " bytes, allowed at most " +
+                        std::to_string(limits::kMaxTextBytes));
     need(n);
     std::string s(reinterpret_cast<const char*>(at), n);
     at += n;
@@ -187,15 +209,16 @@ bool read_exact(int fd, void* out, std::size_t n, std::int64_t offset, const std
   return true;
 }
 
+// The journal opened as a regular file (a FIFO is refused, never waited on); FormatError if it is
+// missing or not a regular file, std::system_error for another failure.
 struct ReadFd {
+  InputFile file;
   int fd;
-  explicit ReadFd(const std::string& path) : fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
-    if (fd < 0) {
-      if (errno == ENOENT) throw FormatError(path + ": no such file");
-      system_failure(path, "open");
-    }
+  explicit ReadFd(const std::string& path) : file(path), fd(file.fd()) {
+    if (file.ok()) return;
+    if (file.missing() || file.error() == 0) throw FormatError(path + ": " + file.problem());
+    system_failure(path, "open", file.error());
   }
-  ~ReadFd() { ::close(fd); }
 };
 
 struct Frame {
@@ -252,17 +275,37 @@ JournalHeader read_header(int fd, std::int64_t file_bytes, std::int64_t* header_
   for (std::int64_t* v : {&h.shape.runs, &h.shape.replicates, &h.shape.updates, &h.shape.params, &h.shape.agents,
                           &h.shape.episodes, &h.first_run, &h.end_run})
     *v = d.get<std::int64_t>();
-  const RecordShape& s = h.shape;
-  if (d.at != d.end || s.runs < 1 || s.replicates < 1 || s.runs % s.replicates != 0 || s.updates < 1 ||
-      s.updates > (std::int64_t{1} << 31) || s.params < 1 || s.params > (std::int64_t{1} << 24) || s.agents < 1 ||
-      s.agents > 64 || s.episodes < 0 || s.episodes > (std::int64_t{1} << 40) || h.first_run < 0 ||
-      h.first_run > h.end_run || h.end_run > s.runs || s.runs > (std::int64_t{1} << 40))
-    throw FormatError(path + ": run journal header holds an impossible study shape");
+  if (d.at != d.end) throw FormatError(path + ": run journal header longer than its contents");
+  if (const std::string problem = header_problem(h); !problem.empty())
+    throw FormatError(path + ": run journal header holds an impossible study: " + problem);
   *header_end = 20 + static_cast<std::int64_t>(length);
   return h;
 }
 
 }  // namespace
+
+std::string header_problem(const JournalHeader& h) {
+  if (std::string problem = shape_problem(h.shape); !problem.empty()) return problem;
+  if (h.first_run < 0 || h.first_run > h.end_run || h.end_run > h.shape.runs)
+    return "runs [" + std::to_string(h.first_run) + ", " + std::to_string(h.end_run) + ") outside the study's [0, " +
+           std::to_string(h.shape.runs) + ")";
+  const std::pair<const char*, const std::string*> texts[] = {{"hmco_version", &h.hmco_version},
+                                                              {"git_commit", &h.git_commit},
+                                                              {"command_line", &h.command_line},
+                                                              {"shard", &h.shard},
+                                                              {"config_toml", &h.config_toml}};
+  for (const auto& [name, text] : texts)
+    if (text->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
+      return std::string(name) + " is " + std::to_string(text->size()) + " bytes, allowed at most " +
+             std::to_string(limits::kMaxTextBytes);
+  return "";
+}
+
+std::vector<RunOffset> records_by_run(const JournalScan& scan) {
+  std::vector<RunOffset> out = scan.records;
+  std::sort(out.begin(), out.end(), [](const RunOffset& a, const RunOffset& b) { return a.run < b.run; });
+  return out;
+}
 
 std::vector<unsigned char> encode_run_record(const RunRecord& record) { return encode_run(record); }
 
@@ -277,24 +320,18 @@ RunRecord decode_run_record(const unsigned char* bytes, std::size_t size, const 
 }
 
 bool is_journal(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
+  const InputFile f(path);
   char magic[8] = {};
-  const bool yes = ::pread(fd, magic, 8, 0) == 8 && std::memcmp(magic, kJournalMagic, 8) == 0;
-  ::close(fd);
-  return yes;
+  return f.ok() && ::pread(f.fd(), magic, 8, 0) == 8 && std::memcmp(magic, kJournalMagic, 8) == 0;
 }
 
 JournalScan scan_journal(const std::string& path) {
   const ReadFd f(path);
-  struct stat st {};
-  if (::fstat(f.fd, &st) != 0) system_failure(path, "fstat");
-  if (!S_ISREG(st.st_mode)) throw FormatError(path + ": not a regular file");
   JournalScan scan;
-  scan.file_bytes = st.st_size;
+  scan.file_bytes = f.file.size();
   std::int64_t at = 0;
   scan.header = read_header(f.fd, scan.file_bytes, &at, path);
-  scan.offsets.assign(static_cast<std::size_t>(scan.header.shape.runs), -1);
+  std::unordered_set<std::int64_t> seen;  // grows with the records found (each takes > 100 bytes of file)
   const std::uint64_t max_payload = std::max<std::uint64_t>(max_run_payload(scan.header.shape), kProgressBytes);
   Frame frame;
   std::vector<unsigned char> payload;
@@ -311,20 +348,28 @@ JournalScan scan_journal(const std::string& path) {
           p.env_steps = d.get<std::int64_t>();
           p.threads = d.get<std::int32_t>();
           p.lanes = d.get<std::int32_t>();
-          if (!(p.wall_seconds >= 0) || p.env_steps < 0) throw FormatError(where + ": impossible progress values");
-          scan.progress.wall_seconds += p.wall_seconds;
-          scan.progress.env_steps += p.env_steps;
+          if (const std::string problem = progress_problem(p); !problem.empty())
+            throw FormatError(where + ": impossible progress values: " + problem);
+          const double wall = scan.progress.wall_seconds + p.wall_seconds;
+          std::int64_t steps = 0;
+          if (!std::isfinite(wall) || __builtin_add_overflow(scan.progress.env_steps, p.env_steps, &steps))
+            throw FormatError(where + ": impossible progress values: the sums overflow");
+          scan.progress.wall_seconds = wall;
+          scan.progress.env_steps = steps;
           scan.progress.threads = p.threads;
           scan.progress.lanes = p.lanes;
         } else {
           const RunRecord r = decode_run(d, scan.header, where);
           if (r.spec.run < scan.header.first_run || r.spec.run >= scan.header.end_run)
             throw FormatError(where + ": run " + std::to_string(r.spec.run) + " is outside this output's runs");
-          std::int64_t& slot = scan.offsets[static_cast<std::size_t>(r.spec.run)];
-          if (slot >= 0) throw FormatError(where + ": run " + std::to_string(r.spec.run) + " appears twice");
-          slot = at;
+          std::int64_t steps = 0;
+          if (__builtin_add_overflow(scan.env_steps, r.n_steps, &steps))
+            throw FormatError(where + ": run " + std::to_string(r.spec.run) + ": n_steps overflow the sum");
+          if (!seen.insert(r.spec.run).second)
+            throw FormatError(where + ": run " + std::to_string(r.spec.run) + " appears twice");
+          scan.records.push_back({r.spec.run, at});
           ++scan.runs_done;
-          scan.env_steps += r.n_steps;
+          scan.env_steps = steps;
         }
       } catch (const FormatError& e) {
         problem = e.what();
@@ -345,19 +390,10 @@ JournalScan scan_journal(const std::string& path) {
   return scan;
 }
 
-JournalReader::JournalReader(const std::string& path, const JournalScan& scan)
-    : path_(path), header_(scan.header), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
-  if (fd_ < 0) {
-    if (errno == ENOENT) throw FormatError(path + ": no such file");
-    system_failure(path, "open");
-  }
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0) {
-    const int error = errno;
-    ::close(fd_);
-    system_failure(path, "fstat", error);
-  }
-  file_bytes_ = st.st_size;
+JournalReader::JournalReader(const std::string& path, const JournalScan& scan) : path_(path), header_(scan.header) {
+  ReadFd f(path);
+  file_bytes_ = f.file.size();
+  fd_ = f.file.release();
 }
 
 JournalReader::~JournalReader() { ::close(fd_); }
@@ -393,6 +429,9 @@ JournalWriter::~JournalWriter() {
 }
 
 JournalWriter JournalWriter::create(const std::string& path, const JournalHeader& header) {
+  if (const std::string problem = header_problem(header); !problem.empty())
+    throw std::invalid_argument("run journal " + path + ": not created, its header would hold an impossible study: " +
+                                problem);
   try {
     inject_fault("journal_create");
   } catch (const std::system_error& e) {
@@ -481,6 +520,8 @@ std::int64_t JournalWriter::append(const RunRecord& record) {
 }
 
 void JournalWriter::append_progress(const JournalProgress& p) {
+  if (const std::string problem = progress_problem(p); !problem.empty())
+    throw std::invalid_argument("run journal " + path_ + ": progress not appended: " + problem);
   Encoder e;
   e.put(p.wall_seconds);
   e.put(p.env_steps);

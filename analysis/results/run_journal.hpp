@@ -24,8 +24,12 @@
 //                               theta grad return_mean loop_episodes(i32) sigma zeta theta_final
 //                               episode_returns
 //            kind 2 (progress): f64 wall_seconds i64 env_steps i32 threads i32 lanes
-// Sizes are bounded by the header's shape before anything is allocated, so a hostile journal
-// cannot make the reader allocate or read out of bounds.
+// The header's shape and strings lie within the study limits (engine/limits.hpp, checked by
+// shape_problem in record_check.hpp) on both sides: the writer refuses a header beyond them, the
+// reader a journal whose header is. Every record's size is bounded by that shape and by the bytes
+// the file actually has before anything is allocated, and the scan's index grows with the records
+// found, never with what the header claims, so a hostile journal can make the reader neither
+// allocate beyond its own size nor read out of bounds.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -54,10 +58,16 @@ struct JournalProgress {
   std::int32_t threads = 0, lanes = 0;
 };
 
+// Where the record of one run is.
+struct RunOffset {
+  std::int64_t run = 0;
+  std::int64_t offset = 0;  // byte offset of its record
+};
+
 // What a pass over a journal found.
 struct JournalScan {
   JournalHeader header;
-  std::vector<std::int64_t> offsets;  // (shape.runs) byte offset of each run's record; −1 = not there
+  std::vector<RunOffset> records;     // every run record read back intact, in file order (a run at most once)
   std::int64_t runs_done = 0;         // records of finished runs read back intact
   std::int64_t env_steps = 0;         // Σ n_steps over them
   JournalProgress progress;           // the sum of the progress records
@@ -66,11 +76,15 @@ struct JournalScan {
   std::string tail_problem;           // why reading stopped before the end ("" = read to the end)
 };
 
-// True if `path` starts with the journal magic.
+// scan.records in run order.
+std::vector<RunOffset> records_by_run(const JournalScan& scan);
+
+// True if `path` is a regular file that starts with the journal magic (never waits on a FIFO).
 bool is_journal(const std::string& path);
 
-// Reads the whole journal. Throws FormatError (result_reader.hpp) if the file is not a journal or its
-// header is damaged; a damaged record ends the scan (tail_problem says where and why).
+// Reads the whole journal. Throws FormatError (result_reader.hpp) if the file is not a regular file,
+// not a journal or its header is damaged or beyond the study limits; a damaged record ends the scan
+// (tail_problem says where and why).
 JournalScan scan_journal(const std::string& path);
 
 // Reads back records of runs found by scan_journal (offsets from scan.offsets) through one open
@@ -92,6 +106,10 @@ class JournalReader {
   std::vector<unsigned char> payload_;  // reused between records
 };
 
+// "" if a reader accepts `header`: its shape within the study limits (shape_problem), its runs
+// [first_run, end_run) within them, every string at most limits::kMaxTextBytes; else the problem.
+std::string header_problem(const JournalHeader& header);
+
 // One record, opening the file for it (tests; loops use JournalReader).
 hmco::RunRecord read_journal_record(const std::string& path, const JournalScan& scan, std::int64_t offset);
 
@@ -108,6 +126,7 @@ hmco::RunRecord decode_run_record(const unsigned char* bytes, std::size_t size, 
 class JournalWriter {
  public:
   // Creates `path` (which must not exist; a symlink is never followed) and writes the header.
+  // std::invalid_argument, nothing created, for a header the reader would refuse (header_problem).
   static JournalWriter create(const std::string& path, const JournalHeader& header);
   // Opens an existing journal to append, first cutting it to scan.valid_bytes.
   static JournalWriter reopen(const std::string& path, const JournalScan& scan);

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/limits.hpp"
+
 namespace hmco::results {
 
 inline constexpr int kSchemaVersion = 2;  // 2: user-block checksum, Fletcher-32, v1.8 metadata
@@ -27,6 +29,10 @@ enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
 inline constexpr int kNumDims = 6;
 inline constexpr std::array<std::string_view, kNumDims> kDimNames{"run", "update", "param", "cell", "agent", "episode"};
 constexpr std::string_view dim_name(Dim d) { return kDimNames[static_cast<std::size_t>(d)]; }
+// The longest each dimension may be: a study limit (engine/limits.hpp), for writer and readers alike.
+constexpr std::int64_t dim_max(Dim d) { return limits::dimension_max(dim_name(d)); }
+static_assert(dim_max(Dim::kRun) > 0 && dim_max(Dim::kUpdate) > 0 && dim_max(Dim::kParam) > 0 &&
+              dim_max(Dim::kCell) > 0 && dim_max(Dim::kAgent) > 0 && dim_max(Dim::kEpisode) > 0);
 
 // Dimension name → HDF5 dataset name is the identity; a dimension without a coordinate variable
 // carries this NAME attribute (NetCDF-4 convention, followed by the length in %10d).

@@ -28,7 +28,7 @@ AppendOutcome append_finished_runs(RecordQueue& queue, results::JournalWriter& j
       }
       const std::int64_t run_steps = rec.n_steps;
       // The scan stays the journal's index, so the result file is built without reading it twice.
-      scan->offsets[static_cast<std::size_t>(rec.spec.run)] = journal.append(rec);
+      scan->records.push_back({rec.spec.run, journal.append(rec)});
       ++scan->runs_done;
       ++out.done;
       ++unsynced;

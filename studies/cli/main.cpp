@@ -227,6 +227,9 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& e) {  // bad input that a command did not catch: still usage
     std::fprintf(stderr, "hmco: %s\n", e.what());
     return kExitUsage;
+  } catch (const config::LoadInterrupted& e) {
+    std::fprintf(stderr, "hmco: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "hmco: out of memory\n");
     return kExitFailure;

@@ -8,6 +8,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/plan_report.hpp"
 #include "studies/cli/resource_bounds.hpp"
+#include "studies/cli/stop_signals.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
@@ -57,13 +58,17 @@ std::string plan_report(const Study& study, const std::string& directory) {
 }
 
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides) {
+  install_stop_signals();  // SIGINT/SIGTERM end a long expansion with exit 130
   try {
-    const Study study = config::load_study_file(study_path, overrides);
+    const Study study = config::load_study_file(study_path, overrides, &stop_flag());
     std::fputs(plan_report(study, working_directory()).c_str(), stdout);
     return kExitOk;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "hmco plan: %s\n", e.what());
     return kExitUsage;
+  } catch (const config::LoadInterrupted& e) {
+    std::fprintf(stderr, "hmco plan: %s\n", e.what());
+    return kExitInterrupted;
   }
 }
 

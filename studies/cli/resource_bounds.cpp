@@ -115,12 +115,17 @@ i64 deflate_bound(i64 n) { return add(n, (n >> 12) + (n >> 14) + (n >> 25) + 13)
 // object header. Each chunk is stored once: the file is written once, in run order, from the
 // journal (result_from_journal.hpp), and a dataset's chunk cache (4·kChunkBytes, chunks ≤
 // kChunkBytes) keeps a chunk until all its runs are in, so no chunk is rewritten and moved.
+// `stored_runs` ≥ 0: a per-run variable (dims[0] = run) of a shard file, of whose chunks along `run`
+// only those holding its stored_runs consecutive runs are written (unwritten chunks take no space):
+// at most ⌈stored_runs / c⌉ + 1 of them (the shard's ends may fall inside chunks).
 i64 chunked_dataset_bytes(const std::vector<std::uint64_t>& dims, std::size_t element_bytes,
-                          const std::vector<std::uint64_t>& chunk) {
+                          const std::vector<std::uint64_t>& chunk, i64 stored_runs = -1) {
   i64 chunks = 1, chunk_bytes = static_cast<i64>(element_bytes);
   for (std::size_t d = 0; d < dims.size(); ++d) {
     const i64 n = static_cast<i64>(std::max<std::uint64_t>(dims[d], 1)), c = static_cast<i64>(std::max<std::uint64_t>(chunk[d], 1));
-    chunks = mul(chunks, ceil_div(n, c));
+    i64 along = ceil_div(n, c);
+    if (d == 0 && stored_runs >= 0) along = std::min(along, add(ceil_div(stored_runs, c), 1));
+    chunks = mul(chunks, along);
     chunk_bytes = mul(chunk_bytes, c);
   }
   const i64 per_chunk = add(deflate_bound(chunk_bytes), kFletcherBytes + kChunkIndexBytes);
@@ -243,7 +248,8 @@ EngineTerms engine_terms(const Study& study) {
 }
 
 // ---- the result file (analysis/results/schema.hpp, result_writer.cpp) ----
-i64 result_file_bytes(const Study& study, bool episodes, bool human) {
+// `stored_runs`: the runs written into it (a shard's), the other runs' chunks are never allocated.
+i64 result_file_bytes(const Study& study, bool episodes, bool human, i64 stored_runs) {
   using results::Dim;
   const std::uint64_t runs = static_cast<std::uint64_t>(std::max<i64>(study.num_runs(), 1));
   std::vector<std::uint64_t> length(results::kNumDims);
@@ -291,7 +297,7 @@ i64 result_file_bytes(const Study& study, bool episodes, bool human) {
   const auto add_variable = [&](const results::RunVariable& v) {
     const std::vector<std::uint64_t> dims = shape_of(v);
     const std::vector<std::uint64_t> chunk = results::chunk_shape(dims, element_bytes(v.element));
-    bytes = add(bytes, chunked_dataset_bytes(dims, element_bytes(v.element), chunk));
+    bytes = add(bytes, chunked_dataset_bytes(dims, element_bytes(v.element), chunk, stored_runs));
   };
   for (const results::RunVariable& v : results::kRunVariables)
     if (v.id != results::RunVar::kEpisodeReturn || episodes) add_variable(v);
@@ -347,12 +353,12 @@ std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::i
              trailer);
 }
 
-ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
+ResourceBounds resource_bounds(const Study& study, int threads, int lanes, std::int64_t shard_runs) {
   ResourceBounds b;
-  // run_study (engine/runner.cpp): the same resolution, with every run of the study to compute.
+  // run_study (engine/runner.cpp): the same resolution, with the runs this process computes.
   b.threads = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
   const i64 wanted = lanes > 0 ? lanes : static_cast<i64>(default_lanes_per_thread(study)) * b.threads;
-  const i64 runs = study.num_runs();
+  const i64 runs = shard_runs >= 0 ? std::min(shard_runs, study.num_runs()) : study.num_runs();
   b.lanes = static_cast<int>(std::max<i64>(1, std::min<i64>(wanted, runs)));
   b.blocks = std::min(b.threads, b.lanes);
   if (study.cells.empty()) return b;
@@ -385,8 +391,8 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
   // buffer (run_journal.cpp encode_run) and reads one back the same way; the result writer buffers one block of ≤ kMaxRunsPerChunk consecutive
   // runs (std::map nodes: + 48 B and a malloc header each), stages one variable of a block padded
   // to the full update dimension (write_rows), writes the scales in pieces, and runs libhdf5.
-  // Per run: run_command's list of runs to compute (i64), the writer's received bits, the journal
-  // scan's offsets (i64).
+  // Per run of the shard: run_command's list of runs to compute (i64), the writer's received bits, the
+  // journal scan's records (run and offset, 2 × i64) and their copy sorted by run.
   constexpr i64 kMapNodeBytes = 48 + kMallocOverhead;
   const i64 block = std::min(results::kMaxRunsPerChunk, runs);
   const i64 open_datasets =
@@ -397,12 +403,12 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {
   writer = add(writer, heap(kScaleWriteValues * 8));
   writer = add(writer, add(mul(open_datasets, 4 * results::kChunkBytes),
                            kHdf5MetadataCacheBytes + kHdf5FreeListBytes + kHdf5FilterBytes));
-  writer = add(writer, add(mul(2, heap(mul(runs, 8))), heap(runs / 8 + 8)));
+  writer = add(writer, add(add(heap(mul(runs, 8)), mul(2, heap(mul(runs, 16)))), heap(runs / 8 + 8)));
   b.writer_bytes = writer;
   b.memory_bytes = add(b.engine_bytes, add(b.queue_bytes, b.writer_bytes));
 
   b.journal_bytes = add(add(kJournalHeaderBytes, sz(study.resolved_toml.size())), mul(runs, b.journal_record_bytes));
-  b.result_file_bytes = result_file_bytes(study, episodes, human);
+  b.result_file_bytes = result_file_bytes(study, episodes, human, runs);
   b.disk_bytes = add(b.journal_bytes, b.result_file_bytes);
   return b;
 }

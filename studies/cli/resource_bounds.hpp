@@ -52,9 +52,12 @@ struct ResourceBounds {
   std::int64_t disk_bytes = 0;
 };
 
-// The bounds of running every run of `study` with `threads` worker threads and `lanes` lanes in
-// total (0 = automatic, as hmco run --threads / --lanes). A shard or a resume needs at most this.
-ResourceBounds resource_bounds(const hmco::Study& study, int threads, int lanes);
+// The bounds of running `runs` runs of `study` (a shard's; −1 = every run) with `threads` worker
+// threads and `lanes` lanes in total (0 = automatic, as hmco run --threads / --lanes). A shard is
+// bounded by its own runs: its lanes, queue, journal, the writers' per-run lists and the chunks of
+// its result file follow them; only what the file holds for the whole study — the dimension scales,
+// the per-cell variables, the config — follows the study. A resume needs at most this.
+ResourceBounds resource_bounds(const hmco::Study& study, int threads, int lanes, std::int64_t runs = -1);
 
 // Bytes of one run's record in the run journal: framing, fixed fields, one count per array and
 // the arrays uncompressed, for `rows` trace rows, P params, A agents and `episodes` returns, plus

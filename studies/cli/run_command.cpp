@@ -25,6 +25,7 @@
 #include "analysis/results/output_files.hpp"
 #include "analysis/results/result_from_journal.hpp"
 #include "analysis/results/result_reader.hpp"
+#include "engine/limits.hpp"
 #include "engine/runner.hpp"
 #include "studies/cli/command_error.hpp"
 #include "studies/cli/commands.hpp"
@@ -61,15 +62,23 @@ void say(const RunArgs& args, const std::string& message) {
 Study load_study(const RunArgs& args) {
   std::vector<std::string> overrides = args.overrides;
   if (args.seed >= 0) overrides.push_back("study.seed=" + std::to_string(args.seed));
+  const std::atomic<bool>* stop = &stop_flag();  // a long sweep expansion stops at SIGINT/SIGTERM
   try {
-    if (!args.study_text.empty()) return config::load_study_text(args.study_text, overrides, args.study_path);
-    return config::load_study_file(args.study_path, overrides);
+    if (!args.study_text.empty()) return config::load_study_text(args.study_text, overrides, args.study_path, stop);
+    return config::load_study_file(args.study_path, overrides, stop);
   } catch (const config::ConfigError& e) {
     throw CommandError(kExitUsage, e.what());
+  } catch (const config::LoadInterrupted& e) {
+    throw CommandError(kExitInterrupted, std::string(e.what()) + "; nothing was written");
   }
 }
 
 void check_numbers(const RunArgs& args) {
+  // The journal and the result file store the command line; every reader refuses a longer text.
+  if (args.command_line.size() > static_cast<std::size_t>(limits::kMaxTextBytes))
+    throw CommandError(kExitUsage, "the command line is " + std::to_string(args.command_line.size()) +
+                                       " bytes: allowed at most " + std::to_string(limits::kMaxTextBytes) +
+                                       " (16 MiB; it is stored in the result file)");
   if (args.threads < 0 || args.lanes < 0)
     throw CommandError(kExitUsage, "--threads and --lanes must be ≥ 0 (0 = automatic)");
   if (!(args.checkpoint_seconds > 0) || args.checkpoint_runs < 1)
@@ -78,11 +87,12 @@ void check_numbers(const RunArgs& args) {
 
 namespace {
 
-// Refuses a study whose memory or disk bound exceeds what is available (--ignore-resource-limits).
-void check_resources_for(const RunArgs& args, const Study& study, const std::string& output) {
+// Refuses a study (or shard) whose memory or disk bound exceeds what is available
+// (--ignore-resource-limits).
+void check_resources_for(const RunArgs& args, const Study& study, ShardRange shard, const std::string& output) {
   if (args.ignore_resource_limits) return;
   const std::string dir = results::parent_directory(output);
-  const std::string refusal = check_resources(resource_bounds(study, args.threads, args.lanes),
+  const std::string refusal = check_resources(resource_bounds(study, args.threads, args.lanes, shard.runs()),
                                               available_memory_bytes(), available_disk_bytes(dir), dir);
   if (!refusal.empty()) throw CommandError(kExitUsage, refusal);
 }
@@ -236,7 +246,7 @@ RunSetup prepare_run(const RunArgs& args) {
   // From here on this process owns every file of the output.
   check_output_state(args, s.files);
   s.how_to_resume = args.resume_hint.empty() ? resume_command(args, s.output) : args.resume_hint;
-  check_resources_for(args, s.study, s.output);
+  check_resources_for(args, s.study, s.shard, s.output);
 
   s.meta.version = HMCO_VERSION;
   s.meta.git_commit = git_commit();
@@ -245,8 +255,16 @@ RunSetup prepare_run(const RunArgs& args) {
   RunJournal journal = open_run_journal(args, s.study, *s.claim, s.meta, s.shard, s.how_to_resume);
   s.journal.scan = std::move(journal.scan);
   s.journal.writer.emplace(std::move(*journal.writer));  // a JournalWriter moves, but is not assigned
-  for (std::int64_t r = s.shard.first; r < s.shard.end; ++r)
-    if (s.journal.scan.offsets[static_cast<std::size_t>(r)] < 0) s.runs.push_back(r);
+  // The shard's runs that are not in the journal yet (its records are within the shard, each once).
+  const std::vector<results::RunOffset> done = results::records_by_run(s.journal.scan);
+  auto next_done = done.begin();
+  for (std::int64_t r = s.shard.first; r < s.shard.end; ++r) {
+    if (next_done != done.end() && next_done->run == r) {
+      ++next_done;
+      continue;
+    }
+    s.runs.push_back(r);
+  }
   return s;
 }
 

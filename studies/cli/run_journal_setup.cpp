@@ -93,7 +93,6 @@ RunJournal new_journal(const Study& study, results::OutputClaim& claim, const re
   j.writer.emplace(results::JournalWriter::create(files.journal, header));
   claim.created(files.journal, j.writer->file_id());
   j.scan.header = header;
-  j.scan.offsets.assign(static_cast<std::size_t>(header.shape.runs), -1);
   return j;
 }
 

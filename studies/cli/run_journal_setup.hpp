@@ -28,7 +28,7 @@ ShardRange shard_range(const std::string& shard, std::int64_t study_runs);
 void check_output_state(const RunArgs& args, const results::OutputFiles& files);
 
 struct RunJournal {
-  results::JournalScan scan;                   // its index: runs already in it (offsets ≥ 0)
+  results::JournalScan scan;                   // its index: the runs already in it
   std::optional<results::JournalWriter> writer;
 };
 

@@ -26,6 +26,7 @@
 #include "analysis/results/study_match.hpp"
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
@@ -81,6 +82,15 @@ Tables tables_of(const results::ResultFile& file, const std::string& path, const
 // it. The snapshot is written here from the checked records, so libhdf5 only parses hmco's own output.
 Tables journal_tables(const std::string& path, const results::ReadOptions& read, bool csv) {
   const results::JournalScan scan = results::scan_journal(path);
+  // The snapshot is a result file of the whole study: held in memory, it must fit (a small journal
+  // of a huge study, or one whose header claims a huge study, is refused before anything is made).
+  if (read.max_bytes >= 0) {
+    const std::int64_t need = results::read_bytes(scan.header.shape, read);
+    if (need > read.max_bytes)
+      throw results::TooLargeError(path + ": a summary of its study (" + std::to_string(scan.header.shape.runs) +
+                                   " runs) needs " + human_bytes(need) + " of memory, " +
+                                   human_bytes(read.max_bytes) + " available");
+  }
   const Study study = stored_study(scan.header.config_toml, path, "journal");
   results::RunMetadata meta;
   meta.version = scan.header.hmco_version;
@@ -133,6 +143,7 @@ int summarize_command(const std::string& path, const std::optional<std::string>&
   try {
     results::ReadOptions read;
     read.episodes = false;
+    read.max_bytes = available_memory_bytes();  // −1 (unknown): not bounded
     tables = results::is_journal(path) ? journal_tables(path, read, csv != nullptr)
                                        : result_tables(path, read, csv != nullptr);
   } catch (const results::FormatError& e) {

@@ -68,16 +68,29 @@ static const toml::table* base_table(const toml::table& root, const std::vector<
   return &root;
 }
 
+// Looked up once per key of every cell (build_cell), so it walks the path without allocating.
 const toml::node* node_at(const toml::table& root, std::string_view path) {
-  const std::vector<std::string> parts = split_path(path);
-  std::size_t i = 0;
-  const toml::table* t = base_table(root, parts, &i);
-  if (!t || i >= parts.size()) return nullptr;
-  for (; i + 1 < parts.size(); ++i) {
-    t = (*t)[parts[i]].as_table();
-    if (!t) return nullptr;
+  const auto next = [&](std::string_view& rest) {
+    const auto dot = rest.find('.');
+    const std::string_view part = rest.substr(0, dot);
+    rest = dot == std::string_view::npos ? std::string_view() : rest.substr(dot + 1);
+    return part;
+  };
+  std::string_view rest = path;
+  const toml::table* t = &root;
+  std::string_view part = next(rest);
+  if (part == "agents" && !rest.empty()) {
+    t = find_agent(root, next(rest));
+    if (!t || rest.empty()) return nullptr;
+    part = next(rest);
   }
-  return t->get(parts.back());
+  while (!rest.empty()) {
+    const toml::node* child = t->get(part);
+    t = child ? child->as_table() : nullptr;
+    if (!t) return nullptr;
+    part = next(rest);
+  }
+  return t->get(part);
 }
 
 void set_at(toml::table& root, std::string_view path, const toml::node& value) {
@@ -98,6 +111,16 @@ void set_at(toml::table& root, std::string_view path, const toml::node& value) {
     t = child->as_table();
   }
   t->insert_or_assign(parts.back(), value);
+}
+
+void erase_at(toml::table& root, std::string_view path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string_view::npos) {
+    root.erase(path);
+    return;
+  }
+  if (const toml::node* parent = node_at(root, path.substr(0, dot)); parent && parent->is_table())
+    const_cast<toml::table*>(parent->as_table())->erase(path.substr(dot + 1));
 }
 
 }  // namespace hmco::config

@@ -23,5 +23,7 @@ std::string agent_names_text(const toml::table& root);  // "machine, m2" for err
 const toml::node* node_at(const toml::table& root, std::string_view path);
 // Set a value, creating intermediate tables; throws ConfigError for an unknown agent name.
 void set_at(toml::table& root, std::string_view path, const toml::node& value);
+// Removes the key at `path` if it is there (its parent tables stay).
+void erase_at(toml::table& root, std::string_view path);
 
 }  // namespace hmco::config

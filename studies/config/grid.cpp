@@ -7,6 +7,7 @@
 #include "studies/config/cell_builder.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
+#include "studies/config/study_loader.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/value_check.hpp"
 
@@ -41,9 +42,22 @@ std::vector<std::string> axis_variables(const std::vector<AxisDef>& axes) {
   return out;
 }
 
-void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<AxisDef>& axes, Study* study) {
-  const std::vector<std::string> variables = axis_variables(axes);
+std::int64_t grid_cells(const std::vector<AxisDef>& axes) {
   std::int64_t n_cells = 1;
+  for (const AxisDef& a : axes) {
+    n_cells *= static_cast<std::int64_t>(a.values->size());  // both factors ≤ kMaxCells: no overflow
+    if (n_cells > kMaxCells) {
+      throw ConfigError("sweep", "sweep expands to more than " + std::to_string(kMaxCells) +
+                                     " cells: allowed at most " + std::to_string(kMaxCells));
+    }
+  }
+  return n_cells;
+}
+
+void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<AxisDef>& axes, Study* study,
+                 const std::atomic<bool>* stop) {
+  const std::int64_t n_cells = grid_cells(axes);
+  const std::vector<std::string> variables = axis_variables(axes);
   for (std::size_t i = 0; i < axes.size(); ++i) {
     const AxisDef& a = axes[i];
     SweepAxis axis;
@@ -54,17 +68,25 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
       if (axis.numeric) axis.numbers.push_back(number_of(v));
       axis.labels.push_back(label_of(v));
     }
-    n_cells *= static_cast<std::int64_t>(a.values->size());
-    if (n_cells > kMaxCells) {
-      throw ConfigError("sweep", "sweep expands to more than " + std::to_string(kMaxCells) +
-                                     " cells: allowed at most " + std::to_string(kMaxCells));
-    }
     study->axes.push_back(std::move(axis));
   }
 
+  // A cell is the base with its axis values set and its derived defaults filled. The cells are made
+  // in one working tree: each sets its axis values over the last cell's and drops the last cell's
+  // derived defaults before deriving its own. Copying the whole tree per cell, [sweep] table (every
+  // axis value) and study text included, made the expansion quadratic.
+  toml::table cell = base;
+  cell.erase("sweep");
+  cell.erase("study");  // study-level keys are no part of a cell
+  std::vector<std::string> derived;
   study->cells.clear();
   study->cell_index.clear();
+  study->cells.reserve(static_cast<std::size_t>(n_cells));
+  study->cell_index.reserve(static_cast<std::size_t>(n_cells));
   for (std::int64_t c = 0; c < n_cells; ++c) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed))
+      throw LoadInterrupted("interrupted while expanding the sweep (cell " + std::to_string(c) + " of " +
+                            std::to_string(n_cells) + ")");
     std::vector<int> index(axes.size());
     std::int64_t rest = c;
     for (std::size_t i = axes.size(); i-- > 0;) {  // last axis fastest
@@ -72,18 +94,18 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
       index[i] = static_cast<int>(rest % n);
       rest /= n;
     }
-    toml::table cell = base;
-    std::string where;
-    for (std::size_t i = 0; i < axes.size(); ++i) {
+    for (const std::string& path : derived) erase_at(cell, path);
+    for (std::size_t i = 0; i < axes.size(); ++i)
       set_at(cell, axes[i].key, *axes[i].values->get(static_cast<std::size_t>(index[i])));
-      where += (where.empty() ? "" : ", ") + axes[i].key + " = " +
-               toml_value_text(*axes[i].values->get(static_cast<std::size_t>(index[i])));
-    }
-    fill_derived_defaults(cell, kind, {});
+    derived = fill_derived_defaults(cell, kind, {});
     try {
       study->cells.push_back(build_cell(cell, kind));
     } catch (const ConfigError& e) {
       if (axes.empty()) throw;
+      std::string where;  // built only for the message
+      for (std::size_t i = 0; i < axes.size(); ++i)
+        where += (where.empty() ? "" : ", ") + axes[i].key + " = " +
+                 toml_value_text(*axes[i].values->get(static_cast<std::size_t>(index[i])));
       throw ConfigError(e.key(), e.message() + " (in sweep cell " + std::to_string(c) + ": " + where + ")");
     }
     study->cell_index.push_back(std::move(index));

@@ -210,7 +210,7 @@ std::string allowed_text(const KeySpec& spec) {
       for (const std::string& c : spec.choices) out += (out.empty() ? "\"" : ", \"") + c + "\"";
       return spec.type == ValueType::kNameList ? "non-empty list of unique " + out : out;
     }
-    case ValueType::kName: return "[A-Za-z_][A-Za-z0-9_]*";
+    case ValueType::kName: return "[A-Za-z_][A-Za-z0-9_]*, 1 to " + std::to_string(kMaxStudyNameLength) + " characters";
     case ValueType::kFileName:
       return "a plain file name: letters, digits, _ - . only, not starting with '.', 1 to " +
              std::to_string(kMaxStudyNameLength) + " characters";

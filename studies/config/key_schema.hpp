@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/option_groups.hpp"
+#include "engine/limits.hpp"
 
 namespace hmco::config {
 
@@ -23,7 +24,8 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // study.name names the default output file (<name>.h5 in the working directory), so it must be a
 // plain file name: no '/', no "..", no hidden file, short enough for any file system.
-inline constexpr std::size_t kMaxStudyNameLength = 100;
+// Agent names are held to the same length (engine/limits.hpp kMaxNameLength).
+inline constexpr std::size_t kMaxStudyNameLength = limits::kMaxNameLength;
 
 // Which scenario kinds know a key: all, or the one kind that registered it (its ScenarioKind value).
 enum class Scope : int { kAll = -1 };

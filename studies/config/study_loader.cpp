@@ -4,9 +4,15 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "analysis/results/input_file.hpp"
+#include "engine/limits.hpp"
 #include "studies/config/config_tree.hpp"
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
@@ -19,6 +25,15 @@
 namespace hmco::config {
 
 namespace {
+
+// A count as plan_text shows it: exact below 1e15, else 3 digits.
+std::string count_text(double x) {
+  if (x < 1e15) return std::to_string(static_cast<long long>(x));
+  std::ostringstream os;
+  os.precision(3);
+  os << x;
+  return os.str();
+}
 
 toml::table parse_toml(const std::string& text, const std::string& source_name) {
   // Depth and size first: toml++ recurses per dotted key part and would overflow the stack.
@@ -45,10 +60,31 @@ std::string stem_of(const std::string& source_name) {
   return stem.empty() ? Study{}.name : stem;
 }
 
+// cells × replicates within limits::kMaxRuns, named by the key that multiplies the cells.
+void check_runs(std::int64_t cells, std::int64_t replicates) {
+  if (replicates <= limits::kMaxRuns / cells) return;
+  throw ConfigError("study.replicates",
+                    "study.replicates = " + std::to_string(replicates) + " with " + std::to_string(cells) +
+                        " sweep cells makes " + count_text(static_cast<double>(cells) * static_cast<double>(replicates)) +
+                        " runs: allowed at most " + bound_text(static_cast<double>(limits::kMaxRuns)) +
+                        " runs (cells × replicates), i.e. study.replicates in [1, " +
+                        std::to_string(limits::kMaxRuns / cells) + "] for " + std::to_string(cells) + " cells");
+}
+
+// The resolved config is what a journal and a result file store and every reader parses again under
+// the limits of toml_limits.hpp, so it must be within them too (defaults and the shortest float texts
+// can make it longer than the study file, e.g. a long literal string written back escaped).
+void check_resolved_text(const std::string& text) {
+  const TomlScan scan = scan_toml(text);
+  if (scan.error.empty()) return;
+  throw ConfigError("", "the resolved study config (defaults filled in, as stored in the result file) is beyond a "
+                        "limit: " + toml_limit_message(scan, "resolved config"));
+}
+
 }  // namespace
 
 Study load_study_text(const std::string& toml_text, const std::vector<std::string>& overrides,
-                      const std::string& source_name) {
+                      const std::string& source_name, const std::atomic<bool>* stop) {
   toml::table root = parse_toml(toml_text, source_name);
   normalize_agents(root);
   apply_overrides(root, overrides);
@@ -63,25 +99,32 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
 
   Study study;
   read_fields(root, study_fields().fields(), "", &study);
-  expand_grid(root, kind, axes, &study);
+  check_runs(grid_cells(axes), study.replicates);
+  expand_grid(root, kind, axes, &study, stop);
   study.resolved_toml = config_text(root, kind);
+  check_resolved_text(study.resolved_toml);
   return study;
 }
 
-Study load_study_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("", "cannot read study file " + path);
-  // At most one byte past the limit, so /dev/zero or a huge file is refused without reading it all.
+Study load_study_file(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::atomic<bool>* stop) {
+  const results::InputFile in(path);  // a FIFO or a device is refused, never waited on
+  if (!in.ok()) throw ConfigError("", "cannot read study file " + path + ": " + in.problem());
+  // At most one byte past the limit, so a huge file is refused without reading it all.
   std::string text;
   char buf[65536];
-  while (text.size() <= kMaxTomlBytes && in.read(buf, sizeof buf).gcount() > 0)
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw ConfigError("", "cannot read study file " + path);
+  while (text.size() <= kMaxTomlBytes) {
+    const ssize_t n = ::read(in.fd(), buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw ConfigError("", "cannot read study file " + path + ": " + std::strerror(errno));
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
   if (text.size() > kMaxTomlBytes) {
     throw ConfigError("", path + ": the study file is larger than " + std::to_string(kMaxTomlBytes) +
                               " bytes (16 MiB), the most allowed");
   }
-  return load_study_text(text, overrides, path);
+  return load_study_text(text, overrides, path, stop);
 }
 
 std::int64_t episode_bound(const CellOptions& cell) {
@@ -95,13 +138,6 @@ std::int64_t episode_bound(const CellOptions& cell) {
   return bound;
 }
 
-static std::string count_text(double x) {
-  if (x < 1e15) return std::to_string(static_cast<long long>(x));
-  std::ostringstream os;
-  os.precision(3);
-  os << x;
-  return os.str();
-}
 
 std::string plan_text(const Study& s) {
   std::ostringstream os;

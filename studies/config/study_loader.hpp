@@ -2,6 +2,8 @@
 // The study-config layer's entry points: a study TOML (plus --set overrides) → a validated,
 // fully expanded hmco::Study, or a ConfigError naming the offending key and its allowed values.
 // Everything is checked before any work starts; nothing is dropped or fixed up silently.
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,11 +12,21 @@
 
 namespace hmco::config {
 
-// Reads and loads a study file; study.name defaults to the file's stem.
-Study load_study_file(const std::string& path, const std::vector<std::string>& overrides);
+// Loading stopped because `stop` became true (SIGINT/SIGTERM during a long sweep expansion); the
+// commands exit 130 (interrupted), having written nothing.
+class LoadInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and loads a study file; study.name defaults to the file's stem. The file must be a regular
+// file (a FIFO or a device is refused, never waited on). `stop`, when given, is polled while the
+// sweep expands (LoadInterrupted).
+Study load_study_file(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::atomic<bool>* stop = nullptr);
 // Same from text; `source_name` names the text in messages and gives the default study.name (its stem).
 Study load_study_text(const std::string& toml_text, const std::vector<std::string>& overrides,
-                      const std::string& source_name);
+                      const std::string& source_name, const std::atomic<bool>* stop = nullptr);
 
 // What `hmco plan` prints: axes, one line per cell with its axis values, run count and an upper bound
 // on the environment steps (Σ over cells of replicates × episode bound × horizon).

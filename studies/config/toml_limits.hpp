@@ -2,7 +2,8 @@
 // Size and depth limits on TOML text, checked before the text reaches toml++. toml++ recurses once
 // per dotted key part (and per nested value), so `a.b.c.….z = 1` with 50 000 parts overflows the
 // stack; every path into the parser (study files, --set, the config stored in a result file) scans
-// the text here first. The Python side (analysis/python/hmco) enforces the same numbers.
+// the text here first. The numbers are engine/limits.hpp's; the Python side (analysis/python/hmco/
+// toml_limits.py) reads the same ones.
 //
 // The scanner is a single iterative pass, linear in the text: it knows strings (basic, literal,
 // multi-line), comments, table headers, keys and values well enough to count dotted key parts and
@@ -12,11 +13,13 @@
 #include <string>
 #include <string_view>
 
+#include "engine/limits.hpp"
+
 namespace hmco::config {
 
-inline constexpr std::size_t kMaxKeyParts = 16;                     // dotted parts of one key
-inline constexpr std::size_t kMaxNesting = 16;                      // arrays / inline tables inside each other
-inline constexpr std::size_t kMaxTomlBytes = std::size_t{16} << 20;  // 16 MiB of text
+inline constexpr std::size_t kMaxKeyParts = limits::kMaxKeyParts;   // dotted parts of one key
+inline constexpr std::size_t kMaxNesting = limits::kMaxNesting;     // arrays / inline tables inside each other
+inline constexpr std::size_t kMaxTomlBytes = limits::kMaxTextBytes;  // 16 MiB of text
 
 struct TomlScan {
   std::string error;      // empty = within the limits, else e.g. "key has 50000 dotted parts, at most 16 allowed"

@@ -46,6 +46,7 @@ std::string TomlValues::literal(std::string_view path) const { return toml_value
 void TomlValues::copy(std::string_view from, std::string_view to) {
   if (!writable_) throw std::logic_error("TomlValues: a read-only tree");
   set_at(*writable_, to, at(from));
+  written_.emplace_back(to);
 }
 
 void TomlValues::set_numbers(std::string_view path, const std::vector<double>& values) {
@@ -53,6 +54,7 @@ void TomlValues::set_numbers(std::string_view path, const std::vector<double>& v
   toml::array a;
   for (double v : values) a.push_back(v);
   set_at(*writable_, path, a);
+  written_.emplace_back(path);
 }
 
 }  // namespace hmco::config

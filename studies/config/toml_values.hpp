@@ -21,12 +21,15 @@ class TomlValues final : public ConfigValues {
   std::string literal(std::string_view path) const override;
   void copy(std::string_view from, std::string_view to) override;
   void set_numbers(std::string_view path, const std::vector<double>& values) override;
+  // The paths copy and set_numbers wrote, in order.
+  const std::vector<std::string>& written() const { return written_; }
 
  private:
   const toml::node& at(std::string_view path) const;
 
   const toml::table* root_;
   toml::table* writable_ = nullptr;  // null for a read-only tree
+  std::vector<std::string> written_;
 };
 
 }  // namespace hmco::config

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "engine/limits.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
 #include "studies/config/toml_fields.hpp"
@@ -90,6 +91,10 @@ void normalize_agents(toml::table& root) {
     root.insert_or_assign("agents", std::move(agents));
   }
   toml::array& agents = *root["agents"].as_array();
+  if (agents.size() > static_cast<std::size_t>(limits::kMaxAgents)) {  // before any per-agent work
+    throw ConfigError("agents", "agents: " + std::to_string(agents.size()) + " agents: allowed at most " +
+                                    std::to_string(limits::kMaxAgents));
+  }
   const KeySpec& name_spec = *find_key_any("agents.*.name");
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -141,6 +146,10 @@ std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind) 
   std::vector<AxisDef> axes;
   const toml::table* sweep = root["sweep"].as_table();
   if (!sweep) return axes;
+  if (sweep->size() > static_cast<std::size_t>(limits::kMaxSweepAxes)) {
+    throw ConfigError("sweep", "sweep has " + std::to_string(sweep->size()) + " axes: allowed at most " +
+                                   std::to_string(limits::kMaxSweepAxes));
+  }
   for (auto&& [k, v] : *sweep) {
     const std::string key(k.str());
     const std::string where = "sweep." + toml_key_text(key);
@@ -201,18 +210,23 @@ void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& defa
   }
 }
 
-void fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<std::string>& swept) {
+std::vector<std::string> fill_derived_defaults(toml::table& root, ScenarioKind kind,
+                                               const std::set<std::string>& swept) {
+  std::vector<std::string> written;
   if (const ScenarioRegistration* scenario = find_scenario(kind); scenario && scenario->derive_defaults) {
     TomlValues values(root);
     scenario->derive_defaults(values, swept);
+    written = values.written();
   }
   for (const toml::node& a : *root["agents"].as_array()) {
     const std::string prefix = "agents." + *(*a.as_table())["name"].value<std::string>();
     if (!node_at(root, prefix + ".sigma_min") && !swept.count(prefix + ".sigma")) {
       const double sigma = number_of(*node_at(root, prefix + ".sigma"));
       set_at(root, prefix + ".sigma_min", toml::value<double>(std::min(AgentOptions{}.sigma_min, sigma)));
+      written.push_back(prefix + ".sigma_min");
     }
   }
+  return written;
 }
 
 }  // namespace hmco::config

@@ -34,7 +34,7 @@ std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind);
 // Fills every plain default (study.name = `default_name`).
 void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& default_name);
 // Fills the defaults that follow other keys (twist_deg_end, start_pos, sigma_min) unless their source
-// key is in `swept`: then each cell derives its own.
-void fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<std::string>& swept);
+// key is in `swept`: then each cell derives its own. Returns the paths it set (each was absent).
+std::vector<std::string> fill_derived_defaults(toml::table& root, ScenarioKind kind, const std::set<std::string>& swept);
 
 }  // namespace hmco::config

@@ -101,13 +101,19 @@ void check_value(const KeySpec& spec, const toml::node& v, const std::string& ke
                                    allowed_text(spec));
       }
       return;
-    case ValueType::kName:
+    case ValueType::kName: {
       if (!v.is_string()) type_error(spec, v, key);
-      if (!is_identifier(v.as_string()->get())) {
+      const std::string& s = v.as_string()->get();
+      if (s.size() > kMaxStudyNameLength) {
+        throw ConfigError(key, key + " = " + shown_string(s) + " is not a valid name (it is " +
+                                   std::to_string(s.size()) + " characters long): allowed " + allowed_text(spec));
+      }
+      if (!is_identifier(s)) {
         throw ConfigError(key, key + " = " + toml_value_text(v) + " is not a valid name: allowed " +
                                    allowed_text(spec));
       }
       return;
+    }
     case ValueType::kFileName: {
       if (!v.is_string()) type_error(spec, v, key);
       const std::string& s = v.as_string()->get();

@@ -116,8 +116,7 @@ inline bool wait_for_journal_runs(const fs::path& journal, std::int64_t runs, Ch
 // Byte offsets of the run records, in file order.
 inline std::vector<std::int64_t> record_offsets(const results::JournalScan& scan) {
   std::vector<std::int64_t> offsets;
-  for (std::int64_t o : scan.offsets)
-    if (o >= 0) offsets.push_back(o);
+  for (const results::RunOffset& r : scan.records) offsets.push_back(r.offset);
   std::sort(offsets.begin(), offsets.end());
   return offsets;
 }

@@ -104,12 +104,15 @@ TEST(ReadWhileWriting, ScanAndSummarizeOfTheJournalSeeAGrowingConsistentPrefix) 
         if (!scan.tail_problem.empty()) {
           EXPECT_THAT(scan.tail_problem, HasSubstr("the file ends inside a record"));
         }
-        for (std::int64_t run = 0; run < runs; ++run) {
-          const std::int64_t at = scan.offsets[static_cast<std::size_t>(run)];
-          if (at < 0) {
-            EXPECT_EQ(offset_of.count(run), 0u) << "run " << run << " vanished from the journal";
-            continue;
-          }
+        std::map<std::int64_t, std::int64_t> now;  // run → offset in this scan
+        for (const results::RunOffset& r : scan.records) {
+          EXPECT_TRUE(r.run >= 0 && r.run < runs) << "run " << r.run;
+          now.emplace(r.run, r.offset);
+        }
+        for (const auto& [run, at] : offset_of) {
+          EXPECT_EQ(now.count(run), 1u) << "run " << run << " vanished from the journal";
+        }
+        for (const auto& [run, at] : now) {
           const auto [it, fresh] = offset_of.emplace(run, at);
           if (!fresh) {
             EXPECT_EQ(it->second, at) << "run " << run << " moved";
