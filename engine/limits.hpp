@@ -62,6 +62,8 @@ inline constexpr Limit kLimits[] = {
     {"nesting", kMaxNesting, "", "TOML arrays / inline tables nested inside each other"},
 };
 
+constexpr std::span<const Limit> all() { return kLimits; }
+
 // The limit on the length of result-file dimension `dimension` ("run", "update", ...); 0 if none.
 constexpr std::int64_t dimension_max(std::string_view dimension) {
   for (const Limit& l : kLimits)

@@ -1,5 +1,9 @@
 #include "studies/config/config_tree.hpp"
 
+#include <functional>
+#include <optional>
+#include <unordered_map>
+
 #include "studies/config/config_error.hpp"
 
 namespace hmco::config {
@@ -31,14 +35,45 @@ std::string schema_path(std::string_view path) {
   return join_path(parts);
 }
 
+namespace {
+
+struct NameHash {
+  using is_transparent = void;
+  std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+};
+
+std::optional<std::string_view> name_of(const toml::node& agent) {
+  const toml::table* t = agent.as_table();
+  if (!t) return std::nullopt;
+  return (*t)["name"].value<std::string_view>();
+}
+
+}  // namespace
+
+// Every agent key of every cell is looked up by its agent's name, and a scan of the array per lookup
+// made a study of A agents cost O(A²) per cell (minutes at the agent limit). An index of the last
+// array's names answers in O(1); a hit is used only after checking the array itself still has that
+// name at that place, and a miss rebuilds the index, so the answer is always the scan's.
 const toml::table* find_agent(const toml::table& root, std::string_view name) {
   const toml::array* agents = root["agents"].as_array();
   if (!agents) return nullptr;
-  for (const toml::node& a : *agents) {
-    const toml::table* t = a.as_table();
-    if (t && (*t)["name"].value<std::string_view>() == name) return t;
+  thread_local const toml::array* indexed = nullptr;
+  thread_local std::unordered_map<std::string, std::size_t, NameHash, std::equal_to<>> index;
+  if (indexed == agents) {
+    if (const auto it = index.find(name); it != index.end() && it->second < agents->size() &&
+                                          name_of(*agents->get(it->second)) == name)
+      return agents->get(it->second)->as_table();
   }
-  return nullptr;
+  indexed = agents;
+  index.clear();
+  const toml::table* found = nullptr;
+  for (std::size_t i = 0; i < agents->size(); ++i) {
+    const std::optional<std::string_view> n = name_of(*agents->get(i));
+    if (!n) continue;
+    index.emplace(std::string(*n), i);  // the first of equal names, as the scan finds it
+    if (!found && *n == name) found = agents->get(i)->as_table();
+  }
+  return found;
 }
 
 toml::table* find_agent(toml::table& root, std::string_view name) {

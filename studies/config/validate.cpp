@@ -127,19 +127,30 @@ void validate_tree(const toml::table& root, ScenarioKind kind) {
   for (const char* section : {"study", "scenario", "learning", "human", "record"})
     if (const toml::table* t = root[section].as_table()) walk(*t, section, section, kind);
 
-  // Agent by agent, each followed by the scenario's study-file rules over the agents so far, so the
-  // first broken rule in file order is the one reported.
+  // The first broken rule in file order is the one reported: an agent's keys, or the scenario's
+  // study-file rules over the agents up to it. Those rules are checked once over the agents before
+  // the first agent whose keys are bad, or over all of them (a rule broken among agents 0..i is found
+  // at agent i either way, since they scan in file order); once per agent made A agents cost O(A²).
   const ScenarioRegistration* scenario = find_scenario(kind);
   const TomlValues values(root);
   const toml::array& agents = *root["agents"].as_array();
   std::vector<std::string> prefixes;
+  const auto check_rules = [&] {
+    if (!scenario || !scenario->check_config) return;
+    if (std::optional<OptionViolation> v = scenario->check_config(values, prefixes)) throw ConfigError(v->key, v->message);
+  };
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const toml::table& a = *agents.get(i)->as_table();
-    prefixes.push_back(agent_key(a, i));
-    walk(a, prefixes.back(), "agents.*", kind);
-    if (!scenario || !scenario->check_config) continue;
-    if (std::optional<OptionViolation> v = scenario->check_config(values, prefixes)) throw ConfigError(v->key, v->message);
+    const std::string prefix = agent_key(a, i);
+    try {
+      walk(a, prefix, "agents.*", kind);
+    } catch (const ConfigError&) {
+      check_rules();  // a rule broken by an earlier agent comes first
+      throw;
+    }
+    prefixes.push_back(prefix);
   }
+  check_rules();
 }
 
 std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind) {

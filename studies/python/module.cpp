@@ -4,10 +4,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "engine/limits.hpp"
 #include "studies/cli/plan_report.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/study_loader.hpp"
+#include "studies/python/limits_module.hpp"
 #include "studies/python/python_errors.hpp"
 #include "studies/python/python_run.hpp"
 #include "studies/cli/build_info.hpp"
@@ -70,6 +72,17 @@ PYBIND11_MODULE(_core, m) {
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
   m.def("keys", &key_table, "The rows of `hmco keys`: dicts with key, type, default, allowed, meaning");
+  m.def(
+      "limits",
+      [] {
+        py::list rows;
+        for (const limits::Limit& l : limits::all())
+          rows.append(py::dict("name"_a = l.name, "max"_a = l.max, "dimension"_a = l.dimension, "meaning"_a = l.meaning));
+        return rows;
+      },
+      "The study limits (engine/limits.hpp): dicts with name, max, dimension, meaning");
+  m.def("limits_module", &limits_module_text,
+        "The text analysis/python/hmco/limits.py must have: the study limits as Python numbers");
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)

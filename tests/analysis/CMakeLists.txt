@@ -9,6 +9,11 @@ hmco_add_gtest(results_test
           rollout_file_test.cpp reader_process_test.cpp
   LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
 
+# The study limits (engine/limits.hpp) at and one past each: validation, journal, result file.
+hmco_add_gtest(limits_test
+  SOURCES limits_test.cpp
+  LIBS hmco_results_sample hmco_config hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+
 # The writer's buffering on its own, built without HDF5 (neither its headers nor its library).
 hmco_add_gtest(run_buffer_test SOURCES run_buffer_test.cpp LIBS hmco_run_buffer hmco_engine)
 

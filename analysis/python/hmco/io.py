@@ -47,6 +47,10 @@ while parsing the file (signal 11, ...)").
    ≥ 0, theta finite in rows 0..n_updates and NaN after them, theta_final finite and (bitwise)
    equal to theta[run, n_updates]; a pending run (status -1, only in shard files) holds either
    those values or the fill value -1 in cell / replicate / n_updates / the counts.
+   Limits: every dimension length (checked before the dimension is read), `replicates`, the number
+   of sweep axes, the bytes of `study_name`, of each agent name, of `config_toml` and of
+   `command_line` lie within the study limits (hmco.limits, generated from engine/limits.hpp: what a
+   valid study can produce, and what every C++ reader accepts).
 3. config_toml: hmco.toml_limits' bounds (16 MiB of text, 16 dotted parts in one key, 16 levels of
    nested arrays / inline tables; tomllib would otherwise hang or recurse), then tomllib; then the
    file must be the study its config describes (hmco.study_match: dimensions, study_name, seed,
@@ -82,7 +86,7 @@ import zlib
 
 import numpy as np
 
-from . import reader_process, study_match, toml_limits
+from . import limits, reader_process, study_match, toml_limits
 
 SCHEMA_VERSION = 2
 
@@ -339,6 +343,9 @@ class _Checker:
             if d.dtype.kind not in "iu":
                 raise self.fail(f"dimension '{dim}' has element type {d.dtype}, expected int64")
             n = int(d.shape[0])
+            if n > limits.DIMENSION_MAX[dim]:  # before reading it: the study limits (engine/limits.hpp)
+                raise self.fail(f"dimension '{dim}' has length {n}, allowed at most {limits.DIMENSION_MAX[dim]} "
+                                "(the study limit)")
             values = self.read(d)
             bad = np.flatnonzero(values != np.arange(n))
             if bad.size:
@@ -403,6 +410,9 @@ class _Checker:
 
         text = self.attr_str(self.f.attrs, "sweep_axes", "root attribute", default="")
         axes = text.split()
+        if len(axes) > limits.MAX_SWEEP_AXES:
+            raise self.fail(f"root attribute 'sweep_axes' names {len(axes)} axes, allowed at most "
+                            f"{limits.MAX_SWEEP_AXES}")
         reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), "status_label"}
         for i, a in enumerate(axes):
             if a in reserved or a in axes[:i]:
@@ -517,6 +527,21 @@ class _Checker:
         replicates = self.attr_int(attrs, "replicates", "root attribute")
         if replicates < 1:
             raise self.fail(f"root attribute 'replicates' is {replicates}, expected at least 1")
+        if replicates > limits.MAX_REPLICATES:
+            raise self.fail(f"root attribute 'replicates' is {replicates}, allowed [1, {limits.MAX_REPLICATES}]")
+        # config_toml: its size is the first of the TOML limits _parse_config checks.
+        n = len(self.attr_str(attrs, "command_line", "root attribute", default="").encode("utf-8", "surrogatepass"))
+        if n > limits.MAX_TEXT_BYTES:
+            raise self.fail(f"root attribute 'command_line' has {n} bytes, allowed at most {limits.MAX_TEXT_BYTES}")
+        name = self.attr_str(attrs, "study_name", "root attribute", default="")
+        if len(name.encode("utf-8", "surrogatepass")) > limits.MAX_NAME_LENGTH:
+            raise self.fail(f"root attribute 'study_name' has {len(name.encode('utf-8', 'surrogatepass'))} bytes, "
+                            f"allowed at most {limits.MAX_NAME_LENGTH}")
+        for agent in self.read(found["agent_name"]).tolist():
+            n = len(agent) if isinstance(agent, bytes) else len(str(agent).encode("utf-8", "surrogatepass"))
+            if n > limits.MAX_NAME_LENGTH:
+                raise self.fail(f"variable 'agent_name' holds a name of {n} bytes, allowed at most "
+                                f"{limits.MAX_NAME_LENGTH}")
         if lengths["run"] != lengths["cell"] * replicates:
             raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
                             f"{lengths['cell'] * replicates}")

@@ -26,9 +26,12 @@ from __future__ import annotations
 import re
 import tomllib
 
-MAX_TEXT_BYTES = 16 * 1024 * 1024
-MAX_KEY_PARTS = 16
-MAX_NESTING = 16
+from . import limits
+
+# The C++ side's numbers (engine/limits.hpp, via the generated hmco.limits).
+MAX_TEXT_BYTES = limits.MAX_TEXT_BYTES
+MAX_KEY_PARTS = limits.MAX_KEY_PARTS
+MAX_NESTING = limits.MAX_NESTING
 
 
 class TomlLimitError(ValueError):
