@@ -163,6 +163,24 @@ TEST(ResourceBounds, GrowWithReplicates) {
   EXPECT_GE(b.writer_bytes, a.writer_bytes);  // per-run lists
 }
 
+TEST(ResourceBounds, AShardIsBoundedByItsOwnRuns) {
+  // --shard 0/200000 of 10^7 runs is 50 runs: its lanes, queue, journal, per-run lists and result
+  // chunks follow those 50; only the file's whole-study parts (the run dimension scale: 8 B a run)
+  // follow the 10^7. (Counting the whole study refused the shard as needing tens of GiB.)
+  const Study s = joystick_study(0, 100, 10000000);
+  const ResourceBounds all = resource_bounds(s, 1, 0), shard = resource_bounds(s, 1, 0, 50);
+  EXPECT_EQ(shard.lanes, 50);
+  EXPECT_EQ(shard.queue_records, 50);
+  EXPECT_EQ(all.journal_bytes - shard.journal_bytes, (10000000 - 50) * all.journal_record_bytes);
+  EXPECT_GT(all.disk_bytes, i64{10} << 30);
+  EXPECT_LT(shard.disk_bytes, i64{200} << 20);
+  EXPECT_GE(shard.result_file_bytes, 10000000 * 8);  // the run scale of the whole study
+  EXPECT_LT(shard.memory_bytes, all.memory_bytes);
+  EXPECT_LT(shard.writer_bytes, i64{200} << 20);
+  // A shard of every run is the whole study.
+  EXPECT_EQ(resource_bounds(s, 1, 0, s.num_runs()).disk_bytes, all.disk_bytes);
+}
+
 TEST(ResourceBounds, ResultFileIsItsPaddedDataPlusAllowances) {
   const Study s = joystick_study(4, 1000, 1000);  // R = 1000, U = 1001, P = 16
   const ResourceBounds b = resource_bounds(s, 1, 1);

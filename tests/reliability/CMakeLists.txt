@@ -5,7 +5,7 @@
 # results::scan_journal (hence hmco_results).
 hmco_add_gtest(test_reliability
   SOURCES test_interrupt_resume.cpp test_concurrent_access.cpp test_faults.cpp test_journal_recovery.cpp
-          test_output_paths.cpp test_output_ownership.cpp test_hostile_inputs.cpp
+          test_output_paths.cpp test_output_ownership.cpp test_hostile_inputs.cpp test_input_bombs.cpp
   LIBS hmco_results HDF5::HDF5
   LABELS processes)
 add_dependencies(test_reliability hmco)
