@@ -62,11 +62,15 @@ def test_load_refuses_each_dimension_past_its_limit_before_reading_it(tmp_path, 
     past = hmco_testfiles.variant(good, tmp_path / "past.h5", lambda f: _set_dimension(f, dim, n + 1))
     msg = _load_error(past)
     assert f"dimension '{dim}' has length {n + 1}, allowed at most {n}" in msg, msg
-    # At the limit the length itself is accepted (the edited file then fails elsewhere); only for the
-    # dimensions small enough to be read (a 1e12-value scale is never read: it is refused past it).
-    if n <= 1 << 22:
-        at = hmco_testfiles.variant(good, tmp_path / "at.h5", lambda f: _set_dimension(f, dim, n))
+    # At the limit the length itself is accepted: the edited file then fails elsewhere, or, where the
+    # dimension is too long to hold (1e12 runs or episodes), before anything of its size is read.
+    at = hmco_testfiles.variant(good, tmp_path / "at.h5", lambda f: _set_dimension(f, dim, n))
+    need = hmco.io.load_bytes({"run": 8, "update": 41, "param": 1, "cell": 1, "agent": 1, dim: n})
+    if need < (1 << 30) or need <= (hmco.io._available_memory() or need):
         assert "allowed at most" not in _load_error(at)
+    else:
+        with pytest.raises(MemoryError, match=r"at\.h5: holding its \d+ runs in memory needs \d+ bytes"):
+            hmco.load(at)
 
 
 def test_load_refuses_other_values_past_the_limits(tmp_path, hostile):

@@ -59,6 +59,10 @@ while parsing the file (signal 11, ...)").
 4. After xarray (engine h5netcdf) has read the file: every schema variable has its dimensions and
    decoded dtype (n_loop_episodes becomes float64 with NaN padding).
 
+Memory: a valid file whose variables do not fit in the memory there is (MemAvailable) raises
+MemoryError naming the path and both sizes, after the dimension lengths are read and before any
+of their size is allocated (a shard file holds the whole study's run dimension).
+
 Decorations of the returned Dataset:
 
 * sweep axes (root attribute `sweep_axes`, variables on dim `cell`) become coordinates on `cell`,
@@ -329,7 +333,7 @@ class _Checker:
     def dimensions(self) -> dict[str, int]:
         import h5py
 
-        lengths = {}
+        lengths, scales = {}, {}
         for dim in DIMENSIONS:
             d = self.dataset(dim)
             if d is None:
@@ -346,11 +350,14 @@ class _Checker:
             if n > limits.DIMENSION_MAX[dim]:  # before reading it: the study limits (engine/limits.hpp)
                 raise self.fail(f"dimension '{dim}' has length {n}, allowed at most {limits.DIMENSION_MAX[dim]} "
                                 "(the study limit)")
+            lengths[dim], scales[dim] = n, d
+        _check_memory(self.path, lengths)  # before anything of the lengths' size is read
+        for dim, d in scales.items():
+            n = lengths[dim]
             values = self.read(d)
             bad = np.flatnonzero(values != np.arange(n))
             if bad.size:
                 raise self.fail(f"dimension '{dim}' holds {values[bad[0]]} at index {bad[0]}, expected 0..{n - 1}")
-            lengths[dim] = n
         if lengths["update"] < 1:
             raise self.fail("dimension 'update' is empty (row 0 is the initial policy)")
         return lengths
@@ -586,6 +593,42 @@ class _Checker:
         if problem:
             raise self.fail(f"the file does not match its own config_toml (study '{expected.name}', scenario "
                             f"{expected.kind}): {problem}")
+
+
+def load_bytes(lengths: dict[str, int]) -> int:
+    """Bytes the per-run variables of a file with these dimension lengths take in memory once
+    loaded (the dimension scales and every variable of RUN_VARIABLES; n_loop_episodes decoded to
+    float64, as xarray does)."""
+    total = sum(8 * n for n in lengths.values())
+    for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
+        if any(d not in lengths for d in dims):
+            continue
+        count = 1
+        for d in dims:
+            count *= lengths[d]
+        total += count * (8 if fill is not None else size)
+    return total
+
+
+def _available_memory() -> int | None:
+    """MemAvailable of /proc/meminfo in bytes; None where it cannot be read."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def _check_memory(path: str, lengths: dict[str, int]) -> None:
+    """MemoryError, before anything is allocated, if loading the file needs more memory than there
+    is (a valid shard file of a huge study, or a file whose dimensions claim one)."""
+    need, available = load_bytes(lengths), _available_memory()
+    if available is not None and need > available:
+        raise MemoryError(f"{path}: holding its {lengths.get('run', 0)} runs in memory needs {need} bytes, "
+                          f"{available} available")
 
 
 def _parse_config(path: str, text: str) -> dict:
