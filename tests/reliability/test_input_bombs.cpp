@@ -47,25 +47,27 @@ TEST(InputBombs, EveryInputThatIsAFifoOrADeviceIsRefusedAtOnce) {
   make_fifo(dir / "x.h5.partial");
   fs::copy_file(small_study().toml, dir / "small.toml");
   make_fifo(dir / "r.h5.partial");  // the journal --resume would read
-  const std::vector<std::vector<std::string>> commands = {
-      {"plan", "study.toml"},
-      {"run", "study.toml", "-o", "s.h5"},
-      {"simulate", "study.toml"},
-      {"plan", "/dev/zero"},
-      {"summarize", "fifo.h5"},
-      {"summarize", "x.h5.partial"},
-      {"summarize", "/dev/zero"},
-      {"run", "small.toml", "-o", "r.h5", "--resume", "-q"},
-      {"merge", "-o", "m.h5", "fifo.h5"},
+  const std::string not_regular = "not a regular file";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> commands = {
+      {{"plan", "study.toml"}, not_regular},
+      {{"run", "study.toml", "-o", "s.h5"}, not_regular},
+      {{"simulate", "study.toml"}, not_regular},
+      {{"plan", "/dev/zero"}, not_regular},
+      {{"summarize", "fifo.h5"}, not_regular},
+      {{"summarize", "x.h5.partial"}, not_regular},
+      {{"summarize", "/dev/zero"}, not_regular},
+      // The output's claim looks at its working files first (output_files.hpp) and names the FIFO.
+      {{"run", "small.toml", "-o", "r.h5", "--resume", "-q"}, "r.h5.partial exists and is a FIFO"},
+      {{"merge", "-o", "m.h5", "fifo.h5"}, not_regular},
   };
-  for (const std::vector<std::string>& args : commands) {
+  for (const auto& [args, says] : commands) {
     std::string shown;
     for (const std::string& a : args) shown += a + " ";
     SCOPED_TRACE(shown);
     const Outcome o = run(hmco(args), dir, "fifo");
     ASSERT_TRUE(exited_cleanly(o));
     EXPECT_EQ(o.code, 2) << o.err;
-    EXPECT_THAT(o.err, HasSubstr("not a regular file"));
+    EXPECT_THAT(o.err, HasSubstr(says));
   }
   for (const char* made : {"s.h5", "m.h5", "r.h5", "s.h5.partial", "m.h5.building"}) EXPECT_FALSE(fs::exists(dir / made));
 }
