@@ -90,7 +90,7 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
   apply_overrides(root, overrides);
   const ScenarioKind kind = scenario_kind(root);
   validate_tree(root, kind);
-  const std::vector<AxisDef> axes = validate_sweep(root, kind);
+  const std::vector<AxisDef> axes = validate_sweep(root, kind, stop);
   fill_defaults(root, kind, stem_of(source_name));
 
   std::set<std::string> swept;

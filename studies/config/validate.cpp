@@ -6,6 +6,7 @@
 #include "engine/limits.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
+#include "studies/config/study_loader.hpp"
 #include "studies/config/toml_fields.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/toml_values.hpp"
@@ -153,7 +154,7 @@ void validate_tree(const toml::table& root, ScenarioKind kind) {
   check_rules();
 }
 
-std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind) {
+std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind, const std::atomic<bool>* stop) {
   std::vector<AxisDef> axes;
   const toml::table* sweep = root["sweep"].as_table();
   if (!sweep) return axes;
@@ -188,6 +189,9 @@ std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind) 
     if (!values) throw ConfigError(key, where + " must be an array of values, got " + toml_value_text(v));
     if (values->empty()) throw ConfigError(key, where + " is an empty sweep axis: give at least one value");
     for (std::size_t i = 0; i < values->size(); ++i) {
+      if (stop != nullptr && stop->load(std::memory_order_relaxed))
+        throw LoadInterrupted("interrupted while checking the sweep (" + where + " value #" + std::to_string(i + 1) +
+                              " of " + std::to_string(values->size()) + ")");
       try {
         check_value(*spec, *values->get(i), key);
       } catch (const ConfigError& e) {

@@ -2,6 +2,7 @@
 // Validation of a parsed study against the key schema, before any work: every key known for the
 // scenario kind, every value of the right type and range, agents well formed, every sweep axis
 // sweepable and each of its values valid. Then defaults are filled in, so the tree is complete.
+#include <atomic>
 #include <set>
 #include <string>
 #include <vector>
@@ -28,8 +29,9 @@ struct AxisDef {
   const KeySpec* spec = nullptr;
   const toml::array* values = nullptr;  // points into the validated tree
 };
-// The [sweep] table, in toml++ iteration order (sorted by key).
-std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind);
+// The [sweep] table, in toml++ iteration order (sorted by key). `stop` as expand_grid's
+// (LoadInterrupted between values).
+std::vector<AxisDef> validate_sweep(const toml::table& root, ScenarioKind kind, const std::atomic<bool>* stop = nullptr);
 
 // Fills every plain default (study.name = `default_name`).
 void fill_defaults(toml::table& root, ScenarioKind kind, const std::string& default_name);

@@ -164,7 +164,8 @@ TEST(InputBombs, AHundredThousandValueAxisPlansInLinearTime) {
 }
 
 TEST(InputBombs, SigtermDuringALongSweepExpansionExits130) {
-  // 10^6 cells take seconds to expand; the first SIGTERM ends plan and run there, run writing nothing.
+  // 10^6 values take seconds to check and expand; the first SIGTERM ends plan and run there (run
+  // writing nothing).
   const fs::path dir = scratch_dir();
   write_text(dir / "million.toml", axis_study(1000000));
   for (const std::vector<std::string>& args :
@@ -177,7 +178,7 @@ TEST(InputBombs, SigtermDuringALongSweepExpansionExits130) {
     const Outcome o = child.wait();
     ASSERT_TRUE(exited_cleanly(o));
     EXPECT_EQ(o.code, 130) << o.err;
-    EXPECT_THAT(o.err, HasSubstr("interrupted while expanding the sweep"));
+    EXPECT_THAT(o.err, ::testing::ContainsRegex("interrupted while (checking|expanding) the sweep"));
   }
   EXPECT_THAT(files_in(dir), Not(::testing::Contains(HasSubstr("million.h5"))));
 }
