@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "analysis/results/run_columns.hpp"
+
 namespace hmco::results {
 
 RecordShape record_shape(const Study& study) {
@@ -20,10 +22,52 @@ RecordShape record_shape(const Study& study) {
 
 namespace {
 
-std::string sized(const char* field, std::size_t size, std::size_t expected, bool may_be_empty) {
-  if (size == expected || (may_be_empty && size == 0)) return {};
-  return std::string(field) + " has " + std::to_string(size) + " values, expected " + std::to_string(expected) +
-         (may_be_empty ? " (or none)" : "");
+// The values a record holds in column `v` when its trace has `rows` rows: the file's row length with
+// `update` cut to the run's rows. `episode` is a bound, not a length (episode_length_bound).
+std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordShape& s) {
+  std::size_t n = 1;
+  for (int d = 1; d < v.rank; ++d) {
+    switch (v.dims[static_cast<std::size_t>(d)]) {
+      case Dim::kUpdate: n *= rows; break;
+      case Dim::kParam: n *= static_cast<std::size_t>(s.params); break;
+      case Dim::kAgent: n *= static_cast<std::size_t>(s.agents); break;
+      case Dim::kEpisode: n *= static_cast<std::size_t>(s.episodes); break;
+      case Dim::kRun:
+      case Dim::kCell: break;  // not an inner dimension of any run variable (schema.hpp)
+    }
+  }
+  return n;
+}
+
+bool has_dim(const RunVariable& v, Dim dim) {
+  for (int d = 1; d < v.rank; ++d)
+    if (v.dims[static_cast<std::size_t>(d)] == dim) return true;
+  return false;
+}
+
+// "" or the first row column (schema order) whose size does not fit: a row over `episode` may be
+// shorter than the file's (episodes of a run that stopped early), every other row is exactly its
+// length, or empty where the column allows it.
+std::string size_problem(RunRecord& r, const RecordShape& shape) {
+  const std::size_t rows = static_cast<std::size_t>(r.rows);
+  std::string problem;
+  const auto row = [&]<class T>(const RowColumn<T>& c) {
+    if (!problem.empty()) return;
+    const RunVariable& v = run_variable(c.id);
+    const std::size_t size = c.field(r).size(), expected = record_length(v, rows, shape);
+    if (has_dim(v, Dim::kEpisode)) {
+      if (size > expected)
+        problem = std::to_string(size) + " values in " + std::string(v.name) + ", the file holds at most " +
+                  std::to_string(expected);
+    } else if (size != expected && !(c.may_be_empty && size == 0)) {
+      problem = std::string(v.name) + " has " + std::to_string(size) + " values, expected " + std::to_string(expected) +
+                (c.may_be_empty ? " (or none)" : "");
+    }
+  };
+  const auto scalar = [](const auto&) {};
+  for_each_run_column(scalar, row);
+  for_each_human_column(scalar, row);
+  return problem;
 }
 
 template <class T>
@@ -58,26 +102,26 @@ std::string record_problem(const RunRecord& r, const RecordShape& shape) {
   if (r.n_episodes < 0 || r.n_steps < 0 || r.n_skipped < 0)
     return who + "negative count (n_episodes " + std::to_string(r.n_episodes) + ", n_steps " +
            std::to_string(r.n_steps) + ", n_skipped_loops " + std::to_string(r.n_skipped) + ")";
-  const std::size_t rows = static_cast<std::size_t>(r.rows), p = static_cast<std::size_t>(shape.params),
-                    a = static_cast<std::size_t>(shape.agents);
-  for (const std::string& problem :
-       {sized("theta", r.theta.size(), rows * p, false), sized("grad", r.grad.size(), rows * p, true),
-        sized("return_mean", r.return_mean.size(), rows, true), sized("loop_episodes", r.loop_episodes.size(), rows, true),
-        sized("sigma", r.sigma.size(), rows * a, true), sized("zeta", r.zeta.size(), rows, true),
-        sized("theta_final", r.theta_final.size(), p, false), sized("human_kp", r.human_kp.size(), rows, true)})
-    if (!problem.empty()) return who + problem;
-  if (static_cast<std::int64_t>(r.episode_returns.size()) > shape.episodes)
-    return who + std::to_string(r.episode_returns.size()) + " episode returns, the file holds at most " +
-           std::to_string(shape.episodes);
+  const std::size_t p = static_cast<std::size_t>(shape.params);
+  // The columns' accessors take a mutable record (the reader fills records through them); nothing
+  // here writes through them.
+  RunRecord& record = const_cast<RunRecord&>(r);
+  if (std::string problem = size_problem(record, shape); !problem.empty()) return who + problem;
   // The engine keeps a trace up to its last finite update: rows 0..n_updates finite, the rest padding.
   const std::size_t used = static_cast<std::size_t>(r.n_updates + 1);
   for (std::size_t i = 0; i < used * p; ++i)
     if (!std::isfinite(r.theta[i]))
       return who + "theta is not finite at update " + std::to_string(i / p) + " (n_updates = " +
              std::to_string(r.n_updates) + ")";
-  if (!all_padding(r.theta, used * p) || !all_padding(r.grad, used * p) || !all_padding(r.return_mean, used) ||
-      !all_padding(r.loop_episodes, used) || !all_padding(r.sigma, used * a) || !all_padding(r.zeta, used))
-    return who + "the trace holds values after update n_updates = " + std::to_string(r.n_updates);
+  bool padded = true;  // every trace column (dimension `update`), the human's included
+  const auto row = [&]<class T>(const RowColumn<T>& c) {
+    const RunVariable& v = run_variable(c.id);
+    if (is_trace(c.id)) padded = padded && all_padding(c.field(record), record_length(v, used, shape));
+  };
+  const auto scalar = [](const auto&) {};
+  for_each_run_column(scalar, row);
+  for_each_human_column(scalar, row);
+  if (!padded) return who + "the trace holds values after update n_updates = " + std::to_string(r.n_updates);
   if (std::memcmp(r.theta_final.data(), r.theta.data() + (used - 1) * p, p * sizeof(double)) != 0)
     return who + "theta_final differs from theta at update n_updates = " + std::to_string(r.n_updates);
   return {};

@@ -29,6 +29,7 @@ struct RowColumn {
   RunVar id;
   std::vector<T>& (*field)(RunRecord&);  // the run's row, possibly shorter than the file's (padded)
   std::vector<T> ResultFile::*file;      // (runs × row length)
+  bool may_be_empty = true;              // false: every finished run has this row (record_check.cpp)
 };
 
 // Calls scalar(column) for every ScalarColumn and row(column) for every RowColumn, in schema order.
@@ -49,9 +50,9 @@ void for_each_run_column(Scalar&& scalar, Row&& row) {
   scalar(ScalarColumn<std::int32_t>{RunVar::kNSkippedLoops, [](RunRecord& r) -> std::int32_t& { return r.n_skipped; },
                                     &ResultFile::n_skipped_loops});
   row(RowColumn<double>{RunVar::kThetaFinal, [](RunRecord& r) -> std::vector<double>& { return r.theta_final; },
-                        &ResultFile::theta_final});
+                        &ResultFile::theta_final, false});
   row(RowColumn<double>{RunVar::kTheta, [](RunRecord& r) -> std::vector<double>& { return r.theta; },
-                        &ResultFile::theta});
+                        &ResultFile::theta, false});
   row(RowColumn<double>{RunVar::kGrad, [](RunRecord& r) -> std::vector<double>& { return r.grad; },
                         &ResultFile::grad});
   row(RowColumn<double>{RunVar::kReturnMean, [](RunRecord& r) -> std::vector<double>& { return r.return_mean; },
