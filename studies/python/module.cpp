@@ -10,6 +10,7 @@
 #include "studies/config/study_loader.hpp"
 #include "studies/python/python_errors.hpp"
 #include "studies/python/python_run.hpp"
+#include "studies/python/run_schema.hpp"
 #include "studies/cli/build_info.hpp"
 
 namespace py = pybind11;
@@ -70,6 +71,9 @@ PYBIND11_MODULE(_core, m) {
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
   m.def("keys", &key_table, "The rows of `hmco keys`: dicts with key, type, default, allowed, meaning");
+  m.def("run_variables", &run_variables,
+        "The result file's per-run variables (analysis/results/schema.hpp): dicts with name, h5_name, dims, "
+        "kind, size, fill, optional, long_name, units");
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)

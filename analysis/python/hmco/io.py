@@ -82,7 +82,7 @@ import zlib
 
 import numpy as np
 
-from . import reader_process, study_match, toml_limits
+from . import _run_schema, reader_process, study_match, toml_limits
 
 SCHEMA_VERSION = 2
 
@@ -95,35 +95,15 @@ _CRC_PIECE_BYTES = 1 << 20
 _BLOCK_TEXT = re.compile(rb"HMCO-RESULT\ncrc32 ([0-9a-f]{8})\nsize (0|[1-9][0-9]{0,18})\n")
 
 DIMENSIONS = ("run", "update", "param", "cell", "agent", "episode")  # episode is optional
-# Per-run variables: dimensions, element kind and size, _FillValue attribute (None = none).
-_NAN = float("nan")
-RUN_VARIABLES = {
-    "cell": (("run",), "i", 4, None),
-    "replicate": (("run",), "i", 4, None),
-    "status": (("run",), "i", 1, None),
-    "n_updates": (("run",), "i", 4, None),
-    "n_episodes": (("run",), "i", 8, None),
-    "n_steps": (("run",), "i", 8, None),
-    "n_skipped_loops": (("run",), "i", 4, None),
-    "theta_final": (("run", "param"), "f", 8, _NAN),
-    "theta": (("run", "update", "param"), "f", 8, _NAN),
-    "grad": (("run", "update", "param"), "f", 8, _NAN),
-    "return_mean": (("run", "update"), "f", 8, _NAN),
-    "n_loop_episodes": (("run", "update"), "i", 4, -1),
-    "sigma": (("run", "update", "agent"), "f", 8, _NAN),
-    "zeta": (("run", "update"), "f", 8, _NAN),
-    "episode_return": (("run", "episode"), "f", 8, _NAN),  # exactly when the episode dimension exists
-    # The adapting human (engine/MODEL.md §6.4), added to schema 2 later: checked when present, NaN when
-    # an older file lacks them (load adds them), NaN for a run whose human does not adapt.
-    "human_kp": (("run", "update"), "f", 8, _NAN),
-    "human_kp_final": (("run",), "f", 8, _NAN),
-}
-OPTIONAL_VARIABLES = ("episode_return", "human_kp", "human_kp_final")
+# Per-run variables (dimensions, element kind and size, _FillValue attribute or None), the optional ones
+# (episode_return with its dimension; the adapting human's, added to schema 2 later: NaN when an older
+# file lacks them) and the HDF5 names: generated from analysis/results/schema.hpp (_run_schema.py).
+RUN_VARIABLES = _run_schema.RUN_VARIABLES
+OPTIONAL_VARIABLES = _run_schema.OPTIONAL_VARIABLES
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
 # Variables with a leading `run` dimension that every schema-v2 file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
-# HDF5 dataset names that differ from the NetCDF names (NetCDF-4 non-coordinate convention).
-_H5_NAME = {"cell": "_nc4_non_coord_cell"}
+_H5_NAME = _run_schema.H5_NAMES
 # Attributes by which xarray would change the values it reads; the schema has none of them.
 _DECODING_ATTRIBUTES = ("scale_factor", "add_offset", "missing_value", "_Unsigned")
 STATUS_LABELS_DEFAULT = {-1: "pending", 0: "converged", 1: "max_updates", 2: "budget", 3: "diverged"}

@@ -1,0 +1,44 @@
+#include "studies/python/run_schema.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "analysis/results/schema.hpp"
+
+namespace hmco::python {
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace {
+
+py::dict row(const results::RunVariable& v) {
+  using results::Element;
+  const bool floating = v.element == Element::kFloat64;
+  const int size = v.element == Element::kInt8 ? 1 : v.element == Element::kInt32 ? 4 : 8;
+  py::object fill = py::none();
+  if (v.fill_attribute)
+    fill = floating ? py::object(py::float_(std::numeric_limits<double>::quiet_NaN())) : py::object(py::int_(-1));
+  py::list dims;
+  bool episode = false;
+  for (int d = 0; d < v.rank; ++d) {
+    const results::Dim dim = v.dims[static_cast<std::size_t>(d)];
+    dims.append(py::str(std::string(results::dim_name(dim))));
+    episode = episode || dim == results::Dim::kEpisode;
+  }
+  // Optional: present only with its dimension (episode) or its feature (an adapting human).
+  return py::dict("name"_a = std::string(v.name), "h5_name"_a = std::string(v.h5_name), "dims"_a = py::tuple(dims),
+                  "kind"_a = floating ? "f" : "i", "size"_a = size, "fill"_a = fill,
+                  "optional"_a = episode || results::is_optional(v.id), "long_name"_a = std::string(v.long_name),
+                  "units"_a = std::string(v.units));
+}
+
+}  // namespace
+
+py::list run_variables() {
+  py::list rows;
+  for (const results::RunVariable& v : results::kRunVariables) rows.append(row(v));
+  for (const results::RunVariable& v : results::kHumanRunVariables) rows.append(row(v));
+  return rows;
+}
+
+}  // namespace hmco::python

@@ -1,0 +1,12 @@
+#pragma once
+// The result file's per-run variables (analysis/results/schema.hpp) as Python rows, so that hmco.io's
+// table (analysis/python/hmco/_run_schema.py) is generated from the C++ one, not retyped.
+#include <pybind11/pybind11.h>
+
+namespace hmco::python {
+
+// [{name, h5_name, dims, kind ("i"/"f"), size (bytes), fill (None, -1 or NaN), optional, long_name,
+//   units}] in schema order.
+pybind11::list run_variables();
+
+}  // namespace hmco::python
