@@ -22,23 +22,6 @@ RecordShape record_shape(const Study& study) {
 
 namespace {
 
-// The values a record holds in column `v` when its trace has `rows` rows: the file's row length with
-// `update` cut to the run's rows. `episode` is a bound, not a length (episode_length_bound).
-std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordShape& s) {
-  std::size_t n = 1;
-  for (int d = 1; d < v.rank; ++d) {
-    switch (v.dims[static_cast<std::size_t>(d)]) {
-      case Dim::kUpdate: n *= rows; break;
-      case Dim::kParam: n *= static_cast<std::size_t>(s.params); break;
-      case Dim::kAgent: n *= static_cast<std::size_t>(s.agents); break;
-      case Dim::kEpisode: n *= static_cast<std::size_t>(s.episodes); break;
-      case Dim::kRun:
-      case Dim::kCell: break;  // not an inner dimension of any run variable (schema.hpp)
-    }
-  }
-  return n;
-}
-
 bool has_dim(const RunVariable& v, Dim dim) {
   for (int d = 1; d < v.rank; ++d)
     if (v.dims[static_cast<std::size_t>(d)] == dim) return true;
@@ -83,6 +66,21 @@ bool all_padding(const std::vector<T>& v, std::size_t from) {
 }
 
 }  // namespace
+
+std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordShape& s) {
+  std::size_t n = 1;
+  for (int d = 1; d < v.rank; ++d) {
+    switch (v.dims[static_cast<std::size_t>(d)]) {
+      case Dim::kUpdate: n *= rows; break;
+      case Dim::kParam: n *= static_cast<std::size_t>(s.params); break;
+      case Dim::kAgent: n *= static_cast<std::size_t>(s.agents); break;
+      case Dim::kEpisode: n *= static_cast<std::size_t>(s.episodes); break;
+      case Dim::kRun:
+      case Dim::kCell: break;  // not an inner dimension of any run variable (schema.hpp)
+    }
+  }
+  return n;
+}
 
 std::string record_problem(const RunRecord& r, const RecordShape& shape) {
   const std::int64_t run = r.spec.run;

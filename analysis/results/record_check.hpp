@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "analysis/results/schema.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -18,6 +19,11 @@ struct RecordShape {
   std::int64_t episodes = 0;               // episode_return length; 0 = not recorded
 };
 RecordShape record_shape(const hmco::Study& study);
+
+// The values a record holds in per-run variable `v` (analysis/results/schema.hpp) when its trace has
+// `rows` rows: the file's row length with `update` cut to `rows`; along `episode` it is the most the
+// record may hold (a run that stopped early has fewer).
+std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordShape& shape);
 
 // "" if `r` fits `shape` and is internally consistent (a finished status; 0 ≤ n_updates < updates;
 // rows = n_updates + 1, or the padded full trace of a record read back from a file; every trace of

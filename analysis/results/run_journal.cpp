@@ -12,6 +12,7 @@
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/result_reader.hpp"
+#include "analysis/results/run_columns.hpp"
 
 namespace hmco::results {
 namespace {
@@ -22,7 +23,21 @@ constexpr std::uint32_t kKindRun = 1, kKindProgress = 2;
 constexpr std::uint64_t kMaxHeaderPayload = std::uint64_t{64} << 20;  // the config text is ≤ 16 MiB
 constexpr std::size_t kRunFixedBytes = 40;
 constexpr std::size_t kProgressBytes = 24;
-constexpr int kRunArrays = 8;
+// After the fixed part, a run payload holds every row column of analysis/results/run_columns.hpp as
+// `u64 count` + values, then, for an adapting human, its columns (rows as arrays, scalars bare):
+// payload_bytes() sums them from that list.
+constexpr std::size_t kCountBytes = 8;
+
+// The bytes of a run payload whose row columns hold `length(column)` values each.
+template <class Length>
+std::uint64_t payload_bytes(const RunRecord& r, bool human, Length&& length) {
+  RunRecord& record = const_cast<RunRecord&>(r);  // the columns' accessors take a mutable record; read only
+  std::uint64_t bytes = kRunFixedBytes;
+  const auto row = [&]<class T>(const RowColumn<T>& c) { bytes += kCountBytes + sizeof(T) * length(c, record); };
+  for_each_run_column([](const auto&) {}, row);
+  if (human) for_each_human_column([&]<class T>(const ScalarColumn<T>&) { bytes += sizeof(T); }, row);
+  return bytes;
+}
 
 [[noreturn]] void system_failure(const std::string& path, const std::string& what, int error = errno) {
   throw std::system_error(error, std::generic_category(), path + ": " + what);
@@ -98,9 +113,8 @@ std::vector<unsigned char> encode_header(const JournalHeader& h) {
 
 std::vector<unsigned char> encode_run(const RunRecord& r) {
   Encoder e;
-  e.bytes.reserve(kRunFixedBytes + kRunArrays * 8 +
-                  8 * (r.theta.size() + r.grad.size() + r.return_mean.size() + r.sigma.size() + r.zeta.size() +
-                       r.theta_final.size() + r.episode_returns.size()) + 4 * r.loop_episodes.size());
+  e.bytes.reserve(payload_bytes(r, !r.human_kp.empty(),
+                                [](const auto& column, RunRecord& record) { return column.field(record).size(); }));
   e.put(std::int64_t{r.spec.run});
   e.put(static_cast<std::int32_t>(r.status));
   e.put(std::int32_t{r.n_updates});
@@ -125,13 +139,6 @@ std::vector<unsigned char> encode_run(const RunRecord& r) {
   return e.bytes;
 }
 
-// The largest run payload a study of this shape can produce.
-std::uint64_t max_run_payload(const RecordShape& s) {
-  const std::uint64_t u = static_cast<std::uint64_t>(s.updates), p = static_cast<std::uint64_t>(s.params),
-                      a = static_cast<std::uint64_t>(s.agents), e = static_cast<std::uint64_t>(s.episodes);
-  // + the adapting human's trailer: its array (length word + u values) and final value.
-  return kRunFixedBytes + kRunArrays * 8 + 8 * (2 * u * p + 2 * u + u * a + p + e) + 4 * u + 8 * (u + 2);
-}
 
 RunRecord decode_run(Decoder& d, const JournalHeader& h, const std::string& where) {
   RunRecord r;
@@ -509,6 +516,14 @@ void JournalWriter::close() {
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) system_failure(path_, "close");
+}
+
+std::uint64_t max_run_payload(const RecordShape& s) {
+  // Every row at its file length (all trace rows, E episodes) and the adapting human's trailer.
+  const RunRecord none;
+  return payload_bytes(none, true, [&](const auto& column, RunRecord&) -> std::uint64_t {
+    return record_length(run_variable(column.id), static_cast<std::size_t>(s.updates), s);
+  });
 }
 
 }  // namespace hmco::results

@@ -102,6 +102,9 @@ hmco::RunRecord read_journal_record(const std::string& path, const JournalScan& 
 std::vector<unsigned char> encode_run_record(const hmco::RunRecord& record);
 hmco::RunRecord decode_run_record(const unsigned char* bytes, std::size_t size, const RecordShape& shape,
                                   const std::string& where);
+// The largest run payload a study of `shape` can produce (every per-run row of run_columns.hpp at its
+// file length, the adapting human's trailer included): the bound a reader applies before allocating.
+std::uint64_t max_run_payload(const RecordShape& shape);
 
 // Appends records to a journal. Not thread-safe (one writer thread). Every failed write cuts the
 // file back to its last whole record and poisons the writer, so what is on disk stays valid.
