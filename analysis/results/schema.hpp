@@ -34,6 +34,15 @@ inline constexpr std::string_view kNotAVariable = "This is a netCDF dimension bu
 inline constexpr std::string_view kNonCoordPrefix = "_nc4_non_coord_";
 
 enum class Element { kInt8, kInt32, kInt64, kFloat64 };
+constexpr std::size_t element_bytes(Element e) {
+  switch (e) {
+    case Element::kInt8: return 1;
+    case Element::kInt32: return 4;
+    case Element::kInt64:
+    case Element::kFloat64: return 8;
+  }
+  return 8;
+}
 
 // Variables with a leading `run` dimension. Integer variables use −1 as the HDF5 fill value (status
 // −1 = pending = run not written); float variables use NaN. `fill_attribute` adds the matching CF

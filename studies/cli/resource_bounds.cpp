@@ -71,10 +71,10 @@ constexpr i64 kThreadBytes = i64{8} << 20;
 // ---- the writers' allowances ----
 // The run journal (analysis/results/run_journal.hpp). A run record is framed (24 B today: magic,
 // kind, length, CRC, reserved) and starts with fixed fields (40 B today: run, status, counts, rows);
-// the bound keeps the 32 + 64 B the journal's design allows, then one u64 count per array.
+// the bound keeps the 32 + 64 B the journal's design allows, then its arrays (journal_record_bytes).
 constexpr i64 kJournalFrameBytes = 32;
 constexpr i64 kJournalFixedBytes = 64;
-constexpr i64 kJournalArrays = 8;      // theta grad return_mean loop_episodes sigma zeta theta_final episode_returns
+constexpr i64 kJournalCountBytes = 8;  // the u64 count before each array
 // The header (≈ 1 KiB: magic, version, CRC, version/commit/shard strings, the shape) plus the
 // command line, and the 48-byte progress records an interrupted run appends: 64 KiB, + config text.
 constexpr i64 kJournalHeaderBytes = i64{64} << 10;
@@ -274,15 +274,6 @@ i64 result_file_bytes(const Study& study, bool episodes, bool human) {
   }
 
   // Per-run variables, chunked by results::chunk_shape.
-  const auto element_bytes = [](results::Element e) -> std::size_t {
-    switch (e) {
-      case results::Element::kInt8: return 1;
-      case results::Element::kInt32: return 4;
-      case results::Element::kInt64: return 8;
-      case results::Element::kFloat64: return 8;
-    }
-    return 8;
-  };
   const auto shape_of = [&](const results::RunVariable& v) {
     std::vector<std::uint64_t> dims;
     for (int i = 0; i < v.rank; ++i) dims.push_back(length[static_cast<std::size_t>(v.dims[static_cast<std::size_t>(i)])]);
@@ -290,8 +281,8 @@ i64 result_file_bytes(const Study& study, bool episodes, bool human) {
   };
   const auto add_variable = [&](const results::RunVariable& v) {
     const std::vector<std::uint64_t> dims = shape_of(v);
-    const std::vector<std::uint64_t> chunk = results::chunk_shape(dims, element_bytes(v.element));
-    bytes = add(bytes, chunked_dataset_bytes(dims, element_bytes(v.element), chunk));
+    const std::vector<std::uint64_t> chunk = results::chunk_shape(dims, results::element_bytes(v.element));
+    bytes = add(bytes, chunked_dataset_bytes(dims, results::element_bytes(v.element), chunk));
   };
   for (const results::RunVariable& v : results::kRunVariables)
     if (v.id != results::RunVar::kEpisodeReturn || episodes) add_variable(v);
@@ -337,14 +328,28 @@ constexpr i64 kNoLimit = i64{1} << 62;
 
 std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents, std::int64_t episodes,
                                   bool human) {
-  // theta, grad (rows × P f64), return_mean, zeta (rows f64), loop_episodes (rows i32),
-  // sigma (rows × A f64), theta_final (P f64), episode_returns (episodes f64); an adapting human's
-  // trailer (run_journal.cpp encode_run): human_kp (its count, rows f64) and human_kp_final.
-  const i64 per_row = add(mul(16, params), add(8 + 8 + 4, mul(8, agents)));
-  const i64 trailer = human ? add(8 + 8, mul(8, rows)) : 0;
-  return add(add(add(kJournalFrameBytes + kJournalFixedBytes + 8 * kJournalArrays, mul(rows, per_row)),
-                 add(mul(8, params), mul(8, episodes))),
-             trailer);
+  // Every per-run variable with inner dimensions is one array (u64 count + values, `update` cut to
+  // `rows`); an adapting human's trailer adds its arrays and its scalars (run_journal.cpp encode_run).
+  const auto inner = [&](const results::RunVariable& v) {
+    i64 n = sz(results::element_bytes(v.element));
+    for (int d = 1; d < v.rank; ++d) {
+      switch (v.dims[static_cast<std::size_t>(d)]) {
+        case results::Dim::kUpdate: n = mul(n, rows); break;
+        case results::Dim::kParam: n = mul(n, params); break;
+        case results::Dim::kAgent: n = mul(n, agents); break;
+        case results::Dim::kEpisode: n = mul(n, episodes); break;
+        case results::Dim::kRun:
+        case results::Dim::kCell: break;  // never an inner dimension of a per-run variable
+      }
+    }
+    return v.rank >= 2 ? add(kJournalCountBytes, n) : n;
+  };
+  i64 bytes = kJournalFrameBytes + kJournalFixedBytes;
+  for (const results::RunVariable& v : results::kRunVariables)
+    if (v.rank >= 2) bytes = add(bytes, inner(v));
+  if (human)
+    for (const results::RunVariable& v : results::kHumanRunVariables) bytes = add(bytes, inner(v));
+  return bytes;
 }
 
 ResourceBounds resource_bounds(const Study& study, int threads, int lanes) {

@@ -14,7 +14,7 @@ namespace {
 py::dict row(const results::RunVariable& v) {
   using results::Element;
   const bool floating = v.element == Element::kFloat64;
-  const int size = v.element == Element::kInt8 ? 1 : v.element == Element::kInt32 ? 4 : 8;
+  const std::size_t size = results::element_bytes(v.element);
   py::object fill = py::none();
   if (v.fill_attribute)
     fill = floating ? py::object(py::float_(std::numeric_limits<double>::quiet_NaN())) : py::object(py::int_(-1));
