@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "analysis/results/schema.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -24,6 +25,11 @@ RecordShape record_shape(const hmco::Study& study);
 // runs = cells × replicates splits evenly; else the first length outside, named with its range:
 // "agents = 5000, allowed [1, 4096]". `cells` is runs / replicates.
 std::string shape_problem(const RecordShape& shape);
+
+// The values a record holds in per-run variable `v` (analysis/results/schema.hpp) when its trace has
+// `rows` rows: the file's row length with `update` cut to `rows`; along `episode` it is the most the
+// record may hold (a run that stopped early has fewer).
+std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordShape& shape);
 
 // "" if `r` fits `shape` and is internally consistent (a finished status; 0 ≤ n_updates < updates;
 // rows = n_updates + 1, or the padded full trace of a record read back from a file; every trace of

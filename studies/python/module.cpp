@@ -12,6 +12,7 @@
 #include "studies/python/limits_module.hpp"
 #include "studies/python/python_errors.hpp"
 #include "studies/python/python_run.hpp"
+#include "studies/python/run_schema.hpp"
 #include "studies/cli/build_info.hpp"
 
 namespace py = pybind11;
@@ -83,6 +84,9 @@ PYBIND11_MODULE(_core, m) {
       "The study limits (engine/limits.hpp): dicts with name, max, dimension, meaning");
   m.def("limits_module", &limits_module_text,
         "The text analysis/python/hmco/limits.py must have: the study limits as Python numbers");
+  m.def("run_variables", &run_variables,
+        "The result file's per-run variables (analysis/results/schema.hpp): dicts with name, h5_name, dims, "
+        "kind, size, fill, optional, long_name, units");
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)
