@@ -5,3 +5,15 @@ file(GLOB_RECURSE HMCO_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_library(hmco_engine STATIC ${HMCO_ENGINE_SOURCES})
 target_include_directories(hmco_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 target_link_libraries(hmco_engine PUBLIC Eigen3::Eigen TBB::tbb)
+
+# hmco_plugin (installed as hmco::plugin): what a scenario plugin compiles with
+# (engine/scenarios/plugin.hpp) — the engine's headers, Eigen, hmco's version for the plugin's stamp
+# and this build's compile options (the floating-point flags and -march of the built-ins). No
+# library: a plugin runs on the engine of the hmco that loads it.
+get_property(hmco_compile_options DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY COMPILE_OPTIONS)
+add_library(hmco_plugin INTERFACE)
+target_include_directories(hmco_plugin INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
+target_link_libraries(hmco_plugin INTERFACE Eigen3::Eigen)
+target_compile_features(hmco_plugin INTERFACE cxx_std_20)
+target_compile_definitions(hmco_plugin INTERFACE HMCO_PLUGIN_VERSION="${PROJECT_VERSION}")
+target_compile_options(hmco_plugin INTERFACE ${hmco_compile_options})

@@ -105,6 +105,22 @@ std::vector<ParamSummary> final_thetas(const ResultFile& f, const std::vector<Pa
   return out;
 }
 
+// The generic statistics (summarize.hpp): final return and steps over the kept runs.
+void generic_statistics(const ResultFile& f, const std::vector<std::int64_t>& kept, double confidence, CellSummary* s) {
+  std::vector<double> returns, steps;
+  for (std::int64_t r : kept) {
+    const std::int64_t last = f.n_updates[static_cast<std::size_t>(r)];
+    if (last >= 1 && last < f.updates) {
+      const double g = f.return_mean[f.trace_index(r, last)];
+      if (std::isfinite(g)) returns.push_back(g);
+    }
+    steps.push_back(static_cast<double>(f.n_steps[static_cast<std::size_t>(r)]));
+  }
+  s->generic = true;
+  s->return_final = locate(std::move(returns), confidence);
+  s->steps = locate(std::move(steps), confidence);
+}
+
 }  // namespace
 
 void validate(const SummaryOptions& o) {
@@ -175,6 +191,8 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
     s.winding_minus_one = e.winding_minus_one, s.winding_other = e.winding_other;
     s.error = locate(std::move(e.errors), o.confidence);
     s.within = wilson(e.hits, e.judged, o.confidence);
+
+    if (!joystick && !seesaw) generic_statistics(f, kept, o.confidence, &s);
 
     SettleTimes settle = settle_times(f, info, kept, o);
     s.settle_updates = locate(std::move(settle.updates), o.confidence);

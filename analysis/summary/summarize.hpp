@@ -34,6 +34,10 @@
 //   duo), K_p varies per run and the error is the run's distance along k_d to the critical manifold
 //   K_d = 2√(K_p J) (optimum_value NaN). Error = learned k_d − k_d*; within = |error| ≤
 //   gain_tolerance_rel · |k_d*|.
+// - Any other scenario (a plugin's, or the bandit's; its file read without its code): no optimum
+//   and no angles, and two statistics of its own outputs over the kept runs — the final return,
+//   return_mean at the run's last update (row n_updates; a run without updates has none), and the
+//   environment steps n_steps of the run (`generic`; hmco.stats.cell_table's return_final, steps).
 // - Settle (§5a): per kept run, u* = the first update u such that for every u' in u..n_updates
 //   and every parameter h, |θ[u', h] − θ_final[h]| ≤ tol_h (a NaN counts as outside), with
 //   tol_h = settle_angle_tol_deg / (180/π) [rad] for joystick angles and
@@ -103,6 +107,9 @@ struct CellSummary {
   std::int64_t winding_zero = 0, winding_plus_one = 0, winding_minus_one = 0, winding_other = 0;  // kept runs
   double tolerance = 0;                 // the "within" band: degrees, or the relative gain band
   Share within;                         // share of the kept runs within the band, Wilson CI
+
+  bool generic = false;                 // a scenario other than the joystick and the seesaw (header comment)
+  Location return_final, steps;         // generic: over kept runs, final loop's mean return and n_steps
 
   Location settle_updates, settle_episodes;  // over kept runs; median and quartiles are reported
   double settle_angle_tol_deg = 0, settle_gain_rel = 0, settle_gain_abs = 0;  // the tolerances used

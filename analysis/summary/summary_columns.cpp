@@ -122,6 +122,20 @@ void optimum_columns(Optimum opt, const SummaryOptions& o, ColumnList* cols) {
   else if (gains) cols->table("within " + number_text(100 * o.gain_tolerance_rel) + "%", within);
 }
 
+// A scenario without statistics of its own (summarize.hpp): final return and steps per run.
+void generic_columns(ColumnList* cols) {
+  for (const auto& [name, head, field] : {std::tuple{"return_final", "return", &CellSummary::return_final},
+                                          std::tuple{"steps", "steps", &CellSummary::steps}}) {
+    const std::string n = name;
+    const auto f = field;
+    cols->csv(n + "_mean", [f](const CellSummary& s) { return csv_number((s.*f).mean); });
+    cols->csv(n + "_median", [f](const CellSummary& s) { return csv_number((s.*f).median); });
+    cols->csv(n + "_q1", [f](const CellSummary& s) { return csv_number((s.*f).q1); });
+    cols->csv(n + "_q3", [f](const CellSummary& s) { return csv_number((s.*f).q3); });
+    cols->table(head, [f](const CellSummary& s) { return median_iqr_text(s.*f); });
+  }
+}
+
 void settle_columns(ColumnList* cols) {
   for (const auto& [name, head, field] : {std::tuple{"settle_updates", "settle upd", &CellSummary::settle_updates},
                                           std::tuple{"settle_episodes", "settle ep", &CellSummary::settle_episodes}}) {
@@ -154,6 +168,7 @@ std::vector<SummaryColumn> summary_columns(const CellSummary& first, const Summa
   const int pct = static_cast<int>(std::lround(100 * o.confidence));
   for (std::size_t j = 0; j < first.params.size(); ++j) param_columns(first.params[j], j, pct, &cols);
   optimum_columns(first.optimum, o, &cols);
+  if (first.generic) generic_columns(&cols);
   settle_columns(&cols);
   return cols.take();
 }

@@ -42,7 +42,7 @@ std::string align(const std::vector<std::vector<std::string>>& rows, const std::
 }
 
 // The definitions behind the table's columns, for the optimum kind of the file.
-std::string legend(Optimum optimum, const SummaryOptions& o) {
+std::string legend(Optimum optimum, bool generic, const SummaryOptions& o) {
   std::ostringstream os;
   const int pct = static_cast<int>(std::lround(100 * o.confidence));
   os << "θ_final, err, k, within and settle over finished, non-diverged runs: mean, median, IQR = Q3 − Q1 "
@@ -58,9 +58,13 @@ std::string legend(Optimum optimum, const SummaryOptions& o) {
   else if (optimum == Optimum::kCriticalManifold)
     os << "err = median distance along k_d to the critical manifold K_d = 2√(K_p J); within = |err| ≤ "
        << number_text(100 * o.gain_tolerance_rel) << "% of that k_d* (Wilson " << pct << "% CI).\n";
-  os << "settle = first update after which θ stays within " << number_text(o.settle_angle_tol_deg)
-     << "° (angles) / " << number_text(100 * o.settle_gain_rel) << "%·|θ_final| + " << number_text(o.settle_gain_abs)
-     << " (gains) of θ_final (engine/MODEL.md §5a); episodes = Σ loop episodes up to it; median (IQR).\n";
+  if (generic)
+    os << "return = mean return G of each run's last loop (return_mean at n_updates); steps = environment steps "
+          "of a run; median (IQR).\n";
+  const std::string gain_band = number_text(100 * o.settle_gain_rel) + "%·|θ_final| + " + number_text(o.settle_gain_abs);
+  os << "settle = first update after which θ stays within "
+     << (generic ? gain_band : number_text(o.settle_angle_tol_deg) + "° (angles) / " + gain_band + " (gains)")
+     << " of θ_final (engine/MODEL.md §5a); episodes = Σ loop episodes up to it; median (IQR).\n";
   return os.str();
 }
 
@@ -73,7 +77,7 @@ std::string format_table(const std::vector<CellSummary>& cells, const SummaryOpt
     os << "(no cells)\n";
     return os.str();
   }
-  os << legend(cells.front().optimum, o);
+  os << legend(cells.front().optimum, cells.front().generic, o);
   std::vector<SummaryColumn> columns = summary_columns(cells.front(), o);
   std::erase_if(columns, [](const SummaryColumn& c) { return c.table.empty(); });
   std::vector<std::vector<std::string>> rows(1);

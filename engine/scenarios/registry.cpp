@@ -55,6 +55,18 @@ const Registry& registry() {
 
 }  // namespace
 
+std::string try_register_scenario(ScenarioRegistration (*describe)(), ScenarioKind* kind) {
+  Pending& p = pending();
+  if (p.sealed) return "the scenario registry has already been read in this process";
+  const std::string name(describe().name);
+  if (name.empty()) return "its registration has no name";
+  for (ScenarioRegistration (*other)() : p.describe)
+    if (other().name == name) return "a scenario named \"" + name + "\" is already registered";
+  p.describe.push_back(describe);
+  *kind = static_cast<ScenarioKind>(p.describe.size() - 1);
+  return "";
+}
+
 ScenarioKind register_scenario(ScenarioRegistration (*describe)()) {
   Pending& p = pending();
   if (p.sealed) fail("a scenario registered after the registry was first read (register at namespace scope)");

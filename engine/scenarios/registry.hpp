@@ -7,9 +7,13 @@
 // built-in joystick and seesaw are listed in registry.cpp instead, because the linker drops an
 // object file of a static library that nothing references.
 //
+// A scenario built outside the tree is a plugin instead (engine/scenarios/plugin.hpp): the program
+// loads it before the registry's first read and registers it through try_register_scenario.
+//
 // Registration happens during static initialisation and records only the function; the registry
 // calls every such function on its first read (after main has started, so a registration may use
 // any other static data), and is read-only and safe to read from any thread after that.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <set>
@@ -23,6 +27,13 @@
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
+
+// Heap a scenario object allocates over a block of lanes, for `hmco plan`'s memory bound
+// (studies/cli/resource_bounds.cpp adds each array's malloc overhead).
+struct ScenarioMemory {
+  std::vector<std::int64_t> lane_arrays;  // bytes per lane of each array sized by the lane count (8 for an ArrayXd)
+  std::int64_t block_bytes = 0;           // everything else: the object itself (sizeof), arrays of fixed size
+};
 
 struct ScenarioRegistration {
   // ---- Identity ----
@@ -59,12 +70,22 @@ struct ScenarioRegistration {
                                                  std::span<const std::string> agents) = nullptr;
   // Defaults that follow other keys, filled unless their source key is in `swept` (then per cell).
   void (*derive_defaults)(ConfigValues& config, const std::set<std::string>& swept) = nullptr;
+
+  // ---- Resources ----
+  // What make() allocates for a block shaped by `first` (the study's first cell); the built-ins'
+  // terms are written out in studies/cli/resource_bounds.cpp. A plugin's scenario must say.
+  ScenarioMemory (*memory)(const CellOptions& first) = nullptr;
 };
 
 // Adds the scenario that `describe` returns; returns its kind (the built-ins are
 // ScenarioKind::kJoystick and kSeesaw, later registrations get the next values). Aborts when called
 // after the registry was first read, and (on that read) on a name registered twice.
 ScenarioKind register_scenario(ScenarioRegistration (*describe)());
+
+// register_scenario for a plugin loader (studies/cli/plugins.hpp), which must not abort: "" and
+// *kind set on success, else why not — the registry has already been read, the scenario has no
+// name, or its name is taken (the taken name's registration is not called again on the first read).
+std::string try_register_scenario(ScenarioRegistration (*describe)(), ScenarioKind* kind);
 
 // Every registered scenario, indexed by its kind's value.
 std::span<const ScenarioRegistration> scenarios();

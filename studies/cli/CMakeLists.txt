@@ -5,7 +5,7 @@ list(REMOVE_ITEM HMCO_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_C
 add_library(hmco_cli STATIC ${HMCO_CLI_SOURCES})
 target_include_directories(hmco_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hmco_cli PUBLIC hmco_config hmco_summary hmco_results hmco_engine Threads::Threads
-                                      HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+                                      HDF5::HDF5 ${HDF5_HL_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_definitions(hmco_cli PRIVATE HMCO_VERSION="${PROJECT_VERSION}")
 # The commit reaches one file only (build_info.hpp says why).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/build_info.cpp PROPERTIES
@@ -17,3 +17,6 @@ target_compile_definitions(hmco PRIVATE HMCO_VERSION="${PROJECT_VERSION}"
                                         HMCO_PRESETS_DIR="${PROJECT_SOURCE_DIR}/studies")
 # The program sits at the top of the build tree: build/release/hmco.
 set_target_properties(hmco PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Scenario plugins (plugins.hpp) run on this program's engine: it exports its symbols (-rdynamic)
+# and links every object of hmco_engine, not only those the built-ins reach.
+set_target_properties(hmco PROPERTIES ENABLE_EXPORTS ON LINK_LIBRARY_OVERRIDE_hmco_engine WHOLE_ARCHIVE)

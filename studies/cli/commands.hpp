@@ -34,6 +34,7 @@ struct RunArgs {
   bool quiet = false;
   bool ignore_resource_limits = false;  // run even if the memory/disk bound exceeds what is available
   std::string command_line;
+  std::vector<std::string> plugins;  // --plugin paths, for the resume hint (plugins.hpp)
   // For a run started from Python (studies/python): the study as TOML text instead of the file
   // study_path (which then only names it in messages), the way to resume shown instead of the
   // `hmco run ... --resume` command, and where messages go instead of stderr.

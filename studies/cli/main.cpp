@@ -18,6 +18,7 @@
 #include "analysis/results/fault_injection.hpp"
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/plugins.hpp"
 #include "studies/config/cli_numbers.hpp"
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
@@ -82,6 +83,14 @@ int run_main(int argc, char** argv) {
   CLI::App app{"hmco " HMCO_VERSION " — batched Monte-Carlo studies of human–machine co-adaptation by policy gradient"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("hmco " HMCO_VERSION " (") + git_commit() + ")");
+  // Scenario plugins (plugins.hpp), accepted before or after the subcommand (fallthrough); they are
+  // loaded after parsing, which reads no scenario, and before any command does.
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "Load a scenario plugin (a shared library built against this hmco; repeatable; also "
+                 "HMCO_PLUGINS=PATH:PATH)")
+      ->type_name("PATH")->allow_extra_args(false);
+  app.fallthrough();
 
   // Numeric options are read as text and converted below (strictly, with the range in the message).
   // A path option given as "" is passed on as an empty path (refused, output_claim.hpp), never
@@ -159,6 +168,15 @@ int run_main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
+  try {
+    std::vector<std::string> plugins = plugins_from_environment();
+    plugins.insert(plugins.end(), plugin_paths.begin(), plugin_paths.end());
+    load_plugins(plugins);
+  } catch (const PluginError& e) {
+    std::fprintf(stderr, "hmco: plugin %s\n", e.what());
+    return kExitUsage;
+  }
+  run.plugins = plugin_paths;  // the resume hint repeats them (HMCO_PLUGINS is the caller's to keep)
   for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
   merge.command_line = run.command_line;
   if (*run_cmd) {

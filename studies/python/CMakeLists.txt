@@ -7,7 +7,8 @@ file(GLOB HMCO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 pybind11_add_module(hmco_python MODULE NO_EXTRAS ${HMCO_PYTHON_SOURCES})
 target_link_libraries(hmco_python PRIVATE hmco_cli)
 target_compile_definitions(hmco_python PRIVATE HMCO_VERSION="${PROJECT_VERSION}")
-set_target_properties(hmco_python PROPERTIES OUTPUT_NAME _core
+# Scenario plugins load into the module (studies/cli/plugins.hpp): every object of hmco_engine is in it.
+set_target_properties(hmco_python PROPERTIES LINK_LIBRARY_OVERRIDE_hmco_engine WHOLE_ARCHIVE OUTPUT_NAME _core
                                              LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/hmco)
 add_custom_command(TARGET hmco_python POST_BUILD
                    COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:hmco_python>

@@ -1,3 +1,9 @@
 # Scenarios registered from outside the engine: each one's files plus its registration, and its tests.
-hmco_add_gtest(test_scenarios SOURCES gaussian_bandit.cpp test_gaussian_bandit.cpp LIBS hmco_config)
+hmco_add_gtest(test_scenarios SOURCES gaussian_bandit.cpp bandit_linked.cpp test_gaussian_bandit.cpp LIBS hmco_config)
 target_include_directories(test_scenarios PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The same bandit as a scenario plugin, built as a plugin from outside the tree would be: against
+# hmco_plugin only (hmco::plugin when installed), its engine symbols resolved in the program that loads it.
+add_library(hmco_bandit MODULE gaussian_bandit.cpp bandit_plugin.cpp)
+target_link_libraries(hmco_bandit PRIVATE hmco_plugin)
+set_target_properties(hmco_bandit PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)

@@ -100,9 +100,8 @@ ScenarioRegistration bandit_registration() {
   r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
+  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario)}; };  // optimum_
   return r;
 }
-
-const ScenarioKind kBandit = register_scenario(&bandit_registration);
 
 }  // namespace hmco::testing

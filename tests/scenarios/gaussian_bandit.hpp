@@ -1,6 +1,8 @@
 #pragma once
 // A third scenario that lives only under tests/: it proves that a scenario is its files plus one
 // registration (engine/scenarios/registry.hpp), with no edit to the engine or the config layer.
+// Linked into a program it registers in bandit_linked.cpp; built as a plugin
+// (engine/scenarios/plugin.hpp) its registration is bandit_plugin.cpp's.
 //
 // A one-step Gaussian bandit: the agent plays a ~ N(θ, Σ) and earns r = −(a − c)², so the expected
 // return −((θ − c)² + Σ) is highest at the known optimum θ* = c (`scenario.optimum`), for any Σ.
@@ -39,6 +41,6 @@ class BanditScenario final : public Scenario {
 };
 
 ScenarioRegistration bandit_registration();
-extern const ScenarioKind kBandit;  // registered in gaussian_bandit.cpp
+extern const ScenarioKind kBandit;  // registered in bandit_linked.cpp
 
 }  // namespace hmco::testing

@@ -6,7 +6,9 @@ joystick — θ traces of 10 runs (thesis Fig. 5.2), box plots of θ per update 
 per update per cell, e.g. fixed vs random start (5.3), gradient per update (5.6);
 seesaw — reward per update (5.9, 5.15), ζ per update (5.10, 5.11, 5.16), learned gains per update
 against critical damping, gradients (5.12, 5.17, 5.18), time responses from the median learned gains
-(5.13, 5.19; the deterministic semi-implicit Euler rollout of hmco.stats.rollout).
+(5.13, 5.19; the deterministic semi-implicit Euler rollout of hmco.stats.rollout);
+any other scenario (a plugin's) — reward, learned parameters and gradients per update, from the
+outputs every file has.
 A study with more than `max_cells` cells (a sweep) gets summary figures over its sweep axes instead.
 Per-update figures draw every run that has a trace (how a run diverged is part of what they show);
 statistics of final values (median gains of the response, k_d*, the sweep summaries) are over the
@@ -170,7 +172,7 @@ def _reward(ds, outdir, study, thesis):
     ax.set_xlabel("policy update t")
     ax.set_ylabel("mean return G of the loop (expected long-term reward)")
     ax.legend(fontsize=8, title="mean, band = 95% t CI", title_fontsize=8)
-    title = f"{study}: expected long-term reward per update ({ds.sizes['run']} runs) — thesis Fig. {thesis}"
+    title = f"{study}: expected long-term reward per update ({ds.sizes['run']} runs)" + (f" — thesis Fig. {thesis}" if thesis else "")
     ax.set_title(_wrap(title, int(ax.figure.get_figwidth() * 12)), fontsize=9)
     return _save(fig, outdir, study, "reward", title, thesis)
 
@@ -197,7 +199,7 @@ def _grad(ds, outdir, study, thesis):
         ax.set_ylabel(f"gradient estimate g [return per {unit}]")
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
         ax.legend(fontsize=7)
-    title = f"{study}: policy-gradient estimate per update ({ds.sizes['run']} runs) — thesis Fig. {thesis}"
+    title = f"{study}: policy-gradient estimate per update ({ds.sizes['run']} runs)" + (f" — thesis Fig. {thesis}" if thesis else "")
     fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "gradient", title, thesis)
 
@@ -254,6 +256,28 @@ def _seesaw_gains(ds, outdir, study):
     title = f"{study}: learned gains per update vs critical damping ({ds.sizes['run']} runs)"
     fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
     return _save(fig, outdir, study, "gains", title, "")
+
+
+def _params_per_update(ds, outdir, study):
+    """Any scenario: each learned parameter per update, median and IQR band per cell."""
+    names = [str(n) for n in ds["param_name"].values]
+    units = [str(u) for u in ds["param_units"].values]
+    cells = _cells(ds)
+    fig, axes = _grid(len(cells))
+    for ax, (c, m) in zip(axes, cells):
+        U = _valid_updates(ds, m)
+        x = np.arange(U)
+        for p, name in enumerate(names[:10]):
+            q = _col_quantiles(ds["theta"].values[m][:, :U, p])
+            ax.plot(x, q[1], color=f"C{p}", lw=1.6, label=f"{name} median [{units[p]}]")
+            ax.fill_between(x, q[0], q[2], color=f"C{p}", alpha=0.25, lw=0)
+        ax.set_xlabel("policy update t")
+        ax.set_ylabel("learned parameter (median, IQR band)")
+        ax.set_title(_cell_title(ds, c, m), fontsize=9)
+        ax.legend(fontsize=7)
+    title = f"{study}: learned parameters per update ({ds.sizes['run']} runs)"
+    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
+    return _save(fig, outdir, study, "params", title, "")
 
 
 def _human_gains(ds, outdir, study):
@@ -396,7 +420,8 @@ def _sweep_metrics(ds):
     rows = stats.cell_table(ds, B=400)
     name = str(ds["param_name"].values[0])
     out = {}
-    if io.scenario_kind(ds) == "joystick":
+    kind = io.scenario_kind(ds)
+    if kind == "joystick":
         w = np.array([r["params"][name]["within_2deg"] for r in rows])
         out["within_2deg"] = (100 * w[:, 0], 100 * w[:, 1:], "runs within 2° of β mod 360° [%]", None)
         winding_nonzero = np.array([sum(v for k, v in r["params"][name]["winding"].items() if k != 0)
@@ -405,6 +430,14 @@ def _sweep_metrics(ds):
         se = np.array([r["settle_episodes"]["median"] for r in rows])
         se_iqr = np.array([r["settle_episodes"]["iqr"] for r in rows])
         out["settle_episodes"] = (se, se_iqr, "settle episodes (median, IQR)", None)
+    elif kind != "seesaw":  # a scenario without statistics of its own: final θ and return
+        for n in (str(n) for n in ds["param_name"].values[:10]):
+            med = np.array([r["params"][n]["median"] for r in rows])
+            q = np.array([r["params"][n]["iqr"] for r in rows])
+            out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", None)
+        g = np.array([r["return_final"]["median"] for r in rows])
+        gq = np.array([r["return_final"]["iqr"] for r in rows])
+        out["return_final"] = (g, gq, "mean return of the last loop (median, IQR)", None)
     else:
         names = [str(n) for n in ds["param_name"].values]
         for n in names:
@@ -489,6 +522,10 @@ def figures_for(ds, outdir, max_cells=MAX_CELLS):
         figs.append(_joystick_box(ds, outdir, study, wrapped=False))
         figs.append(_reward(ds, outdir, study, "5.3"))
         figs.append(_grad(ds, outdir, study, "5.6"))
+    elif kind != "seesaw":  # a scenario without figures of its own: what every file has
+        figs.append(_reward(ds, outdir, study, ""))
+        figs.append(_params_per_update(ds, outdir, study))
+        figs.append(_grad(ds, outdir, study, ""))
     else:
         duo = len(ds["param_name"].values) > 1
         figs.append(_reward(ds, outdir, study, "5.15" if duo else "5.9"))

@@ -21,6 +21,9 @@ order, and tests/python/test_stats_agree.py requires equal numbers on every gold
   that do not learn k_d, summed human first, then agents in file order; k_d* = 2√(max(K_p, 0)·J) −
   kd_other; error = Σ learned k_d − k_d*; within = |error| ≤ GAIN_TOL_REL·|k_d*|. optimum
   "critical_damping" (K_p fixed: k_d* from the config) or "critical_manifold" (an agent learns k_p).
+* Any other scenario (a plugin's; its file needs no code of its own to be read): no optimum and no
+  angles, and the generic statistics over the kept runs — `final_return` (return_mean at the run's
+  last update n_updates; NaN without updates) and the run's environment steps n_steps.
 * `quantile_sorted(x, q)` (type 7, NumPy's "linear"): h = q(n − 1), j = ⌊h⌋,
   x[j] + (h − j)(x[min(j + 1, n − 1)] − x[j]); the median is q = 0.5.
 * `locate(x)`: mean = the values summed one by one in ascending order / n; sd = √(Σ(x − mean)²/(n − 1))
@@ -263,6 +266,15 @@ def is_angle(ds) -> np.ndarray:
     """Per parameter: True for a joystick angle (unit rad in a joystick study)."""
     joystick = io.scenario_kind(ds) == "joystick"
     return np.array([joystick and str(u) == "rad" for u in ds["param_units"].values], dtype=bool)
+
+
+def final_return(ds) -> np.ndarray:
+    """Per run: return_mean of its last loop (row n_updates), NaN for a run without updates."""
+    n = ds["n_updates"].values.astype(np.int64)
+    rm = ds["return_mean"].values
+    rows = np.clip(n, 0, rm.shape[1] - 1)
+    g = rm[np.arange(rm.shape[0]), rows] if rm.shape[0] else np.zeros(0)
+    return np.where((n >= 1) & (n < rm.shape[1]), g, np.nan)
 
 
 def _status_code(ds, label):
@@ -609,7 +621,8 @@ def cell_table(ds, tol=None, B=2000, seed=0, level=LEVEL):
       runs), settle_update / settle_episodes ({n, median, q1, q3,
       iqr = (q1, q3), ...} over kept runs), settle_tolerance (the bands used, None for a custom tol);
       joystick: beta_deg; seesaw: zeta_final (median/IQR over kept runs) and kd_star (k_d* for
-      critical damping, else the median of the kept runs' per-run k_d*).
+      critical damping, else the median of the kept runs' per-run k_d*); any other scenario:
+      return_final and steps (locate dicts over kept runs: final_return, n_steps).
     `tol` is passed to `settle`.
     """
     R = ds.sizes["run"]
@@ -718,6 +731,9 @@ def cell_table(ds, tol=None, B=2000, seed=0, level=LEVEL):
                 row["beta_deg"] = float(joystick_beta_final_per_cell(ds)[c])
             except KeyError:
                 row["beta_deg"] = math.nan
+        elif kind != "seesaw":  # a scenario without statistics of its own: the generic ones
+            row["return_final"] = locate(final_return(ds)[mk], level)
+            row["steps"] = locate(ds["n_steps"].values[mk].astype(float), level)
         else:
             row["zeta_final"] = _median_iqr(zeta[mk])
             if optimum[c] == "critical_damping":
