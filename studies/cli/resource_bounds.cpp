@@ -21,6 +21,7 @@
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick.hpp"
 #include "engine/scenarios/joystick_human.hpp"
+#include "engine/scenarios/registry.hpp"
 #include "engine/scenarios/seesaw.hpp"
 #include "engine/scenarios/seesaw_human.hpp"
 
@@ -229,7 +230,7 @@ EngineTerms engine_terms(const Study& study) {
       soa.array(kRbfScoreBatch * f64);                 // rbf_step_scores_
       soa.array(i32);                                  // rbf_buffered_
     }
-  } else {                             // SeesawScenario::SeesawScenario
+  } else if (first.scenario == ScenarioKind::kSeesaw) {  // SeesawScenario::SeesawScenario
     block = add(block, heap(sizeof(SeesawScenario)));
     soa.array(f64, 12);                // angle, rate, inertia, dt, human_kp/kd, human_noise, fall_angle, 4 scratch
     block = add(block, mul(3, heap(mul(agents, sizeof(Eigen::ArrayXd)))));  // fixed_kp, fixed_kd, gain_exploration
@@ -241,6 +242,14 @@ EngineTerms engine_terms(const Study& study) {
     soa.array(i32);                    // refill_lane
     soa.array(u64, 2);                 // refill_stream, refill_block
     block = add(block, heap(mul(grown_capacity(agents), sizeof(SeesawAgentArrays))));  // kernel_.agents
+  } else {                             // any other scenario: what its registration declares
+    const ScenarioRegistration* r = find_scenario(first.scenario);
+    if (!r || !r->memory) throw std::invalid_argument("resource bounds: scenario kind " +
+                                                      std::to_string(static_cast<int>(first.scenario)) +
+                                                      " declares no memory (ScenarioRegistration::memory)");
+    const ScenarioMemory m = r->memory(first);
+    block = add(block, heap(m.block_bytes));
+    for (std::int64_t bytes : m.lane_arrays) soa.array(bytes);
   }
   t.lane = add(soa.per_lane, add(t.record_trace, t.record_episodes));
   t.block = add(block, soa.per_block);

@@ -116,7 +116,13 @@ ScenarioKind scenario_kind(const toml::table& root) {
   const toml::node* kind = node_at(root, "scenario.kind");
   const KeySpec& spec = *find_key_any("scenario.kind");
   if (!kind) throw ConfigError("scenario.kind", "scenario.kind is required: allowed " + allowed_text(spec));
-  check_value(spec, *kind, "scenario.kind");
+  try {
+    check_value(spec, *kind, "scenario.kind");
+  } catch (const ConfigError& e) {  // a name not registered may be a plugin's (studies/cli/plugins.hpp)
+    if (!kind->is_string()) throw;
+    throw ConfigError("scenario.kind", e.message() +
+                                           " (a scenario from a plugin needs it loaded: --plugin PATH or HMCO_PLUGINS)");
+  }
   ScenarioKind out{};
   if (!parse(kind->as_string()->get(), &out))  // check_value accepted it: the choices are the table's
     throw ConfigError("scenario.kind", "scenario.kind: internal error, the choices and the name table disagree");

@@ -6,6 +6,7 @@
 
 #include "engine/limits.hpp"
 #include "studies/cli/plan_report.hpp"
+#include "studies/cli/plugins.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/study_loader.hpp"
@@ -34,6 +35,17 @@ py::dict plan_numbers(const Study& s) {
   return py::dict("cells"_a = s.cells.size(), "replicates"_a = s.replicates, "runs"_a = s.num_runs(),
                   "env_steps_bound"_a = cli::env_step_bound(s), "memory_bytes"_a = b.memory_bytes,
                   "disk_bytes"_a = b.disk_bytes, "threads"_a = b.threads, "lanes"_a = b.lanes);
+}
+
+// HMCO_PLUGINS, then `paths`: what `hmco --plugin` loads (studies/cli/plugins.hpp); UsageError else.
+void load_plugins(const std::vector<std::string>& paths) {
+  std::vector<std::string> all = cli::plugins_from_environment();
+  all.insert(all.end(), paths.begin(), paths.end());
+  try {
+    cli::load_plugins(all);
+  } catch (const cli::PluginError& e) {
+    raise_usage_error("plugin " + std::string(e.what()));
+  }
 }
 
 py::list key_table() {
@@ -71,6 +83,10 @@ PYBIND11_MODULE(_core, m) {
         "The study file `source` (text empty) or TOML `text` named `source`, with key=value overrides; "
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
+  m.def("load_plugins", &load_plugins, "paths"_a,
+        "Load the scenario plugins in HMCO_PLUGINS and `paths` (each once), as hmco --plugin does; "
+        "hmco.errors.UsageError naming the path for a refused one or after the first study of the process");
+  m.def("loaded_plugins", &cli::loaded_plugins, "The plugin files loaded so far (canonical paths)");
   m.def("keys", &key_table, "The rows of `hmco keys`: dicts with key, type, default, allowed, meaning");
   m.def(
       "limits",

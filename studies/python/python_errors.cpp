@@ -11,4 +11,11 @@ void raise_config_error(const config::ConfigError& e) {
   throw py::error_already_set();
 }
 
+void raise_usage_error(const std::string& message) {
+  const py::object type = py::module_::import("hmco.errors").attr("UsageError");
+  const py::object error = type(message);
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
 }  // namespace hmco::python

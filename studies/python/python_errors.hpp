@@ -11,5 +11,7 @@ namespace hmco::python {
 
 // Sets hmco.errors.ConfigError(what, key) as the Python error and throws error_already_set.
 [[noreturn]] void raise_config_error(const config::ConfigError& e);
+// Sets hmco.errors.UsageError(message) as the Python error and throws error_already_set.
+[[noreturn]] void raise_usage_error(const std::string& message);
 
 }  // namespace hmco::python

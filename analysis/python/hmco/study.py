@@ -16,7 +16,14 @@ the study as SIGINT stops `hmco run` (the finished runs stay in the journal) and
 KeyboardInterrupt, with a note saying how to resume.
 
 set= takes {key: value} as `--set key=value` (values in Python: 20, 0.5, "random", [0, 90]) and
-seed= is `--seed`. The module is looked up as hmco._core, or at the path in the environment
+seed= is `--seed`. plugins= (a list of paths) loads scenario plugins as `hmco --plugin` does, and
+so does the environment variable HMCO_PLUGINS; a plugin loads before the first study of the
+process (hmco.UsageError after it), so give plugins= to the first hmco.Study or hmco.run:
+
+    study = hmco.Study.from_file("reach.toml", plugins=["build/libhmco_reach.so"])
+    ds = hmco.run(study)              # hmco.load of its file needs no plugin
+
+ The module is looked up as hmco._core, or at the path in the environment
 variable HMCO_CORE (ctest points each build's tests at its own build).
 """
 from __future__ import annotations
@@ -72,9 +79,22 @@ def engine_version() -> str:
     return _core().__version__
 
 
-def keys() -> list[dict]:
+def _plugin_paths(plugins) -> tuple:
+    if isinstance(plugins, (str, os.PathLike)):
+        raise TypeError("plugins must be a list of paths, not one path")
+    return tuple(os.fspath(p) for p in (plugins or ()))
+
+
+def _native(plugins=()):
+    """hmco._core with HMCO_PLUGINS and `plugins` loaded (each once; hmco.UsageError if refused)."""
+    core = _core()
+    core.load_plugins(list(_plugin_paths(plugins)))
+    return core
+
+
+def keys(plugins=None) -> list[dict]:
     """Every config key as `hmco keys` shows it: dicts with key, type, unit, default, allowed, meaning."""
-    return _core().keys()
+    return _native(plugins).keys()
 
 
 def _overrides(set, seed) -> list[str]:
@@ -111,10 +131,12 @@ class Study:
     key). The study is read again from its source when it runs, like `hmco run STUDY.toml`.
     """
 
-    def __init__(self, source, *, set=None, seed=None, name: str = "study"):
+    def __init__(self, source, *, set=None, seed=None, name: str = "study", plugins=None):
+        self._plugins = _plugin_paths(plugins)
         if isinstance(source, Study):
             self._path, self._text = source._path, source._text
             self._overrides = source._overrides + _overrides(set, seed)
+            self._plugins = source._plugins + self._plugins
         elif isinstance(source, Mapping):
             self._path, self._text = name, toml_write.dumps(source)
             self._overrides = _overrides(set, seed)
@@ -123,24 +145,25 @@ class Study:
             self._overrides = _overrides(set, seed)
         else:
             raise TypeError(f"a study is a file path, a dict or a hmco.Study, not {type(source).__name__}")
-        self._native = _core().load_study(self._path, self._text, self._overrides)
+        self._native = _native(self._plugins).load_study(self._path, self._text, self._overrides)
 
     @classmethod
-    def from_file(cls, path, *, set=None, seed=None) -> "Study":
-        return cls(os.fspath(path), set=set, seed=seed)
+    def from_file(cls, path, *, set=None, seed=None, plugins=None) -> "Study":
+        return cls(os.fspath(path), set=set, seed=seed, plugins=plugins)
 
     @classmethod
-    def from_dict(cls, config: Mapping, *, set=None, seed=None, name: str = "study") -> "Study":
+    def from_dict(cls, config: Mapping, *, set=None, seed=None, name: str = "study", plugins=None) -> "Study":
         """`name` is the default study.name (a file's stem for a file)."""
-        return cls(config, set=set, seed=seed, name=name)
+        return cls(config, set=set, seed=seed, name=name, plugins=plugins)
 
     @classmethod
-    def from_toml(cls, text: str, *, set=None, seed=None, name: str = "study") -> "Study":
+    def from_toml(cls, text: str, *, set=None, seed=None, name: str = "study", plugins=None) -> "Study":
         self = cls.__new__(cls)
         self._path, self._text, self._overrides = name, text, _overrides(set, seed)
+        self._plugins = _plugin_paths(plugins)
         if not text:
             raise ConfigError("config: the study text is empty", "")
-        self._native = _core().load_study(self._path, self._text, self._overrides)
+        self._native = _native(self._plugins).load_study(self._path, self._text, self._overrides)
         return self
 
     def with_overrides(self, *, set=None, seed=None) -> "Study":
@@ -164,6 +187,7 @@ class Study:
         if self._text:
             return f"<the same study ({self.name})>"
         extra = f", set={self._overrides!r}" if self._overrides else ""
+        extra += f", plugins={list(self._plugins)!r}" if self._plugins else ""
         return f"hmco.Study.from_file({self._path!r}{extra})"
 
     def __repr__(self) -> str:
@@ -199,19 +223,20 @@ def _strip_prefix(message: str) -> str:
 
 def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = False, resume: bool = False,
         progress=None, set=None, seed=None, checkpoint_seconds: float = 5.0, checkpoint_runs: int = 1000,
-        ignore_resource_limits: bool = False):
+        ignore_resource_limits: bool = False, plugins=None):
     """Run `study` (a hmco.Study, a dict or a study file) like `hmco run` and return hmco.load of the file.
 
     out: the result file (None: a temporary file, deleted once loaded). threads / lanes: 0 =
     automatic. overwrite / resume: as --overwrite / --resume. progress: a tqdm bar on stderr; None =
     when stderr is a terminal. set / seed: as --set / --seed. checkpoint_seconds / checkpoint_runs /
-    ignore_resource_limits: as the options of those names.
+    ignore_resource_limits: as the options of those names. plugins: scenario plugins to load first
+    (module docstring), as --plugin.
     """
     for name, flag in (("overwrite", overwrite), ("resume", resume), ("ignore_resource_limits", ignore_resource_limits)):
         if not isinstance(flag, bool):  # overwrite="no" must not mean True
             raise TypeError(f"{name} must be True or False, not {type(flag).__name__}")
-    if not isinstance(study, Study) or set is not None or seed is not None:
-        study = Study(study, set=set, seed=seed)
+    if not isinstance(study, Study) or set is not None or seed is not None or plugins:
+        study = Study(study, set=set, seed=seed, plugins=plugins)
     temporary = None
     if out is None:
         if resume:
