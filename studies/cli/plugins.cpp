@@ -60,7 +60,8 @@ std::string registration_problem(const ScenarioRegistration& r) {
 
 void load_one(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) refuse(path, "no such plugin file");
+  if (!std::filesystem::exists(path, ec)) refuse(path, "no such plugin file");
+  if (!std::filesystem::is_regular_file(path, ec)) refuse(path, "not a file (a plugin is a shared library)");
   const std::string canonical = std::filesystem::canonical(path, ec).string();
   if (ec) refuse(path, "cannot resolve the path: " + ec.message());
   for (const std::string& done : g_loaded)

@@ -5,3 +5,25 @@ set(reach_dir ${PROJECT_SOURCE_DIR}/examples/scenarios/reach)
 add_library(hmco_reach MODULE ${reach_dir}/reach.cpp ${reach_dir}/reach_registration.cpp)
 target_link_libraries(hmco_reach PRIVATE hmco_plugin)
 set_target_properties(hmco_reach PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+
+# The same sources linked into test programs, registered at static initialisation (reach_linked.cpp).
+add_library(hmco_reach_linked OBJECT ${reach_dir}/reach.cpp ${reach_dir}/reach_registration.cpp reach_linked.cpp)
+target_include_directories(hmco_reach_linked PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hmco_reach_linked PUBLIC hmco_plugin hmco_config)
+hmco_add_gtest(test_reach SOURCES test_reach.cpp $<TARGET_OBJECTS:hmco_reach_linked> LIBS hmco_config hmco_plugin)
+hmco_add_gtest(test_reach_learning SOURCES test_reach_learning.cpp $<TARGET_OBJECTS:hmco_reach_linked>
+               LIBS hmco_config hmco_plugin LABELS statistical)
+
+# Libraries the loader must refuse (bad_plugin.cpp): plugins/bad/libhmco_bad_<case>.so.
+set(hmco_bad_plugins no_stamp other_version other_abi other_layout other_stamp no_memory taken_name)
+foreach(case ${hmco_bad_plugins})
+  add_library(hmco_bad_${case} MODULE bad_plugin.cpp)
+  target_link_libraries(hmco_bad_${case} PRIVATE hmco_plugin)
+  target_compile_definitions(hmco_bad_${case} PRIVATE BAD_PLUGIN_${case})
+  set_target_properties(hmco_bad_${case} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins/bad)
+  list(APPEND hmco_bad_plugin_targets hmco_bad_${case})
+endforeach()
+
+# The hmco program with plugins: refusals, every command, shards, resume, threads/lanes/ISA.
+hmco_add_gtest(test_plugins SOURCES test_plugins.cpp LIBS hmco_results HDF5::HDF5 LABELS processes)
+add_dependencies(test_plugins hmco hmco_bandit hmco_reach ${hmco_bad_plugin_targets})
