@@ -27,3 +27,19 @@ endforeach()
 # The hmco program with plugins: refusals, every command, shards, resume, threads/lanes/ISA.
 hmco_add_gtest(test_plugins SOURCES test_plugins.cpp LIBS hmco_results HDF5::HDF5 LABELS processes)
 add_dependencies(test_plugins hmco hmco_bandit hmco_reach ${hmco_bad_plugin_targets})
+
+# pytest: the bandit plugin for tests/python/test_stats_agree.py (registered before tests/python is
+# added), and Python with plugins (test_python_plugins.py), a ctest of its own: the registry is read
+# once per process.
+set_property(GLOBAL APPEND PROPERTY HMCO_PYTEST_ENVIRONMENT "HMCO_BANDIT_PLUGIN=$<TARGET_FILE:hmco_bandit>")
+get_filename_component(hmco_python_package ${PROJECT_SOURCE_DIR}/analysis/python ABSOLUTE)
+set(plugin_pytest_environment "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${hmco_python_package}"
+    "HMCO_EXE=$<TARGET_FILE:hmco>" "HMCO_TEST_PLUGINS=${PROJECT_BINARY_DIR}/plugins")
+if(TARGET hmco_python)
+  list(APPEND plugin_pytest_environment "HMCO_CORE=$<TARGET_FILE:hmco_python>")
+endif()
+add_test(NAME pytest_plugins
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(pytest_plugins PROPERTIES ENVIRONMENT "${plugin_pytest_environment}" TIMEOUT 600
+                                               LABELS processes)

@@ -158,6 +158,10 @@ def compare_file(path, tmp_path):
         for col, key in (("settle_updates", "settle_update"), ("settle_episodes", "settle_episodes")):
             for q in ("median", "q1", "q3"):
                 cmp.real(row, f"{col}_{q}", t[key][q])
+        if "return_final" in t:  # a scenario without statistics of its own: the generic ones
+            for col in ("return_final", "steps"):
+                for q in ("mean", "median", "q1", "q3"):
+                    cmp.real(row, f"{col}_{q}", t[col][q])
         bands = t["settle_tolerance"]
         cmp.real(row, "settle_angle_tol_deg", bands["angle_deg"])
         cmp.real(row, "settle_gain_rel", bands["gain_rel"])
@@ -349,3 +353,24 @@ def test_an_adapting_joystick_human_is_part_of_the_correction(tmp_path):
         - stats.joystick_beta_deg(ds)
     np.testing.assert_allclose(err, stats.wind_deg(d)[1], rtol=0, atol=1e-9)
     compare_file(out, tmp_path)
+
+
+BANDIT_PLUGIN = os.environ.get("HMCO_BANDIT_PLUGIN", "")
+
+
+@needs_exe
+@pytest.mark.skipif(not os.path.isfile(BANDIT_PLUGIN),
+                    reason="HMCO_BANDIT_PLUGIN (tests/scenarios' bandit as a plugin) is not set; ctest sets it")
+def test_a_plugin_scenario_agrees_on_the_generic_statistics(tmp_path):
+    # A scenario neither side knows (the bandit, run through `hmco --plugin`; read without it): no
+    # optimum, no seesaw statistics, the final return and steps over the kept runs (summarize.hpp).
+    out = tmp_path / "bandit.h5"
+    subprocess.run([EXE, "--plugin", BANDIT_PLUGIN, "run", os.path.join(REPO, "tests", "plugins", "data", "bandit.toml"),
+                    "-o", str(out), "-q", "--set", 'sweep."learning.alpha0"=[0.25, 0.5]'],
+                   check=True, capture_output=True, timeout=300, env={k: v for k, v in os.environ.items()
+                                                                      if k != "HMCO_PLUGINS"})
+    rows, table = compare_file(out, tmp_path)
+    for t in table:
+        assert t["optimum"] == "none" and t["return_final"]["n"] == 8 and t["steps"]["n"] == 8
+        assert "zeta_final" not in t and "kd_star" not in t and "beta_deg" not in t
+        assert -0.5 < t["return_final"]["median"] < 0  # −Σ = −0.25 at the optimum
