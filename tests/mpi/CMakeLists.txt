@@ -8,4 +8,4 @@ hmco_add_gtest(test_mpi
   LABELS mpi processes
   PROPERTIES RESOURCE_LOCK mpi COST 100)  # COST: scheduled first on a cold tree, beside the rest
 target_compile_definitions(test_mpi PRIVATE HMCO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-add_dependencies(test_mpi hmco)
+add_dependencies(test_mpi hmco hmco_reach)  # hmco_reach: the plugin case

@@ -230,5 +230,39 @@ TEST(MpiRankKilled, FinishedRunsKeptAndResumeCompletes) {
   expect_kept_and_resumable(*c, dir, out, 2);
 }
 
+// ---- scenario plugins (studies/cli/plugins.hpp) ----
+
+// Every rank loads the plugin from its own command line (or from HMCO_PLUGINS, which mpirun passes
+// on with -x) and the file is the one-process file; ranks that lack it refuse the study (exit 2).
+TEST(MpiPlugin, EveryRankLoadsItAndTheFileIsTheOneProcessFile) {
+  const fs::path dir = scratch_dir();
+  const std::string plugin = (fs::path(hmco::test::binary_dir()) / "plugins" / "libhmco_reach.so").string();
+  const std::string study = std::string(hmco::test::source_dir()) + "/examples/scenarios/reach/reach.toml";
+  const std::vector<std::string> small{"--set", "study.replicates=4", "--set", "learning.max_updates=6",
+                                       "--set", "learning.n_max=60", "-q", "--threads", "1"};
+  const fs::path ref = dir / "ref.h5";
+  ASSERT_EQ(run(joined({hmco::test::hmco_exe(), "--plugin", plugin, "run", study, "-o", ref.string()}, small), dir, "ref").code, 0);
+  for (int ranks : {2, 3}) {
+    const fs::path out = dir / ("p" + std::to_string(ranks) + ".h5");
+    const Outcome o = run(joined(joined(mpirun(ranks), {hmco::test::hmco_exe(), "--plugin", plugin, "run", study, "-o",
+                                                        out.string()}), small),
+                          dir, "mpirun", kMpiEnv);
+    ASSERT_TRUE(exited_cleanly(o));
+    ASSERT_EQ(o.code, 0) << o.err;
+    EXPECT_EQ(compare_results(ref, out), "") << ranks << " ranks";
+  }
+  const fs::path env_out = dir / "env.h5";
+  const Outcome env = run(joined(joined(mpirun(2), {"-x", "HMCO_PLUGINS", hmco::test::hmco_exe(), "run", study, "-o",
+                                                    env_out.string()}), small),
+                          dir, "env", joined(kMpiEnv, {"HMCO_PLUGINS=" + plugin}));
+  ASSERT_EQ(env.code, 0) << env.err;
+  EXPECT_EQ(compare_results(ref, env_out), "");
+  const Outcome none = run(joined(joined(mpirun(2), {hmco::test::hmco_exe(), "run", study, "-o", (dir / "none.h5").string()}),
+                                  small),
+                           dir, "none", kMpiEnv);
+  EXPECT_EQ(none.code, 2) << none.err;
+  EXPECT_NE(none.err.find("--plugin PATH or HMCO_PLUGINS"), std::string::npos) << none.err;
+}
+
 }  // namespace
 }  // namespace hmco::reliability
