@@ -24,6 +24,9 @@ foreach(case ${hmco_bad_plugins})
   list(APPEND hmco_bad_plugin_targets hmco_bad_${case})
 endforeach()
 
+# The study a result file describes (analysis/results/stored_study.hpp), what hmco merge uses without the plugin.
+hmco_add_gtest(test_stored_study SOURCES test_stored_study.cpp LIBS hmco_results hmco_config HDF5::HDF5)
+
 # The hmco program with plugins: refusals, every command, shards, resume, threads/lanes/ISA.
 hmco_add_gtest(test_plugins SOURCES test_plugins.cpp LIBS hmco_results HDF5::HDF5 LABELS processes)
 add_dependencies(test_plugins hmco hmco_bandit hmco_reach ${hmco_bad_plugin_targets})
