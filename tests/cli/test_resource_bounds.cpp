@@ -22,6 +22,7 @@
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 #include "tests/cli/cli_process.hpp"
+#include "tests/plugins/reach_linked.hpp"
 #include "tests/test_paths.hpp"
 
 namespace hmco::cli {
@@ -451,6 +452,19 @@ TEST(ResourceBounds, SeesawNaturalTwoAgentsEngineStaysWithinTheBound) {
   const Study s = single_cell_study(c, 10, 3, "seesaw");
   ASSERT_EQ(s.max_trace_rows(), 1001);
   expect_engine_within_bounds(s, 3);
+}
+
+// Scenarios registered outside the engine (the bandit, the reach example) declare what they
+// allocate (ScenarioRegistration::memory): the bound sums it, and the engine stays within.
+TEST(ResourceBounds, RegisteredScenariosDeclareTheirMemoryAndStayWithinTheBound) {
+  const Study bandit = config::load_study_file(
+      std::string(hmco::test::source_dir()) + "/tests/plugins/data/bandit.toml", {"study.replicates=12"});
+  expect_engine_within_bounds(bandit, 4);
+  // 64 lanes: a per-lane array left out of the reach's declaration would show (measured: without
+  // its two histories, 976 B per lane, the bound falls below the heap in use).
+  const Study reach = testing::reach_study({"study.replicates=30", "learning.max_updates=2", "learning.n_min=2",
+                                            "learning.n_max=3"});
+  expect_engine_within_bounds(reach, 64);
 }
 
 // Many threads and lanes: every record the engine hands over fits the record bound.
