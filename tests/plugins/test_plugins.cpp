@@ -170,6 +170,13 @@ TEST_F(Plugins, AFailedRunResumesWithThePrintedCommandToTheUninterruptedFile) {
   EXPECT_THAT(resume, HasSubstr("--plugin " + reach() + " run "));
   EXPECT_THAT(resume, HasSubstr(" --resume"));
   EXPECT_EQ(journal_runs(journal_of(out)), 4);
+  // The journal names no parameters or axes: its snapshot needs the plugin (the finished file does not).
+  const Outcome snapshot = run(hmco({"--plugin", reach(), "summarize", journal_of(out).string()}), dir, "snapshot");
+  EXPECT_EQ(snapshot.code, 0) << snapshot.err;
+  EXPECT_THAT(snapshot.out, HasSubstr("unfinished: 4 of 12 runs in the journal"));
+  const Outcome bare = run(hmco({"summarize", journal_of(out).string()}), dir, "bare");
+  EXPECT_EQ(bare.code, 2);
+  EXPECT_THAT(bare.err, HasSubstr("--plugin PATH or HMCO_PLUGINS"));
   const Outcome without = run(hmco({"run", reach_study(), "-o", out, "--resume", "-q"}), dir, "without");
   EXPECT_EQ(without.code, 2);
   EXPECT_THAT(without.err, HasSubstr("--plugin PATH or HMCO_PLUGINS"));
