@@ -45,4 +45,4 @@ add_test(NAME pytest_plugins
          COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(pytest_plugins PROPERTIES ENVIRONMENT "${plugin_pytest_environment}" TIMEOUT 600
-                                               LABELS processes)
+                                               LABELS "python;processes" COST 50)

@@ -80,7 +80,7 @@ TEST_F(Plugins, RefusedWithExitTwoNamingThePathAndTheReason) {
 
 TEST_F(Plugins, LoadedByTheFlagBeforeOrAfterTheSubcommandOrByTheEnvironment) {
   const fs::path dir = scratch_dir();
-  const std::string bandit_key = "| `scenario.optimum` | float | `0.0` | [-1000, 1000] | (bandit)";
+  const std::string bandit_key = "| `scenario.optimum` | float | m | `0.0` | [-1000, 1000] | (bandit)";
   const Outcome none = run(hmco({"keys"}), dir, "none");
   ASSERT_EQ(none.code, 0);
   EXPECT_THAT(none.out, Not(HasSubstr("`scenario.optimum`")));
@@ -99,7 +99,7 @@ TEST_F(Plugins, LoadedByTheFlagBeforeOrAfterTheSubcommandOrByTheEnvironment) {
   const Outcome both = run(hmco({"--plugin", bandit(), "keys", "--plugin", reach()}), dir, "both");
   EXPECT_EQ(both.code, 0) << both.err;
   EXPECT_THAT(both.out, HasSubstr("\"joystick\", \"seesaw\", \"bandit\", \"reach\""));
-  EXPECT_THAT(both.out, HasSubstr("| `scenario.human_delay` | float | `0.1` | [0, 1] | (reach)"));
+  EXPECT_THAT(both.out, HasSubstr("| `scenario.human_delay` | float | s | `0.1` | [0, 1], at most 60 steps"));
   // The same library under another name (a symlink) is loaded once; a copy registers the name again.
   fs::create_symlink(bandit(), dir / "link.so");
   fs::copy_file(bandit(), dir / "copy.so");

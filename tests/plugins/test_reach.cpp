@@ -13,6 +13,7 @@
 #include "studies/config/study_loader.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/plugins/reach_linked.hpp"
+#include "tests/studies/option_field_checks.hpp"
 
 namespace hmco::testing {
 namespace {
@@ -47,10 +48,11 @@ TEST(ReachRegistration, ItsStudyFileLoadsThroughTheConfigLayer) {
   EXPECT_EQ(again.resolved_toml, s.resolved_toml);
   EXPECT_TRUE(again.cells[1] == s.cells[1]);
   const std::string keys = config::describe_keys();
-  EXPECT_NE(keys.find("| `scenario.human_delay` | float | `0.1` | [0, 1] | (reach) d, the human's reaction delay"),
+  EXPECT_NE(keys.find("| `scenario.human_delay` | float | s | `0.1` | [0, 1], at most 60 steps of scenario.dt | (reach) d, the "
+                      "human's reaction delay"),
             std::string::npos);
   EXPECT_NE(keys.find("`agents.<name>.init.damping`"), std::string::npos);
-  // A study that sets nothing gets ReachOptions' initialisers: the key rows' defaults are the struct's.
+  // A study that sets nothing gets ReachOptions' initialisers and the registration's shared defaults.
   const Study plain = config::load_study_text("[scenario]\nkind = \"reach\"\n[[agents]]\nname = \"machine\"\n", {},
                                               "plain.toml");
   EXPECT_TRUE(*plain.cells[0].registered.get<ReachOptions>() == ReachOptions{});
@@ -58,12 +60,23 @@ TEST(ReachRegistration, ItsStudyFileLoadsThroughTheConfigLayer) {
   EXPECT_EQ(plain.cells[0].agents[0].sigma, 0.01);
 }
 
+// Its options are described as the built-ins' are, and the same promises hold
+// (tests/studies/option_field_checks.hpp): defaults are the initialisers, every key reaches its
+// member, its ranges reject one past their bounds, `hmco keys` lists its keys once.
+TEST(ReachRegistration, ItsDescriptionsKeepTheSamePromises) {
+  config::testing::expect_defaults_are_the_initialisers(kReach);
+  config::testing::expect_structs_round_trip(kReach);
+  config::testing::expect_cell_round_trips(kReach);
+  config::testing::expect_one_past_each_bound_is_rejected(kReach);
+  config::testing::expect_key_table_lists_every_key_once();
+}
+
 TEST(ReachRegistration, BrokenRulesNameTheirKey) {
   EXPECT_NE(config_error({"scenario.joint_inertia=0"}).find("scenario.joint_inertia = 0 is out of range: allowed (0, 1000]"),
             std::string::npos)
       << config_error({"scenario.joint_inertia=0"});
   const std::string slow = config_error({"scenario.dt=0.005", "sweep.\"scenario.human_delay\"=[0.5]"});
-  EXPECT_NE(slow.find("scenario.human_delay = 0.5 s is more than 60 steps of learning.dt"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("scenario.human_delay = 0.5 s is more than 60 steps of scenario.dt"), std::string::npos) << slow;
   EXPECT_NE(config_error({"scenario.screen=3"}).find("scenario.screen is a joystick key, unknown in a reach study"),
             std::string::npos);
   // Studies built in code meet the same rules.

@@ -12,11 +12,10 @@
 
 namespace reach {
 
-using hmco::Interval;
-
-// The options of one cell: the `scenario.*` keys of reach_registration.cpp, in engine units.
+// The options of one cell: the `scenario.*` keys, each described in reach_registration.cpp (key,
+// unit, range, meaning); the initialisers are the defaults.
 struct ReachOptions {
-  double inertia = 0.2;            // I [kg m²]
+  double inertia = 0.2;             // I [kg m²]
   double friction = 0.05;           // c [N m s/rad], viscous
   double human_stiffness = 2.0;     // k_h [N m/rad]
   double human_damping = 0.3;       // b_h [N m s/rad]
@@ -29,15 +28,15 @@ struct ReachOptions {
   bool operator==(const ReachOptions&) const = default;
 };
 
-// The allowed ranges, written once: the key rows and the engine-side check read them.
-inline constexpr Interval kInertiaRange{0.0, 1e3, true, false};
-inline constexpr Interval kGainRange{0.0, 1e4};           // friction, the human's gains
-inline constexpr Interval kDelayRange{0.0, 1.0};          // [s]; also at most kMaxDelaySteps steps
-inline constexpr Interval kNoiseRange{0.0, 1e3};
-inline constexpr Interval kTargetRange{-3.14159, 3.14159};
-inline constexpr Interval kSpreadRange{0.0, 3.14159};
-inline constexpr Interval kEffortRange{0.0, 1e6};
-inline constexpr Interval kInitRange{-1e4, 1e4};          // the machine's initial gains
+// The machine's two gains as the study file states them (agents.*.init.*); build_agent turns them
+// into its learned parameters.
+struct MachineGains {
+  double stiffness = 0.0;           // initial k_m [N m/rad]
+  double damping = 0.0;             // initial b_m [N m s/rad]
+
+  bool operator==(const MachineGains&) const = default;
+};
+
 // The human sees the joint as it was round(d / Δt) steps ago; each lane keeps that many past states.
 inline constexpr int kMaxDelaySteps = 60;
 inline constexpr int kHistory = kMaxDelaySteps + 1;
