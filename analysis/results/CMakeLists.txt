@@ -28,7 +28,6 @@ add_library(hmco_results STATIC
   rollout_file.cpp
   run_journal.cpp
   schema.cpp
-  stored_study.cpp
   study_match.cpp)
 target_include_directories(hmco_results PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 # Installed, the HDF5 libraries are hmco::hdf5, the paths this build linked (hmcoConfig.cmake): a

@@ -41,6 +41,8 @@ ResultInfo info_of(const ResultFile& f) {
   info.params = f.params;
   info.agents = f.agents;
   info.episodes = f.episodes;
+  info.param_names = f.param_names;
+  info.param_units = f.param_units;
   return info;
 }
 
@@ -89,6 +91,10 @@ std::string pack(const ResultInfo& i) {
   p.put(i.config_toml);
   for (const std::int64_t v : {i.runs, i.updates, i.params, i.agents, i.episodes, i.env_steps}) p.put(v);
   p.put(i.wall_seconds);
+  for (const std::vector<std::string>* list : {&i.param_names, &i.param_units}) {
+    p.put(static_cast<std::uint64_t>(list->size()));
+    for (const std::string& t : *list) p.put(t);
+  }
   return p.bytes();
 }
 
@@ -101,6 +107,11 @@ ResultInfo unpack(std::string_view bytes, const std::string& path) {
   for (std::int64_t* v : {&i.runs, &i.updates, &i.params, &i.agents, &i.episodes, &i.env_steps})
     *v = u.get<std::int64_t>();
   i.wall_seconds = u.get<double>();
+  for (std::vector<std::string>* list : {&i.param_names, &i.param_units}) {
+    const auto n = u.get<std::uint64_t>();
+    if (n > static_cast<std::uint64_t>(i.params)) throw FormatError(path + ": the reader process sent too many parameters");
+    for (std::uint64_t k = 0; k < n; ++k) list->push_back(u.text());
+  }
   if (!u.done()) throw FormatError(path + ": the reader process sent a longer answer than expected");
   return i;
 }

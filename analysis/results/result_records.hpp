@@ -19,6 +19,7 @@ struct ResultInfo {
   std::int64_t runs = 0, updates = 0, params = 0, agents = 0, episodes = 0;  // dimension lengths
   double wall_seconds = 0;          // wall time spent on it so far [s] (stored when interrupted)
   std::int64_t env_steps = 0;       // env steps simulated so far (stored when interrupted)
+  std::vector<std::string> param_names, param_units;  // (params): a plugin's layout when it is not loaded
 };
 
 // Throws FormatError (result_reader.hpp) if `path` is not an intact hmco result file of this schema

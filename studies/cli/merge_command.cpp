@@ -20,6 +20,7 @@
 #include "analysis/results/result_records.hpp"
 #include "analysis/results/result_writer.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/stored_study.hpp"
 #include "studies/config/study_loader.hpp"
 #include "studies/cli/build_info.hpp"
 
@@ -59,11 +60,11 @@ int merge_command(const MergeArgs& args) {
     }
   }
   Study study;
-  try {
-    study = config::load_study_text(infos[0].config_toml, {}, args.inputs[0]);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "hmco merge: %s: the study config stored in the file does not load: %s\n", args.inputs[0].c_str(),
-                 e.what());
+  try {  // a plugin's scenario not loaded: the shape its config states, with the first file's parameters
+    const ParamLayout params{infos[0].param_names, infos[0].param_units};
+    study = stored_study(infos[0].config_toml, args.inputs[0], "file", &params);
+  } catch (const results::FormatError& e) {
+    std::fprintf(stderr, "hmco merge: %s\n", e.what());
     return kExitUsage;
   }
   results::RunMetadata meta;

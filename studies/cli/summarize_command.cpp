@@ -27,6 +27,7 @@
 #include "analysis/summary/summarize.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/resource_bounds.hpp"
+#include "studies/cli/stored_study.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::cli {
@@ -51,15 +52,6 @@ class ScratchDir {
  private:
   std::string path_;
 };
-
-// The study a file's stored config describes; FormatError naming `path` if it does not load.
-Study stored_study(const std::string& config_toml, const std::string& path, const char* holder) {
-  try {
-    return config::load_study_text(config_toml, {}, path);
-  } catch (const config::ConfigError& e) {
-    throw results::FormatError(path + ": the study config stored in the " + holder + " does not load: " + e.what());
-  }
-}
 
 // What summarize prints and writes.
 struct Tables {
@@ -91,7 +83,7 @@ Tables journal_tables(const std::string& path, const results::ReadOptions& read,
                                    " runs) needs " + human_bytes(need) + " of memory, " +
                                    human_bytes(read.max_bytes) + " available");
   }
-  const Study study = stored_study(scan.header.config_toml, path, "journal");
+  const Study study = stored_study(scan.header.config_toml, path, "journal", nullptr);
   results::RunMetadata meta;
   meta.version = scan.header.hmco_version;
   meta.git_commit = scan.header.git_commit;
@@ -120,7 +112,8 @@ Tables result_tables(const std::string& path, const results::ReadOptions& read, 
       path,
       [&](const results::SendToParent& send) {
         const results::ResultFile file = results::read_results(path, read);
-        results::check_matches_study(file, stored_study(file.config_toml, path, "file"));
+        const ParamLayout params{file.param_names, file.param_units};
+        results::check_matches_study(file, stored_study(file.config_toml, path, "file", &params));
         const Tables t = tables_of(file, path, "", csv);
         send(t.table);
         send(t.csv);

@@ -35,6 +35,8 @@ std::string count_text(double x) {
   return os.str();
 }
 
+}  // namespace
+
 toml::table parse_toml(const std::string& text, const std::string& source_name) {
   // Depth and size first: toml++ recurses per dotted key part and would overflow the stack.
   const TomlScan scan = scan_toml(text);
@@ -47,6 +49,8 @@ toml::table parse_toml(const std::string& text, const std::string& source_name) 
                               ": TOML syntax error: " + std::string(e.description()));
   }
 }
+
+namespace {
 
 // The default study.name: the file's stem made a valid name (see kMaxStudyNameLength): characters
 // outside [A-Za-z0-9_.-] become '_', leading dots are dropped, the length is cut. An explicit

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "engine/study.hpp"
 #include "studies/config/config_error.hpp"
 
@@ -27,6 +29,10 @@ Study load_study_file(const std::string& path, const std::vector<std::string>& o
 // Same from text; `source_name` names the text in messages and gives the default study.name (its stem).
 Study load_study_text(const std::string& toml_text, const std::vector<std::string>& overrides,
                       const std::string& source_name, const std::atomic<bool>* stop = nullptr);
+
+// `text` parsed as TOML after the size/depth pre-scan (toml_limits.hpp); ConfigError naming
+// `source_name` for a text over a limit or not valid TOML.
+toml::table parse_toml(const std::string& text, const std::string& source_name);
 
 // What `hmco plan` prints: axes, one line per cell with its axis values, run count and an upper bound
 // on the environment steps (Σ over cells of replicates × episode bound × horizon).

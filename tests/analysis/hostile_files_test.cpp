@@ -343,6 +343,14 @@ TEST(ForeignContent, AConfigThatDoesNotDescribeTheDataIsRefused) {
               "root attribute 'seed' is 7 in the file but 8 by its config");
   both_refuse(with_config(replaced_line(joystick, "max_updates = 40", "max_updates = 30")), dir,
               "dimension 'update' is 41 in the file but 31 by its config");
+  // A scenario this process does not have (a plugin's) is read by its shape, its parameter layout the
+  // file's (studies/config/study_shape.hpp): refused when the config's agents do not own the parameters.
+  both_refuse(with_config(replaced_line(replaced_line(joystick, "kind = \"joystick\"", "kind = \"unloaded\""),
+                                        "name = \"machine\"", "name = \"robot\"")),
+              dir, "not <agent>.<parameter> of the agents in [[agents]] order: none for agent \"robot\"");
+  both_refuse(with_config(replaced_line(replaced_line(joystick, "kind = \"joystick\"", "kind = \"unloaded\""),
+                                        "seed = 7", "seed = 8")),
+              dir, "root attribute 'seed' is 7 in the file but 8 by its config");
 }
 
 // Damage of every kind gets one answer from both readers: exit 2.

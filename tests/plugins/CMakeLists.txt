@@ -24,8 +24,10 @@ foreach(case ${hmco_bad_plugins})
   list(APPEND hmco_bad_plugin_targets hmco_bad_${case})
 endforeach()
 
-# The study a result file describes (analysis/results/stored_study.hpp), what hmco merge uses without the plugin.
-hmco_add_gtest(test_stored_study SOURCES test_stored_study.cpp LIBS hmco_results hmco_config HDF5::HDF5)
+# The shape of a study whose scenario is not loaded (studies/config/study_shape.hpp), what hmco
+# summarize and merge check a plugin's file against without the plugin.
+hmco_add_gtest(test_study_shape SOURCES test_study_shape.cpp $<TARGET_OBJECTS:hmco_reach_linked>
+               LIBS hmco_results hmco_config hmco_plugin HDF5::HDF5)
 
 # The hmco program with plugins: refusals, every command, shards, resume, threads/lanes/ISA.
 hmco_add_gtest(test_plugins SOURCES test_plugins.cpp LIBS hmco_results HDF5::HDF5 LABELS processes)

@@ -249,7 +249,10 @@ def _seesaw_config(text):
      "the file lacks the adapting human's variables (human_kp) that its config's adapting human has"),
     (lambda t: t.replace('streams = "paired"', 'streams = "independent"'),
      "root attribute 'streams' is 'paired' in the file but 'independent' by its config"),
-    (lambda t: t.replace('kind = "joystick"', 'kind = "bandit"'), "'scenario.kind' = 'bandit' is not a scenario"),
+    # A scenario this reader does not know is a plugin's, whose parameter layout is the file's
+    # (hmco.study_match): refused when the config's agents do not own the file's parameters.
+    (lambda t: t.replace('kind = "joystick"', 'kind = "bandit"').replace('name = "machine"', 'name = "m2"'),
+     "has agent 'm2', which no parameter of the file (param_name) belongs to"),
     (lambda t: t.replace("max_updates = 40", 'max_updates = "40"'), "'learning.max_updates' is not an integer"),
     (lambda t: t.replace("[learning]", "[learning_]"), "lacks 'learning.max_updates'"),
 ], ids=["seesaw_in_joystick", "replicates", "agent_name", "sweep_order", "seed", "max_updates", "rbf", "human",

@@ -567,8 +567,10 @@ class _Checker:
         import h5py
 
         reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values()}
-        try:
-            expected = study_match.Expected(config, reserved)
+        params = (self.strings(self.dataset("param_name"), "param_name"),
+                  self.strings(self.dataset("param_units"), "param_units"))
+        try:  # a scenario this reader does not know (a plugin's): its parameter layout is the file's
+            expected = study_match.Expected(config, reserved, params)
         except study_match.ConfigProblem as e:
             raise self.fail(f"root attribute 'config_toml' {e}") from None
         attrs = self.f.attrs

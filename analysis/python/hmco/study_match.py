@@ -22,6 +22,10 @@ are those of analysis/results/FORMAT.md:
   its value in every cell (first axis slowest; strings and booleans as text);
 * the adapting human's variables (human_kp, human_kp_final) exactly when some cell has
   human.adapt other than "none" (a config without [human] predates them: none).
+A scenario other than the built-ins (a plugin's, read without the plugin: DESIGN.md "Writing a
+scenario") is checked the same way except its parameter layout, which only its own code knows: that
+is the file's param_name / param_units, and they must be `<agent>.<parameter>` for the agents of
+[[agents]] in order (the C++ readers: studies/config/study_shape.hpp).
 A resolved config states every key; one that lacks a key needed here is refused.
 """
 from __future__ import annotations
@@ -30,7 +34,7 @@ import math
 
 import numpy as np
 
-KNOWN_KINDS = ("joystick", "seesaw")
+KNOWN_KINDS = ("joystick", "seesaw")  # whose parameter layout this reader derives from the config
 _GAINS = (("kp", "N m/rad"), ("kd", "N m s/rad"))
 _LIST_SHOWN = 6
 _NON_COORD_PREFIX = "_nc4_non_coord_"
@@ -100,11 +104,12 @@ def axis_variables(keys: list[str], reserved: set[str]) -> list[str]:
 
 
 class Expected:
-    """The structure hmco's writer gives the study of `config` (a tomllib dict)."""
+    """The structure hmco's writer gives the study of `config` (a tomllib dict). `file_params`, the
+    file's (param_name, param_units), is the parameter layout of a scenario not in KNOWN_KINDS."""
 
-    def __init__(self, config: dict, reserved: set[str]):
+    def __init__(self, config: dict, reserved: set[str], file_params=None):
         self.kind = _get(config, "scenario.kind", str)
-        if self.kind not in KNOWN_KINDS:
+        if self.kind not in KNOWN_KINDS and file_params is None:
             raise ConfigProblem(f"'scenario.kind' = {self.kind!r} is not a scenario this reader knows "
                                 f"({', '.join(KNOWN_KINDS)})")
         self.name = _get(config, "study.name", str)
@@ -115,7 +120,10 @@ class Expected:
         if not agents or not all(isinstance(a, dict) for a in agents):
             raise ConfigProblem("'agents' is not an array of agent tables")
         self.agent_names = [_get(a, "name", str) for a in agents]
-        self._layout = [(name, self._params(a)) for a, name in zip(agents, self.agent_names)]
+        if self.kind in KNOWN_KINDS:
+            self._layout = [(name, self._params(a)) for a, name in zip(agents, self.agent_names)]
+        else:
+            self._layout = self._file_layout(*file_params)
         self.params = sum(len(p) if isinstance(p, list) else p[1] for _, p in self._layout)
         sweep = config.get("sweep", {})
         if not isinstance(sweep, dict) or not all(isinstance(v, list) and v for v in sweep.values()):
@@ -148,6 +156,21 @@ class Expected:
         if key == "human.adapt" and "human" not in config:
             return ["none"]
         return [_get(config, key, kind)]
+
+    def _file_layout(self, names, units):
+        """[(agent, [(name, units)])] of a scenario this reader does not know, from the file's lists."""
+        names, units, layout, h = list(names), list(units), [], 0
+        for agent in self.agent_names:
+            params = []
+            while h < len(names) and names[h].startswith(agent + ".") and len(names[h]) > len(agent) + 1:
+                params.append((names[h][len(agent) + 1:], units[h] if h < len(units) else ""))
+                h += 1
+            if not params:
+                raise ConfigProblem(f"has agent '{agent}', which no parameter of the file (param_name) belongs to")
+            layout.append((agent, params))
+        if h != len(names):
+            raise ConfigProblem(f"has no agent of the file's parameter '{names[h]}'")
+        return layout
 
     def _params(self, agent: dict):
         """[(name, units)] of the agent's learned parameters, or ("w", H) for an rbf field of H
