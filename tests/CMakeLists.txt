@@ -43,6 +43,7 @@ endfunction()
 add_subdirectory(engine)
 add_subdirectory(studies)
 add_subdirectory(analysis)
+add_subdirectory(plugins)  # before python: it gives pytest the bandit plugin's path
 add_subdirectory(python)
 add_subdirectory(reliability)
 add_subdirectory(cli)
