@@ -24,7 +24,69 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "invalid cell: %s\n", why.c_str());
     return 1;
   }
-  const hmco::Study study = hmco::single_cell_study(cell, /*replicates=*/4, /*seed=*/7, "consumer");
+  hmco::Study study = hmco::single_cell_study(cell, /*replicates=*/4, /*seed=*/7, "consumer");
+  // A result file is read only as the study its stored config describes (analysis/results/FORMAT.md):
+  // an embedder stores the resolved config of what it ran, every key stated, as `hmco run` writes it
+  // (this is the resolved config of the study file with the settings above).
+  study.resolved_toml = R"([study]
+name = "consumer"
+replicates = 4
+seed = 7
+streams = "independent"
+
+[scenario]
+kind = "seesaw"
+horizon = 120
+dt = 0.016666666666666666
+inertia = 1.0
+human_kp = 10.0
+human_kd = 0.0
+human_noise = 0.0
+start = "random"
+angle0_max = 0.5
+angle0 = 0.5
+fall_angle = 0.0
+
+[learning]
+gamma = 0.95
+return = "discounted"
+alpha0 = 0.9
+alpha_schedule = "harmonic"
+alpha_power = 0.6
+update = "lm"
+lm_lambda0 = 0.1
+lm_lambda_decay = 0.9
+n_min = 10
+n_max = 100
+grad_rel_tol = 0.1
+grad_abs_tol = 0.0
+update_on_nmax = true
+max_updates = 5
+max_episodes = 1000000
+theta_tol = 0.001
+patience = 3
+theta_abs_max = 1e+06
+sync = false
+
+[human]
+adapt = "none"
+retention = 0.95
+rate = 5.0
+kp_min = 0.0
+kp_max = 1000.0
+
+[record]
+episodes = false
+
+[[agents]]
+name = "machine"
+learns = ["kd"]
+exploration = "action"
+sigma = 1.0
+sigma_min = 0.001
+sigma_decay = 1.0
+init = { kp = 0.0, kd = 1.0 }
+)";
 
   hmco::results::RunMetadata meta;
   meta.version = HMCO_CONSUMER_VERSION;
