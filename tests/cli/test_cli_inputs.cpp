@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "cli_process.hpp"
+#include "tests/sanitized.hpp"
 #include "tests/test_paths.hpp"
 
 namespace hmco {
@@ -342,13 +343,6 @@ TEST(CliInputs, UncaughtFailuresExitOneWithAMessage) {
       << loop.output;
 }
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define HMCO_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
-#define HMCO_SANITIZED 1
-#endif
-#endif
 
 TEST(CliInputs, OutOfMemoryExitsOneWithAMessage) {
 #ifdef HMCO_SANITIZED

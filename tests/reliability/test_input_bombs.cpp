@@ -12,6 +12,7 @@
 
 #include "analysis/results/file_checksum.hpp"
 #include "tests/reliability/study_fixtures.hpp"
+#include "tests/sanitized.hpp"
 #include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
@@ -120,7 +121,14 @@ TEST(InputBombs, ForgedJournalHeadersAreRefusedWithoutAllocatingWhatTheyClaim) {
     const fs::path journal = dir / (std::string(f.name) + ".h5.partial");
     fs::copy_file(complete_journal(), journal);
     for (const auto& [which, value] : f.numbers) forge_header_number(journal, which, value);
-    const Outcome o = run_shell("ulimit -v 2097152; exec " + std::string(hmco::test::hmco_exe()) + " summarize " +
+#ifdef HMCO_SANITIZED
+    // A sanitized hmco cannot run under an address-space cap (tests/sanitized.hpp): here the pass
+    // checks the answer; the release pass checks it under the cap, where allocating the claim fails.
+    const std::string cap;
+#else
+    const std::string cap = "ulimit -v 2097152; ";
+#endif
+    const Outcome o = run_shell(cap + "exec " + std::string(hmco::test::hmco_exe()) + " summarize " +
                                     journal.filename().string(),
                                 dir, f.name);
     ASSERT_TRUE(exited_cleanly(o));
