@@ -55,6 +55,13 @@ def _col_quantiles(a, qs=(0.25, 0.5, 0.75)):
     return out
 
 
+def _median_band(ax, x, values, color, label, band_label=None, alpha=0.25):
+    """The per-update median of `values` (runs × updates) as a line and its IQR as a band."""
+    q = _col_quantiles(values)
+    ax.plot(x, q[1], color=color, lw=1.6, label=label)
+    ax.fill_between(x, q[0], q[2], color=color, alpha=alpha, lw=0, label=band_label)
+
+
 def _col_mean_ci(a):
     a = np.asarray(a, float)
     out = np.full((3, a.shape[1]), np.nan)
@@ -190,9 +197,7 @@ def _grad(ds, outdir, study, thesis):
             if len(names) == 1:
                 for r in range(min(g.shape[0], 100)):
                     ax.plot(x, g[r], color="0.6", lw=0.5, alpha=0.5, label="runs" if r == 0 else None)
-            q = _col_quantiles(g)
-            ax.plot(x, q[1], lw=1.6, color=f"C{p}", label=f"{name}: median")
-            ax.fill_between(x, q[0], q[2], alpha=0.25, color=f"C{p}", lw=0, label=f"{name}: IQR")
+            _median_band(ax, x, g, f"C{p}", f"{name}: median", f"{name}: IQR")
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("policy update t")
         unit = units[0] if len(set(units)) == 1 else "param unit"
@@ -216,9 +221,7 @@ def _seesaw_zeta(ds, outdir, study):
         z = ds["zeta"].values[m][:, :U]
         for r in range(min(z.shape[0], 50)):
             ax.plot(x, z[r], color="0.6", lw=0.5, alpha=0.5, label="runs" if r == 0 else None)
-        q = _col_quantiles(z)
-        ax.plot(x, q[1], color="C0", lw=1.6, label="median")
-        ax.fill_between(x, q[0], q[2], color="C0", alpha=0.25, lw=0, label="IQR")
+        _median_band(ax, x, z, "C0", "median", "IQR")
         ax.axhline(1.0, color="tab:red", ls="--", lw=1, label="ζ = 1 (critical)")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("damping ratio ζ of the loop [1]")
@@ -242,9 +245,7 @@ def _seesaw_gains(ds, outdir, study):
         U = _valid_updates(ds, m)
         x = np.arange(U)
         for p, name in enumerate(names):
-            q = _col_quantiles(ds["theta"].values[m][:, :U, p])
-            ax.plot(x, q[1], color=f"C{p}", lw=1.6, label=f"{name} median [{units[p]}]")
-            ax.fill_between(x, q[0], q[2], color=f"C{p}", alpha=0.25, lw=0)
+            _median_band(ax, x, ds["theta"].values[m][:, :U, p], f"C{p}", f"{name} median [{units[p]}]")
         mk = m & stats.kept_runs(ds)  # k_d* from the final gains of the kept runs, as cell_table
         if kd_star is not None and np.isfinite(kd_star[mk]).any():
             ks = float(np.nanmedian(kd_star[mk]))
@@ -268,9 +269,7 @@ def _params_per_update(ds, outdir, study):
         U = _valid_updates(ds, m)
         x = np.arange(U)
         for p, name in enumerate(names[:10]):
-            q = _col_quantiles(ds["theta"].values[m][:, :U, p])
-            ax.plot(x, q[1], color=f"C{p}", lw=1.6, label=f"{name} median [{units[p]}]")
-            ax.fill_between(x, q[0], q[2], color=f"C{p}", alpha=0.25, lw=0)
+            _median_band(ax, x, ds["theta"].values[m][:, :U, p], f"C{p}", f"{name} median [{units[p]}]")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("learned parameter (median, IQR band)")
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
@@ -294,9 +293,7 @@ def _human_gains(ds, outdir, study):
         x = np.arange(U)
         for i, (label, values) in enumerate((("human k_ph [N m/rad]", human[m][:, :U]),
                                              ("machine k_dm [N m s/rad]", ds["theta"].values[m][:, :U, kd_col]))):
-            q = _col_quantiles(values)
-            ax.plot(x, q[1], color=f"C{i}", lw=1.6, label=f"{label} median")
-            ax.fill_between(x, q[0], q[2], color=f"C{i}", alpha=0.25, lw=0)
+            _median_band(ax, x, values, f"C{i}", f"{label} median")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("gain (median, IQR band)")
         ax.set_title(_cell_title(ds, c, m), fontsize=9)
@@ -319,9 +316,7 @@ def _joystick_human(ds, outdir, study, max_panels=12):
         x = np.arange(U)
         for i, (label, values) in enumerate((("human x", human[m][:, :U]), ("machine θ", theta[m][:, :U]),
                                              ("θ + x", theta[m][:, :U] + human[m][:, :U]))):
-            q = _col_quantiles(values)
-            ax.plot(x, q[1], color=f"C{i}", lw=1.6, label=f"{label} median")
-            ax.fill_between(x, q[0], q[2], color=f"C{i}", alpha=0.2, lw=0)
+            _median_band(ax, x, values, f"C{i}", f"{label} median", alpha=0.2)
         ax.axhline(beta[m][0], color="k", ls="--", lw=1.0, label=f"β = {beta[m][0]:g}°")
         ax.set_xlabel("policy update t")
         ax.set_ylabel("angle [deg] (median, IQR band)")
