@@ -86,10 +86,24 @@ inline const std::vector<BaseFile>& base_files(const char* fuzzer) {
     }
     return out;
   }();
+  // The bases are shared by the fuzzers that run at the same time: a harness that wrote into one
+  // (through a link, a mapping) would fail the others. Checked when this process ends.
+  static const bool checked_at_exit = [] {
+    std::atexit([] {
+      for (const BaseFile& base : bases)
+        if (read_bytes(base.path) != base.bytes) {
+          std::fprintf(stderr, "fuzz: the harness modified the shared base file %s\n", base.path.c_str());
+          std::_Exit(1);
+        }
+    });
+    return true;
+  }();
+  (void)checked_at_exit;
   return bases;
 }
 
-// A scratch file of this process (libFuzzer -jobs/-fork run several processes), removed at exit.
+// A scratch file of this process (libFuzzer -jobs/-fork run several processes), removed at exit
+// with its siblings (the same name with a suffix: an external file, a foreign copy).
 inline const std::string& scratch_path(const char* fuzzer) {
   static const std::string path = [fuzzer] {
     const char* tmp = std::getenv("TMPDIR");
@@ -99,7 +113,10 @@ inline const std::string& scratch_path(const char* fuzzer) {
   static const bool registered = [] {
     std::atexit([] {
       std::error_code error;
-      std::filesystem::remove(path, error);
+      const std::filesystem::path self(path);
+      const std::string stem = self.filename().string();
+      for (const auto& entry : std::filesystem::directory_iterator(self.parent_path(), error))
+        if (entry.path().filename().string().rfind(stem, 0) == 0) std::filesystem::remove(entry.path(), error);
     });
     return true;
   }();

@@ -114,6 +114,14 @@ std::string pick_dataset(hid_t file, Input& in) {
 
 bool exists(hid_t file, const std::string& name) { return H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0; }
 
+// Whether the harness may write data into `ds`: not a virtual dataset, whose selected writes
+// libhdf5 1.10 itself crashes on (H5S_select_project_intersection) — the reader refuses such a
+// dataset whatever its values, so nothing is lost by leaving its data alone.
+bool own_storage(hid_t ds) {
+  Id dcpl(H5Dget_create_plist(ds));
+  return dcpl.ok() && H5Pget_layout(dcpl.get()) != H5D_VIRTUAL;
+}
+
 Id vlen_string_type() {
   Id t(H5Tcopy(H5T_C_S1));
   H5Tset_size(t.get(), H5T_VARIABLE);
@@ -232,7 +240,7 @@ void overwrite_elements(hid_t file, Input& in) {
   const std::uint8_t how = in.u8();
   if (!exists(file, name)) return;
   Id ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT));
-  if (!ds.ok()) return;
+  if (!ds.ok() || !own_storage(ds.get())) return;
   Id space(H5Dget_space(ds.get()));
   Id type(H5Dget_type(ds.get()));
   const int rank = H5Sget_simple_extent_ndims(space.get());
@@ -417,7 +425,7 @@ void resize_dataset(hid_t file, Input& in) {
   const std::string name = pick_dataset(file, in);
   if (!exists(file, name)) return;
   Id ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT));
-  if (!ds.ok()) return;
+  if (!ds.ok() || !own_storage(ds.get())) return;
   Id space(H5Dget_space(ds.get()));
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank <= 0) return;
@@ -452,7 +460,13 @@ void swap_or_alias(hid_t file, Input& in) {
 void foreign_object(hid_t file, Input& in) {
   const std::string name = pick_dataset(file, in);
   const std::uint8_t kind = in.u8();
-  const std::string& other = hmco::fuzz::base_files(kName)[kind % hmco::fuzz::base_files(kName).size()].path;
+  // Links and mappings lead to a scratch copy of another base, never to a base: later edits write
+  // through them (an external link opens its target with this file's read-write intent), and the
+  // bases are shared by every fuzzer that runs at the same time.
+  const auto& bases = hmco::fuzz::base_files(kName);
+  const hmco::fuzz::BaseFile& other_base = bases[kind % bases.size()];
+  const std::string other = hmco::fuzz::scratch_path(kName) + ".foreign.h5";
+  hmco::fuzz::write_bytes(other, other_base.bytes.data(), other_base.bytes.size());
   const std::string target = (kind & 0x80) && exists(file, name) ? name : std::string("__fuzz_extra");
   if (exists(file, target)) H5Ldelete(file, target.c_str(), H5P_DEFAULT);
   const hsize_t n = 4;
