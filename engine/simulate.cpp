@@ -3,7 +3,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/scenarios/seesaw_dynamics.hpp"
+#include "engine/scenarios/seesaw/seesaw_dynamics.hpp"
 
 namespace hmco {
 

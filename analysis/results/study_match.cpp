@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "analysis/results/record_check.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/seesaw/seesaw_human.hpp"
 
 namespace hmco::results {
 namespace {

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/scenarios/twist_schedule.hpp"
+#include "engine/scenarios/joystick/twist_schedule.hpp"
 
 namespace hmco::summary {
 

@@ -3,7 +3,7 @@
 // a window of m normalised Gaussians g (m = n for dense features, m = min(⌊2R⌋ + 1, n) for a
 // compact support of R grid spacings), so a step costs 2m exponentials and m² products, not n²
 // exponentials. Every function here is per lane, branch-free and made of IEEE +, −, ×, ÷ and
-// hmco's exp_bounded only: the vector kernels (engine/scenarios/joystick_kernel.cpp, compiled per
+// hmco's exp_bounded only: the vector kernels (engine/scenarios/joystick/joystick_kernel.cpp, compiled per
 // ISA level) and the scalar reference (engine/policy/angle_policy.cpp) call the same code, so they
 // give the same bits.
 #include <cstdint>

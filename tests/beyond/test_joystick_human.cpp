@@ -1,4 +1,4 @@
-// The joystick's adapting human (engine/MODEL.md §6.4, engine/scenarios/joystick_human.hpp): the
+// The joystick's adapting human (engine/MODEL.md §6.4, engine/scenarios/joystick/joystick_human.hpp): the
 // two-state update against a hand recursion over the simulated cursor steps, an episode without
 // movement, a human that cannot change leaving every result bit-identical, one_state = two_state
 // without fast learning, batched = serial, and a human alone following the model's mean trajectory.
@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick.hpp"
-#include "engine/scenarios/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
 #include "tests/engine/one_joystick_lane.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"

@@ -1,4 +1,4 @@
-// The seesaw's adapting human (engine/MODEL.md §6.4, engine/scenarios/seesaw_human.hpp): the
+// The seesaw's adapting human (engine/MODEL.md §6.4, engine/scenarios/seesaw/seesaw_human.hpp): the
 // per-episode update against a hand recursion over the simulated angles, the trace it leaves in the
 // run record, and a human that cannot change (f = 1, g = 0) leaving every result bit-identical.
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "engine/runner.hpp"
-#include "engine/scenarios/seesaw.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
+#include "engine/scenarios/seesaw/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw_human.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"
 

@@ -1,4 +1,4 @@
-// A task that changes (engine/MODEL.md §6.5, engine/scenarios/twist_schedule.hpp): the share of Δβ
+// A task that changes (engine/MODEL.md §6.5, engine/scenarios/joystick/twist_schedule.hpp): the share of Δβ
 // after each update, the β the joystick applies (every twist field; fast, slow and rbf lanes), the
 // runner's rule that no run converges before the change is complete, the validation of the keys,
 // and runs that learn β and then follow a step to β + Δβ.
@@ -10,9 +10,9 @@
 
 #include "engine/fast_math.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/twist_schedule.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/twist_schedule.hpp"
 #include "tests/engine/one_joystick_lane.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"

@@ -17,7 +17,7 @@
 
 #include "engine/block_runner.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/study_builders.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"

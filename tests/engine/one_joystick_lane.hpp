@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/lanes.hpp"
-#include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
 #include "tests/engine/study_fixtures.hpp"
 
 namespace hmco::testing {

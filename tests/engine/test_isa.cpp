@@ -9,7 +9,7 @@
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
 #include "engine/rng.hpp"
-#include "engine/scenarios/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
 
 namespace hmco {
 namespace {
@@ -72,7 +72,7 @@ TEST(Isa, JoystickKernelIsBitIdenticalAcrossLevels) {
 }  // namespace
 }  // namespace hmco
 
-#include "engine/scenarios/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw.hpp"
 #include "study_fixtures.hpp"
 
 namespace hmco {

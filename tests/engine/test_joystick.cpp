@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
 #include "tests/engine/one_joystick_lane.hpp"
 #include "study_fixtures.hpp"
 

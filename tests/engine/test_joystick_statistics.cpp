@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
 #include "mean_se.hpp"
 #include "study_fixtures.hpp"
 

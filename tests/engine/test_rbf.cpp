@@ -18,7 +18,7 @@
 #include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
 #include "record_compare.hpp"
 #include "study_fixtures.hpp"
 

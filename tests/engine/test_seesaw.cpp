@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/scenarios/seesaw.hpp"
-#include "engine/scenarios/seesaw_dynamics.hpp"
+#include "engine/scenarios/seesaw/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw_dynamics.hpp"
 #include "engine/simulate.hpp"
 #include "record_compare.hpp"
 #include "mean_se.hpp"

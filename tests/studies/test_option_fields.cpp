@@ -6,8 +6,8 @@
 
 #include <utility>
 
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/seesaw/seesaw_human.hpp"
 #include "option_field_checks.hpp"
 #include "study_test_util.hpp"
 

@@ -347,7 +347,7 @@ def _per_run_or(ds, key, default):
 
 def twist_change_fraction(t, change_update, span):
     """Share of the task change Δβ in force after t policy updates: clamp((t − u + 1)/D, 0, 1)
-    (engine/MODEL.md §6.5; the C++ twin is engine/scenarios/twist_schedule.hpp)."""
+    (engine/MODEL.md §6.5; the C++ twin is engine/scenarios/joystick/twist_schedule.hpp)."""
     t = np.asarray(t, dtype=float)
     u = np.asarray(change_update, dtype=float)
     d = np.maximum(np.asarray(span, dtype=float), 1.0)

@@ -1,11 +1,11 @@
-#include "engine/scenarios/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "engine/isa.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
+#include "engine/scenarios/seesaw/seesaw_human.hpp"
 
 namespace hmco {
 

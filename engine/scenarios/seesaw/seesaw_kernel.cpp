@@ -1,12 +1,12 @@
 // The seesaw step kernel (engine/MODEL.md §6.2, thesis Eqs. 5.7–5.14), compiled once per instruction-set level.
-#include "engine/scenarios/seesaw_kernel.hpp"
+#include "engine/scenarios/seesaw/seesaw_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "engine/amortized_normals.hpp"
 #include "engine/rng.hpp"
-#include "engine/scenarios/seesaw_dynamics.hpp"
+#include "engine/scenarios/seesaw/seesaw_dynamics.hpp"
 
 namespace hmco {
 namespace {

@@ -1,4 +1,4 @@
-#include "engine/scenarios/joystick.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
-#include "engine/scenarios/joystick_human.hpp"
-#include "engine/scenarios/joystick_kernel.hpp"
-#include "engine/scenarios/twist_schedule.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/twist_schedule.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"

@@ -10,7 +10,7 @@
 #include "engine/isa.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/scenario.hpp"
-#include "engine/scenarios/seesaw_kernel.hpp"
+#include "engine/scenarios/seesaw/seesaw_kernel.hpp"
 
 namespace hmco {
 
@@ -36,7 +36,7 @@ class SeesawScenario final : public Scenario {
   Eigen::ArrayXd fall_angle;        // |φ| beyond this ends the episode; 0 = never [rad] (lanes)
   std::vector<Eigen::ArrayXd> fixed_kp, fixed_kd;  // per agent: the gains it does not learn (lanes)
   std::vector<Eigen::ArrayXd> gain_exploration;    // per agent: 1 = explores in gain space (lanes)
-  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/seesaw_human.hpp).
+  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/seesaw/seesaw_human.hpp).
   Eigen::ArrayXd human_adapts;      // 1 = the lane's human adapts after every episode (lanes)
   Eigen::ArrayXd episode_abs_angle; // Σ |φ'| over the episode's steps so far [rad] (lanes)
   Isa isa = active_isa();           // instruction-set level of the kernel (tests set it)

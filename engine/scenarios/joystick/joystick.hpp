@@ -8,7 +8,7 @@
 
 #include "engine/lanes.hpp"
 #include "engine/rng.hpp"
-#include "engine/scenarios/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
@@ -51,7 +51,7 @@ class JoystickScenario final : public Scenario {
   Eigen::ArrayXd step_score;        // ∂ log π/∂θ(p) of the step (lanes)
   Eigen::ArrayXd step_remaining2;   // ‖q − p'‖² after the step [units²] (lanes)
 
-  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/joystick_human.hpp).
+  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/joystick/joystick_human.hpp).
   ArrayXu8 human_adapts;            // 1 = the lane's human adapts after every episode (lanes)
   Eigen::ArrayXd human_fast, human_slow;  // x_f, x_s [rad]; x = x_f + x_s, 0 for a fixed human (lanes)
   Eigen::ArrayXd episode_error;     // Σ signed angle(d, Δp) over the episode's moving steps [rad] (lanes)

@@ -1,5 +1,5 @@
 // The joystick step kernel, compiled once per instruction-set level (engine/isa.hpp).
-#include "engine/scenarios/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,8 +8,8 @@
 #include <map>
 
 #include "engine/scenarios/registry.hpp"
-#include "engine/scenarios/seesaw.hpp"
-#include "engine/scenarios/seesaw_human.hpp"
+#include "engine/scenarios/seesaw/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw_human.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco {

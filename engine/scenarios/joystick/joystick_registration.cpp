@@ -4,8 +4,8 @@
 #include <array>
 #include <limits>
 
-#include "engine/scenarios/joystick.hpp"
-#include "engine/scenarios/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/scenarios/registry.hpp"
 #include "engine/study_builders.hpp"
 
