@@ -12,7 +12,7 @@ option(HMCO_BUILD_BENCHES "Build the Google Benchmark suites" ON)
 # started by an MPI launcher, it runs as the serial one (studies/cli/run_dispatch.cpp).
 set(HMCO_MPI AUTO CACHE STRING "hmco run across the ranks of an MPI job: AUTO (when MPI is found), ON, OFF")
 set_property(CACHE HMCO_MPI PROPERTY STRINGS AUTO ON OFF)
-option(HMCO_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; needs clang and -fsanitize=fuzzer-no-link in the flags, as the asan preset has)" OFF)
+option(HMCO_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; needs clang and -fsanitize=address in the flags, as the asan preset has)" OFF)
 # The Python module hmco._core (studies/python). Off by default under the sanitizers: an
 # instrumented module cannot be loaded into an uninstrumented python3.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")

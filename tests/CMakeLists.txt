@@ -1,5 +1,24 @@
 include(GoogleTest)
-option(HMCO_TEST_PCH "Precompile the GoogleTest/GoogleMock headers of each test binary" ON)
+option(HMCO_TEST_PCH "Precompile the GoogleTest/GoogleMock headers once for every test binary" ON)
+# Test code is compiled at -O1 in an optimised build: it is 30-40% cheaper to compile than -O3, and
+# the test binaries spend their time in the libraries they link (compiled with the build's own
+# flags), not in their own code. -ffp-contract=off (root CMakeLists.txt) keeps every value the same
+# at any level, so a test's own arithmetic matches the engine's bit for bit.
+function(hmco_test_optimisation target)
+  if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
+# One precompiled GoogleTest/GoogleMock header, compiled once in the host below and reused by every
+# test binary (REUSE_FROM): one compile instead of one per binary (about 5.6 s each at -O3). The
+# host is an executable like the tests, so the header is compiled with their flags (-fPIE, the
+# optimisation level below); the tests' extra -D definitions are not used by the header.
+if(HMCO_TEST_PCH)
+  add_executable(hmco_test_pch pch_host.cpp)
+  target_link_libraries(hmco_test_pch PRIVATE GTest::gtest GTest::gmock)
+  hmco_test_optimisation(hmco_test_pch)
+  target_precompile_headers(hmco_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
+endif()
 # This build's paths, in one object every test binary links (tests/test_paths.hpp): the test sources
 # carry no absolute path, so the compiler cache serves them to a clone at another path.
 add_library(hmco_test_paths OBJECT test_paths.cpp)
@@ -22,9 +41,9 @@ function(hmco_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hmco_test_paths GTest::gtest_main GTest::gmock)
+  hmco_test_optimisation(${name})
   if(HMCO_TEST_PCH)
-    # GoogleTest and GoogleMock parsed once per binary, not once per source file.
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
+    target_precompile_headers(${name} REUSE_FROM hmco_test_pch)
   endif()
   set(labels ${ARG_LABELS})
   if(NOT labels)

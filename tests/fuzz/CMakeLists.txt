@@ -1,14 +1,24 @@
 # libFuzzer targets (HMCO_BUILD_FUZZERS, set by the asan preset): built from the asan tree's own
-# objects, which that preset compiles with clang and -fsanitize=address,undefined,fuzzer-no-link, so
-# the fuzzers cost three links, not a second compile of the engine. Registered with ctest (label
-# `fuzz`): `fuzz_bases` writes the result files the result fuzzers edit (this tree's hmco, the
-# studies of tests/fuzz/data) and their seeds; each fuzzer then runs for its share of
-# HMCO_FUZZ_SECONDS (read at test time, default 60): study config 2/5, result values 2/5, result
-# bytes 1/5. A crash, a sanitizer report or an unexpected exception fails the test; the log and the
-# crashing input are kept under build/asan/fuzz/.
-if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
-  message(FATAL_ERROR "HMCO_BUILD_FUZZERS needs clang and -fsanitize=fuzzer-no-link in CMAKE_CXX_FLAGS (the asan preset)")
+# objects (clang, -fsanitize=address,undefined), so the fuzzers cost three links, not a second
+# compile of the engine. Coverage instrumentation (-fsanitize=fuzzer-no-link), which guides the
+# fuzzers, is added here to the code they feed — the config layer, the result layer, the summaries
+# and the engine's option descriptions and checks — and not to the simulation: its hot loops ran
+# 1.8x slower under it, and every sanitized hmco the other tests start runs them.
+# Registered with ctest (label `fuzz`): `fuzz_bases` writes the result files the result fuzzers
+# edit (this tree's hmco, the studies of tests/fuzz/data) and their seeds; each fuzzer then runs for
+# its share of HMCO_FUZZ_SECONDS (read at test time, default 60): study config 2/5, result values
+# 2/5, result bytes 1/5. A crash, a sanitizer report or an unexpected exception fails the test; the
+# log and the crashing input are kept under build/asan/fuzz/.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_CXX_FLAGS MATCHES "fsanitize=address")
+  message(FATAL_ERROR "HMCO_BUILD_FUZZERS needs clang and -fsanitize=address in CMAKE_CXX_FLAGS (the asan preset)")
 endif()
+foreach(target hmco_toml_limits hmco_config hmco_results hmco_summary)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
+file(GLOB_RECURSE fed_engine_sources ${PROJECT_SOURCE_DIR}/engine/*option*.cpp ${PROJECT_SOURCE_DIR}/engine/fields.cpp
+     ${PROJECT_SOURCE_DIR}/engine/scenarios/*registration.cpp ${PROJECT_SOURCE_DIR}/engine/scenarios/registry.cpp)
+set_source_files_properties(${fed_engine_sources} DIRECTORY ${PROJECT_SOURCE_DIR}/engine
+                            PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 
 function(hmco_add_fuzzer name)
   add_executable(${name} ${name}.cpp)

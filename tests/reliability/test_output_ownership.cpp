@@ -131,7 +131,9 @@ TEST(OutputOwnership, AWorkingFileNameIsNeverAnOutputEvenWithOverwrite) {
       for (const auto& argv : writers_onto((dir / "innocent.h5").string(), study))
         expect_refused(argv, dir, "(a symlink to ");
       fs::remove(dir / "innocent.h5");
-      if (exists) EXPECT_EQ(read_text(working), kPrecious) << suffix;
+      if (exists) {
+        EXPECT_EQ(read_text(working), kPrecious) << suffix;
+      }
     }
     fs::remove(working);
   }
