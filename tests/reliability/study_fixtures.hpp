@@ -13,6 +13,7 @@
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "tests/reliability/child_process.hpp"
+#include "tests/sanitized.hpp"
 #include "tests/test_paths.hpp"
 
 namespace hmco::reliability {
@@ -24,8 +25,16 @@ struct Study {
   std::int64_t runs = 0;
 };
 
-// 2 cells × 60 replicates of a short joystick study (about 1 s in Release on 2 threads).
-inline Study small_study() { return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/small_study.toml", 120}; }
+// 2 cells × 60 replicates of a short joystick study (about 1 s in Release on 2 threads). Under a
+// sanitizer, quick_study.toml: the same runs, each shorter, so that a sanitized hmco (15-30x slower)
+// goes through it at about the Release pace; the paces below still fall back to the long study.
+inline Study small_study() {
+#ifdef HMCO_SANITIZED
+  return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/quick_study.toml", 120};
+#else
+  return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/small_study.toml", 120};
+#endif
+}
 // The same study with 150 replicates, for a machine so fast that the small one ends before a test
 // can act on it while it runs.
 inline Study long_study() { return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/long_study.toml", 300}; }

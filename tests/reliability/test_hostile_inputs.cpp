@@ -158,7 +158,7 @@ TEST(HostileConfigs, RejectedBeforeAnyWork) {
       {replace("gamma = 0.85", "gamma = nan"), "learning.gamma"},
       {replace("gamma = 0.85", "gamma = \"high\""), "learning.gamma"},
       {replace("sigma = 0.1", "sigma = -0.1"), "sigma"},
-      {replace("horizon = 50", "horizon = 0"), "scenario.horizon"},
+      {replace("horizon = ", "horizon = 0  # was "), "scenario.horizon"},
       {replace("n_min = 10", "n_min = 1000"), "n_min"},
       {replace("[learning]", "[learning]\nunknown_key = 3"), "unknown_key"},
       {replace("\"scenario.start\" = [\"fixed\", \"random\"]", "\"scenario.start\" = []"), "scenario.start"},
