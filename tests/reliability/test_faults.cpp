@@ -109,11 +109,15 @@ std::int64_t runs_said_safe(const std::string& err) {
   if (!(fs).mounted())          \
   GTEST_SKIP() << "needs root and mount(2) to make a small tmpfs"
 
+// A tmpfs size (mount(8) syntax) of half of `bytes`, whole pages: sized from what the study at hand
+// writes, so that the file does not fit whichever study the tests run (small or quick).
+std::string half_of(std::uintmax_t bytes) { return std::to_string(4 * std::max<std::uintmax_t>(1, bytes / 4096 / 2)) + "k"; }
+
 // The journal itself does not fit: the run stops at the failing append; after the file system
 // grows, the printed command finishes the study.
 TEST(RealDiskFull, JournalDoesNotFit) {
   const fs::path dir = scratch_dir();
-  Tmpfs small(dir / "mnt", "128k");
+  Tmpfs small(dir / "mnt", half_of(fs::file_size(complete_journal())));
   REQUIRE_TMPFS(small);
   const fs::path out = dir / "mnt" / "out.h5", journal = journal_of(out);
   // hmco refuses up front a study whose disk bound exceeds the free space...
@@ -174,7 +178,7 @@ TEST(RealDiskFull, JournalFitsButTheResultFileDoesNot) {
 
 TEST(RealDiskFull, MergeOntoATinyFileSystemLeavesNothing) {
   const fs::path dir = scratch_dir(), input = reference_result();
-  Tmpfs small(dir / "mnt", "128k");  // smaller than the merged file
+  Tmpfs small(dir / "mnt", half_of(fs::file_size(input)));  // smaller than the merged file
   REQUIRE_TMPFS(small);
   const Outcome o = run({hmco::test::hmco_exe(), "merge", "-o", (dir / "mnt" / "m.h5").string(), input.string()}, dir, "merge");
   EXPECT_TRUE(exited_cleanly(o));
