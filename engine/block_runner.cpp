@@ -36,11 +36,14 @@ BlockRunner::BlockRunner(const Study& study, int lanes) : study_(study), lanes_(
   trace_rows_ = study.max_trace_rows();
   const ScenarioKind kind = study.cells.at(0).scenario;
   scenario_ = make_scenario(kind, &lanes_);
-  tracks_zeta_ = find_scenario(kind)->records_zeta;
+  outputs_ = study_run_outputs(study);
+  step_slots_ = static_cast<int>(lanes_.step_outputs.size());
+  output_on_.assign(static_cast<std::size_t>(lanes_.count) * outputs_.size(), 0);
+  step_means_.assign(static_cast<std::size_t>(step_slots_), kNaN);
   ended_scratch_.reserve(lanes_.agents.size());
   updated_scratch_.reserve(lanes_.agents.size());
   grad_scratch_.reserve(params_);
-  ready_zeta_sum_.assign(static_cast<std::size_t>(lanes_.count) * lanes_.agents.size(), 0.0);
+  ready_output_sum_.assign(static_cast<std::size_t>(lanes_.count) * lanes_.agents.size() * step_slots_, 0.0);
 }
 
 std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecord&&)>& sink,
@@ -70,8 +73,8 @@ std::int64_t BlockRunner::run(RunQueue* queue, const std::function<void(RunRecor
     if (stop && stop->load(std::memory_order_relaxed)) break;  // drop the runs in flight
     scenario_->step(0, n);
     const int ends = step_bookkeeping(isa_, bookkeeping);
-    if (tracks_zeta_)
-      for (AgentLanes& agent : lanes_.agents) agent.loop_zeta_sum += lanes_.zeta;
+    for (int s = 0; s < step_slots_; ++s)
+      for (AgentLanes& agent : lanes_.agents) agent.loop_output_sum[s] += lanes_.step_outputs[s];
     steps += active;
     for (int e = 0; e < ends; ++e) {
       const int lane = ending_[e];
@@ -100,7 +103,7 @@ bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<b
   lanes_.run_episodes[lane] = 0;
   lanes_.run_skipped[lane] = 0;
   lanes_.done[lane] = 0;
-  lanes_.zeta[lane] = 0.0;
+  for (Eigen::ArrayXd& out : lanes_.step_outputs) out[lane] = 0.0;
   for (std::size_t a = 0; a < lanes_.agents.size(); ++a) {
     AgentLanes& agent = lanes_.agents[a];
     const AgentOptions& options = cell.agents[a];
@@ -125,13 +128,18 @@ bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<b
   rec.return_mean.reserve(rows);
   rec.loop_episodes.reserve(rows);
   rec.sigma.reserve(rows * lanes_.agents.size());
-  rec.zeta.reserve(rows);
-  append_trace_row(lane, {}, {}, kNaN, 0, kNaN);  // row 0: the initial policy
-  scenario_->start_run(lane);
-  if (const double human = scenario_->human_state(lane); !std::isnan(human)) {  // row 0 of the human's trace
-    rec.human_kp.reserve(rows);
-    rec.human_kp.push_back(human);
+  rec.outputs.resize(outputs_.size());
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {  // a cell without the output leaves it empty (NaN)
+    const bool on = outputs_[o]->present == nullptr || outputs_[o]->present(cell);
+    output_on_[static_cast<std::size_t>(lane) * outputs_.size() + o] = on;
+    if (on) rec.outputs[o].reserve(outputs_[o]->shape == OutputShape::kUpdate ? rows : 1);
   }
+  append_trace_row(lane, {}, {}, kNaN, 0, nullptr);  // row 0: the initial policy
+  scenario_->start_run(lane);
+  for (std::size_t o = 0; o < outputs_.size(); ++o)  // row 0 of a sampled state: after start_run drew it
+    if (output_on_[static_cast<std::size_t>(lane) * outputs_.size() + o] && outputs_[o]->shape == OutputShape::kUpdate &&
+        outputs_[o]->source == OutputSource::kState)
+      rec.outputs[o].push_back(scenario_->output_state(outputs_[o]->slot, lane));
   return true;
 }
 
@@ -142,7 +150,7 @@ void BlockRunner::clear_loop(AgentLanes& agent, int lane) {
   agent.loop_episodes[lane] = 0;
   agent.loop_return_sum[lane] = 0.0;
   agent.loop_length_sum[lane] = 0.0;
-  agent.loop_zeta_sum[lane] = 0.0;
+  for (Eigen::ArrayXd& sum : agent.loop_output_sum) sum[lane] = 0.0;
   agent.loop_ready[lane] = 0;
 }
 
@@ -193,7 +201,9 @@ void BlockRunner::end_episode(int lane) {
     agent.loop_length_sum[lane] += lanes_.episode_steps[lane];
     if ((n >= learning.n_min && converged) || n >= learning.n_max) {
       agent.loop_ready[lane] = 1;
-      ready_zeta_sum_[static_cast<std::size_t>(lane) * lanes_.agents.size() + a] = agent.loop_zeta_sum[lane];
+      for (int s = 0; s < step_slots_; ++s)
+        ready_output_sum_[(static_cast<std::size_t>(lane) * lanes_.agents.size() + a) * step_slots_ + s] =
+            agent.loop_output_sum[s][lane];
       ended.push_back(a);
     }
     all_ready = all_ready && agent.loop_ready[lane];
@@ -224,7 +234,8 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
   updated.clear();
   std::vector<double>& grads = grad_scratch_;
   grads.assign(params_, kNaN);
-  double return_mean = kNaN, zeta_mean = kNaN;
+  double return_mean = kNaN;
+  std::fill(step_means_.begin(), step_means_.end(), kNaN);
   int loop_episodes = 0;
   for (int a : agents) {
     AgentLanes& agent = lanes_.agents[a];
@@ -243,10 +254,10 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     if (updated.empty()) {  // the row's loop statistics come from the first agent that updates
       return_mean = agent.loop_return_sum[lane] / n;
       loop_episodes = n;
-      // ζ of the loop's own steps: the step loop keeps adding ζ while a sync loop waits.
-      if (tracks_zeta_)
-        zeta_mean = ready_zeta_sum_[static_cast<std::size_t>(lane) * lanes_.agents.size() + a] /
-                    agent.loop_length_sum[lane];
+      // The loop's own steps: the step loop keeps adding step outputs while a sync loop waits.
+      for (int s = 0; s < step_slots_; ++s)
+        step_means_[s] = ready_output_sum_[(static_cast<std::size_t>(lane) * lanes_.agents.size() + a) * step_slots_ + s] /
+                         agent.loop_length_sum[lane];
     }
     if (!converged && !learning.update_on_nmax) {  // thesis-literal: discard the loop, keep θ
       lanes_.run_skipped[lane] += 1;
@@ -285,7 +296,7 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     updated.push_back(a);
     clear_loop(agent, lane);
   }
-  if (!updated.empty()) append_trace_row(lane, updated, grads, return_mean, loop_episodes, zeta_mean);
+  if (!updated.empty()) append_trace_row(lane, updated, grads, return_mean, loop_episodes, step_means_.data());
 
   Status worst = Status::kConverged;
   for (const AgentLanes& agent : lanes_.agents) {
@@ -296,7 +307,7 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
 }
 
 void BlockRunner::append_trace_row(int lane, const std::vector<int>& updated, const std::vector<double>& grads,
-                                   double return_mean, int loop_episodes, double zeta_mean) {
+                                   double return_mean, int loop_episodes, const double* step_means) {
   RunRecord& rec = lanes_.record[lane];
   for (const AgentLanes& agent : lanes_.agents)
     for (int h = 0; h < agent.params; ++h) rec.theta.push_back(agent.theta(lane, h));
@@ -305,9 +316,12 @@ void BlockRunner::append_trace_row(int lane, const std::vector<int>& updated, co
   rec.return_mean.push_back(return_mean);
   rec.loop_episodes.push_back(loop_episodes);
   for (const AgentLanes& agent : lanes_.agents) rec.sigma.push_back(agent.sigma[lane]);
-  rec.zeta.push_back(zeta_mean);
-  if (rec.rows > 0)  // row 0's human state is taken after start_run (assign_next_run)
-    if (const double human = scenario_->human_state(lane); !std::isnan(human)) rec.human_kp.push_back(human);
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    const RunOutput& out = *outputs_[o];
+    if (!output_on_[static_cast<std::size_t>(lane) * outputs_.size() + o] || out.shape != OutputShape::kUpdate) continue;
+    if (out.source == OutputSource::kStepMean) rec.outputs[o].push_back(step_means ? step_means[out.slot] : kNaN);
+    else if (rec.rows > 0) rec.outputs[o].push_back(scenario_->output_state(out.slot, lane));  // row 0: assign_next_run
+  }
   rec.rows += 1;
 }
 
@@ -319,7 +333,9 @@ void BlockRunner::finish_run(int lane, Status status) {
   rec.n_steps = static_cast<std::int64_t>(lanes_.run_steps[lane]);
   rec.n_skipped = lanes_.run_skipped[lane];
   rec.theta_final.assign(rec.theta.end() - params_, rec.theta.end());
-  rec.human_kp_final = scenario_->human_state(lane);
+  for (std::size_t o = 0; o < outputs_.size(); ++o)
+    if (output_on_[static_cast<std::size_t>(lane) * outputs_.size() + o] && outputs_[o]->shape == OutputShape::kRun)
+      rec.outputs[o].assign(1, scenario_->output_state(outputs_[o]->slot, lane));
   lanes_.active[lane] = 0;
   (*sink_)(std::move(rec));
   rec = RunRecord{};

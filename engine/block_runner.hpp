@@ -11,6 +11,7 @@
 
 #include "engine/isa.hpp"
 #include "engine/lanes.hpp"
+#include "engine/scenarios/run_output.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
@@ -44,7 +45,7 @@ class BlockRunner {
   void end_episode(int lane);
   void end_loop(int lane, const std::vector<int>& agents);
   void append_trace_row(int lane, const std::vector<int>& updated, const std::vector<double>& grads,
-                        double return_mean, int loop_episodes, double zeta_mean);
+                        double return_mean, int loop_episodes, const double* step_means);
   void finish_run(int lane, Status status);
   void clear_loop(AgentLanes& agent, int lane);
   void clear_episode(int lane);
@@ -55,16 +56,21 @@ class BlockRunner {
   const std::function<void(RunRecord&&)>* sink_ = nullptr;
   int params_ = 0;                  // P, all agents
   int trace_rows_ = 0;              // `update` dimension
-  bool tracks_zeta_ = false;        // the scenario's registration records ζ (ScenarioRegistration::records_zeta)
+  // The scenario's declared outputs the study's file holds (study_run_outputs), and which of them
+  // the run in each lane has (lanes × outputs; RunOutput::present of its cell).
+  std::vector<const RunOutput*> outputs_;
+  std::vector<std::uint8_t> output_on_;
+  int step_slots_ = 0;              // Lanes::step_outputs
+  std::vector<double> step_means_;  // (step slots) the loop means of the row being appended
   Isa isa_ = active_isa();          // instruction-set level of the bookkeeping kernel
   std::vector<int> ending_;         // lanes whose episode ends at this step (lanes)
   std::vector<std::uint8_t> ends_now_;  // 1 = the lane's episode ends at this step (lanes)
   std::vector<int> ended_scratch_;  // agents whose loop ended at this episode
   std::vector<int> updated_scratch_;  // agents that updated at this loop end
   std::vector<double> grad_scratch_;  // (P) the row's gradients, NaN for agents that did not update
-  // sync: each agent's loop ζ sum when its loop ended (lanes × agents); the step loop keeps adding ζ
-  // to loop_zeta_sum while the agent waits (engine/MODEL.md §6.3).
-  std::vector<double> ready_zeta_sum_;
+  // sync: each agent's step-output sums when its loop ended (lanes × agents × step slots); the step
+  // loop keeps adding to loop_output_sum while the agent waits (engine/MODEL.md §6.3).
+  std::vector<double> ready_output_sum_;
 };
 
 }  // namespace hmco

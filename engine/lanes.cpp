@@ -1,16 +1,19 @@
 #include "engine/lanes.hpp"
 
+#include "engine/scenarios/registry.hpp"
+
 namespace hmco {
 namespace {
 
-void allocate_agent(AgentLanes* a, int lanes, int params, int offset, bool fisher) {
+void allocate_agent(AgentLanes* a, int lanes, int params, int offset, bool fisher, int step_outputs) {
   a->params = params;
   a->offset = offset;
   a->fisher_needed = fisher;
   for (RowArray* m : {&a->theta, &a->score, &a->sum_z2g, &a->sum_z2, &a->sum_zg, &a->sum_z, &a->sum_z2g2})
     m->setZero(lanes, params);
   a->sum_zzt.setZero(lanes, fisher ? params * params : 0);
-  for (Eigen::ArrayXd* v : {&a->loop_return_sum, &a->loop_length_sum, &a->loop_zeta_sum}) v->setZero(lanes);
+  for (Eigen::ArrayXd* v : {&a->loop_return_sum, &a->loop_length_sum}) v->setZero(lanes);
+  a->loop_output_sum.assign(static_cast<std::size_t>(step_outputs), Eigen::ArrayXd::Zero(lanes));
   a->sigma.setOnes(lanes);
   a->sigma_sqrt.setOnes(lanes);
   a->loop_episodes.setZero(lanes);
@@ -39,7 +42,9 @@ Lanes make_lanes(const Study& study, int count) {
   lanes.thesis_return.setZero(count);
   lanes.reward.setZero(count);
   lanes.done.setZero(count);
-  lanes.zeta.setZero(count);
+  const ScenarioRegistration* scenario = find_scenario(first.scenario);
+  const int step_outputs = scenario != nullptr ? step_output_slots(scenario->outputs) : 0;
+  lanes.step_outputs.assign(static_cast<std::size_t>(step_outputs), Eigen::ArrayXd::Zero(count));
   lanes.run_episodes.setZero(count);
   lanes.run_skipped.setZero(count);
   lanes.record.resize(count);
@@ -50,7 +55,7 @@ Lanes make_lanes(const Study& study, int count) {
   lanes.agents.resize(first.agents.size());
   for (std::size_t a = 0; a < first.agents.size(); ++a) {
     const int h = static_cast<int>(first.agents[a].init.size());
-    allocate_agent(&lanes.agents[a], count, h, offset, natural);
+    allocate_agent(&lanes.agents[a], count, h, offset, natural, step_outputs);
     offset += h;
   }
   return lanes;

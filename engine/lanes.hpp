@@ -39,7 +39,7 @@ struct AgentLanes {
   Eigen::ArrayXi loop_episodes;     // N of the current loop (lanes)
   Eigen::ArrayXd loop_return_sum;   // Σ_i G_i (lanes)
   Eigen::ArrayXd loop_length_sum;   // Σ_i K_i, episode lengths (lanes)
-  Eigen::ArrayXd loop_zeta_sum;     // Σ ζ_t over the loop's steps (lanes), seesaw
+  std::vector<Eigen::ArrayXd> loop_output_sum;  // per step output: its Σ over the loop's steps (lanes)
 
   // Update bookkeeping (written by updates).
   Eigen::ArrayXi updates;           // t, updates applied (lanes)
@@ -70,7 +70,8 @@ struct Lanes {
   // Scenario outputs of the last step (written by Scenario::step).
   Eigen::ArrayXd reward;            // r_{k+1} (lanes)
   ArrayXu8 done;                    // episode ended by the scenario (target reached, fall) (lanes)
-  Eigen::ArrayXd zeta;              // damping ratio ζ_t applied at the step; 0 where undefined (lanes)
+  // The scenario's per-step outputs (RunOutput source kStepMean), by slot; 0 where undefined (lanes).
+  std::vector<Eigen::ArrayXd> step_outputs;
 
   std::vector<AgentLanes> agents;   // learning agents, same layout in every cell of a study
 

@@ -72,14 +72,12 @@ struct RunRecord {
   std::vector<double> return_mean;  // (rows) mean return G of that loop; row 0 NaN
   std::vector<std::int32_t> loop_episodes;  // (rows) episodes in that loop; row 0 = 0
   std::vector<double> sigma;        // (rows × A) exploration variance after each update
-  std::vector<double> zeta;         // (rows) mean damping ratio ζ of that loop (seesaw); NaN else
   std::vector<double> episode_returns;  // (n_episodes) when record.episodes = true
   std::vector<double> theta_final;  // (P) last finite θ
-  // The adapting human (engine/MODEL.md §6.4): its state (the seesaw's k_ph [N m/rad]) after each
-  // row's update, row 0 = its initial value; empty when the run's human does not adapt (the file
-  // then holds NaN).
-  std::vector<double> human_kp;     // (rows) or empty
-  double human_kp_final = std::numeric_limits<double>::quiet_NaN();  // at the end of the run
+  // The scenario's declared outputs that the study's file holds (study_run_outputs,
+  // engine/scenarios/run_output.hpp), in that order: (rows) for a per-update output, (1) for a
+  // per-run one; empty where the run's cell lacks the output (the file then holds NaN).
+  std::vector<std::vector<double>> outputs;
 };
 
 }  // namespace hmco

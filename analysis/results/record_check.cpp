@@ -18,6 +18,7 @@ RecordShape record_shape(const Study& study) {
   s.params = study.num_params();
   s.agents = study.num_agents();
   s.episodes = episodes ? std::max<std::int64_t>(study.max_episode_rows(), 1) : 0;
+  s.outputs = study_output_columns(study);
   return s;
 }
 
@@ -67,7 +68,16 @@ std::string size_problem(RunRecord& r, const RecordShape& shape) {
   };
   const auto scalar = [](const auto&) {};
   for_each_run_column(scalar, row);
-  for_each_human_column(scalar, row);
+  if (!problem.empty()) return problem;
+  if (r.outputs.size() != shape.outputs.size())
+    return "the record has " + std::to_string(r.outputs.size()) + " scenario outputs, the study " +
+           std::to_string(shape.outputs.size());
+  for (std::size_t o = 0; o < shape.outputs.size(); ++o) {
+    const std::size_t size = r.outputs[o].size(), expected = output_length(shape.outputs[o], rows);
+    if (size != expected && size != 0)
+      return shape.outputs[o].name + " has " + std::to_string(size) + " values, expected " + std::to_string(expected) +
+             " (or none)";
+  }
   return problem;
 }
 
@@ -129,14 +139,15 @@ std::string record_problem(const RunRecord& r, const RecordShape& shape) {
     if (!std::isfinite(r.theta[i]))
       return who + "theta is not finite at update " + std::to_string(i / p) + " (n_updates = " +
              std::to_string(r.n_updates) + ")";
-  bool padded = true;  // every trace column (dimension `update`), the human's included
+  bool padded = true;  // every trace column (dimension `update`), the scenario's outputs included
   const auto row = [&]<class T>(const RowColumn<T>& c) {
     const RunVariable& v = run_variable(c.id);
     if (is_trace(c.id)) padded = padded && all_padding(c.field(record), record_length(v, used, shape));
   };
   const auto scalar = [](const auto&) {};
   for_each_run_column(scalar, row);
-  for_each_human_column(scalar, row);
+  for (std::size_t o = 0; o < shape.outputs.size(); ++o)
+    if (shape.outputs[o].per_update) padded = padded && all_padding(r.outputs[o], used);
   if (!padded) return who + "the trace holds values after update n_updates = " + std::to_string(r.n_updates);
   if (std::memcmp(r.theta_final.data(), r.theta.data() + (used - 1) * p, p * sizeof(double)) != 0)
     return who + "theta_final differs from theta at update n_updates = " + std::to_string(r.n_updates);

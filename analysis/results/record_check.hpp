@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis/results/schema.hpp"
+#include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -17,6 +18,7 @@ struct RecordShape {
   std::int64_t updates = 0;                // trace rows available (max_updates + 1)
   std::int64_t params = 0, agents = 0;
   std::int64_t episodes = 0;               // episode_return length; 0 = not recorded
+  std::vector<hmco::OutputColumn> outputs; // the scenario outputs (RunRecord::outputs), in order
 };
 RecordShape record_shape(const hmco::Study& study);
 

@@ -22,10 +22,6 @@ inline constexpr auto kReservedNames = [] {
     names[n++] = v.name;
     names[n++] = v.h5_name;
   }
-  for (const RunVariable& v : kHumanRunVariables) {  // reserved whether or not a file holds them
-    names[n++] = v.name;
-    names[n++] = v.h5_name;
-  }
   for (std::string_view s : {kParamName, kParamUnits, kAgentName}) names[n++] = s;
   return names;
 }();

@@ -93,9 +93,9 @@ H5Handle open_result_file(const std::string& path, bool verify_checksum) {
   if (!has_attribute(file.get(), attr::kSchemaVersion, path))
     fail(path, std::string("not an hmco result file (root attribute '") + attr::kSchemaVersion + "' missing)");
   const auto version = read_attribute<std::int64_t>(file.get(), attr::kSchemaVersion, path);
-  if (version != kSchemaVersion)
-    fail(path, "hmco result schema version " + std::to_string(version) + ", this build reads version " +
-                   std::to_string(kSchemaVersion));
+  if (version < kOldestSchemaVersion || version > kSchemaVersion)
+    fail(path, "hmco result schema version " + std::to_string(version) + ", this build reads versions " +
+                   std::to_string(kOldestSchemaVersion) + " to " + std::to_string(kSchemaVersion));
   check_root_objects(file.get(), path);
   return file;
 }

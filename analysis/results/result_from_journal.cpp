@@ -20,6 +20,13 @@ std::string shape_difference(const RecordShape& header, const RecordShape& study
     if (header.*length != study.*length)
       return std::string(name) + ": the header says " + std::to_string(header.*length) + ", the config " +
              std::to_string(study.*length);
+  const auto names = [](const RecordShape& s) {
+    std::string text;
+    for (const OutputColumn& c : s.outputs) text += (text.empty() ? "" : " ") + c.name + (c.per_update ? "(update)" : "");
+    return "[" + text + "]";
+  };
+  if (names(header) != names(study))
+    return "scenario outputs: the header says " + names(header) + ", the config " + names(study);
   return "";
 }
 

@@ -80,6 +80,18 @@ void check_storable(const std::string& path, const Study& s, const RunMetadata& 
     if (text->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
       fail("a stored text (config or command line) has " + std::to_string(text->size()) + " bytes, allowed at most " +
            std::to_string(limits::kMaxTextBytes));
+  // The scenario's outputs become root variables: storable names that clash with nothing.
+  const std::vector<OutputColumn> outputs = study_output_columns(s);
+  if (outputs.size() > kMaxOutputs)
+    fail(std::to_string(outputs.size()) + " scenario outputs, allowed at most " + std::to_string(kMaxOutputs));
+  for (const OutputColumn& c : outputs) {
+    if (!name_ok(c.name) || c.name.find('/') != std::string::npos || c.name.find(' ') != std::string::npos ||
+        is_reserved_name(c.name))
+      fail("scenario output '" + c.name + "' cannot be stored (longer than " + std::to_string(limits::kMaxNameLength) +
+           " bytes, has '/' or ' ', or is a name the file reserves: analysis/results/reserved_names.hpp)");
+    for (const SweepAxis& a : s.axes)
+      if (a.variable == c.name) fail("sweep axis '" + a.key + "' and a scenario output are both stored as '" + c.name + "'");
+  }
   if (s.axes.empty()) return;
   if (s.cell_index.size() != s.cells.size()) fail("cell_index does not have one entry per cell");
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
@@ -107,7 +119,9 @@ ResultLayout::ResultLayout(const std::string& path, const Study& study, const Ru
   create_file(created);
   create_dimensions();
   create_static_variables(study);
-  create_run_variables(has_human_columns(study), !study.cells.empty() && study.cells[0].scenario == ScenarioKind::kJoystick);
+  outputs_ = study_output_columns(study);
+  create_run_variables();
+  create_output_variables();
   write_root_attributes(study, meta);
 }
 
@@ -210,13 +224,8 @@ void ResultLayout::create_static_variables(const Study& study) {
   }
 }
 
-void ResultLayout::create_run_variables(bool human, bool joystick) {
-  std::vector<const RunVariable*> all;
-  for (const RunVariable& v : kRunVariables) all.push_back(&v);
-  if (human)
-    for (const RunVariable& v : kHumanRunVariables) all.push_back(&v);
-  for (const RunVariable* each : all) {
-    const RunVariable& v = *each;
+void ResultLayout::create_run_variables() {
+  for (const RunVariable& v : kRunVariables) {
     if (v.id == RunVar::kEpisodeReturn && length(Dim::kEpisode) == 0) continue;
     const std::string name(v.h5_name);
     std::vector<hsize_t> dims(static_cast<std::size_t>(v.rank));
@@ -237,14 +246,8 @@ void ResultLayout::create_run_variables(bool human, bool joystick) {
       case Element::kFloat64: create(fill_value<double>()); break;
     }
     attach(ds.get(), name, v.rank, v.dims.data());
-    // The human's variables hold the joystick human's x in a joystick file (one pair for both scenarios).
-    const bool x = joystick && (v.id == RunVar::kHumanKp || v.id == RunVar::kHumanKpFinal);
-    const std::string long_name = x ? std::string("compensation x = x_f + x_s of the adapting joystick human ") +
-                                          (v.id == RunVar::kHumanKp ? "after the update" : "at the end of the run") +
-                                          " (human.adapt, engine/MODEL.md 6.4; NaN for a fixed human)"
-                                    : std::string(v.long_name);
-    write_string_attribute(ds.get(), "long_name", long_name, where(name));
-    if (!v.units.empty()) write_string_attribute(ds.get(), "units", x ? std::string("rad") : std::string(v.units), where(name));
+    write_string_attribute(ds.get(), "long_name", std::string(v.long_name), where(name));
+    if (!v.units.empty()) write_string_attribute(ds.get(), "units", std::string(v.units), where(name));
     if (v.id == RunVar::kStatus) {
       std::vector<std::int8_t> flags;
       std::string meanings;
@@ -258,6 +261,26 @@ void ResultLayout::create_run_variables(bool human, bool joystick) {
     }
     if (v.id == RunVar::kTheta) block_runs_ = static_cast<std::int64_t>(chunk[0]);
     vars_[static_cast<std::size_t>(v.id)] = std::move(ds);
+  }
+}
+
+void ResultLayout::create_output_variables() {
+  for (const OutputColumn& c : outputs_) {
+    const Dim dims[2] = {Dim::kRun, Dim::kUpdate};
+    const int rank = c.per_update ? 2 : 1;
+    std::vector<hsize_t> shape{length(Dim::kRun)};
+    if (c.per_update) shape.push_back(length(Dim::kUpdate));
+    const std::vector<std::uint64_t> chunk64 = chunk_shape(std::vector<std::uint64_t>(shape.begin(), shape.end()), 8);
+    const std::vector<hsize_t> chunk(chunk64.begin(), chunk64.end());
+    const double fill = fill_value<double>();
+    H5Handle ds = create_dataset(file_.get(), c.name, H5T_IEEE_F64LE, shape, chunk, &fill, native_type<double>(),
+                                 where(c.name));
+    write_attribute(ds.get(), "_FillValue", fill, where(c.name));
+    attach(ds.get(), c.name, rank, dims);
+    write_string_attribute(ds.get(), "long_name", c.long_name, where(c.name));
+    if (!c.units.empty()) write_string_attribute(ds.get(), "units", c.units, where(c.name));
+    write_string_attribute(ds.get(), kRoleAttribute, std::string(kScenarioOutputRole), where(c.name));
+    output_vars_.push_back(std::move(ds));
   }
 }
 
@@ -283,6 +306,9 @@ void ResultLayout::write_root_attributes(const Study& study, const RunMetadata& 
     axes += a.variable;
   }
   write_string_attribute(f, attr::kSweepAxes, axes, w);
+  std::string outputs;
+  for (const OutputColumn& c : outputs_) outputs += (outputs.empty() ? "" : " ") + c.name;
+  write_string_attribute(f, attr::kScenarioOutputs, outputs, w);
   write_string_attribute(f, attr::kCreatedUtc, utc_now(), w);
   if (!meta.shard.empty()) write_string_attribute(f, attr::kShard, meta.shard, w);
   write_final_attributes(meta);  // placeholders until finish, so the attribute order is fixed
@@ -328,7 +354,22 @@ void ResultLayout::write_columns(std::int64_t first, const std::vector<const Run
     });
   };
   for_each_run_column(scalar, row);
-  for_each_human_column(scalar, row);
+  if (status) return;
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    std::vector<hsize_t> start{static_cast<hsize_t>(first)}, count{records.size()};
+    if (outputs_[o].per_update) {
+      start.push_back(0);
+      count.push_back(length(Dim::kUpdate));
+    }
+    const std::size_t width = outputs_[o].per_update ? length(Dim::kUpdate) : 1;
+    std::vector<double> block(records.size() * width, fill_value<double>());
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      const std::vector<double>& values = records[i]->outputs[o];
+      std::copy(values.begin(), values.end(), block.begin() + static_cast<std::ptrdiff_t>(i * width));
+    }
+    inject_fault("h5_write");
+    write_hyperslab(output_vars_[o].get(), native_type<double>(), start, count, block.data(), where(outputs_[o].name));
+  }
 }
 
 void ResultLayout::write_runs(std::int64_t first, const std::vector<const RunRecord*>& records) {
@@ -338,6 +379,7 @@ void ResultLayout::write_runs(std::int64_t first, const std::vector<const RunRec
 
 void ResultLayout::close() {
   for (H5Handle& v : vars_) v.reset();
+  for (H5Handle& v : output_vars_) v.reset();
   for (H5Handle& s : scales_) s.reset();
   if (file_.valid()) {
     inject_fault("h5_flush");
@@ -352,6 +394,7 @@ void ResultLayout::close() {
 
 void ResultLayout::close_quietly() {
   for (H5Handle& v : vars_) v.reset();
+  for (H5Handle& v : output_vars_) v.reset();
   for (H5Handle& s : scales_) s.reset();
   file_.reset();
   take_hdf5_error();

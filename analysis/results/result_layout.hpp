@@ -15,6 +15,7 @@
 #include "analysis/results/file_identity.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "analysis/results/schema.hpp"
+#include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -49,8 +50,8 @@ class ResultLayout {
   void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
   H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);
   void create_static_variables(const hmco::Study& study);
-  // human: also kHumanRunVariables, described as the joystick's x [rad] in a joystick study (engine/MODEL.md §6.4).
-  void create_run_variables(bool human, bool joystick);
+  void create_run_variables();
+  void create_output_variables();  // the study's scenario outputs (engine/scenarios/run_output.hpp)
   void write_root_attributes(const hmco::Study& study, const RunMetadata& meta);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const hmco::RunRecord*>& records, FillRow fill_row);
@@ -62,6 +63,8 @@ class ResultLayout {
   H5Handle file_;
   std::array<H5Handle, kNumDims> scales_;             // dimension-scale datasets by Dim
   std::array<H5Handle, kNumRunVars> vars_;   // per-run datasets by RunVar
+  std::vector<hmco::OutputColumn> outputs_;  // the study's scenario outputs, in order
+  std::vector<H5Handle> output_vars_;        // their datasets
 };
 
 }  // namespace hmco::results

@@ -1,5 +1,6 @@
 #include "analysis/results/result_reader.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include <cmath>
@@ -15,15 +16,9 @@
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
 #include "engine/limits.hpp"
+#include "engine/scenarios/registry.hpp"
 
 namespace hmco::results {
-
-// The fill of an optional variable a file does not hold (schema.hpp is_optional): NaN, or −1 for integers.
-template <class T>
-static T optional_fill() {
-  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::quiet_NaN();
-  else return static_cast<T>(-1);
-}
 
 namespace {
 
@@ -33,6 +28,7 @@ class Reader {
   void read_attributes();
   void read_dimensions();
   void read_static_variables();
+  void read_outputs();
   void read_run_variables(const ReadOptions& options);
   void check_runs(const ReadOptions& options) const;
   RecordShape shape() const { return shape_of(out_); }
@@ -160,18 +156,62 @@ void Reader::read_static_variables() {
   }
 }
 
+// The scenario outputs the file describes (schema 3: root attribute scenario_outputs), or, in a
+// schema-2 file, the variables that held some registered scenario's outputs then (their schema-2
+// names; adopt_schema2_outputs names them). Each is a float64 (run) or (run, update) variable.
+void Reader::read_outputs() {
+  std::vector<std::string> names;
+  if (out_.schema_version >= 3) {
+    std::istringstream list(text(attr::kScenarioOutputs));
+    for (std::string name; list >> name;) {
+      if (names.size() == kMaxOutputs)
+        fail(std::string("root attribute '") + attr::kScenarioOutputs + "' names more than " +
+             std::to_string(kMaxOutputs) + " outputs");
+      names.push_back(name);
+    }
+  } else {
+    for (const ScenarioRegistration& reg : scenarios())
+      for (const RunOutput& o : reg.outputs)
+        if (!o.schema2_name.empty() && std::find(names.begin(), names.end(), o.schema2_name) == names.end() &&
+            has_link(file_, std::string(o.schema2_name), path_))
+          names.emplace_back(o.schema2_name);
+  }
+  for (const std::string& name : names) {
+    if (name.size() > static_cast<std::size_t>(limits::kMaxNameLength))
+      fail("scenario output name of " + std::to_string(name.size()) + " bytes, allowed at most " +
+           std::to_string(limits::kMaxNameLength));
+    if (is_reserved_name(name)) fail("scenario output '" + name + "' uses a name the schema reserves");
+    for (const std::string& other : out_.output_datasets)
+      if (other == name) fail("scenario output '" + name + "' is listed twice");
+    for (const CellCoordinate& axis : out_.axes)
+      if (axis.variable == name) fail("scenario output '" + name + "' is also a sweep axis");
+    if (!has_link(file_, name, path_)) fail("variable '" + name + "' (a scenario output) missing");
+    const H5Handle ds = open_dataset(file_, name, path_);
+    const std::vector<hsize_t> shape = dataset_shape(ds.get(), where(name));
+    const bool per_run = shape == std::vector<hsize_t>{static_cast<hsize_t>(out_.runs)};
+    const bool per_update =
+        shape == std::vector<hsize_t>{static_cast<hsize_t>(out_.runs), static_cast<hsize_t>(out_.updates)};
+    if (!per_run && !per_update)
+      fail("scenario output '" + name + "' has shape " + shape_text(shape) + ", expected (run) or (run, update)");
+    if (!element_type_is(ds.get(), Element::kFloat64, where(name)))
+      fail("scenario output '" + name + "' is not float64");
+    OutputColumn c;
+    c.name = name;
+    c.per_update = per_update;
+    if (has_attribute(ds.get(), "units", where(name))) c.units = read_string_attribute(ds.get(), "units", where(name));
+    if (has_attribute(ds.get(), "long_name", where(name)))
+      c.long_name = read_string_attribute(ds.get(), "long_name", where(name));
+    for (const std::string* t : {&c.units, &c.long_name})
+      if (t->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
+        fail("scenario output '" + name + "' has an attribute of " + std::to_string(t->size()) + " bytes");
+    out_.outputs.push_back(std::move(c));
+    out_.output_datasets.push_back(name);
+  }
+}
+
 template <class T>
 void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
   const RunVariable& v = run_variable(id);
-  if (is_optional(id) && !has_link(file_, std::string(v.h5_name), path_)) {  // an older schema-2 file
-    std::size_t n = 1;
-    for (int i = 0; i < v.rank; ++i) {
-      const Dim d = v.dims[static_cast<std::size_t>(i)];
-      n *= static_cast<std::size_t>(d == Dim::kRun ? out_.runs : d == Dim::kUpdate ? out_.updates : 1);
-    }
-    out.assign(n, optional_fill<T>());
-    return;
-  }
   std::vector<hsize_t> shape;
   std::size_t size = 1;
   for (int i = 0; i < v.rank; ++i) {
@@ -196,7 +236,17 @@ void Reader::read_run_variables(const ReadOptions& options) {
     if (wanted(c.id)) read_run_variable(c.id, out_.*c.file);
   };
   for_each_run_column(scalar, row);
-  for_each_human_column(scalar, row);  // NaN when the file has none (no adapting human)
+  out_.output_values.assign(out_.outputs.size(), {});
+  for (std::size_t o = 0; o < out_.outputs.size(); ++o) {
+    const OutputColumn& c = out_.outputs[o];
+    if (c.per_update && !options.traces) continue;
+    std::vector<hsize_t> shape{static_cast<hsize_t>(out_.runs)};
+    if (c.per_update) shape.push_back(static_cast<hsize_t>(out_.updates));
+    const Element f64 = Element::kFloat64;
+    const H5Handle ds = variable(out_.output_datasets[o], c.name, shape, &f64);
+    out_.output_values[o].resize(static_cast<std::size_t>(out_.runs) * (c.per_update ? out_.updates : 1));
+    read_all(ds.get(), H5T_NATIVE_DOUBLE, out_.output_values[o].data(), out_.output_values[o].size(), where(c.name));
+  }
   for (const Status s : out_.status) {
     const int code = static_cast<int>(s);
     if (code < -1 || code > 3) fail("variable 'status' holds " + std::to_string(code) + ", outside the flag values -1..3");
@@ -221,7 +271,14 @@ void Reader::check_runs(const ReadOptions& options) const {
                         all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
     };
     for_each_run_column(scalar, row);
-    for_each_human_column(scalar, row);
+    r.outputs.assign(out_.outputs.size(), {});
+    for (std::size_t o = 0; o < out_.outputs.size(); ++o) {
+      const std::vector<double>& all = out_.output_values[o];
+      if (all.empty()) continue;  // not read (traces skipped): nothing to check
+      const std::size_t width = all.size() / static_cast<std::size_t>(out_.runs);
+      r.outputs[o].assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),
+                          all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
+    }
     if (options.traces) {
       r.rows = static_cast<int>(out_.updates);
     } else {
@@ -242,12 +299,11 @@ void Reader::check_runs(const ReadOptions& options) const {
 
 void read_file_structure(hid_t file, const std::string& path, ResultFile& out) {
   Reader reader(file, path, out);
-  out.schema_version = kSchemaVersion;  // open_result_file checked it
+  out.schema_version = static_cast<int>(read_attribute<std::int64_t>(file, attr::kSchemaVersion, path));  // checked
   reader.read_attributes();
   reader.read_dimensions();
   reader.read_static_variables();
-  out.human_columns = has_link(file, std::string(run_variable(RunVar::kHumanKp).h5_name), path) ||
-                      has_link(file, std::string(run_variable(RunVar::kHumanKpFinal).h5_name), path);
+  reader.read_outputs();
 }
 
 RecordShape shape_of(const ResultFile& f) {
@@ -258,6 +314,7 @@ RecordShape shape_of(const ResultFile& f) {
   shape.params = f.params;
   shape.agents = f.agents;
   shape.episodes = f.episodes;
+  shape.outputs = f.outputs;
   return shape;
 }
 
@@ -286,7 +343,13 @@ std::int64_t read_bytes(const RecordShape& s, const ReadOptions& options) {
     if (__builtin_add_overflow(total, bytes, &total)) total = INT64_MAX;
   };
   for (const RunVariable& v : kRunVariables) add_variable(v);
-  for (const RunVariable& v : kHumanRunVariables) add_variable(v);  // read (as NaN) even when absent
+  for (const OutputColumn& c : s.outputs) {
+    if (c.per_update && !options.traces) continue;
+    std::int64_t bytes = 8;
+    if (__builtin_mul_overflow(bytes, std::max<std::int64_t>(s.runs, 0), &bytes)) bytes = INT64_MAX;
+    if (c.per_update && __builtin_mul_overflow(bytes, std::max<std::int64_t>(s.updates, 0), &bytes)) bytes = INT64_MAX;
+    if (__builtin_add_overflow(total, bytes, &total)) total = INT64_MAX;
+  }
   return total;
 }
 

@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/run_metadata.hpp"
+#include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -46,7 +48,11 @@ struct ResultFile {
   std::vector<std::string> param_names, param_units;  // (params)
   std::vector<std::string> agent_names;               // (agents)
   std::vector<CellCoordinate> axes;                   // in the study's axis order
-  bool human_columns = false;                         // the file has human_kp / human_kp_final
+  // The scenario outputs (engine/scenarios/run_output.hpp) as the file describes them (root
+  // attribute scenario_outputs, each variable's units and long_name), in order; the HDF5 dataset of
+  // each (its name; in a schema-2 file the variable that held it, adopt_schema2_outputs).
+  std::vector<hmco::OutputColumn> outputs;
+  std::vector<std::string> output_datasets;
 
   // Per run (runs); status −1 (pending) = run not written.
   std::vector<std::int32_t> cell, replicate, n_updates, n_skipped_loops;
@@ -55,12 +61,19 @@ struct ResultFile {
   std::vector<double> theta_final;                    // (runs × params)
   // Per run and update, row-major, NaN (n_loop_episodes −1) after a run's last row.
   std::vector<double> theta, grad;                    // (runs × updates × params)
-  std::vector<double> return_mean, zeta;              // (runs × updates)
+  std::vector<double> return_mean;                    // (runs × updates)
   std::vector<std::int32_t> n_loop_episodes;          // (runs × updates)
   std::vector<double> sigma;                          // (runs × updates × agents)
   std::vector<double> episode_return;                 // (runs × episodes), empty without episodes
-  std::vector<double> human_kp;                       // (runs × updates) adapting human's k_ph; NaN = fixed human
-  std::vector<double> human_kp_final;                 // (runs)
+  // Per output: (runs × updates) or (runs); NaN where a run lacks it; empty when not read (traces).
+  std::vector<std::vector<double>> output_values;
+
+  // The values of output `name`, or nullptr when the file has no such output (or it was not read).
+  const std::vector<double>* output(std::string_view name) const {
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      if (outputs[i].name == name) return output_values[i].empty() ? nullptr : &output_values[i];
+    return nullptr;
+  }
 
   std::size_t trace_index(std::int64_t run, std::int64_t update) const {
     return static_cast<std::size_t>(run * updates + update);
@@ -77,7 +90,7 @@ struct ResultFile {
 };
 
 struct ReadOptions {
-  bool traces = true;               // read theta, grad, return_mean, n_loop_episodes, sigma, zeta
+  bool traces = true;               // read theta, grad, return_mean, n_loop_episodes, sigma and the per-update outputs
   bool episodes = true;             // read episode_return (when present)
   bool verify_checksum = true;      // check the whole-file checksum first (file_checksum.hpp); off
                                     // only for tests and fuzzers that probe the structural checks
@@ -104,5 +117,12 @@ std::int64_t read_bytes(const RecordShape& shape, const ReadOptions& options);
 // reader process (reader_process.hpp) for any other — a crafted file with a valid checksum can
 // crash libhdf5.
 ResultFile read_results(const std::string& path, const ReadOptions& options = {});
+
+// A schema-2 file stored its scenario's outputs in fixed variables (zeta, and for an adapting human
+// human_kp, human_kp_final), which the reader lists under those names. This names them as the
+// study's scenario declares them (RunOutput::schema2_name: the joystick's human_kp is its human_x),
+// with the declared units and long_name, and drops those the scenario does not declare (a
+// joystick's NaN zeta). Nothing for a schema-3 file. Call it before check_matches_study.
+void adopt_schema2_outputs(ResultFile& file, const hmco::Study& study);
 
 }  // namespace hmco::results

@@ -18,13 +18,6 @@
 
 namespace hmco::results {
 
-// The fill of an optional variable a file does not hold (schema.hpp is_optional): NaN, or −1 for integers.
-template <class T>
-static T optional_fill() {
-  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::quiet_NaN();
-  else return static_cast<T>(-1);
-}
-
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FormatError(path + ": " + what); }
@@ -134,12 +127,6 @@ template <class T>
 void read_runs(hid_t file, const RunVariable& v, std::int64_t lo, std::int64_t n, std::vector<T>& out,
                const ResultFile& info, const std::string& path) {
   const std::string where = path + ": " + std::string(v.name);
-  if (is_optional(v.id) && !has_link(file, std::string(v.h5_name), where)) {  // an older schema-2 file: NaN
-    std::uint64_t row = 1;
-    for (int i = 1; i < v.rank; ++i) row *= static_cast<std::uint64_t>(v.dims[static_cast<std::size_t>(i)] == Dim::kUpdate ? info.updates : 1);
-    out.assign(static_cast<std::size_t>(static_cast<std::uint64_t>(n) * row), optional_fill<T>());
-    return;
-  }
   if (!has_link(file, std::string(v.h5_name), where)) fail(path, "variable '" + std::string(v.name) + "' missing");
   const H5Handle ds = open_dataset(file, std::string(v.h5_name), where);
   std::vector<hsize_t> shape = dataset_shape(ds.get(), where);
@@ -191,6 +178,7 @@ void read_records(const std::string& path, const Study& study, const std::functi
     read_file_structure(file.get(), path, b);
     block = salvage_block(file.get(), path);
   });
+  adopt_schema2_outputs(b, study);
   check_matches_study(b, study);
   const RecordShape shape = record_shape(study);
   const bool episodes = b.episodes > 0;
@@ -206,7 +194,18 @@ void read_records(const std::string& path, const Study& study, const std::functi
         if (c.id != RunVar::kStatus) read_runs(f, run_variable(c.id), lo, n, b.*c.file, b, path);
       };
       for_each_run_column(read, read);
-      for_each_human_column(read, read);  // NaN when the shard has none
+      b.output_values.resize(b.outputs.size());
+      for (std::size_t o = 0; o < b.outputs.size(); ++o) {  // float64 (run) or (run, update), checked by the structure read
+        const std::string where = path + ": " + b.outputs[o].name;
+        const H5Handle ds = open_dataset(f, b.output_datasets[o], where);
+        std::vector<hsize_t> start{static_cast<hsize_t>(lo)}, count{static_cast<hsize_t>(n)};
+        if (b.outputs[o].per_update) {
+          start.push_back(0);
+          count.push_back(static_cast<hsize_t>(b.updates));
+        }
+        b.output_values[o].resize(static_cast<std::size_t>(n) * (b.outputs[o].per_update ? b.updates : 1));
+        read_hyperslab(ds.get(), H5T_NATIVE_DOUBLE, start, count, b.output_values[o].data(), where);
+      }
       return true;
     });
     if (!any) continue;
@@ -226,7 +225,12 @@ void read_records(const std::string& path, const Study& study, const std::functi
                           all.begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
       };
       for_each_run_column(scalar, row);
-      for_each_human_column(scalar, row);
+      r.outputs.resize(b.outputs.size());
+      for (std::size_t o = 0; o < b.outputs.size(); ++o) {
+        const std::size_t width = b.outputs[o].per_update ? static_cast<std::size_t>(b.updates) : 1;
+        r.outputs[o].assign(b.output_values[o].begin() + static_cast<std::ptrdiff_t>(k * width),
+                            b.output_values[o].begin() + static_cast<std::ptrdiff_t>((k + 1) * width));
+      }
       r.rows = static_cast<int>(b.updates);
       const std::string problem = record_problem(r, shape);
       if (!problem.empty()) fail(path, problem);

@@ -3,8 +3,9 @@
 // (schema.hpp kRunVariables), the RunRecord field it comes from, and the ResultFile field it is read
 // into. The writer (RunRecord → file), the reader (file → ResultFile, and ResultFile → RunRecord for
 // the value checks) and the record reader of merge (file → RunRecord) all iterate this one list, so a
-// new per-run variable is: its schema row, its RunRecord field, its ResultFile field, one line here,
-// and hmco/io.py.
+// new per-run variable of the core is: its schema row, its RunRecord field, its ResultFile field, one
+// line here, and hmco/io.py. A scenario's own per-run values are not listed here: it declares them
+// (engine/scenarios/run_output.hpp) and they travel as RunRecord::outputs.
 //
 // A column is a per-run scalar (one value per run) or a per-run row (the run's values along the
 // variable's other dimensions, row-major; traces are (update × ·), padded after the run's rows).
@@ -62,22 +63,16 @@ void for_each_run_column(Scalar&& scalar, Row&& row) {
                               &ResultFile::n_loop_episodes});
   row(RowColumn<double>{RunVar::kSigma, [](RunRecord& r) -> std::vector<double>& { return r.sigma; },
                         &ResultFile::sigma});
-  row(RowColumn<double>{RunVar::kZeta, [](RunRecord& r) -> std::vector<double>& { return r.zeta; },
-                        &ResultFile::zeta});
   row(RowColumn<double>{RunVar::kEpisodeReturn,
                         [](RunRecord& r) -> std::vector<double>& { return r.episode_returns; },
                         &ResultFile::episode_return});
 }
 
-// The adapting human's columns (schema.hpp kHumanRunVariables), in schema order; a file holds them
-// only when its study has an adapting human.
-template <class Scalar, class Row>
-void for_each_human_column(Scalar&& scalar, Row&& row) {
-  row(RowColumn<double>{RunVar::kHumanKp, [](RunRecord& r) -> std::vector<double>& { return r.human_kp; },
-                        &ResultFile::human_kp});
-  scalar(ScalarColumn<double>{RunVar::kHumanKpFinal, [](RunRecord& r) -> double& { return r.human_kp_final; },
-                              &ResultFile::human_kp_final});
-}
+// The scenario outputs (engine/scenarios/run_output.hpp) follow these columns: their list is the
+// file's (ResultFile::outputs) or the study's (study_output_columns), each one float64, its record
+// row RunRecord::outputs[i] of (rows) values per update or (1) per run, or empty (stored as NaN).
+// record_length says how long a full row is.
+inline std::size_t output_length(const OutputColumn& c, std::size_t rows) { return c.per_update ? rows : 1; }
 
 // What a reader may skip: the traces (dimension `update`) and the optional episode returns.
 inline bool is_trace(RunVar id) {

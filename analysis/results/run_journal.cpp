@@ -27,24 +27,27 @@ constexpr std::size_t kFrameBytes = 24;                  // magic, kind, length,
 constexpr std::uint32_t kKindRun = 1, kKindProgress = 2;
 constexpr int kHeaderStrings = 5;  // hmco_version, git_commit, command_line, shard, config_toml
 constexpr int kHeaderNumbers = 8;  // the shape, first_run, end_run
-// Every header string is at most limits::kMaxTextBytes (header_problem).
+// Every header string is at most limits::kMaxTextBytes (header_problem); then the scenario outputs:
+// u32 count, per output its name (≤ kMaxNameLength) and u8 per_update.
 constexpr std::uint64_t kMaxHeaderPayload =
-    kHeaderStrings * (4 + static_cast<std::uint64_t>(limits::kMaxTextBytes)) + 8 * kHeaderNumbers;
+    kHeaderStrings * (4 + static_cast<std::uint64_t>(limits::kMaxTextBytes)) + 8 * kHeaderNumbers + 4 +
+    kMaxOutputs * (4 + static_cast<std::uint64_t>(limits::kMaxNameLength) + 1);
 constexpr std::size_t kRunFixedBytes = 40;
 constexpr std::size_t kProgressBytes = 24;
 // After the fixed part, a run payload holds every row column of analysis/results/run_columns.hpp as
-// `u64 count` + values, then, for an adapting human, its columns (rows as arrays, scalars bare):
-// payload_bytes() sums them from that list.
+// `u64 count` + values, then every scenario output of the header (RecordShape::outputs) the same
+// way (count 0: the run lacks it): payload_bytes() sums them from those lists.
 constexpr std::size_t kCountBytes = 8;
 
-// The bytes of a run payload whose row columns hold `length(column)` values each.
-template <class Length>
-std::uint64_t payload_bytes(const RunRecord& r, bool human, Length&& length) {
+// The bytes of a run payload whose row columns hold `length(column)` values each and whose outputs
+// `output_length(o)`.
+template <class Length, class OutputLength>
+std::uint64_t payload_bytes(const RunRecord& r, std::size_t outputs, Length&& length, OutputLength&& output_length) {
   RunRecord& record = const_cast<RunRecord&>(r);  // the columns' accessors take a mutable record; read only
   std::uint64_t bytes = kRunFixedBytes;
   const auto row = [&]<class T>(const RowColumn<T>& c) { bytes += kCountBytes + sizeof(T) * length(c, record); };
   for_each_run_column([](const auto&) {}, row);
-  if (human) for_each_human_column([&]<class T>(const ScalarColumn<T>&) { bytes += sizeof(T); }, row);
+  for (std::size_t o = 0; o < outputs; ++o) bytes += kCountBytes + sizeof(double) * output_length(o);
   return bytes;
 }
 
@@ -130,13 +133,19 @@ std::vector<unsigned char> encode_header(const JournalHeader& h) {
   for (std::int64_t v : {h.shape.runs, h.shape.replicates, h.shape.updates, h.shape.params, h.shape.agents,
                          h.shape.episodes, h.first_run, h.end_run})
     e.put(v);
+  e.put(static_cast<std::uint32_t>(h.shape.outputs.size()));
+  for (const OutputColumn& c : h.shape.outputs) {
+    e.put_string(c.name);
+    e.put(static_cast<std::uint8_t>(c.per_update ? 1 : 0));
+  }
   return e.bytes;
 }
 
 std::vector<unsigned char> encode_run(const RunRecord& r) {
   Encoder e;
-  e.bytes.reserve(payload_bytes(r, !r.human_kp.empty(),
-                                [](const auto& column, RunRecord& record) { return column.field(record).size(); }));
+  e.bytes.reserve(payload_bytes(r, r.outputs.size(),
+                                [](const auto& column, RunRecord& record) { return column.field(record).size(); },
+                                [&](std::size_t o) { return r.outputs[o].size(); }));
   e.put(std::int64_t{r.spec.run});
   e.put(static_cast<std::int32_t>(r.status));
   e.put(std::int32_t{r.n_updates});
@@ -149,15 +158,9 @@ std::vector<unsigned char> encode_run(const RunRecord& r) {
   e.put_array(r.return_mean);
   e.put_array(r.loop_episodes);
   e.put_array(r.sigma);
-  e.put_array(r.zeta);
   e.put_array(r.theta_final);
   e.put_array(r.episode_returns);
-  // Optional trailer (engine/MODEL.md §6.4): only a run whose human adapts has it, so every other
-  // record is byte-for-byte what it was before.
-  if (!r.human_kp.empty()) {
-    e.put_array(r.human_kp);
-    e.put(r.human_kp_final);
-  }
+  for (const std::vector<double>& values : r.outputs) e.put_array(values);
   return e.bytes;
 }
 
@@ -185,14 +188,10 @@ RunRecord decode_run(Decoder& d, const JournalHeader& h, const std::string& wher
   d.get_array(r.return_mean, rows);
   d.get_array(r.loop_episodes, rows);
   d.get_array(r.sigma, rows * a);
-  d.get_array(r.zeta, rows);
   d.get_array(r.theta_final, p);
   d.get_array(r.episode_returns, static_cast<std::uint64_t>(s.episodes));
-  if (d.at != d.end) {  // the adapting human's trailer
-    d.get_array(r.human_kp, rows);
-    r.human_kp_final = d.get<double>();
-    if (r.human_kp.empty()) throw FormatError(where + ": an adapting human's trace without rows");
-  }
+  r.outputs.resize(s.outputs.size());
+  for (std::size_t o = 0; o < s.outputs.size(); ++o) d.get_array(r.outputs[o], output_length(s.outputs[o], rows));
   if (d.at != d.end) throw FormatError(where + ": record longer than its contents");
   const std::string problem = record_problem(r, s);
   if (!problem.empty()) throw FormatError(where + ": " + problem);
@@ -265,7 +264,10 @@ JournalHeader read_header(int fd, std::int64_t file_bytes, std::int64_t* header_
   std::memcpy(&crc, raw + 16, 4);
   if (version != kJournalFormatVersion)
     throw FormatError(path + ": run journal format " + std::to_string(version) + ", this hmco reads format " +
-                      std::to_string(kJournalFormatVersion));
+                      std::to_string(kJournalFormatVersion) +
+                      (version < kJournalFormatVersion
+                           ? " (an older hmco wrote it: finish the run with that hmco, or start it again)"
+                           : " (a newer hmco wrote it: finish the run with that hmco)"));
   if (length > kMaxHeaderPayload || 20 + static_cast<std::int64_t>(length) > file_bytes)
     throw FormatError(path + ": run journal header damaged (length)");
   std::vector<unsigned char> payload(length);
@@ -282,6 +284,16 @@ JournalHeader read_header(int fd, std::int64_t file_bytes, std::int64_t* header_
   for (std::int64_t* v : {&h.shape.runs, &h.shape.replicates, &h.shape.updates, &h.shape.params, &h.shape.agents,
                           &h.shape.episodes, &h.first_run, &h.end_run})
     *v = d.get<std::int64_t>();
+  const std::uint32_t outputs = d.get<std::uint32_t>();
+  if (outputs > kMaxOutputs)
+    throw FormatError(where + ": " + std::to_string(outputs) + " scenario outputs, allowed at most " +
+                      std::to_string(kMaxOutputs));
+  for (std::uint32_t o = 0; o < outputs; ++o) {
+    OutputColumn c;
+    c.name = d.get_string();
+    c.per_update = d.get<std::uint8_t>() != 0;
+    h.shape.outputs.push_back(std::move(c));
+  }
   if (d.at != d.end) throw FormatError(path + ": run journal header longer than its contents");
   if (const std::string problem = header_problem(h); !problem.empty())
     throw FormatError(path + ": run journal header holds an impossible study: " + problem);
@@ -305,6 +317,12 @@ std::string header_problem(const JournalHeader& h) {
     if (text->size() > static_cast<std::size_t>(limits::kMaxTextBytes))
       return std::string(name) + " is " + std::to_string(text->size()) + " bytes, allowed at most " +
              std::to_string(limits::kMaxTextBytes);
+  if (h.shape.outputs.size() > kMaxOutputs)
+    return std::to_string(h.shape.outputs.size()) + " scenario outputs, allowed at most " + std::to_string(kMaxOutputs);
+  for (const OutputColumn& c : h.shape.outputs)
+    if (c.name.empty() || c.name.size() > static_cast<std::size_t>(limits::kMaxNameLength))
+      return "a scenario output name of " + std::to_string(c.name.size()) + " bytes, allowed 1 to " +
+             std::to_string(limits::kMaxNameLength);
   return "";
 }
 
@@ -560,11 +578,14 @@ void JournalWriter::close() {
 }
 
 std::uint64_t max_run_payload(const RecordShape& s) {
-  // Every row at its file length (all trace rows, E episodes) and the adapting human's trailer.
+  // Every row at its file length (all trace rows, E episodes), every scenario output too.
   const RunRecord none;
-  return payload_bytes(none, true, [&](const auto& column, RunRecord&) -> std::uint64_t {
-    return record_length(run_variable(column.id), static_cast<std::size_t>(s.updates), s);
-  });
+  return payload_bytes(
+      none, s.outputs.size(),
+      [&](const auto& column, RunRecord&) -> std::uint64_t {
+        return record_length(run_variable(column.id), static_cast<std::size_t>(s.updates), s);
+      },
+      [&](std::size_t o) -> std::uint64_t { return output_length(s.outputs[o], static_cast<std::size_t>(s.updates)); });
 }
 
 }  // namespace hmco::results

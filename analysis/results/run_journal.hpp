@@ -17,12 +17,12 @@
 //   header : "HMCOJRNL" u32 format_version u32 payload_bytes u32 crc32(payload) payload
 //            payload = strings (u32 length + bytes) hmco_version, git_commit, command_line, shard,
 //                      config_toml; then i64 runs, replicates, updates, params, agents, episodes,
-//                      first_run, end_run
+//                      first_run, end_run; then u32 outputs, per output: string name, u8 per_update
 //   record : "RREC" u32 kind u64 payload_bytes u32 crc32(payload) u32 0, then payload
 //            kind 1 (run):      i64 run i32 status i32 n_updates i64 n_episodes i64 n_steps
 //                               i32 n_skipped i32 rows, then 8 arrays, each u64 count + values:
-//                               theta grad return_mean loop_episodes(i32) sigma zeta theta_final
-//                               episode_returns
+//                               theta grad return_mean loop_episodes(i32) sigma theta_final
+//                               episode_returns, then one array per scenario output of the header
 //            kind 2 (progress): f64 wall_seconds i64 env_steps i32 threads i32 lanes
 // The header's shape and strings lie within the study limits (engine/limits.hpp, checked by
 // shape_problem in record_check.hpp) on both sides: the writer refuses a header beyond them, the
@@ -41,7 +41,9 @@
 namespace hmco::results {
 
 inline constexpr char kJournalMagic[8] = {'H', 'M', 'C', 'O', 'J', 'R', 'N', 'L'};
-inline constexpr std::uint32_t kJournalFormatVersion = 1;
+// 2: the header lists the scenario outputs and every run record holds them (engine/scenarios/run_output.hpp);
+// a format-1 journal (fixed zeta and the adapting human's trailer) is refused with a message naming both.
+inline constexpr std::uint32_t kJournalFormatVersion = 2;
 
 struct JournalHeader {
   std::string hmco_version, git_commit, command_line;

@@ -8,15 +8,13 @@ namespace hmco::results {
 static constexpr bool table_ordered_by_id() {
   for (std::size_t i = 0; i < kRunVariables.size(); ++i)
     if (static_cast<std::size_t>(kRunVariables[i].id) != i) return false;
-  for (std::size_t i = 0; i < kHumanRunVariables.size(); ++i)
-    if (static_cast<std::size_t>(kHumanRunVariables[i].id) != kRunVariables.size() + i) return false;
   return true;
 }
 static_assert(table_ordered_by_id(), "kRunVariables must be ordered by RunVar");
 
 const RunVariable& run_variable(RunVar id) {
   const auto i = static_cast<std::size_t>(id);
-  return i < kRunVariables.size() ? kRunVariables[i] : kHumanRunVariables[i - kRunVariables.size()];
+  return kRunVariables[i];
 }
 
 std::vector<std::uint64_t> chunk_shape(const std::vector<std::uint64_t>& dims, std::size_t element_bytes) {

@@ -1,5 +1,5 @@
 #pragma once
-// The result-file schema (version 2; the format is described in FORMAT.md beside this file): every dimension, variable and root-attribute name, the shape,
+// The result-file schema (version 3; the format is described in FORMAT.md beside this file): every dimension, variable and root-attribute name, the shape,
 // element type and fill of every per-run variable, and the chunking policy. The writer creates the
 // file from these tables and the reader checks a file against them, so a name lives in one place.
 // The names they reserve for the file's own use are reserved_names.hpp. The tables are constexpr
@@ -23,7 +23,8 @@
 
 namespace hmco::results {
 
-inline constexpr int kSchemaVersion = 2;  // 2: user-block checksum, Fletcher-32, v1.8 metadata
+inline constexpr int kSchemaVersion = 3;  // 3: scenario outputs (below); 2: user-block checksum, Fletcher-32, v1.8 metadata
+inline constexpr int kOldestSchemaVersion = 2;  // still read: its fixed zeta / human_kp variables are a scenario's outputs
 
 enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
 inline constexpr int kNumDims = 6;
@@ -56,8 +57,7 @@ constexpr std::size_t element_bytes(Element e) {
 // stay integers in xarray).
 enum class RunVar {
   kCell, kReplicate, kStatus, kNUpdates, kNEpisodes, kNSteps, kNSkippedLoops, kThetaFinal,
-  kTheta, kGrad, kReturnMean, kNLoopEpisodes, kSigma, kZeta, kEpisodeReturn,
-  kHumanKp, kHumanKpFinal,  // kHumanRunVariables: added to schema 2 later, present only when a human adapts
+  kTheta, kGrad, kReturnMean, kNLoopEpisodes, kSigma, kEpisodeReturn,
 };
 struct RunVariable {
   RunVar id;
@@ -74,7 +74,7 @@ struct RunVariable {
 inline constexpr std::string_view kParamUnitsNote =
     "engine units, see param_units(param); angles in rad";
 
-inline constexpr std::array<RunVariable, 15> kRunVariables{{
+inline constexpr std::array<RunVariable, 14> kRunVariables{{
     {RunVar::kCell, "cell", "_nc4_non_coord_cell", 1, {Dim::kRun}, Element::kInt32, false,
      "cell index of the run (cell-major: run = cell*replicates + replicate)", ""},
     {RunVar::kReplicate, "replicate", "replicate", 1, {Dim::kRun}, Element::kInt32, false,
@@ -103,24 +103,19 @@ inline constexpr std::array<RunVariable, 15> kRunVariables{{
     {RunVar::kSigma, "sigma", "sigma", 3, {Dim::kRun, Dim::kUpdate, Dim::kAgent},
      Element::kFloat64, true, "exploration variance Sigma after the update (a variance, not a std)",
      ""},
-    {RunVar::kZeta, "zeta", "zeta", 2, {Dim::kRun, Dim::kUpdate}, Element::kFloat64, true,
-     "mean damping ratio of the loop (seesaw; NaN otherwise)", "1"},
     {RunVar::kEpisodeReturn, "episode_return", "episode_return", 2, {Dim::kRun, Dim::kEpisode},
      Element::kFloat64, true, "return G of every episode, in simulation order", ""},
 }};
-// The adapting human's variables (engine/MODEL.md §6.4), added to schema 2 after its first files: a
-// file has them exactly when some cell of its study has an adapting human (as episode_return exists
-// exactly with record.episodes), and a reader fills them with NaN when they are absent.
-inline constexpr std::array<RunVariable, 2> kHumanRunVariables{{
-    {RunVar::kHumanKp, "human_kp", "human_kp", 2, {Dim::kRun, Dim::kUpdate}, Element::kFloat64, true,
-     "stiffness k_ph of the adapting human after the update (seesaw human.adapt, engine/MODEL.md 6.4; NaN for a "
-     "fixed human)", "N m/rad"},
-    {RunVar::kHumanKpFinal, "human_kp_final", "human_kp_final", 1, {Dim::kRun}, Element::kFloat64, true,
-     "stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)", "N m/rad"},
-}};
-constexpr bool is_optional(RunVar id) { return id == RunVar::kHumanKp || id == RunVar::kHumanKpFinal; }
-inline constexpr std::size_t kNumRunVars = kRunVariables.size() + kHumanRunVariables.size();
+inline constexpr std::size_t kNumRunVars = kRunVariables.size();
 const RunVariable& run_variable(RunVar id);
+
+// Scenario outputs (engine/scenarios/run_output.hpp): float64 per-run variables of dimensions (run)
+// or (run, update), fill NaN, with long_name, units and this role attribute; the root attribute
+// kScenarioOutputs names them in declaration order. Their names are the scenario's, so the schema
+// reserves none of them; a file holds at most kMaxOutputs.
+inline constexpr const char* kRoleAttribute = "hmco_role";
+inline constexpr std::string_view kScenarioOutputRole = "scenario output";
+inline constexpr std::size_t kMaxOutputs = 64;
 
 // Per-parameter / per-agent string variables; per-cell sweep-axis variables are named by the study.
 inline constexpr std::string_view kParamName = "param_name";
@@ -149,6 +144,7 @@ inline constexpr const char* kWallSeconds = "wall_seconds";
 inline constexpr const char* kEnvSteps = "env_steps";
 inline constexpr const char* kCreatedUtc = "created_utc";
 inline constexpr const char* kSweepAxes = "sweep_axes";  // sweep-axis variable names, space-separated, axis order
+inline constexpr const char* kScenarioOutputs = "scenario_outputs";  // scenario-output names, space-separated (schema 3)
 }  // namespace attr
 inline constexpr std::string_view kConventionsValue = "CF-1.8";
 

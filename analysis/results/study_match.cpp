@@ -4,8 +4,7 @@
 #include <cstdio>
 
 #include "analysis/results/record_check.hpp"
-#include "engine/scenarios/joystick/joystick_human.hpp"
-#include "engine/scenarios/seesaw/seesaw_human.hpp"
+#include "engine/scenarios/run_output.hpp"
 
 namespace hmco::results {
 namespace {
@@ -70,11 +69,32 @@ std::string axis_mismatch(const ResultFile& f, const Study& s) {
   return "";
 }
 
+std::string outputs_text(const std::vector<OutputColumn>& outputs) {
+  std::string text;
+  for (const OutputColumn& c : outputs) text += (text.empty() ? "" : ", ") + c.name + (c.per_update ? "(update)" : "");
+  return "[" + text + "]";
+}
+
 }  // namespace
 
-bool has_human_columns(const Study& study) {
-  return std::any_of(study.cells.begin(), study.cells.end(),
-                     [](const CellOptions& c) { return seesaw_human(c) || joystick_human(c); });
+void adopt_schema2_outputs(ResultFile& f, const Study& study) {
+  if (f.schema_version >= 3) return;
+  std::vector<OutputColumn> outputs;
+  std::vector<std::string> datasets;
+  std::vector<std::vector<double>> values;
+  for (const RunOutput* o : study_run_outputs(study)) {
+    for (std::size_t i = 0; i < f.outputs.size(); ++i)
+      if (!o->schema2_name.empty() && f.output_datasets[i] == o->schema2_name) {
+        OutputColumn c = output_column(*o);
+        c.per_update = f.outputs[i].per_update;  // as stored; study_mismatch compares it with the declaration
+        outputs.push_back(std::move(c));
+        datasets.push_back(f.output_datasets[i]);
+        values.push_back(i < f.output_values.size() ? std::move(f.output_values[i]) : std::vector<double>{});
+      }
+  }
+  f.outputs = std::move(outputs);
+  f.output_datasets = std::move(datasets);
+  if (!f.output_values.empty()) f.output_values = std::move(values);
 }
 
 std::string study_mismatch(const ResultFile& f, const Study& s) {
@@ -104,10 +124,12 @@ std::string study_mismatch(const ResultFile& f, const Study& s) {
   if (f.agent_names != s.agent_names())
     return differs("agent_name", list_text(f.agent_names), list_text(s.agent_names()));
   if (std::string axes = axis_mismatch(f, s); !axes.empty()) return axes;
-  if (f.human_columns != has_human_columns(s))
-    return f.human_columns
-               ? "the file has the adapting human's variables (human_kp) but its config has no adapting human"
-               : "the file lacks the adapting human's variables (human_kp) that its config's adapting human has";
+  // The scenario outputs its config gives it (an adapting human's state exactly when some cell has one).
+  std::vector<OutputColumn> file_outputs = f.outputs, study_outputs = study_output_columns(s);
+  for (std::vector<OutputColumn>* list : {&file_outputs, &study_outputs})
+    for (OutputColumn& c : *list) c.units = c.long_name = "";  // descriptions may be reworded between versions
+  if (file_outputs != study_outputs)
+    return differs("the scenario outputs", outputs_text(file_outputs), outputs_text(study_outputs));
   return "";
 }
 

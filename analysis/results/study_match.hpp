@@ -13,15 +13,11 @@
 
 namespace hmco::results {
 
-// Whether the writer gives the study's file the adapting human's columns (human_kp, human_kp_final):
-// some cell's human adapts (engine/MODEL.md §6.4).
-bool has_human_columns(const hmco::Study& study);
-
 // The first difference between the structure of `file` (as read_file_structure or read_results
 // fill it) and the one the writer gives `study`, or "" if none: the dimension lengths (run, update,
 // param, cell, agent, episode), the root attributes study_name, seed, streams, cells_correlated and
 // replicates, param_name, param_units and agent_name, every sweep axis (variable, config_key, kind
-// and its value in every cell), and whether the human's columns exist.
+// and its value in every cell), and the scenario outputs (names and shapes, study_output_columns).
 std::string study_mismatch(const ResultFile& file, const hmco::Study& study);
 
 // FormatError "<path>: the file does not match its config (...): <difference>" if there is one.

@@ -46,8 +46,8 @@ OptimumError twist_error(const results::ResultFile& f, const std::vector<ParamIn
     double beta_run = change.beta_after(beta_deg, f.n_updates[static_cast<std::size_t>(r)]);
     // An adapting human holds x of the compensation (engine/MODEL.md §6.4): θ's optimum is β − x.
     const std::size_t ri = static_cast<std::size_t>(r);
-    if (ri < f.human_kp_final.size() && std::isfinite(f.human_kp_final[ri]))
-      beta_run -= f.human_kp_final[ri] * kDegPerRad;
+    if (const std::vector<double>* x = f.output("human_x_final"); x && ri < x->size() && std::isfinite((*x)[ri]))
+      beta_run -= (*x)[ri] * kDegPerRad;
     double worst = -1, worst_wrap = kNaN;
     std::int64_t worst_k = 0;
     bool finite = true;

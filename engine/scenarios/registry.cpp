@@ -45,6 +45,8 @@ const Registry& registry() {
       const auto kind = static_cast<ScenarioKind>(i);
       for (const EnumName<ScenarioKind>& n : out.names)
         if (n.name == reg.name) fail("scenario \"" + std::string(reg.name) + "\" registered twice");
+      if (const std::string problem = run_outputs_problem(reg.outputs); !problem.empty())
+        fail("scenario \"" + std::string(reg.name) + "\": " + problem);
       out.names.push_back({kind, reg.name});
       out.entries.push_back(std::move(reg));
     }
@@ -60,6 +62,8 @@ std::string try_register_scenario(ScenarioRegistration (*describe)(), ScenarioKi
   if (p.sealed) return "the scenario registry has already been read in this process";
   const std::string name(describe().name);
   if (name.empty()) return "its registration has no name";
+  if (const std::string problem = run_outputs_problem(describe().outputs); !problem.empty())
+    return "its per-run outputs: " + problem;
   for (ScenarioRegistration (*other)() : p.describe)
     if (other().name == name) return "a scenario named \"" + name + "\" is already registered";
   p.describe.push_back(describe);

@@ -24,6 +24,7 @@
 
 #include "engine/option_groups.hpp"
 #include "engine/scenarios/config_values.hpp"
+#include "engine/scenarios/run_output.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
@@ -43,9 +44,9 @@ struct ScenarioRegistration {
   // ---- Engine ----
   // The scenario over a block of lanes shaped for the study (Lanes must outlive it).
   std::unique_ptr<Scenario> (*make)(Lanes* lanes) = nullptr;
-  // Statistics the runner records: true when step() writes Lanes::zeta; the runner then keeps the
-  // loop mean of ζ per trace row (the result file's `zeta`, NaN for other scenarios).
-  bool records_zeta = false;
+  // Its per-run outputs (engine/scenarios/run_output.hpp): name, shape, units, long_name, how the
+  // runner obtains each and for which cells it exists. The result file stores those some cell has.
+  std::vector<RunOutput> outputs;
   // Rules of a cell beyond the shared ones (hmco::is_valid calls it last): the first violation.
   std::optional<OptionViolation> (*check)(const CellOptions& cell) = nullptr;
 

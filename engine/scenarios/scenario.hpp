@@ -1,8 +1,8 @@
 #pragma once
 // The contract every scenario fulfils. A scenario owns its SoA environment state for a block of
 // lanes and, in `step`, advances every lane by one environment step: it samples the agents'
-// actions from their Gaussian policies, moves the environment, writes reward / done / ζ into
-// Lanes, and adds ∇_θ log π(a|s) into each agent's episode score. Everything about episodes,
+// actions from their Gaussian policies, moves the environment, writes reward / done (and its
+// declared per-step outputs, Lanes::step_outputs) into Lanes, and adds ∇_θ log π(a|s) into each agent's episode score. Everything about episodes,
 // loops, estimators, updates and run termination is the runner's, shared by all scenarios.
 #include <limits>
 #include <memory>
@@ -25,9 +25,10 @@ class Scenario {
   // The episode in `lane` has just ended (called by the runner before it folds the episode): a
   // scenario whose human adapts after every episode updates the human here (engine/MODEL.md §6.4).
   virtual void end_episode(int /*lane*/) {}
-  // The adapting human's recorded state in `lane` (the seesaw's k_ph, engine/MODEL.md §6.4), or NaN
-  // when the human of the lane's run does not adapt. The runner records it with every trace row.
-  virtual double human_state(int /*lane*/) const { return std::numeric_limits<double>::quiet_NaN(); }
+  // The state its registration declares as output slot `output` (a RunOutput of source kState,
+  // engine/scenarios/run_output.hpp) in `lane`; the runner samples it only for a lane whose cell
+  // has that output (RunOutput::present).
+  virtual double output_state(int /*output*/, int /*lane*/) const { return std::numeric_limits<double>::quiet_NaN(); }
   // The update count from which the lane's task no longer changes (engine/MODEL.md §6.5); 0 for a
   // stationary task. The runner lets no run converge before it: calm updates before a scheduled
   // change say nothing about the task that follows.

@@ -146,12 +146,6 @@ i64 string_variable_bytes(const std::vector<std::string>& values) {
   return bytes;
 }
 
-// Some cell's human adapts: records, journal records and the result file carry the human's trace
-// (human_kp over the updates and human_kp_final; analysis/results/schema.hpp kHumanRunVariables).
-bool human_adapts(const Study& study) {
-  return std::any_of(study.cells.begin(), study.cells.end(),
-                     [](const CellOptions& c) { return seesaw_human(c) != nullptr || joystick_human(c) != nullptr; });
-}
 
 // ---- the engine (engine/lanes.cpp, engine/block_runner.cpp, engine/scenarios/, engine/update.cpp) ----
 struct EngineTerms {
@@ -175,21 +169,28 @@ EngineTerms engine_terms(const Study& study) {
   // The record a lane fills (BlockRunner::assign_next_run reserves the traces; finish_run assigns
   // theta_final; end_episode push_backs episode_returns). Moved to the sink with its capacity.
   t.record_trace = add(add(mul(2, heap(mul(rows, params, f64))),      // theta, grad (rows × P)
-                           add(mul(2, heap(mul(rows, f64))),           // return_mean, zeta (rows)
+                           add(heap(mul(rows, f64)),                   // return_mean (rows)
                                heap(mul(rows, i32)))),                 // loop_episodes (rows)
                        add(heap(mul(rows, agents, f64)),               // sigma (rows × A)
                            heap(mul(params, f64))));                   // theta_final (P)
-  if (human_adapts(study)) t.record_trace = add(t.record_trace, heap(mul(rows, f64)));  // human_kp (rows)
+  // The scenario outputs (RunRecord::outputs, engine/scenarios/run_output.hpp): the list, and each
+  // output's reserve (rows per update, 1 per run).
+  const std::vector<OutputColumn> outputs = study_output_columns(study);
+  const std::vector<RunOutput>& declared = find_scenario(first.scenario)->outputs;
+  const i64 step_slots = step_output_slots(declared), n_outputs = sz(outputs.size());
+  if (n_outputs > 0) t.record_trace = add(t.record_trace, heap(mul(n_outputs, sizeof(std::vector<double>))));
+  for (const OutputColumn& c : outputs) t.record_trace = add(t.record_trace, heap(mul(c.per_update ? rows : 1, f64)));
   t.record_episodes = heap(mul(grown_capacity(episode_rows), f64));    // episode_returns
 
   LaneArrays soa;
   // Lanes (make_lanes): cell pointer, active, stream_id, run_steps, episode_steps, episode_return,
-  // discount, gamma, horizon, thesis_return, reward, done, zeta, run_episodes, run_skipped, record.
+  // discount, gamma, horizon, thesis_return, reward, done, the step outputs, run_episodes, run_skipped, record.
   soa.array(sizeof(const CellOptions*));
   soa.array(u8, 2);                    // active, done
   soa.array(u64, 2);                   // stream_id, run_steps
   soa.array(i32, 3);                   // episode_steps, horizon, run_skipped
-  soa.array(f64, 7);                   // episode_return, discount, gamma, thesis_return, reward, zeta, run_episodes
+  soa.array(f64, 6);                   // episode_return, discount, gamma, thesis_return, reward, run_episodes
+  if (step_slots > 0) soa.array(f64, step_slots);  // step_outputs
   soa.array(sizeof(RunRecord));        // record
   i64 block = heap(mul(agents, sizeof(AgentLanes)));  // Lanes::agents
   i64 max_h = 0;
@@ -198,7 +199,8 @@ EngineTerms engine_terms(const Study& study) {
     max_h = std::max(max_h, h);
     soa.array(mul(h, f64), 7);         // theta, score, sum_z2g, sum_z2, sum_zg, sum_z, sum_z2g2 (lanes × H)
     if (natural) soa.array(mul(h, h, f64));  // sum_zzt (lanes × H²)
-    soa.array(f64, 5);                 // sigma, sigma_sqrt, loop_return_sum, loop_length_sum, loop_zeta_sum
+    soa.array(f64, 4);                 // sigma, sigma_sqrt, loop_return_sum, loop_length_sum
+    if (step_slots > 0) soa.array(f64, step_slots);  // loop_output_sum
     soa.array(i32, 3);                 // loop_episodes, updates, calm_updates
     soa.array(sizeof(Status));         // status
     soa.array(u8);                     // loop_ready
@@ -206,6 +208,11 @@ EngineTerms engine_terms(const Study& study) {
   // BlockRunner: ending_, ends_now_ (lanes); scratch reserved once per block.
   soa.array(i32);
   soa.array(u8);
+  // BlockRunner's output bookkeeping: output_on_ (lanes × outputs), ready_output_sum_ (lanes × agents
+  // × step slots); outputs_ and step_means_ once per block.
+  if (n_outputs > 0) soa.array(mul(n_outputs, u8));
+  if (step_slots > 0) soa.array(mul(agents, step_slots, f64));
+  block = add(block, add(heap(mul(n_outputs, sizeof(void*))), heap(mul(step_slots, f64))));
   block = add(block, add(mul(2, heap(mul(agents, i32))), heap(mul(params, f64))));  // ended_, updated_, grad_scratch_
   // end_loop and update_step, one lane at a time: g, δ, next, the LDLT's matrix, transpositions and
   // temporary, the solve's result — at most 8 vectors of H and 4 H×H matrices (natural gradient).
@@ -258,7 +265,7 @@ EngineTerms engine_terms(const Study& study) {
 
 // ---- the result file (analysis/results/schema.hpp, result_writer.cpp) ----
 // `stored_runs`: the runs written into it (a shard's), the other runs' chunks are never allocated.
-i64 result_file_bytes(const Study& study, bool episodes, bool human, i64 stored_runs) {
+i64 result_file_bytes(const Study& study, bool episodes, i64 stored_runs) {
   using results::Dim;
   const std::uint64_t runs = static_cast<std::uint64_t>(std::max<i64>(study.num_runs(), 1));
   std::vector<std::uint64_t> length(results::kNumDims);
@@ -301,8 +308,11 @@ i64 result_file_bytes(const Study& study, bool episodes, bool human, i64 stored_
   };
   for (const results::RunVariable& v : results::kRunVariables)
     if (v.id != results::RunVar::kEpisodeReturn || episodes) add_variable(v);
-  if (human)  // present exactly when some cell's human adapts (result_layout.cpp create_run_variables)
-    for (const results::RunVariable& v : results::kHumanRunVariables) add_variable(v);
+  for (const OutputColumn& c : study_output_columns(study)) {  // result_layout.cpp create_output_variables
+    std::vector<std::uint64_t> dims{length[static_cast<std::size_t>(results::Dim::kRun)]};
+    if (c.per_update) dims.push_back(length[static_cast<std::size_t>(results::Dim::kUpdate)]);
+    bytes = add(bytes, chunked_dataset_bytes(dims, 8, results::chunk_shape(dims, 8), stored_runs));
+  }
   return bytes;
 }
 
@@ -342,9 +352,9 @@ constexpr i64 kNoLimit = i64{1} << 62;
 }  // namespace
 
 std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents, std::int64_t episodes,
-                                  bool human) {
+                                  const std::vector<OutputColumn>& outputs) {
   // Every per-run variable with inner dimensions is one array (u64 count + values, `update` cut to
-  // `rows`); an adapting human's trailer adds its arrays and its scalars (run_journal.cpp encode_run).
+  // `rows`), and so is every scenario output (run_journal.cpp encode_run).
   const auto inner = [&](const results::RunVariable& v) {
     i64 n = sz(results::element_bytes(v.element));
     for (int d = 1; d < v.rank; ++d) {
@@ -362,8 +372,7 @@ std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::i
   i64 bytes = kJournalFrameBytes + kJournalFixedBytes;
   for (const results::RunVariable& v : results::kRunVariables)
     if (v.rank >= 2) bytes = add(bytes, inner(v));
-  if (human)
-    for (const results::RunVariable& v : results::kHumanRunVariables) bytes = add(bytes, inner(v));
+  for (const OutputColumn& c : outputs) bytes = add(bytes, add(kJournalCountBytes, mul(c.per_update ? rows : 1, 8)));
   return bytes;
 }
 
@@ -398,8 +407,8 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes, std::
 
   const i64 rows = study.max_trace_rows(), params = study.num_params(), agents = study.num_agents();
   const i64 episode_rows = episodes ? study.max_episode_rows() : 0;
-  const bool human = human_adapts(study);
-  b.journal_record_bytes = journal_record_bytes(rows, params, agents, episode_rows, human);
+  const std::vector<OutputColumn> outputs = study_output_columns(study);
+  b.journal_record_bytes = journal_record_bytes(rows, params, agents, episode_rows, outputs);
 
   // Writers. The writer thread holds the record it popped; the journal encodes a record into one
   // buffer (run_journal.cpp encode_run) and reads one back the same way; the result writer buffers one block of ≤ kMaxRunsPerChunk consecutive
@@ -410,7 +419,7 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes, std::
   constexpr i64 kMapNodeBytes = 48 + kMallocOverhead;
   const i64 block = std::min(results::kMaxRunsPerChunk, runs);
   const i64 open_datasets =
-      results::kNumDims + sz(results::kRunVariables.size()) + (human ? sz(results::kHumanRunVariables.size()) : 0);
+      results::kNumDims + sz(results::kRunVariables.size()) + sz(outputs.size());
   i64 writer = add(b.record_bytes, mul(2, heap(b.journal_record_bytes)));
   writer = add(writer, mul(add(block, 1), add(b.record_bytes, kMapNodeBytes)));
   writer = add(writer, heap(mul(block, mul(rows, std::max(params, agents)), 8)));
@@ -422,7 +431,7 @@ ResourceBounds resource_bounds(const Study& study, int threads, int lanes, std::
   b.memory_bytes = add(b.engine_bytes, add(b.queue_bytes, b.writer_bytes));
 
   b.journal_bytes = add(add(kJournalHeaderBytes, sz(study.resolved_toml.size())), mul(runs, b.journal_record_bytes));
-  b.result_file_bytes = result_file_bytes(study, episodes, human, runs);
+  b.result_file_bytes = result_file_bytes(study, episodes, runs);
   b.disk_bytes = add(b.journal_bytes, b.result_file_bytes);
   return b;
 }

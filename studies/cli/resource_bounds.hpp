@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::cli {
@@ -61,9 +62,9 @@ ResourceBounds resource_bounds(const hmco::Study& study, int threads, int lanes,
 
 // Bytes of one run's record in the run journal: framing, fixed fields, one count per array and
 // the arrays uncompressed, for `rows` trace rows, P params, A agents and `episodes` returns, plus
-// the trailer of a human who adapts (`human`).
+// the study's scenario outputs (study_output_columns: `rows` values per update, 1 per run).
 std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents,
-                                  std::int64_t episodes, bool human = false);
+                                  std::int64_t episodes, const std::vector<hmco::OutputColumn>& outputs = {});
 
 // Memory this process may still allocate: MemAvailable (/proc/meminfo), lowered to the room left
 // under a cgroup memory limit (v2 memory.max, or v1 memory.limit_in_bytes) of this process or an

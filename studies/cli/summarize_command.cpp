@@ -111,9 +111,11 @@ Tables result_tables(const std::string& path, const results::ReadOptions& read, 
   results::in_reader_process(
       path,
       [&](const results::SendToParent& send) {
-        const results::ResultFile file = results::read_results(path, read);
+        results::ResultFile file = results::read_results(path, read);
         const ParamLayout params{file.param_names, file.param_units};
-        results::check_matches_study(file, stored_study(file.config_toml, path, "file", &params));
+        const Study study = stored_study(file.config_toml, path, "file", &params);
+        results::adopt_schema2_outputs(file, study);  // a schema-2 file: its outputs under their declared names
+        results::check_matches_study(file, study);
         const Tables t = tables_of(file, path, "", csv);
         send(t.table);
         send(t.csv);

@@ -103,6 +103,9 @@ PYBIND11_MODULE(_core, m) {
   m.def("run_variables", &run_variables,
         "The result file's per-run variables (analysis/results/schema.hpp): dicts with name, h5_name, dims, "
         "kind, size, fill, optional, long_name, units");
+  m.def("schema2_outputs", &schema2_outputs,
+        "The built-in scenarios' declared outputs a schema-2 file held under another name: dicts with kind, name, "
+        "schema2_name, long_name, units (engine/scenarios/run_output.hpp)");
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)

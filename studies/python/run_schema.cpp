@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "analysis/results/schema.hpp"
+#include "engine/scenarios/registry.hpp"
 
 namespace hmco::python {
 namespace py = pybind11;
@@ -25,10 +26,10 @@ py::dict row(const results::RunVariable& v) {
     dims.append(py::str(std::string(results::dim_name(dim))));
     episode = episode || dim == results::Dim::kEpisode;
   }
-  // Optional: present only with its dimension (episode) or its feature (an adapting human).
+  // Optional: present only with its dimension (episode).
   return py::dict("name"_a = std::string(v.name), "h5_name"_a = std::string(v.h5_name), "dims"_a = py::tuple(dims),
                   "kind"_a = floating ? "f" : "i", "size"_a = size, "fill"_a = fill,
-                  "optional"_a = episode || results::is_optional(v.id), "long_name"_a = std::string(v.long_name),
+                  "optional"_a = episode, "long_name"_a = std::string(v.long_name),
                   "units"_a = std::string(v.units));
 }
 
@@ -37,7 +38,17 @@ py::dict row(const results::RunVariable& v) {
 py::list run_variables() {
   py::list rows;
   for (const results::RunVariable& v : results::kRunVariables) rows.append(row(v));
-  for (const results::RunVariable& v : results::kHumanRunVariables) rows.append(row(v));
+  return rows;
+}
+
+py::list schema2_outputs() {
+  py::list rows;
+  for (const ScenarioRegistration& reg : scenarios())
+    for (const RunOutput& o : reg.outputs)
+      if (!o.schema2_name.empty())
+        rows.append(py::dict("kind"_a = std::string(reg.name), "name"_a = std::string(o.name),
+                             "schema2_name"_a = std::string(o.schema2_name), "long_name"_a = std::string(o.long_name),
+                             "units"_a = std::string(o.units)));
   return rows;
 }
 

@@ -8,5 +8,7 @@ namespace hmco::python {
 // [{name, h5_name, dims, kind ("i"/"f"), size (bytes), fill (None, -1 or NaN), optional, long_name,
 //   units}] in schema order.
 pybind11::list run_variables();
+// The built-in scenarios' outputs that a schema-2 file held under another name (RunOutput::schema2_name).
+pybind11::list schema2_outputs();
 
 }  // namespace hmco::python

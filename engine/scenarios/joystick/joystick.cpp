@@ -183,9 +183,7 @@ void JoystickScenario::end_episode(int lane) {
   refresh_aim(lane);  // x changed: a fast lane's ψ is constant only between the human's updates
 }
 
-double JoystickScenario::human_state(int lane) const {
-  return human_adapts[lane] ? human_fast[lane] + human_slow[lane] : std::numeric_limits<double>::quiet_NaN();
-}
+double JoystickScenario::output_state(int /*output*/, int lane) const { return human_fast[lane] + human_slow[lane]; }
 
 void JoystickScenario::start_episode(int lane) {
   if (rbf_.buffered != nullptr) rbf_buffered_[lane] = 0;  // z was cleared: nothing of the last episode is pending

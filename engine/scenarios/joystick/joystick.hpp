@@ -21,7 +21,8 @@ class JoystickScenario final : public Scenario {
   void policy_changed(int lane) override;
   void step(int begin, int end) override;
   void end_episode(int lane) override;           // the adapting human's update (engine/MODEL.md §6.4)
-  double human_state(int lane) const override;   // x [rad] when the human adapts, else NaN
+  static constexpr int kHumanXState = 0;  // output_state slot of its registration: the adapting human's x
+  double output_state(int output, int lane) const override;  // x = x_f + x_s [rad] (where the human adapts)
   int task_settled_update(int lane) const override;
 
   // The twist β(p) in force in the lane at cursor (x, y) [rad]: the cell's field, shifted by the

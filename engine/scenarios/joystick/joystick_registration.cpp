@@ -192,6 +192,20 @@ ScenarioRegistration joystick_registration() {
   r.build_agent = &build_agent;
   r.check_config = &check_config;
   r.derive_defaults = &derive_defaults;
+  // Its per-run outputs (engine/scenarios/run_output.hpp): the adapting human's compensation x. A
+  // schema-2 file stored it under the seesaw's names human_kp / human_kp_final (FORMAT.md).
+  const auto adapts = [](const CellOptions& c) { return joystick_human(c) != nullptr; };
+  r.outputs = {
+      {.name = "human_x", .shape = OutputShape::kUpdate, .source = OutputSource::kState,
+       .slot = JoystickScenario::kHumanXState, .units = "rad",
+       .long_name = "compensation x = x_f + x_s of the adapting human after the update (human.adapt, "
+                    "engine/MODEL.md 6.4; NaN for a fixed human)",
+       .present = adapts, .schema2_name = "human_kp"},
+      {.name = "human_x_final", .shape = OutputShape::kRun, .source = OutputSource::kState,
+       .slot = JoystickScenario::kHumanXState, .units = "rad",
+       .long_name = "compensation x = x_f + x_s of the adapting human at the end of the run (NaN for a fixed human)",
+       .present = adapts, .schema2_name = "human_kp_final"},
+  };
   return r;
 }
 

@@ -62,7 +62,7 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lan
   kernel_.total_kp = total_kp_.data();
   kernel_.total_kd = total_kd_.data();
   kernel_.reward = lanes_.reward.data();
-  kernel_.zeta = lanes_.zeta.data();
+  kernel_.zeta = lanes_.step_outputs[kZetaSlot].data();
 }
 
 void SeesawScenario::draw_start(int lane, DrawPurpose purpose) {
@@ -112,9 +112,7 @@ void SeesawScenario::end_episode(int lane) {
   episode_abs_angle[lane] = 0.0;
 }
 
-double SeesawScenario::human_state(int lane) const {
-  return human_adapts[lane] != 0.0 ? human_kp[lane] : std::numeric_limits<double>::quiet_NaN();
-}
+double SeesawScenario::output_state(int /*output*/, int lane) const { return human_kp[lane]; }  // kHumanKpState
 
 void SeesawScenario::step(int begin, int end) {
   kernel_.human_torque_noise = nullptr;

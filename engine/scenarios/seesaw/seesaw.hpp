@@ -22,7 +22,10 @@ class SeesawScenario final : public Scenario {
   void policy_changed(int) override {}
   void step(int begin, int end) override;
   void end_episode(int lane) override;           // the adapting human's update (engine/MODEL.md §6.4)
-  double human_state(int lane) const override;   // k_ph when the human adapts, else NaN
+  // The output slots of its registration (seesaw_registration.cpp): ζ per step, the human's k_ph.
+  static constexpr int kZetaSlot = 0;      // Lanes::step_outputs
+  static constexpr int kHumanKpState = 0;  // output_state
+  double output_state(int output, int lane) const override;  // k_ph (read only where the human adapts)
 
   // Environment state is public, as in MuJoCo's mjData: tests and tools read and set it.
   Eigen::ArrayXd angle;             // beam angle φ [rad] (lanes)

@@ -208,7 +208,24 @@ ScenarioRegistration seesaw_registration() {
   r.name = "seesaw";
   r.reference = "engine/MODEL.md §6.2";
   r.make = &make;
-  r.records_zeta = true;  // the damping ratio of the applied gains (engine/MODEL.md §6.2)
+  // Its per-run outputs (engine/scenarios/run_output.hpp); the schema-2 names are the variables
+  // that held them before scenarios declared outputs (analysis/results/FORMAT.md).
+  const auto adapts = [](const CellOptions& c) { return seesaw_human(c) != nullptr; };
+  r.outputs = {
+      {.name = "zeta", .shape = OutputShape::kUpdate, .source = OutputSource::kStepMean,
+       .slot = SeesawScenario::kZetaSlot, .units = "1",
+       .long_name = "mean damping ratio of the applied gains over the loop's steps (engine/MODEL.md 6.2)",
+       .schema2_name = "zeta"},
+      {.name = "human_kp", .shape = OutputShape::kUpdate, .source = OutputSource::kState,
+       .slot = SeesawScenario::kHumanKpState, .units = "N m/rad",
+       .long_name = "stiffness k_ph of the adapting human after the update (human.adapt, engine/MODEL.md 6.4; NaN "
+                    "for a fixed human)",
+       .present = adapts, .schema2_name = "human_kp"},
+      {.name = "human_kp_final", .shape = OutputShape::kRun, .source = OutputSource::kState,
+       .slot = SeesawScenario::kHumanKpState, .units = "N m/rad",
+       .long_name = "stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)",
+       .present = adapts, .schema2_name = "human_kp_final"},
+  };
   r.check = &check;
   r.options = {member_group<&CellOptions::seesaw>(seesaw_fields()), layout_group(gain_fields()),
                agent_group(exploration_fields()), registered_group(human_fields())};
