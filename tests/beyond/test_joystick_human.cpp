@@ -44,7 +44,7 @@ TEST(JoystickHuman, UpdateFollowsTheHandRecursionOverTheSimulatedCursorSteps) {
   OneLane one(cell, 0.3);
   JoystickScenario& j = one.joystick;
   TwoState x{0.0, deg(3.0)};
-  EXPECT_EQ(j.human_state(0), x.total());
+  EXPECT_EQ(j.output_state(JoystickScenario::kHumanXState, 0), x.total());
   for (int episode = 0; episode < 25; ++episode) {
     double sum = 0.0;
     int moves = 0;
@@ -63,7 +63,7 @@ TEST(JoystickHuman, UpdateFollowsTheHandRecursionOverTheSimulatedCursorSteps) {
     x = {0.59 * x.fast + 0.21 * e, 0.992 * x.slow + 0.02 * e};  // x_i ← A_i x_i + B_i e_n
     EXPECT_DOUBLE_EQ(j.human_fast[0], x.fast) << "episode " << episode;
     EXPECT_DOUBLE_EQ(j.human_slow[0], x.slow) << "episode " << episode;
-    EXPECT_DOUBLE_EQ(j.human_state(0), x.total());
+    EXPECT_DOUBLE_EQ(j.output_state(JoystickScenario::kHumanXState, 0), x.total());
     j.start_episode(0);
   }
   EXPECT_GT(x.total(), deg(10.0));  // e ≈ β − θ − x > 0: the human learns to compensate the twist
@@ -76,7 +76,7 @@ TEST(JoystickHuman, TheErrorSignDrivesXTowardsTheTwist) {
   OneLane one(cell, 1e-300);
   for (int k = 0; k < 5; ++k) one.step();
   one.joystick.end_episode(0);
-  EXPECT_NEAR(one.joystick.human_state(0), 0.23 * deg(30.0), 1e-9);
+  EXPECT_NEAR(one.joystick.output_state(JoystickScenario::kHumanXState, 0), 0.23 * deg(30.0), 1e-9);
 }
 
 TEST(JoystickHuman, AnEpisodeWithoutMovementHasNoError) {
@@ -86,14 +86,14 @@ TEST(JoystickHuman, AnEpisodeWithoutMovementHasNoError) {
   OneLane one(cell, 1e-300);
   JoystickScenario& j = one.joystick;
   j.end_episode(0);  // no step at all: e = 0
-  EXPECT_DOUBLE_EQ(j.human_state(0), 0.9 * deg(10.0));
+  EXPECT_DOUBLE_EQ(j.output_state(JoystickScenario::kHumanXState, 0), 0.9 * deg(10.0));
   // A pinned cursor: at (0, 0) with the target at (L, L) and β − x − θ ≈ 180°, the wall stops every step.
   j.cursor_x[0] = j.cursor_y[0] = 0.0;
   j.target_x[0] = j.target_y[0] = j.screen[0];
   for (int k = 0; k < 10; ++k) one.step();
   EXPECT_EQ(j.cursor_x[0], 0.0);
   j.end_episode(0);
-  EXPECT_DOUBLE_EQ(j.human_state(0), 0.9 * 0.9 * deg(10.0));
+  EXPECT_DOUBLE_EQ(j.output_state(JoystickScenario::kHumanXState, 0), 0.9 * 0.9 * deg(10.0));
 }
 
 Study learning_study(CellOptions c, const JoystickHumanOptions* h, int replicates = 6) {
@@ -118,15 +118,18 @@ TEST(JoystickHuman, AHumanThatCannotChangeLeavesEveryResultBitIdentical) {
   // A = 1, B = 0, x0 = 0: x ← 1·x + 0·e = 0 exactly, so the adaptation path runs and changes nothing.
   const JoystickHumanOptions frozen = human(JoystickAdapt::kTwoState, 1.0, 0.0, 1.0, 0.0);
   for (const CellOptions& c : variants()) {
-    const auto fixed = run_all(learning_study(c, nullptr), 1, 4);
-    const auto still = run_all(learning_study(c, &frozen), 2, 3);
+    const Study fixed_study = learning_study(c, nullptr), still_study = learning_study(c, &frozen);
+    const auto fixed = run_all(fixed_study, 1, 4);
+    const auto still = run_all(still_study, 2, 3);
+    EXPECT_EQ(study_run_outputs(fixed_study).size(), 0u) << "a fixed joystick human: no outputs";
     for (const auto& [run, rec] : fixed) {
       const RunRecord& s = still.at(run);
       expect_identical(rec, s);
-      EXPECT_TRUE(rec.human_kp.empty());
-      ASSERT_EQ(static_cast<int>(s.human_kp.size()), s.rows);
-      for (double x : s.human_kp) EXPECT_EQ(x, 0.0);
-      EXPECT_EQ(s.human_kp_final, 0.0);
+      EXPECT_TRUE(rec.outputs.empty());
+      const std::vector<double> x = output_of(s, still_study, "human_x");
+      ASSERT_EQ(static_cast<int>(x.size()), s.rows);
+      for (double v : x) EXPECT_EQ(v, 0.0);
+      EXPECT_EQ(final_of(s, still_study, "human_x_final"), 0.0);
     }
   }
 }
@@ -139,8 +142,8 @@ TEST(JoystickHuman, OneStateIsTwoStateWithoutFastLearning) {
   const auto b = run_all(learning_study(c, &two), 2, 3);
   for (const auto& [run, rec] : a) {
     expect_identical(rec, b.at(run));
-    EXPECT_EQ(rec.human_kp, b.at(run).human_kp);
-    EXPECT_EQ(rec.human_kp_final, b.at(run).human_kp_final);
+    ASSERT_EQ(rec.outputs.size(), 2u) << "human_x, human_x_final";
+    EXPECT_EQ(rec.outputs, b.at(run).outputs);
   }
 }
 
@@ -150,10 +153,12 @@ TEST(JoystickHuman, TraceHoldsXAfterEveryUpdateAndBatchedEqualsSerial) {
     const Study study = learning_study(c, &h, 4);
     check_batched_equals_serial(study);
     for (const auto& [run, rec] : run_all(study, 1, 4)) {
-      ASSERT_EQ(static_cast<int>(rec.human_kp.size()), rec.rows) << run;
-      EXPECT_EQ(rec.human_kp[0], 0.0);
-      EXPECT_TRUE(std::isfinite(rec.human_kp_final));
-      EXPECT_NE(rec.human_kp_final, 0.0);
+      const std::vector<double> x = output_of(rec, study, "human_x");
+      ASSERT_EQ(static_cast<int>(x.size()), rec.rows) << run;
+      EXPECT_EQ(x[0], 0.0);
+      const double last = final_of(rec, study, "human_x_final");
+      EXPECT_TRUE(std::isfinite(last));
+      EXPECT_NE(last, 0.0);
     }
   }
 }
@@ -170,14 +175,16 @@ TEST(JoystickHuman, AHumanAloneFollowsTheModelsMeanTrajectory) {
   const JoystickHumanOptions h = human(JoystickAdapt::kTwoState, 0.59, 0.21, 0.992, 0.02);
   c.registered = AnyOptions(h);
   const int runs = 64;
-  const auto records = run_all(testing::single_cell_study(c, runs, 3), 2, 16);
+  const Study study = testing::single_cell_study(c, runs, 3);
+  const auto records = run_all(study, 2, 16);
   const int rows = 13;
   std::vector<double> sum(rows, 0.0), sum2(rows, 0.0);
   for (const auto& [run, rec] : records) {
-    ASSERT_EQ(static_cast<int>(rec.human_kp.size()), rows);
+    const std::vector<double> x = output_of(rec, study, "human_x");
+    ASSERT_EQ(static_cast<int>(x.size()), rows);
     for (int u = 0; u < rows; ++u) {
-      sum[u] += rec.human_kp[u];
-      sum2[u] += rec.human_kp[u] * rec.human_kp[u];
+      sum[u] += x[u];
+      sum2[u] += x[u] * x[u];
     }
   }
   TwoState x;

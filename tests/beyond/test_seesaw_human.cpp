@@ -38,7 +38,7 @@ TEST(SeesawHuman, UpdateFollowsTheHandRecursionOverTheSimulatedAngles) {
   lanes.agents[0].sigma_sqrt[0] = std::sqrt(1e-300);
   seesaw.start_run(0);
   double kp = 10.0;
-  EXPECT_EQ(seesaw.human_state(0), kp);
+  EXPECT_EQ(seesaw.output_state(SeesawScenario::kHumanKpState, 0), kp);
   for (int episode = 0; episode < 30; ++episode) {
     const int K = 20 + 7 * episode % 50;
     double sum = 0.0;
@@ -51,7 +51,7 @@ TEST(SeesawHuman, UpdateFollowsTheHandRecursionOverTheSimulatedAngles) {
     }
     seesaw.end_episode(0);
     kp = std::min(11.0, std::max(2.0, 0.9 * kp + 7.0 * (sum / K)));  // k ← clamp(f k + g E_n)
-    EXPECT_DOUBLE_EQ(seesaw.human_state(0), kp) << "episode " << episode;
+    EXPECT_DOUBLE_EQ(seesaw.output_state(SeesawScenario::kHumanKpState, 0), kp) << "episode " << episode;
     EXPECT_DOUBLE_EQ(seesaw.human_kp[0], kp);
     seesaw.start_episode(0);
   }
@@ -66,10 +66,9 @@ TEST(SeesawHuman, UpdateClampsToItsBox) {
 
 TEST(SeesawHuman, FixedHumanHasNoStateAndTheRecordNoHumanTrace) {
   const Study study = testing::single_cell_study(testing::seesaw_cell(), 3);
-  for (const auto& [run, rec] : run_all(study, 1, 2)) {
-    EXPECT_TRUE(rec.human_kp.empty());
-    EXPECT_TRUE(std::isnan(rec.human_kp_final));
-  }
+  EXPECT_EQ(output_index(study, "human_kp"), -1) << "no adapting human: the file has no human_kp";
+  EXPECT_EQ(output_index(study, "human_kp_final"), -1);
+  for (const auto& [run, rec] : run_all(study, 1, 2)) ASSERT_EQ(rec.outputs.size(), 1u) << "zeta only";
 }
 
 Study learning_study(const SeesawHumanOptions* human) {
@@ -83,15 +82,17 @@ Study learning_study(const SeesawHumanOptions* human) {
 TEST(SeesawHuman, AHumanThatCannotChangeLeavesEveryResultBitIdentical) {
   // f = 1, g = 0: k_ph ← 1·k_ph + 0·E = k_ph exactly, so the adaptation path runs and changes nothing.
   const SeesawHumanOptions frozen = adapting(1.0, 0.0);
-  const auto fixed = run_all(learning_study(nullptr), 1, 4);
-  const auto still = run_all(learning_study(&frozen), 2, 3);
+  const Study fixed_study = learning_study(nullptr), still_study = learning_study(&frozen);
+  const auto fixed = run_all(fixed_study, 1, 4);
+  const auto still = run_all(still_study, 2, 3);
   for (const auto& [run, rec] : fixed) {
     const RunRecord& s = still.at(run);
     expect_identical(rec, s);
-    EXPECT_TRUE(rec.human_kp.empty());
-    ASSERT_EQ(static_cast<int>(s.human_kp.size()), s.rows);
-    for (double k : s.human_kp) EXPECT_EQ(k, 10.0);
-    EXPECT_EQ(s.human_kp_final, 10.0);
+    EXPECT_TRUE(output_of(rec, fixed_study, "human_kp").empty());
+    const std::vector<double> kp = output_of(s, still_study, "human_kp");
+    ASSERT_EQ(static_cast<int>(kp.size()), s.rows);
+    for (double k : kp) EXPECT_EQ(k, 10.0);
+    EXPECT_EQ(final_of(s, still_study, "human_kp_final"), 10.0);
   }
 }
 
@@ -100,12 +101,14 @@ TEST(SeesawHuman, TraceHoldsTheHumanAfterEveryUpdateAndBatchedEqualsSerial) {
   const Study study = learning_study(&h);
   check_batched_equals_serial(study);
   for (const auto& [run, rec] : run_all(study, 1, 4)) {
-    ASSERT_EQ(static_cast<int>(rec.human_kp.size()), rec.rows) << run;
-    EXPECT_EQ(rec.human_kp[0], 10.0);
-    for (double k : rec.human_kp) EXPECT_TRUE(k >= 0.0 && k <= 1000.0);
-    EXPECT_TRUE(std::isfinite(rec.human_kp_final));
+    const std::vector<double> kp = output_of(rec, study, "human_kp");
+    ASSERT_EQ(static_cast<int>(kp.size()), rec.rows) << run;
+    EXPECT_EQ(kp[0], 10.0);
+    for (double k : kp) EXPECT_TRUE(k >= 0.0 && k <= 1000.0);
+    const double last = final_of(rec, study, "human_kp_final");
+    EXPECT_TRUE(std::isfinite(last));
     // The human moves: from 10 towards g·E/(1 − f) every episode.
-    EXPECT_NE(rec.human_kp_final, 10.0);
+    EXPECT_NE(last, 10.0);
   }
 }
 

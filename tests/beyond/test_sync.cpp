@@ -58,8 +58,12 @@ TEST(SyncFreeze, TheFirstAgentToEndUpdatesWithTheSumsItHadWhenItsLoopEnded) {
 TEST(SyncFreeze, BatchedEqualsSerialAndZetaIsTheWaitingLoopsOwn) {
   check_batched_equals_serial(duo(true));
   // ζ of a sync row is the first agent's loop mean: finite and in the range the gains allow.
-  for (const auto& [run, rec] : run_all(duo(true), 1, 8))
-    for (int row = 1; row < rec.rows; ++row) EXPECT_TRUE(std::isfinite(rec.zeta[row])) << run << " " << row;
+  const Study study = duo(true);
+  for (const auto& [run, rec] : run_all(study, 1, 8)) {
+    const std::vector<double> zeta = output_of(rec, study, "zeta");
+    ASSERT_EQ(static_cast<int>(zeta.size()), rec.rows) << run;
+    for (int row = 1; row < rec.rows; ++row) EXPECT_TRUE(std::isfinite(zeta[row])) << run << " " << row;
+  }
 }
 
 }  // namespace

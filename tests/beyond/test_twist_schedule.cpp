@@ -89,20 +89,20 @@ TEST(TwistChange, AnAdaptingHumanAimsAtTheShiftedTwist) {
   cell.registered = AnyOptions(h);
   testing::OneJoystickLane one(cell, theta, 0.1);
   const auto expect_psi = [&](int t, const char* when) {
-    const double x = one.joystick.human_state(0);
+    const double x = one.joystick.output_state(JoystickScenario::kHumanXState, 0);
     double s = 0, c = 0;
     sincos_radians((beta0 + delta * twist_change_fraction(t, 2, 3)) - x - theta, &s, &c);
     EXPECT_EQ(one.joystick.sin_psi[0], s) << when << ", t " << t;
     EXPECT_EQ(one.joystick.cos_psi[0], c) << when << ", t " << t;
   };
-  double last_x = one.joystick.human_state(0);
+  double last_x = one.joystick.output_state(JoystickScenario::kHumanXState, 0);
   for (int t = 0; t <= 6; ++t) {
     one.after_update(t);
     expect_psi(t, "after the update");
     for (int k = 0; k < 20; ++k) one.step();  // an episode the human learns from
     one.joystick.end_episode(0);
-    EXPECT_NE(one.joystick.human_state(0), last_x) << "the human did not adapt, t " << t;
-    last_x = one.joystick.human_state(0);
+    EXPECT_NE(one.joystick.output_state(JoystickScenario::kHumanXState, 0), last_x) << "the human did not adapt, t " << t;
+    last_x = one.joystick.output_state(JoystickScenario::kHumanXState, 0);
     expect_psi(t, "after the human's update");
   }
   EXPECT_EQ(one.joystick.task_settled_update(0), 4);

@@ -106,7 +106,7 @@ TEST(Isa, SeesawKernelIsBitIdenticalAcrossLevels) {
       seesaw.step(0, n);
       lanes.run_steps += 1;
       all.insert(all.end(), lanes.reward.data(), lanes.reward.data() + n);
-      all.insert(all.end(), lanes.zeta.data(), lanes.zeta.data() + n);
+      for (const Eigen::ArrayXd& out : lanes.step_outputs) all.insert(all.end(), out.data(), out.data() + n);
     }
     for (const AgentLanes& a : lanes.agents) all.insert(all.end(), a.score.data(), a.score.data() + a.score.size());
     all.insert(all.end(), seesaw.angle.data(), seesaw.angle.data() + n);

@@ -227,9 +227,14 @@ TEST(SeesawRunner, ZetaTraceIsTheMeanAppliedDampingRatio) {
   CellOptions cell = testing::seesaw_cell(4.0, 1e-12);  // no visible exploration
   cell.learning.max_updates = 1;
   cell.learning.n_max = 10;
-  const RunRecord r = run_single(testing::single_cell_study(cell, 1), 0);
-  EXPECT_TRUE(std::isnan(r.zeta[0]));
-  EXPECT_NEAR(r.zeta[1], 4.0 / (2 * std::sqrt(10.0)), 1e-12);
+  const Study study = testing::single_cell_study(cell, 1);
+  const RunRecord r = run_single(study, 0);
+  const int zeta = output_index(study, "zeta");
+  ASSERT_GE(zeta, 0) << "the seesaw declares zeta";
+  const std::vector<double>& z = r.outputs[static_cast<std::size_t>(zeta)];
+  ASSERT_EQ(static_cast<int>(z.size()), r.rows);
+  EXPECT_TRUE(std::isnan(z[0]));
+  EXPECT_NEAR(z[1], 4.0 / (2 * std::sqrt(10.0)), 1e-12);
 }
 
 }  // namespace
