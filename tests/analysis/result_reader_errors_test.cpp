@@ -79,7 +79,7 @@ TEST(ResultReaderErrors, OtherSchemaVersion) {
   ASSERT_GE(H5Fclose(file), 0);
   EXPECT_THAT(format_error(path), HasSubstr("checksum mismatch"));
   stamp_file_checksum(path);
-  EXPECT_THAT(format_error(path), HasSubstr(path + ": hmco result schema version 1, this build reads version 2"));
+  EXPECT_THAT(format_error(path), HasSubstr(path + ": hmco result schema version 1, this build reads versions 2 to 3"));
 }
 
 TEST(ResultReaderErrors, MissingVariable) {
@@ -96,6 +96,29 @@ TEST(ResultReaderErrors, WrongShape) {
   const std::string path = write_valid(testing::scratch_dir());
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(file, 0);
+  ASSERT_GE(H5Ldelete(file, "return_mean", H5P_DEFAULT), 0);
+  const hsize_t dims[1] = {3};
+  const hid_t space = H5Screate_simple(1, dims, nullptr);
+  const hid_t ds = H5Dcreate2(file, "return_mean", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  H5Dclose(ds);
+  H5Sclose(space);
+  ASSERT_GE(H5Fclose(file), 0);
+  stamp_file_checksum(path);
+  EXPECT_THAT(format_error(path), HasSubstr(path + ": variable 'return_mean' has shape (3), expected (12, 5)"));
+}
+
+// A scenario output's shape is (run) or (run, update), its list the root attribute scenario_outputs.
+TEST(ResultReaderErrors, ScenarioOutputMissingOrOfAnotherShape) {
+  const std::string path = write_valid(testing::scratch_dir());
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Ldelete(file, "level_final", H5P_DEFAULT), 0);
+  ASSERT_GE(H5Fclose(file), 0);
+  stamp_file_checksum(path);
+  EXPECT_THAT(format_error(path), HasSubstr(path + ": variable 'level_final' (a scenario output) missing"));
+  file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);  // zeta, listed first, is checked first
+  ASSERT_GE(file, 0);
   ASSERT_GE(H5Ldelete(file, "zeta", H5P_DEFAULT), 0);
   const hsize_t dims[1] = {3};
   const hid_t space = H5Screate_simple(1, dims, nullptr);
@@ -105,7 +128,8 @@ TEST(ResultReaderErrors, WrongShape) {
   H5Sclose(space);
   ASSERT_GE(H5Fclose(file), 0);
   stamp_file_checksum(path);
-  EXPECT_THAT(format_error(path), HasSubstr(path + ": variable 'zeta' has shape (3), expected (12, 5)"));
+  EXPECT_THAT(format_error(path),
+              HasSubstr(path + ": scenario output 'zeta' has shape (3), expected (run) or (run, update)"));
 }
 
 // Replaces dataset `name` by one of `type` and shape `dims` holding `fill`, then re-stamps.

@@ -51,7 +51,7 @@ TEST(ResultRoundTrip, EveryVariableDimensionAndAttribute) {
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 
   const ResultFile f = read_results(path);
-  EXPECT_EQ(f.schema_version, 2);
+  EXPECT_EQ(f.schema_version, 3);
   EXPECT_EQ(f.runs, 12);
   EXPECT_EQ(f.updates, 5);
   EXPECT_EQ(f.params, 3);
@@ -89,6 +89,18 @@ TEST(ResultRoundTrip, EveryVariableDimensionAndAttribute) {
   EXPECT_FALSE(f.axes[1].numeric);
   EXPECT_EQ(f.axes[1].labels, (std::vector<std::string>{"fixed", "random", "fixed", "random"}));
 
+  // The sample scenario's declared outputs, described by the file itself (engine/scenarios/run_output.hpp).
+  ASSERT_EQ(f.outputs.size(), 2u);
+  EXPECT_EQ(f.outputs[0], (OutputColumn{"zeta", true, "1", "a per-update sample output"}));
+  EXPECT_EQ(f.outputs[1], (OutputColumn{"level_final", false, "m", "a per-run sample output of the recording cells"}));
+  ASSERT_NE(f.output("zeta"), nullptr);
+  ASSERT_NE(f.output("level_final"), nullptr);
+  EXPECT_EQ(f.output("human_kp"), nullptr);
+  const std::vector<double>& zeta = *f.output("zeta");
+  const std::vector<double>& level = *f.output("level_final");
+  ASSERT_EQ(zeta.size(), static_cast<std::size_t>(f.runs * f.updates));
+  ASSERT_EQ(level.size(), static_cast<std::size_t>(f.runs));
+
   const double nan = std::nan("");
   for (std::int64_t run = 0; run < f.runs; ++run) {
     const RunRecord rec = sample_record(study, run);
@@ -112,9 +124,10 @@ TEST(ResultRoundTrip, EveryVariableDimensionAndAttribute) {
       for (int a = 0; a < 2; ++a) expect_same(f.sigma_at(run, u, a), filled ? rec.sigma[u * 2 + a] : nan, atu + " sigma");
       const std::size_t t = f.trace_index(run, u);
       expect_same(f.return_mean[t], filled ? rec.return_mean[u] : nan, atu + " return_mean");
-      expect_same(f.zeta[t], filled && !rec.zeta.empty() ? rec.zeta[u] : nan, atu + " zeta");
+      expect_same(zeta[t], filled && run % 2 == 1 ? 0.5 + 0.1 * u : nan, atu + " zeta");
       EXPECT_EQ(f.n_loop_episodes[t], filled ? rec.loop_episodes[u] : -1) << atu;
     }
+    expect_same(level[r], rec.spec.cell < 3 ? static_cast<double>(run) + 0.75 : nan, at + " level_final");
     for (std::int64_t e = 0; e < f.episodes; ++e) {
       const auto i = static_cast<std::size_t>(e);
       expect_same(f.episode_return[r * 8 + i], i < rec.episode_returns.size() ? rec.episode_returns[i] : nan,
@@ -145,7 +158,8 @@ TEST(ResultRoundTrip, ContentIndependentOfArrivalOrderAndFlushes) {
     EXPECT_TRUE(same_bits(a.theta, other->theta));
     EXPECT_TRUE(same_bits(a.grad, other->grad));
     EXPECT_TRUE(same_bits(a.sigma, other->sigma));
-    EXPECT_TRUE(same_bits(a.zeta, other->zeta));
+    ASSERT_EQ(a.output_values.size(), other->output_values.size());
+    for (std::size_t o = 0; o < a.output_values.size(); ++o) EXPECT_TRUE(same_bits(a.output_values[o], other->output_values[o]));
     EXPECT_TRUE(same_bits(a.return_mean, other->return_mean));
     EXPECT_TRUE(same_bits(a.n_loop_episodes, other->n_loop_episodes));
     EXPECT_TRUE(same_bits(a.episode_return, other->episode_return));

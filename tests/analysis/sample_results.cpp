@@ -5,7 +5,26 @@
 #include <numeric>
 #include <random>
 
+#include "engine/scenarios/registry.hpp"
+
 namespace hmco::results::testing {
+
+// The sample's scenario: nothing to simulate, only the declared outputs of both shapes, one of them
+// present in some cells only (engine/scenarios/run_output.hpp).
+static ScenarioRegistration sample_registration() {
+  ScenarioRegistration r;
+  r.name = "sample_outputs";
+  r.reference = "tests/analysis/sample_results.hpp";
+  r.outputs = {
+      {.name = "zeta", .shape = OutputShape::kUpdate, .source = OutputSource::kStepMean, .slot = 0, .units = "1",
+       .long_name = "a per-update sample output"},
+      {.name = "level_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
+       .long_name = "a per-run sample output of the recording cells",
+       .present = [](const CellOptions& c) { return c.record_episodes; }},
+  };
+  return r;
+}
+static const ScenarioKind kSampleKind = register_scenario(&sample_registration);
 
 static AgentOptions agent(const char* name, std::vector<std::string> params, std::vector<std::string> units) {
   AgentOptions a;
@@ -36,6 +55,7 @@ hmco::Study sample_study(bool record_episodes) {
   s.cell_index = {{0, 0}, {0, 1}, {1, 0}, {1, 1}};
   for (int c = 0; c < 4; ++c) {
     CellOptions cell;
+    cell.scenario = kSampleKind;
     cell.learning.max_updates = 4;
     cell.learning.sync = true;
     cell.learning.n_max = 2;
@@ -68,8 +88,14 @@ hmco::RunRecord sample_record(const hmco::Study& study, std::int64_t run) {
     rec.return_mean.push_back(u == 0 ? nan : r + 0.25 * u);
     rec.loop_episodes.push_back(u == 0 ? 0 : 2);
     for (int a = 0; a < agents; ++a) rec.sigma.push_back(0.1 * (a + 1) + 0.01 * u + 1e-4 * r);
-    if (run % 2 == 1) rec.zeta.push_back(0.5 + 0.1 * u);
   }
+  // The outputs in the study's order (zeta, then level_final where a cell records episodes).
+  rec.outputs.resize(study_run_outputs(study).size());
+  if (const int z = output_index(study, "zeta"); z >= 0 && run % 2 == 1)
+    for (int u = 0; u < rec.rows; ++u) rec.outputs[static_cast<std::size_t>(z)].push_back(0.5 + 0.1 * u);
+  if (const int l = output_index(study, "level_final");
+      l >= 0 && study.cells[static_cast<std::size_t>(rec.spec.cell)].record_episodes)
+    rec.outputs[static_cast<std::size_t>(l)] = {r + 0.75};
   if (study.cells[static_cast<std::size_t>(rec.spec.cell)].record_episodes)
     for (std::int64_t i = 0; i < rec.n_episodes; ++i) rec.episode_returns.push_back(r + 0.5 * static_cast<double>(i) + 0.125);
   rec.theta_final.assign(rec.theta.end() - params, rec.theta.end());

@@ -8,7 +8,10 @@
 //   run r: rows = 1 + r % 5; status r == 7 ? diverged : {converged, max_updates, budget}[r % 3];
 //   theta[u][p] = 100 r + 10 u + p + 0.5;  grad[u][p] = −(100 r + 10 u + p) − 0.25 (u ≥ 1, row 0 NaN);
 //   return_mean[u] = r + 0.25 u (u ≥ 1);   n_loop_episodes[u] = u == 0 ? 0 : 2;
-//   sigma[u][a] = 0.1 (a + 1) + 0.01 u + 1e−4 r;  zeta[u] = 0.5 + 0.1 u for odd r, none for even r;
+//   sigma[u][a] = 0.1 (a + 1) + 0.01 u + 1e−4 r;
+//   scenario "sample_outputs" (registered by sample_results.cpp) declares two outputs:
+//   zeta (per update) = 0.5 + 0.1 u for odd r, none for even r; level_final (per run, only in the
+//   cells that record episodes, 0–2 with episodes) = r + 0.75;
 //   n_updates = rows − 1; n_episodes = 2 n_updates; n_steps = 50 n_episodes; n_skipped = r % 2;
 //   episode_return[i] = r + 0.5 i + 0.125 (i < n_episodes, recording cells only); theta_final = last row.
 #include <cstdint>
