@@ -90,7 +90,7 @@ JournalHeader header_at_the_limits(bool texts = true) {
 
 // The journal's header bytes exactly as run_journal.hpp lays them out (the reader's view of a
 // forged file: any numbers, any string lengths).
-void write_raw_journal(const fs::path& path, const JournalHeader& h) {
+void write_raw_journal(const fs::path& path, const JournalHeader& h, std::uint32_t format = kJournalFormatVersion) {
   std::string payload;
   const auto put = [&](const void* p, std::size_t n) { payload.append(static_cast<const char*>(p), n); };
   for (const std::string* s : {&h.hmco_version, &h.git_commit, &h.command_line, &h.shard, &h.config_toml}) {
@@ -101,8 +101,17 @@ void write_raw_journal(const fs::path& path, const JournalHeader& h) {
   for (i64 v : {h.shape.runs, h.shape.replicates, h.shape.updates, h.shape.params, h.shape.agents, h.shape.episodes,
                 h.first_run, h.end_run})
     put(&v, 8);
+  const auto outputs = static_cast<std::uint32_t>(h.shape.outputs.size());  // the scenario outputs (format 2)
+  put(&outputs, 4);
+  for (const OutputColumn& c : h.shape.outputs) {
+    const auto n = static_cast<std::uint32_t>(c.name.size());
+    put(&n, 4);
+    put(c.name.data(), c.name.size());
+    const std::uint8_t per_update = c.per_update ? 1 : 0;
+    put(&per_update, 1);
+  }
   std::ofstream out(path, std::ios::binary);
-  const std::uint32_t version = kJournalFormatVersion, length = static_cast<std::uint32_t>(payload.size()),
+  const std::uint32_t version = format, length = static_cast<std::uint32_t>(payload.size()),
                       crc = crc32_update(0, payload.data(), payload.size());
   out.write(kJournalMagic, 8);
   out.write(reinterpret_cast<const char*>(&version), 4);
@@ -210,6 +219,15 @@ TEST(StudyLimits, JournalOnePastEachLimitIsRefusedByTheWriterAndTheReader) {
     write_raw_journal(path, h);  // forged: the reader sees it anyway
     EXPECT_THAT(scan_error(path), HasSubstr(past.named));
   }
+}
+
+// A journal of format 1 (fixed zeta and the adapting human's trailer, before scenario outputs) is
+// refused with both formats named; --resume shows this message (run_journal.hpp kJournalFormatVersion).
+TEST(StudyLimits, OlderJournalFormatIsRefusedNamingIt) {
+  const fs::path path = testing::scratch_dir() / "old.h5.partial";
+  write_raw_journal(path, header_at_the_limits(false), 1);
+  EXPECT_THAT(scan_error(path), HasSubstr("run journal format 1, this hmco reads format 2 (an older hmco wrote it: "
+                                          "finish the run with that hmco, or start it again)"));
 }
 
 TEST(StudyLimits, ForgedJournalHeaderClaimsAllocateNothing) {

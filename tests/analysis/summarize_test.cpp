@@ -82,6 +82,7 @@ RunRecord hand_record(const Study& study, std::int64_t run, const HandRun& h, do
   for (std::int32_t e : h.loops) rec.n_episodes += e;
   rec.n_steps = 50 * rec.n_episodes;
   rec.theta_final.assign(rec.theta.end() - static_cast<std::ptrdiff_t>(h.rows.back().size()), rec.theta.end());
+  rec.outputs.resize(study_run_outputs(study).size());  // the scenario's outputs, none recorded (NaN)
   return rec;
 }
 
@@ -495,7 +496,7 @@ TEST(SummarizeCommand, OtherSchemaVersionExits2) {
   results::stamp_file_checksum(path);
   std::string err;
   EXPECT_EQ(command_exit(path, &err), 2);
-  EXPECT_THAT(err, HasSubstr("hmco summarize: " + path + ": hmco result schema version 7, this build reads version 2"));
+  EXPECT_THAT(err, HasSubstr("hmco summarize: " + path + ": hmco result schema version 7, this build reads versions 2 to 3"));
 }
 
 TEST(SummarizeCommand, TruncatedFileExits2) {

@@ -48,29 +48,34 @@ Study joystick_study(int rbf_grid, int max_updates, int replicates, bool episode
 }
 
 // The bytes one run puts in the journal, written out from the record layout (run_journal.hpp):
-// 32 framing + 64 fixed + 8 counts of 8 B, then theta, grad (rows·P f64), return_mean, zeta
-// (rows f64), loop_episodes (rows i32), sigma (rows·A f64), theta_final (P f64), episodes (f64).
-// An adapting human adds a trailer: human_kp (a count, rows f64) and human_kp_final.
-i64 journal_formula(i64 rows, i64 p, i64 a, i64 e, bool human = false) {
-  return 32 + 64 + 8 * 8 + rows * (8 * p + 8 * p + 8 + 8 + 4 + 8 * a) + 8 * p + 8 * e + (human ? 16 + 8 * rows : 0);
+// 32 framing + 64 fixed + 7 counts of 8 B, then theta, grad (rows·P f64), return_mean (rows f64),
+// loop_episodes (rows i32), sigma (rows·A f64), theta_final (P f64), episodes (f64); then each
+// scenario output: a count and rows f64 (per update) or one f64 (per run).
+i64 journal_formula(i64 rows, i64 p, i64 a, i64 e, i64 per_update_outputs = 0, i64 per_run_outputs = 0) {
+  return 32 + 64 + 7 * 8 + rows * (8 * p + 8 * p + 8 + 4 + 8 * a) + 8 * p + 8 * e +
+         per_update_outputs * (8 + 8 * rows) + per_run_outputs * (8 + 8);
 }
 
-// The trace bytes of a padded run (result file per row: theta, grad, return_mean, n_loop_episodes,
-// sigma, zeta), the same row as the journal's.
-i64 row_bytes(i64 p, i64 a) { return 16 * p + 20 + 8 * a; }
+// The trace bytes of a padded joystick run (no scenario outputs; result file per row: theta, grad,
+// return_mean, n_loop_episodes, sigma), the same row as the journal's.
+i64 row_bytes(i64 p, i64 a) { return 16 * p + 12 + 8 * a; }
 
 // Bytes the engine reserved in a record it handed over: its vectors' capacities.
 i64 reserved_bytes(const RunRecord& r) {
   return static_cast<i64>(sizeof(RunRecord)) +
          static_cast<i64>(8 * (r.theta.capacity() + r.grad.capacity() + r.return_mean.capacity() +
-                               r.sigma.capacity() + r.zeta.capacity() + r.theta_final.capacity() +
-                               r.episode_returns.capacity() + r.human_kp.capacity()) +
-                          4 * r.loop_episodes.capacity());
+                               r.sigma.capacity() + r.theta_final.capacity() + r.episode_returns.capacity()) +
+                          4 * r.loop_episodes.capacity()) +
+         static_cast<i64>(sizeof(std::vector<double>) * r.outputs.capacity()) + [&] {
+           i64 outputs = 0;  // the scenario outputs' rows
+           for (const std::vector<double>& o : r.outputs) outputs += 8 * static_cast<i64>(o.capacity());
+           return outputs;
+         }();
 }
 
 TEST(ResourceBounds, JournalRecordIsTheRecordLayout) {
   EXPECT_EQ(journal_record_bytes(1, 1, 1, 0), journal_formula(1, 1, 1, 0));
-  EXPECT_EQ(journal_record_bytes(1, 1, 1, 0), 160 + 44 + 8);
+  EXPECT_EQ(journal_record_bytes(1, 1, 1, 0), 152 + 36 + 8);
   EXPECT_EQ(journal_record_bytes(100001, 1024, 1, 0), journal_formula(100001, 1024, 1, 0));
   EXPECT_EQ(journal_record_bytes(301, 3, 2, 12345), journal_formula(301, 3, 2, 12345));
 
@@ -387,8 +392,8 @@ void expect_engine_within_bounds(const Study& study, int lanes) {
     records_reserved = std::max(records_reserved, reserved_bytes(rec));
     EXPECT_LE(reserved_bytes(rec), b.record_bytes) << "run " << rec.spec.run;
     EXPECT_LE(static_cast<i64>(rec.theta.capacity()), study.max_trace_rows() * p);
-    const i64 journal =
-        journal_formula(rec.rows, p, a, static_cast<i64>(rec.episode_returns.size()), !rec.human_kp.empty());
+    i64 journal = journal_formula(rec.rows, p, a, static_cast<i64>(rec.episode_returns.size()));
+    for (const std::vector<double>& o : rec.outputs) journal += 8 + 8 * static_cast<i64>(o.size());
     EXPECT_LE(journal, b.journal_record_bytes) << "run " << rec.spec.run;
   };
   const i64 baseline = heap_in_use();
@@ -431,10 +436,13 @@ TEST(ResourceBounds, AdaptingHumanIsCountedAndStaysWithinTheBound) {
   const Study adapting = single_cell_study(cell, 12, 1, "bounds");
   const ResourceBounds a = resource_bounds(fixed, 1, 4), b = resource_bounds(adapting, 1, 4);
   const i64 rows = adapting.max_trace_rows();
-  EXPECT_EQ(b.journal_record_bytes, journal_formula(rows, 16, 1, 0, true));
-  EXPECT_EQ(b.journal_record_bytes - a.journal_record_bytes, 16 + 8 * rows);
-  EXPECT_GE(b.record_trace_bytes - a.record_trace_bytes, 8 * rows);
-  EXPECT_GE(b.result_file_bytes - a.result_file_bytes, 12 * 8 * (rows + 1));  // human_kp (run × update), human_kp_final
+  // Its declared outputs human_x (per update) and human_x_final (per run), counted from the study's list.
+  ASSERT_EQ(study_output_columns(adapting).size(), 2u);
+  EXPECT_EQ(journal_record_bytes(rows, 16, 1, 0, study_output_columns(adapting)), journal_formula(rows, 16, 1, 0, 1, 1));
+  EXPECT_EQ(b.journal_record_bytes, journal_formula(rows, 16, 1, 0, 1, 1));
+  EXPECT_EQ(b.journal_record_bytes - a.journal_record_bytes, 8 + 8 * rows + 8 + 8);
+  EXPECT_GE(b.record_trace_bytes - a.record_trace_bytes, 8 * rows + 8);
+  EXPECT_GE(b.result_file_bytes - a.result_file_bytes, 12 * 8 * (rows + 1));  // human_x (run × update), human_x_final
   expect_engine_within_bounds(adapting, 4);
 }
 

@@ -12,6 +12,8 @@ void BanditScenario::start_run(int lane) {
   optimum_[lane] = lanes_.cell[lane]->registered.get<BanditOptions>()->optimum;
 }
 
+double BanditScenario::output_state(int /*output*/, int lane) const { return optimum_[lane]; }
+
 void BanditScenario::step(int begin, int end) {
   AgentLanes& agent = lanes_.agents[0];
   for (int lane = begin; lane < end; ++lane) {
@@ -22,6 +24,7 @@ void BanditScenario::step(int begin, int end) {
     const double sd = agent.sigma_sqrt[lane];
     const double a = agent.theta(lane, 0) + sd * eps;
     lanes_.reward[lane] = -(a - optimum_[lane]) * (a - optimum_[lane]);
+    lanes_.step_outputs[0][lane] = a;  // output mean_action: the loop mean of the actions
     lanes_.done[lane] = 0;
     agent.score(lane, 0) += eps / sd;  // (a − θ)/Σ with a − θ = √Σ·ε
   }
@@ -100,6 +103,14 @@ ScenarioRegistration bandit_registration() {
   r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
+  // Its per-run outputs (engine/scenarios/run_output.hpp), one of each shape: the mean action of
+  // each update's loop (a per-step quantity the runner averages) and the optimum at the end.
+  r.outputs = {
+      {.name = "mean_action", .shape = OutputShape::kUpdate, .source = OutputSource::kStepMean, .slot = 0,
+       .units = "m", .long_name = "mean action a over the loop's steps"},
+      {.name = "optimum_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
+       .long_name = "the optimum c at the end of the run"},
+  };
   r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario)}; };  // optimum_
   return r;
 }

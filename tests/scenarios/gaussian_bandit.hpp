@@ -34,6 +34,7 @@ class BanditScenario final : public Scenario {
   void start_episode(int) override {}
   void policy_changed(int) override {}
   void step(int begin, int end) override;
+  double output_state(int output, int lane) const override;  // optimum_final: the optimum c
 
  private:
   Lanes& lanes_;

@@ -133,7 +133,12 @@ TEST(GaussianBandit, LearningConvergesOnTheKnownOptimum) {
   std::vector<double> final_theta;
   for (const auto& [run, rec] : records) {
     EXPECT_NE(rec.status, Status::kDiverged) << "run " << run;
-    EXPECT_TRUE(std::isnan(rec.zeta.back())) << "the bandit records no ζ";
+    // Its declared outputs (gaussian_bandit.cpp): the loop's mean action per update, the optimum.
+    const std::vector<double> mean_action = output_of(rec, study, "mean_action");
+    ASSERT_EQ(static_cast<int>(mean_action.size()), rec.rows) << run;
+    EXPECT_TRUE(std::isnan(mean_action[0]));
+    for (int u = 1; u < rec.rows; ++u) EXPECT_TRUE(std::isfinite(mean_action[u])) << run << " " << u;
+    EXPECT_EQ(final_of(rec, study, "optimum_final"), study.cells[0].registered.get<BanditOptions>()->optimum);
     final_theta.push_back(rec.theta_final.at(0));
   }
   const MeanSe m = mean_se(final_theta);
