@@ -105,7 +105,7 @@ PYBIND11_MODULE(_core, m) {
         "kind, size, fill, optional, long_name, units");
   m.def("schema2_outputs", &schema2_outputs,
         "The built-in scenarios' declared outputs a schema-2 file held under another name: dicts with kind, name, "
-        "schema2_name, long_name, units (engine/scenarios/run_output.hpp)");
+        "schema2_name, per_update, long_name, units (engine/scenarios/run_output.hpp)");
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)

@@ -47,7 +47,8 @@ py::list schema2_outputs() {
     for (const RunOutput& o : reg.outputs)
       if (!o.schema2_name.empty())
         rows.append(py::dict("kind"_a = std::string(reg.name), "name"_a = std::string(o.name),
-                             "schema2_name"_a = std::string(o.schema2_name), "long_name"_a = std::string(o.long_name),
+                             "schema2_name"_a = std::string(o.schema2_name),
+                             "per_update"_a = o.shape == OutputShape::kUpdate, "long_name"_a = std::string(o.long_name),
                              "units"_a = std::string(o.units)));
   return rows;
 }

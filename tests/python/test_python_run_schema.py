@@ -23,7 +23,7 @@ def _fill(value):
     return "NAN" if isinstance(value, float) and math.isnan(value) else repr(value)
 
 
-def render(rows):
+def render(rows, outputs=()):
     lines = [_HEADER, "# name: (dims, element kind, element bytes, _FillValue attribute or None)", "RUN_VARIABLES = {"]
     lines += [f"    {r['name']!r}: ({tuple(r['dims'])!r}, {r['kind']!r}, {r['size']}, {_fill(r['fill'])}),"
               for r in rows]
@@ -34,6 +34,15 @@ def render(rows):
                                          if r["h5_name"] != r["name"]) + "}",
               "# name: (long_name, units; '' = no units attribute)", "ATTRIBUTES = {"]
     lines += [f"    {r['name']!r}: ({r['long_name']!r}, {r['units']!r})," for r in rows]
+    lines += ["}", "# The built-in scenarios' declared outputs (engine/scenarios/run_output.hpp) that a schema-2 file",
+              "# held under another variable: kind: ((name, schema-2 name, per update, long_name, units), ...).",
+              "SCHEMA2_OUTPUTS = {"]
+    kinds = list(dict.fromkeys(o["kind"] for o in outputs))
+    for k in kinds:
+        lines.append(f"    {k!r}: (")
+        lines += [f"        ({o['name']!r}, {o['schema2_name']!r}, {o['per_update']!r}, {o['long_name']!r}, {o['units']!r}),"
+                  for o in outputs if o["kind"] == k]
+        lines.append("    ),")
     lines += ["}", ""]
     return "\n".join(lines)
 
@@ -47,7 +56,8 @@ def _core_from(path):
 
 
 if __name__ == "__main__":
-    SCHEMA_PY.write_text(render(_core_from(os.environ["HMCO_CORE"]).run_variables()))
+    core = _core_from(os.environ["HMCO_CORE"])
+    SCHEMA_PY.write_text(render(core.run_variables(), core.schema2_outputs()))
     print(f"wrote {SCHEMA_PY}", file=sys.stderr)
     sys.exit(0)
 
@@ -63,7 +73,7 @@ def _rows():
 
 @needs_core
 def test_generated_schema_is_current():
-    assert SCHEMA_PY.read_text() == render(_rows()), "regenerate: python3 tests/python/test_python_run_schema.py"
+    assert SCHEMA_PY.read_text() == render(_rows(), hmco.study._core().schema2_outputs()), "regenerate: python3 tests/python/test_python_run_schema.py"
 
 
 @needs_core

@@ -19,13 +19,10 @@ RUN_VARIABLES = {
     'return_mean': (('run', 'update'), 'f', 8, NAN),
     'n_loop_episodes': (('run', 'update'), 'i', 4, -1),
     'sigma': (('run', 'update', 'agent'), 'f', 8, NAN),
-    'zeta': (('run', 'update'), 'f', 8, NAN),
     'episode_return': (('run', 'episode'), 'f', 8, NAN),
-    'human_kp': (('run', 'update'), 'f', 8, NAN),
-    'human_kp_final': (('run',), 'f', 8, NAN),
 }
 # Present only with their dimension (episode) or feature (an adapting human); NaN when absent.
-OPTIONAL_VARIABLES = ('episode_return', 'human_kp', 'human_kp_final',)
+OPTIONAL_VARIABLES = ('episode_return',)
 # HDF5 dataset names that differ from the NetCDF names (NetCDF-4 non-coordinate convention).
 H5_NAMES = {'cell': '_nc4_non_coord_cell'}
 # name: (long_name, units; '' = no units attribute)
@@ -43,8 +40,18 @@ ATTRIBUTES = {
     'return_mean': ('mean return G of the loop that produced the update', ''),
     'n_loop_episodes': ('episodes in the loop that produced the update', ''),
     'sigma': ('exploration variance Sigma after the update (a variance, not a std)', ''),
-    'zeta': ('mean damping ratio of the loop (seesaw; NaN otherwise)', '1'),
     'episode_return': ('return G of every episode, in simulation order', ''),
-    'human_kp': ('stiffness k_ph of the adapting human after the update (seesaw human.adapt, engine/MODEL.md 6.4; NaN for a fixed human)', 'N m/rad'),
-    'human_kp_final': ('stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)', 'N m/rad'),
+}
+# The built-in scenarios' declared outputs (engine/scenarios/run_output.hpp) that a schema-2 file
+# held under another variable: kind: ((name, schema-2 name, per update, long_name, units), ...).
+SCHEMA2_OUTPUTS = {
+    'joystick': (
+        ('human_x', 'human_kp', True, 'compensation x = x_f + x_s of the adapting human after the update (human.adapt, engine/MODEL.md 6.4; NaN for a fixed human)', 'rad'),
+        ('human_x_final', 'human_kp_final', False, 'compensation x = x_f + x_s of the adapting human at the end of the run (NaN for a fixed human)', 'rad'),
+    ),
+    'seesaw': (
+        ('zeta', 'zeta', True, "mean damping ratio of the applied gains over the loop's steps (engine/MODEL.md 6.2)", '1'),
+        ('human_kp', 'human_kp', True, 'stiffness k_ph of the adapting human after the update (human.adapt, engine/MODEL.md 6.4; NaN for a fixed human)', 'N m/rad'),
+        ('human_kp_final', 'human_kp_final', False, 'stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)', 'N m/rad'),
+    ),
 }

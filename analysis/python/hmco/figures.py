@@ -306,7 +306,7 @@ def _human_gains(ds, outdir, study):
 def _joystick_human(ds, outdir, study, max_panels=12):
     """Beyond the thesis (engine/MODEL.md §6.4): who carries the compensation. Per adapting cell the
     human's x, the machine's θ and their sum θ + x [deg] per update (median, IQR band), against β."""
-    human = ds["human_kp"].values * stats.DEG_PER_RAD
+    human = ds["human_x"].values * stats.DEG_PER_RAD
     theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
     beta = stats.joystick_beta_deg(ds)
     cells = [(c, m) for c, m in _cells(ds) if m.any() and np.isfinite(human[m][:, 0]).any()][:max_panels]
@@ -504,7 +504,7 @@ def figures_for(ds, outdir, max_cells=MAX_CELLS):
     kind = io.scenario_kind(ds)
     figs = []
     # Beyond the thesis: drawn whatever the number of cells (engine/MODEL.md §6.4, §6.5).
-    if kind == "joystick" and "human_kp" in ds.variables and np.isfinite(ds["human_kp"].values).any():
+    if kind == "joystick" and "human_x" in ds.variables and np.isfinite(ds["human_x"].values).any():
         figs.append(_joystick_human(ds, outdir, study))
     if kind == "joystick" and np.any(rules_per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float) != 0):
         figs.append(_tracking(ds, outdir, study))

@@ -1,4 +1,8 @@
-"""Open an hmco result file (schema 2, analysis/results/schema.hpp) as an xarray.Dataset.
+"""Open an hmco result file (schema 3, or an older schema 2; analysis/results/schema.hpp) as an
+xarray.Dataset. The scenario's declared outputs (engine/scenarios/run_output.hpp) are read from the
+file itself (root attribute `scenario_outputs`), so a plugin's file loads without the plugin; a
+schema-2 file's fixed zeta / human_kp / human_kp_final are renamed to the outputs its built-in
+scenario declares (analysis/results/FORMAT.md "Older files").
 
 The file
     HDF5, NetCDF-4 compatible: a flat root group with the dimension scales run, update (row 0 =
@@ -92,7 +96,11 @@ import numpy as np
 
 from . import _run_schema, limits, reader_process, study_match, toml_limits
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
+OLDEST_SCHEMA_VERSION = 2       # still read (analysis/results/schema.hpp kOldestSchemaVersion)
+OUTPUT_ROLE = "scenario output"  # attribute hmco_role of a scenario output
+MAX_OUTPUTS = 64                 # analysis/results/schema.hpp kMaxOutputs
+SCHEMA2_OUTPUTS = _run_schema.SCHEMA2_OUTPUTS
 
 # The user block (analysis/results/file_checksum.hpp).
 USER_BLOCK_BYTES = 512
@@ -282,8 +290,42 @@ class _Checker:
         if "hmco_schema_version" not in attrs:
             raise self.fail("not an hmco result file (root attribute 'hmco_schema_version' is missing)")
         version = self.attr_int(attrs, "hmco_schema_version", "root attribute")
-        if version != SCHEMA_VERSION:
-            raise self.fail(f"hmco result schema version {version}, but this reader supports version {SCHEMA_VERSION}")
+        if not OLDEST_SCHEMA_VERSION <= version <= SCHEMA_VERSION:
+            raise self.fail(f"hmco result schema version {version}, but this reader supports versions "
+                            f"{OLDEST_SCHEMA_VERSION} to {SCHEMA_VERSION}")
+        self.schema = version
+
+    def output_names(self) -> list[str]:
+        """The file's scenario outputs: root attribute scenario_outputs (schema 3), or the variables
+        that held a built-in scenario's outputs in schema 2 (its SCHEMA2_OUTPUTS names present)."""
+        if self.schema >= 3:
+            names = self.attr_str(self.f.attrs, "scenario_outputs", "root attribute", default="").split()
+        else:
+            names = list(dict.fromkeys(s2 for outs in SCHEMA2_OUTPUTS.values() for (_, s2, _, _, _) in outs
+                                       if self.dataset(s2) is not None))
+        if len(names) > MAX_OUTPUTS:
+            raise self.fail(f"root attribute 'scenario_outputs' names {len(names)} outputs, allowed at most "
+                            f"{MAX_OUTPUTS}")
+        return names
+
+    def outputs(self, lengths: dict[str, int], axes: list[str]) -> dict[str, tuple]:
+        """{name: dims} of the scenario outputs, each a float64 (run) or (run, update) variable."""
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), "status_label"}
+        out = {}
+        for name in self.output_names():
+            if name in reserved or name in out or name in axes or name.endswith("_run"):
+                raise self.fail(f"scenario output '{name}' repeats or uses a reserved name")
+            d = self.dataset(name)
+            if d is None:
+                raise self.fail(f"variable '{name}' (a scenario output) is missing")
+            shapes = {(lengths["run"],): ("run",), (lengths["run"], lengths["update"]): ("run", "update")}
+            if d.shape not in shapes:
+                raise self.fail(f"scenario output '{name}' has shape {d.shape}, expected (run) or (run, update)")
+            if d.dtype.kind != "f" or d.dtype.itemsize != 8:
+                raise self.fail(f"scenario output '{name}' has element type {d.dtype.name}, expected float64")
+            self.plain_attributes(d, name, np.nan)
+            out[name] = shapes[d.shape]
+        return out
 
     def links(self) -> None:
         """Only the file's own plain datasets: hard links, to datasets, stored in the file (no external
@@ -331,7 +373,7 @@ class _Checker:
                 raise self.fail(f"dimension '{dim}' has length {n}, allowed at most {limits.DIMENSION_MAX[dim]} "
                                 "(the study limit)")
             lengths[dim], scales[dim] = n, d
-        _check_memory(self.path, lengths)  # before anything of the lengths' size is read
+        _check_memory(self.path, lengths, len(self.output_names()))  # before anything of that size is read
         for dim, d in scales.items():
             n = lengths[dim]
             values = self.read(d)
@@ -363,8 +405,7 @@ class _Checker:
     def variables(self, lengths: dict[str, int]) -> dict[str, object]:
         import h5py
 
-        wanted = [n for n in RUN_VARIABLES if (n != "episode_return" or "episode" in lengths)
-                  and (n not in ("human_kp", "human_kp_final") or self.dataset(n) is not None)]
+        wanted = [n for n in RUN_VARIABLES if n != "episode_return" or "episode" in lengths]
         if "episode" not in lengths and self.dataset("episode_return") is not None:
             raise self.fail("variable 'episode_return' exists but dimension 'episode' does not")
         found = {n: self.dataset(_H5_NAME.get(n, n)) for n in (*wanted, *STRING_VARIABLES)}
@@ -511,6 +552,7 @@ class _Checker:
         lengths = self.dimensions()
         found = self.variables(lengths)
         axes = self.sweep_axes(lengths)
+        self.found_outputs = self.outputs(lengths, axes)
         replicates = self.attr_int(attrs, "replicates", "root attribute")
         if replicates < 1:
             raise self.fail(f"root attribute 'replicates' is {replicates}, expected at least 1")
@@ -562,7 +604,8 @@ class _Checker:
             "streams": self.attr_str(attrs, "streams", "root attribute"),
             "cells_correlated": self.attr_int(attrs, "cells_correlated", "root attribute") != 0,
             "axes": [],
-            "human": any(self.dataset(n) is not None for n in ("human_kp", "human_kp_final")),
+            # A built-in's adapting human: its outputs that schema 2 stored as human_kp / human_kp_final.
+            "human": any(name in self.found_outputs for name in _human_outputs(expected.kind, self.schema)),
         }
         for name in STRING_VARIABLES:
             structure[name] = self.strings(self.dataset(name), name)
@@ -577,11 +620,18 @@ class _Checker:
                             f"{expected.kind}): {problem}")
 
 
-def load_bytes(lengths: dict[str, int]) -> int:
+def _human_outputs(kind: str, schema: int) -> list[str]:
+    """The variables of built-in `kind` that hold its adapting human: the outputs it declares in their
+    place (schema 3), or schema 2's human_kp, human_kp_final."""
+    return [name if schema >= 3 else s2 for (name, s2, _, _, _) in SCHEMA2_OUTPUTS.get(kind, ())
+            if s2 in ("human_kp", "human_kp_final")]
+
+
+def load_bytes(lengths: dict[str, int], outputs: int = 0) -> int:
     """Bytes the per-run variables of a file with these dimension lengths take in memory once
-    loaded (the dimension scales and every variable of RUN_VARIABLES; n_loop_episodes decoded to
-    float64, as xarray does)."""
-    total = sum(8 * n for n in lengths.values())
+    loaded (the dimension scales, every variable of RUN_VARIABLES and `outputs` scenario outputs,
+    counted per update; n_loop_episodes decoded to float64, as xarray does)."""
+    total = sum(8 * n for n in lengths.values()) + 8 * outputs * lengths.get("run", 0) * lengths.get("update", 0)
     for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
         if any(d not in lengths for d in dims):
             continue
@@ -604,10 +654,10 @@ def _available_memory() -> int | None:
     return None
 
 
-def _check_memory(path: str, lengths: dict[str, int]) -> None:
+def _check_memory(path: str, lengths: dict[str, int], outputs: int = 0) -> None:
     """MemoryError, before anything is allocated, if loading the file needs more memory than there
     is (a valid shard file of a huge study, or a file whose dimensions claim one)."""
-    need, available = load_bytes(lengths), _available_memory()
+    need, available = load_bytes(lengths, outputs), _available_memory()
     if available is not None and need > available:
         raise MemoryError(f"{path}: holding its {lengths.get('run', 0)} runs in memory needs {need} bytes, "
                           f"{available} available")
@@ -634,14 +684,14 @@ def _check_schema(path: str):
             checker = _Checker(path, f)
             config, lengths, axes, replicates = checker.check()
             checker.against_config(config, lengths, axes, replicates)
-            return config, lengths, axes, replicates
+            return config, lengths, axes, replicates, checker.found_outputs
     except FormatError:
         raise
     except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
 
 
-def _check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str]) -> None:
+def _check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outputs: dict) -> None:
     """4. The Dataset as xarray decoded it."""
     def fail(what):
         return FormatError(f"{path}: {what}")
@@ -653,10 +703,10 @@ def _check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str]) -> N
     for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
         if name == "episode_return" and "episode" not in lengths:
             continue
-        if name in ("human_kp", "human_kp_final") and name not in ds.variables:  # an older schema-2 file
-            continue
         decoded = np.dtype(np.float64) if fill is not None else np.dtype(f"{kind}{size}")
         expected[name] = (dims, lambda dt, want=decoded: dt == want, decoded.name)
+    for name, dims in outputs.items():
+        expected[name] = (dims, lambda dt: dt == np.float64, "float64")
     for name, dims in STRING_VARIABLES.items():
         expected[name] = (dims, lambda dt: dt.kind in "OSU", "strings")
     for a in axes:
@@ -725,23 +775,32 @@ def _read_checked(path: str):
 
     if hasattr(h5py.h5pl, "set_loading_state"):  # no filter plugin is loaded on behalf of a file (and the
         h5py.h5pl.set_loading_state(0)         # filter check of _Checker.links refuses their datasets first)
-    config, lengths, axes, replicates = _check_schema(path)
+    config, lengths, axes, replicates, outputs = _check_schema(path)
     try:
         with xr.open_dataset(path, engine="h5netcdf") as raw:
             ds = raw.load()
     except Exception as e:  # h5netcdf raises various types for damaged files
         raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
-    _check_dataset(path, ds, lengths, axes)
-    for name in ("human_kp", "human_kp_final"):  # older schema-2 files: a fixed human everywhere (NaN)
+    _check_dataset(path, ds, lengths, axes, outputs)
+    kind = str(config.get("scenario", {}).get("kind", "joystick"))
+    declared = SCHEMA2_OUTPUTS.get(kind, ())
+    if int(ds.attrs.get("hmco_schema_version", SCHEMA_VERSION)) < 3:
+        # Schema 2: its scenario's outputs under the names the scenario declares (the joystick's
+        # human_kp is its human_x); the fixed variables it does not declare (a joystick's NaN zeta) go.
+        legacy = dict(outputs)
+        ds = ds.rename({s2: name for (name, s2, _, _, _) in declared if s2 in legacy and s2 != name})
+        outputs = {name: legacy[s2] for (name, s2, _, _, _) in declared if s2 in legacy}
+        ds = ds.drop_vars([n for n in legacy if n not in outputs and n in ds.variables])
+        for (name, _, _, long_name, units) in declared:
+            if name in ds.variables:
+                ds[name].attrs.update({"long_name": long_name, "units": units, "hmco_role": OUTPUT_ROLE})
+    # A built-in's declared outputs the file lacks (no adapting human) read as NaN, as they always have.
+    for (name, _, per_update, long_name, units) in declared:
         if name not in ds.variables:
-            dims = RUN_VARIABLES[name][0]
-            ds[name] = (dims, np.full(tuple(lengths[d] for d in dims), np.nan))
-    # The joystick human's state is its compensation x [rad] (engine/MODEL.md §6.4), stored in the
-    # scenario-neutral human_kp / human_kp_final (analysis/results/FORMAT.md); named for what it is here.
-    if config.get("scenario", {}).get("kind") == "joystick":
-        for name, source in (("human_x", "human_kp"), ("human_x_final", "human_kp_final")):
-            ds[name] = (ds[source].dims, ds[source].values.copy(),
-                        {"long_name": "compensation x = x_f + x_s of the adapting joystick human", "units": "rad"})
+            dims = ("run", "update") if per_update else ("run",)
+            ds[name] = (dims, np.full(tuple(lengths[d] for d in dims), np.nan),
+                        {"long_name": long_name, "units": units, "hmco_role": OUTPUT_ROLE})
+    ds.attrs["scenario_outputs"] = list(outputs)
 
     ds.attrs["config"] = config
     ds.attrs["path"] = path

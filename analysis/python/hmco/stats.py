@@ -414,8 +414,8 @@ def _joystick_deviations_deg(ds, params):
     """(runs × len(params)) θ_final[p]·DEG_PER_RAD − β_deg (+ x_final·DEG_PER_RAD with an adapting
     human), NaN where the twist field is not uniform; β, x and the field read once for all params."""
     d = ds["theta_final"].values[:, params] * DEG_PER_RAD - joystick_beta_deg(ds)[:, None]
-    if "human_kp_final" in ds:  # an adapting human holds x of the compensation (MODEL §6.4): θ + x − β
-        x = ds["human_kp_final"].values.astype(float)[:, None]
+    if "human_x_final" in ds:  # an adapting human holds x of the compensation (MODEL §6.4): θ + x − β
+        x = ds["human_x_final"].values.astype(float)[:, None]
         d = np.where(np.isfinite(x), d + x * DEG_PER_RAD, d)
     return np.where(joystick_uniform_twist(ds)[:, None], d, np.nan)
 
