@@ -18,7 +18,7 @@ GOLDEN = os.path.join(REPO, "data", "golden")
 EXE = os.environ.get("HMCO_EXE")
 needs_exe = pytest.mark.skipif(not EXE, reason="HMCO_EXE not set")
 VALUES = ("status", "n_updates", "n_episodes", "n_steps", "n_skipped_loops", "theta_final", "theta", "grad",
-          "return_mean", "n_loop_episodes", "sigma", "zeta")
+          "return_mean", "n_loop_episodes", "sigma")
 
 
 def _run(study, out, *sets):
@@ -40,6 +40,17 @@ def test_default_human_is_bit_identical_to_the_golden_files(tmp_path, name):
             x, y = a[v][()], b[v][()]
             assert x.dtype == y.dtype and x.shape == y.shape, v
             assert x.tobytes() == y.tobytes(), f"{name}: {v} differs from the golden file"
+        # The scenario's declared outputs (schema 3) hold what the golden files (schema 2) held under
+        # their fixed names; a fixed variable the scenario does not declare (a joystick's zeta) was NaN.
+        kind = name.split("_")[0]
+        outputs = b.attrs["scenario_outputs"].split()
+        for out, old, *_ in hmco.io.SCHEMA2_OUTPUTS[kind]:
+            if out in outputs:
+                assert a[old][()].tobytes() == b[out][()].tobytes(), f"{name}: {out} differs from the golden {old}"
+        for old in ("zeta",):
+            if old not in [o for _, o, *_ in hmco.io.SCHEMA2_OUTPUTS[kind]]:
+                assert np.isnan(a[old][()]).all() and old not in b
+        assert outputs == (["zeta"] if kind == "seesaw" else []), outputs
         # a study without an adapting human has no human variables (as the golden files, which predate them)
         assert "human_kp" not in a and "human_kp" not in b and "human_kp_final" not in b
 

@@ -132,9 +132,9 @@ def test_foreign_hdf5(tmp_path):
 
 
 def test_other_schema_version(tmp_path):
-    def v3(f):
-        f.attrs["hmco_schema_version"] = np.int32(3)
-    _expect(hmco_testfiles.variant(JOY, tmp_path / "v3.h5", v3), "schema version 3", "supports version 2")
+    def v4(f):
+        f.attrs["hmco_schema_version"] = np.int32(4)
+    _expect(hmco_testfiles.variant(JOY, tmp_path / "v4.h5", v4), "schema version 4", "supports versions 2 to 3")
 
 
 def test_theta_deleted(tmp_path):

@@ -75,7 +75,7 @@ def _assert_header(text, ds):
     for dim, size in ds.sizes.items():
         assert f"\t{dim} = {size} ;" in text or f"\t{dim} = UNLIMITED ; // ({size} currently)" in text, dim
     assert "theta(run, update, param)" in text
-    assert ":hmco_schema_version = 2" in text
+    assert f":hmco_schema_version = {int(ds.attrs['hmco_schema_version'])}" in text  # 3, or 2 for the golden files
 
 
 def _assert_checksummed(path):

@@ -171,8 +171,8 @@ def _no_block_error(path: str, head: bytes, size: int) -> FormatError:
         return _journal_error(path)
     if head.startswith(HDF5_SIGNATURE) or head[USER_BLOCK_BYTES:].startswith(HDF5_SIGNATURE):
         return FormatError(f"{path}: an HDF5 file without hmco's HMCO-RESULT checksum block: not an hmco result "
-                           f"file of schema {SCHEMA_VERSION} (written by another program, or by an hmco older "
-                           f"than result schema {SCHEMA_VERSION})")
+                           f"file of schema {OLDEST_SCHEMA_VERSION} or later (written by another program, or by an "
+                           f"hmco older than result schema {OLDEST_SCHEMA_VERSION})")
     if 0 < size < USER_BLOCK_BYTES and (head.startswith(USER_BLOCK_MAGIC) or USER_BLOCK_MAGIC.startswith(head)):
         return FormatError(f"{path}: the file has {size} bytes, fewer than its {USER_BLOCK_BYTES}-byte "
                            "HMCO-RESULT block (truncated)")
