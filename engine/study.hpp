@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <string>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/options.hpp"
+#include "engine/scenarios/run_output.hpp"
 
 namespace hmco {
 
@@ -41,6 +43,10 @@ struct Study {
   std::vector<std::vector<int>> cell_index;  // per cell: index into each axis' values
   std::vector<CellOptions> cells;   // one resolved configuration per cell
   std::string resolved_toml;        // the full resolved config, stored in the result file
+  // The scenario outputs of a study whose scenario is not registered in this process (a plugin's
+  // file read without the plugin, studies/cli/stored_study.cpp): the file's own description, which
+  // study_output_columns returns in place of the registration's (engine/scenarios/run_output.hpp).
+  std::optional<std::vector<OutputColumn>> unregistered_outputs;
 
   std::int64_t num_runs() const { return static_cast<std::int64_t>(cells.size()) * replicates; }
   RunSpec run_spec(std::int64_t run) const;

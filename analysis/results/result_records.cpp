@@ -36,6 +36,7 @@ ResultInfo info_of(const ResultFile& f) {
   info.episodes = f.episodes;
   info.param_names = f.param_names;
   info.param_units = f.param_units;
+  info.outputs = f.outputs;
   return info;
 }
 
@@ -88,6 +89,13 @@ std::string pack(const ResultInfo& i) {
     p.put(static_cast<std::uint64_t>(list->size()));
     for (const std::string& t : *list) p.put(t);
   }
+  p.put(static_cast<std::uint64_t>(i.outputs.size()));
+  for (const OutputColumn& c : i.outputs) {
+    p.put(c.name);
+    p.put(static_cast<std::uint8_t>(c.per_update ? 1 : 0));
+    p.put(c.units);
+    p.put(c.long_name);
+  }
   return p.bytes();
 }
 
@@ -104,6 +112,16 @@ ResultInfo unpack(std::string_view bytes, const std::string& path) {
     const auto n = u.get<std::uint64_t>();
     if (n > static_cast<std::uint64_t>(i.params)) throw FormatError(path + ": the reader process sent too many parameters");
     for (std::uint64_t k = 0; k < n; ++k) list->push_back(u.text());
+  }
+  const auto outputs = u.get<std::uint64_t>();
+  if (outputs > kMaxOutputs) throw FormatError(path + ": the reader process sent too many scenario outputs");
+  for (std::uint64_t k = 0; k < outputs; ++k) {
+    OutputColumn c;
+    c.name = u.text();
+    c.per_update = u.get<std::uint8_t>() != 0;
+    c.units = u.text();
+    c.long_name = u.text();
+    i.outputs.push_back(std::move(c));
   }
   if (!u.done()) throw FormatError(path + ": the reader process sent a longer answer than expected");
   return i;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
 namespace hmco::results {
@@ -20,6 +21,7 @@ struct ResultInfo {
   double wall_seconds = 0;          // wall time spent on it so far [s] (stored when interrupted)
   std::int64_t env_steps = 0;       // env steps simulated so far (stored when interrupted)
   std::vector<std::string> param_names, param_units;  // (params): a plugin's layout when it is not loaded
+  std::vector<hmco::OutputColumn> outputs;            // its scenario outputs, as the file describes them
 };
 
 // Throws FormatError (result_reader.hpp) if `path` is not an intact hmco result file of this schema

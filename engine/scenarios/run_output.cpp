@@ -23,7 +23,7 @@ std::string run_outputs_problem(const std::vector<RunOutput>& outputs) {
 
 std::vector<const RunOutput*> study_run_outputs(const Study& study) {
   std::vector<const RunOutput*> out;
-  if (study.cells.empty()) return out;
+  if (study.cells.empty() || study.unregistered_outputs) return out;
   const ScenarioRegistration* reg = find_scenario(study.cells.front().scenario);
   if (reg == nullptr) return out;
   for (const RunOutput& o : reg->outputs)
@@ -38,6 +38,7 @@ OutputColumn output_column(const RunOutput& o) {
 }
 
 std::vector<OutputColumn> study_output_columns(const Study& study) {
+  if (study.unregistered_outputs) return *study.unregistered_outputs;
   std::vector<OutputColumn> out;
   for (const RunOutput* o : study_run_outputs(study)) out.push_back(output_column(*o));
   return out;

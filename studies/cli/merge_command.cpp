@@ -61,7 +61,8 @@ int merge_command(const MergeArgs& args) {
   }
   Study study;
   try {  // a plugin's scenario not loaded: the shape its config states, with the first file's parameters
-    const ParamLayout params{infos[0].param_names, infos[0].param_units};
+    const ParamLayout params{infos[0].param_names, infos[0].param_units,
+                             infos[0].schema_version >= 3 ? infos[0].outputs : std::vector<OutputColumn>{}};
     study = stored_study(infos[0].config_toml, args.inputs[0], "file", &params);
   } catch (const results::FormatError& e) {
     std::fprintf(stderr, "hmco merge: %s\n", e.what());

@@ -33,7 +33,9 @@ Study stored_study(const std::string& config_toml, const std::string& path, cons
     if (params == nullptr || !unregistered_scenario(config_toml, path)) throw results::FormatError(prefix + e.what());
   }
   try {  // a scenario this process does not have: its shape, without its code
-    return config::study_shape(config_toml, params->names, params->units, path);
+    Study s = config::study_shape(config_toml, params->names, params->units, path);
+    s.unregistered_outputs = params->outputs;  // its declared outputs, as the file describes them
+    return s;
   } catch (const config::ConfigError& e) {
     throw results::FormatError(prefix + e.what() + " (its scenario is not loaded: read as a study of an unknown scenario)");
   }

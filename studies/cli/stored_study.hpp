@@ -13,9 +13,11 @@
 
 namespace hmco::cli {
 
-// The file's param_name and param_units (ResultFile, ResultInfo), or none (a journal).
+// The file's param_name and param_units (ResultFile, ResultInfo) and its schema-3 scenario outputs,
+// or none (a journal): what a study of a scenario this process does not have takes from the file.
 struct ParamLayout {
   std::vector<std::string> names, units;
+  std::vector<OutputColumn> outputs;
 };
 
 // FormatError "<path>: the study config stored in the <holder> does not load: ..." when neither does.

@@ -112,7 +112,9 @@ Tables result_tables(const std::string& path, const results::ReadOptions& read, 
       path,
       [&](const results::SendToParent& send) {
         results::ResultFile file = results::read_results(path, read);
-        const ParamLayout params{file.param_names, file.param_units};
+        // A schema-2 file's fixed variables are no plugin's outputs (adopt_schema2_outputs drops them).
+        const ParamLayout params{file.param_names, file.param_units,
+                                 file.schema_version >= 3 ? file.outputs : std::vector<OutputColumn>{}};
         const Study study = stored_study(file.config_toml, path, "file", &params);
         results::adopt_schema2_outputs(file, study);  // a schema-2 file: its outputs under their declared names
         results::check_matches_study(file, study);

@@ -292,7 +292,7 @@ SMALL_CASES = [
     ("episode_return_without_episode", _episode_return, ["'episode_return' exists but dimension 'episode'"]),
     ("version_missing", _attr("/", "hmco_schema_version", None),
      ["not an hmco result file", "'hmco_schema_version' is missing"]),
-    ("version_1", _attr("/", "hmco_schema_version", np.int32(1)), ["schema version 1, but this reader supports version 2"]),
+    ("version_1", _attr("/", "hmco_schema_version", np.int32(1)), ["schema version 1, but this reader supports versions 2 to 3"]),
     ("version_text", _attr("/", "hmco_schema_version", "2"), ["'hmco_schema_version' is not one integer"]),
     ("replicates_3", _attr("/", "replicates", np.int32(3)), ["8 runs, but 1 cells × 3 replicates = 3"]),
     ("replicates_0", _attr("/", "replicates", np.int32(0)), ["'replicates' is 0, expected at least 1"]),

@@ -101,6 +101,10 @@ OLDEST_SCHEMA_VERSION = 2       # still read (analysis/results/schema.hpp kOldes
 OUTPUT_ROLE = "scenario output"  # attribute hmco_role of a scenario output
 MAX_OUTPUTS = 64                 # analysis/results/schema.hpp kMaxOutputs
 SCHEMA2_OUTPUTS = _run_schema.SCHEMA2_OUTPUTS
+# Schema 2's fixed variables: the adapting human's existed only with one, the others in every file.
+_SCHEMA2_HUMAN = ("human_kp", "human_kp_final")
+_SCHEMA2_EVERY_FILE = tuple(dict.fromkeys(s2 for outs in SCHEMA2_OUTPUTS.values() for (_, s2, _, _, _) in outs
+                                          if s2 not in _SCHEMA2_HUMAN))
 
 # The user block (analysis/results/file_checksum.hpp).
 USER_BLOCK_BYTES = 512
@@ -301,6 +305,9 @@ class _Checker:
         if self.schema >= 3:
             names = self.attr_str(self.f.attrs, "scenario_outputs", "root attribute", default="").split()
         else:
+            missing = [n for n in _SCHEMA2_EVERY_FILE if self.dataset(n) is None]
+            if missing:
+                raise self.fail(f"hmco schema v2 file lacks required variable(s): {', '.join(missing)}")
             names = list(dict.fromkeys(s2 for outs in SCHEMA2_OUTPUTS.values() for (_, s2, _, _, _) in outs
                                        if self.dataset(s2) is not None))
         if len(names) > MAX_OUTPUTS:
@@ -624,7 +631,7 @@ def _human_outputs(kind: str, schema: int) -> list[str]:
     """The variables of built-in `kind` that hold its adapting human: the outputs it declares in their
     place (schema 3), or schema 2's human_kp, human_kp_final."""
     return [name if schema >= 3 else s2 for (name, s2, _, _, _) in SCHEMA2_OUTPUTS.get(kind, ())
-            if s2 in ("human_kp", "human_kp_final")]
+            if s2 in _SCHEMA2_HUMAN]
 
 
 def load_bytes(lengths: dict[str, int], outputs: int = 0) -> int:
