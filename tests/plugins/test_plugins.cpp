@@ -135,6 +135,32 @@ TEST_F(Plugins, PlanRunAndSummarizeTheLastWithoutThePlugin) {
   // Runs of the bandit: 40 updates of a 1-step episode each, θ near its optimum 1.5.
   const results::ResultFile f = results::read_results(out.string());
   for (std::int64_t r = 0; r < f.runs; ++r) EXPECT_NEAR(f.theta_final[static_cast<std::size_t>(r)], 1.5, 0.3);
+  // Its declared outputs (tests/scenarios/gaussian_bandit.cpp), described by the file: this process
+  // has no bandit registered, yet reads them with their shapes, units and descriptions.
+  ASSERT_EQ(f.outputs.size(), 2u);
+  EXPECT_EQ(f.outputs[0], (OutputColumn{"mean_action", true, "m", "mean action a over the loop's steps"}));
+  EXPECT_EQ(f.outputs[1], (OutputColumn{"optimum_final", false, "m", "the optimum c at the end of the run"}));
+  ASSERT_NE(f.output("optimum_final"), nullptr);
+  for (double c : *f.output("optimum_final")) EXPECT_EQ(c, 1.5);
+  const std::vector<double>& mean_action = *f.output("mean_action");
+  EXPECT_TRUE(std::isnan(mean_action[0]));
+  EXPECT_NEAR(mean_action[static_cast<std::size_t>(f.n_updates[0])], 1.5, 0.5);
+}
+
+TEST_F(Plugins, ShardsOfAPluginWithOutputsMergeWithoutThePluginToTheUnshardedFile) {
+  const fs::path dir = scratch_dir();
+  const auto file = [&](const char* name) { return (dir / name).string(); };
+  ASSERT_EQ(run(hmco({"--plugin", bandit(), "run", bandit_study(), "-o", file("full.h5"), "-q"}), dir, "full").code, 0);
+  for (const char* shard : {"0/2", "1/2"}) {
+    const std::string out = file(shard[0] == '0' ? "s0.h5" : "s1.h5");
+    ASSERT_EQ(run(hmco({"--plugin", bandit(), "run", bandit_study(), "--shard", shard, "-o", out, "-q"}), dir, out).code, 0);
+  }
+  const Outcome merged = run(hmco({"merge", "-o", file("merged.h5"), file("s0.h5"), file("s1.h5")}), dir, "merge");
+  ASSERT_EQ(merged.code, 0) << merged.err;
+  EXPECT_EQ(h5diff_datasets(file("full.h5"), file("merged.h5"), dir), "");
+  const results::ResultFile f = results::read_results(file("merged.h5"));
+  ASSERT_EQ(f.outputs.size(), 2u);
+  for (double c : *f.output("optimum_final")) EXPECT_EQ(c, 1.5);
 }
 
 TEST_F(Plugins, ShardsMergedWithoutThePluginEqualTheUnshardedRun) {

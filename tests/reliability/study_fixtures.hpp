@@ -238,7 +238,9 @@ inline std::string compare_results(const fs::path& a_path, const fs::path& b_pat
   add(compare_array("theta", a.theta, b.theta));
   add(compare_array("grad", a.grad, b.grad));
   add(compare_array("return_mean", a.return_mean, b.return_mean));
-  add(compare_array("zeta", a.zeta, b.zeta));
+  if (a.outputs != b.outputs) add("scenario outputs differ");
+  else
+    for (std::size_t o = 0; o < a.outputs.size(); ++o) add(compare_array(a.outputs[o].name.c_str(), a.output_values[o], b.output_values[o]));
   add(compare_array("sigma", a.sigma, b.sigma));
   add(compare_array("n_loop_episodes", a.n_loop_episodes, b.n_loop_episodes));
   add(compare_array("episode_return", a.episode_return, b.episode_return));
