@@ -118,11 +118,10 @@ std::int64_t read_bytes(const RecordShape& shape, const ReadOptions& options);
 // crash libhdf5.
 ResultFile read_results(const std::string& path, const ReadOptions& options = {});
 
-// A schema-2 file stored its scenario's outputs in fixed variables (zeta, and for an adapting human
-// human_kp, human_kp_final), which the reader lists under those names. This names them as the
-// study's scenario declares them (RunOutput::schema2_name: the joystick's human_kp is its human_x),
-// with the declared units and long_name, and drops those the scenario does not declare (a
-// joystick's NaN zeta). Nothing for a schema-3 file. Call it before check_matches_study.
+// A schema-2 file stored its scenario's outputs in fixed variables (FORMAT.md §4a "Older files"),
+// which the reader lists under those names (every registered RunOutput::schema2_name it has). This
+// names them as the study's scenario declares them, with the declared units and long_name, and drops
+// those the scenario does not declare. Nothing for a schema-3 file. Call it before check_matches_study.
 void adopt_schema2_outputs(ResultFile& file, const hmco::Study& study);
 
 }  // namespace hmco::results

@@ -42,7 +42,7 @@ class ResultWriter {
   ResultWriter& operator=(const ResultWriter&) = delete;
 
   // Accepts one finished run. Trace vectors hold `rows` rows (RunRecord's shapes); grad,
-  // return_mean, loop_episodes, sigma and zeta may also be empty (stored as fill), episode_returns
+  // return_mean, loop_episodes, sigma and each scenario output may also be empty (stored as fill), episode_returns
   // may be shorter than the episode dimension (NaN-padded). A run given twice throws.
   void write(const hmco::RunRecord& record);
   void write(hmco::RunRecord&& record);

@@ -42,7 +42,7 @@ namespace hmco::results {
 
 inline constexpr char kJournalMagic[8] = {'H', 'M', 'C', 'O', 'J', 'R', 'N', 'L'};
 // 2: the header lists the scenario outputs and every run record holds them (engine/scenarios/run_output.hpp);
-// a format-1 journal (fixed zeta and the adapting human's trailer) is refused with a message naming both.
+// a format-1 journal (written before them, FORMAT.md §9) is refused with a message naming both formats.
 inline constexpr std::uint32_t kJournalFormatVersion = 2;
 
 struct JournalHeader {

@@ -24,7 +24,7 @@
 namespace hmco::results {
 
 inline constexpr int kSchemaVersion = 3;  // 3: scenario outputs (below); 2: user-block checksum, Fletcher-32, v1.8 metadata
-inline constexpr int kOldestSchemaVersion = 2;  // still read: its fixed zeta / human_kp variables are a scenario's outputs
+inline constexpr int kOldestSchemaVersion = 2;  // still read: its fixed variables are a scenario's outputs (FORMAT.md §4a)
 
 enum class Dim { kRun, kUpdate, kParam, kCell, kAgent, kEpisode };
 inline constexpr int kNumDims = 6;
