@@ -163,3 +163,27 @@ def test_load_cell_table_and_figures_without_the_plugin(reach_file, tmp_path):
     assert {f["name"] for f in swept} == {"sweep_final_machine.stiffness", "sweep_final_machine.damping",
                                           "sweep_return_final"}
     assert all(os.path.isfile(f["png"]) for f in drawn + swept)
+
+
+@needs_exe
+def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_path):
+    """The bandit declares mean_action (per update) and optimum_final (per run) in its registration
+    (tests/scenarios/gaussian_bandit.cpp): hmco.load and hmco summarize read them from the file alone."""
+    import numpy as np
+
+    import hmco
+
+    out = tmp_path / "bandit.h5"
+    subprocess.run([EXE, "--plugin", BANDIT, "run", BANDIT_TOML, "-o", str(out), "-q"], check=True,
+                   capture_output=True, timeout=300)
+    ds = hmco.load(out)
+    assert "hmco._core" not in sys.modules, "reading needs no native module and no plugin"
+    assert ds.attrs["scenario_outputs"] == ["mean_action", "optimum_final"]
+    assert ds["mean_action"].dims == ("run", "update") and ds["optimum_final"].dims == ("run",)
+    assert ds["mean_action"].attrs["units"] == "m" and ds["mean_action"].attrs["hmco_role"] == "scenario output"
+    assert ds["optimum_final"].attrs["long_name"] == "the optimum c at the end of the run"
+    assert (ds["optimum_final"].values == 1.5).all()
+    assert np.isnan(ds["mean_action"].values[:, 0]).all() and np.isfinite(ds["mean_action"].values[:, 1]).all()
+    done = subprocess.run([EXE, "summarize", str(out)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "8/8 runs finished" in done.stdout

@@ -345,7 +345,7 @@ def test_an_adapting_joystick_human_is_part_of_the_correction(tmp_path):
                     "--set", 'sweep."learning.alpha0"=[0.9]', "--set", 'sweep."human.rate_slow"=[0.05]'],
                    check=True, capture_output=True, timeout=300)
     ds = hmco.load(str(out))
-    x = ds["human_kp_final"].values
+    x = ds["human_x_final"].values  # the joystick human's declared output (FORMAT.md §4a)
     adapting = np.isfinite(x)
     assert adapting.any() and (~adapting).any()
     err, _ = stats.joystick_errors(ds)
