@@ -41,8 +41,11 @@ void write(const hmco::Study& study, const fs::path& path) {
   writer.finish(meta());
 }
 
+// The shape with the file's scenario outputs, as stored_study (studies/cli/stored_study.cpp) gives it.
 hmco::Study shape_of(const hmco::Study& study) {
-  return config::study_shape(study.resolved_toml, study.param_names(), study.param_units(), "shape");
+  hmco::Study shape = config::study_shape(study.resolved_toml, study.param_names(), study.param_units(), "shape");
+  shape.unregistered_outputs = study_output_columns(study);
+  return shape;
 }
 
 // The real study's file matches the shape, the shape has the real study's run specs, and the

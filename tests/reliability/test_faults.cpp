@@ -24,7 +24,8 @@ constexpr std::int64_t kRuns = 120;  // small_study.toml
 // journal yet; a journal without runs may be kept or removed).
 // hmco_run checkpoints every 10 runs only, so journal_sync occurrences are: 1 = the new journal's
 // header, k = after run 10·(k−1), 14 = closing the complete journal before the result file is built.
-// h5_write occurs 28 times for this study (14 variables × 2 blocks of runs).
+// h5_write occurs 26 times for this study (13 variables × 2 blocks of runs; the joystick study
+// declares no scenario outputs).
 struct Fault {
   const char* point;
   int n;
@@ -34,7 +35,7 @@ struct Fault {
 const Fault kFaults[] = {
     {"journal_create", 1, -1}, {"journal_sync", 1, 0},    {"journal_append", 1, 0}, {"journal_append", 60, 59},
     {"journal_append", 120, 119}, {"journal_sync", 2, 10}, {"journal_sync", 7, 60},  {"journal_sync", 14, kRuns},
-    {"h5_create", 1, kRuns},   {"h5_write", 1, kRuns},   {"h5_write", 14, kRuns},   {"h5_write", 28, kRuns},
+    {"h5_create", 1, kRuns},   {"h5_write", 1, kRuns},   {"h5_write", 13, kRuns},   {"h5_write", 26, kRuns},
     {"h5_flush", 1, kRuns},    {"h5_close", 1, kRuns},   {"stamp", 1, kRuns},       {"publish", 1, kRuns},
     {"journal_remove", 1, kRuns},
 };

@@ -83,8 +83,9 @@ TEST(InputBombs, AFifoInPlaceOfTheLockDoesNotHangTheSummaryOfAJournal) {
   EXPECT_THAT(o.out, HasSubstr("120 of 120 runs in the journal"));
 }
 
-// The journal's header with one of its numbers replaced (the shape's eight int64 end its payload:
-// runs replicates updates params agents episodes first_run end_run) and its CRC made valid again.
+// The journal's header with one of its numbers replaced (the shape's eight int64 — runs replicates
+// updates params agents episodes first_run end_run — end its payload but for the u32 count of
+// scenario outputs, 0 for these joystick studies) and its CRC made valid again.
 void forge_header_number(const fs::path& journal, int which, std::int64_t value) {
   std::fstream f(journal, std::ios::in | std::ios::out | std::ios::binary);
   char head[20];
@@ -93,7 +94,10 @@ void forge_header_number(const fs::path& journal, int which, std::int64_t value)
   std::memcpy(&length, head + 12, 4);
   std::string payload(length, '\0');
   f.read(payload.data(), length);
-  std::memcpy(payload.data() + payload.size() - 64 + 8 * which, &value, 8);
+  std::uint32_t outputs = 1;
+  std::memcpy(&outputs, payload.data() + payload.size() - 4, 4);
+  ASSERT_EQ(outputs, 0u) << "a study without scenario outputs";
+  std::memcpy(payload.data() + payload.size() - 4 - 64 + 8 * which, &value, 8);
   const std::uint32_t crc = results::crc32_update(0, payload.data(), payload.size());
   f.seekp(16);
   f.write(reinterpret_cast<const char*>(&crc), 4);
