@@ -14,6 +14,8 @@
 #include <hdf5.h>
 #include <stdlib.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -26,6 +28,7 @@
 #include "analysis/results/file_checksum.hpp"
 #include "analysis/results/result_reader.hpp"
 #include "analysis/results/result_records.hpp"
+#include "analysis/results/study_match.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/study_loader.hpp"
 #include "tests/analysis/hdf5_metadata.hpp"
@@ -382,6 +385,38 @@ TEST(ForeignContent, EveryDamagedFileIsExit2ForBothReaders) {
     const Outcome s = summarize(path), m = merge(path, dir);
     EXPECT_EQ(s.exit_code, 2) << s.err;
     EXPECT_EQ(m.exit_code, 2) << m.err;
+  }
+}
+
+}  // namespace
+}  // namespace hmco
+
+namespace hmco {
+namespace {
+
+// The golden files are schema 2: their fixed variables load as the outputs their scenario declares
+// (analysis/results/FORMAT.md §4a "Older files"), and the file then matches its own config.
+TEST(GoldenSchema2, FixedVariablesLoadAsTheDeclaredOutputs) {
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"seesaw_tiny", {"zeta"}}, {"seesaw_duo_tiny", {"zeta"}}, {"joystick_tiny", {}}, {"joystick_fail", {}}};
+  for (const auto& [name, outputs] : expected) {
+    results::ResultFile f = results::read_results(golden(name));
+    EXPECT_EQ(f.schema_version, 2) << name;
+    ASSERT_FALSE(f.outputs.empty()) << name << ": every schema-2 file has zeta";
+    const std::vector<double> stored = f.output_values[0];  // zeta as the file holds it
+    const Study study = config::load_study_text(f.config_toml, {}, name);
+    results::adopt_schema2_outputs(f, study);
+    std::vector<std::string> names;
+    for (const OutputColumn& c : f.outputs) names.push_back(c.name);
+    EXPECT_EQ(names, outputs) << name;
+    EXPECT_EQ(results::study_mismatch(f, study), "") << name;
+    if (!outputs.empty()) {
+      EXPECT_EQ(f.outputs[0], output_column(*study_run_outputs(study)[0])) << name << ": the declared description";
+      ASSERT_NE(f.output("zeta"), nullptr);
+      EXPECT_EQ(std::memcmp(f.output("zeta")->data(), stored.data(), stored.size() * sizeof(double)), 0) << name;
+    } else {
+      for (double z : stored) EXPECT_TRUE(std::isnan(z)) << name << ": a joystick's dropped zeta was NaN";
+    }
   }
 }
 
