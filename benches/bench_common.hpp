@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "engine/study.hpp"
 #include "engine/study_builders.hpp"
 
@@ -25,9 +27,9 @@ inline double deg(double d) { return d * std::numbers::pi / 180.0; }
 inline CellOptions joystick_cell(int max_updates, int rbf_grid = 0) {
   CellOptions c;
   c.scenario = ScenarioKind::kJoystick;
-  c.joystick.screen = 70.0;
-  c.joystick.start_x = c.joystick.start_y = 35.0;
-  c.joystick.twist_rad = c.joystick.twist_end_rad = deg(50.0);
+  joystick_options(c).screen = 70.0;
+  joystick_options(c).start_x = joystick_options(c).start_y = 35.0;
+  joystick_options(c).twist_rad = joystick_options(c).twist_end_rad = deg(50.0);
   c.learning.horizon = 50;
   c.learning.gamma = 0.85;
   c.learning.update = UpdateRule::kLm;
@@ -41,8 +43,8 @@ inline CellOptions joystick_cell(int max_updates, int rbf_grid = 0) {
 inline CellOptions seesaw_cell(int max_updates) {
   CellOptions c;
   c.scenario = ScenarioKind::kSeesaw;
-  c.seesaw.human_kp = 10.0;
-  c.seesaw.human_kd = 0.0;
+  seesaw_options(c).human_kp = 10.0;
+  seesaw_options(c).human_kd = 0.0;
   c.learning.horizon = 120;
   c.learning.gamma = 0.95;
   c.learning.update = UpdateRule::kLm;

@@ -33,7 +33,7 @@ void BM_PolicyUpdate(benchmark::State& state) {
   cell.learning.n_min = cell.learning.n_max = kEpisodes;
   // The smallest positive radius passes the (0, screen] check; its square underflows to 0, so the
   // target is never reached, exactly as with 0.
-  cell.joystick.reach_radius = std::numeric_limits<double>::denorm_min();
+  joystick_options(cell).reach_radius = std::numeric_limits<double>::denorm_min();
   const Study study = single_cell_study(cell, kLanes);
   const std::vector<std::int64_t> runs = all_runs(study);
   std::int64_t steps = 0, updates = 0;

@@ -19,7 +19,7 @@ Study sweep_study() {
   int i = 0;
   for (double beta : {10.0, 50.0, 120.0}) {
     CellOptions cell = joystick_throughput_cell();
-    cell.joystick.twist_rad = cell.joystick.twist_end_rad = deg(beta);
+    joystick_options(cell).twist_rad = joystick_options(cell).twist_end_rad = deg(beta);
     study.cells.push_back(cell);
     study.cell_index.push_back({i++});
     axis.numbers.push_back(beta);

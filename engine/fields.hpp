@@ -267,7 +267,7 @@ TypedField<typename field_detail::Member<decltype(Member)>::Class> field(FieldDo
   return {std::move(f)};
 }
 
-// An enum field that allows only `allowed` of its table (the seesaw's start modes), in that order.
+// An enum field that allows only `allowed` of its table (a scenario's start modes), in that order.
 template <auto Member, NamedEnum E>
 TypedField<typename field_detail::Member<decltype(Member)>::Class> field(FieldDoc doc, std::span<const E> allowed) {
   static_assert(std::is_same_v<typename field_detail::Member<decltype(Member)>::Type, E>);
@@ -277,7 +277,7 @@ TypedField<typename field_detail::Member<decltype(Member)>::Class> field(FieldDo
   return f;
 }
 
-// A pair [a, b] of two double members of one struct (JoystickOptions' start_x, start_y).
+// A pair [a, b] of two double members of one struct (a start position's x and y).
 template <auto First, auto Second>
 TypedField<typename field_detail::Member<decltype(First)>::Class> pair_field(FieldDoc doc) {
   using C = typename field_detail::Member<decltype(First)>::Class;

@@ -42,7 +42,7 @@ inline bool agent_keys(std::span<const Field> fields) {
 
 }  // namespace group_detail
 
-// A struct that is the member `Member` of CellOptions (&CellOptions::joystick).
+// A struct that is the member `Member` of CellOptions (&CellOptions::learning).
 template <auto Member, class T>
 OptionsGroup member_group(const FieldList<T>& fields) {
   static_assert(std::is_same_v<decltype(Member), T CellOptions::*>);
@@ -89,7 +89,7 @@ OptionsGroup registered_group(const FieldList<T>& fields) {
     const T* held = c.registered.get<T>();
     T changed = held ? *held : T{};
     if (!f.set(&changed, v)) return false;
-    c.registered = AnyOptions(std::move(changed));
+    c.registered.set(std::move(changed));
     return true;
   };
   return g;
@@ -121,8 +121,8 @@ std::vector<const OptionsGroup*> options_of(ScenarioKind kind);
 const Field* find_field(ScenarioKind kind, std::string_view key);
 
 // The cell (without agents) and the agent that a study file stating only scenario.kind describes:
-// the structs' initialisers, with the registration's defaults of shared options (the seesaw's
-// horizon 120) applied.
+// the structs' initialisers, with the registration's defaults of shared options (a longer
+// horizon) applied.
 CellOptions default_cell(ScenarioKind kind);
 AgentOptions default_agent(ScenarioKind kind);
 

@@ -34,22 +34,15 @@ enum class StartMode { kFixed, kRandom, kContinue };            // engine/MODEL.
 inline constexpr EnumName<StartMode> kStartModeNames[] = {
     {StartMode::kFixed, "fixed"}, {StartMode::kRandom, "random"}, {StartMode::kContinue, "continue"}};
 constexpr std::span<const EnumName<StartMode>> enum_names(StartMode) { return kStartModeNames; }
-// The start modes of a seesaw (nothing carries over between its episodes), the default first.
-inline constexpr StartMode kSeesawStartModes[] = {StartMode::kRandom, StartMode::kFixed};
 
-enum class TwistField { kUniform, kLinearX, kVortex };          // engine/MODEL.md §6.1 `twist_field`
-inline constexpr EnumName<TwistField> kTwistFieldNames[] = {
-    {TwistField::kUniform, "uniform"}, {TwistField::kLinearX, "linear_x"}, {TwistField::kVortex, "vortex"}};
-constexpr std::span<const EnumName<TwistField>> enum_names(TwistField) { return kTwistFieldNames; }
-
-enum class PolicyFamily { kRotation, kRbf, kGains };            // joystick families; seesaw gains
+// The policy families of the built-in scenarios (one angle, an RBF field of angles, controller
+// gains); each scenario's registration says which an agent of it may have.
+enum class PolicyFamily { kRotation, kRbf, kGains };
 inline constexpr EnumName<PolicyFamily> kPolicyFamilyNames[] = {
     {PolicyFamily::kRotation, "rotation"}, {PolicyFamily::kRbf, "rbf"}, {PolicyFamily::kGains, "gains"}};
 constexpr std::span<const EnumName<PolicyFamily>> enum_names(PolicyFamily) { return kPolicyFamilyNames; }
-// The families a joystick agent may have (`agents.*.policy`); a seesaw agent is always kGains.
-inline constexpr PolicyFamily kJoystickPolicies[] = {PolicyFamily::kRotation, PolicyFamily::kRbf};
 
-enum class Exploration { kAction, kGain };                      // seesaw, engine/MODEL.md §6.2
+enum class Exploration { kAction, kGain };                      // of a gains agent, engine/MODEL.md §6.2
 inline constexpr EnumName<Exploration> kExplorationNames[] = {{Exploration::kAction, "action"},
                                                               {Exploration::kGain, "gain"}};
 constexpr std::span<const EnumName<Exploration>> enum_names(Exploration) { return kExplorationNames; }
@@ -75,55 +68,15 @@ inline constexpr EnumName<Streams> kStreamsNames[] = {{Streams::kIndependent, "i
                                                       {Streams::kPaired, "paired"}};
 constexpr std::span<const EnumName<Streams>> enum_names(Streams) { return kStreamsNames; }
 
-// A seesaw controller gain. Its value is the index AgentOptions::learns holds (0 = kp, 1 = kd), and
-// its name is the parameter's name (`agents.*.learns`, `init.kp`, the result file's param_name).
-enum class Gain { kKp = 0, kKd = 1 };
-inline constexpr EnumName<Gain> kGainNames[] = {{Gain::kKp, "kp"}, {Gain::kKd, "kd"}};
-constexpr std::span<const EnumName<Gain>> enum_names(Gain) { return kGainNames; }
-
-// Joystick, indirect shared control (engine/MODEL.md §6.1, thesis §5.1).
-struct JoystickOptions {
-  double screen = 70.0;             // side L of the square screen [units]; thesis §5.1.2
-  double twist_rad = 0.0;           // joystick twist β (uniform field) or β at x = 0 [rad]
-  TwistField twist_field = TwistField::kUniform;
-  double twist_end_rad = 0.0;       // β at x = L for `linear_x`; vortex: β at the screen corners [rad]
-  StartMode start = StartMode::kFixed;
-  double start_x = 35.0;            // fixed start cursor [units]; default the centre
-  double start_y = 35.0;
-  double reach_radius = 1.0;        // target reached when ‖q − p'‖ ≤ this [units]; chosen here
-  double human_noise_rad = 0.0;     // η ~ U(−η_max, η_max) on the human's direction [rad]; thesis §6.3
-  // A task that changes (engine/MODEL.md §6.5): after the run's t-th policy update β is shifted by
-  // twist_change_rad · clamp((t − twist_change_update + 1) / twist_change_span, 0, 1).
-  double twist_change_rad = 0.0;    // Δβ [rad]; 0 = a stationary task (default)
-  int twist_change_update = 1;      // u: the first update after which the shift applies
-  int twist_change_span = 1;        // D: updates over which Δβ is reached (1 = a step, more = a drift)
-
-  bool operator==(const JoystickOptions&) const = default;  // field by field (tests)
-};
-
-// Seesaw, direct shared control (engine/MODEL.md §6.2, thesis §5.2).
-struct SeesawOptions {
-  double inertia = 1.0;             // J [kg m²]; thesis §5.2.2
-  double human_kp = 10.0;           // fixed human stiffness k_ph; thesis §5.2.2
-  double human_kd = 0.0;            // fixed human damping k_dh; thesis §5.2.2
-  double human_noise = 0.0;         // human torque noise U(−a, a) [N m]; chosen here
-  StartMode start = StartMode::kRandom;
-  double angle0_max = 0.5;          // random start φ ~ U(−a, a) [rad]; chosen here
-  double angle0 = 0.5;              // fixed start φ [rad]
-  double fall_angle = 0.0;          // episode ends when |φ| > this [rad]; 0 = never
-
-  bool operator==(const SeesawOptions&) const = default;  // field by field (tests)
-};
-
 // One learning agent: a Gaussian policy N(μ_θ, Σ·I) and its own estimator and update state.
 struct AgentOptions {
   std::string name = "machine";
   PolicyFamily policy = PolicyFamily::kRotation;
   int rbf_grid = 1;                 // n for the n×n RBF grid (H = n²)
   double rbf_support = 0.0;         // compact support radius of the RBF features [grid spacings]; 0 = dense (config: an integer)
-  Exploration exploration = Exploration::kAction;  // seesaw only
-  std::vector<int> learns;          // seesaw: gains learned, as Gain values (0 = kp, 1 = kd), ascending
-  double fixed_kp = 0.0;            // seesaw: gains this agent applies but does not learn
+  Exploration exploration = Exploration::kAction;  // gains family only
+  std::vector<int> learns;          // gains family: gains learned (0 = kp, 1 = kd), ascending
+  double fixed_kp = 0.0;            // gains family: gains this agent applies but does not learn
   double fixed_kd = 0.0;
   double sigma = 0.1;               // exploration variance Σ (not std); thesis §5.1.2
   double sigma_min = 1e-3;          // floor of the decayed Σ; chosen here
@@ -139,9 +92,9 @@ struct AgentOptions {
 
 // Algorithm 3's loops and the update rule (engine/MODEL.md §3–§5).
 struct LearningOptions {
-  int horizon = 50;                 // K steps per episode; joystick 50, seesaw 120: chosen here
+  int horizon = 50;                 // K steps per episode; chosen here (a registration may change it)
   double dt = 1.0 / 60.0;           // Δt [s]; thesis §5.1.2
-  double gamma = 0.85;              // discount; thesis §5.1.2 (seesaw 0.95)
+  double gamma = 0.85;              // discount; thesis §5.1.2 (a registration may change it)
   ReturnKind return_kind = ReturnKind::kDiscounted;
   double alpha0 = 0.9;              // α_0; thesis §5.1.2
   AlphaSchedule alpha_schedule = AlphaSchedule::kHarmonic;  // thesis "α_t = 1/t"
@@ -166,10 +119,8 @@ struct LearningOptions {
 
 // Everything one cell of a study needs; all cells of a study share the parameter layout.
 struct CellOptions {
-  ScenarioKind scenario = ScenarioKind::kJoystick;
-  JoystickOptions joystick;
-  SeesawOptions seesaw;
-  AnyOptions registered;            // options of a scenario registered outside this header (its own type)
+  ScenarioKind scenario{};          // the first registered scenario by default
+  AnyOptions registered;            // the scenario's own options structs, one box per type
   LearningOptions learning;
   std::vector<AgentOptions> agents;
   bool record_episodes = false;     // keep every episode's return (large)
@@ -204,8 +155,21 @@ struct OptionViolation {
 std::optional<OptionViolation> find_violation(const CellOptions& options);
 
 // True when `options` satisfies every rule (ranges, enum values, the parameter layout of each agent,
-// init within its box, n_min ≤ n_max, sigma_min ≤ sigma, start and reach inside the screen, the
-// parameter limits). Otherwise false, with the message of the first violation in *why (if given).
+// init within its box, n_min ≤ n_max, sigma_min ≤ sigma, the parameter limits, and the rules of the
+// cell's registration). Otherwise false, with the message of the first violation in *why (if given).
 bool is_valid(const CellOptions& options, std::string* why);
+
+// For a registration's rules (ScenarioRegistration::check, check_agent), so its messages read like
+// the shared ones. An engine value in the units of its config key (degrees with 15 significant
+// digits: 20° shows as 20.0):
+std::string option_value_text(double engine_value, const Field& f);
+// "[a, b]" of two such values:
+std::string option_pair_text(double a, double b, const Field& f);
+// "(0" / "[2": the lower end of f's range, for a rule whose upper end is another field:
+std::string option_lower_end(const Field& f);
+// `key = value is out of range: allowed …` when engine_value lies outside f's range, else nullopt:
+std::optional<OptionViolation> range_violation(const std::string& key, double engine_value, const Field& f);
+// A key's config name for an agent: "agents.<name>", or "agents[i]" when unnamed.
+std::string agent_key(const AgentOptions& agent, std::size_t index);
 
 }  // namespace hmco

@@ -1,5 +1,5 @@
 #pragma once
-// The file `hmco simulate` writes: one deterministic seesaw rollout (engine/simulate.hpp) as CSV,
+// The file `hmco simulate` writes: one deterministic seesaw rollout (engine/scenarios/seesaw/seesaw_simulate.hpp) as CSV,
 // or as a small HDF5 file of 1-D float64 datasets (FORMAT.md §10; not a result file: no user block,
 // no schema version). Both forms come from one column list (rollout_file.cpp).
 //
@@ -12,7 +12,7 @@
 #include <string>
 
 #include "analysis/results/output_claim.hpp"
-#include "engine/simulate.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 
 namespace hmco::results {
 

@@ -1,4 +1,6 @@
 #include "benches/scalar_reference/scalar_reference.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -97,7 +99,7 @@ struct Cursor {
 }  // namespace
 
 RunResult run_joystick(const CellOptions& cell, std::uint64_t seed) {
-  const JoystickOptions& o = cell.joystick;
+  const JoystickOptions& o = joystick_options(cell);
   const LearningOptions& l = cell.learning;
   const AgentOptions& agent = cell.agents.at(0);
   check_learning(l);
@@ -159,7 +161,7 @@ RunResult run_joystick(const CellOptions& cell, std::uint64_t seed) {
 }
 
 RunResult run_seesaw(const CellOptions& cell, std::uint64_t seed) {
-  const SeesawOptions& o = cell.seesaw;
+  const SeesawOptions& o = seesaw_options(cell);
   const LearningOptions& l = cell.learning;
   check_learning(l);
   require(cell.agents.size() == 1 && cell.agents[0].learns == std::vector<int>{1} &&

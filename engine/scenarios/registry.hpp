@@ -4,8 +4,8 @@
 // registration per environment). A scenario is its files plus
 //   const ScenarioKind kMine = register_scenario(&mine_registration);   // at namespace scope
 // in one of them (tests/scenarios/gaussian_bandit.cpp is a complete small example). The
-// built-in joystick and seesaw are listed in registry.cpp instead, because the linker drops an
-// object file of a static library that nothing references.
+// built-in scenarios (engine/scenarios/<name>/) are listed in registry.cpp instead, because the
+// linker drops an object file of a static library that nothing references.
 //
 // A scenario built outside the tree is a plugin instead (engine/scenarios/plugin.hpp): the program
 // loads it before the registry's first read and registers it through try_register_scenario.
@@ -35,6 +35,13 @@ struct ScenarioMemory {
   std::int64_t block_bytes = 0;           // everything else: the object itself (sizeof), arrays of fixed size
 };
 
+// The range rule and config name of one learned parameter of an agent (ScenarioRegistration::param_rule):
+// `range` in engine units, `name` as in `agents.<agent>.init.<name>`.
+struct ParamRule {
+  const Field* range = nullptr;
+  std::string name;
+};
+
 struct ScenarioRegistration {
   // ---- Identity ----
   std::string_view name;            // scenario.kind in study and result files: a string literal, never changed
@@ -48,6 +55,14 @@ struct ScenarioRegistration {
   bool records_zeta = false;
   // Rules of a cell beyond the shared ones (hmco::is_valid calls it last): the first violation.
   std::optional<OptionViolation> (*check)(const CellOptions& cell) = nullptr;
+  // Rules of one agent (hmco::is_valid calls it before the agent's described rules); `key` is the
+  // agent's key for the message ("agents.machine", hmco::agent_key).
+  std::optional<OptionViolation> (*check_agent)(const CellOptions& cell, const AgentOptions& agent,
+                                                const std::string& key) = nullptr;
+  // The agent's learned parameters: how many its layout has (nullptr: its init's size), and the
+  // range rule and config name of parameter h (nullptr: none, and its param_names[h]).
+  std::size_t (*agent_params)(const AgentOptions& agent) = nullptr;
+  ParamRule (*param_rule)(const AgentOptions& agent, std::size_t h) = nullptr;
 
   // ---- Options ----
   // Its options structs, each described field by field (engine/fields.hpp) and where the cell keeps
@@ -55,8 +70,8 @@ struct ScenarioRegistration {
   // `scenario.*` keys follow the shared scenario keys, `human.*` keys the [learning] keys,
   // `agents.*.init.*` / `.bounds.*` keys the shared agent keys and other `agents.*` keys precede them.
   std::vector<OptionsGroup> options;
-  // Its defaults of shared options where they are not the structs' initialisers (the seesaw's
-  // horizon 120): applied to a default cell and agent (hmco::default_cell, default_agent).
+  // Its defaults of shared options where they are not the structs' initialisers (a longer
+  // horizon): applied to a default cell and agent (hmco::default_cell, default_agent).
   void (*defaults)(CellOptions* cell, AgentOptions* agent) = nullptr;
 
   // ---- Config ----
@@ -77,8 +92,8 @@ struct ScenarioRegistration {
   ScenarioMemory (*memory)(const CellOptions& first) = nullptr;
 };
 
-// Adds the scenario that `describe` returns; returns its kind (the built-ins are
-// ScenarioKind::kJoystick and kSeesaw, later registrations get the next values). Aborts when called
+// Adds the scenario that `describe` returns; returns its kind (the built-ins first, in registry.cpp's
+// order, later registrations get the next values). Aborts when called
 // after the registry was first read, and (on that read) on a name registered twice.
 ScenarioKind register_scenario(ScenarioRegistration (*describe)());
 

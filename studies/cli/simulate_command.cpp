@@ -12,7 +12,7 @@
 
 #include "analysis/results/output_claim.hpp"
 #include "analysis/results/rollout_file.hpp"
-#include "engine/simulate.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/cli_numbers.hpp"
 #include "studies/config/key_schema.hpp"
@@ -118,7 +118,7 @@ int simulate_command(const SimulateArgs& args) {
   }
   const int steps = args.steps > 0 ? args.steps : cell.learning.horizon;
   const double angle0 = args.angle0_set ? args.angle0
-                        : cell.seesaw.start == StartMode::kFixed ? cell.seesaw.angle0 : cell.seesaw.angle0_max;
+                        : seesaw_options(cell).start == StartMode::kFixed ? seesaw_options(cell).angle0 : seesaw_options(cell).angle0_max;
   const SeesawRollout rollout = simulate_seesaw(cell, theta, steps, angle0);
   if (!claim) {
     errno = 0;

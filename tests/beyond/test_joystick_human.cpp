@@ -38,9 +38,9 @@ struct OneLane : testing::OneJoystickLane {
 
 TEST(JoystickHuman, UpdateFollowsTheHandRecursionOverTheSimulatedCursorSteps) {
   CellOptions cell = testing::joystick_cell(40.0, 5.0);
-  cell.joystick.start = StartMode::kRandom;
+  joystick_options(cell).start = StartMode::kRandom;
   const JoystickHumanOptions h = human(JoystickAdapt::kTwoState, 0.59, 0.21, 0.992, 0.02, deg(3.0));
-  cell.registered = AnyOptions(h);
+  cell.registered.set(h);
   OneLane one(cell, 0.3);
   JoystickScenario& j = one.joystick;
   TwoState x{0.0, deg(3.0)};
@@ -72,7 +72,7 @@ TEST(JoystickHuman, UpdateFollowsTheHandRecursionOverTheSimulatedCursorSteps) {
 TEST(JoystickHuman, TheErrorSignDrivesXTowardsTheTwist) {
   // x = 0, θ = 0, β = 30°, a nearly noiseless action: e_1 ≈ β, so x_1 ≈ (B_f + B_s)·β > 0.
   CellOptions cell = testing::joystick_cell(30.0);
-  cell.registered = AnyOptions(human(JoystickAdapt::kTwoState, 0.59, 0.21, 0.992, 0.02));
+  cell.registered.set(human(JoystickAdapt::kTwoState, 0.59, 0.21, 0.992, 0.02));
   OneLane one(cell, 1e-300);
   for (int k = 0; k < 5; ++k) one.step();
   one.joystick.end_episode(0);
@@ -82,7 +82,7 @@ TEST(JoystickHuman, TheErrorSignDrivesXTowardsTheTwist) {
 TEST(JoystickHuman, AnEpisodeWithoutMovementHasNoError) {
   CellOptions cell = testing::joystick_cell(180.0);  // ψ = 180°: the command points into the corner
   const JoystickHumanOptions h = human(JoystickAdapt::kTwoState, 0.5, 0.21, 0.9, 0.02, deg(10.0));
-  cell.registered = AnyOptions(h);
+  cell.registered.set(h);
   OneLane one(cell, 1e-300);
   JoystickScenario& j = one.joystick;
   j.end_episode(0);  // no step at all: e = 0
@@ -99,7 +99,7 @@ TEST(JoystickHuman, AnEpisodeWithoutMovementHasNoError) {
 Study learning_study(CellOptions c, const JoystickHumanOptions* h, int replicates = 6) {
   c.learning.n_max = 20;
   c.learning.max_updates = 8;
-  if (h) c.registered = AnyOptions(*h);
+  if (h) c.registered.set(*h);
   return testing::single_cell_study(c, replicates, 7);
 }
 
@@ -107,9 +107,9 @@ Study learning_study(CellOptions c, const JoystickHumanOptions* h, int replicate
 std::vector<CellOptions> variants() {
   CellOptions rotation = testing::joystick_cell(30.0);
   CellOptions noisy = testing::joystick_cell(30.0);
-  noisy.joystick.human_noise_rad = deg(10.0);
-  noisy.joystick.twist_field = TwistField::kLinearX;
-  noisy.joystick.twist_end_rad = deg(60.0);
+  joystick_options(noisy).human_noise_rad = deg(10.0);
+  joystick_options(noisy).twist_field = TwistField::kLinearX;
+  joystick_options(noisy).twist_end_rad = deg(60.0);
   CellOptions rbf = testing::joystick_cell(30.0, 0.0, 2);
   return {rotation, noisy, rbf};
 }
@@ -168,7 +168,7 @@ TEST(JoystickHuman, AHumanAloneFollowsTheModelsMeanTrajectory) {
   c.learning.max_updates = 12;
   c.learning.patience = 1000;                // the run goes on while only the human learns
   const JoystickHumanOptions h = human(JoystickAdapt::kTwoState, 0.59, 0.21, 0.992, 0.02);
-  c.registered = AnyOptions(h);
+  c.registered.set(h);
   const int runs = 64;
   const auto records = run_all(testing::single_cell_study(c, runs, 3), 2, 16);
   const int rows = 13;

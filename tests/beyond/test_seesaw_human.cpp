@@ -27,9 +27,9 @@ SeesawHumanOptions adapting(double f, double g, double lo = 0.0, double hi = 100
 TEST(SeesawHuman, UpdateFollowsTheHandRecursionOverTheSimulatedAngles) {
   // Drive the scenario by hand: episodes of K steps from a fixed start, the human updated after each.
   CellOptions cell = testing::seesaw_cell(2.0, 1e-300);  // √Σ = 1e-150: the action is its mean
-  cell.seesaw.start = StartMode::kFixed;
-  cell.seesaw.angle0 = 0.4;
-  cell.registered = AnyOptions(adapting(0.9, 7.0, 2.0, 11.0));
+  seesaw_options(cell).start = StartMode::kFixed;
+  seesaw_options(cell).angle0 = 0.4;
+  cell.registered.set(adapting(0.9, 7.0, 2.0, 11.0));
   const Study study = testing::single_cell_study(cell, 1);
   Lanes lanes = make_lanes(study, 1);
   SeesawScenario seesaw(&lanes);
@@ -76,7 +76,7 @@ Study learning_study(const SeesawHumanOptions* human) {
   CellOptions c = testing::seesaw_cell();
   c.learning.n_max = 20;
   c.learning.max_updates = 8;
-  if (human) c.registered = AnyOptions(*human);
+  if (human) c.registered.set(*human);
   return testing::single_cell_study(c, 6, 11);
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 // episodes.
 Study duo(bool sync) {
   CellOptions c = testing::seesaw_cell();
-  c.seesaw.human_kp = 0.0;
+  seesaw_options(c).human_kp = 0.0;
   c.learning.n_min = 10;
   c.learning.n_max = 60;
   c.learning.max_updates = 6;

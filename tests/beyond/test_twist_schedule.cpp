@@ -42,14 +42,14 @@ TEST(TwistChange, TheJoystickAppliesTheShiftedFieldAfterEveryUpdate) {
   const double beta0 = 0.5, beta1 = 0.875, delta = 1.0;  // [rad]
   for (TwistField field : {TwistField::kUniform, TwistField::kLinearX, TwistField::kVortex}) {
     CellOptions cell = testing::joystick_cell(0.0);
-    cell.joystick.twist_field = field;
-    cell.joystick.twist_rad = beta0;
-    cell.joystick.twist_end_rad = field == TwistField::kUniform ? beta0 : beta1;
-    cell.joystick.twist_change_rad = delta;
-    cell.joystick.twist_change_update = 3;
-    cell.joystick.twist_change_span = 2;
+    joystick_options(cell).twist_field = field;
+    joystick_options(cell).twist_rad = beta0;
+    joystick_options(cell).twist_end_rad = field == TwistField::kUniform ? beta0 : beta1;
+    joystick_options(cell).twist_change_rad = delta;
+    joystick_options(cell).twist_change_update = 3;
+    joystick_options(cell).twist_change_span = 2;
     OneLane one(cell);
-    const double screen = cell.joystick.screen, half = screen / 2;
+    const double screen = joystick_options(cell).screen, half = screen / 2;
     for (int t = 0; t <= 6; ++t) {
       one.after_update(t);
       const double shift = delta * twist_change_fraction(t, 3, 2);  // 0, 0, 0, 0.5, 1, 1, 1
@@ -78,15 +78,15 @@ TEST(TwistChange, TheJoystickAppliesTheShiftedFieldAfterEveryUpdate) {
 TEST(TwistChange, AnAdaptingHumanAimsAtTheShiftedTwist) {
   const double beta0 = 0.5, delta = 1.0, theta = 0.25;  // [rad]
   CellOptions cell = testing::joystick_cell(0.0);
-  cell.joystick.twist_rad = cell.joystick.twist_end_rad = beta0;
-  cell.joystick.twist_change_rad = delta;
-  cell.joystick.twist_change_update = 2;
-  cell.joystick.twist_change_span = 3;
-  cell.joystick.start = StartMode::kRandom;
+  joystick_options(cell).twist_rad = joystick_options(cell).twist_end_rad = beta0;
+  joystick_options(cell).twist_change_rad = delta;
+  joystick_options(cell).twist_change_update = 2;
+  joystick_options(cell).twist_change_span = 3;
+  joystick_options(cell).start = StartMode::kRandom;
   JoystickHumanOptions h;
   h.adapt = JoystickAdapt::kTwoState;
   h.x0_rad = 0.1;
-  cell.registered = AnyOptions(h);
+  cell.registered.set(h);
   testing::OneJoystickLane one(cell, theta, 0.1);
   const auto expect_psi = [&](int t, const char* when) {
     const double x = one.joystick.human_state(0);
@@ -114,13 +114,13 @@ TEST(TwistChange, AfterTheChangeALaneStepsAsTheStationaryTaskWithTheNewTwist) {
   for (int variant = 0; variant < 3; ++variant) {
     const int grid = variant == 2 ? 3 : 0;
     CellOptions changing = testing::joystick_cell(0.0, 0.0, grid);
-    changing.joystick.twist_rad = changing.joystick.twist_end_rad = 0.5;
-    changing.joystick.twist_change_rad = 1.0;
-    changing.joystick.twist_change_update = 2;
-    if (variant == 1) changing.joystick.human_noise_rad = 0.2;
+    joystick_options(changing).twist_rad = joystick_options(changing).twist_end_rad = 0.5;
+    joystick_options(changing).twist_change_rad = 1.0;
+    joystick_options(changing).twist_change_update = 2;
+    if (variant == 1) joystick_options(changing).human_noise_rad = 0.2;
     CellOptions fixed = changing;
-    fixed.joystick.twist_rad = fixed.joystick.twist_end_rad = 1.5;
-    fixed.joystick.twist_change_rad = 0.0;
+    joystick_options(fixed).twist_rad = joystick_options(fixed).twist_end_rad = 1.5;
+    joystick_options(fixed).twist_change_rad = 0.0;
     Study study = testing::single_cell_study(changing, 1);
     study.cells.push_back(fixed);
     Lanes lanes = make_lanes(study, 2);
@@ -164,9 +164,9 @@ TEST(TwistChange, NoRunConvergesBeforeTheChangeIsComplete) {
     EXPECT_EQ(rec.n_updates, 1) << run;  // a stationary task: converged after its first calm update
   }
   CellOptions c = calm_cell();
-  c.joystick.twist_change_rad = testing::deg(30);
-  c.joystick.twist_change_update = 4;
-  c.joystick.twist_change_span = 3;  // β changes after updates 4, 5, 6; settled from update 6 on
+  joystick_options(c).twist_change_rad = testing::deg(30);
+  joystick_options(c).twist_change_update = 4;
+  joystick_options(c).twist_change_span = 3;  // β changes after updates 4, 5, 6; settled from update 6 on
   for (const auto& [run, rec] : run_all(testing::single_cell_study(c, 4), 2, 3)) {
     EXPECT_EQ(rec.status, Status::kConverged);
     EXPECT_EQ(rec.n_updates, 6) << run;
@@ -178,8 +178,8 @@ TEST(TwistChange, ZeroChangeLeavesEveryResultBitIdentical) {
   plain.learning.theta_tol = 1e-3;
   plain.learning.max_updates = 6;
   CellOptions zero = plain;
-  zero.joystick.twist_change_update = 3;
-  zero.joystick.twist_change_span = 2;  // Δβ = 0: the schedule's keys change nothing
+  joystick_options(zero).twist_change_update = 3;
+  joystick_options(zero).twist_change_span = 2;  // Δβ = 0: the schedule's keys change nothing
   const auto a = run_all(testing::single_cell_study(plain, 6), 1, 4);
   const auto b = run_all(testing::single_cell_study(zero, 6), 2, 3);
   for (const auto& [run, rec] : a) expect_identical(rec, b.at(run));
@@ -187,17 +187,17 @@ TEST(TwistChange, ZeroChangeLeavesEveryResultBitIdentical) {
 
 TEST(TwistChange, TheKeysAreCheckedAgainstTheRunLength) {
   CellOptions c = calm_cell();  // max_updates = 20
-  c.joystick.twist_change_rad = 0.5;
-  c.joystick.twist_change_update = 19;
+  joystick_options(c).twist_change_rad = 0.5;
+  joystick_options(c).twist_change_update = 19;
   EXPECT_TRUE(is_valid(c, nullptr));
-  c.joystick.twist_change_update = 20;  // no update left after the change
+  joystick_options(c).twist_change_update = 20;  // no update left after the change
   const std::optional<OptionViolation> v = find_violation(c);
   ASSERT_TRUE(v.has_value());
   EXPECT_EQ(v->key, "scenario.twist_change_update");
   EXPECT_EQ(v->message,
             "scenario.twist_change_update = 20 leaves no policy update after the task change "
             "(scenario.twist_change_deg ≠ 0): allowed [1, learning.max_updates − 1 = 19]");
-  c.joystick.twist_change_rad = 0.0;  // a stationary task: the update is not used
+  joystick_options(c).twist_change_rad = 0.0;  // a stationary task: the update is not used
   EXPECT_TRUE(is_valid(c, nullptr));
 }
 
@@ -210,8 +210,8 @@ TEST(TwistChange, RunsLearnTheTwistAndFollowAStep) {
   c.learning.n_max = 50;
   c.learning.max_updates = 60;
   c.learning.patience = 100;
-  c.joystick.twist_change_rad = testing::deg(60);
-  c.joystick.twist_change_update = 20;
+  joystick_options(c).twist_change_rad = testing::deg(60);
+  joystick_options(c).twist_change_update = 20;
   int before = 0, after = 0;
   const auto runs = run_all(testing::single_cell_study(c, 20, 3), 2, 8);
   for (const auto& [run, rec] : runs) {

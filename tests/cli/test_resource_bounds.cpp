@@ -18,6 +18,7 @@
 #include "engine/block_runner.hpp"
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/study_builders.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
@@ -38,8 +39,8 @@ Study joystick_study(int rbf_grid, int max_updates, int replicates, bool episode
                      i64 max_episodes = 1000000) {
   CellOptions c;
   c.scenario = ScenarioKind::kJoystick;
-  c.joystick.twist_rad = 10 * kDeg;
-  c.joystick.twist_end_rad = 10 * kDeg;
+  joystick_options(c).twist_rad = 10 * kDeg;
+  joystick_options(c).twist_end_rad = 10 * kDeg;
   c.agents.push_back(joystick_agent("machine", 0.0, 0.1, rbf_grid));
   c.learning.max_updates = max_updates;
   c.learning.max_episodes = max_episodes;
@@ -409,7 +410,7 @@ void expect_engine_within_bounds(const Study& study, int lanes) {
 TEST(ResourceBounds, JoystickRbfEngineStaysWithinTheBound) {
   Study s = joystick_study(4, 2000, 12, true, 5000);  // P = 16: 256 KiB per trace, above the mmap threshold
   s.cells[0].learning.theta_tol = 1e9;                // converged after `patience` updates: a short test
-  s.cells[0].joystick.start = StartMode::kRandom;
+  joystick_options(s.cells[0]).start = StartMode::kRandom;
   expect_engine_within_bounds(s, 5);
   s.cells[0].record_episodes = false;                 // traces and lane state only: the bound is tight
   expect_engine_within_bounds(s, 5);
@@ -423,11 +424,11 @@ TEST(ResourceBounds, JoystickRbfEngineStaysWithinTheBound) {
 TEST(ResourceBounds, AdaptingHumanIsCountedAndStaysWithinTheBound) {
   Study fixed = joystick_study(4, 300, 12);
   fixed.cells[0].learning.theta_tol = 1e9;
-  fixed.cells[0].joystick.start = StartMode::kRandom;
+  joystick_options(fixed.cells[0]).start = StartMode::kRandom;
   CellOptions cell = fixed.cells[0];
   JoystickHumanOptions h;
   h.adapt = JoystickAdapt::kTwoState;
-  cell.registered = AnyOptions(h);
+  cell.registered.set(h);
   const Study adapting = single_cell_study(cell, 12, 1, "bounds");
   const ResourceBounds a = resource_bounds(fixed, 1, 4), b = resource_bounds(adapting, 1, 4);
   const i64 rows = adapting.max_trace_rows();

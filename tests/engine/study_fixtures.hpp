@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco::testing {
@@ -20,8 +21,8 @@ inline AgentOptions joystick_agent(double theta0_rad, double sigma, int rbf_grid
 inline CellOptions joystick_cell(double twist_deg, double theta0_deg = 0.0, int rbf_grid = 0) {
   CellOptions c;
   c.scenario = ScenarioKind::kJoystick;
-  c.joystick.twist_rad = deg(twist_deg);
-  c.joystick.twist_end_rad = deg(twist_deg);
+  joystick_options(c).twist_rad = deg(twist_deg);
+  joystick_options(c).twist_end_rad = deg(twist_deg);
   c.agents.push_back(joystick_agent(deg(theta0_deg), 0.1, rbf_grid));
   return c;
 }

@@ -81,7 +81,7 @@ namespace {
 TEST(Isa, SeesawKernelIsBitIdenticalAcrossLevels) {
   // Two agents (kp by gain exploration, kd by action exploration), human noise, 203 lanes.
   CellOptions cell = testing::seesaw_cell();
-  cell.seesaw.human_noise = 0.3;
+  seesaw_options(cell).human_noise = 0.3;
   cell.agents.clear();
   cell.agents.push_back(testing::seesaw_agent("m1", {0, 1}, 1.5, 4.0, 2.0, Exploration::kGain));
   cell.agents.push_back(testing::seesaw_agent("m2", {1}, 0.7, 0.0, 3.0, Exploration::kAction));

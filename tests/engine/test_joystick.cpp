@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "engine/scenarios/joystick/joystick.hpp"
-#include "tests/engine/one_joystick_lane.hpp"
 #include "study_fixtures.hpp"
+#include "tests/engine/one_joystick_lane.hpp"
 
 namespace hmco {
 namespace {
@@ -20,7 +20,7 @@ struct OneLane : testing::OneJoystickLane {
   static CellOptions make_cell(double twist_deg, double theta_deg, double sigma, StartMode start) {
     CellOptions c = testing::joystick_cell(twist_deg, theta_deg);
     c.agents[0].sigma = sigma;
-    c.joystick.start = start;
+    joystick_options(c).start = start;
     return c;
   }
 };
@@ -128,13 +128,13 @@ TEST(JoystickState, StaysOnTheScreenUnderHeavyExploration) {
 TEST(JoystickTwist, FieldsInterpolate) {
   OneLane j(10.0, 0.0);
   CellOptions& cell = j.study.cells[0];
-  cell.joystick.twist_end_rad = deg(50.0);
-  cell.joystick.twist_field = TwistField::kLinearX;
+  joystick_options(cell).twist_end_rad = deg(50.0);
+  joystick_options(cell).twist_field = TwistField::kLinearX;
   j.joystick.start_run(0);  // the lane copies its cell's field at run start
   EXPECT_NEAR(j.joystick.twist_at(0, 0.0, 5.0), deg(10.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 35.0, 5.0), deg(30.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 70.0, 5.0), deg(50.0), 1e-15);
-  cell.joystick.twist_field = TwistField::kVortex;
+  joystick_options(cell).twist_field = TwistField::kVortex;
   j.joystick.start_run(0);
   EXPECT_NEAR(j.joystick.twist_at(0, 35.0, 35.0), deg(10.0), 1e-15);
   EXPECT_NEAR(j.joystick.twist_at(0, 70.0, 70.0), deg(50.0), 1e-12);

@@ -40,8 +40,8 @@ TEST(JoystickStatistics, MeanOneStepRewardMatchesQuadrature) {
   const double sigma = 0.1;
   for (double delta_deg : {0.0, 30.0, 90.0, 150.0}) {
     CellOptions cell = testing::joystick_cell(25.0, 25.0 + delta_deg);
-    cell.joystick.screen = 1e6;  // walls far away
-    cell.joystick.start_x = cell.joystick.start_y = 5e5;
+    joystick_options(cell).screen = 1e6;  // walls far away
+    joystick_options(cell).start_x = joystick_options(cell).start_y = 5e5;
     cell.learning.dt = 1e-6;     // the step is a tangent: r → 1 + cos ψ
     cell.agents[0].sigma = sigma;
     const Study study = testing::single_cell_study(cell, 1);

@@ -14,10 +14,14 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "engine/option_groups.hpp"
 #include "engine/options.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/registry.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "engine/study_builders.hpp"
 #include "tests/engine/option_values.hpp"
 
@@ -354,15 +358,15 @@ TEST(OptionChoices, EveryEnumFieldTakesExactlyItsAllowedValues) {
 
 TEST(OptionRanges, DegreesAreShownInDegrees) {
   CellOptions c = joystick_cell();
-  c.joystick.twist_rad = 3700 * kDegToRad;
+  joystick_options(c).twist_rad = 3700 * kDegToRad;
   EXPECT_EQ(violation_message(c), "scenario.twist_deg = 3700.0 is out of range: allowed [-3600, 3600]");
   c = joystick_cell();
-  c.joystick.human_noise_rad = 180 * kDegToRad;
+  joystick_options(c).human_noise_rad = 180 * kDegToRad;
   EXPECT_EQ(violation_message(c), "scenario.human_noise_deg = 180.0 is out of range: allowed [0, 180)");
   // Any degree value the config accepts passes: the bound is converted exactly as the value is.
   c = joystick_cell();
-  c.joystick.twist_rad = 3600 * kDegToRad;
-  c.joystick.twist_end_rad = -3600 * kDegToRad;
+  joystick_options(c).twist_rad = 3600 * kDegToRad;
+  joystick_options(c).twist_end_rad = -3600 * kDegToRad;
   c.agents[0].init = {3600 * kDegToRad};
   EXPECT_VALID(c);
 }
@@ -410,7 +414,7 @@ TEST(OptionRules, StartInsideTheScreen) {
   for (int axis = 0; axis < 2; ++axis) {
     auto at = [&](double v) {
       CellOptions c = joystick_cell();
-      (axis == 0 ? c.joystick.start_x : c.joystick.start_y) = v;
+      (axis == 0 ? joystick_options(c).start_x : joystick_options(c).start_y) = v;
       return c;
     };
     EXPECT_VALID(at(70.0));
@@ -420,19 +424,19 @@ TEST(OptionRules, StartInsideTheScreen) {
     EXPECT_EQ(violation_key(at(kNaN)), "scenario.start_pos");
   }
   CellOptions c = joystick_cell();
-  c.joystick.start_x = 80;
-  c.joystick.start_y = 10;
+  joystick_options(c).start_x = 80;
+  joystick_options(c).start_y = 10;
   EXPECT_EQ(violation_message(c), "scenario.start_pos = [80.0, 10.0] lies outside the screen: allowed [x, y] each "
                                   "in [0, scenario.screen = 70.0]");
 }
 
 TEST(OptionRules, ReachRadiusAtMostTheScreen) {
   CellOptions c = joystick_cell();
-  c.joystick.reach_radius = 70.0;
+  joystick_options(c).reach_radius = 70.0;
   EXPECT_VALID(c);
-  c.joystick.reach_radius = std::nextafter(70.0, kInf);
+  joystick_options(c).reach_radius = std::nextafter(70.0, kInf);
   EXPECT_EQ(violation_key(c), "scenario.reach_radius");
-  c.joystick.reach_radius = 80;
+  joystick_options(c).reach_radius = 80;
   EXPECT_EQ(violation_message(c),
             "scenario.reach_radius = 80.0 exceeds the screen: allowed (0, scenario.screen = 70.0]");
 }
@@ -504,7 +508,7 @@ TEST(OptionRules, TotalParameterLimits) {
 
 TEST(OptionRules, EnumValuesMustBeNamedAndAllowedForTheScenario) {
   CellOptions c = joystick_cell();
-  c.joystick.twist_field = static_cast<TwistField>(7);
+  joystick_options(c).twist_field = static_cast<TwistField>(7);
   EXPECT_EQ(violation_message(c),
             "scenario.twist_field = 7 is not an allowed value: allowed \"uniform\", \"linear_x\", \"vortex\"");
   c = joystick_cell();
@@ -515,12 +519,12 @@ TEST(OptionRules, EnumValuesMustBeNamedAndAllowedForTheScenario) {
   EXPECT_EQ(violation_key(c), "scenario.kind");
 
   c = joystick_cell();
-  c.joystick.start = StartMode::kContinue;
+  joystick_options(c).start = StartMode::kContinue;
   EXPECT_VALID(c);
   CellOptions s = seesaw_cell();
-  s.seesaw.start = StartMode::kFixed;
+  seesaw_options(s).start = StartMode::kFixed;
   EXPECT_VALID(s);
-  s.seesaw.start = StartMode::kContinue;
+  seesaw_options(s).start = StartMode::kContinue;
   EXPECT_EQ(violation_message(s),
             "scenario.start = \"continue\" is not an allowed value: allowed \"random\", \"fixed\"");
 
@@ -571,6 +575,73 @@ TEST(OptionRules, ParameterLayoutMatchesTheFamily) {
   CellOptions s = seesaw_cell();
   s.agents[0].learns = {0, 1};  // two gains, one init
   EXPECT_EQ(violation_key(s), "agents.machine.init");
+}
+
+// ---- A scenario's boxes (CellOptions::registered, engine/any_options.hpp) ------------------------
+
+TEST(ScenarioBoxes, ABoxOfDefaultsEqualsNoBox) {
+  CellOptions none, defaults;
+  joystick_options(defaults);  // the mutable read makes a box of JoystickOptions{}
+  ASSERT_NE(defaults.registered.get<JoystickOptions>(), nullptr);
+  EXPECT_EQ(none.registered.get<JoystickOptions>(), nullptr);
+  EXPECT_EQ(none, defaults);
+  EXPECT_EQ(defaults, none);
+  joystick_options(defaults).screen = 10.0;
+  EXPECT_NE(none, defaults);
+  EXPECT_NE(defaults, none);
+}
+
+TEST(ScenarioBoxes, OneBoxPerTypeEachSetAndComparedOnItsOwn) {
+  CellOptions a, b;
+  joystick_options(a).screen = 10.0;
+  seesaw_options(a).inertia = 2.0;
+  seesaw_options(b).inertia = 2.0;  // the other order
+  joystick_options(b).screen = 10.0;
+  EXPECT_EQ(a, b);
+  JoystickOptions j;
+  j.screen = 20.0;
+  a.registered.set(j);  // replaces the joystick's box only
+  EXPECT_EQ(joystick_options(std::as_const(a)).screen, 20.0);
+  EXPECT_EQ(seesaw_options(std::as_const(a)).inertia, 2.0);
+  EXPECT_NE(a, b);
+  seesaw_options(b).inertia = 3.0;
+  joystick_options(b).screen = 20.0;
+  EXPECT_NE(a, b);  // equal joysticks, different seesaws
+}
+
+TEST(ScenarioBoxes, ChangingACopyLeavesTheOriginal) {
+  CellOptions original;
+  joystick_options(original).screen = 10.0;
+  const JoystickOptions* shared = original.registered.get<JoystickOptions>();
+  CellOptions copy = original;
+  EXPECT_EQ(copy.registered.get<JoystickOptions>(), shared);  // copying a cell shares its boxes
+  joystick_options(copy).screen = 20.0;
+  EXPECT_EQ(joystick_options(std::as_const(original)).screen, 10.0);
+  EXPECT_EQ(original.registered.get<JoystickOptions>(), shared);
+  EXPECT_EQ(joystick_options(std::as_const(copy)).screen, 20.0);
+}
+
+// The built-ins' cross-field rules are their registrations' (engine/scenarios/<name>/), reached
+// through hmco::is_valid like any scenario's.
+TEST(ScenarioBoxes, BuiltInRulesAreTheirRegistrations) {
+  const ScenarioRegistration* joystick = find_scenario(ScenarioKind::kJoystick);
+  const ScenarioRegistration* seesaw = find_scenario(ScenarioKind::kSeesaw);
+  ASSERT_TRUE(joystick && seesaw);
+  CellOptions c = joystick_cell();
+  joystick_options(c).start_x = 80.0;
+  ASSERT_TRUE(joystick->check);
+  const std::optional<OptionViolation> v = joystick->check(c);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->key, "scenario.start_pos");
+  EXPECT_EQ(violation_key(c), "scenario.start_pos");
+  CellOptions s = seesaw_cell();
+  s.agents[0].learns.clear();
+  ASSERT_TRUE(seesaw->check_agent);
+  const std::optional<OptionViolation> w = seesaw->check_agent(s, s.agents[0], agent_key(s.agents[0], 0));
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->key, "agents.machine.learns");
+  EXPECT_EQ(seesaw->agent_params(s.agents[0]), 0u);
+  EXPECT_EQ(joystick->agent_params(joystick_agent("m", 0.0, 0.1, 3)), 9u);
 }
 
 // ---- run_study applies it -----------------------------------------------------------------------

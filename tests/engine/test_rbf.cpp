@@ -19,6 +19,7 @@
 #include "engine/rng.hpp"
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "record_compare.hpp"
 #include "study_fixtures.hpp"
 
@@ -408,8 +409,8 @@ TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
 Study rbf_study(int grid, double support, int replicates, int max_updates, double twist_deg = 40.0) {
   CellOptions c = testing::joystick_cell(twist_deg, 0.0, grid);
   c.agents[0].rbf_support = support;
-  c.joystick.start = StartMode::kRandom;
-  c.joystick.human_noise_rad = 0.05;
+  joystick_options(c).start = StartMode::kRandom;
+  joystick_options(c).human_noise_rad = 0.05;
   c.learning.n_min = 5;
   c.learning.n_max = 12;
   c.learning.max_updates = max_updates;
@@ -438,9 +439,9 @@ TEST(RbfRunner, OneCentreIsTheRotationFamilyBitForBit) {
   for (bool slow : {false, true}) {
     CellOptions rotation = testing::joystick_cell(40.0, 5.0, 0);
     if (slow) {
-      rotation.joystick.human_noise_rad = 0.05;
-      rotation.joystick.twist_field = TwistField::kLinearX;
-      rotation.joystick.twist_end_rad = testing::deg(80.0);
+      joystick_options(rotation).human_noise_rad = 0.05;
+      joystick_options(rotation).twist_field = TwistField::kLinearX;
+      joystick_options(rotation).twist_end_rad = testing::deg(80.0);
     }
     rotation.learning.n_min = 5;
     rotation.learning.n_max = 12;

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "record_compare.hpp"
 #include "study_fixtures.hpp"
 
@@ -22,7 +23,7 @@ Study two_cell_study(int rbf_grid = 0, UpdateRule rule = UpdateRule::kLm, std::u
   s.replicates = 9;
   for (double twist : {10.0, 130.0}) {
     CellOptions c = testing::joystick_cell(twist, 0.0, rbf_grid);
-    c.joystick.start = twist < 100 ? StartMode::kFixed : StartMode::kContinue;
+    joystick_options(c).start = twist < 100 ? StartMode::kFixed : StartMode::kContinue;
     c.learning.n_min = 5;
     c.learning.n_max = 12;
     c.learning.max_updates = 15;

@@ -7,9 +7,10 @@
 
 #include "engine/scenarios/seesaw/seesaw.hpp"
 #include "engine/scenarios/seesaw/seesaw_dynamics.hpp"
-#include "engine/simulate.hpp"
-#include "record_compare.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 #include "mean_se.hpp"
+#include "record_compare.hpp"
 #include "study_fixtures.hpp"
 
 namespace hmco {
@@ -31,8 +32,8 @@ double closed_form(double kp, double kd, double inertia, double phi0, double t) 
 double max_error(double kd, double dt) {
   CellOptions cell = testing::seesaw_cell(kd, 1e-300);  // √Σ = 1e-150: the action is its mean
   cell.learning.dt = dt;
-  cell.seesaw.start = StartMode::kFixed;
-  cell.seesaw.angle0 = 0.4;
+  seesaw_options(cell).start = StartMode::kFixed;
+  seesaw_options(cell).angle0 = 0.4;
   const Study study = testing::single_cell_study(cell, 1);
   Lanes lanes = make_lanes(study, 1);
   SeesawScenario seesaw(&lanes);
@@ -84,7 +85,7 @@ TEST(SeesawScore, ActionAndGainExplorationMatchFiniteDifferences) {
   for (Exploration mode : {Exploration::kAction, Exploration::kGain}) {
     for (int trial = 0; trial < 20; ++trial) {
       CellOptions cell = testing::seesaw_cell();
-      cell.seesaw.human_kp = 0.0;
+      seesaw_options(cell).human_kp = 0.0;
       const double sigma = 0.5 + 0.1 * trial;
       cell.agents[0] = testing::seesaw_agent("machine", {1}, sigma, 3.0, 2.0 + trial, mode);
       const Study study = testing::single_cell_study(cell, 1, 100 + trial);
@@ -165,7 +166,7 @@ TEST(SeesawGradient, FirstLoopMatchesTheSlopeOfTheMeanReturn) {
 
 Study duo_study(bool sync, double rel_tol, bool single_agent) {
   CellOptions c = testing::seesaw_cell();
-  c.seesaw.human_kp = 0.0;
+  seesaw_options(c).human_kp = 0.0;
   c.learning.n_min = 10;
   c.learning.n_max = 40;
   c.learning.max_updates = 12;
@@ -214,8 +215,8 @@ TEST(SeesawRunner, BatchedEqualsSerialBitForBit) {
   Study s = duo_study(false, 0.3, false);
   s.cells.push_back(s.cells[0]);
   s.cells[1].agents[1].exploration = Exploration::kAction;
-  s.cells[1].seesaw.human_noise = 0.5;
-  s.cells[1].seesaw.fall_angle = 0.45;
+  seesaw_options(s.cells[1]).human_noise = 0.5;
+  seesaw_options(s.cells[1]).fall_angle = 0.45;
   s.cell_index = {{0}, {1}};
   check_batched_equals_serial(s);
   CellOptions human = testing::seesaw_cell();

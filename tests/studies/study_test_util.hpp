@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "studies/config/study_loader.hpp"
 
 namespace hmco::config::testing {
@@ -26,8 +28,8 @@ inline std::string dump(const std::vector<double>& v) {
 inline std::string dump(const CellOptions& c) {
   std::ostringstream os;
   os.precision(17);
-  const JoystickOptions& j = c.joystick;
-  const SeesawOptions& s = c.seesaw;
+  const JoystickOptions& j = joystick_options(c);
+  const SeesawOptions& s = seesaw_options(c);
   const LearningOptions& l = c.learning;
   os << int(c.scenario) << "|" << j.screen << "," << j.twist_rad << "," << int(j.twist_field) << ","
      << j.twist_end_rad << "," << int(j.start) << "," << j.start_x << "," << j.start_y << "," << j.reach_radius

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "study_test_util.hpp"
 
 namespace hmco::config::testing {
@@ -23,9 +25,9 @@ TEST(StudyDefaults, JoystickMinimalHasOneRotationAgent) {
   ASSERT_EQ(s.cell_index.size(), 1u);
   const CellOptions& c = s.cells[0];
   EXPECT_EQ(c.scenario, ScenarioKind::kJoystick);
-  EXPECT_EQ(c.joystick.start_x, c.joystick.screen / 2);  // the derived default: the centre
-  EXPECT_EQ(c.joystick.start_y, c.joystick.screen / 2);
-  EXPECT_EQ(c.joystick.twist_end_rad, c.joystick.twist_rad);
+  EXPECT_EQ(joystick_options(c).start_x, joystick_options(c).screen / 2);  // the derived default: the centre
+  EXPECT_EQ(joystick_options(c).start_y, joystick_options(c).screen / 2);
+  EXPECT_EQ(joystick_options(c).twist_end_rad, joystick_options(c).twist_rad);
   ASSERT_EQ(c.agents.size(), 1u);
   const AgentOptions& a = c.agents[0];
   EXPECT_EQ(a.name, "machine");
@@ -43,16 +45,16 @@ TEST(StudyDefaults, JoystickMinimalHasOneRotationAgent) {
 // contract, stated here from the thesis, not from the structs.
 TEST(StudyDefaults, ThesisValuesAreTheDefaults) {
   const CellOptions joystick = load(kJoystickMinimal).cells[0];  // thesis §5.1.2
-  EXPECT_EQ(joystick.joystick.screen, 70.0);
+  EXPECT_EQ(joystick_options(joystick).screen, 70.0);
   EXPECT_EQ(joystick.learning.dt, 1.0 / 60.0);
   EXPECT_EQ(joystick.learning.gamma, 0.85);
   EXPECT_EQ(joystick.learning.alpha0, 0.9);
   EXPECT_EQ(joystick.learning.alpha_schedule, AlphaSchedule::kHarmonic);
   EXPECT_EQ(joystick.agents[0].sigma, 0.1);
   const CellOptions seesaw = load(kSeesawMinimal).cells[0];  // thesis §5.2.2
-  EXPECT_EQ(seesaw.seesaw.inertia, 1.0);
-  EXPECT_EQ(seesaw.seesaw.human_kp, 10.0);
-  EXPECT_EQ(seesaw.seesaw.human_kd, 0.0);
+  EXPECT_EQ(seesaw_options(seesaw).inertia, 1.0);
+  EXPECT_EQ(seesaw_options(seesaw).human_kp, 10.0);
+  EXPECT_EQ(seesaw_options(seesaw).human_kd, 0.0);
   EXPECT_EQ(seesaw.learning.gamma, 0.95);
 }
 
@@ -70,11 +72,11 @@ init = { theta_deg = 30 }
 bounds = { theta_deg = [-90, 90.5] }
 )");
   const CellOptions& c = s.cells[0];
-  EXPECT_DOUBLE_EQ(c.joystick.twist_rad, 50 * kDeg);
-  EXPECT_DOUBLE_EQ(c.joystick.twist_end_rad, 50 * kDeg);  // twist_deg_end defaults to twist_deg
-  EXPECT_DOUBLE_EQ(c.joystick.human_noise_rad, 10 * kDeg);
-  EXPECT_EQ(c.joystick.start_x, 20.0);  // centre of a 40 screen
-  EXPECT_EQ(c.joystick.start_y, 20.0);
+  EXPECT_DOUBLE_EQ(joystick_options(c).twist_rad, 50 * kDeg);
+  EXPECT_DOUBLE_EQ(joystick_options(c).twist_end_rad, 50 * kDeg);  // twist_deg_end defaults to twist_deg
+  EXPECT_DOUBLE_EQ(joystick_options(c).human_noise_rad, 10 * kDeg);
+  EXPECT_EQ(joystick_options(c).start_x, 20.0);  // centre of a 40 screen
+  EXPECT_EQ(joystick_options(c).start_y, 20.0);
   const AgentOptions& a = c.agents[0];
   EXPECT_EQ(a.sigma_min, 0.0005);  // min(1e-3, sigma)
   EXPECT_DOUBLE_EQ(a.init[0], 30 * kDeg);

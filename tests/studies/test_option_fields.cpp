@@ -7,7 +7,9 @@
 #include <utility>
 
 #include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/scenarios/seesaw/seesaw_human.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "option_field_checks.hpp"
 #include "study_test_util.hpp"
 

@@ -3,6 +3,7 @@
 
 #include <numbers>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "study_test_util.hpp"
 
 namespace hmco::config::testing {
@@ -25,9 +26,9 @@ TEST(StudyOverrides, PlainKeys) {
                                "scenario.start_pos=[1, 2.5]", "learning.update=\"sga\""});
   for (const CellOptions& c : s.cells) {
     EXPECT_EQ(c.learning.gamma, 0.9);
-    EXPECT_EQ(c.joystick.start, StartMode::kRandom);  // bare word taken as a string
-    EXPECT_EQ(c.joystick.start_x, 1.0);
-    EXPECT_EQ(c.joystick.start_y, 2.5);
+    EXPECT_EQ(joystick_options(c).start, StartMode::kRandom);  // bare word taken as a string
+    EXPECT_EQ(joystick_options(c).start_x, 1.0);
+    EXPECT_EQ(joystick_options(c).start_y, 2.5);
     EXPECT_EQ(c.learning.update, UpdateRule::kSga);
   }
   EXPECT_EQ(s.replicates, 4);
@@ -54,7 +55,7 @@ TEST(StudyOverrides, SetOnASweepAxisReplacesTheAxis) {
   const Study s = load(kBase, {"scenario.twist_deg=75"});
   EXPECT_TRUE(s.axes.empty());
   ASSERT_EQ(s.cells.size(), 1u);
-  EXPECT_DOUBLE_EQ(s.cells[0].joystick.twist_rad, 75 * kDeg);
+  EXPECT_DOUBLE_EQ(joystick_options(s.cells[0]).twist_rad, 75 * kDeg);
   EXPECT_EQ(s.resolved_toml.find("[sweep]\n\"scenario.twist_deg\""), std::string::npos) << s.resolved_toml;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "study_test_util.hpp"
 #include "tests/test_paths.hpp"
 
@@ -101,7 +102,7 @@ TEST_P(ThesisPreset, LoadsAndRoundTrips) {
   EXPECT_EQ(s.replicates, 100);
   EXPECT_EQ(s.streams, Streams::kPaired);
   for (const CellOptions& c : s.cells) {
-    EXPECT_EQ(c.joystick.screen, 70.0);
+    EXPECT_EQ(joystick_options(c).screen, 70.0);
     EXPECT_EQ(c.learning.gamma, 0.85);
     EXPECT_EQ(c.learning.alpha0, 0.9);
     EXPECT_EQ(c.learning.dt, 1.0 / 60.0);
@@ -118,14 +119,14 @@ TEST(ThesisPresets, TwistAndStartPerFigure) {
   const std::string dir = std::string(hmco::test::source_dir()) + "/studies/thesis/";
   const Study b10 = load_study_file(dir + "joystick_beta10.toml", {});
   ASSERT_EQ(b10.cells.size(), 2u);
-  EXPECT_EQ(b10.cells[0].joystick.start, StartMode::kFixed);
-  EXPECT_EQ(b10.cells[1].joystick.start, StartMode::kRandom);
-  EXPECT_DOUBLE_EQ(b10.cells[0].joystick.twist_rad, 10 * kDeg);
+  EXPECT_EQ(joystick_options(b10.cells[0]).start, StartMode::kFixed);
+  EXPECT_EQ(joystick_options(b10.cells[1]).start, StartMode::kRandom);
+  EXPECT_DOUBLE_EQ(joystick_options(b10.cells[0]).twist_rad, 10 * kDeg);
   const Study b50 = load_study_file(dir + "joystick_beta50.toml", {});
   ASSERT_EQ(b50.cells.size(), 1u);
-  EXPECT_DOUBLE_EQ(b50.cells[0].joystick.twist_rad, 50 * kDeg);
+  EXPECT_DOUBLE_EQ(joystick_options(b50.cells[0]).twist_rad, 50 * kDeg);
   const Study b120 = load_study_file(dir + "joystick_beta120.toml", {});
-  EXPECT_DOUBLE_EQ(b120.cells[0].joystick.twist_rad, 120 * kDeg);
+  EXPECT_DOUBLE_EQ(joystick_options(b120.cells[0]).twist_rad, 120 * kDeg);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "study_test_util.hpp"
 
 namespace hmco::config::testing {
@@ -36,9 +37,9 @@ TEST(StudySweep, CartesianProductSortedAxesFirstSlowest) {
   const double twists[] = {10, 50, 120};
   for (int c = 0; c < 6; ++c) {
     EXPECT_EQ(s.cell_index[c], (std::vector<int>{c / 3, c % 3})) << c;
-    EXPECT_EQ(s.cells[c].joystick.start, starts[c / 3]) << c;
-    EXPECT_DOUBLE_EQ(s.cells[c].joystick.twist_rad, twists[c % 3] * kDeg) << c;
-    EXPECT_DOUBLE_EQ(s.cells[c].joystick.twist_end_rad, twists[c % 3] * kDeg) << c;  // derived per cell
+    EXPECT_EQ(joystick_options(s.cells[c]).start, starts[c / 3]) << c;
+    EXPECT_DOUBLE_EQ(joystick_options(s.cells[c]).twist_rad, twists[c % 3] * kDeg) << c;
+    EXPECT_DOUBLE_EQ(joystick_options(s.cells[c]).twist_end_rad, twists[c % 3] * kDeg) << c;  // derived per cell
   }
 }
 

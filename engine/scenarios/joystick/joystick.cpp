@@ -9,12 +9,12 @@
 
 #include "engine/fast_math.hpp"
 #include "engine/isa.hpp"
-#include "engine/scenarios/joystick/joystick_human.hpp"
-#include "engine/scenarios/joystick/joystick_kernel.hpp"
-#include "engine/scenarios/joystick/twist_schedule.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/rng.hpp"
+#include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/twist_schedule.hpp"
 
 namespace hmco {
 
@@ -84,7 +84,7 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
 }
 
 double JoystickScenario::twist_at(int lane, double x, double y) const {
-  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  const JoystickOptions& o = joystick_options(*lanes_.cell[lane]);
   const double beta0 = twist0_[lane], delta = twist_delta_[lane];  // = twist_rad, twist_end_rad − twist_rad unshifted
   switch (o.twist_field) {
     case TwistField::kUniform: return beta0;
@@ -100,14 +100,14 @@ double JoystickScenario::twist_at(int lane, double x, double y) const {
 }
 
 void JoystickScenario::apply_twist_change(int lane) {
-  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  const JoystickOptions& o = joystick_options(*lanes_.cell[lane]);
   if (o.twist_change_rad == 0.0) return;  // twist0_ stays twist_rad: a stationary task keeps its bits
   const double share = twist_change_fraction(lanes_.agents[0].updates[lane], o.twist_change_update, o.twist_change_span);
   twist0_[lane] = o.twist_rad + o.twist_change_rad * share;  // the whole field shifts (linear_x, vortex too)
 }
 
 int JoystickScenario::task_settled_update(int lane) const {
-  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  const JoystickOptions& o = joystick_options(*lanes_.cell[lane]);
   if (o.twist_change_rad == 0.0) return 0;
   return static_cast<int>(twist_settled_update(o.twist_change_update, o.twist_change_span));
 }
@@ -125,7 +125,7 @@ void JoystickScenario::draw_cursor_and_target(int lane, DrawPurpose purpose, boo
 
 void JoystickScenario::start_run(int lane) {
   const CellOptions& cell = *lanes_.cell[lane];
-  const JoystickOptions& o = cell.joystick;
+  const JoystickOptions& o = joystick_options(cell);
   const AgentOptions& agent = cell.agents.at(0);
   rbf_grid_ = agent.policy == PolicyFamily::kRbf ? agent.rbf_grid : 0;
   rbf_support_ = agent.policy == PolicyFamily::kRbf ? agent.rbf_support : 0.0;
@@ -189,7 +189,7 @@ double JoystickScenario::human_state(int lane) const {
 
 void JoystickScenario::start_episode(int lane) {
   if (rbf_.buffered != nullptr) rbf_buffered_[lane] = 0;  // z was cleared: nothing of the last episode is pending
-  const JoystickOptions& o = lanes_.cell[lane]->joystick;
+  const JoystickOptions& o = joystick_options(*lanes_.cell[lane]);
   switch (o.start) {
     case StartMode::kFixed:
       cursor_x[lane] = o.start_x;

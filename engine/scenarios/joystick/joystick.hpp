@@ -9,6 +9,7 @@
 #include "engine/lanes.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {

@@ -1,11 +1,12 @@
 // The joystick's registration (engine/scenarios/registry.hpp): its kind, its options described
-// field by field (keys, ranges, units, meanings; engine/fields.hpp), builders and study-file rules.
-// Its cross-field rules (start and reach inside the screen) are in engine/options.cpp.
+// field by field (keys, ranges, units, meanings; engine/fields.hpp), builders, its cross-field rules
+// (start and reach inside the screen, a task change that leaves an update) and study-file rules.
 #include <array>
 #include <limits>
 
 #include "engine/scenarios/joystick/joystick.hpp"
 #include "engine/scenarios/joystick/joystick_human.hpp"
+#include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/scenarios/registry.hpp"
 #include "engine/study_builders.hpp"
 
@@ -22,7 +23,7 @@ std::unique_ptr<Scenario> make(Lanes* lanes) { return std::make_unique<JoystickS
 constexpr Interval kScreenRange = open_lo(0, 1e9);  // scenario.screen; each start_pos value within it too
 constexpr Interval kAngleRange = closed(-3600, 3600);  // every angle key [deg]
 
-// [scenario]: JoystickOptions (engine/options.hpp).
+// [scenario]: JoystickOptions (joystick_options.hpp).
 const FieldList<JoystickOptions>& joystick_fields() {
   using J = JoystickOptions;
   static const FieldList<J> fields = {
@@ -122,12 +123,12 @@ const FieldList<JoystickHumanOptions>& human_fields() {
 #pragma GCC diagnostic pop
 
 void build(const ConfigValues& t, CellOptions* cell) {
-  t.read(joystick_fields(), &cell->joystick);
+  t.read(joystick_fields(), &joystick_options(*cell));
   // The adapting human (engine/MODEL.md §6.4): only a cell whose human adapts carries options, so a
   // study without [human] (or with adapt = "none") builds exactly the cells it built before.
   JoystickHumanOptions h;
   t.read(human_fields(), &h);
-  if (h.adapt != JoystickAdapt::kNone) cell->registered = AnyOptions(h);
+  if (h.adapt != JoystickAdapt::kNone) cell->registered.set(h);
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
@@ -165,6 +166,46 @@ std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<con
   return std::nullopt;
 }
 
+// The rules across its fields and the learning loop's, for studies built in code too (hmco::is_valid
+// calls it after the descriptions' ranges and choices).
+std::optional<OptionViolation> check(const CellOptions& c) {
+  const JoystickOptions& j = joystick_options(c);
+  static const Field& screen = *joystick_fields().find("scenario.screen");
+  const Interval on_screen = closed(0, j.screen);
+  if (!on_screen.contains(j.start_x) || !on_screen.contains(j.start_y)) {
+    return OptionViolation{"scenario.start_pos", "scenario.start_pos = " + option_pair_text(j.start_x, j.start_y, screen) +
+                                                     " lies outside the screen: allowed [x, y] each in [0, "
+                                                     "scenario.screen = " + option_value_text(j.screen, screen) + "]"};
+  }
+  if (j.reach_radius > j.screen) {
+    static const Field& reach = *joystick_fields().find("scenario.reach_radius");
+    return OptionViolation{"scenario.reach_radius", "scenario.reach_radius = " + option_value_text(j.reach_radius, reach) +
+                                                        " exceeds the screen: allowed " + option_lower_end(reach) +
+                                                        ", scenario.screen = " + option_value_text(j.screen, screen) + "]"};
+  }
+  // A change after the last update would never be learned, and its run judged against a task it
+  // never saw: the change must leave at least one policy update after it.
+  if (j.twist_change_rad != 0.0 && j.twist_change_update >= c.learning.max_updates) {
+    return OptionViolation{"scenario.twist_change_update",
+                           "scenario.twist_change_update = " + std::to_string(j.twist_change_update) +
+                               " leaves no policy update after the task change (scenario.twist_change_deg ≠ 0): "
+                               "allowed [1, learning.max_updates − 1 = " + std::to_string(c.learning.max_updates - 1) +
+                               "]"};
+  }
+  return std::nullopt;
+}
+
+// One θ (rotation) or an n×n grid of them (rbf), each with the range of init.theta_deg.
+std::size_t agent_params(const AgentOptions& a) {
+  return a.policy == PolicyFamily::kRbf ? static_cast<std::size_t>(a.rbf_grid) * static_cast<std::size_t>(a.rbf_grid)
+                                        : std::size_t{1};
+}
+
+ParamRule param_rule(const AgentOptions&, std::size_t) {
+  static const Field& theta = *param_fields().find("agents.*.init.theta_deg");
+  return {&theta, "theta_deg"};
+}
+
 // twist_deg_end = twist_deg, start_pos = the screen centre.
 void derive_defaults(ConfigValues& t, const std::set<std::string>& swept) {
   if (!t.has("scenario.twist_deg_end") && !swept.count("scenario.twist_deg"))
@@ -182,11 +223,14 @@ ScenarioRegistration joystick_registration() {
   r.name = "joystick";
   r.reference = "engine/MODEL.md §6.1";
   r.make = &make;
-  // No check beyond engine/options.cpp and the descriptions' ranges. JoystickScenario steers with
+  // JoystickScenario steers with
   // the first agent only: a study with more agents is valid (tests/engine/test_options.cpp builds
   // one) but its other agents get no score. What several joystick machines would mean is a model
   // question (engine/MODEL.md §6.1).
-  r.options = {member_group<&CellOptions::joystick>(joystick_fields()), agent_group(policy_fields()),
+  r.check = &check;
+  r.agent_params = &agent_params;
+  r.param_rule = &param_rule;
+  r.options = {registered_group(joystick_fields()), agent_group(policy_fields()),
                layout_group(param_fields()), registered_group(human_fields())};
   r.build = &build;
   r.build_agent = &build_agent;

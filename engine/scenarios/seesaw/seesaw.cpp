@@ -66,7 +66,7 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lan
 }
 
 void SeesawScenario::draw_start(int lane, DrawPurpose purpose) {
-  const SeesawOptions& o = lanes_.cell[lane]->seesaw;
+  const SeesawOptions& o = seesaw_options(*lanes_.cell[lane]);
   rate[lane] = 0.0;
   if (o.start == StartMode::kFixed) {
     angle[lane] = o.angle0;
@@ -78,7 +78,7 @@ void SeesawScenario::draw_start(int lane, DrawPurpose purpose) {
 
 void SeesawScenario::start_run(int lane) {
   const CellOptions& cell = *lanes_.cell[lane];
-  const SeesawOptions& o = cell.seesaw;
+  const SeesawOptions& o = seesaw_options(cell);
   inertia[lane] = o.inertia;
   dt[lane] = cell.learning.dt;
   human_kp[lane] = o.human_kp;

@@ -11,6 +11,7 @@
 #include "engine/rng.hpp"
 #include "engine/scenarios/scenario.hpp"
 #include "engine/scenarios/seesaw/seesaw_kernel.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 
 namespace hmco {
 

@@ -1,6 +1,6 @@
 // The seesaw's registration (engine/scenarios/registry.hpp): its kind, its options described field by
-// field (keys, ranges, units, meanings; engine/fields.hpp), builders, rules and the ζ statistic. Its
-// gain-layout rules are in engine/options.cpp.
+// field (keys, ranges, units, meanings; engine/fields.hpp), builders, rules (the gain layout of an
+// agent among them) and the ζ statistic.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +10,7 @@
 #include "engine/scenarios/registry.hpp"
 #include "engine/scenarios/seesaw/seesaw.hpp"
 #include "engine/scenarios/seesaw/seesaw_human.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco {
@@ -22,7 +23,7 @@ std::unique_ptr<Scenario> make(Lanes* lanes) { return std::make_unique<SeesawSce
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
-// [scenario]: SeesawOptions (engine/options.hpp).
+// [scenario]: SeesawOptions (seesaw_options.hpp).
 const FieldList<SeesawOptions>& seesaw_fields() {
   using S = SeesawOptions;
   static const FieldList<S> fields = {
@@ -119,12 +120,12 @@ void defaults(CellOptions* cell, AgentOptions* agent) {
 }
 
 void build(const ConfigValues& t, CellOptions* cell) {
-  t.read(seesaw_fields(), &cell->seesaw);
+  t.read(seesaw_fields(), &seesaw_options(*cell));
   // The adapting human (engine/MODEL.md §6.4): only a cell whose human adapts carries options, so a
   // study without [human] (or with adapt = "none") builds exactly the cells it built before.
   SeesawHumanOptions h;
   t.read(human_fields(), &h);
-  if (h.adapt != HumanAdapt::kNone) cell->registered = AnyOptions(h);
+  if (h.adapt != HumanAdapt::kNone) cell->registered.set(h);
 }
 
 // The adapting human's cross-field rules, for studies built in code too (hmco::is_valid calls it
@@ -135,9 +136,78 @@ std::optional<OptionViolation> check(const CellOptions& cell) {
   if (!(h->kp_min <= h->kp_max))
     return OptionViolation{"human.kp_min", "human.kp_min = " + bound_text(h->kp_min) + " exceeds human.kp_max = " +
                                                bound_text(h->kp_max) + ": allowed kp_min ≤ kp_max"};
-  if (cell.seesaw.human_kp < h->kp_min || cell.seesaw.human_kp > h->kp_max)
+  const SeesawOptions& o = seesaw_options(cell);
+  if (o.human_kp < h->kp_min || o.human_kp > h->kp_max)
     return OptionViolation{"scenario.human_kp", "scenario.human_kp must lie in [human.kp_min, human.kp_max] when the human adapts"};
   return std::nullopt;
+}
+
+std::string quoted(std::string_view s) {
+  std::string out = "\"";
+  out += s;
+  out += '"';
+  return out;
+}
+
+template <NamedEnum E>
+std::string choices_text() {
+  std::string out;
+  for (const EnumName<E>& n : enum_names(E{})) out += (out.empty() ? "" : ", ") + quoted(n.name);
+  return out;
+}
+
+std::string learns_text(const std::vector<int>& learns) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < learns.size(); ++i) {
+    const Gain g = static_cast<Gain>(learns[i]);
+    out += (i ? ", " : "") + (is_named(g) ? quoted(to_string(g)) : std::to_string(learns[i]));
+  }
+  return out + "]";
+}
+
+bool learns_gain(const AgentOptions& a, Gain g) {
+  return std::find(a.learns.begin(), a.learns.end(), static_cast<int>(g)) != a.learns.end();
+}
+
+const Field& gain_field(Gain g) {
+  static const Field& kp = *gain_fields().find("agents.*.init.kp");
+  static const Field& kd = *gain_fields().find("agents.*.init.kd");
+  return g == Gain::kKp ? kp : kd;
+}
+
+// An agent of the gains family; its learned gains non-empty, each a gain, ascending, once each; the
+// gains it applies but does not learn within the range of their init.
+std::optional<OptionViolation> check_agent(const CellOptions&, const AgentOptions& a, const std::string& agent) {
+  if (a.policy != PolicyFamily::kGains) {
+    const std::string key = agent + ".policy";
+    const std::string policy =
+        is_named(a.policy) ? quoted(to_string(a.policy)) : std::to_string(static_cast<int>(a.policy));
+    return OptionViolation{key, key + " = " + policy + " is not allowed in a seesaw study: allowed " +
+                                    quoted(to_string(PolicyFamily::kGains)) + " (the learned controller gains)"};
+  }
+  bool ok = !a.learns.empty();
+  for (std::size_t i = 0; ok && i < a.learns.size(); ++i)
+    ok = is_named(static_cast<Gain>(a.learns[i])) && (i == 0 || a.learns[i] > a.learns[i - 1]);
+  if (!ok) {
+    const std::string key = agent + ".learns";
+    if (a.learns.empty())
+      return OptionViolation{key, key + " = [] is empty: allowed non-empty list of unique " + choices_text<Gain>()};
+    return OptionViolation{key, key + " = " + learns_text(a.learns) + " must list each gain once, in the order " +
+                                    choices_text<Gain>() + " (AgentOptions::learns holds gain indices, ascending)"};
+  }
+  if (!learns_gain(a, Gain::kKp))
+    if (auto v = range_violation(agent + ".init.kp", a.fixed_kp, gain_field(Gain::kKp))) return v;
+  if (!learns_gain(a, Gain::kKd))
+    if (auto v = range_violation(agent + ".init.kd", a.fixed_kd, gain_field(Gain::kKd))) return v;
+  return std::nullopt;
+}
+
+// One parameter per learned gain, with the range of its init.
+std::size_t agent_params(const AgentOptions& a) { return a.learns.size(); }
+
+ParamRule param_rule(const AgentOptions& a, std::size_t h) {
+  const Gain g = static_cast<Gain>(a.learns[h]);
+  return {&gain_field(g), std::string(to_string(g))};
 }
 
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
@@ -210,7 +280,10 @@ ScenarioRegistration seesaw_registration() {
   r.make = &make;
   r.records_zeta = true;  // the damping ratio of the applied gains (engine/MODEL.md §6.2)
   r.check = &check;
-  r.options = {member_group<&CellOptions::seesaw>(seesaw_fields()), layout_group(gain_fields()),
+  r.check_agent = &check_agent;
+  r.agent_params = &agent_params;
+  r.param_rule = &param_rule;
+  r.options = {registered_group(seesaw_fields()), layout_group(gain_fields()),
                agent_group(exploration_fields()), registered_group(human_fields())};
   r.defaults = &defaults;
   r.build = &build;

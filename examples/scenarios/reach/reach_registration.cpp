@@ -93,7 +93,7 @@ std::optional<OptionViolation> check(const CellOptions& c) {
 void build(const ConfigValues& t, CellOptions* cell) {
   ReachOptions o;
   t.read(reach_fields(), &o);
-  cell->registered = hmco::AnyOptions(o);
+  cell->registered.set(o);
 }
 
 // The machine learns two gains; their names and units are the result file's param_name / param_units.

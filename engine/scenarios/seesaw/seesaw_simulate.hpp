@@ -3,7 +3,7 @@
 // responses of learned gains (thesis Figs. 5.13, 5.19), through the same dynamics as learning.
 #include <vector>
 
-#include "engine/options.hpp"
+#include "engine/scenarios/seesaw/seesaw_options.hpp"
 
 namespace hmco {
 

@@ -1,4 +1,4 @@
-#include "engine/simulate.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 
 #include <limits>
 #include <stdexcept>
@@ -10,7 +10,7 @@ namespace hmco {
 SeesawRollout simulate_seesaw(const CellOptions& cell, const std::vector<double>& theta, int steps, double angle0) {
   if (static_cast<int>(theta.size()) != total_params(cell))
     throw std::invalid_argument("simulate_seesaw: expected " + std::to_string(total_params(cell)) + " parameters");
-  const SeesawOptions& o = cell.seesaw;
+  const SeesawOptions& o = seesaw_options(cell);
   double kp = o.human_kp, kd = o.human_kd;
   std::size_t column = 0;
   for (const AgentOptions& a : cell.agents) {
