@@ -2,6 +2,15 @@
 # read-only after: the instruction-set level (isa.hpp: the best the CPU has, or HMCO_ISA) and the
 # scenario registry (scenarios/registry.hpp); everything else is passed in.
 file(GLOB_RECURSE HMCO_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# A scenario's summary (scenarios/<name>/<name>_summary.cpp) reads result files: it belongs to
+# hmco_summary (analysis/summary/CMakeLists.txt), not to the engine.
+list(FILTER HMCO_ENGINE_SOURCES EXCLUDE REGEX "/scenarios/[^/]+/[^/]+_summary\\.cpp$")
+# The pre-parse size/depth scan of TOML text (toml_limits.hpp) is a library of its own, beside the
+# limits it enforces (limits.hpp): the config layer and the summary (the config stored in a result
+# file) both parse TOML, and neither depends on the other.
+list(REMOVE_ITEM HMCO_ENGINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/toml_limits.cpp)
+add_library(hmco_toml_limits STATIC ${CMAKE_CURRENT_SOURCE_DIR}/toml_limits.cpp)
+target_include_directories(hmco_toml_limits PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 add_library(hmco_engine STATIC ${HMCO_ENGINE_SOURCES})
 target_include_directories(hmco_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 target_link_libraries(hmco_engine PUBLIC Eigen3::Eigen TBB::tbb)

@@ -1,11 +1,10 @@
 // summarize(): the per-cell rows of a result file (definitions in summarize.hpp). The pieces live
-// next to it: cell_config (a key's value per cell), optimum_error (error against the optimum),
-// settle_time (learning time), summary_columns / summary_format (table and CSV).
+// next to it: cell_config (a key's value per cell), scenario_summary (a scenario's angles and its
+// error against the optimum, from its folder), settle_time (learning time), summary_columns / summary_format (table and CSV).
 #include "analysis/summary/summarize.hpp"
 
 #include <toml++/toml.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,8 +13,9 @@
 #include "analysis/summary/cell_config.hpp"
 #include "analysis/summary/optimum_error.hpp"
 #include "analysis/summary/run_params.hpp"
+#include "analysis/summary/scenario_summary.hpp"
 #include "analysis/summary/settle_time.hpp"
-#include "studies/config/toml_limits.hpp"
+#include "engine/toml_limits.hpp"
 
 namespace hmco::summary {
 
@@ -29,9 +29,9 @@ using hmco::results::ResultFile;
 
 // The study config stored in the file. toml++ recurses per key part: the text is bounded first.
 toml::table stored_config(const ResultFile& f) {
-  const config::TomlScan limits = config::scan_toml(f.config_toml);
+  const TomlScan limits = scan_toml(f.config_toml);
   if (!limits.error.empty())
-    throw FormatError(config::toml_limit_message(limits, f.path + ": root attribute 'config_toml'"));
+    throw FormatError(toml_limit_message(limits, f.path + ": root attribute 'config_toml'"));
   try {
     return toml::parse(std::string_view(f.config_toml), std::string_view(f.path + ":config_toml"));
   } catch (const toml::parse_error& e) {
@@ -155,10 +155,8 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
   const toml::table root = stored_config(f);
   const CellConfig config(f, root);
   const std::string kind = root.at_path("scenario.kind").value_or(std::string());
-  const bool joystick = kind == "joystick", seesaw = kind == "seesaw";
-  const std::vector<ParamInfo> info = param_info(f, joystick);
-  const bool any_angle = std::any_of(info.begin(), info.end(), [](const ParamInfo& p) { return p.angle; });
-  const bool learns_kd = seesaw && std::any_of(info.begin(), info.end(), [](const ParamInfo& p) { return p.gain == "kd"; });
+  const ScenarioSummary* scenario = find_summary(kind);
+  const std::vector<ParamInfo> info = param_info(f, scenario && scenario->angles);
   const std::vector<std::vector<std::int64_t>> runs_of = runs_by_cell(f);
 
   std::vector<CellSummary> out;
@@ -172,18 +170,8 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
     const std::vector<std::int64_t> kept = count_statuses(f, runs_of[static_cast<std::size_t>(c)], &s);
     s.params = final_thetas(f, info, kept, o.confidence);
 
-    OptimumError e = no_optimum();
-    if (any_angle && config.text(c, "scenario.twist_field").value_or("uniform") == "uniform") {
-      if (const std::optional<double> beta = config.number(c, "scenario.twist_deg")) {
-        TwistChange change;  // engine/MODEL.md §6.5; absent keys: a stationary task
-        change.delta_deg = config.number_or(c, "scenario.twist_change_deg", 0.0);
-        change.update = static_cast<long long>(config.number_or(c, "scenario.twist_change_update", 1.0));
-        change.span = static_cast<long long>(config.number_or(c, "scenario.twist_change_span", 1.0));
-        e = twist_error(f, info, kept, *beta, o.angle_tolerance_deg, change);
-      }
-    } else if (learns_kd) {
-      e = critical_damping_error(f, info, kept, config, c, o.gain_tolerance_rel);
-    }
+    OptimumError e =
+        scenario && scenario->optimum ? scenario->optimum(SummaryCell{f, info, kept, config, c, o}) : no_optimum();
     s.optimum = e.optimum;
     s.optimum_value = e.value;
     s.tolerance = e.tolerance;
@@ -192,7 +180,7 @@ std::vector<CellSummary> summarize(const ResultFile& f, const SummaryOptions& o)
     s.error = locate(std::move(e.errors), o.confidence);
     s.within = wilson(e.hits, e.judged, o.confidence);
 
-    if (!joystick && !seesaw) generic_statistics(f, kept, o.confidence, &s);
+    if (!scenario) generic_statistics(f, kept, o.confidence, &s);
 
     SettleTimes settle = settle_times(f, info, kept, o);
     s.settle_updates = locate(std::move(settle.updates), o.confidence);

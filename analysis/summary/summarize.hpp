@@ -14,39 +14,24 @@
 //   no learning result. Diverged runs are counted in `diverged` only, so read a share together with
 //   that count (within_n = converged + max_updates + budget). Pending runs enter nothing but the
 //   counts. A statistic without data is NaN ("n/a").
-// - Units: joystick angles (units "rad" in a joystick study) are shown in degrees,
-//   x_deg = x_rad · (180/π); every other parameter in its stored unit.
-// - Joystick with a uniform twist field: β [deg] per cell from the sweep axis `scenario.twist_deg`
-//   if swept, else the config's scenario.twist_deg. A task that changes (scenario.twist_change_*,
-//   engine/MODEL.md §6.5): each run against the β in force after its last update, and the β column
-//   shows β after the whole change. An adapting joystick human (§6.4) holds x_final of the
-//   compensation: d = θ_final,deg + x_final,deg − β. For each angle d = θ_final,deg − β [deg]:
-//   winding k = ⌈(d − 180)/360⌉ and wrapped error wrap = d − 360 k ∈ (−180°, 180°] — §6.1's
-//   k = round(d/360) with half turns rounded toward −∞ (d = 180 → k = 0; d = −180 → k = −1;
-//   d = 540 → k = 1), the one rounding for which d = wrap + 360 k with wrap in that interval. With
-//   several angle parameters (rbf), a run's error and winding number are those of its parameter with
-//   the largest |wrap| (the first of equals), and it is within when every parameter is within
-//   angle_tolerance_deg (|wrap| ≤ band).
-// - Seesaw: K_p = k_ph + Σ_agents k_p, K_d = k_dh + Σ_agents k_d (learned gains at θ_final, the
-//   others at their fixed config values), summed human first, then agents in file order. The learned
-//   k_d's target is k_d* = 2√(max(K_p, 0) J) − (K_d − learned k_d) (= 2√((k_ph + k_pm) J) − k_dh
-//   for one machine learning k_d; optimum_value, from the config). If some agent learns k_p (the
-//   duo), K_p varies per run and the error is the run's distance along k_d to the critical manifold
-//   K_d = 2√(K_p J) (optimum_value NaN). Error = learned k_d − k_d*; within = |error| ≤
-//   gain_tolerance_rel · |k_d*|.
-// - Any other scenario (a plugin's, or the bandit's; its file read without its code): no optimum
-//   and no angles, and two statistics of its own outputs over the kept runs — the final return,
+// - Per scenario (analysis/summary/scenario_summary.hpp): the scenario named by the file's
+//   scenario.kind may declare, in engine/scenarios/<name>/<name>_summary.cpp (its definitions are
+//   written there), that its "rad" parameters are angles (shown in degrees, x_deg = x_rad · (180/π);
+//   every other parameter in its stored unit) and an optimum with the error of each kept run
+//   against it, the share within its band and (a twist) the winding numbers.
+// - A scenario that declares no summary (a plugin's, or the bandit's; its file read without its
+//   code): no optimum and no angles, and two statistics of its own outputs over the kept runs — the final return,
 //   return_mean at the run's last update (row n_updates; a run without updates has none), and the
 //   environment steps n_steps of the run (`generic`; hmco.stats.cell_table's return_final, steps).
 // - Settle (§5a): per kept run, u* = the first update u such that for every u' in u..n_updates
 //   and every parameter h, |θ[u', h] − θ_final[h]| ≤ tol_h (a NaN counts as outside), with
-//   tol_h = settle_angle_tol_deg / (180/π) [rad] for joystick angles and
+//   tol_h = settle_angle_tol_deg / (180/π) [rad] for angles and
 //   settle_gain_rel·|θ_final,h| + settle_gain_abs for every other parameter; settle_episodes =
-//   Σ n_loop_episodes[1..u*] (0 when u* = 0). The reference is θ_final, not θ*: the seesaw's learned
-//   k_d does not go to k_d* (§6.2) and the duo has only a manifold; whether a joystick run
-//   reached β is the separate "within" share. Reported as median and quartiles.
+//   Σ n_loop_episodes[1..u*] (0 when u* = 0). The reference is θ_final, not θ*: a learned gain
+//   need not go to its optimum (§6.2), a duo has only a manifold; whether a run reached the
+//   optimum is the separate "within" share. Reported as median and quartiles.
 // - Bands: data/thesis_reference.toml is the one source of the angle band (`tol_deg` of its
-//   joystick claims, "§5a settle/reach tolerance"); kAngleToleranceDeg below and
+//   angle claims, "§5a settle/reach tolerance"); kAngleToleranceDeg below and
 //   hmco.stats.ANGLE_TOL_DEG repeat it because `hmco summarize` must work on a result file without
 //   the repository, and the test checks the three agree. The gain bands have no claim in that file;
 //   they are the constants below, equal to hmco.stats' GAIN_TOL_REL, SETTLE_GAIN_REL/_ABS (tested).
@@ -60,16 +45,16 @@
 namespace hmco::summary {
 
 // The bands (header comment): the angle band is data/thesis_reference.toml's tol_deg.
-inline constexpr double kAngleToleranceDeg = 2.0;   // joystick "within" band and settle tolerance [deg]
-inline constexpr double kGainToleranceRel = 0.10;   // seesaw "within" band, fraction of |k_d*|
+inline constexpr double kAngleToleranceDeg = 2.0;   // "within" band of a twist and settle tolerance of an angle [deg]
+inline constexpr double kGainToleranceRel = 0.10;   // "within" band of critical damping, fraction of |k_d*|
 inline constexpr double kSettleGainRel = 0.05;      // settle tolerance of a gain: rel·|θ_final| + abs
 inline constexpr double kSettleGainAbs = 0.1;
 
 struct SummaryOptions {
   double confidence = 0.95;                          // of every interval, (0, 1)
-  double angle_tolerance_deg = kAngleToleranceDeg;   // joystick "within" band around β, > 0 [deg]
-  double gain_tolerance_rel = kGainToleranceRel;     // seesaw "within" band, fraction of |k_d*|, > 0
-  double settle_angle_tol_deg = kAngleToleranceDeg;  // settle tolerance of a joystick angle, > 0 [deg]
+  double angle_tolerance_deg = kAngleToleranceDeg;   // "within" band around a twist β, > 0 [deg]
+  double gain_tolerance_rel = kGainToleranceRel;     // "within" band around k_d*, fraction of |k_d*|, > 0
+  double settle_angle_tol_deg = kAngleToleranceDeg;  // settle tolerance of an angle, > 0 [deg]
   double settle_gain_rel = kSettleGainRel;           // settle tolerance of a gain: rel·|θ_final| + abs
   double settle_gain_abs = kSettleGainAbs;
 };
@@ -78,16 +63,16 @@ void validate(const SummaryOptions& options);
 
 enum class Optimum {
   kNone,              // no analytic optimum known for this cell
-  kTwist,             // joystick, uniform twist: θ* = β (+ 360° k)
-  kCriticalDamping,   // seesaw, K_p fixed: k_d* constant per cell
-  kCriticalManifold,  // seesaw, K_p learned: k_d* = 2√(K_p J) − … per run
+  kTwist,             // angles, a uniform twist: θ* = β (+ 360° k)
+  kCriticalDamping,   // gains, K_p fixed: k_d* constant per cell
+  kCriticalManifold,  // gains, K_p learned: k_d* = 2√(K_p J) − … per run
 };
 const char* optimum_name(Optimum o);
 
 struct ParamSummary {
   std::string name;                     // "agent.param", e.g. "machine.theta"
-  std::string units;                    // display units ("deg" for joystick angles)
-  bool angle = false;                   // a joystick angle, shown in degrees
+  std::string units;                    // display units ("deg" for angles)
+  bool angle = false;                   // an angle (the scenario's summary says), shown in degrees
   Location theta_final;                 // over the kept runs [display units]
 };
 
@@ -108,7 +93,7 @@ struct CellSummary {
   double tolerance = 0;                 // the "within" band: degrees, or the relative gain band
   Share within;                         // share of the kept runs within the band, Wilson CI
 
-  bool generic = false;                 // a scenario other than the joystick and the seesaw (header comment)
+  bool generic = false;                 // a scenario that declares no summary (header comment)
   Location return_final, steps;         // generic: over kept runs, final loop's mean return and n_steps
 
   Location settle_updates, settle_episodes;  // over kept runs; median and quartiles are reported

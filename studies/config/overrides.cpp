@@ -5,7 +5,7 @@
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
 #include "studies/config/key_schema.hpp"
-#include "studies/config/toml_limits.hpp"
+#include "engine/toml_limits.hpp"
 
 namespace hmco::config {
 

@@ -18,7 +18,7 @@
 #include "studies/config/key_schema.hpp"
 #include "studies/config/overrides.hpp"
 #include "studies/config/toml_fields.hpp"
-#include "studies/config/toml_limits.hpp"
+#include "engine/toml_limits.hpp"
 #include "studies/config/toml_text.hpp"
 #include "studies/config/validate.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "studies/config/cli_numbers.hpp"
 #include "studies/config/key_schema.hpp"
-#include "studies/config/toml_limits.hpp"
+#include "engine/toml_limits.hpp"
 #include "study_test_util.hpp"
 #include "tests/test_paths.hpp"
 

@@ -3,7 +3,7 @@
 tomllib is quadratic in the number of parts of a dotted key (a 50 000-part key takes minutes) and
 recursive in the nesting of arrays and inline tables, so text from a file is first scanned here, in
 one linear, non-recursive pass, against the limits the C++ side applies to every TOML text
-(studies/config/toml_limits.hpp: kMaxTomlBytes, kMaxKeyParts, kMaxNesting; same messages):
+(engine/toml_limits.hpp: kMaxTomlBytes, kMaxKeyParts, kMaxNesting; same messages):
 
 * MAX_TEXT_BYTES = 16 MiB of text (UTF-8 bytes);
 * MAX_KEY_PARTS = 16 dotted parts in one key, as written: a bare key, a table header `[a.b]`,

@@ -1,8 +1,8 @@
-#include "studies/config/toml_limits.hpp"
+#include "engine/toml_limits.hpp"
 
 #include <algorithm>
 
-namespace hmco::config {
+namespace hmco {
 
 namespace {
 
@@ -210,4 +210,4 @@ std::string toml_limit_message(const TomlScan& scan, std::string_view source) {
   return out + scan.error;
 }
 
-}  // namespace hmco::config
+}  // namespace hmco

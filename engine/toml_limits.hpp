@@ -15,7 +15,7 @@
 
 #include "engine/limits.hpp"
 
-namespace hmco::config {
+namespace hmco {
 
 inline constexpr std::size_t kMaxKeyParts = limits::kMaxKeyParts;   // dotted parts of one key
 inline constexpr std::size_t kMaxNesting = limits::kMaxNesting;     // arrays / inline tables inside each other
@@ -32,4 +32,4 @@ TomlScan scan_toml(std::string_view text);
 // "SOURCE:LINE: ERROR" (or "SOURCE: ERROR" for the size); empty when the scan found nothing.
 std::string toml_limit_message(const TomlScan& scan, std::string_view source);
 
-}  // namespace hmco::config
+}  // namespace hmco
