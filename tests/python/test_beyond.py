@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import hmco
+import hmco.scenarios.joystick
 from hmco import figures, report
 from hmco.rules import RULES
 
@@ -96,8 +97,8 @@ def test_twist_change_preset_and_its_rule(tmp_path):
                'sweep."scenario.twist_change_deg"=[90.0]', 'sweep."scenario.twist_change_span"=[1]')
     ds = hmco.load(str(out))
     assert (ds["n_updates"].values == 30).all()  # patience > max_updates: every run is judged at the end
-    np.testing.assert_array_equal(hmco.stats.joystick_beta_deg(ds), 100.0)
-    trace = hmco.stats.joystick_beta_trace_deg(ds, 0, 31)
+    np.testing.assert_array_equal(hmco.scenarios.joystick.joystick_beta_deg(ds), 100.0)
+    trace = hmco.scenarios.joystick.joystick_beta_trace_deg(ds, 0, 31)
     u = int(ds["twist_change_update_run"].values[0])
     assert (trace[:u] == 10.0).all() and (trace[u:] == 100.0).all()
     claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["twist_change"]

@@ -14,6 +14,7 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(REPO, "analysis", "python"))
 import hmco  # noqa: E402
 from hmco import stats  # noqa: E402
+from hmco.scenarios import seesaw as seesaw_stats  # noqa: E402
 
 GOLDEN = os.path.join(REPO, "data", "golden")
 
@@ -93,7 +94,7 @@ def test_seesaw_settle_tolerance_and_anchor(seesaw):
     np.testing.assert_allclose(tol[:, 0], 0.05 * np.abs(seesaw["theta_final"].values[:, 0]) + 0.1)
     kd_star = hmco.critical_kd(seesaw)
     np.testing.assert_allclose(kd_star, 2 * math.sqrt(10.0) - 0.0)  # engine/MODEL.md §6.2: 6.3246 for k_ph = 10
-    kp, kd = stats.seesaw_gains(seesaw)
+    kp, kd = seesaw_stats.seesaw_gains(seesaw)
     np.testing.assert_allclose(kp, 10.0)
     np.testing.assert_allclose(kd, seesaw["theta_final"].values[:, 0])
 
@@ -111,7 +112,7 @@ def test_rollout_semi_implicit_euler():
     # Critically damped (ζ = 1) does not overshoot; ζ = 0.2 does.
     _, phi_c = hmco.rollout(10.0, 2 * math.sqrt(10.0), steps=600)
     _, phi_u = hmco.rollout(10.0, 0.4 * math.sqrt(10.0), steps=600)
-    assert not stats.oscillates(phi_c) and stats.oscillates(phi_u)
+    assert not seesaw_stats.oscillates(phi_c) and seesaw_stats.oscillates(phi_u)
 
 
 def test_cell_table_by_hand(joy):

@@ -30,6 +30,7 @@ pytest.importorskip("scipy")
 import hmco  # noqa: E402
 import hmco_testfiles  # noqa: E402
 from hmco import stats  # noqa: E402
+from hmco.scenarios import joystick  # noqa: E402
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 GOLDEN = sorted(os.path.basename(p)[:-3] for p in glob.glob(os.path.join(REPO, "data", "golden", "*.h5")))
@@ -331,7 +332,7 @@ def test_a_task_that_changes_agrees(tmp_path):
     ds = hmco.load(str(out))
     n = ds["n_updates"].values
     want = 10.0 + 60.0 * np.clip((n - 3 + 1) / ds["twist_change_span_run"].values, 0, 1)
-    np.testing.assert_array_equal(stats.joystick_beta_deg(ds), want)
+    np.testing.assert_array_equal(joystick.joystick_beta_deg(ds), want)
     assert (n < 8).any() and (n == 12).any(), "the study should hold budget-cut and full runs"
     compare_file(out, tmp_path)
 
@@ -348,9 +349,9 @@ def test_an_adapting_joystick_human_is_part_of_the_correction(tmp_path):
     x = ds["human_kp_final"].values
     adapting = np.isfinite(x)
     assert adapting.any() and (~adapting).any()
-    err, _ = stats.joystick_errors(ds)
+    err, _ = joystick.joystick_errors(ds)
     d = ds["theta_final"].values[:, 0] * stats.DEG_PER_RAD + np.where(adapting, x, 0) * stats.DEG_PER_RAD \
-        - stats.joystick_beta_deg(ds)
+        - joystick.joystick_beta_deg(ds)
     np.testing.assert_allclose(err, stats.wind_deg(d)[1], rtol=0, atol=1e-9)
     compare_file(out, tmp_path)
 

@@ -6,10 +6,10 @@ Needs Debian's numpy, scipy, h5py, xarray, h5netcdf, matplotlib (use /usr/bin/py
 
 Running (hmco.study; needs the native module hmco._core, built with the project when python3-dev
 and pybind11-dev are installed — without it `import hmco` works and these raise ImportError)
-    study = hmco.Study.from_file("studies/thesis/joystick_beta10.toml", set={"study.replicates": 20})
+    study = hmco.Study.from_file("studies/thesis/<study>.toml", set={"study.replicates": 20})
     print(study.plan())                      # `hmco plan`'s text; study.plan().runs, .env_steps_bound, ...
     ds = hmco.run(study, threads=0, out="b10.h5")   # `hmco run`: the same file; returns hmco.load of it
-    ds = hmco.run({"scenario": {"kind": "joystick"}}, set={"study.replicates": 5})   # out=None: a temp file
+    ds = hmco.run({"scenario": {"kind": KIND}}, set={"study.replicates": 5})   # out=None: a temp file
     hmco.run(study, out="b10.h5", resume=True)      # after Ctrl-C (KeyboardInterrupt; the journal is kept)
     hmco.keys()                              # `hmco keys` as dicts (key, type, unit, default, allowed, meaning)
     hmco.ConfigError (.key), hmco.UsageError, hmco.RunError   # `hmco run`'s refusals and failures
@@ -30,7 +30,8 @@ Statistics (formulas in hmco.stats' docstring; `hmco summarize` in C++ uses the 
     hmco.t_mean_ci(x, level=0.95) -> (mean, lo, hi)
     hmco.settle(ds, tol=None) -> (settle_update, settle_episodes) per run
     hmco.cell_table(ds) -> list of per-cell dicts (status counts, θ_final stats, errors, settle)
-    hmco.stats.critical_kd(ds), hmco.stats.seesaw_gains(ds), hmco.stats.rollout(kp, kd, ...)
+    hmco.scenarios.<kind>: a scenario's own statistics and figures (hmco/scenarios/__init__.py), e.g.
+    its optimum; the functions it exports (EXPORTS) are hmco's too (hmco.critical_kd, hmco.rollout)
 
 Command line
     python -m hmco.figures FILE.h5... -o DIR     # PNG + SVG figures fitting each file's scenario
@@ -47,11 +48,13 @@ from .errors import ConfigError, UsageError, RunError
 from .study import Study, Plan, run, keys, engine_version, native_available
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
-from .stats import (wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table,
-                    critical_kd, rollout)
+from .stats import wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table
+from . import scenarios
+
+globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/scenarios/__init__.py)
 
 __all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
            "native_available", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
-           "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "critical_kd",
-           "rollout"]
+           "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "scenarios",
+           *scenarios.exports()]

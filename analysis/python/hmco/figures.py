@@ -1,14 +1,10 @@
 """Thesis figures from hmco result files: `python -m hmco.figures FILE.h5... -o DIR`.
 
-For each file, the figures that fit its scenario (PNG + SVG, matplotlib Agg backend):
-joystick — θ traces of 10 runs (thesis Fig. 5.2), box plots of θ per update with the true β marked
-(5.4, 5.5, 6.1, 6.2; wrapped to the alias of β nearest each run, and raw), expected long-term reward
-per update per cell, e.g. fixed vs random start (5.3), gradient per update (5.6);
-seesaw — reward per update (5.9, 5.15), ζ per update (5.10, 5.11, 5.16), learned gains per update
-against critical damping, gradients (5.12, 5.17, 5.18), time responses from the median learned gains
-(5.13, 5.19; the deterministic semi-implicit Euler rollout of hmco.stats.rollout);
-any other scenario (a plugin's) — reward, learned parameters and gradients per update, from the
-outputs every file has.
+For each file, the figures that fit its scenario (PNG + SVG, matplotlib Agg backend): those of its
+module hmco.scenarios.<kind> (its docstring lists them; hmco/scenarios/__init__.py the hooks), or for
+a scenario without one (a plugin's) reward, learned parameters and gradients per update, from the
+outputs every file has. The helpers below (_grid, _cells, _save, _reward, _grad, ...) are the
+scenario modules' too.
 A study with more than `max_cells` cells (a sweep) gets summary figures over its sweep axes instead.
 Per-update figures draw every run that has a trace (how a run diverged is part of what they show);
 statistics of final values (median gains of the response, k_d*, the sweep summaries) are over the
@@ -30,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import io, stats  # noqa: E402
+from . import io, scenarios, stats  # noqa: E402
 from .rules.base import per_cell_or as rules_per_cell  # noqa: E402
 
 MAX_CELLS = 6
@@ -105,68 +101,6 @@ def _valid_updates(ds, m):
     return int(ds["n_updates"].values[m].max()) + 1 if m.any() else 1
 
 
-# ------------------------------------------------------------------------------------------------
-# Joystick
-
-def _joystick_traces(ds, outdir, study, n_show=10):
-    cells = _cells(ds)
-    fig, axes = _grid(len(cells))
-    beta = np.degrees(stats.joystick_beta_rad(ds))
-    for ax, (c, m) in zip(axes, cells):
-        idx = np.flatnonzero(m)[:n_show]
-        U = _valid_updates(ds, m)
-        for j, r in enumerate(idx):
-            ax.plot(np.arange(U), np.degrees(ds["theta"].values[r, :U, 0]), lw=1,
-                    label="runs" if j == 0 else None, color=plt.cm.viridis(j / max(len(idx) - 1, 1)))
-        b = beta[idx[0]] if idx.size else np.nan
-        trace = stats.joystick_beta_trace_deg(ds, int(idx[0]), U) if idx.size else np.full(U, np.nan)
-        if np.all(trace == trace[0]):
-            ax.axhline(b, color="k", ls="--", lw=1.2, label=f"true β = {b:g}°")
-        else:  # a task that changes (engine/MODEL.md §6.5): β after each update
-            ax.step(np.arange(U), trace, where="post", color="k", ls="--", lw=1.2,
-                    label=f"true β: {trace[0]:g}° → {trace[-1]:g}°")
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("θ [deg]")
-        ax.set_title(_cell_title(ds, c, m), fontsize=9)
-        ax.legend(fontsize=8, loc="best")
-    title = f"{study}: θ of {min(n_show, int(max(m.sum() for _, m in cells)))} runs per cell " \
-            f"({ds.sizes['run']} runs) — thesis Fig. 5.2"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "theta_traces", title, "5.2")
-
-
-def _joystick_box(ds, outdir, study, wrapped, every=5):
-    cells = _cells(ds)
-    fig, axes = _grid(len(cells), w=5.2)
-    beta_all = stats.joystick_beta_rad(ds)
-    for ax, (c, m) in zip(axes, cells):
-        U = _valid_updates(ds, m)
-        ups = np.arange(0, U, every)
-        if ups[-1] != U - 1:
-            ups = np.append(ups, U - 1)
-        th = ds["theta"].values[m][:, :, 0]
-        beta = beta_all[m][0] if m.any() else 0.0
-        if wrapped:
-            th = beta + stats.wrap_rad(th - beta)
-        data = [np.degrees(th[:, u][np.isfinite(th[:, u])]) for u in ups]
-        keep = [i for i, d in enumerate(data) if d.size]
-        ax.boxplot([data[i] for i in keep], positions=ups[keep], widths=every * 0.6, manage_ticks=False,
-                   flierprops=dict(marker=".", markersize=3))
-        ax.axhline(np.degrees(beta), color="tab:red", ls="--", lw=1)
-        ax.plot([ups[-1] + every], [np.degrees(beta)], "x", color="tab:red", ms=9, mew=2,
-                label=f"true β = {np.degrees(beta):g}°")
-        ax.set_xlim(-every, ups[-1] + 2 * every)
-        ax.set_xlabel("policy update t (every %d-th shown)" % every)
-        ax.set_ylabel("θ [deg]" + (" (nearest alias of β)" if wrapped else " (raw)"))
-        ax.set_title(_cell_title(ds, c, m), fontsize=9)
-        ax.legend(fontsize=8, loc="best")
-    how = "θ wrapped to the alias β + k·360° nearest each run" if wrapped else "raw θ (not wrapped)"
-    title = f"{study}: θ per update, {how} ({ds.sizes['run']} runs) — thesis Figs. 5.4, 5.5, 6.1, 6.2"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "theta_box_wrapped" if wrapped else "theta_box_raw", title,
-                 "5.4 5.5 6.1 6.2")
-
-
 def _reward(ds, outdir, study, thesis):
     fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
     for i, (c, m) in enumerate(_cells(ds)):
@@ -209,56 +143,6 @@ def _grad(ds, outdir, study, thesis):
     return _save(fig, outdir, study, "gradient", title, thesis)
 
 
-# ------------------------------------------------------------------------------------------------
-# Seesaw
-
-def _seesaw_zeta(ds, outdir, study):
-    cells = _cells(ds)
-    fig, axes = _grid(len(cells))
-    for ax, (c, m) in zip(axes, cells):
-        U = _valid_updates(ds, m)
-        x = np.arange(U)
-        z = ds["zeta"].values[m][:, :U]
-        for r in range(min(z.shape[0], 50)):
-            ax.plot(x, z[r], color="0.6", lw=0.5, alpha=0.5, label="runs" if r == 0 else None)
-        _median_band(ax, x, z, "C0", "median", "IQR")
-        ax.axhline(1.0, color="tab:red", ls="--", lw=1, label="ζ = 1 (critical)")
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("damping ratio ζ of the loop [1]")
-        ax.set_title(_cell_title(ds, c, m), fontsize=9)
-        ax.legend(fontsize=7)
-    title = f"{study}: damping ratio ζ per update ({ds.sizes['run']} runs) — thesis Figs. 5.10, 5.11, 5.16"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "zeta", title, "5.10 5.11 5.16")
-
-
-def _seesaw_gains(ds, outdir, study):
-    names = [str(n) for n in ds["param_name"].values]
-    units = [str(u) for u in ds["param_units"].values]
-    cells = _cells(ds)
-    fig, axes = _grid(len(cells))
-    try:
-        kd_star = stats.critical_kd(ds)
-    except KeyError:
-        kd_star = None
-    for ax, (c, m) in zip(axes, cells):
-        U = _valid_updates(ds, m)
-        x = np.arange(U)
-        for p, name in enumerate(names):
-            _median_band(ax, x, ds["theta"].values[m][:, :U, p], f"C{p}", f"{name} median [{units[p]}]")
-        mk = m & stats.kept_runs(ds)  # k_d* from the final gains of the kept runs, as cell_table
-        if kd_star is not None and np.isfinite(kd_star[mk]).any():
-            ks = float(np.nanmedian(kd_star[mk]))
-            ax.axhline(ks, color="tab:red", ls="--", lw=1, label=f"critical k_d* = {ks:.3g}")
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("learned gain (median, IQR band)")
-        ax.set_title(_cell_title(ds, c, m), fontsize=9)
-        ax.legend(fontsize=7)
-    title = f"{study}: learned gains per update vs critical damping ({ds.sizes['run']} runs)"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "gains", title, "")
-
-
 def _params_per_update(ds, outdir, study):
     """Any scenario: each learned parameter per update, median and IQR band per cell."""
     names = [str(n) for n in ds["param_name"].values]
@@ -279,122 +163,6 @@ def _params_per_update(ds, outdir, study):
     return _save(fig, outdir, study, "params", title, "")
 
 
-def _human_gains(ds, outdir, study):
-    """Beyond the thesis (engine/MODEL.md §6.4): the adapting human's k_ph and the machine's k_dm per
-    update, median and IQR band per cell (a fixed human's k_ph is flat at scenario.human_kp)."""
-    names = [str(n) for n in ds["param_name"].values]
-    kd_col = max(i for i, n in enumerate(names) if n.endswith("kd"))
-    kp0 = io.per_run(ds, "scenario.human_kp").astype(float)
-    human = ds["human_kp"].values
-    human = np.where(np.isfinite(human) | ~np.isfinite(ds["theta"].values[:, :, kd_col]), human, kp0[:, None])
-    fig, axes = _grid(len(_cells(ds)))
-    for ax, (c, m) in zip(axes, _cells(ds)):
-        U = _valid_updates(ds, m)
-        x = np.arange(U)
-        for i, (label, values) in enumerate((("human k_ph [N m/rad]", human[m][:, :U]),
-                                             ("machine k_dm [N m s/rad]", ds["theta"].values[m][:, :U, kd_col]))):
-            _median_band(ax, x, values, f"C{i}", f"{label} median")
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("gain (median, IQR band)")
-        ax.set_title(_cell_title(ds, c, m), fontsize=9)
-        ax.legend(fontsize=7)
-    title = f"{study}: human stiffness and machine damping per update ({ds.sizes['run']} runs)"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "human_gains", title, "")
-
-
-def _joystick_human(ds, outdir, study, max_panels=12):
-    """Beyond the thesis (engine/MODEL.md §6.4): who carries the compensation. Per adapting cell the
-    human's x, the machine's θ and their sum θ + x [deg] per update (median, IQR band), against β."""
-    human = ds["human_kp"].values * stats.DEG_PER_RAD
-    theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
-    beta = stats.joystick_beta_deg(ds)
-    cells = [(c, m) for c, m in _cells(ds) if m.any() and np.isfinite(human[m][:, 0]).any()][:max_panels]
-    fig, axes = _grid(len(cells))
-    for ax, (c, m) in zip(axes, cells):
-        U = _valid_updates(ds, m)
-        x = np.arange(U)
-        for i, (label, values) in enumerate((("human x", human[m][:, :U]), ("machine θ", theta[m][:, :U]),
-                                             ("θ + x", theta[m][:, :U] + human[m][:, :U]))):
-            _median_band(ax, x, values, f"C{i}", f"{label} median", alpha=0.2)
-        ax.axhline(beta[m][0], color="k", ls="--", lw=1.0, label=f"β = {beta[m][0]:g}°")
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("angle [deg] (median, IQR band)")
-        ax.set_title(_wrap(_cell_title(ds, c, m), 60), fontsize=7)
-        ax.legend(fontsize=7)
-    title = f"{study}: the adapting human's x, the machine's θ and θ + x per update"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "human_compensation", title, "")
-
-
-def _tracking(ds, outdir, study, span=1):
-    """Beyond the thesis (engine/MODEL.md §6.5): tracking after a change. One panel per (change update,
-    Δβ) with steps (span 1): the median |wrap(θ_t − β_t)| [deg] per update of each α schedule × α0."""
-    theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
-    cells = ds["cell"].values.astype(int)
-    at = rules_per_cell(ds, "scenario.twist_change_update", 1.0).astype(float)
-    size = rules_per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float)
-    spans = rules_per_cell(ds, "scenario.twist_change_span", 1.0).astype(float)
-    sched = rules_per_cell(ds, "learning.alpha_schedule", "harmonic").astype(str)
-    alpha0 = rules_per_cell(ds, "learning.alpha0", 0.9).astype(float)
-    panels = sorted({(at[c], size[c]) for c in range(len(at)) if spans[c] == span and size[c] != 0})
-    fig, axes = _grid(len(panels))
-    for ax, (u, d) in zip(axes, panels):
-        lines = [c for c in range(len(at)) if at[c] == u and size[c] == d and spans[c] == span]
-        for i, c in enumerate(sorted(lines, key=lambda c: (sched[c], -alpha0[c]))):
-            m = cells == c
-            U = _valid_updates(ds, m)
-            runs = np.flatnonzero(m)
-            err = np.abs(stats.wrap_deg(theta[runs, :U] - stats.joystick_beta_traces_deg(ds, runs, U)))
-            ax.plot(np.arange(U), _col_quantiles(err)[1], color=f"C{i}", lw=1.3,
-                    label=f"{sched[c]}, α0 = {alpha0[c]:g}")
-        ax.axvline(u, color="k", ls=":", lw=1.0)
-        ax.set_yscale("symlog", linthresh=1.0)
-        ax.set_ylim(bottom=0)
-        ax.set_xlabel("policy update t")
-        ax.set_ylabel("median |θ − β_t| [deg]")
-        ax.set_title(f"Δβ = {d:g}° after update {u:g}", fontsize=9)
-        ax.legend(fontsize=7)
-    title = f"{study}: tracking after a step change of β (median wrapped error per update)"
-    fig.suptitle(_wrap(title, int(fig.get_figwidth() * 13)), fontsize=10)
-    return _save(fig, outdir, study, "tracking", title, "")
-
-
-def _seesaw_response(ds, outdir, study, seconds=5.0):
-    cfg = ds.attrs["config"]["scenario"]
-    dt = float(cfg.get("dt", 1 / 60))
-    phi0 = float(cfg.get("angle0_max", 0.5)) if cfg.get("start", "random") == "random" \
-        else float(cfg.get("angle0", 0.5))
-    kp, kd = stats.seesaw_gains(ds)
-    J = stats.inertia(ds)
-    fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
-    steps = int(round(seconds / dt))
-    kept = stats.kept_runs(ds)  # median final gains over the kept runs, as cell_table and the rules
-    for i, (c, m) in enumerate(_cells(ds)):
-        m = m & kept
-        if not m.any():
-            continue
-        Kp, Kd, j = float(np.nanmedian(kp[m])), float(np.nanmedian(kd[m])), float(J[m][0])
-        t, phi = stats.rollout(Kp, Kd, J=j, phi0=phi0, dt=dt, steps=steps)
-        lab = io.cell_label(ds, c) or "median gains"
-        ax.plot(t, phi, color=f"C{i}", lw=1.6,
-                label=f"{lab}: K_p = {Kp:.3g}, K_d = {Kd:.3g}, ζ = {stats.damping_ratio(Kp, Kd, j):.2f}")
-    m0 = _cells(ds)[0][1] & kept
-    if m0.any():
-        Kp = float(np.nanmedian(kp[m0]))
-        j = float(J[m0][0])
-        t, phi = stats.rollout(Kp, 2 * math.sqrt(max(Kp, 0) * j), J=j, phi0=phi0, dt=dt, steps=steps)
-        ax.plot(t, phi, "k--", lw=1, label=f"critical damping at K_p = {Kp:.3g} (ζ = 1)")
-    ax.axhline(0, color="k", lw=0.5)
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("seesaw angle φ [rad]")
-    ax.legend(fontsize=7)
-    title = (f"{study}: time response from the median learned gains, φ0 = {phi0:g} rad "
-             f"({ds.sizes['run']} runs) — thesis Figs. 5.13, 5.19")
-    ax.set_title(_wrap(title, int(ax.figure.get_figwidth() * 12)), fontsize=9)
-    return _save(fig, outdir, study, "response", title, "5.13 5.19")
-
-
 # ------------------------------------------------------------------------------------------------
 # Sweeps (many cells): metric against one numeric axis, panels and series over the others.
 
@@ -411,38 +179,20 @@ def _axis_layout(ds):
 
 
 def _sweep_metrics(ds):
-    """{metric name: (per-cell values, per-cell (lo, hi) or None, y label, reference per cell or None)}."""
+    """{metric name: (per-cell values, per-cell (lo, hi) or None, y label, reference per cell or None)}:
+    the scenario module's sweep_metrics, else final θ and return."""
     rows = stats.cell_table(ds, B=400)
-    name = str(ds["param_name"].values[0])
+    mod = scenarios.module(io.scenario_kind(ds))
+    if hasattr(mod, "sweep_metrics"):
+        return mod.sweep_metrics(ds, rows)
     out = {}
-    kind = io.scenario_kind(ds)
-    if kind == "joystick":
-        w = np.array([r["params"][name]["within_2deg"] for r in rows])
-        out["within_2deg"] = (100 * w[:, 0], 100 * w[:, 1:], "runs within 2° of β mod 360° [%]", None)
-        winding_nonzero = np.array([sum(v for k, v in r["params"][name]["winding"].items() if k != 0)
-                                    / max(r["runs"], 1) for r in rows])
-        out["alias_share"] = (100 * winding_nonzero, None, "runs on an alias k ≠ 0 [%]", None)
-        se = np.array([r["settle_episodes"]["median"] for r in rows])
-        se_iqr = np.array([r["settle_episodes"]["iqr"] for r in rows])
-        out["settle_episodes"] = (se, se_iqr, "settle episodes (median, IQR)", None)
-    elif kind != "seesaw":  # a scenario without statistics of its own: final θ and return
-        for n in (str(n) for n in ds["param_name"].values[:10]):
-            med = np.array([r["params"][n]["median"] for r in rows])
-            q = np.array([r["params"][n]["iqr"] for r in rows])
-            out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", None)
-        g = np.array([r["return_final"]["median"] for r in rows])
-        gq = np.array([r["return_final"]["iqr"] for r in rows])
-        out["return_final"] = (g, gq, "mean return of the last loop (median, IQR)", None)
-    else:
-        names = [str(n) for n in ds["param_name"].values]
-        for n in names:
-            med = np.array([r["params"][n]["median"] for r in rows])
-            q = np.array([r["params"][n]["iqr"] for r in rows])
-            ref = np.array([r["kd_star"] for r in rows]) if n.endswith(".kd") else None
-            out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", ref)
-        z = np.array([r["zeta_final"]["median"] for r in rows])
-        zq = np.array([r["zeta_final"]["iqr"] for r in rows])
-        out["zeta_final"] = (z, zq, "ζ of the final gains (median, IQR)", np.ones(len(rows)))
+    for n in (str(n) for n in ds["param_name"].values[:10]):
+        med = np.array([r["params"][n]["median"] for r in rows])
+        q = np.array([r["params"][n]["iqr"] for r in rows])
+        out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", None)
+    g = np.array([r["return_final"]["median"] for r in rows])
+    gq = np.array([r["return_final"]["iqr"] for r in rows])
+    out["return_final"] = (g, gq, "mean return of the last loop (median, IQR)", None)
     return out
 
 
@@ -501,35 +251,17 @@ def _sweep_figures(ds, outdir, study):
 def figures_for(ds, outdir, max_cells=MAX_CELLS):
     """Draw the figures that fit the dataset's scenario into outdir; returns the Figure records."""
     study = io.study_name(ds)
-    kind = io.scenario_kind(ds)
+    mod = scenarios.module(io.scenario_kind(ds))
     figs = []
-    # Beyond the thesis: drawn whatever the number of cells (engine/MODEL.md §6.4, §6.5).
-    if kind == "joystick" and "human_kp" in ds.variables and np.isfinite(ds["human_kp"].values).any():
-        figs.append(_joystick_human(ds, outdir, study))
-    if kind == "joystick" and np.any(rules_per_cell(ds, "scenario.twist_change_deg", 0.0).astype(float) != 0):
-        figs.append(_tracking(ds, outdir, study))
+    if hasattr(mod, "extra_figures"):  # drawn whatever the number of cells
+        figs += mod.extra_figures(ds, outdir, study)
     if io.n_cells(ds) > max_cells and io.sweep_axes(ds):
         figs += _sweep_figures(ds, outdir, study)
         return figs
-    if kind == "joystick":
-        figs.append(_joystick_traces(ds, outdir, study))
-        figs.append(_joystick_box(ds, outdir, study, wrapped=True))
-        figs.append(_joystick_box(ds, outdir, study, wrapped=False))
-        figs.append(_reward(ds, outdir, study, "5.3"))
-        figs.append(_grad(ds, outdir, study, "5.6"))
-    elif kind != "seesaw":  # a scenario without figures of its own: what every file has
-        figs.append(_reward(ds, outdir, study, ""))
-        figs.append(_params_per_update(ds, outdir, study))
-        figs.append(_grad(ds, outdir, study, ""))
-    else:
-        duo = len(ds["param_name"].values) > 1
-        figs.append(_reward(ds, outdir, study, "5.15" if duo else "5.9"))
-        figs.append(_seesaw_zeta(ds, outdir, study))
-        figs.append(_seesaw_gains(ds, outdir, study))
-        figs.append(_grad(ds, outdir, study, "5.17, 5.18" if duo else "5.12"))
-        figs.append(_seesaw_response(ds, outdir, study))
-        if "human_kp" in ds.variables and np.isfinite(ds["human_kp"].values).any():
-            figs.append(_human_gains(ds, outdir, study))
+    if hasattr(mod, "cell_figures"):
+        figs += mod.cell_figures(ds, outdir, study)
+    else:  # a scenario without figures of its own: what every file has
+        figs += [_reward(ds, outdir, study, ""), _params_per_update(ds, outdir, study), _grad(ds, outdir, study, "")]
     return figs
 
 

@@ -1,9 +1,9 @@
 """Running studies from Python: hmco.Study (load, validate, plan) and hmco.run (run into a result file).
 
-    study = hmco.Study.from_file("studies/thesis/joystick_beta10.toml", set={"study.replicates": 20})
+    study = hmco.Study.from_file("studies/thesis/<study>.toml", set={"study.replicates": 20})
     print(study.plan())                          # `hmco plan`'s text; .cells, .runs, .env_steps_bound, ...
     ds = hmco.run(study, threads=0, out="b10.h5")  # xarray.Dataset of the file (out=None: a temporary one)
-    ds = hmco.run({"scenario": {"kind": "joystick", "twist_deg": 50}})   # a dict is a study too
+    ds = hmco.run({"scenario": {"kind": KIND}, "study": {"replicates": 5}})   # a dict is a study too
 
 Everything goes through the native module hmco._core (studies/python), which runs the CLI's own
 code: the same validation and messages (hmco.ConfigError, hmco.UsageError, hmco.RunError), and the

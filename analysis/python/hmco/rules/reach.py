@@ -12,11 +12,12 @@ import math
 import numpy as np
 
 from .. import io, stats
+from ..scenarios import joystick
 
 
 def reach_numbers(ds, m, tol_deg, count_aliases):
     """Counts and the Wilson share within tol of β over the runs in mask m (kept runs of one cell)."""
-    err, k = stats.joystick_errors(ds)
+    err, k = joystick.joystick_errors(ds)
     err, k = err[m], k[m]
     fin = np.isfinite(err)
     near = (np.abs(err) <= tol_deg) & fin
@@ -28,13 +29,13 @@ def reach_numbers(ds, m, tol_deg, count_aliases):
             "alias_turns": sorted({int(abs(v)) for v in k[near & (k != 0)]}),
             "stuck": int(stuck.sum()),
             "stuck_err": float(np.median(np.abs(err[stuck]))) if stuck.any() else math.nan,
-            "beta": float(stats.joystick_beta_deg(ds)[m][0]) if m.any() else math.nan}
+            "beta": float(joystick.joystick_beta_deg(ds)[m][0]) if m.any() else math.nan}
 
 
 def cell_shares(ds, tol_deg):
     """Per cell: (share of kept runs within tol of β mod 360°, share within tol on an alias k ≠ 0);
     NaN for a cell without a kept run with a finite error."""
-    err, k = stats.joystick_errors(ds)
+    err, k = joystick.joystick_errors(ds)
     cells = ds["cell"].values.astype(int)
     judged = stats.kept_runs(ds) & np.isfinite(err)
     near = judged & (np.abs(err) <= tol_deg)
@@ -48,6 +49,6 @@ def cell_shares(ds, tol_deg):
 
 def median_error(ds, m):
     """Median wrapped error [deg] over the finite errors of the runs in mask m (NaN if none)."""
-    err = stats.joystick_errors(ds)[0][m]
+    err = joystick.joystick_errors(ds)[0][m]
     err = err[np.isfinite(err)]
     return float(np.median(err)) if err.size else math.nan

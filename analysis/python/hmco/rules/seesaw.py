@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stats
+from ..scenarios import seesaw
 from .base import Result, combine, g
 from .seesaw_params import agent_sigma, param_index, value_matches
 
@@ -12,12 +13,12 @@ from .seesaw_params import agent_sigma, param_index, value_matches
 def response_oscillates(ds, m):
     """Does the deterministic response with the mean final gains of the runs in m overshoot?
     (From φ0 = angle0_max, the largest random start, for 10 s.)"""
-    kp, kd = stats.seesaw_gains(ds)
+    kp, kd = seesaw.seesaw_gains(ds)
     cfg = ds.attrs["config"]["scenario"]
     dt = float(cfg.get("dt", 1 / 60))
-    _, phi = stats.rollout(float(np.nanmean(kp[m])), float(np.nanmean(kd[m])), J=float(stats.inertia(ds)[m][0]),
+    _, phi = seesaw.rollout(float(np.nanmean(kp[m])), float(np.nanmean(kd[m])), J=float(seesaw.inertia(ds)[m][0]),
                            phi0=float(cfg.get("angle0_max", 0.5)), dt=dt, steps=int(round(10 / dt)))
-    return stats.oscillates(phi)
+    return seesaw.oscillates(phi)
 
 
 def _missing(n_runs):
@@ -32,7 +33,7 @@ def rule_seesaw_gain_values(files, rule):
     sigma = agent_sigma(ds, name)
     kept = stats.kept_runs(ds)
     theta = ds["theta_final"].values[:, p]
-    kd_star = stats.critical_kd(ds)
+    kd_star = seesaw.critical_kd(ds)
     flags, sentences = [], []
     table = [["Σ", "runs", f"mean {name} (95% t CI)", "thesis", "k_d*", "response oscillates", "thesis"]]
     for e in rule["expected"]:

@@ -14,13 +14,14 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
+from ..scenarios import seesaw
 from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, unanimous
 
 
 def settling_time(kp, kd, J=1.0, phi0=0.5, dt=1.0 / 60, horizon_s=20.0, band=0.02):
     """2% settling time [s] of the deterministic response with total gains; inf if never inside."""
     steps = int(round(horizon_s / dt))
-    t, phi = stats.rollout(kp, kd, J=J, phi0=phi0, dt=dt, steps=steps)
+    t, phi = seesaw.rollout(kp, kd, J=J, phi0=phi0, dt=dt, steps=steps)
     outside = np.flatnonzero(np.abs(phi) > band * abs(phi0))
     if outside.size == 0:
         return 0.0
@@ -36,8 +37,8 @@ def final_state(ds):
     kp0 = io.per_run(ds, "scenario.human_kp").astype(float)
     kph = np.where(np.isfinite(ds["human_kp_final"].values), ds["human_kp_final"].values, kp0)
     kdh = io.per_run(ds, "scenario.human_kd").astype(float)
-    J = stats.inertia(ds)
-    zeta = stats.damping_ratio(kph, kdm + kdh, J)
+    J = seesaw.inertia(ds)
+    zeta = seesaw.damping_ratio(kph, kdm + kdh, J)
     ts = np.array([settling_time(a, b, J=j) if np.isfinite(a) and np.isfinite(b) else np.nan
                    for a, b, j in zip(kph, kdm + kdh, J)])
     return kph, kdm, zeta, ts, kp0

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import stats
+from ..scenarios import joystick
 from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or
 
 def late_jitter_deg(ds, mask, updates):
@@ -28,7 +29,7 @@ def late_jitter_deg(ds, mask, updates):
     theta = ds["theta"].values[:, :, 0] * stats.DEG_PER_RAD
     n = ds["n_updates"].values
     runs = np.flatnonzero(mask)
-    betas = stats.joystick_beta_traces_deg(ds, runs, int(n[runs].max()) + 1) if runs.size else None
+    betas = joystick.joystick_beta_traces_deg(ds, runs, int(n[runs].max()) + 1) if runs.size else None
     out = []
     for i, r in enumerate(runs):
         rows = int(n[r]) + 1
@@ -43,7 +44,7 @@ def rule_twist_change(files, rule):
     tol = rule.get("tol_deg", 5.0)
     min_share = rule.get("min_share", 0.5)
     jitter_updates = rule.get("jitter_updates", 20)
-    err, _ = stats.joystick_errors(ds)  # against β after each run's last update
+    err, _ = joystick.joystick_errors(ds)  # against β after each run's last update
     sched = per_cell_or(ds, "learning.alpha_schedule", "harmonic").astype(str)
     alpha0 = per_cell_or(ds, "learning.alpha0", 0.9).astype(float)
     at = per_cell_or(ds, "scenario.twist_change_update", 1.0).astype(float)
