@@ -10,8 +10,8 @@ enum class Isa { kBaseline = 0, kAvx2 = 1, kAvx512 = 2 };  // baseline = x86-64 
 
 bool isa_supported(Isa isa);
 // Chosen on the first call and fixed for the process (a function-local static: the one piece of
-// engine state not passed in, because every kernel call site would otherwise carry it). The seesaw
-// scenario and the block runner hold it in a member initialised from here, which tests may set.
+// engine state not passed in, because every kernel call site would otherwise carry it). Scenarios
+// and the block runner hold it in a member initialised from here, which tests may set.
 Isa active_isa();
 const char* isa_name(Isa isa);
 

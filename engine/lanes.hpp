@@ -39,7 +39,7 @@ struct AgentLanes {
   Eigen::ArrayXi loop_episodes;     // N of the current loop (lanes)
   Eigen::ArrayXd loop_return_sum;   // Σ_i G_i (lanes)
   Eigen::ArrayXd loop_length_sum;   // Σ_i K_i, episode lengths (lanes)
-  Eigen::ArrayXd loop_zeta_sum;     // Σ ζ_t over the loop's steps (lanes), seesaw
+  Eigen::ArrayXd loop_zeta_sum;     // Σ ζ_t over the loop's steps (lanes), a scenario with records_zeta
 
   // Update bookkeeping (written by updates).
   Eigen::ArrayXi updates;           // t, updates applied (lanes)

@@ -18,10 +18,10 @@ enum class DrawPurpose : std::uint32_t {
   kStep0 = 0,         // exploration normals: amortised blocks (position = block index, see
                       // amortized_normals.hpp), or block 0 of a step (position = step) otherwise
   kStep1 = 1,         // further per-step blocks of exploration normals (kStep0 + b, position = step)
-  kHumanNoise = 15,   // per-step human torque noise (position = step), seesaw; the joystick's
-                      // direction noise is word 2 of its kStep0 block
+  kHumanNoise = 15,   // other per-step noise, e.g. a human's (position = step); a scenario may
+                      // also take it from the unused words of its kStep0 block
   kEpisodeStart = 16, // start state of an episode
-  kTarget = 17,       // new target after a reached one (joystick)
+  kTarget = 17,       // a mid-episode event, e.g. a new target after a reached one
   kRunStart = 18,     // initial state of a run
 };
 

@@ -17,7 +17,7 @@ struct EngineOptions {
 };
 
 // Lanes per thread when none are asked for: 256 (benches: within a few % of the best count for the
-// joystick and seesaw), fewer for a dense rbf policy whose per-lane n×n state (weights, score,
+// built-in scenarios), fewer for a dense rbf policy whose per-lane n×n state (weights, score,
 // buffered features) would outgrow a 384 KiB share of the core's L2 — every step reads each lane's
 // weights, and a block bigger than the cache streams them from L3 (measured at H = 1024: 16 lanes
 // 440 ns per env-step, 128 lanes 520). At least 8 lanes (one AVX-512 vector), a multiple of 8.

@@ -32,7 +32,8 @@ namespace hmco {
 // (studies/cli/resource_bounds.cpp adds each array's malloc overhead).
 struct ScenarioMemory {
   std::vector<std::int64_t> lane_arrays;  // bytes per lane of each array sized by the lane count (8 for an ArrayXd)
-  std::int64_t block_bytes = 0;           // everything else: the object itself (sizeof), arrays of fixed size
+  std::int64_t block_bytes = 0;           // one allocation: the object itself (sizeof), arrays of fixed size
+  std::vector<std::int64_t> block_allocations;  // further allocations of fixed size, each its own
 };
 
 // The range rule and config name of one learned parameter of an agent (ScenarioRegistration::param_rule):
@@ -87,8 +88,8 @@ struct ScenarioRegistration {
   void (*derive_defaults)(ConfigValues& config, const std::set<std::string>& swept) = nullptr;
 
   // ---- Resources ----
-  // What make() allocates for a block shaped by `first` (the study's first cell); the built-ins'
-  // terms are written out in studies/cli/resource_bounds.cpp. A plugin's scenario must say.
+  // What make() allocates for a block shaped by `first` (the study's first cell), for `hmco plan`
+  // (studies/cli/resource_bounds.cpp adds each allocation's malloc overhead). Every scenario must say.
   ScenarioMemory (*memory)(const CellOptions& first) = nullptr;
 };
 

@@ -25,7 +25,7 @@ class Scenario {
   // The episode in `lane` has just ended (called by the runner before it folds the episode): a
   // scenario whose human adapts after every episode updates the human here (engine/MODEL.md §6.4).
   virtual void end_episode(int /*lane*/) {}
-  // The adapting human's recorded state in `lane` (the seesaw's k_ph, engine/MODEL.md §6.4), or NaN
+  // The adapting human's recorded state in `lane` (e.g. an adapting stiffness, engine/MODEL.md §6.4), or NaN
   // when the human of the lane's run does not adapt. The runner records it with every trace row.
   virtual double human_state(int /*lane*/) const { return std::numeric_limits<double>::quiet_NaN(); }
   // The update count from which the lane's task no longer changes (engine/MODEL.md §6.5); 0 for a

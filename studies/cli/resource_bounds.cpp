@@ -19,10 +19,8 @@
 #include "engine/lanes.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick/joystick.hpp"
 #include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/scenarios/registry.hpp"
-#include "engine/scenarios/seesaw/seesaw.hpp"
 #include "engine/scenarios/seesaw/seesaw_human.hpp"
 
 namespace hmco::cli {
@@ -214,43 +212,15 @@ EngineTerms engine_terms(const Study& study) {
   // A lane's episode_returns reallocating keeps its old half alongside (one lane of a block at a time).
   block = add(block, heap(mul(grown_capacity(episode_rows) / 2, f64)));
 
-  if (first.scenario == ScenarioKind::kJoystick) {  // JoystickScenario::JoystickScenario
-    block = add(block, heap(sizeof(JoystickScenario)));
-    soa.array(f64, 10);                // cursor_x/y, target_x/y, screen, dt, reach2, human_noise, cos_psi, sin_psi
-    soa.array(u8, 2);                  // fast, human_adapts
-    soa.array(f64, 2);                 // step_score, step_remaining2
-    soa.array(f64, 7);                 // human_fast, human_slow, episode_error, episode_moves, aim0_, prev_x_, prev_y_
-    soa.array(f64, 11);                // rbf_first_x/y, twist0_, twist_delta_, twist_kind_, six scratch arrays
-    const i64 h = sz(first.agents.at(0).init.size());
-    const i64 grid = std::llround(std::sqrt(static_cast<double>(h)));
-    soa.array(mul(h, f64));            // features (lanes × H; the reference path only, counted always)
-    soa.array(mul(grid, f64), 2);      // rbf_gx, rbf_gy (n × lanes)
-    if (grid > 1) {                    // a full window's score buffer (dense features; counted whatever R)
-      soa.array(mul(kRbfScoreBatch * 2 * grid, f64));  // rbf_step_features_ (lanes × batch × 2n)
-      soa.array(kRbfScoreBatch * f64);                 // rbf_step_scores_
-      soa.array(i32);                                  // rbf_buffered_
-    }
-  } else if (first.scenario == ScenarioKind::kSeesaw) {  // SeesawScenario::SeesawScenario
-    block = add(block, heap(sizeof(SeesawScenario)));
-    soa.array(f64, 12);                // angle, rate, inertia, dt, human_kp/kd, human_noise, fall_angle, 4 scratch
-    block = add(block, mul(3, heap(mul(agents, sizeof(Eigen::ArrayXd)))));  // fixed_kp, fixed_kd, gain_exploration
-    soa.array(f64, mul(3, agents));    // ... one array per agent each
-    i64 normals = 0;
-    for (const AgentOptions& a : first.agents) normals += sz(a.learns.size());
-    soa.array(mul(std::max<i64>(2 * ((normals + 1) / 2), 4), f64));  // normals_
-    soa.array(4 * f64, 2);             // NormalCache: cache, refill_normals (4 × lanes)
-    soa.array(i32);                    // refill_lane
-    soa.array(u64, 2);                 // refill_stream, refill_block
-    block = add(block, heap(mul(grown_capacity(agents), sizeof(SeesawAgentArrays))));  // kernel_.agents
-  } else {                             // any other scenario: what its registration declares
-    const ScenarioRegistration* r = find_scenario(first.scenario);
-    if (!r || !r->memory) throw std::invalid_argument("resource bounds: scenario kind " +
-                                                      std::to_string(static_cast<int>(first.scenario)) +
-                                                      " declares no memory (ScenarioRegistration::memory)");
-    const ScenarioMemory m = r->memory(first);
-    block = add(block, heap(m.block_bytes));
-    for (std::int64_t bytes : m.lane_arrays) soa.array(bytes);
-  }
+  // The scenario object: what its registration declares (ScenarioRegistration::memory).
+  const ScenarioRegistration* r = find_scenario(first.scenario);
+  if (!r || !r->memory) throw std::invalid_argument("resource bounds: scenario kind " +
+                                                    std::to_string(static_cast<int>(first.scenario)) +
+                                                    " declares no memory (ScenarioRegistration::memory)");
+  const ScenarioMemory m = r->memory(first);
+  block = add(block, heap(m.block_bytes));
+  for (std::int64_t bytes : m.block_allocations) block = add(block, heap(bytes));
+  for (std::int64_t bytes : m.lane_arrays) soa.array(bytes);
   t.lane = add(soa.per_lane, add(t.record_trace, t.record_episodes));
   t.block = add(block, soa.per_block);
   return t;

@@ -166,7 +166,7 @@ std::string default_text(const KeySpec& spec) {
   if (!value) return "none";
   const std::string text = value_text(spec, *value);
   if (spec.scope != Scope::kAll || !spec.group) return text;
-  std::string per_kind;  // "joystick 50, seesaw 120": every kind's, when some kind's differs
+  std::string per_kind;  // "a 50, b 120": every kind's, when some kind's differs
   bool differs = false;
   for (std::size_t i = 0; i < all.size(); ++i) {
     const std::string kind_text = value_text(spec, *default_value(spec, static_cast<ScenarioKind>(i)));

@@ -69,7 +69,7 @@ bool is_table_prefix_any(std::string_view schema_path);
 // key and for one whose default follows other keys (the field's default_doc says how).
 std::optional<FieldValue> default_value(const KeySpec& spec, ScenarioKind kind);
 // The default as the key table shows it: the TOML text ("0.85", "\"fixed\""), per kind where kinds
-// differ ("joystick 50, seesaw 120"), or the field's words.
+// differ ("a 50, b 120" for kinds a and b), or the field's words.
 std::string default_text(const KeySpec& spec);
 // "[0, 1)", "\"a\", \"b\"", … — the allowed values as the error messages and the docs show them.
 std::string allowed_text(const KeySpec& spec);
@@ -79,7 +79,7 @@ std::string bound_text(double v);
 std::string interval_text(double lo, double hi, bool lo_open, bool hi_open);
 const char* type_name(ValueType t);
 const char* kind_name(ScenarioKind kind);
-// The kinds that know the key or table `schema_path` ("seesaw", "joystick or seesaw"), for messages.
+// The kinds that know the key or table `schema_path` ("b", "a or b" for kinds a and b), for messages.
 std::string owner_kinds_text(std::string_view schema_path);
 
 // One row of the key table as `hmco keys` shows it (plain text; "agents.<name>.sigma" for agent

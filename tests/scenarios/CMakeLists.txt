@@ -7,3 +7,9 @@ target_include_directories(test_scenarios PRIVATE ${PROJECT_SOURCE_DIR})
 add_library(hmco_bandit MODULE gaussian_bandit.cpp bandit_plugin.cpp)
 target_link_libraries(hmco_bandit PRIVATE hmco_plugin)
 set_target_properties(hmco_bandit PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins)
+
+# No product file outside a scenario's folder (engine/scenarios/<name>/) and its Python module
+# (analysis/python/hmco/scenarios/<name>.py) names a built-in scenario; hits are listed as file:line.
+add_test(NAME ScenarioNames.OnlyTheScenariosOwnFilesNameThem
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scenario_names.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(ScenarioNames.OnlyTheScenariosOwnFilesNameThem PROPERTIES LABELS unit)

@@ -2,11 +2,14 @@
 // field by field (keys, ranges, units, meanings; engine/fields.hpp), builders, its cross-field rules
 // (start and reach inside the screen, a task change that leaves an update) and study-file rules.
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "engine/scenarios/joystick/joystick.hpp"
 #include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/policy/rbf_field.hpp"
 #include "engine/scenarios/registry.hpp"
 #include "engine/study_builders.hpp"
 
@@ -206,6 +209,28 @@ ParamRule param_rule(const AgentOptions&, std::size_t) {
   return {&theta, "theta_deg"};
 }
 
+// What JoystickScenario's constructor and start_run allocate for a block (`hmco plan`).
+ScenarioMemory memory(const CellOptions& first) {
+  ScenarioMemory m;
+  m.block_bytes = sizeof(JoystickScenario);
+  auto arrays = [&m](std::int64_t bytes_per_lane, int count = 1) { m.lane_arrays.insert(m.lane_arrays.end(), count, bytes_per_lane); };
+  arrays(8, 10);                     // cursor_x/y, target_x/y, screen, dt, reach2, human_noise, cos_psi, sin_psi
+  arrays(1, 2);                      // fast, human_adapts
+  arrays(8, 2);                      // step_score, step_remaining2
+  arrays(8, 7);                      // human_fast, human_slow, episode_error, episode_moves, aim0_, prev_x_, prev_y_
+  arrays(8, 11);                     // rbf_first_x/y, twist0_, twist_delta_, twist_kind_, six scratch arrays
+  const std::int64_t h = static_cast<std::int64_t>(first.agents.at(0).init.size());
+  const std::int64_t grid = std::llround(std::sqrt(static_cast<double>(h)));
+  arrays(h * 8);                     // features (lanes × H; the reference path only, counted always)
+  arrays(grid * 8, 2);               // rbf_gx, rbf_gy (n × lanes)
+  if (grid > 1) {                    // a full window's score buffer (dense features; counted whatever R)
+    arrays(kRbfScoreBatch * 2 * grid * 8);  // rbf_step_features_ (lanes × batch × 2n)
+    arrays(kRbfScoreBatch * 8);             // rbf_step_scores_
+    arrays(4);                              // rbf_buffered_
+  }
+  return m;
+}
+
 // twist_deg_end = twist_deg, start_pos = the screen centre.
 void derive_defaults(ConfigValues& t, const std::set<std::string>& swept) {
   if (!t.has("scenario.twist_deg_end") && !swept.count("scenario.twist_deg"))
@@ -230,6 +255,7 @@ ScenarioRegistration joystick_registration() {
   r.check = &check;
   r.agent_params = &agent_params;
   r.param_rule = &param_rule;
+  r.memory = &memory;
   r.options = {registered_group(joystick_fields()), agent_group(policy_fields()),
                layout_group(param_fields()), registered_group(human_fields())};
   r.build = &build;

@@ -3,7 +3,9 @@
 // agent among them) and the ζ statistic.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 
@@ -210,6 +212,30 @@ ParamRule param_rule(const AgentOptions& a, std::size_t h) {
   return {&gain_field(g), std::string(to_string(g))};
 }
 
+// What SeesawScenario's constructor and start_run allocate for a block (`hmco plan`).
+ScenarioMemory memory(const CellOptions& first) {
+  ScenarioMemory m;
+  m.block_bytes = sizeof(SeesawScenario);
+  auto arrays = [&m](std::int64_t bytes_per_lane, std::int64_t count = 1) {
+    m.lane_arrays.insert(m.lane_arrays.end(), static_cast<std::size_t>(count), bytes_per_lane);
+  };
+  const std::int64_t agents = static_cast<std::int64_t>(first.agents.size());
+  arrays(8, 12);                     // angle, rate, inertia, dt, human_kp/kd, human_noise, fall_angle, 4 scratch
+  for (int i = 0; i < 3; ++i)        // fixed_kp, fixed_kd, gain_exploration: one array per agent each
+    m.block_allocations.push_back(agents * static_cast<std::int64_t>(sizeof(Eigen::ArrayXd)));
+  arrays(8, 3 * agents);             // ... the arrays
+  std::int64_t normals = 0;
+  for (const AgentOptions& a : first.agents) normals += static_cast<std::int64_t>(a.learns.size());
+  arrays(std::max<std::int64_t>(2 * ((normals + 1) / 2), 4) * 8);  // normals_
+  arrays(4 * 8, 2);                  // NormalCache: cache, refill_normals (4 × lanes)
+  arrays(4);                         // refill_lane
+  arrays(8, 2);                      // refill_stream, refill_block
+  // kernel_.agents, grown by push_back from empty: bit_ceil(agents) slots.
+  m.block_allocations.push_back(static_cast<std::int64_t>(std::bit_ceil(static_cast<std::uint64_t>(agents))) *
+                                static_cast<std::int64_t>(sizeof(SeesawAgentArrays)));
+  return m;
+}
+
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
   t.read(exploration_fields(), a, prefix);
   AgentGains g;
@@ -283,6 +309,7 @@ ScenarioRegistration seesaw_registration() {
   r.check_agent = &check_agent;
   r.agent_params = &agent_params;
   r.param_rule = &param_rule;
+  r.memory = &memory;
   r.options = {registered_group(seesaw_fields()), layout_group(gain_fields()),
                agent_group(exploration_fields()), registered_group(human_fields())};
   r.defaults = &defaults;
