@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick/joystick_builders.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "engine/study.hpp"
 #include "engine/study_builders.hpp"

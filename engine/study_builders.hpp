@@ -1,9 +1,7 @@
 #pragma once
 // Building studies in code, without TOML: agents with the parameter layout (names, units, boxes)
 // the config layer gives them, and a one-cell study. Used by tests, benchmarks and embedding code.
-#include <algorithm>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,8 +10,9 @@
 namespace hmco {
 
 // Names and units of an agent's learned parameters, from its family: "theta" (rotation), "w0".."wH−1"
-// (rbf) [rad]; the learned gains "kp" [N m/rad], "kd" [N m s/rad] in `learns` order (seesaw). The one
-// place that defines the `param_name` / `param_units` contract of the result file.
+// (rbf) [rad]; the learned gains "kp" [N m/rad], "kd" [N m s/rad] in `learns` order (gains). The one
+// place that defines the `param_name` / `param_units` contract of the result file. The agents of a
+// built-in scenario are built in its folder (engine/scenarios/<name>/<name>_builders.hpp).
 inline void describe_parameters(AgentOptions* a) {
   a->param_names.clear();
   a->param_units.clear();
@@ -35,45 +34,6 @@ inline void describe_parameters(AgentOptions* a) {
     a->param_names.push_back(name);
     a->param_units.push_back("rad");
   }
-}
-
-// A joystick agent: the rotation family (rbf_grid = 0, H = 1) or an n×n RBF field (H = n²), every
-// parameter at theta0 [rad], no box.
-inline AgentOptions joystick_agent(const std::string& name, double theta0, double sigma, int rbf_grid = 0) {
-  AgentOptions a;
-  a.name = name;
-  a.sigma = sigma;
-  a.sigma_min = std::min(1e-3, sigma);
-  const int h = rbf_grid > 0 ? rbf_grid * rbf_grid : 1;
-  a.policy = rbf_grid > 0 ? PolicyFamily::kRbf : PolicyFamily::kRotation;
-  a.rbf_grid = rbf_grid > 0 ? rbf_grid : 1;
-  a.init.assign(h, theta0);
-  a.lower.assign(h, -std::numeric_limits<double>::infinity());
-  a.upper.assign(h, std::numeric_limits<double>::infinity());
-  describe_parameters(&a);
-  return a;
-}
-
-// A seesaw agent learning the gains in `learns` (0 = kp, 1 = kd, ascending) from kp0 / kd0; the
-// gains it does not learn stay at those values. No box.
-inline AgentOptions seesaw_agent(const std::string& name, std::vector<int> learns, double sigma, double kp0,
-                                 double kd0, Exploration exploration = Exploration::kAction) {
-  AgentOptions a;
-  a.name = name;
-  a.policy = PolicyFamily::kGains;
-  a.exploration = exploration;
-  a.sigma = sigma;
-  a.sigma_min = std::min(1e-3, sigma);
-  a.learns = learns;
-  a.fixed_kp = kp0;
-  a.fixed_kd = kd0;
-  for (int g : learns) {
-    a.init.push_back(g == 0 ? kp0 : kd0);
-    a.lower.push_back(-std::numeric_limits<double>::infinity());
-    a.upper.push_back(std::numeric_limits<double>::infinity());
-  }
-  describe_parameters(&a);
-  return a;
 }
 
 // One cell, `replicates` runs, independent streams.

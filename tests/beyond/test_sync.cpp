@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "tests/engine/record_compare.hpp"
 #include "tests/engine/study_fixtures.hpp"

@@ -17,8 +17,10 @@
 
 #include "engine/block_runner.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/joystick/joystick_builders.hpp"
 #include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/study_builders.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"

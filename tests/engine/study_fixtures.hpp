@@ -5,7 +5,9 @@
 #include <numbers>
 #include <string>
 
+#include "engine/scenarios/joystick/joystick_builders.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco::testing {

@@ -10,6 +10,7 @@
 #include "engine/isa.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 
 namespace hmco {
 namespace {

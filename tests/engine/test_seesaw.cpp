@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/scenarios/seesaw/seesaw.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/scenarios/seesaw/seesaw_dynamics.hpp"
 #include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 #include "engine/scenarios/seesaw/seesaw_simulate.hpp"

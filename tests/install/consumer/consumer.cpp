@@ -6,6 +6,7 @@
 
 #include "analysis/results/result_writer.hpp"
 #include "engine/runner.hpp"
+#include "engine/scenarios/seesaw/seesaw_builders.hpp"
 #include "engine/study_builders.hpp"
 
 int main(int argc, char** argv) {
