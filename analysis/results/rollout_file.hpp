@@ -1,7 +1,8 @@
 #pragma once
-// The file `hmco simulate` writes: one deterministic seesaw rollout (engine/scenarios/seesaw/seesaw_simulate.hpp) as CSV,
-// or as a small HDF5 file of 1-D float64 datasets (FORMAT.md §10; not a result file: no user block,
-// no schema version). Both forms come from one column list (rollout_file.cpp).
+// The file `hmco simulate` writes: one deterministic rollout (engine/rollout.hpp, the columns a
+// scenario's ScenarioRegistration::rollout gives) as CSV, or as a small HDF5 file of 1-D float64
+// datasets, the first column the dimension scale of the others (FORMAT.md §10; not a result file:
+// no user block, no schema version). Both forms come from the rollout's one column list.
 //
 // A file is written with the safety of a result file where it applies: through an output claim
 // (output_claim.hpp: checked, locked, created exclusively as PATH.building, fsynced, and published
@@ -12,19 +13,19 @@
 #include <string>
 
 #include "analysis/results/output_claim.hpp"
-#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
+#include "engine/rollout.hpp"
 
 namespace hmco::results {
 
 // The CSV form to `out` (stdout or a file), streamed row by row: no in-memory copy of the text.
 // False (errno set) when a write or the final flush failed.
-bool write_rollout_csv(std::FILE* out, const hmco::SeesawRollout& rollout);
+bool write_rollout_csv(std::FILE* out, const hmco::Rollout& rollout);
 
 // Writes `rollout` to the claimed output: HDF5 if its name ends in ".h5", else CSV.
 // std::runtime_error("cannot write PATH: why") on any failure.
-void write_rollout_file(OutputClaim& claim, const hmco::SeesawRollout& rollout);
+void write_rollout_file(OutputClaim& claim, const hmco::Rollout& rollout);
 // The same, claiming `path` (no inputs) first: UsageError (output_files.hpp) if it cannot be
 // written, or exists and !overwrite.
-void write_rollout_file(const std::string& path, const hmco::SeesawRollout& rollout, bool overwrite);
+void write_rollout_file(const std::string& path, const hmco::Rollout& rollout, bool overwrite);
 
 }  // namespace hmco::results

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/option_groups.hpp"
+#include "engine/rollout.hpp"
 #include "engine/scenarios/config_values.hpp"
 #include "engine/scenarios/scenario.hpp"
 
@@ -86,6 +87,14 @@ struct ScenarioRegistration {
                                                  std::span<const std::string> agents) = nullptr;
   // Defaults that follow other keys, filled unless their source key is in `swept` (then per cell).
   void (*derive_defaults)(ConfigValues& config, const std::set<std::string>& swept) = nullptr;
+
+  // ---- Rollout ----
+  // `hmco simulate`: a deterministic rollout of `cell` for `steps` steps with the learned parameters
+  // `theta` (the study's `param` layout), no exploration and no noise; from the start angle `start`
+  // (`--angle0`, within scenario.angle0's range) or, without it, the cell's own start. nullptr: the
+  // scenario has no deterministic time response.
+  Rollout (*rollout)(const CellOptions& cell, const std::vector<double>& theta, int steps,
+                     std::optional<double> start) = nullptr;
 
   // ---- Resources ----
   // What make() allocates for a block shaped by `first` (the study's first cell), for `hmco plan`

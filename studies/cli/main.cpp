@@ -128,7 +128,7 @@ int run_main(int argc, char** argv) {
 
   SimulateArgs sim;
   std::string sim_cell = "0", sim_steps = "0", sim_angle0;
-  CLI::App* sim_cmd = app.add_subcommand("simulate", "Deterministic seesaw rollout with given gains (no exploration), CSV or HDF5");
+  CLI::App* sim_cmd = app.add_subcommand("simulate", "Deterministic rollout with given learned parameters (no exploration), CSV or HDF5");
   sim_cmd->add_option("study", sim.study_path, "Study file (TOML)")->required()->check(CLI::ExistingFile);
   sim_cmd->add_option("--param", sim.params, "Learned parameter value: NAME=VALUE, e.g. kd=6.32 or m1.kp=16 (repeatable)")
       ->allow_extra_args(false);

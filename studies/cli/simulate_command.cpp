@@ -1,5 +1,6 @@
-// `hmco simulate`: a deterministic rollout (no exploration, no human noise) of a seesaw study's cell
-// with given gains, for time-response figures (thesis Figs. 5.13, 5.19). CSV to stdout or -o FILE
+// `hmco simulate`: a deterministic rollout (no exploration, no human noise) of a study's cell with
+// given learned parameters, for time-response figures (thesis Figs. 5.13, 5.19): the columns the
+// cell's scenario gives (ScenarioRegistration::rollout). CSV to stdout or -o FILE
 // (.csv or .h5, analysis/results/rollout_file.hpp). The output is claimed before any work
 // (analysis/results/output_claim.hpp: a directory, a missing directory, a too-long name, the study
 // file itself, another output's working file, an existing file without --overwrite are refused,
@@ -9,10 +10,11 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "analysis/results/output_claim.hpp"
 #include "analysis/results/rollout_file.hpp"
-#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
+#include "engine/scenarios/registry.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/config/cli_numbers.hpp"
 #include "studies/config/key_schema.hpp"
@@ -59,7 +61,7 @@ bool assign_param(const CellOptions& cell, const std::string& text, std::vector<
   const Param& p = params[static_cast<std::size_t>(found)];
   const std::string gain = p.agent->param_names[p.j];
   const std::string prefix = "agents." + p.agent->name;
-  const config::KeySpec* init_spec = config::find_key("agents.*.init." + gain, ScenarioKind::kSeesaw);
+  const config::KeySpec* init_spec = config::find_key("agents.*.init." + gain, cell.scenario);
   double lo = init_spec ? init_spec->lo : -config::kInf, hi = init_spec ? init_spec->hi : config::kInf;
   std::string source = "the range of " + prefix + ".init." + gain;
   const double box_lo = p.agent->lower[p.j], box_hi = p.agent->upper[p.j];
@@ -103,8 +105,13 @@ int simulate_command(const SimulateArgs& args) {
     return kExitUsage;
   }
   const CellOptions& cell = study.cells[args.cell];
-  if (cell.scenario != ScenarioKind::kSeesaw) {
-    std::fprintf(stderr, "hmco simulate: only seesaw studies have a deterministic time response\n");
+  const ScenarioRegistration* scenario = find_scenario(cell.scenario);
+  if (!scenario || !scenario->rollout) {
+    std::string with;
+    for (const ScenarioRegistration& r : scenarios())
+      if (r.rollout) with += (with.empty() ? "\"" : ", \"") + std::string(r.name) + "\"";
+    std::fprintf(stderr, "hmco simulate: scenario \"%s\" has no deterministic time response (scenarios with one: %s)\n",
+                 scenario ? std::string(scenario->name).c_str() : "?", with.c_str());
     return kExitUsage;
   }
   std::vector<double> theta;
@@ -117,9 +124,8 @@ int simulate_command(const SimulateArgs& args) {
     }
   }
   const int steps = args.steps > 0 ? args.steps : cell.learning.horizon;
-  const double angle0 = args.angle0_set ? args.angle0
-                        : seesaw_options(cell).start == StartMode::kFixed ? seesaw_options(cell).angle0 : seesaw_options(cell).angle0_max;
-  const SeesawRollout rollout = simulate_seesaw(cell, theta, steps, angle0);
+  const Rollout rollout =
+      scenario->rollout(cell, theta, steps, args.angle0_set ? std::optional<double>(args.angle0) : std::nullopt);
   if (!claim) {
     errno = 0;
     if (!results::write_rollout_csv(stdout, rollout)) {

@@ -17,6 +17,7 @@
 
 #include "analysis/results/output_files.hpp"
 #include "analysis/results/rollout_file.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 #include "tests/analysis/scratch_dir.hpp"
 
 namespace hmco::results {
@@ -63,7 +64,7 @@ TEST(RolloutFile, Hdf5RoundTrip) {
   const fs::path dir = testing::scratch_dir();
   const std::string path = (dir / "r.h5").string();
   const SeesawRollout r = sample_rollout();
-  write_rollout_file(path, r, false);
+  write_rollout_file(path, rollout_columns(r), false);
 
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(file, 0);
@@ -101,7 +102,7 @@ TEST(RolloutFile, Hdf5RoundTrip) {
 TEST(RolloutFile, CsvRoundTripAndTheSameTextAsStdout) {
   const fs::path dir = testing::scratch_dir();
   const SeesawRollout r = sample_rollout();
-  write_rollout_file((dir / "r.csv").string(), r, false);
+  write_rollout_file((dir / "r.csv").string(), rollout_columns(r), false);
   const std::string text = read_text(dir / "r.csv");
 
   std::istringstream in(text);
@@ -132,7 +133,7 @@ TEST(RolloutFile, CsvRoundTripAndTheSameTextAsStdout) {
   const fs::path streamed = dir / "streamed.txt";
   std::FILE* out = std::fopen(streamed.c_str(), "wb");
   ASSERT_NE(out, nullptr);
-  EXPECT_TRUE(write_rollout_csv(out, r));
+  EXPECT_TRUE(write_rollout_csv(out, rollout_columns(r)));
   std::fclose(out);
   EXPECT_EQ(read_text(streamed), text);
 }
@@ -143,9 +144,9 @@ TEST(RolloutFile, NeverReplacesWithoutOverwrite) {
   for (const char* name : {"r.h5", "r.csv"}) {
     const fs::path path = dir / name;
     std::ofstream(path) << "old";
-    EXPECT_THROW(write_rollout_file(path.string(), r, false), UsageError) << name;
+    EXPECT_THROW(write_rollout_file(path.string(), rollout_columns(r), false), UsageError) << name;
     EXPECT_EQ(read_text(path), "old") << name;
-    write_rollout_file(path.string(), r, true);
+    write_rollout_file(path.string(), rollout_columns(r), true);
     EXPECT_NE(read_text(path), "old") << name;
   }
   EXPECT_EQ(files_in(dir), (std::vector<std::string>{"r.csv", "r.h5"}));
@@ -168,7 +169,7 @@ TEST(RolloutFile, AFailedWriteLeavesNoFile) {
   // The directory vanished: the message names the output.
   const std::string gone = (dir / "missing" / "r.h5").string();
   try {
-    write_rollout_file(gone, sample_rollout(), false);
+    write_rollout_file(gone, rollout_columns(sample_rollout()), false);
     ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr(gone));

@@ -186,7 +186,13 @@ TEST(Cli, SimulateWritesATimeResponse) {
   EXPECT_EQ(r.output.find("time_s,angle_rad"), 0u);
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 5);  // header + t = 0..3
   EXPECT_EQ(run_hmco("simulate " + preset("thesis/seesaw_human.toml") + " --param kx=1").exit_code, 2);
-  EXPECT_EQ(run_hmco("simulate " + preset("thesis/joystick_beta10.toml")).exit_code, 2);
+  // A scenario whose registration declares no rollout: refused, naming it and the ones that have one.
+  const auto none = run_hmco("simulate " + preset("thesis/joystick_beta10.toml"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("hmco simulate: scenario \"joystick\" has no deterministic time response "
+                             "(scenarios with one: \"seesaw\")"),
+            std::string::npos)
+      << none.output;
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 
 The checksum says the bytes are the ones that were stamped, the schema checks say the file is
 well-formed; this says its structure is the one hmco's writer gives the study of its stored config,
-so a file whose config_toml was replaced (a seesaw config in a joystick file, a replicate count that
+so a file whose config_toml was replaced (another scenario's config, a replicate count that
 disagrees with the data) is refused instead of read under the wrong config. The C++ readers check
 the same facts against the study the config loads to (analysis/results/study_match.hpp); the rules
 are those of analysis/results/FORMAT.md:
@@ -13,16 +13,15 @@ are those of analysis/results/FORMAT.md:
   max(1, max over cells of learning.max_episodes, or min(that, (update_c − 1)·learning.n_max) with
   learning.update_on_nmax);
 * root attributes study_name, seed, replicates, streams, cells_correlated (1 with paired streams);
-* param_name / param_units: per agent in [[agents]] order, `<agent>.theta` [rad] (joystick rotation
-  policy), `<agent>.w0` … `w{n²−1}` [rad] (rbf, n = rbf_grid), the learned gains of `learns` in the
-  order kp [N m/rad], kd [N m s/rad] (seesaw); agent_name the agents' names;
+* param_name / param_units: per agent in [[agents]] order, the layout its scenario module states
+  (`agent_params` of hmco.scenarios.<kind>, from the agent's config); agent_name the agents' names;
 * sweep axes: in key order (as the config layer iterates [sweep]), each named by its key without
   the section (`agents.machine.sigma` → `machine_sigma`), or by the whole key with `.` → `_` when
   that name is reserved or shared; its config_key; numeric exactly when its values are numbers;
   its value in every cell (first axis slowest; strings and booleans as text);
 * the adapting human's variables (human_kp, human_kp_final) exactly when some cell has
   human.adapt other than "none" (a config without [human] predates them: none).
-A scenario other than the built-ins (a plugin's, read without the plugin: DESIGN.md "Writing a
+A scenario whose module states no layout (a plugin's, read without the plugin: DESIGN.md "Writing a
 scenario") is checked the same way except its parameter layout, which only its own code knows: that
 is the file's param_name / param_units, and they must be `<agent>.<parameter>` for the agents of
 [[agents]] in order (the C++ readers: studies/config/study_shape.hpp).
@@ -34,8 +33,8 @@ import math
 
 import numpy as np
 
-KNOWN_KINDS = ("joystick", "seesaw")  # whose parameter layout this reader derives from the config
-_GAINS = (("kp", "N m/rad"), ("kd", "N m s/rad"))
+from . import scenarios
+
 _LIST_SHOWN = 6
 _NON_COORD_PREFIX = "_nc4_non_coord_"
 
@@ -103,15 +102,22 @@ def axis_variables(keys: list[str], reserved: set[str]) -> list[str]:
             for k, s in zip(keys, short)]
 
 
+def _agent_params(kind):
+    """The scenario module's agent_params(agent, get) (module docstring), or None."""
+    return getattr(scenarios.module(kind), "agent_params", None)
+
+
 class Expected:
     """The structure hmco's writer gives the study of `config` (a tomllib dict). `file_params`, the
-    file's (param_name, param_units), is the parameter layout of a scenario not in KNOWN_KINDS."""
+    file's (param_name, param_units), is the parameter layout of a scenario whose module states none."""
 
     def __init__(self, config: dict, reserved: set[str], file_params=None):
         self.kind = _get(config, "scenario.kind", str)
-        if self.kind not in KNOWN_KINDS and file_params is None:
+        agent_params = _agent_params(self.kind)
+        if agent_params is None and file_params is None:
+            known = [n for n in scenarios.names() if _agent_params(n)]
             raise ConfigProblem(f"'scenario.kind' = {self.kind!r} is not a scenario this reader knows "
-                                f"({', '.join(KNOWN_KINDS)})")
+                                f"({', '.join(known)})")
         self.name = _get(config, "study.name", str)
         self.seed = _get(config, "study.seed", int)
         self.replicates = _get(config, "study.replicates", int)
@@ -120,8 +126,8 @@ class Expected:
         if not agents or not all(isinstance(a, dict) for a in agents):
             raise ConfigProblem("'agents' is not an array of agent tables")
         self.agent_names = [_get(a, "name", str) for a in agents]
-        if self.kind in KNOWN_KINDS:
-            self._layout = [(name, self._params(a)) for a, name in zip(agents, self.agent_names)]
+        if agent_params is not None:
+            self._layout = [(name, agent_params(a, _get)) for a, name in zip(agents, self.agent_names)]
         else:
             self._layout = self._file_layout(*file_params)
         self.params = sum(len(p) if isinstance(p, list) else p[1] for _, p in self._layout)
@@ -171,16 +177,6 @@ class Expected:
         if h != len(names):
             raise ConfigProblem(f"has no agent of the file's parameter '{names[h]}'")
         return layout
-
-    def _params(self, agent: dict):
-        """[(name, units)] of the agent's learned parameters, or ("w", H) for an rbf field of H
-        weights (named only once H is known to match the file)."""
-        if self.kind == "seesaw":
-            learns = _get(agent, "learns", list)
-            return [(g, u) for g, u in _GAINS if g in learns]
-        if _get(agent, "policy", str) == "rotation":
-            return [("theta", "rad")]
-        return ("w", max(0, _get(agent, "rbf_grid", int)) ** 2)
 
     def param_lists(self) -> tuple[list[str], list[str]]:
         """param_name and param_units (call after the `param` length matched)."""

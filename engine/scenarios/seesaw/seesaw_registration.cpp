@@ -13,6 +13,7 @@
 #include "engine/scenarios/seesaw/seesaw.hpp"
 #include "engine/scenarios/seesaw/seesaw_human.hpp"
 #include "engine/scenarios/seesaw/seesaw_options.hpp"
+#include "engine/scenarios/seesaw/seesaw_simulate.hpp"
 #include "engine/study_builders.hpp"
 
 namespace hmco {
@@ -236,6 +237,14 @@ ScenarioMemory memory(const CellOptions& first) {
   return m;
 }
 
+// The time response of given gains (thesis Figs. 5.13, 5.19) from φ = start, ω = 0; without a start,
+// scenario.angle0 (fixed starts) or angle0_max (random starts).
+Rollout rollout(const CellOptions& cell, const std::vector<double>& theta, int steps, std::optional<double> start) {
+  const SeesawOptions& o = seesaw_options(cell);
+  const double angle0 = start ? *start : o.start == StartMode::kFixed ? o.angle0 : o.angle0_max;
+  return rollout_columns(simulate_seesaw(cell, theta, steps, angle0));
+}
+
 void build_agent(const ConfigValues& t, const std::string& prefix, AgentOptions* a) {
   t.read(exploration_fields(), a, prefix);
   AgentGains g;
@@ -310,6 +319,7 @@ ScenarioRegistration seesaw_registration() {
   r.agent_params = &agent_params;
   r.param_rule = &param_rule;
   r.memory = &memory;
+  r.rollout = &rollout;
   r.options = {registered_group(seesaw_fields()), layout_group(gain_fields()),
                agent_group(exploration_fields()), registered_group(human_fields())};
   r.defaults = &defaults;

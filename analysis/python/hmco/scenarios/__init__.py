@@ -10,6 +10,7 @@ What a scenario module may define (each optional):
   extra_figures(ds, outdir, study)        figures drawn whatever the number of cells
   cell_figures(ds, outdir, study)         the figures of a study with few cells
   sweep_metrics(ds, rows)                 the per-cell metrics of a sweep's summary figures
+  agent_params(agent, get)                an agent's learned parameters (hmco.study_match)
   EXPORTS = ("name", ...)                 functions hmco re-exports at the top level
 """
 from __future__ import annotations

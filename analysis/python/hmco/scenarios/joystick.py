@@ -180,6 +180,17 @@ class Table(stats.ScenarioTable):
             return {"beta_deg": math.nan}
 
 
+
+def agent_params(agent, get):
+    """An agent's learned parameters for hmco.study_match (analysis/results/FORMAT.md): [(name,
+    units)], `theta` [rad] for the rotation policy, or ("w", H) for an rbf field of H = rbf_grid²
+    weights `w0` … (named only once H is known to match the file). `get(agent, key, type)` reads the
+    agent's config."""
+    if get(agent, "policy", str) == "rotation":
+        return [("theta", "rad")]
+    return ("w", max(0, get(agent, "rbf_grid", int)) ** 2)
+
+
 # ------------------------------------------------------------------------------------------------
 # Figures (hmco.figures draws them; its helpers are passed in as F).
 

@@ -214,6 +214,17 @@ class Table(stats.ScenarioTable):
         return row
 
 
+
+_GAINS = (("kp", "N m/rad"), ("kd", "N m s/rad"))
+
+
+def agent_params(agent, get):
+    """An agent's learned parameters for hmco.study_match (analysis/results/FORMAT.md): the gains of
+    `learns` in the order kp [N m/rad], kd [N m s/rad]. `get(agent, key, type)` reads its config."""
+    learns = get(agent, "learns", list)
+    return [(g, u) for g, u in _GAINS if g in learns]
+
+
 # ------------------------------------------------------------------------------------------------
 # Figures (hmco.figures draws them; its helpers are passed in as F).
 
