@@ -1,8 +1,8 @@
 #pragma once
 // A result file against the study it claims to hold. The checksum says the bytes are the ones that
 // were stamped; the schema checks say the file is well-formed; this check says its structure is the
-// one the writer (result_layout.cpp) gives that study — so a file whose `config_toml` was replaced (a
-// seesaw config in a joystick file, a replicate count that disagrees with the data) is refused
+// one the writer (result_layout.cpp) gives that study — so a file whose `config_toml` was replaced
+// (another scenario's config, a replicate count that disagrees with the data) is refused
 // instead of being read under the wrong config. Both C++ readers use it: `hmco summarize` against
 // the study the file's own `config_toml` loads to, `hmco merge` against the study being merged (the
 // same config in every input). hmco.load (analysis/python/hmco/io.py) checks the same facts.

@@ -20,7 +20,13 @@ import sys
 # Where the product lives (relative to the repository root).
 PRODUCT = ["engine", "analysis", "studies/cli", "studies/config", "studies/python", "studies/mpi"]
 
-# file → [(substring of the line, reason)]: lines that may still name a built-in scenario.
+# file → [(substring of the line, reason)]: lines that may still name a built-in scenario; a
+# substring of "" allows every line of the file. An entry that matches no line fails (stale).
+_RUN_OUTPUTS = ("the per-run outputs (RunRecord zeta / human_kp, their schema, file layout, loading and the "
+                "'human adapts' test) become scenario-declared outputs on another branch; left as they are")
+_POLICY = "engine/policy is the joystick's policy family, being reworked on another branch; left as it is"
+_RULES = ("a report rule checks one claim of data/thesis_reference.toml about one scenario's studies; its "
+          "name and the rule ids are that file's keys")
 ALLOWED = {
     "engine/options.hpp": [
         ("enum class ScenarioKind : int { kJoystick = 0, kSeesaw = 1 };",
@@ -34,6 +40,20 @@ ALLOWED = {
         ("&joystick_registration", "the list of built-ins (as above)"),
         ("&seesaw_registration", "the list of built-ins (as above)"),
     ],
+    "engine/study.hpp": [("", _RUN_OUTPUTS)],
+    "analysis/results/schema.hpp": [("", _RUN_OUTPUTS)],
+    "analysis/results/result_layout.hpp": [("", _RUN_OUTPUTS)],
+    "analysis/results/result_layout.cpp": [("", _RUN_OUTPUTS)],
+    "analysis/results/study_match.cpp": [("", _RUN_OUTPUTS)],
+    "studies/cli/resource_bounds.cpp": [("seesaw_human", _RUN_OUTPUTS), ("joystick_human", _RUN_OUTPUTS)],
+    "analysis/python/hmco/io.py": [("", _RUN_OUTPUTS)],
+    "analysis/python/hmco/_run_schema.py": [("", _RUN_OUTPUTS)],
+    "engine/policy/angle_policy.hpp": [("", _POLICY)],
+    "engine/policy/rbf_field.hpp": [("", _POLICY)],
+}
+# folder → reason: every file below it may name the built-ins (stale when none does).
+ALLOWED_FOLDERS = {
+    "analysis/python/hmco/rules/": _RULES,
 }
 
 
@@ -84,12 +104,17 @@ def main(root):
             if allowed:
                 used.update((rel, a[0]) for a in allowed)
                 continue
+            folder = next((d for d in ALLOWED_FOLDERS if rel.startswith(d)), None)
+            if folder:
+                used.add((folder, None))
+                continue
             hits.append(f"{rel}:{number}: {line.strip()}")
     if homes_naming == 0:  # the scenarios' own files name themselves: otherwise the pattern is broken
         print("scenario_names: no line of any scenario's own files names it: the search is broken")
         return 1
     stale = [f"{rel}: {text!r} ({why})" for rel, entries in ALLOWED.items() for text, why in entries
              if (rel, text) not in used]
+    stale += [f"{d} ({why})" for d, why in ALLOWED_FOLDERS.items() if (d, None) not in used]
     for h in hits:
         print(h)
     if hits:
