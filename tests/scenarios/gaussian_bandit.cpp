@@ -100,7 +100,7 @@ ScenarioRegistration bandit_registration() {
   r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
-  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario)}; };  // optimum_
+  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario), {}}; };  // optimum_
   return r;
 }
 
