@@ -111,7 +111,7 @@ ScenarioRegistration bandit_registration() {
       {.name = "optimum_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
        .long_name = "the optimum c at the end of the run"},
   };
-  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario)}; };  // optimum_
+  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario), {}}; };  // optimum_
   return r;
 }
 
