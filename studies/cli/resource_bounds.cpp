@@ -19,9 +19,7 @@
 #include "engine/lanes.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/runner.hpp"
-#include "engine/scenarios/joystick/joystick_human.hpp"
 #include "engine/scenarios/registry.hpp"
-#include "engine/scenarios/seesaw/seesaw_human.hpp"
 
 namespace hmco::cli {
 namespace {

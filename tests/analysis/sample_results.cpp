@@ -17,10 +17,10 @@ static ScenarioRegistration sample_registration() {
   r.reference = "tests/analysis/sample_results.hpp";
   r.outputs = {
       {.name = "zeta", .shape = OutputShape::kUpdate, .source = OutputSource::kStepMean, .slot = 0, .units = "1",
-       .long_name = "a per-update sample output"},
+       .long_name = "a per-update sample output", .present = nullptr, .schema2_name = {}},
       {.name = "level_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
        .long_name = "a per-run sample output of the recording cells",
-       .present = [](const CellOptions& c) { return c.record_episodes; }},
+       .present = [](const CellOptions& c) { return c.record_episodes; }, .schema2_name = {}},
   };
   return r;
 }

@@ -107,7 +107,7 @@ def test_names_and_units(ds):
 def test_root_attributes_h5py():
     with h5py.File(SAMPLE, "r") as f:
         a = f.attrs
-        assert a["hmco_schema_version"] == 2
+        assert a["hmco_schema_version"] == 3  # analysis/results/FORMAT.md
         assert a["Conventions"] == "CF-1.8"
         assert a["study_name"] == "sample"
         assert a["seed"] == 42

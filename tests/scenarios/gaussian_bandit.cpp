@@ -107,9 +107,9 @@ ScenarioRegistration bandit_registration() {
   // each update's loop (a per-step quantity the runner averages) and the optimum at the end.
   r.outputs = {
       {.name = "mean_action", .shape = OutputShape::kUpdate, .source = OutputSource::kStepMean, .slot = 0,
-       .units = "m", .long_name = "mean action a over the loop's steps"},
+       .units = "m", .long_name = "mean action a over the loop's steps", .present = nullptr, .schema2_name = {}},
       {.name = "optimum_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
-       .long_name = "the optimum c at the end of the run"},
+       .long_name = "the optimum c at the end of the run", .present = nullptr, .schema2_name = {}},
   };
   r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario), {}}; };  // optimum_
   return r;

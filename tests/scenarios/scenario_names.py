@@ -22,8 +22,8 @@ PRODUCT = ["engine", "analysis", "studies/cli", "studies/config", "studies/pytho
 
 # file → [(substring of the line, reason)]: lines that may still name a built-in scenario; a
 # substring of "" allows every line of the file. An entry that matches no line fails (stale).
-_RUN_OUTPUTS = ("the per-run outputs (RunRecord zeta / human_kp, their schema, file layout, loading and the "
-                "'human adapts' test) become scenario-declared outputs on another branch; left as they are")
+_SCHEMA2 = ("a schema-2 file held the built-ins' outputs under fixed names: reading one needs the built-ins' "
+            "map, generated from their registrations' schema2_name (hmco._core.schema2_outputs)")
 _POLICY = "engine/policy is the joystick's policy family, being reworked on another branch; left as it is"
 _RULES = ("a report rule checks one claim of data/thesis_reference.toml about one scenario's studies; its "
           "name and the rule ids are that file's keys")
@@ -40,14 +40,11 @@ ALLOWED = {
         ("&joystick_registration", "the list of built-ins (as above)"),
         ("&seesaw_registration", "the list of built-ins (as above)"),
     ],
-    "engine/study.hpp": [("", _RUN_OUTPUTS)],
-    "analysis/results/schema.hpp": [("", _RUN_OUTPUTS)],
-    "analysis/results/result_layout.hpp": [("", _RUN_OUTPUTS)],
-    "analysis/results/result_layout.cpp": [("", _RUN_OUTPUTS)],
-    "analysis/results/study_match.cpp": [("", _RUN_OUTPUTS)],
-    "studies/cli/resource_bounds.cpp": [("seesaw_human", _RUN_OUTPUTS), ("joystick_human", _RUN_OUTPUTS)],
-    "analysis/python/hmco/io.py": [("", _RUN_OUTPUTS)],
-    "analysis/python/hmco/_run_schema.py": [("", _RUN_OUTPUTS)],
+    "analysis/python/hmco/io.py": [
+        ('get("kind", "joystick")', "a config without scenario.kind is a joystick study (the key's default)"),
+        ("(the joystick's", _SCHEMA2), ("(a joystick's NaN zeta)", _SCHEMA2),
+    ],
+    "analysis/python/hmco/_run_schema.py": [("", _SCHEMA2)],
     "engine/policy/angle_policy.hpp": [("", _POLICY)],
     "engine/policy/rbf_field.hpp": [("", _POLICY)],
 }
