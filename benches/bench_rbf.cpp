@@ -1,5 +1,5 @@
 // env_step_rbf/H:H/support:R/path:P — ns per env-step of the joystick's rbf family (H = n²,
-// n ∈ {1, 4, 16, 32}) against the rotation family, one thread, 256 lanes, thesis settings (K = 50,
+// n ∈ {1, 4, 16, 32, 64}; dense up to n = 32) against the rotation family, one thread, 256 lanes, thesis settings (K = 50,
 // bench_common.hpp) with fixed-length loops as env_step's. Through run_study, so the time is the
 // full inner loop (sampling, features, θ(p), score, estimator folding, updates). support 0 = dense
 // features, 3 = compact support of 3 grid spacings (agents.<name>.rbf_support). path 1 = the vector
@@ -54,11 +54,34 @@ void BM_Rotation(benchmark::State& state) {
   state.counters["H"] = 1;
 }
 
+// env_step_rbf_window/H:H/episodes:N — compact features (R = 3, 49 weights a step) at H up to 4096,
+// 64 lanes, 128 runs of 4 updates of N episodes each (K = 50): ns per env-step including the per-update
+// O(H) work (gradient, update, trace row of H values) and the block's O(lanes·H) set-up, spread over
+// N·K steps per update. Two N in one run separate them: t(N) = t_step + c_update/(N·K), so
+// t_step = (10·t(100) − t(10))/9 is the cost of a step (its window) and c_update the cost of an update.
+constexpr int kWindowLanes = 64;
+void BM_RbfWindow(benchmark::State& state) {
+  const int h = static_cast<int>(state.range(0)), episodes = static_cast<int>(state.range(1));
+  int grid = 1;
+  while (grid * grid < h) ++grid;
+  CellOptions c = joystick_cell(kUpdates, grid);
+  c.learning.n_min = c.learning.n_max = episodes;
+  c.agents[0].rbf_support = 3.0;
+  const Study study = single_cell_study(c, 2 * kWindowLanes);
+  const std::vector<std::int64_t> runs = all_runs(study);
+  std::int64_t steps = 0;
+  for (auto _ : state) steps += run_discarding(study, runs, 1, kWindowLanes).env_steps;
+  state.SetItemsProcessed(steps);
+  state.counters["H"] = h;
+}
+
 void rows(benchmark::internal::Benchmark* b) {
   b->ArgNames({"H", "support", "path"});
-  for (int h : {1, 16, 256, 1024}) {
-    b->Args({h, 0, 1});
-    b->Args({h, 0, 0});
+  for (int h : {1, 16, 256, 1024, 4096}) {
+    if (h <= 1024) {  // dense H = 4096 is 4× the dense H = 1024 row's O(H) work: not worth its minutes
+      b->Args({h, 0, 1});
+      b->Args({h, 0, 0});
+    }
     if (h > 16) b->Args({h, 3, 1});  // at H ≤ 16 (n ≤ 4) a 3-spacing window is the whole grid
   }
   b->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(0.3);
@@ -69,6 +92,9 @@ void rows(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Rotation)->Name("env_step_rbf/rotation")->Unit(benchmark::kMillisecond)->UseRealTime()
     ->MeasureProcessCPUTime()->MinTime(0.3);
 BENCHMARK(BM_Rbf)->Name("env_step_rbf")->Apply(rows);
+BENCHMARK(BM_RbfWindow)->Name("env_step_rbf_window")->ArgNames({"H", "episodes"})
+    ->ArgsProduct({{256, 1024, 4096}, {10, 100}})->Unit(benchmark::kMillisecond)->UseRealTime()
+    ->MeasureProcessCPUTime()->MinTime(0.3);
 
 }  // namespace hmco::bench
 

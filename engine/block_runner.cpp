@@ -135,9 +135,25 @@ bool BlockRunner::assign_next_run(int lane, RunQueue* queue, const std::atomic<b
   return true;
 }
 
+ScoreRows& BlockRunner::loop_rows(int agent, const ScoreRows& episode) {
+  if (loop_rows_.size() < lanes_.agents.size()) loop_rows_.resize(lanes_.agents.size());
+  ScoreRows& loop = loop_rows_[agent];
+  if (loop.size() == 0) {  // first use: every lane's sums may be non-zero until its next clear_loop
+    loop = ScoreRows(lanes_.count, episode.rows(), episode.cols());
+    for (int lane = 0; lane < lanes_.count; ++lane) loop.fill(lane);
+  }
+  return loop;
+}
+
 void BlockRunner::clear_loop(AgentLanes& agent, int lane) {
-  for (RowArray* m : {&agent.sum_z2g, &agent.sum_z2, &agent.sum_zg, &agent.sum_z, &agent.sum_z2g2})
-    m->row(lane).setZero();
+  const std::size_t a = static_cast<std::size_t>(&agent - lanes_.agents.data());
+  for (RowArray* m : {&agent.sum_z2g, &agent.sum_z2, &agent.sum_zg, &agent.sum_z, &agent.sum_z2g2}) {
+    if (a < loop_rows_.size() && loop_rows_[a].size() > 0)  // only where the loop's episodes touched z
+      loop_rows_[a].for_each_span(lane, [&](int h0, int h1) { m->row(lane).segment(h0, h1 - h0).setZero(); });
+    else
+      m->row(lane).setZero();
+  }
+  if (a < loop_rows_.size() && loop_rows_[a].size() > 0) loop_rows_[a].clear(lane);
   if (agent.fisher_needed) agent.sum_zzt.row(lane).setZero();
   agent.loop_episodes[lane] = 0;
   agent.loop_return_sum[lane] = 0.0;
@@ -150,7 +166,13 @@ void BlockRunner::clear_episode(int lane) {
   lanes_.episode_steps[lane] = 0;
   lanes_.episode_return[lane] = 0.0;
   lanes_.discount[lane] = 1.0;
-  for (AgentLanes& agent : lanes_.agents) agent.score.row(lane).setZero();
+  for (std::size_t a = 0; a < lanes_.agents.size(); ++a) {
+    RowArray& z = lanes_.agents[a].score;
+    if (const ScoreRows* rows = scenario_->score_rows(static_cast<int>(a)))  // only where the episode touched z
+      rows->for_each_span(lane, [&](int h0, int h1) { z.row(lane).segment(h0, h1 - h0).setZero(); });
+    else
+      z.row(lane).setZero();
+  }
 }
 
 void BlockRunner::end_episode(int lane) {
@@ -174,14 +196,35 @@ void BlockRunner::end_episode(int lane) {
     if (agent.loop_ready[lane]) continue;
     const double* z = agent.score.row(lane).data();
     const int n = agent.loop_episodes[lane] + 1;
-    fold_episode(agent.params, z, G, agent.sum_z2g.row(lane).data(), agent.sum_z2.row(lane).data(),
-                 agent.sum_zg.row(lane).data(), agent.sum_z.row(lane).data(), agent.sum_z2g2.row(lane).data());
-    bool converged = true;  // every component's SE test, up to the first that fails
-    for (int h = 0; converged && n >= learning.n_min && h < agent.params; ++h) {
+    const auto fold = [&](int h0, int h1) {
+      fold_episode(h1 - h0, z + h0, G, agent.sum_z2g.row(lane).data() + h0, agent.sum_z2.row(lane).data() + h0,
+                   agent.sum_zg.row(lane).data() + h0, agent.sum_z.row(lane).data() + h0,
+                   agent.sum_z2g2.row(lane).data() + h0);
+    };
+    const auto test = [&](int h) {
       const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
                             agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
-      converged = component_converged(n, learning.n_min, estimate_component(n, s), learning.grad_rel_tol,
-                                      learning.grad_abs_tol);
+      return component_converged(n, learning.n_min, estimate_component(n, s), learning.grad_rel_tol,
+                                 learning.grad_abs_tol);
+    };
+    bool converged = true;  // every component's SE test, up to the first that fails
+    if (const ScoreRows* rows = scenario_->score_rows(a)) {
+      // Only where z may be non-zero (engine/policy/score_rows.hpp); the loop's other sums are all
+      // +0, so one verdict, that of all-zero sums, stands for every one of them.
+      rows->for_each_span(lane, fold);
+      ScoreRows& loop = loop_rows(a, *rows);
+      loop.merge(lane, *rows);
+      if (n >= learning.n_min) {
+        if (loop.count(lane) < agent.params)
+          converged = component_converged(n, learning.n_min, estimate_component(n, ComponentSums{}),
+                                          learning.grad_rel_tol, learning.grad_abs_tol);
+        loop.for_each_span(lane, [&](int h0, int h1) {
+          for (int h = h0; converged && h < h1; ++h) converged = test(h);
+        });
+      }
+    } else {
+      fold(0, agent.params);
+      for (int h = 0; converged && n >= learning.n_min && h < agent.params; ++h) converged = test(h);
     }
     if (agent.fisher_needed) {
       double* f = agent.sum_zzt.row(lane).data();

@@ -48,6 +48,9 @@ class BlockRunner {
   void finish_run(int lane, Status status);
   void clear_loop(AgentLanes& agent, int lane);
   void clear_episode(int lane);
+  // Where agent `agent`'s loop sums may be non-zero per lane: the union of the episode rows folded
+  // since the lane's last clear_loop (engine/policy/score_rows.hpp); made on first use.
+  ScoreRows& loop_rows(int agent, const ScoreRows& episode);
 
   const Study& study_;
   Lanes lanes_;
@@ -65,6 +68,7 @@ class BlockRunner {
   // sync: each agent's loop ζ sum when its loop ended (lanes × agents); the step loop keeps adding ζ
   // to loop_zeta_sum while the agent waits (engine/MODEL.md §6.3).
   std::vector<double> ready_zeta_sum_;
+  std::vector<ScoreRows> loop_rows_;  // per agent, for scenarios whose score_rows are not null
 };
 
 }  // namespace hmco

@@ -13,7 +13,7 @@
 
 namespace hmco {
 
-// Largest window length per axis (rbf_grid ≤ 32).
+// Largest window length per axis: the largest rbf_grid (engine/scenarios/joystick/joystick_registration.cpp).
 inline constexpr int kRbfMaxWindow = 64;
 
 // Window length per axis: n (dense, support ≤ 0) or the most centres within R spacings of a point.
@@ -154,6 +154,53 @@ template <class B>
     const double sa = s * gx[a];
     for (int b = 0; b < m; ++b) r[b] += sa * gy[b];
   }
+}
+
+// The compact features' windows packed across lanes (JoystickRbfArrays::window_w / window_z): entry
+// (a, b) of a lane's m×m window at [(a·m + b)·stride + lane], so the two functions below run across
+// lanes (vectorised) with unit-stride rows, whatever H. Per lane they do the operations of
+// rbf_field_value / rbf_add_score in the same order (u_b over a in order, starting from gx_0·W_0b;
+// the four partial sums s_(b mod 4) for b < 4⌊m/4⌋, the rest into s0; (s0 + s1) + (s2 + s3)), so
+// every lane gets the bits the per-lane functions give it.
+
+// acc[lane] += x[lane]·y[lane] (or = when `first`): one pass of a sum across lanes.
+[[gnu::always_inline]] inline void rbf_lanes_fma(int begin, int end, const double* __restrict x,
+                                                 const double* __restrict y, double* __restrict acc, bool first) {
+  if (first)
+    for (int lane = begin; lane < end; ++lane) acc[lane] = x[lane] * y[lane];
+  else
+    for (int lane = begin; lane < end; ++lane) acc[lane] += x[lane] * y[lane];
+}
+
+// θ(p) = gxᵀ W gy of lanes [begin, end) from their packed windows; gx, gy are (m × stride) rows,
+// scratch is 5 rows (u, s0 … s3); theta[lane] gets the value.
+[[gnu::always_inline]] inline void rbf_window_values(int begin, int end, int m, std::int64_t stride,
+                                                     const double* __restrict w, const double* __restrict gx,
+                                                     const double* __restrict gy, double* __restrict scratch,
+                                                     double* __restrict theta) {
+  double* u = scratch;
+  double* s[4] = {scratch + stride, scratch + 2 * stride, scratch + 3 * stride, scratch + 4 * stride};
+  for (int k = 0; k < 4; ++k)
+    for (int lane = begin; lane < end; ++lane) s[k][lane] = 0.0;
+  const int blocked = m / 4 * 4;
+  for (int b = 0; b < m; ++b) {
+    for (int a = 0; a < m; ++a) rbf_lanes_fma(begin, end, gx + a * stride, w + (a * m + b) * stride, u, a == 0);
+    rbf_lanes_fma(begin, end, u, gy + b * stride, s[b < blocked ? b % 4 : 0], false);
+  }
+  for (int lane = begin; lane < end; ++lane) theta[lane] = (s[0][lane] + s[1][lane]) + (s[2][lane] + s[3][lane]);
+}
+
+// z_ab += (s·gx_a)·gy_b of lanes [begin, end) on their packed windows.
+[[gnu::always_inline]] inline void rbf_window_add_scores(int begin, int end, int m, std::int64_t stride,
+                                                         double* __restrict z, const double* __restrict gx,
+                                                         const double* __restrict gy, const double* __restrict s) {
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b) {
+      double* __restrict r = z + (a * m + b) * stride;
+      const double* __restrict ga = gx + a * stride;
+      const double* __restrict gb = gy + b * stride;
+      for (int lane = begin; lane < end; ++lane) r[lane] += (s[lane] * ga[lane]) * gb[lane];
+    }
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "engine/lanes.hpp"
+#include "engine/policy/score_rows.hpp"
 
 namespace hmco {
 
@@ -32,6 +33,10 @@ class Scenario {
   // stationary task. The runner lets no run converge before it: calm updates before a scheduled
   // change say nothing about the task that follows.
   virtual int task_settled_update(int /*lane*/) const { return 0; }
+  // Where agent `agent`'s episode score z may be non-zero in each lane (engine/policy/score_rows.hpp),
+  // valid whenever the runner reads or clears z; the runner folds, tests and clears only there.
+  // nullptr = anywhere. Null or not is fixed from the first start_run on.
+  virtual const ScoreRows* score_rows(int /*agent*/) const { return nullptr; }
 };
 
 // The scenario of `kind` over `lanes` (which must outlive it).

@@ -213,6 +213,13 @@ EngineTerms engine_terms(const Study& study) {
   if (natural) block = add(block, mul(4, heap(mul(max_h, max_h, f64))));
   // A lane's episode_returns reallocating keeps its old half alongside (one lane of a block at a time).
   block = add(block, heap(mul(grown_capacity(episode_rows) / 2, f64)));
+  // BlockRunner::loop_rows_: one ScoreRows (lanes × rows, lo and hi) for a compact rbf agent
+  // (engine/policy/score_rows.hpp); counted for every rbf grid.
+  const i64 score_rows = first.scenario == ScenarioKind::kJoystick && first.agents.at(0).policy == PolicyFamily::kRbf
+                             ? std::llround(std::sqrt(static_cast<double>(first.agents.at(0).init.size())))
+                             : 0;
+  block = add(block, heap(sizeof(std::vector<ScoreRows>) + sizeof(ScoreRows)));
+  soa.array(mul(score_rows, i32), 2);
 
   if (first.scenario == ScenarioKind::kJoystick) {  // JoystickScenario::JoystickScenario
     block = add(block, heap(sizeof(JoystickScenario)));
@@ -229,6 +236,12 @@ EngineTerms engine_terms(const Study& study) {
       soa.array(mul(kRbfScoreBatch * 2 * grid, f64));  // rbf_step_features_ (lanes × batch × 2n)
       soa.array(kRbfScoreBatch * f64);                 // rbf_step_scores_
       soa.array(i32);                                  // rbf_buffered_
+      // compact features' packed windows (counted whatever R): rbf_window_w_, rbf_window_z_ (m² × lanes),
+      // rbf_window_x_/y_ and six scratch rows (lanes); rbf_touched_ (lanes × n, lo and hi)
+      const i64 m = rbf_window(static_cast<int>(grid), first.agents.at(0).rbf_support);
+      soa.array(mul(mul(m, m), f64), 2);
+      soa.array(f64, 8);
+      soa.array(mul(grid, i32), 2);
     }
   } else if (first.scenario == ScenarioKind::kSeesaw) {  // SeesawScenario::SeesawScenario
     block = add(block, heap(sizeof(SeesawScenario)));

@@ -16,6 +16,7 @@
 #include "engine/isa.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
+#include "engine/policy/score_rows.hpp"
 #include "engine/rng.hpp"
 #include "engine/runner.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
@@ -183,8 +184,19 @@ struct RbfOutputs {
   RbfOutputs(int lanes, int n)
       : spacing(lanes), inv2w2(lanes), radius2(lanes), sum_x(lanes), sum_y(lanes), psi(lanes), first_x(lanes),
         first_y(lanes), gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes),
-        cos_psi(lanes), sin_psi(lanes), z(static_cast<std::size_t>(lanes) * n * n, 0.25) {}
+        cos_psi(lanes), sin_psi(lanes), z(static_cast<std::size_t>(lanes) * n * n, 0.25),
+        window_w(static_cast<std::size_t>(n) * n * lanes), window_z(window_w.size()), window_x(lanes, -1.0),
+        window_y(lanes, -1.0), window_scratch(6 * static_cast<std::size_t>(lanes)), touched(lanes, n, n) {}
+  // Compact features (window < grid) also need the packed windows (JoystickRbfArrays::window_w).
   void attach(JoystickRbfArrays* k) {
+    if (k->window < k->grid) {
+      k->window_w = window_w.data();
+      k->window_z = window_z.data();
+      k->window_x = window_x.data();
+      k->window_y = window_y.data();
+      k->window_scratch = window_scratch.data();
+      k->touched = &touched;
+    }
     k->spacing = spacing.data();
     k->inv_two_width2 = inv2w2.data();
     k->radius2 = radius2.data();
@@ -200,6 +212,8 @@ struct RbfOutputs {
     k->score = z.data();
   }
   std::vector<double> spacing, inv2w2, radius2, sum_x, sum_y, psi, first_x, first_y, gx, gy, cos_psi, sin_psi, z;
+  std::vector<double> window_w, window_z, window_x, window_y, window_scratch;
+  ScoreRows touched;
 };
 
 // The kernels' inputs, one lane per entry (seed 3; no human noise, no step score yet).
@@ -257,6 +271,7 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
       out.attach(&k);
       joystick_rbf_prepare_kernel(isa, k, 0, lanes);
       joystick_rbf_score_kernel(isa, k, 0, lanes);
+      joystick_rbf_flush_kernel(isa, k, 0, lanes);  // compact: the packed z entries back into z
       for (int l = 0; l < lanes; ++l) {  // the scalar reference, lane by lane
         const double theta_p = rbf_separable_field(w.data() + static_cast<std::size_t>(l) * h_count, n, support,
                                                    side[l], {x[l], y[l]});
@@ -402,6 +417,101 @@ TEST(Isa, BufferedDenseScoresEqualTheReferenceStepByStep) {
       }
     }
   }
+}
+
+// Compact features on packed windows (JoystickRbfArrays::window_w): cursors that walk, sometimes
+// by more than a spacing and sometimes by a jump across the screen, so windows stay, move by one
+// centre and move far; a flush in the middle (the window stays packed). ψ at every step and z at
+// the end get the scalar reference's bits at every ISA level, and every entry of z that changed
+// lies in the touched rows (engine/policy/score_rows.hpp).
+TEST(Isa, PackedCompactWindowsEqualTheReferenceAsTheyMove) {
+  const int lanes = 13;
+  for (auto [n, support] : {std::pair{8, 1.0}, std::pair{17, 2.0}, std::pair{64, 3.0}, std::pair{40, 5.0}}) {
+    const int h_count = n * n, steps = 40;
+    std::vector<std::uint64_t> stream(lanes), position(lanes);
+    std::vector<double> twist(lanes), delta(lanes, 0.0), kind(lanes, 0.0), side(lanes, 70.0),
+        w(static_cast<std::size_t>(lanes) * h_count);
+    for (int l = 0; l < lanes; ++l) {
+      twist[l] = 2.0 * uniform(8, l, 0) - 1.0;
+      for (int h = 0; h < h_count; ++h) w[static_cast<std::size_t>(l) * h_count + h] = 2.0 * uniform(40 + l, h) - 1.0;
+    }
+    std::vector<double> reference(static_cast<std::size_t>(lanes) * h_count, 0.25);
+    bool make_reference = true;
+    for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
+      if (!isa_supported(isa)) continue;
+      std::vector<double> x(lanes, 35.0), y(lanes, 35.0), step_score(lanes);
+      RbfOutputs out(lanes, n);
+      JoystickRbfArrays k = rbf_inputs(n, support, stream, position, twist, delta, kind, side, x, y, w);
+      ASSERT_LT(k.window, n);
+      k.step_score = step_score.data();
+      out.attach(&k);
+      for (int l = 0; l < lanes; ++l) out.touched.clear(l);
+      const double spacing = 70.0 / n;
+      for (int step = 0; step < steps; ++step) {
+        for (int l = 0; l < lanes; ++l) {
+          const bool jump = uniform(95 + step, l, 3) < 0.1;
+          const double dx = (2.0 * uniform(92 + step, l, 0) - 1.0) * 1.5 * spacing;
+          const double dy = (2.0 * uniform(92 + step, l, 1) - 1.0) * 1.5 * spacing;
+          x[l] = jump ? 70.0 * uniform(93 + step, l, 0) : std::clamp(x[l] + dx, 0.0, 70.0);
+          y[l] = jump ? 70.0 * uniform(93 + step, l, 1) : std::clamp(y[l] + dy, 0.0, 70.0);
+          step_score[l] = 2.0 * uniform(91 + step, l, 2) - 1.0;
+        }
+        joystick_rbf_prepare_kernel(isa, k, 0, lanes);
+        joystick_rbf_score_kernel(isa, k, 0, lanes);
+        if (step == steps / 2) joystick_rbf_flush_kernel(isa, k, 0, lanes);
+        for (int l = 0; l < lanes; ++l) {
+          const double* wl = w.data() + static_cast<std::size_t>(l) * h_count;
+          ASSERT_EQ(out.psi[l], twist[l] - rbf_separable_field(wl, n, support, 70.0, {x[l], y[l]}))
+              << isa_name(isa) << " n " << n << " step " << step << " lane " << l;
+          if (!make_reference) continue;
+          RbfWindows f;
+          rbf_separable_features(n, support, 70.0, x[l], y[l], &f);
+          rbf_add_score(reference.data() + static_cast<std::size_t>(l) * h_count, n, f.m, f.i0, f.j0, f.gx, f.gy,
+                        step_score[l]);
+        }
+      }
+      joystick_rbf_flush_kernel(isa, k, 0, lanes);
+      ASSERT_EQ(std::memcmp(out.z.data(), reference.data(), out.z.size() * sizeof(double)), 0)
+          << isa_name(isa) << " n " << n;
+      for (int l = 0; l < lanes; ++l) {
+        std::vector<char> inside(h_count, 0);
+        out.touched.for_each_span(l, [&](int h0, int h1) { std::fill(inside.begin() + h0, inside.begin() + h1, 1); });
+        int changed = 0;
+        for (int h = 0; h < h_count; ++h)
+          if (out.z[static_cast<std::size_t>(l) * h_count + h] != 0.25) {
+            ++changed;
+            ASSERT_TRUE(inside[h]) << "n " << n << " lane " << l << " entry " << h << " changed outside the touched rows";
+          }
+        EXPECT_GT(changed, k.window * k.window) << "the walk should move the window, n " << n << " lane " << l;
+      }
+      make_reference = false;
+    }
+  }
+}
+
+// ScoreRows: windows and merges mark exactly the union of their rows' column intervals, spans come
+// in increasing order, clear and fill give nothing and everything.
+TEST(RbfField, ScoreRowsMarkTheUnionOfTheWindows) {
+  ScoreRows rows(3, 6, 6), other(3, 6, 6);
+  for (int l = 0; l < 3; ++l) {
+    rows.clear(l);
+    other.clear(l);
+  }
+  EXPECT_EQ(rows.count(1), 0);
+  rows.add_window(1, 0, 1, 3);  // rows 0–2, columns 1–3
+  rows.add_window(1, 2, 3, 3);  // rows 2–4, columns 3–5
+  other.add_window(1, 5, 0, 1); // row 5, column 0
+  rows.merge(1, other);
+  std::vector<std::pair<int, int>> spans;
+  rows.for_each_span(1, [&](int h0, int h1) { spans.emplace_back(h0, h1); });
+  const std::vector<std::pair<int, int>> want = {{1, 4}, {7, 10}, {13, 18}, {21, 24}, {27, 30}, {30, 31}};
+  EXPECT_EQ(spans, want);
+  EXPECT_EQ(rows.count(1), 3 + 3 + 5 + 3 + 3 + 1);
+  EXPECT_EQ(rows.count(0), 0);  // other lanes untouched
+  rows.fill(2);
+  EXPECT_EQ(rows.count(2), 36);
+  rows.clear(1);
+  EXPECT_EQ(rows.count(1), 0);
 }
 
 // A study of rbf runs; `support` 0 = dense.

@@ -141,8 +141,27 @@ void JoystickScenario::start_run(int lane) {
       rbf_.step_scores = rbf_step_scores_.data();
       rbf_.buffered = rbf_buffered_.data();
     }
+    if (rbf_.window < rbf_grid_ && rbf_touched_.size() == 0) {  // compact: pack each lane's window
+      const Eigen::Index lanes = lanes_.count, m2 = static_cast<Eigen::Index>(rbf_.window) * rbf_.window;
+      rbf_window_w_.setZero(m2 * lanes);
+      rbf_window_z_.setZero(m2 * lanes);
+      rbf_window_x_.setConstant(lanes, -1.0);
+      rbf_window_y_.setConstant(lanes, -1.0);
+      rbf_window_scratch_.setZero(6 * lanes);
+      rbf_touched_ = ScoreRows(lanes_.count, rbf_grid_, rbf_grid_);
+      rbf_.window_w = rbf_window_w_.data();
+      rbf_.window_z = rbf_window_z_.data();
+      rbf_.window_x = rbf_window_x_.data();
+      rbf_.window_y = rbf_window_y_.data();
+      rbf_.window_scratch = rbf_window_scratch_.data();
+      rbf_.touched = &rbf_touched_;
+    }
   }
   if (rbf_buffered_.size() > 0) rbf_buffered_[lane] = 0;
+  if (rbf_touched_.size() > 0) {  // z and θ were reset: the last run's window means nothing now
+    rbf_touched_.clear(lane);
+    rbf_window_x_[lane] = rbf_window_y_[lane] = -1.0;
+  }
   twist0_[lane] = o.twist_rad;
   twist_delta_[lane] = o.twist_end_rad - o.twist_rad;
   twist_kind_[lane] = o.twist_field == TwistField::kLinearX ? 1.0 : (o.twist_field == TwistField::kVortex ? 2.0 : 0.0);
@@ -169,8 +188,13 @@ void JoystickScenario::start_run(int lane) {
   policy_changed(lane);
 }
 
+const ScoreRows* JoystickScenario::score_rows(int agent) const {
+  return agent == 0 && rbf_touched_.size() > 0 ? &rbf_touched_ : nullptr;
+}
+
 void JoystickScenario::end_episode(int lane) {
-  if (rbf_.buffered != nullptr) joystick_rbf_flush_kernel(active_isa(), rbf_, lane, lane + 1);  // z is read next
+  if (rbf_.buffered != nullptr || rbf_.window_z != nullptr)
+    joystick_rbf_flush_kernel(active_isa(), rbf_, lane, lane + 1);  // z is read next
   if (!human_adapts[lane]) return;
   const JoystickHumanOptions& h = *joystick_human(*lanes_.cell[lane]);
   // e_n (engine/MODEL.md §6.4); an episode without movement teaches nothing.
@@ -189,6 +213,7 @@ double JoystickScenario::human_state(int lane) const {
 
 void JoystickScenario::start_episode(int lane) {
   if (rbf_.buffered != nullptr) rbf_buffered_[lane] = 0;  // z was cleared: nothing of the last episode is pending
+  if (rbf_touched_.size() > 0) clear_packed_score(lane);
   const JoystickOptions& o = lanes_.cell[lane]->joystick;
   switch (o.start) {
     case StartMode::kFixed:
@@ -205,7 +230,21 @@ void JoystickScenario::start_episode(int lane) {
   }
 }
 
+void JoystickScenario::clear_packed_score(int lane) {
+  rbf_touched_.clear(lane);
+  if (rbf_window_x_[lane] < 0.0) return;
+  // The runner cleared z: the packed window's z entries are +0 as well, and still touched.
+  const Eigen::Index m2 = static_cast<Eigen::Index>(rbf_.window) * rbf_.window, lanes = lanes_.count;
+  for (Eigen::Index e = 0; e < m2; ++e) rbf_window_z_[e * lanes + lane] = 0.0;
+  rbf_touched_.add_window(lane, static_cast<int>(rbf_window_x_[lane]), static_cast<int>(rbf_window_y_[lane]),
+                          rbf_.window);
+}
+
 void JoystickScenario::policy_changed(int lane) {
+  if (rbf_.window_z != nullptr) {  // a packed window holds W's old entries: write z's back, pack anew next step
+    joystick_rbf_flush_kernel(active_isa(), rbf_, lane, lane + 1);
+    rbf_window_x_[lane] = rbf_window_y_[lane] = -1.0;
+  }
   apply_twist_change(lane);  // an update may also move the task (engine/MODEL.md §6.5)
   refresh_aim(lane);
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "engine/lanes.hpp"
+#include "engine/policy/score_rows.hpp"
 #include "engine/rng.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
 #include "engine/scenarios/scenario.hpp"
@@ -23,6 +24,7 @@ class JoystickScenario final : public Scenario {
   void end_episode(int lane) override;           // the adapting human's update (engine/MODEL.md §6.4)
   double human_state(int lane) const override;   // x [rad] when the human adapts, else NaN
   int task_settled_update(int lane) const override;
+  const ScoreRows* score_rows(int agent) const override;  // compact rbf: the entries the episode's windows touched
 
   // The twist β(p) in force in the lane at cursor (x, y) [rad]: the cell's field, shifted by the
   // task change of the run's current update (engine/MODEL.md §6.5).
@@ -69,6 +71,8 @@ class JoystickScenario final : public Scenario {
   void accumulate_error(int begin, int end);
   void keep_pre_step_cursor(int begin, int end);  // into prev_x_/prev_y_, only while some human adapts
 
+  // Compact rbf, after the runner cleared the lane's z: nothing touched but the packed window, whose z entries are +0.
+  void clear_packed_score(int lane);
   // rbf family: features, θ(p), ψ (vector path) before the step kernel; the score after it.
   void step_rbf(int begin, int end);
 
@@ -94,6 +98,10 @@ class JoystickScenario final : public Scenario {
   // runner reads z, so z is complete at every episode end (not between steps).
   Eigen::ArrayXd rbf_step_features_, rbf_step_scores_;
   Eigen::ArrayXi rbf_buffered_;
+  // Compact rbf: each lane's packed windows of W and z (JoystickRbfArrays::window_w) and the entries of z
+  // the episode's windows touched; sized at the first run.
+  Eigen::ArrayXd rbf_window_w_, rbf_window_z_, rbf_window_x_, rbf_window_y_, rbf_window_scratch_;
+  ScoreRows rbf_touched_;
   Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
 };
 

@@ -8,6 +8,7 @@
 #include "engine/fast_math.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
+#include "engine/policy/score_rows.hpp"
 #include "engine/rng.hpp"
 
 namespace hmco {
@@ -166,6 +167,41 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
   for (int lane = begin; lane < end; ++lane) sincos_radians(psi[lane], &spsi[lane], &cpsi[lane]);
 }
 
+// A compact lane's packed z entries written back into z (rbf_field.hpp, rbf_window_values); the
+// window stays packed (its W and z entries still equal W's and z's).
+[[gnu::always_inline]] inline void rbf_window_write_back(const JoystickRbfArrays& k, int lane) {
+  if (k.window_x[lane] < 0.0) return;
+  const int n = k.grid, m = k.window;
+  const std::int64_t stride = k.stride;
+  double* z = k.score + static_cast<std::int64_t>(lane) * n * n + static_cast<std::int64_t>(k.window_x[lane]) * n +
+              static_cast<std::int64_t>(k.window_y[lane]);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b) z[static_cast<std::int64_t>(a) * n + b] = k.window_z[(a * m + b) * stride + lane];
+}
+
+// Lanes whose window (first_x, first_y) is not the packed one write the old z entries back and pack
+// the new window's W and z entries, marking its rows touched: O(m²) per move, nothing per step else.
+[[gnu::always_inline]] inline void rbf_window_repack(const JoystickRbfArrays& k, int begin, int end) {
+  const int n = k.grid, m = k.window;
+  const std::int64_t stride = k.stride, h = static_cast<std::int64_t>(n) * n;
+  for (int lane = begin; lane < end; ++lane) {
+    if (k.first_x[lane] == k.window_x[lane] && k.first_y[lane] == k.window_y[lane]) continue;
+    rbf_window_write_back(k, lane);
+    const int i0 = static_cast<int>(k.first_x[lane]), j0 = static_cast<int>(k.first_y[lane]);
+    const std::int64_t first = lane * h + static_cast<std::int64_t>(i0) * n + j0;
+    const double* w = k.weights + first;
+    const double* z = k.score + first;
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) {
+        k.window_w[(a * m + b) * stride + lane] = w[static_cast<std::int64_t>(a) * n + b];
+        k.window_z[(a * m + b) * stride + lane] = z[static_cast<std::int64_t>(a) * n + b];
+      }
+    k.touched->add_window(lane, i0, j0, m);
+    k.window_x[lane] = k.first_x[lane];
+    k.window_y[lane] = k.first_y[lane];
+  }
+}
+
 // The rbf prepare pass: passes 1–3 and 5 are across lanes (vectorised), pass 4 (θ(p), m² products)
 // is per lane, vectorised along the window's rows. Per lane every value is computed by the same
 // operations in the same order as rbf_separable_features / rbf_field_value (angle_policy.cpp).
@@ -243,7 +279,12 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
       }
       psi[lane] = psi[lane] - rbf_field_value(k.weights + lane * h, n, n, 0, 0, f, f + n);
     }
-  } else {
+  } else if (k.window_w != nullptr) {  // compact: θ(p) across lanes from the packed windows (re-packed where a window moved)
+    rbf_window_repack(k, begin, end);
+    double* __restrict theta = k.window_scratch + 5 * static_cast<std::int64_t>(stride);
+    rbf_window_values(begin, end, m, stride, k.window_w, k.gx, k.gy, k.window_scratch, theta);
+    for (int lane = begin; lane < end; ++lane) psi[lane] = psi[lane] - theta[lane];
+  } else {  // no packed windows (kernel tests): per lane on W itself, the same bits
     for (int lane = begin; lane < end; ++lane) {
       double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
       for (int t = 0; t < m; ++t) {
@@ -285,7 +326,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
     }
     return;
   }
-  for (int lane = begin; lane < end; ++lane) {
+  if (k.window_z != nullptr) return rbf_window_add_scores(begin, end, m, stride, k.window_z, k.gx, k.gy, s);
+  for (int lane = begin; lane < end; ++lane) {  // no packed windows (kernel tests): on z itself, the same bits
     double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
     for (int t = 0; t < m; ++t) {
       gx[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
@@ -297,6 +339,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
 }
 
 [[gnu::always_inline]] inline void rbf_flush_body(const JoystickRbfArrays& k, int begin, int end) {
+  if (k.window_z != nullptr)
+    for (int lane = begin; lane < end; ++lane) rbf_window_write_back(k, lane);
   if (k.step_features == nullptr) return;
   const int n = k.grid;
   const std::int64_t h = static_cast<std::int64_t>(n) * n;

@@ -9,6 +9,8 @@
 
 namespace hmco {
 
+class ScoreRows;
+
 // The kernel's arrays (MuJoCo style: meaning, units and shape per field). Every array is indexed by
 // lane, (lanes) long; the kernel reads and writes lanes [begin, end) only. Inputs are const.
 struct JoystickKernelArrays {
@@ -75,6 +77,17 @@ struct JoystickRbfArrays {
   double* step_features = nullptr;           // the buffered steps' gx then gy (lanes × kRbfScoreBatch × 2n)
   double* step_scores = nullptr;             // their ∂ log π/∂θ(p) (lanes × kRbfScoreBatch)
   int* buffered = nullptr;                   // steps buffered, < kRbfScoreBatch between steps (lanes)
+  // Compact features (window < grid): each lane's m×m window of W and of z packed across lanes
+  // (rbf_field.hpp, rbf_window_values), so a step touches only them whatever H. z's window entries
+  // live in window_z while the window stays; they are written back to z when it moves and by the
+  // flush kernel (episode end). The window stays packed until W changes or z is cleared (the
+  // scenario drops it, or zeroes window_z with z). nullptr otherwise.
+  double* window_w = nullptr;                // W's window entries (window² × lanes)
+  double* window_z = nullptr;                // z's window entries (window² × lanes)
+  double* window_x = nullptr;                // first centre indices of the packed window; −1 = none packed (lanes)
+  double* window_y = nullptr;
+  double* window_scratch = nullptr;          // scratch: u, s0 … s3 and θ(p) (6 × lanes)
+  ScoreRows* touched = nullptr;              // out: z's entries the lane's windows touched (score_rows.hpp)
 };
 
 // Features, θ(p), ψ and cos/sin ψ of lanes [begin, end) (before joystick_step_kernel).
@@ -82,7 +95,8 @@ void joystick_rbf_prepare_kernel(Isa isa, const JoystickRbfArrays& arrays, int b
 // z += ∂ log π/∂θ(p)·φ(p) over each lane's window (after joystick_step_kernel); dense features
 // buffer the step and add a full batch.
 void joystick_rbf_score_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
-// Adds the steps lanes [begin, end) have buffered to z: before anything reads z (episode end).
+// Adds the steps lanes [begin, end) have buffered to z (dense) or writes their packed windows back
+// to z (compact): before anything reads z (episode end) or W changes.
 void joystick_rbf_flush_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end);
 
 // The same with the arrays as arguments, in the struct's order (cpsi = cos_psi, spsi = sin_psi,

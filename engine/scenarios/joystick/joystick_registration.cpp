@@ -65,7 +65,7 @@ const FieldList<AgentOptions>& policy_fields() {
       field<&A::policy>({.key = "agents.*.policy", .sweepable = false,
                          .meaning = "policy family: one angle θ, or an n×n RBF grid of angles"},
                         std::span<const PolicyFamily>(kJoystickPolicies)),
-      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, 32), .sweepable = false,
+      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, 64), .sweepable = false,
                            .meaning = "n of the RBF grid (H = n²); only with policy = \"rbf\""}),
       field<&A::rbf_support>({.key = "agents.*.rbf_support", .unit = "grid spacings", .range = closed(0, 32),
                               .integer = true, .sweepable = false,

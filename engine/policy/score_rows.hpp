@@ -1,0 +1,74 @@
+#pragma once
+// Where a lane's per-component arrays (an episode's score z, a loop's sums) may be non-zero, for a
+// policy whose H = rows × cols components (row-major) are touched a window at a time (compact rbf
+// features, engine/MODEL.md §6.1): per lane and row one column interval [lo, hi), empty when
+// lo ≥ hi; outside the intervals the arrays hold +0 exactly. The runner folds, tests and clears
+// only inside them, so an episode costs what its windows touched, not O(H) (plus O(rows) to visit
+// the intervals). A superset is always allowed: every use is elementwise, so visiting a +0 entry
+// or splitting a loop into spans leaves every bit as a loop over all H gives.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+namespace hmco {
+
+class ScoreRows {
+ public:
+  ScoreRows() = default;
+  ScoreRows(int lanes, int rows, int cols)
+      : rows_(rows), cols_(cols), lo_(static_cast<std::size_t>(lanes) * rows, cols), hi_(lo_.size(), 0) {}
+
+  int rows() const { return rows_; }
+  int cols() const { return cols_; }
+  std::int64_t size() const { return static_cast<std::int64_t>(rows_) * cols_; }
+
+  void clear(int lane) {  // nothing touched
+    std::fill_n(lo_.data() + offset(lane), rows_, cols_);
+    std::fill_n(hi_.data() + offset(lane), rows_, 0);
+  }
+  void fill(int lane) {  // everything touched
+    std::fill_n(lo_.data() + offset(lane), rows_, 0);
+    std::fill_n(hi_.data() + offset(lane), rows_, cols_);
+  }
+  // Rows [r0, r0 + m) × columns [c0, c0 + m) touched (an m×m window inside the grid).
+  void add_window(int lane, int r0, int c0, int m) {
+    int* lo = lo_.data() + offset(lane);
+    int* hi = hi_.data() + offset(lane);
+    for (int r = r0; r < r0 + m; ++r) {
+      lo[r] = std::min(lo[r], c0);
+      hi[r] = std::max(hi[r], c0 + m);
+    }
+  }
+  // Everything `other` (same shape) marks in its lane `lane` is touched here too.
+  void merge(int lane, const ScoreRows& other) {
+    int* lo = lo_.data() + offset(lane);
+    int* hi = hi_.data() + offset(lane);
+    const int* olo = other.lo_.data() + offset(lane);
+    const int* ohi = other.hi_.data() + offset(lane);
+    for (int r = 0; r < rows_; ++r) {
+      lo[r] = std::min(lo[r], olo[r]);
+      hi[r] = std::max(hi[r], ohi[r]);
+    }
+  }
+  // fn(h0, h1) for each non-empty span [h0, h1) of component indices, in increasing order.
+  template <class Fn>
+  void for_each_span(int lane, Fn&& fn) const {
+    const int* lo = lo_.data() + offset(lane);
+    const int* hi = hi_.data() + offset(lane);
+    for (int r = 0; r < rows_; ++r)
+      if (lo[r] < hi[r]) fn(r * cols_ + lo[r], r * cols_ + hi[r]);
+  }
+  // Components inside the lane's spans.
+  std::int64_t count(int lane) const {
+    std::int64_t c = 0;
+    for_each_span(lane, [&c](int h0, int h1) { c += h1 - h0; });
+    return c;
+  }
+
+ private:
+  std::size_t offset(int lane) const { return static_cast<std::size_t>(lane) * rows_; }
+  int rows_ = 0, cols_ = 0;
+  std::vector<int> lo_, hi_;  // (lanes × rows)
+};
+
+}  // namespace hmco
