@@ -3,7 +3,6 @@
 // integer bit operations, so (with -ffp-contract=off) every ISA, vector width and scalar tail
 // computes the same bits — which libm does not promise (glibc picks FMA or non-FMA kernels by
 // CPU) — and the compiler can vectorise the loops that call them across lanes.
-#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <numbers>
@@ -107,21 +106,29 @@ inline void sincos_turns(double t, double* sine, double* cosine) {
   cp = cp * x2 - 0.5;
   const double c = 1.0 + x2 * cp;
   // Angle = k·π/2 + x; k = 4 is a full turn.
-  const bool swap = k == 1.0 || k == 3.0;
+  const bool swap = (k == 1.0) | (k == 3.0);  // | not ||: no branch, so callers vectorise
   const double sin_abs = swap ? c : s, cos_abs = swap ? s : c;
-  *sine = (k == 2.0 || k == 3.0) ? -sin_abs : sin_abs;
-  *cosine = (k == 1.0 || k == 2.0) ? -cos_abs : cos_abs;
+  *sine = ((k == 2.0) | (k == 3.0)) ? -sin_abs : sin_abs;
+  *cosine = ((k == 1.0) | (k == 2.0)) ? -cos_abs : cos_abs;
 }
 
 // sin and cos of an angle in radians: reduced to turns in [0, 1) first (one rounding of the
 // angle's fraction of 2π, ~1e-16 relative), then sincos_turns. For policy means, not for angles
 // that must keep full relative precision near multiples of 2π.
 inline void sincos_radians(double angle, double* sine, double* cosine) {
-  // |turns| ≥ 2⁵² is an integer (fraction 0); clamping keeps the conversion defined.
-  double turns = std::clamp(angle * (0.5 / std::numbers::pi), -0x1p52, 0x1p52);
-  turns -= static_cast<double>(static_cast<std::int64_t>(turns));  // (−1, 1)
+  // |turns| ≥ 2⁵² is an integer (fraction 0); clamped (std::clamp's comparisons, as selects).
+  const double t = angle * (0.5 / std::numbers::pi);
+  double turns = t < -0x1p52 ? -0x1p52 : (0x1p52 < t ? 0x1p52 : t);
+  // The whole part of |turns| ≤ 2⁵², exactly: round to an integer by the 2⁵² trick (|turns| + 2⁵²
+  // < 2⁵³ + 1 has ulp 1), step down where that rounded up. The value of the integer cast it
+  // replaces, sign of zero included in the difference below, but with no double→int64 conversion
+  // (SSE2 and AVX2 have no packed one), so the loops calling it vectorise at every level.
+  const double magnitude = turns < 0.0 ? -turns : turns;
+  const double rounded = (magnitude + 0x1p52) - 0x1p52;
+  const double whole = rounded > magnitude ? rounded - 1.0 : rounded;
+  turns -= turns < 0.0 ? -whole : whole;                            // (−1, 1)
   turns += turns < 0.0 ? 1.0 : 0.0;                                 // [0, 1]
-  turns = turns >= 1.0 ? 0.0 : turns;
+  // turns = 1 (a tiny negative fraction plus 1) gives sincos_turns(0)'s bits: k = 4 is a full turn.
   sincos_turns(turns, sine, cosine);
 }
 

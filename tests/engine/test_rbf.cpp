@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
+#include <numbers>
 #include <vector>
 
 #include "engine/fast_math.hpp"
@@ -42,6 +45,49 @@ TEST(FastMath, ExpWithinAnUlpOfLibm) {
   EXPECT_EQ(exp_bounded(0.0), 1.0);
   EXPECT_EQ(exp_bounded(-800.0), exp_bounded(-708.0));  // clamped: a normal number, not 0
   EXPECT_TRUE(std::isnan(exp_bounded(std::nan(""))));
+}
+
+// sincos_radians as it was (std::clamp, then the fraction by an int64 cast): the reduction that
+// replaced it (no conversion, so its loops vectorise) must give its bits for every angle.
+void sincos_radians_by_cast(double angle, double* sine, double* cosine) {
+  double turns = std::clamp(angle * (0.5 / std::numbers::pi), -0x1p52, 0x1p52);
+  turns -= static_cast<double>(static_cast<std::int64_t>(turns));
+  turns += turns < 0.0 ? 1.0 : 0.0;
+  turns = turns >= 1.0 ? 0.0 : turns;
+  sincos_turns(turns, sine, cosine);
+}
+
+TEST(FastMath, SincosRadiansReductionKeepsTheBitsOfTheIntegerCast) {
+  std::vector<double> angles = {0.0, -0.0, 1e-300, -1e-300, -1e-17, -4e-16, 2 * std::numbers::pi,
+                                -2 * std::numbers::pi, std::numbers::pi, -std::numbers::pi, 1e6, -1e6,
+                                0x1p51 * 2 * std::numbers::pi, -0x1p51 * 2 * std::numbers::pi, 0x1p52 * 6.3, -0x1p52 * 6.3,
+                                0x1p60, -0x1p60, 1e300, -1e300, std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::denorm_min()};
+  for (int k = -40; k <= 40; ++k) {  // whole and half turns, and their neighbours
+    for (double turns : {k * 0.5, k * 0.25}) {
+      const double a = turns * 2 * std::numbers::pi;
+      angles.insert(angles.end(), {a, std::nextafter(a, 1e300), std::nextafter(a, -1e300)});
+    }
+  }
+  for (int e = 40; e <= 60; ++e)  // |turns| around 2⁵¹–2⁵³, where the rounding trick's range ends
+    for (double m : {1.0, 1.25, 1.5, 1.75, 1.9999999999999998}) {
+      const double t = std::ldexp(m, e);
+      for (double v : {t, t + 0.5, t - 0.5, -t, -t - 0.5}) angles.push_back(v * 2 * std::numbers::pi);
+    }
+  for (std::uint32_t i = 0; i < 200000; ++i) {
+    const double u = uniform(5, i);
+    angles.push_back(i % 3 == 0 ? (u - 0.5) * 40.0 : (i % 3 == 1 ? (u - 0.5) * 1e-12 : std::ldexp(u - 0.5, static_cast<int>(i % 120))));
+  }
+  for (double a : angles) {
+    double s0, c0, s1, c1;
+    sincos_radians_by_cast(a, &s0, &c0);
+    sincos_radians(a, &s1, &c1);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(s0), std::bit_cast<std::uint64_t>(s1)) << "sin, angle " << a;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(c0), std::bit_cast<std::uint64_t>(c1)) << "cos, angle " << a;
+  }
+  double s, c;  // NaN stays NaN (the cast of NaN it replaces was undefined)
+  sincos_radians(std::numeric_limits<double>::quiet_NaN(), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
 TEST(RbfField, WindowStartHoldsEveryCentreWithinTheSupport) {
