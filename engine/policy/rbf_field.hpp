@@ -163,44 +163,53 @@ template <class B>
 // the four partial sums s_(b mod 4) for b < 4⌊m/4⌋, the rest into s0; (s0 + s1) + (s2 + s3)), so
 // every lane gets the bits the per-lane functions give it.
 
-// acc[lane] += x[lane]·y[lane] (or = when `first`): one pass of a sum across lanes.
-[[gnu::always_inline]] inline void rbf_lanes_fma(int begin, int end, const double* __restrict x,
-                                                 const double* __restrict y, double* __restrict acc, bool first) {
-  if (first)
-    for (int lane = begin; lane < end; ++lane) acc[lane] = x[lane] * y[lane];
-  else
-    for (int lane = begin; lane < end; ++lane) acc[lane] += x[lane] * y[lane];
-}
-
-// θ(p) = gxᵀ W gy of lanes [begin, end) from their packed windows; gx, gy are (m × stride) rows,
-// scratch is 5 rows (u, s0 … s3); theta[lane] gets the value.
-[[gnu::always_inline]] inline void rbf_window_values(int begin, int end, int m, std::int64_t stride,
-                                                     const double* __restrict w, const double* __restrict gx,
-                                                     const double* __restrict gy, double* __restrict scratch,
-                                                     double* __restrict theta) {
-  double* u = scratch;
-  double* s[4] = {scratch + stride, scratch + 2 * stride, scratch + 3 * stride, scratch + 4 * stride};
-  for (int k = 0; k < 4; ++k)
-    for (int lane = begin; lane < end; ++lane) s[k][lane] = 0.0;
+// θ(p) of the lanes [l, l + width of B) (B = RbfBlock8, or double for one lane): u_b in a register
+// summed over a, then into its partial sum, so W's packed rows are each read once.
+template <class B>
+[[gnu::always_inline]] inline void rbf_window_values_at(std::int64_t l, int m, std::int64_t stride,
+                                                        const double* __restrict w, const double* __restrict gx,
+                                                        const double* __restrict gy, double* __restrict theta) {
+  B s[4] = {B{}, B{}, B{}, B{}};  // +0.0
   const int blocked = m / 4 * 4;
   for (int b = 0; b < m; ++b) {
-    for (int a = 0; a < m; ++a) rbf_lanes_fma(begin, end, gx + a * stride, w + (a * m + b) * stride, u, a == 0);
-    rbf_lanes_fma(begin, end, u, gy + b * stride, s[b < blocked ? b % 4 : 0], false);
+    B u = rbf_load<B>(gx + l) * rbf_load<B>(w + b * stride + l);
+    for (int a = 1; a < m; ++a) u += rbf_load<B>(gx + a * stride + l) * rbf_load<B>(w + (a * m + b) * stride + l);
+    s[b < blocked ? b % 4 : 0] += u * rbf_load<B>(gy + b * stride + l);
   }
-  for (int lane = begin; lane < end; ++lane) theta[lane] = (s[0][lane] + s[1][lane]) + (s[2][lane] + s[3][lane]);
+  rbf_store(theta + l, (s[0] + s[1]) + (s[2] + s[3]));
+}
+
+// θ(p) = gxᵀ W gy of lanes [begin, end) from their packed windows; gx, gy are (m × stride) rows.
+[[gnu::always_inline]] inline void rbf_window_values(int begin, int end, int m, std::int64_t stride,
+                                                     const double* __restrict w, const double* __restrict gx,
+                                                     const double* __restrict gy, double* __restrict theta) {
+  std::int64_t l = begin;
+  for (; l + 8 <= end; l += 8) rbf_window_values_at<RbfBlock8>(l, m, stride, w, gx, gy, theta);
+  for (; l < end; ++l) rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta);
+}
+
+// z_ab += (s·gx_a)·gy_b of the lanes [l, l + width of B) on their packed windows.
+template <class B>
+[[gnu::always_inline]] inline void rbf_window_add_scores_at(std::int64_t l, int m, std::int64_t stride,
+                                                            double* __restrict z, const double* __restrict gx,
+                                                            const double* __restrict gy, const double* __restrict s) {
+  const B score = rbf_load<B>(s + l);
+  for (int a = 0; a < m; ++a) {
+    const B sa = score * rbf_load<B>(gx + a * stride + l);
+    for (int b = 0; b < m; ++b) {
+      double* r = z + (a * m + b) * stride + l;
+      rbf_store(r, rbf_load<B>(r) + sa * rbf_load<B>(gy + b * stride + l));
+    }
+  }
 }
 
 // z_ab += (s·gx_a)·gy_b of lanes [begin, end) on their packed windows.
 [[gnu::always_inline]] inline void rbf_window_add_scores(int begin, int end, int m, std::int64_t stride,
                                                          double* __restrict z, const double* __restrict gx,
                                                          const double* __restrict gy, const double* __restrict s) {
-  for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m; ++b) {
-      double* __restrict r = z + (a * m + b) * stride;
-      const double* __restrict ga = gx + a * stride;
-      const double* __restrict gb = gy + b * stride;
-      for (int lane = begin; lane < end; ++lane) r[lane] += (s[lane] * ga[lane]) * gb[lane];
-    }
+  std::int64_t l = begin;
+  for (; l + 8 <= end; l += 8) rbf_window_add_scores_at<RbfBlock8>(l, m, stride, z, gx, gy, s);
+  for (; l < end; ++l) rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s);
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).

@@ -237,10 +237,10 @@ EngineTerms engine_terms(const Study& study) {
       soa.array(kRbfScoreBatch * f64);                 // rbf_step_scores_
       soa.array(i32);                                  // rbf_buffered_
       // compact features' packed windows (counted whatever R): rbf_window_w_, rbf_window_z_ (m² × lanes),
-      // rbf_window_x_/y_ and six scratch rows (lanes); rbf_touched_ (lanes × n, lo and hi)
+      // rbf_window_x_/y_ and a scratch row (lanes); rbf_touched_ (lanes × n, lo and hi)
       const i64 m = rbf_window(static_cast<int>(grid), first.agents.at(0).rbf_support);
       soa.array(mul(mul(m, m), f64), 2);
-      soa.array(f64, 8);
+      soa.array(f64, 3);
       soa.array(mul(grid, i32), 2);
     }
   } else if (first.scenario == ScenarioKind::kSeesaw) {  // SeesawScenario::SeesawScenario

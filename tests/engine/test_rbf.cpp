@@ -232,7 +232,7 @@ struct RbfOutputs {
         first_y(lanes), gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes),
         cos_psi(lanes), sin_psi(lanes), z(static_cast<std::size_t>(lanes) * n * n, 0.25),
         window_w(static_cast<std::size_t>(n) * n * lanes), window_z(window_w.size()), window_x(lanes, -1.0),
-        window_y(lanes, -1.0), window_scratch(6 * static_cast<std::size_t>(lanes)), touched(lanes, n, n) {}
+        window_y(lanes, -1.0), window_scratch(lanes), touched(lanes, n, n) {}
   // Compact features (window < grid) also need the packed windows (JoystickRbfArrays::window_w).
   void attach(JoystickRbfArrays* k) {
     if (k->window < k->grid) {

@@ -147,7 +147,7 @@ void JoystickScenario::start_run(int lane) {
       rbf_window_z_.setZero(m2 * lanes);
       rbf_window_x_.setConstant(lanes, -1.0);
       rbf_window_y_.setConstant(lanes, -1.0);
-      rbf_window_scratch_.setZero(6 * lanes);
+      rbf_window_scratch_.setZero(lanes);
       rbf_touched_ = ScoreRows(lanes_.count, rbf_grid_, rbf_grid_);
       rbf_.window_w = rbf_window_w_.data();
       rbf_.window_z = rbf_window_z_.data();

@@ -281,8 +281,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
     }
   } else if (k.window_w != nullptr) {  // compact: θ(p) across lanes from the packed windows (re-packed where a window moved)
     rbf_window_repack(k, begin, end);
-    double* __restrict theta = k.window_scratch + 5 * static_cast<std::int64_t>(stride);
-    rbf_window_values(begin, end, m, stride, k.window_w, k.gx, k.gy, k.window_scratch, theta);
+    double* __restrict theta = k.window_scratch;
+    rbf_window_values(begin, end, m, stride, k.window_w, k.gx, k.gy, theta);
     for (int lane = begin; lane < end; ++lane) psi[lane] = psi[lane] - theta[lane];
   } else {  // no packed windows (kernel tests): per lane on W itself, the same bits
     for (int lane = begin; lane < end; ++lane) {

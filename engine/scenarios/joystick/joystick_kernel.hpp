@@ -86,7 +86,7 @@ struct JoystickRbfArrays {
   double* window_z = nullptr;                // z's window entries (window² × lanes)
   double* window_x = nullptr;                // first centre indices of the packed window; −1 = none packed (lanes)
   double* window_y = nullptr;
-  double* window_scratch = nullptr;          // scratch: u, s0 … s3 and θ(p) (6 × lanes)
+  double* window_scratch = nullptr;          // scratch: θ(p) (lanes)
   ScoreRows* touched = nullptr;              // out: z's entries the lane's windows touched (score_rows.hpp)
 };
 
