@@ -132,16 +132,11 @@ template <class B>
     for (int a = 1; a < m; ++a) acc += gx[a] * row[static_cast<std::int64_t>(a) * n + b];
     u[b] = acc;
   }
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  RbfBlock4 s = {0.0, 0.0, 0.0, 0.0};  // the four partial sums s0 … s3 as one block
   b = 0;
-  for (; b + 4 <= m; b += 4) {
-    s0 += u[b] * gy[b];
-    s1 += u[b + 1] * gy[b + 1];
-    s2 += u[b + 2] * gy[b + 2];
-    s3 += u[b + 3] * gy[b + 3];
-  }
-  for (; b < m; ++b) s0 += u[b] * gy[b];
-  return (s0 + s1) + (s2 + s3);
+  for (; b + 4 <= m; b += 4) s += rbf_load<RbfBlock4>(u + b) * rbf_load<RbfBlock4>(gy + b);
+  for (; b < m; ++b) s[0] += u[b] * gy[b];
+  return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
 // z[(i0 + a)·n + j0 + b] += (s·gx_a)·gy_b: the step's score s·φ(p) added as a rank-1 update of the
