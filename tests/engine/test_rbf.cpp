@@ -489,6 +489,7 @@ TEST(Isa, PackedCompactWindowsEqualTheReferenceAsTheyMove) {
       RbfOutputs out(lanes, n);
       JoystickRbfArrays k = rbf_inputs(n, support, stream, position, twist, delta, kind, side, x, y, w);
       ASSERT_LT(k.window, n);
+      k.twist_kind = nullptr;  // every lane uniform: β(p) = β₀ without the fields' arithmetic
       k.step_score = step_score.data();
       out.attach(&k);
       for (int l = 0; l < lanes; ++l) out.touched.clear(l);

@@ -164,7 +164,9 @@ void JoystickScenario::start_run(int lane) {
   }
   twist0_[lane] = o.twist_rad;
   twist_delta_[lane] = o.twist_end_rad - o.twist_rad;
+  const bool was_field = twist_kind_[lane] != 0.0;
   twist_kind_[lane] = o.twist_field == TwistField::kLinearX ? 1.0 : (o.twist_field == TwistField::kVortex ? 2.0 : 0.0);
+  field_lanes_ += static_cast<int>(twist_kind_[lane] != 0.0) - static_cast<int>(was_field);
   const bool was_noisy = human_noise[lane] != 0.0;
   screen[lane] = o.screen;
   dt[lane] = cell.learning.dt;
@@ -300,6 +302,7 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
 
 void JoystickScenario::step_rbf(int begin, int end) {
   rbf_.human_noise = noisy_lanes_ > 0 ? human_noise.data() : nullptr;
+  rbf_.twist_kind = field_lanes_ > 0 ? twist_kind_.data() : nullptr;
   const Isa isa = active_isa();
   joystick_rbf_prepare_kernel(isa, rbf_, begin, end);
   keep_pre_step_cursor(begin, end);

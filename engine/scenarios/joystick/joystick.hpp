@@ -83,6 +83,7 @@ class JoystickScenario final : public Scenario {
   double rbf_support_ = 0.0;        // R [grid spacings], 0 = dense (same in every cell: not sweepable)
   int slow_lanes_ = 0;              // lanes with fast = 0
   int noisy_lanes_ = 0;             // lanes whose run has human noise
+  int field_lanes_ = 0;             // lanes whose run's twist field is not uniform
   // HMCO_RBF_PATH=reference: the dense rbf family on the scalar per-lane path of before the vector
   // path (std::exp, n² features per step), for tests and benchmarks that compare the two.
   bool rbf_reference_ = false;

@@ -138,6 +138,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
   }
 }
 
+// kFields: some lane's twist field is not uniform (else β(p) = β₀ and its divisions are skipped).
+template <bool kFields>
 [[gnu::always_inline]] inline void rbf_lane_setup(
     int begin, int end, int n, int m, double support, const double* __restrict side, const double* __restrict cx,
     const double* __restrict cy, const double* __restrict b0, const double* __restrict db,
@@ -153,6 +155,10 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
     fy0[lane] = rbf_window_start(s, support, n, m, cy[lane]);
     sx[lane] = 0.0;
     sy[lane] = 0.0;
+    if constexpr (!kFields) {
+      psi[lane] = b0[lane];
+      continue;
+    }
     const double x = cx[lane], y = cy[lane], l = side[lane];
     const double linear = b0[lane] + db[lane] * x / l;
     const double half = 0.5 * l;
@@ -223,7 +229,12 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
   const double* __restrict db = k.twist_delta;
   const double* __restrict kind = k.twist_kind;
   // 1. Per-lane axis constants, window starts and β(p) + η (the same expressions as JoystickScenario::twist_at).
-  rbf_lane_setup(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0, sx, sy, psi);
+  if (kind != nullptr)
+    rbf_lane_setup<true>(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0, sx,
+                         sy, psi);
+  else
+    rbf_lane_setup<false>(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0,
+                          sx, sy, psi);
   if (k.human_noise != nullptr) {
     const double* __restrict noise = k.human_noise;
     for (int lane = begin; lane < end; ++lane) {  // η from word 2 of the step's block, as the main pass re-derives it

@@ -53,7 +53,7 @@ struct JoystickRbfArrays {
   const double* human_noise = nullptr;       // η_max [rad]; nullptr = no lane has human noise (η = 0, no draw)
   const double* twist = nullptr;             // β₀ [rad] (β at x = 0 / at the centre)
   const double* twist_delta = nullptr;       // β₁ − β₀ [rad]
-  const double* twist_kind = nullptr;        // 0 uniform, 1 linear_x, 2 vortex
+  const double* twist_kind = nullptr;        // 0 uniform, 1 linear_x, 2 vortex; nullptr = every lane uniform
   const double* screen = nullptr;            // L [units]
   const double* cursor_x = nullptr;          // pre-step cursor p [units]
   const double* cursor_y = nullptr;
