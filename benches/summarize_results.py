@@ -375,7 +375,7 @@ def main():
                "| H | dense, vector | dense, reference | reference / vector | compact R = 3, vector | dense vector / rotation |",
                "|---|---|---|---|---|---|"]
         summary["rbf"] = {"rotation_ns": 1e9 / rot, "rows": {}}
-        for h in [1, 16, 256, 1024]:
+        for h in [1, 16, 256, 1024, 4096]:
             vec = rate(f"env_step_rbf/H:{h}/support:0/path:1")
             ref = rate(f"env_step_rbf/H:{h}/support:0/path:0")
             cmp_ = rate(f"env_step_rbf/H:{h}/support:3/path:1")
@@ -386,6 +386,32 @@ def main():
             md.append(f"| {h} | {f(ns['vector'])} | {f(ns['reference'])} | {r(ns['reference'], ns['vector'])} | "
                       f"{f(ns['compact'])} | {r(ns['vector'], 1e9 / rot)} |")
         md += ["", f"Rotation in the same process: {1e9 / rot:.1f} ns per env-step.", ""]
+
+    # Compact features at H up to 4096 (bench_rbf env_step_rbf_window): loops of N = 10 and 100
+    # episodes separate the step's cost from the update's, t(N) = t_step + c_update/(N·K), K = 50.
+    window = {(h, e): rate(f"env_step_rbf_window/H:{h}/episodes:{e}") for h in (256, 1024, 4096) for e in (10, 100)}
+    if all(window.values()):
+        md += ["## Compact rbf (R = 3, 49 weights a step) up to H = 4096 (bench_rbf env_step_rbf_window: 64 lanes)", "",
+               "ns per env-step (process CPU) with loops of N episodes (K = 50); the step's part "
+               "t_step = (10·t(100) − t(10))/9, the update's c_update = (t(10) − t_step)·10·K (gradient, update, "
+               "trace row of H values, and the block's O(lanes·H) set-up spread over the runs).", "",
+               "| H | t(N = 10) | t(N = 100) | t_step | t_step / t_step(H 256) | c_update | c_update per parameter |",
+               "|---|---|---|---|---|---|---|"]
+        steps = {}
+        for h in (256, 1024, 4096):
+            t10, t100 = 1e9 / window[(h, 10)], 1e9 / window[(h, 100)]
+            t_step = (10 * t100 - t10) / 9
+            c_update = (t10 - t_step) * 10 * 50
+            steps[h] = t_step
+            md.append(f"| {h} | {t10:.1f} | {t100:.1f} | {t_step:.1f} | {t_step / steps[256]:.2f}× | "
+                      f"{c_update / 1e3:.1f} µs | {c_update / h:.1f} ns |")
+        summary["rbf_window"] = {"t_step_ns": steps}
+        md.append("")
+        for name, val, limit in [("compact rbf: step at H = 4096 ≤ 1.2× H = 256", steps[4096] / steps[256], 1.2),
+                                 ("compact rbf: step ≤ 40 ns per env-step at every H", max(steps.values()), 40.0)]:
+            summary["targets"][name] = {"measured": val, "limit": limit, "met": val <= limit}
+            md.append(f"- {name}: {val:.3f} — {'met' if val <= limit else 'NOT met'}")
+        md.append("")
 
     # The floor under the dense path (bench_rbf_bound): the arithmetic a dense step cannot avoid.
     parts = {0: "field θ(p)", 1: "score batch", 2: "field + score", 3: "2n exponentials"}

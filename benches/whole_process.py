@@ -1,6 +1,6 @@
 """Whole-process rate of `hmco run`, one thread, as a user measures it: env-steps (the file's
 `env_steps` attribute) per wall second and per CPU second of the child, for the rotation family and
-the rbf family at H ∈ {1, 16, 256, 1024}, dense and compact (rbf_support = 3) features, on
+the rbf family at H ∈ {1, 16, 256, 1024}, dense and compact (rbf_support = 3) features (compact also at 4096), on
 studies/thesis/joystick_beta10.toml (K = 50). Large H runs fewer replicates (the rate per step is
 what is compared), but never fewer than its default lanes per thread (16 at H = 1024, 48 at H = 256:
 engine/runner.hpp), so every row runs full blocks as a large study would. Prints JSON: {"whole_process": [rows], "study": ..., "repeats": n}; each row has
@@ -32,6 +32,8 @@ ROWS = [  # (name, H, support, --set overrides)
     ("rbf compact", 256, 3, ["study.replicates=48", 'agents.machine.policy="rbf"', "agents.machine.rbf_grid=16",
                              "agents.machine.rbf_support=3"]),
     ("rbf compact", 1024, 3, ["study.replicates=16", 'agents.machine.policy="rbf"', "agents.machine.rbf_grid=32",
+                              "agents.machine.rbf_support=3"]),
+    ("rbf compact", 4096, 3, ["study.replicates=16", 'agents.machine.policy="rbf"', "agents.machine.rbf_grid=64",
                               "agents.machine.rbf_support=3"]),
 ]
 
