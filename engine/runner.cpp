@@ -20,9 +20,11 @@ int default_lanes_per_thread(const Study& study) {
   std::int64_t lane_bytes = 0;
   for (const CellOptions& cell : study.cells)
     for (const AgentOptions& agent : cell.agents)
-      if (agent.policy == PolicyFamily::kRbf && agent.rbf_support == 0.0) {
+      if (agent.policy == PolicyFamily::kRbf && agent.rbf_grid > 1) {
         const std::int64_t n = agent.rbf_grid, h = n * n;
-        lane_bytes = std::max(lane_bytes, 8 * (2 * h + kRbfScoreBatch * 2 * n));  // W, z, step_features
+        lane_bytes = std::max(lane_bytes, agent.rbf_support == 0.0
+                                              ? 8 * (2 * h + kRbfScoreBatch * 2 * n)  // W, z, step_features
+                                              : 8 * 7 * h);  // compact: W, z and the five loop sums' rows
       }
   if (lane_bytes == 0) return static_cast<int>(kLanes);
   return static_cast<int>(std::clamp<std::int64_t>(kCacheBytes / lane_bytes / 8 * 8, 8, kLanes));

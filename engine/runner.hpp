@@ -20,7 +20,11 @@ struct EngineOptions {
 // joystick and seesaw), fewer for a dense rbf policy whose per-lane n×n state (weights, score,
 // buffered features) would outgrow a 384 KiB share of the core's L2 — every step reads each lane's
 // weights, and a block bigger than the cache streams them from L3 (measured at H = 1024: 16 lanes
-// 440 ns per env-step, 128 lanes 520). At least 8 lanes (one AVX-512 vector), a multiple of 8.
+// 440 ns per env-step, 128 lanes 520). Compact rbf features count W, z and the five loop sums
+// (8·7·H bytes): a step touches only its packed window, but every episode's fold, clears and
+// re-packs visit those rows (measured, joystick_beta10 R = 3: H = 256 16 lanes 82.6 ns per env-step,
+// 96 lanes 97.5; H = 4096 8 lanes 329, 32 lanes 378). At least 8 lanes (one AVX-512 vector), a
+// multiple of 8.
 int default_lanes_per_thread(const Study& study);
 
 struct EngineSummary {

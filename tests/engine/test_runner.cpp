@@ -169,8 +169,9 @@ TEST(Runner, StopFlagDropsRunsInFlight) {
 }
 
 // Default lanes: 256 per thread, fewer for a dense rbf policy so a block's n×n state stays within
-// 384 KiB (8 bytes × (2n² + 32n) per lane), at least 8 and a multiple of 8; compact features keep 256.
-TEST(Runner, DefaultLanesShrinkOnlyForLargeDenseRbfPolicies) {
+// 384 KiB (8 bytes × (2n² + 32n) per lane), for compact features 8 bytes × 7n² (W, z, five loop sums),
+// at least 8 and a multiple of 8.
+TEST(Runner, DefaultLanesShrinkForLargeRbfPolicies) {
   const auto lanes = [](int grid, double support) {
     Study s = two_cell_study(grid);
     for (CellOptions& c : s.cells) c.agents[0].rbf_support = support;
@@ -182,7 +183,9 @@ TEST(Runner, DefaultLanesShrinkOnlyForLargeDenseRbfPolicies) {
   EXPECT_EQ(lanes(16, 0.0), 48);                                // 8·(512 + 512) = 8 KiB per lane
   EXPECT_EQ(lanes(32, 0.0), 16);                                // 8·(2048 + 1024) = 24 KiB → 16
   EXPECT_EQ(lanes(64, 0.0), 8);                                 // 80 KiB → 4, raised to one vector
-  EXPECT_EQ(lanes(32, 3.0), 256);                               // compact: a step touches a window
+  EXPECT_EQ(lanes(4, 3.0), 256);                                // compact: 8·7·16 = 896 B per lane
+  EXPECT_EQ(lanes(16, 3.0), 24);                                // 14 KiB per lane → 27 → 24
+  EXPECT_EQ(lanes(32, 3.0), 8);                                 // 56 KiB → 6, raised to one vector
   for (int grid = 1; grid <= 64; ++grid) {
     const int l = lanes(grid, 0.0);
     EXPECT_EQ(l % 8, 0) << grid;
