@@ -55,11 +55,11 @@ void BM_Rotation(benchmark::State& state) {
 }
 
 // env_step_rbf_window/H:H/episodes:N — compact features (R = 3, 49 weights a step) at H up to 4096,
-// 64 lanes, 128 runs of 4 updates of N episodes each (K = 50): ns per env-step including the per-update
+// the engine's default lanes (engine/runner.hpp), 128 runs of 4 updates of N episodes each (K = 50): ns per env-step including the per-update
 // O(H) work (gradient, update, trace row of H values) and the block's O(lanes·H) set-up, spread over
 // N·K steps per update. Two N in one run separate them: t(N) = t_step + c_update/(N·K), so
 // t_step = (10·t(100) − t(10))/9 is the cost of a step (its window) and c_update the cost of an update.
-constexpr int kWindowLanes = 64;
+constexpr int kWindowRuns = 128;
 void BM_RbfWindow(benchmark::State& state) {
   const int h = static_cast<int>(state.range(0)), episodes = static_cast<int>(state.range(1));
   int grid = 1;
@@ -67,12 +67,13 @@ void BM_RbfWindow(benchmark::State& state) {
   CellOptions c = joystick_cell(kUpdates, grid);
   c.learning.n_min = c.learning.n_max = episodes;
   c.agents[0].rbf_support = 3.0;
-  const Study study = single_cell_study(c, 2 * kWindowLanes);
+  const Study study = single_cell_study(c, kWindowRuns);
   const std::vector<std::int64_t> runs = all_runs(study);
   std::int64_t steps = 0;
-  for (auto _ : state) steps += run_discarding(study, runs, 1, kWindowLanes).env_steps;
+  for (auto _ : state) steps += run_discarding(study, runs, 1, 0).env_steps;
   state.SetItemsProcessed(steps);
   state.counters["H"] = h;
+  state.counters["lanes"] = default_lanes_per_thread(study);
 }
 
 void rows(benchmark::internal::Benchmark* b) {

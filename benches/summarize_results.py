@@ -391,7 +391,7 @@ def main():
     # episodes separate the step's cost from the update's, t(N) = t_step + c_update/(N·K), K = 50.
     window = {(h, e): rate(f"env_step_rbf_window/H:{h}/episodes:{e}") for h in (256, 1024, 4096) for e in (10, 100)}
     if all(window.values()):
-        md += ["## Compact rbf (R = 3, 49 weights a step) up to H = 4096 (bench_rbf env_step_rbf_window: 64 lanes)", "",
+        md += ["## Compact rbf (R = 3, 49 weights a step) up to H = 4096 (bench_rbf env_step_rbf_window: default lanes)", "",
                "ns per env-step (process CPU) with loops of N episodes (K = 50); the step's part "
                "t_step = (10·t(100) − t(10))/9, the update's c_update = (t(10) − t_step)·10·K (gradient, update, "
                "trace row of H values, and the block's O(lanes·H) set-up spread over the runs).", "",
