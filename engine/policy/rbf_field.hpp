@@ -151,24 +151,41 @@ template <class B>
   }
 }
 
-// The compact features' windows packed across lanes (JoystickRbfArrays::window_w / window_z): entry
-// (a, b) of a lane's m×m window at [(a·m + b)·stride + lane], so the two functions below run across
-// lanes (vectorised) with unit-stride rows, whatever H. Per lane they do the operations of
-// rbf_field_value / rbf_add_score in the same order (u_b over a in order, starting from gx_0·W_0b;
-// the four partial sums s_(b mod 4) for b < 4⌊m/4⌋, the rest into s0; (s0 + s1) + (s2 + s3)), so
-// every lane gets the bits the per-lane functions give it.
+// The compact features' windows packed across lanes (JoystickRbfArrays::window_w / window_z): the
+// lanes in chunks of 8, a chunk's m² entries one after the other, 8 lanes each, so a block of 8
+// lanes reads one contiguous run of m²·64 bytes whatever H and the lane count (a row per entry
+// across all lanes would put 49 streams a lane count apart, which alias in L1 at 256 lanes). Per
+// lane the two functions below do the operations of rbf_field_value / rbf_add_score in the same
+// order (u_b over a in order, starting from gx_0·W_0b; the four partial sums s_(b mod 4) for
+// b < 4⌊m/4⌋, the rest into s0; (s0 + s1) + (s2 + s3)), so every lane gets the bits the per-lane
+// functions give it.
+inline std::int64_t rbf_packed_index(std::int64_t lane, int m2, int entry) {
+  return (lane / 8 * m2 + entry) * 8 + lane % 8;
+}
+// Doubles a packed window array holds for `lanes` lanes (whole chunks).
+inline std::int64_t rbf_packed_size(std::int64_t lanes, int m2) { return (lanes + 7) / 8 * 8 * m2; }
 
-// θ(p) of the lanes [l, l + width of B) (B = RbfBlock8, or double for one lane): u_b in a register
-// summed over a, then into its partial sum, so W's packed rows are each read once.
+// Lanes [begin, end) as single lanes up to a chunk boundary, whole chunks of 8, single lanes.
+template <class Single, class Block>
+[[gnu::always_inline]] inline void rbf_for_lane_blocks(int begin, int end, Single&& single, Block&& block) {
+  std::int64_t l = begin;
+  for (; l < end && l % 8 != 0; ++l) single(l);
+  for (; l + 8 <= end; l += 8) block(l);
+  for (; l < end; ++l) single(l);
+}
+
+// θ(p) of the lanes [l, l + width of B) (B = RbfBlock8 at a chunk's first lane, or double for one
+// lane): u_b in a register summed over a, then into its partial sum.
 template <class B>
 [[gnu::always_inline]] inline void rbf_window_values_at(std::int64_t l, int m, std::int64_t stride,
                                                         const double* __restrict w, const double* __restrict gx,
                                                         const double* __restrict gy, double* __restrict theta) {
-  B s[4] = {B{}, B{}, B{}, B{}};  // +0.0
+  const double* p = w + rbf_packed_index(l, m * m, 0);  // entry e at p + 8e
+  B s[4] = {B{}, B{}, B{}, B{}};                           // +0.0
   const int blocked = m / 4 * 4;
   for (int b = 0; b < m; ++b) {
-    B u = rbf_load<B>(gx + l) * rbf_load<B>(w + b * stride + l);
-    for (int a = 1; a < m; ++a) u += rbf_load<B>(gx + a * stride + l) * rbf_load<B>(w + (a * m + b) * stride + l);
+    B u = rbf_load<B>(gx + l) * rbf_load<B>(p + 8 * b);
+    for (int a = 1; a < m; ++a) u += rbf_load<B>(gx + a * stride + l) * rbf_load<B>(p + 8 * (a * m + b));
     s[b < blocked ? b % 4 : 0] += u * rbf_load<B>(gy + b * stride + l);
   }
   rbf_store(theta + l, (s[0] + s[1]) + (s[2] + s[3]));
@@ -178,9 +195,9 @@ template <class B>
 [[gnu::always_inline]] inline void rbf_window_values(int begin, int end, int m, std::int64_t stride,
                                                      const double* __restrict w, const double* __restrict gx,
                                                      const double* __restrict gy, double* __restrict theta) {
-  std::int64_t l = begin;
-  for (; l + 8 <= end; l += 8) rbf_window_values_at<RbfBlock8>(l, m, stride, w, gx, gy, theta);
-  for (; l < end; ++l) rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta);
+  rbf_for_lane_blocks(
+      begin, end, [&](std::int64_t l) { rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta); },
+      [&](std::int64_t l) { rbf_window_values_at<RbfBlock8>(l, m, stride, w, gx, gy, theta); });
 }
 
 // z_ab += (s·gx_a)·gy_b of the lanes [l, l + width of B) on their packed windows.
@@ -188,11 +205,12 @@ template <class B>
 [[gnu::always_inline]] inline void rbf_window_add_scores_at(std::int64_t l, int m, std::int64_t stride,
                                                             double* __restrict z, const double* __restrict gx,
                                                             const double* __restrict gy, const double* __restrict s) {
+  double* p = z + rbf_packed_index(l, m * m, 0);
   const B score = rbf_load<B>(s + l);
   for (int a = 0; a < m; ++a) {
     const B sa = score * rbf_load<B>(gx + a * stride + l);
     for (int b = 0; b < m; ++b) {
-      double* r = z + (a * m + b) * stride + l;
+      double* r = p + 8 * (a * m + b);
       rbf_store(r, rbf_load<B>(r) + sa * rbf_load<B>(gy + b * stride + l));
     }
   }
@@ -202,9 +220,9 @@ template <class B>
 [[gnu::always_inline]] inline void rbf_window_add_scores(int begin, int end, int m, std::int64_t stride,
                                                          double* __restrict z, const double* __restrict gx,
                                                          const double* __restrict gy, const double* __restrict s) {
-  std::int64_t l = begin;
-  for (; l + 8 <= end; l += 8) rbf_window_add_scores_at<RbfBlock8>(l, m, stride, z, gx, gy, s);
-  for (; l < end; ++l) rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s);
+  rbf_for_lane_blocks(
+      begin, end, [&](std::int64_t l) { rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s); },
+      [&](std::int64_t l) { rbf_window_add_scores_at<RbfBlock8>(l, m, stride, z, gx, gy, s); });
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).

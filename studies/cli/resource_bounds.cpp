@@ -240,6 +240,7 @@ EngineTerms engine_terms(const Study& study) {
       // rbf_window_x_/y_ and a scratch row (lanes); rbf_touched_ (lanes × n, lo and hi)
       const i64 m = rbf_window(static_cast<int>(grid), first.agents.at(0).rbf_support);
       soa.array(mul(mul(m, m), f64), 2);
+      block = add(block, mul(2, mul(7, mul(mul(m, m), f64))));  // rbf_packed_size: up to 7 more lanes (whole chunks)
       soa.array(f64, 3);
       soa.array(mul(grid, i32), 2);
     }

@@ -231,7 +231,7 @@ struct RbfOutputs {
       : spacing(lanes), inv2w2(lanes), radius2(lanes), sum_x(lanes), sum_y(lanes), psi(lanes), first_x(lanes),
         first_y(lanes), gx(static_cast<std::size_t>(n) * lanes), gy(static_cast<std::size_t>(n) * lanes),
         cos_psi(lanes), sin_psi(lanes), z(static_cast<std::size_t>(lanes) * n * n, 0.25),
-        window_w(static_cast<std::size_t>(n) * n * lanes), window_z(window_w.size()), window_x(lanes, -1.0),
+        window_w(rbf_packed_size(lanes, n * n)), window_z(window_w.size()), window_x(lanes, -1.0),
         window_y(lanes, -1.0), window_scratch(lanes), touched(lanes, n, n) {}
   // Compact features (window < grid) also need the packed windows (JoystickRbfArrays::window_w).
   void attach(JoystickRbfArrays* k) {
@@ -503,8 +503,15 @@ TEST(Isa, PackedCompactWindowsEqualTheReferenceAsTheyMove) {
           y[l] = jump ? 70.0 * uniform(93 + step, l, 1) : std::clamp(y[l] + dy, 0.0, 70.0);
           step_score[l] = 2.0 * uniform(91 + step, l, 2) - 1.0;
         }
-        joystick_rbf_prepare_kernel(isa, k, 0, lanes);
-        joystick_rbf_score_kernel(isa, k, 0, lanes);
+        if (step % 2 == 0) {
+          joystick_rbf_prepare_kernel(isa, k, 0, lanes);
+          joystick_rbf_score_kernel(isa, k, 0, lanes);
+        } else {  // a range that starts inside a chunk of 8 lanes: single lanes up to its end
+          for (auto [b, e] : {std::pair{0, 3}, std::pair{3, lanes}}) {
+            joystick_rbf_prepare_kernel(isa, k, b, e);
+            joystick_rbf_score_kernel(isa, k, b, e);
+          }
+        }
         if (step == steps / 2) joystick_rbf_flush_kernel(isa, k, 0, lanes);
         for (int l = 0; l < lanes; ++l) {
           const double* wl = w.data() + static_cast<std::size_t>(l) * h_count;

@@ -143,8 +143,8 @@ void JoystickScenario::start_run(int lane) {
     }
     if (rbf_.window < rbf_grid_ && rbf_touched_.size() == 0) {  // compact: pack each lane's window
       const Eigen::Index lanes = lanes_.count, m2 = static_cast<Eigen::Index>(rbf_.window) * rbf_.window;
-      rbf_window_w_.setZero(m2 * lanes);
-      rbf_window_z_.setZero(m2 * lanes);
+      rbf_window_w_.setZero(rbf_packed_size(lanes, static_cast<int>(m2)));
+      rbf_window_z_.setZero(rbf_packed_size(lanes, static_cast<int>(m2)));
       rbf_window_x_.setConstant(lanes, -1.0);
       rbf_window_y_.setConstant(lanes, -1.0);
       rbf_window_scratch_.setZero(lanes);
@@ -236,8 +236,8 @@ void JoystickScenario::clear_packed_score(int lane) {
   rbf_touched_.clear(lane);
   if (rbf_window_x_[lane] < 0.0) return;
   // The runner cleared z: the packed window's z entries are +0 as well, and still touched.
-  const Eigen::Index m2 = static_cast<Eigen::Index>(rbf_.window) * rbf_.window, lanes = lanes_.count;
-  for (Eigen::Index e = 0; e < m2; ++e) rbf_window_z_[e * lanes + lane] = 0.0;
+  const int m2 = rbf_.window * rbf_.window;
+  for (int e = 0; e < m2; ++e) rbf_window_z_[rbf_packed_index(lane, m2, e)] = 0.0;
   rbf_touched_.add_window(lane, static_cast<int>(rbf_window_x_[lane]), static_cast<int>(rbf_window_y_[lane]),
                           rbf_.window);
 }

@@ -178,18 +178,17 @@ template <bool kFields>
 [[gnu::always_inline]] inline void rbf_window_write_back(const JoystickRbfArrays& k, int lane) {
   if (k.window_x[lane] < 0.0) return;
   const int n = k.grid, m = k.window;
-  const std::int64_t stride = k.stride;
   double* z = k.score + static_cast<std::int64_t>(lane) * n * n + static_cast<std::int64_t>(k.window_x[lane]) * n +
               static_cast<std::int64_t>(k.window_y[lane]);
   for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m; ++b) z[static_cast<std::int64_t>(a) * n + b] = k.window_z[(a * m + b) * stride + lane];
+    for (int b = 0; b < m; ++b) z[static_cast<std::int64_t>(a) * n + b] = k.window_z[rbf_packed_index(lane, m * m, a * m + b)];
 }
 
 // Lanes whose window (first_x, first_y) is not the packed one write the old z entries back and pack
 // the new window's W and z entries, marking its rows touched: O(m²) per move, nothing per step else.
 [[gnu::always_inline]] inline void rbf_window_repack(const JoystickRbfArrays& k, int begin, int end) {
   const int n = k.grid, m = k.window;
-  const std::int64_t stride = k.stride, h = static_cast<std::int64_t>(n) * n;
+  const std::int64_t h = static_cast<std::int64_t>(n) * n;
   for (int lane = begin; lane < end; ++lane) {
     if (k.first_x[lane] == k.window_x[lane] && k.first_y[lane] == k.window_y[lane]) continue;
     rbf_window_write_back(k, lane);
@@ -199,8 +198,9 @@ template <bool kFields>
     const double* z = k.score + first;
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) {
-        k.window_w[(a * m + b) * stride + lane] = w[static_cast<std::int64_t>(a) * n + b];
-        k.window_z[(a * m + b) * stride + lane] = z[static_cast<std::int64_t>(a) * n + b];
+        const std::int64_t e = rbf_packed_index(lane, m * m, a * m + b);
+        k.window_w[e] = w[static_cast<std::int64_t>(a) * n + b];
+        k.window_z[e] = z[static_cast<std::int64_t>(a) * n + b];
       }
     k.touched->add_window(lane, i0, j0, m);
     k.window_x[lane] = k.first_x[lane];

@@ -82,8 +82,8 @@ struct JoystickRbfArrays {
   // live in window_z while the window stays; they are written back to z when it moves and by the
   // flush kernel (episode end). The window stays packed until W changes or z is cleared (the
   // scenario drops it, or zeroes window_z with z). nullptr otherwise.
-  double* window_w = nullptr;                // W's window entries (window² × lanes)
-  double* window_z = nullptr;                // z's window entries (window² × lanes)
+  double* window_w = nullptr;                // W's window entries (rbf_packed_size(lanes, window²), rbf_packed_index)
+  double* window_z = nullptr;                // z's window entries (the same layout)
   double* window_x = nullptr;                // first centre indices of the packed window; −1 = none packed (lanes)
   double* window_y = nullptr;
   double* window_scratch = nullptr;          // scratch: θ(p) (lanes)
