@@ -216,6 +216,9 @@ EngineTerms engine_terms(const Study& study) {
   if (natural) block = add(block, mul(4, heap(mul(max_h, max_h, f64))));
   // A lane's episode_returns reallocating keeps its old half alongside (one lane of a block at a time).
   block = add(block, heap(mul(grown_capacity(episode_rows) / 2, f64)));
+  // BlockRunner::loop_rows_ (engine/policy/score_rows.hpp): the vector and one ScoreRows; its rows
+  // are the scenario's (its ScenarioRegistration::memory counts them).
+  block = add(block, heap(sizeof(std::vector<ScoreRows>) + sizeof(ScoreRows)));
 
   // The scenario object: what its registration declares (ScenarioRegistration::memory).
   const ScenarioRegistration* r = find_scenario(first.scenario);

@@ -24,7 +24,8 @@ PRODUCT = ["engine", "analysis", "studies/cli", "studies/config", "studies/pytho
 # substring of "" allows every line of the file. An entry that matches no line fails (stale).
 _SCHEMA2 = ("a schema-2 file held the built-ins' outputs under fixed names: reading one needs the built-ins' "
             "map, generated from their registrations' schema2_name (hmco._core.schema2_outputs)")
-_POLICY = "engine/policy is the joystick's policy family, being reworked on another branch; left as it is"
+_POLICY = ("the joystick's policy family (angle policy, rbf features) is still in engine/policy: the runner's default "
+           "lane count reads the rbf policy's per-lane state; moving it needs a registration hook for it")
 _RULES = ("a report rule checks one claim of data/thesis_reference.toml about one scenario's studies; its "
           "name and the rule ids are that file's keys")
 ALLOWED = {

@@ -8,6 +8,7 @@
 #include "engine/fast_math.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
+#include "engine/policy/score_rows.hpp"
 #include "engine/rng.hpp"
 
 namespace hmco {
@@ -137,6 +138,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
   }
 }
 
+// kFields: some lane's twist field is not uniform (else β(p) = β₀ and its divisions are skipped).
+template <bool kFields>
 [[gnu::always_inline]] inline void rbf_lane_setup(
     int begin, int end, int n, int m, double support, const double* __restrict side, const double* __restrict cx,
     const double* __restrict cy, const double* __restrict b0, const double* __restrict db,
@@ -152,6 +155,10 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
     fy0[lane] = rbf_window_start(s, support, n, m, cy[lane]);
     sx[lane] = 0.0;
     sy[lane] = 0.0;
+    if constexpr (!kFields) {
+      psi[lane] = b0[lane];
+      continue;
+    }
     const double x = cx[lane], y = cy[lane], l = side[lane];
     const double linear = b0[lane] + db[lane] * x / l;
     const double half = 0.5 * l;
@@ -164,6 +171,41 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
 [[gnu::always_inline]] inline void rbf_sincos(int begin, int end, const double* __restrict psi,
                                               double* __restrict spsi, double* __restrict cpsi) {
   for (int lane = begin; lane < end; ++lane) sincos_radians(psi[lane], &spsi[lane], &cpsi[lane]);
+}
+
+// A compact lane's packed z entries written back into z (rbf_field.hpp, rbf_window_values); the
+// window stays packed (its W and z entries still equal W's and z's).
+[[gnu::always_inline]] inline void rbf_window_write_back(const JoystickRbfArrays& k, int lane) {
+  if (k.window_x[lane] < 0.0) return;
+  const int n = k.grid, m = k.window;
+  double* z = k.score + static_cast<std::int64_t>(lane) * n * n + static_cast<std::int64_t>(k.window_x[lane]) * n +
+              static_cast<std::int64_t>(k.window_y[lane]);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b) z[static_cast<std::int64_t>(a) * n + b] = k.window_z[rbf_packed_index(lane, m * m, a * m + b)];
+}
+
+// Lanes whose window (first_x, first_y) is not the packed one write the old z entries back and pack
+// the new window's W and z entries, marking its rows touched: O(m²) per move, nothing per step else.
+[[gnu::always_inline]] inline void rbf_window_repack(const JoystickRbfArrays& k, int begin, int end) {
+  const int n = k.grid, m = k.window;
+  const std::int64_t h = static_cast<std::int64_t>(n) * n;
+  for (int lane = begin; lane < end; ++lane) {
+    if (k.first_x[lane] == k.window_x[lane] && k.first_y[lane] == k.window_y[lane]) continue;
+    rbf_window_write_back(k, lane);
+    const int i0 = static_cast<int>(k.first_x[lane]), j0 = static_cast<int>(k.first_y[lane]);
+    const std::int64_t first = lane * h + static_cast<std::int64_t>(i0) * n + j0;
+    const double* w = k.weights + first;
+    const double* z = k.score + first;
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) {
+        const std::int64_t e = rbf_packed_index(lane, m * m, a * m + b);
+        k.window_w[e] = w[static_cast<std::int64_t>(a) * n + b];
+        k.window_z[e] = z[static_cast<std::int64_t>(a) * n + b];
+      }
+    k.touched->add_window(lane, i0, j0, m);
+    k.window_x[lane] = k.first_x[lane];
+    k.window_y[lane] = k.first_y[lane];
+  }
 }
 
 // The rbf prepare pass: passes 1–3 and 5 are across lanes (vectorised), pass 4 (θ(p), m² products)
@@ -187,7 +229,12 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
   const double* __restrict db = k.twist_delta;
   const double* __restrict kind = k.twist_kind;
   // 1. Per-lane axis constants, window starts and β(p) + η (the same expressions as JoystickScenario::twist_at).
-  rbf_lane_setup(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0, sx, sy, psi);
+  if (kind != nullptr)
+    rbf_lane_setup<true>(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0, sx,
+                         sy, psi);
+  else
+    rbf_lane_setup<false>(begin, end, n, m, support, side, cx, cy, b0, db, kind, spacing, inv2w2, radius2, fx0, fy0,
+                          sx, sy, psi);
   if (k.human_noise != nullptr) {
     const double* __restrict noise = k.human_noise;
     for (int lane = begin; lane < end; ++lane) {  // η from word 2 of the step's block, as the main pass re-derives it
@@ -243,7 +290,12 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
       }
       psi[lane] = psi[lane] - rbf_field_value(k.weights + lane * h, n, n, 0, 0, f, f + n);
     }
-  } else {
+  } else if (k.window_w != nullptr) {  // compact: θ(p) across lanes from the packed windows (re-packed where a window moved)
+    rbf_window_repack(k, begin, end);
+    double* __restrict theta = k.window_scratch;
+    rbf_window_values(begin, end, m, stride, k.window_w, k.gx, k.gy, theta);
+    for (int lane = begin; lane < end; ++lane) psi[lane] = psi[lane] - theta[lane];
+  } else {  // no packed windows (kernel tests): per lane on W itself, the same bits
     for (int lane = begin; lane < end; ++lane) {
       double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
       for (int t = 0; t < m; ++t) {
@@ -285,7 +337,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
     }
     return;
   }
-  for (int lane = begin; lane < end; ++lane) {
+  if (k.window_z != nullptr) return rbf_window_add_scores(begin, end, m, stride, k.window_z, k.gx, k.gy, s);
+  for (int lane = begin; lane < end; ++lane) {  // no packed windows (kernel tests): on z itself, the same bits
     double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
     for (int t = 0; t < m; ++t) {
       gx[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
@@ -297,6 +350,8 @@ void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
 }
 
 [[gnu::always_inline]] inline void rbf_flush_body(const JoystickRbfArrays& k, int begin, int end) {
+  if (k.window_z != nullptr)
+    for (int lane = begin; lane < end; ++lane) rbf_window_write_back(k, lane);
   if (k.step_features == nullptr) return;
   const int n = k.grid;
   const std::int64_t h = static_cast<std::int64_t>(n) * n;

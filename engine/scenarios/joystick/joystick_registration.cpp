@@ -69,7 +69,7 @@ const FieldList<AgentOptions>& policy_fields() {
       field<&A::policy>({.key = "agents.*.policy", .sweepable = false,
                          .meaning = "policy family: one angle θ, or an n×n RBF grid of angles"},
                         std::span<const PolicyFamily>(kJoystickPolicies)),
-      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, 32), .sweepable = false,
+      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, 64), .sweepable = false,
                            .meaning = "n of the RBF grid (H = n²); only with policy = \"rbf\""}),
       field<&A::rbf_support>({.key = "agents.*.rbf_support", .unit = "grid spacings", .range = closed(0, 32),
                               .integer = true, .sweepable = false,
@@ -227,7 +227,17 @@ ScenarioMemory memory(const CellOptions& first) {
     arrays(kRbfScoreBatch * 2 * grid * 8);  // rbf_step_features_ (lanes × batch × 2n)
     arrays(kRbfScoreBatch * 8);             // rbf_step_scores_
     arrays(4);                              // rbf_buffered_
+    // compact features' packed windows (counted whatever R): rbf_window_w_, rbf_window_z_ (m² × lanes),
+    // rbf_window_x_/y_ and a scratch row (lanes); rbf_touched_ (lanes × n, lo and hi)
+    const std::int64_t w = rbf_window(static_cast<int>(grid), first.agents.at(0).rbf_support);
+    arrays(w * w * 8, 2);
+    m.block_allocations.push_back(2 * 7 * w * w * 8);  // rbf_packed_size: up to 7 more lanes (whole chunks)
+    arrays(8, 3);
+    arrays(grid * 4, 2);
   }
+  // The runner's ScoreRows for this scenario's score_rows (engine/policy/score_rows.hpp, lanes × n,
+  // lo and hi; BlockRunner::loop_rows_), counted for every rbf grid.
+  if (first.agents.at(0).policy == PolicyFamily::kRbf) arrays(grid * 4, 2);
   return m;
 }
 
