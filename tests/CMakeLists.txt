@@ -18,6 +18,11 @@ if(HMCO_TEST_PCH)
   target_link_libraries(hmco_test_pch PRIVATE GTest::gtest GTest::gmock)
   hmco_test_optimisation(hmco_test_pch)
   target_precompile_headers(hmco_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # clang stamps a PCH with its build time, so every object compiled with it would miss the
+    # compiler cache in another build tree (ccache's documented requirement for clang PCHs).
+    target_compile_options(hmco_test_pch PRIVATE -Xclang -fno-pch-timestamp)
+  endif()
 endif()
 # This build's paths, in one object every test binary links (tests/test_paths.hpp): the test sources
 # carry no absolute path, so the compiler cache serves them to a clone at another path.
