@@ -51,10 +51,17 @@ inline Pace fast() { return {small_study(), {"--threads", "2"}}; }
 // Paces at which runs finish one after another over seconds, slowest last. A test that must act
 // while the study runs (signal it, contend for its output, read its journal) and finds the study
 // already finished retries at the next pace, so it never depends on how fast the machine is.
+// The slowest pace runs the long study; under a sanitizer, small_study.toml, which a sanitized hmco
+// already runs 15-30x slower than Release runs the long one.
 inline std::vector<Pace> steady_paces() {
+#ifdef HMCO_SANITIZED
+  const Study slowest{std::string(hmco::test::source_dir()) + "/tests/reliability/data/small_study.toml", 120};
+#else
+  const Study slowest = long_study();
+#endif
   return {{small_study(), {"--threads", "2", "--lanes", "4"}},
           {small_study(), {"--threads", "1", "--lanes", "1"}},
-          {long_study(), {"--threads", "1", "--lanes", "1"}}};
+          {slowest, {"--threads", "1", "--lanes", "1"}}};
 }
 
 // `hmco run <study> -o <out> <pace> -q --checkpoint-runs 10 --checkpoint-seconds <s> <extra...>`.

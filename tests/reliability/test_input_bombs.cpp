@@ -167,12 +167,19 @@ TEST(InputBombs, AProgressRecordWithAnInfiniteWallTimeIsCutOffOnResume) {
 TEST(InputBombs, AHundredThousandValueAxisPlansInLinearTime) {
   // Quadratic (a copy of the whole tree, [sweep] included, per cell), 20 000 values took 20 s and
   // this would take longer than the timeout; linear, it is about a second.
+  // Under a sanitizer (which is here for memory and thread errors, and slows the expansion 10-20x)
+  // 20 000 values; the Release pass checks the 100 000.
+#ifdef HMCO_SANITIZED
+  constexpr int kValues = 20000;
+#else
+  constexpr int kValues = 100000;
+#endif
   const fs::path dir = scratch_dir();
-  write_text(dir / "axis.toml", axis_study(100000));
+  write_text(dir / "axis.toml", axis_study(kValues));
   const Outcome o = run(hmco({"plan", "axis.toml"}), dir, "plan");
   ASSERT_TRUE(exited_cleanly(o));
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_THAT(o.out, HasSubstr("cells: 100000"));
+  EXPECT_THAT(o.out, HasSubstr("cells: " + std::to_string(kValues)));
 }
 
 TEST(InputBombs, SigtermDuringALongSweepExpansionExits130) {
