@@ -158,7 +158,7 @@ int run_main(int argc, char** argv) {
 
   CLI::App* keys_cmd = app.add_subcommand("keys", "Print every study-config key (type, default, range, meaning) as Markdown");
 
-  std::string presets_dir = HMCO_PRESETS_DIR;
+  std::string presets_dir = hmco::cli::presets_dir();
   CLI::App* presets_cmd = app.add_subcommand("presets", "List the studies shipped in studies/");
   presets_cmd->add_option("--dir", presets_dir, "Where the presets live")->default_val(presets_dir);
 
