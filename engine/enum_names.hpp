@@ -5,6 +5,7 @@
 // its table, nowhere else.
 #include <concepts>
 #include <span>
+#include <string>
 #include <string_view>
 #include <type_traits>
 
@@ -50,6 +51,23 @@ constexpr bool is_named(E value) {
   for (const EnumName<E>& n : enum_names(value))
     if (n.value == value) return true;
   return false;
+}
+
+// `s` in double quotes, as messages show a string value. Appended, not "\"" + …: GCC 12 raises a
+// false -Wrestrict on the latter.
+inline std::string quoted(std::string_view s) {
+  std::string out = "\"";
+  out += s;
+  out += '"';
+  return out;
+}
+
+// Every name of E, quoted and comma-separated: the "allowed …" of a message.
+template <NamedEnum E>
+std::string choices_text() {
+  std::string out;
+  for (const EnumName<E>& n : enum_names(E{})) out += (out.empty() ? "" : ", ") + quoted(n.name);
+  return out;
 }
 
 }  // namespace hmco

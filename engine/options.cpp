@@ -21,13 +21,6 @@ bool in_range(const Field& f, double engine_value) {
   return Interval{f.range.lo * k, f.range.hi * k, f.range.lo_open, f.range.hi_open}.contains(engine_value);
 }
 
-// Appended, not "\"" + …: GCC 12 raises a false -Wrestrict on the latter.
-std::string quoted(std::string_view s) {
-  std::string out = "\"";
-  out += s;
-  out += '"';
-  return out;
-}
 
 std::string choices_text(std::span<const EnumChoice> choices) {
   std::string out;
@@ -35,12 +28,6 @@ std::string choices_text(std::span<const EnumChoice> choices) {
   return out;
 }
 
-template <NamedEnum E>
-std::string choices_text() {
-  std::string out;
-  for (const EnumName<E>& n : enum_names(E{})) out += (out.empty() ? "" : ", ") + quoted(n.name);
-  return out;
-}
 
 // An enum value as the message shows it: its name, or the integer of a value outside the table.
 std::string enum_text(const Field& f, std::int64_t value) {

@@ -145,19 +145,6 @@ std::optional<OptionViolation> check(const CellOptions& cell) {
   return std::nullopt;
 }
 
-std::string quoted(std::string_view s) {
-  std::string out = "\"";
-  out += s;
-  out += '"';
-  return out;
-}
-
-template <NamedEnum E>
-std::string choices_text() {
-  std::string out;
-  for (const EnumName<E>& n : enum_names(E{})) out += (out.empty() ? "" : ", ") + quoted(n.name);
-  return out;
-}
 
 std::string learns_text(const std::vector<int>& learns) {
   std::string out = "[";
