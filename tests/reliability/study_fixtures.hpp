@@ -27,7 +27,7 @@ struct Study {
 
 // 2 cells × 60 replicates of a short joystick study (about 1 s in Release on 2 threads). Under a
 // sanitizer, quick_study.toml: the same runs, each shorter, so that a sanitized hmco (15-30x slower)
-// goes through it at about the Release pace; the paces below still fall back to the long study.
+// goes through it at about the Release pace; the slowest pace below falls back to a slower study.
 inline Study small_study() {
 #ifdef HMCO_SANITIZED
   return {std::string(hmco::test::source_dir()) + "/tests/reliability/data/quick_study.toml", 120};
