@@ -2,11 +2,14 @@ include(GoogleTest)
 option(HMCO_TEST_PCH "Precompile the GoogleTest/GoogleMock headers once for every test binary" ON)
 # Test code is compiled at -O1 in an optimised build: it is 30-40% cheaper to compile than -O3, and
 # the test binaries spend their time in the libraries they link (compiled with the build's own
-# flags), not in their own code. -ffp-contract=off (root CMakeLists.txt) keeps every value the same
-# at any level, so a test's own arithmetic matches the engine's bit for bit.
+# flags), not in their own code. The sanitizer presets set HMCO_TEST_OPTIMISATION=-O0: their test
+# code compiles in about half the time of -O1 (the libraries, fuzzers and hmco keep -O1, the level
+# the sanitizers' documentation asks for). -ffp-contract=off (root CMakeLists.txt) keeps every value
+# the same at any level, so a test's own arithmetic matches the engine's bit for bit.
+set(HMCO_TEST_OPTIMISATION "-O1" CACHE STRING "Optimisation flag of test code in Release/RelWithDebInfo builds")
 function(hmco_test_optimisation target)
   if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-    target_compile_options(${target} PRIVATE -O1)
+    target_compile_options(${target} PRIVATE ${HMCO_TEST_OPTIMISATION})
   endif()
 endfunction()
 # One precompiled GoogleTest/GoogleMock header, compiled once in the host below and reused by every
