@@ -116,6 +116,14 @@ def test_twist_change_preset_and_its_rule(tmp_path):
     res = RULES["twist_change"]([ds], claim["rule"])
     assert res["verdict"] in ("reproduced", "partly", "not reproduced")
     assert len(res["table"]) == 1 + 4 and "after update 25" in res["reason"]
+    # the harmonic cells' remaining step budget α0·(H_30 − H_u), exact from fractions
+    from fractions import Fraction
+    from hmco.rules.base import g
+    from hmco.rules.twist_change import harmonic_budget
+    for u in (5, 25):
+        exact = 0.9 * float(sum(Fraction(1, t) for t in range(u + 1, 31)))
+        assert abs(harmonic_budget(0.9, u, 30) - exact) < 1e-12
+        assert f"{g(exact)} (α0 = 0.9, u = {u}, T = 30)" in res["reason"]
     for row in res["table"][1:]:
         assert row[-1] in ("tracks", "fails", "undecided")
     figs = {f["name"] for f in figures.figures_for(ds, str(tmp_path / "figs"))}

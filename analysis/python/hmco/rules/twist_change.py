@@ -14,7 +14,9 @@ be followed; constant and power schedules can"), judged at the latest change tim
 reproduced when every harmonic cell there fails and, for every (Δβ, span), some constant and some
 power cell (some α0) tracks; not reproduced when some harmonic cell there tracks, or neither constant
 nor power tracks any; partly otherwise. The reason names, per schedule, the change times and sizes it
-tracks and fails."""
+tracks and fails, and for the harmonic schedule the step budget left after each change time,
+α0·(H_T − H_u) = Σ_{t=u+1}^{T} α0/t (T = learning.max_updates): what limits a late change is that
+budget, a finite-horizon effect that more updates would close (engine/MODEL.md §6.5)."""
 from __future__ import annotations
 
 import numpy as np
@@ -39,6 +41,12 @@ def late_jitter_deg(ds, mask, updates):
     return float(np.median(out)) if out else float("nan")
 
 
+def harmonic_budget(alpha0, after_update, max_updates):
+    """Σ_{t=u+1}^{T} α0/t: the sum of the harmonic steps α_t = α0/t a run still takes after update u."""
+    t = np.arange(int(after_update) + 1, int(max_updates) + 1, dtype=float)
+    return float(alpha0 * np.sum(1.0 / t))
+
+
 def rule_twist_change(files, rule):
     ds = files[0]
     tol = rule.get("tol_deg", 5.0)
@@ -50,6 +58,7 @@ def rule_twist_change(files, rule):
     at = per_cell_or(ds, "scenario.twist_change_update", 1.0).astype(float)
     size = per_cell_or(ds, "scenario.twist_change_deg", 0.0).astype(float)
     span = per_cell_or(ds, "scenario.twist_change_span", 1.0).astype(float)
+    max_updates = per_cell_or(ds, "learning.max_updates", 100).astype(int)
     table = [["α schedule", "α0", "change after update", "Δβ [deg]", "span [updates]", "runs",
               f"within {g(tol)}° (95% CI)", "median error [deg] (IQR)", f"late jitter [deg] (last {jitter_updates})",
               "tracks?"]]
@@ -97,6 +106,11 @@ def rule_twist_change(files, rule):
             n_fail = sum(outcome[c] == "fails" for c in group)
             parts.append(f"after update {fmt(int(u))} tracks {n_track}/{len(group)}, fails {n_fail}/{len(group)}")
         sentences.append(f"{s}: " + ", ".join(parts))
+    budgets = sorted({(alpha0[c], at[c], max_updates[c]) for c in cells if sched[c] == "harmonic" and size[c] != 0})
+    if budgets:
+        sentences.append("harmonic step budget left after the change, α0·(H_T − H_u): " + ", ".join(
+            f"{g(harmonic_budget(a, u, t))} (α0 = {fmt(a)}, u = {fmt(int(u))}, T = {fmt(int(t))})" for a, u, t in budgets)
+            + " — a late change fails for want of step budget, a finite-horizon effect more updates would close")
     reason = (f"judged at the latest change (after update {fmt(int(latest))}), within {g(tol)}° of the final β; "
               + "; ".join(sentences) + ".")
     return Result(verdict=verdict, reason=reason, table=table)
