@@ -337,7 +337,7 @@ def main():
         met = val is not None and val >= want
         summary["targets"][name] = {"measured": val, "wanted": want, "met": met}
         md.append(f"| {name} | {fmt_ratio(val)} | {'yes' if met else 'NO'} |")
-    # Issue 10's whole-process targets (ratios from interleaved pairs; ns per env-step per CPU second).
+    # The whole-process targets (ratios from interleaved pairs; ns per env-step per CPU second).
     wp = {(r["name"], r["H"]): r["ns_per_step_cpu"] for r in whole.get("whole_process", [])}
     rot_ns = wp.get(("rotation", 1))
     d1, d16, d1024 = wp.get(("rbf dense", 1)), wp.get(("rbf dense", 16)), wp.get(("rbf dense", 1024))
