@@ -28,8 +28,11 @@ Statistics (formulas in hmco.stats' docstring; `hmco summarize` in C++ uses the 
     hmco.wilson(k, n) -> (p, lo, hi)     # 95% Wilson interval, z = Φ⁻¹(0.975)
     hmco.bootstrap_median_ci(x, B=2000, seed=0) -> (median, lo, hi)
     hmco.t_mean_ci(x, level=0.95) -> (mean, lo, hi)
+    hmco.median_ci(x) -> (lo, hi)         # order-statistic 95% interval of the median
     hmco.settle(ds, tol=None) -> (settle_update, settle_episodes) per run
-    hmco.cell_table(ds) -> list of per-cell dicts (status counts, θ_final stats, errors, settle)
+    s = hmco.summary(ds)                 # `hmco summarize`'s table as an xarray.Dataset over cell, with CIs:
+    s["within_share"], s["theta_final_median"].sel(param=0), s.where(s.start == "fixed", drop=True)
+    # (hmco.cell_summary's docstring: variables, intervals; hmco.cell_table is its former name)
     hmco.scenarios.<kind>: a scenario's own statistics and figures (hmco/scenarios/__init__.py), e.g.
     its optimum; the functions it exports (EXPORTS) are hmco's too (hmco.critical_kd, hmco.rollout)
 
@@ -48,7 +51,7 @@ from .errors import ConfigError, UsageError, RunError
 from .study import Study, Plan, run, keys, engine_version, native_available
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
-from .stats import wrap_deg, winding, wilson, bootstrap_median_ci, t_mean_ci, settle, cell_table
+from .stats import wrap_deg, winding, wilson, bootstrap_median_ci, median_ci, t_mean_ci, settle, summary, cell_table
 from . import scenarios
 
 globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/scenarios/__init__.py)
@@ -56,5 +59,5 @@ globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/sc
 __all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
            "native_available", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
-           "wilson", "bootstrap_median_ci", "t_mean_ci", "settle", "cell_table", "scenarios",
+           "wilson", "bootstrap_median_ci", "median_ci", "t_mean_ci", "settle", "summary", "cell_table", "scenarios",
            *scenarios.exports()]

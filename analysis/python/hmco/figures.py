@@ -8,7 +8,7 @@ scenario modules' too.
 A study with more than `max_cells` cells (a sweep) gets summary figures over its sweep axes instead.
 Per-update figures draw every run that has a trace (how a run diverged is part of what they show);
 statistics of final values (median gains of the response, k_d*, the sweep summaries) are over the
-kept runs (hmco.stats.kept_runs), like hmco.stats.cell_table and the report's rules.
+kept runs (hmco.stats.kept_runs), like hmco.summary and the report's rules.
 """
 from __future__ import annotations
 
@@ -180,19 +180,19 @@ def _axis_layout(ds):
 
 def _sweep_metrics(ds):
     """{metric name: (per-cell values, per-cell (lo, hi) or None, y label, reference per cell or None)}:
-    the scenario module's sweep_metrics, else final θ and return."""
-    rows = stats.cell_table(ds, B=400)
+    the scenario module's sweep_metrics of hmco.summary(ds), else final θ and return."""
+    s = stats.summary(ds)
     mod = scenarios.module(io.scenario_kind(ds))
     if hasattr(mod, "sweep_metrics"):
-        return mod.sweep_metrics(ds, rows)
+        return mod.sweep_metrics(ds, s)
+
+    def median_iqr(t, name):
+        return t[f"{name}_median"].values, np.column_stack([t[f"{name}_q1"].values, t[f"{name}_q3"].values])
+
     out = {}
-    for n in (str(n) for n in ds["param_name"].values[:10]):
-        med = np.array([r["params"][n]["median"] for r in rows])
-        q = np.array([r["params"][n]["iqr"] for r in rows])
-        out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", None)
-    g = np.array([r["return_final"]["median"] for r in rows])
-    gq = np.array([r["return_final"]["iqr"] for r in rows])
-    out["return_final"] = (g, gq, "mean return of the last loop (median, IQR)", None)
+    for p, n in enumerate(str(n) for n in s["param_name"].values[:10]):
+        out[f"final_{n}"] = (*median_iqr(s.isel(param=p), "theta_final"), f"final {n} (median, IQR)", None)
+    out["return_final"] = (*median_iqr(s, "return_final"), "mean return of the last loop (median, IQR)", None)
     return out
 
 

@@ -6,10 +6,10 @@ every file has when it returns None (a plugin's scenario, read without its code)
 
 What a scenario module may define (each optional):
   ANGLES = True                 its "rad" parameters are angles, shown and judged in degrees
-  class Table(hmco.stats.ScenarioTable)   its optimum, error and columns in hmco.stats.cell_table
+  class Table(hmco.stats.ScenarioTable)   its optimum, error and columns in hmco.summary
   extra_figures(ds, outdir, study)        figures drawn whatever the number of cells
   cell_figures(ds, outdir, study)         the figures of a study with few cells
-  sweep_metrics(ds, rows)                 the per-cell metrics of a sweep's summary figures
+  sweep_metrics(ds, s)                    the per-cell metrics of a sweep's figures, s = hmco.summary(ds)
   agent_params(agent, get)                an agent's learned parameters (hmco.study_match)
   EXPORTS = ("name", ...)                 functions hmco re-exports at the top level
 """

@@ -8,8 +8,10 @@ definitions these implement with the same floating-point operations; tests/pytho
   have no analytic optimum (NaN). (k, wrap) = hmco.stats.wind_deg(d). Several angle parameters: the
   run's error / k are those of the parameter with the largest |wrap| (the first of equals). Within =
   |wrap| ≤ ANGLE_TOL_DEG; optimum "twist", optimum_value β after the whole change.
-* cell_table adds per angle parameter error_deg, winding {k: count}, within_2deg and within_2deg_k0,
-  per cell winding {"0", "+1", "-1", "other"} over the kept runs and beta_deg.
+* hmco.summary adds per angle parameter (over `param`, NaN for the others) error_deg_* (located),
+  within_2deg_share/_low/_high and within_2deg_k0_* (Wilson, the latter on β itself, k = 0) and
+  winding_nonzero (kept runs on an alias, k ≠ 0); per cell beta_deg; and the run's k for the
+  winding counts of every summary.
 Figures: θ traces (thesis Fig. 5.2), θ per update wrapped and raw (5.4, 5.5, 6.1, 6.2), reward
 (5.3), gradient (5.6); beyond the thesis the adapting human's compensation (§6.4) and tracking after
 a task change (§6.5).
@@ -19,8 +21,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import xarray as xr
 
-from .. import io, stats
+from .. import io, runs, stats
 from ..stats import DEG_PER_RAD, ANGLE_TOL_DEG, wind_deg
 
 ANGLES = True
@@ -37,8 +40,8 @@ def twist_change_fraction(t, change_update, span):
 
 def _twist_change(ds):
     """Per run (Δβ [deg], u, D) of the task change; Δβ = 0 for a stationary task (no such keys)."""
-    return (stats._per_run_or(ds, "scenario.twist_change_deg", 0.0), stats._per_run_or(ds, "scenario.twist_change_update", 1.0),
-            stats._per_run_or(ds, "scenario.twist_change_span", 1.0))
+    return (runs.per_run_or(ds, "scenario.twist_change_deg", 0.0), runs.per_run_or(ds, "scenario.twist_change_update", 1.0),
+            runs.per_run_or(ds, "scenario.twist_change_span", 1.0))
 
 
 def joystick_beta_deg(ds, updates=None) -> np.ndarray:
@@ -129,7 +132,7 @@ def joystick_run_errors(ds):
 
 
 class Table(stats.ScenarioTable):
-    """The twist optimum and the angle columns of hmco.stats.cell_table (module docstring)."""
+    """The twist optimum and the angle columns of hmco.summary (module docstring)."""
 
     def optimum(self, cells, C):
         ds = self.ds
@@ -153,31 +156,29 @@ class Table(stats.ScenarioTable):
         run_hit = np.abs(run_err) <= ANGLE_TOL_DEG
         return optimum, optimum_value, tolerance, run_err, run_hit
 
-    def param_entry(self, p, m, mk, kept):
-        if not self.angle[p]:
-            return {}
-        err, k = joystick_errors(self.ds, p)
-        within = (np.abs(err) <= ANGLE_TOL_DEG) & kept
-        judged = int((mk & np.isfinite(err)).sum())
-        kk = k[mk]
-        return {"error_deg": stats._median_iqr(err[mk]),
-                "winding": {int(v): int((kk == v).sum()) for v in np.unique(kk[np.isfinite(kk)])},
-                "within_2deg": stats.wilson(int((within & m).sum()), judged, level=self.level),
-                "within_2deg_k0": stats.wilson(int((within & m & (k == 0)).sum()), judged, level=self.level)}
+    def run_winding(self):
+        return self.run_k
 
-    def winding(self, c, mk, row, optimum):
-        if optimum != "twist" or row["within"]["n"] <= 0:
-            return None
-        kk = self.run_k[mk]
-        kk = kk[np.isfinite(kk)]
-        return {"0": int((kk == 0).sum()), "+1": int((kk == 1).sum()), "-1": int((kk == -1).sum()),
-                "other": int(((kk != 0) & (kk != 1) & (kk != -1)).sum())}
-
-    def extra(self, c, mk, optimum, optimum_value):
+    def columns(self, groups, optimum, optimum_value):
+        ds = self.ds
         try:
-            return {"beta_deg": float(joystick_beta_final_per_cell(self.ds)[c])}
+            beta = joystick_beta_final_per_cell(ds)
         except KeyError:
-            return {"beta_deg": math.nan}
+            beta = np.full(groups.C, math.nan)
+        out = xr.Dataset({"beta_deg": ("cell", np.asarray(beta, dtype=float))})
+        angles = np.flatnonzero(self.angle)
+        err = np.full((ds.sizes["run"], self.angle.size), math.nan)
+        k = err.copy()
+        for p in angles:
+            err[:, p], k[:, p] = joystick_errors(ds, p)
+        near = np.abs(err) <= ANGLE_TOL_DEG
+        judged = groups.count(np.isfinite(err))
+        angle = xr.DataArray(self.angle, dims="param")  # the per-parameter columns exist for angles only
+        parts = [groups.locate(err, "error_deg"),
+                 groups.wilson(groups.count(near), judged, "within_2deg"),
+                 groups.wilson(groups.count(near & (k == 0)), judged, "within_2deg_k0"),
+                 xr.Dataset({"winding_nonzero": groups.count(np.isfinite(k) & (k != 0)).where(angle)})]
+        return out.merge(xr.merge(parts).where(angle))
 
 
 
@@ -328,15 +329,15 @@ def cell_figures(ds, outdir, study):
             F._grad(ds, outdir, study, "5.6")]
 
 
-def sweep_metrics(ds, rows):
-    name = str(ds["param_name"].values[0])
-    out = {}
-    w = np.array([r["params"][name]["within_2deg"] for r in rows])
-    out["within_2deg"] = (100 * w[:, 0], 100 * w[:, 1:], "runs within 2° of β mod 360° [%]", None)
-    winding_nonzero = np.array([sum(v for k, v in r["params"][name]["winding"].items() if k != 0)
-                                / max(r["runs"], 1) for r in rows])
-    out["alias_share"] = (100 * winding_nonzero, None, "runs on an alias k ≠ 0 [%]", None)
-    se = np.array([r["settle_episodes"]["median"] for r in rows])
-    se_iqr = np.array([r["settle_episodes"]["iqr"] for r in rows])
-    out["settle_episodes"] = (se, se_iqr, "settle episodes (median, IQR)", None)
-    return out
+def sweep_metrics(ds, s):
+    """The sweep figures' metrics from the summary s (hmco.figures._sweep_metrics) of the first parameter."""
+    first = s.isel(param=0)
+    band = lambda lo, hi: np.column_stack([lo.values, hi.values])  # noqa: E731
+    return {"within_2deg": (100 * first["within_2deg_share"].values,
+                            100 * band(first["within_2deg_low"], first["within_2deg_high"]),
+                            "runs within 2° of β mod 360° [%]", None),
+            "alias_share": (100 * (first["winding_nonzero"] / s["runs"].clip(min=1)).values, None,
+                            "runs on an alias k ≠ 0 [%]", None),
+            "settle_episodes": (s["settle_episodes_median"].values,
+                                band(s["settle_episodes_q1"], s["settle_episodes_q3"]),
+                                "settle episodes (median, IQR)", None)}

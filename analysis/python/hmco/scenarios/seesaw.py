@@ -6,8 +6,8 @@ definitions these implement with the same floating-point operations; tests/pytho
   not learn k_d, summed human first, then agents in file order; k_d* = 2√(max(K_p, 0)·J) − kd_other;
   error = Σ learned k_d − k_d*; within = |error| ≤ GAIN_TOL_REL·|k_d*|. optimum "critical_damping"
   (K_p fixed: k_d* from the config) or "critical_manifold" (an agent learns k_p).
-* cell_table adds zeta_final (median/IQR over kept runs) and kd_star (k_d* for critical damping,
-  else the median of the kept runs' per-run k_d*).
+* hmco.summary adds zeta_final_* (ζ of the final gains, located over the kept runs) and kd_star (k_d*
+  for critical damping, else the median of the kept runs' per-run k_d*).
 Figures: reward (5.9, 5.15), ζ per update (5.10, 5.11, 5.16), learned gains against critical damping,
 gradients (5.12, 5.17, 5.18), time responses from the median learned gains (5.13, 5.19; `rollout`);
 beyond the thesis the adapting human's k_ph (§6.4).
@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .. import io, stats
+from .. import io, runs, stats
 from ..stats import GAIN_TOL_REL
 
 EXPORTS = ("critical_kd", "rollout")
@@ -54,7 +54,7 @@ def seesaw_gains(ds, update=None):
 
 
 def inertia(ds) -> np.ndarray:
-    return stats._per_run_or(ds, "scenario.inertia", 1.0)
+    return runs.per_run_or(ds, "scenario.inertia", 1.0)
 
 
 def damping_ratio(kp, kd, J):
@@ -69,15 +69,15 @@ def _seesaw_terms(ds):
     names = [str(n) for n in ds["param_name"].values]
     split = [n.partition(".") for n in names]
     theta = ds["theta_final"].values
-    kp = stats._per_run_or(ds, "scenario.human_kp", 0.0)
-    kd_other = stats._per_run_or(ds, "scenario.human_kd", 0.0)
+    kp = runs.per_run_or(ds, "scenario.human_kp", 0.0)
+    kd_other = runs.per_run_or(ds, "scenario.human_kd", 0.0)
     kd_learned = np.zeros(ds.sizes["run"])
     kd_parts = [("", kd_other)]  # (agent, k_d contribution), human first
     for agent in (str(a) for a in ds["agent_name"].values):
         for gain in ("kp", "kd"):
             idx = [h for h, (a, _, g) in enumerate(split) if a == agent and g == gain]
             learned = theta[:, idx[-1]] if idx else None
-            fixed = stats._per_run_or(ds, f"agents.{agent}.init.{gain}", 0.0)
+            fixed = runs.per_run_or(ds, f"agents.{agent}.init.{gain}", 0.0)
             if gain == "kp":
                 kp = kp + (learned if learned is not None else fixed)
             elif learned is not None:
@@ -102,7 +102,7 @@ def seesaw_kd_error(ds):
     """(error, k_d*) per run: error = Σ learned k_d − k_d*, k_d* = 2√(max(K_p, 0)·J) − kd_other
     (module docstring). Every run, whatever its status."""
     kp, kd_other, kd_learned, _ = _seesaw_terms(ds)
-    J = stats._per_run_or(ds, "scenario.inertia", 1.0)
+    J = runs.per_run_or(ds, "scenario.inertia", 1.0)
     target = 2.0 * np.sqrt(np.maximum(0.0, kp) * J) - kd_other
     return kd_learned - target, target
 
@@ -152,7 +152,7 @@ def critical_kd(ds, agent=None) -> np.ndarray:
             continue
         others = value.copy() if first else others + value
         first = False
-    J = stats._per_run_or(ds, "scenario.inertia", 1.0)
+    J = runs.per_run_or(ds, "scenario.inertia", 1.0)
     return 2.0 * np.sqrt(np.maximum(0.0, kp) * J) - others
 
 
@@ -179,7 +179,7 @@ def oscillates(phi, rel=0.01) -> bool:
 
 
 class Table(stats.ScenarioTable):
-    """The critical-damping optimum and the gain columns of hmco.stats.cell_table (module docstring)."""
+    """The critical-damping optimum and the gain columns of hmco.summary (module docstring)."""
 
     def __init__(self, ds, level):
         super().__init__(ds, level)
@@ -204,14 +204,11 @@ class Table(stats.ScenarioTable):
             optimum_value[:] = seesaw_cell_kd_star(ds)
         return optimum, optimum_value, tolerance, run_err, run_hit
 
-    def extra(self, c, mk, optimum, optimum_value):
-        row = {"zeta_final": stats._median_iqr(self.zeta[mk])}
-        if optimum == "critical_damping":
-            row["kd_star"] = float(optimum_value)
-        else:
-            ks = stats._finite(self.kd_star_run[mk])
-            row["kd_star"] = stats.quantile_sorted(np.sort(ks), 0.5)
-        return row
+    def columns(self, groups, optimum, optimum_value):
+        out = groups.locate(self.zeta, "zeta_final")
+        manifold = groups.locate(self.kd_star_run, "kd_star")["kd_star_median"].values
+        out["kd_star"] = ("cell", np.where(optimum == "critical_damping", optimum_value, manifold))
+        return out
 
 
 
@@ -262,7 +259,7 @@ def _seesaw_gains(F, ds, outdir, study):
         x = np.arange(U)
         for p, name in enumerate(names):
             F._median_band(ax, x, ds["theta"].values[m][:, :U, p], f"C{p}", f"{name} median [{units[p]}]")
-        mk = m & stats.kept_runs(ds)  # k_d* from the final gains of the kept runs, as cell_table
+        mk = m & stats.kept_runs(ds)  # k_d* from the final gains of the kept runs, as hmco.summary
         if kd_star is not None and np.isfinite(kd_star[mk]).any():
             ks = float(np.nanmedian(kd_star[mk]))
             ax.axhline(ks, color="tab:red", ls="--", lw=1, label=f"critical k_d* = {ks:.3g}")
@@ -308,7 +305,7 @@ def _seesaw_response(F, ds, outdir, study, seconds=5.0):
     J = inertia(ds)
     fig, ax = F.plt.subplots(figsize=(7, 4.2), layout="constrained")
     steps = int(round(seconds / dt))
-    kept = stats.kept_runs(ds)  # median final gains over the kept runs, as cell_table and the rules
+    kept = stats.kept_runs(ds)  # median final gains over the kept runs, as hmco.summary and the rules
     for i, (c, m) in enumerate(F._cells(ds)):
         m = m & kept
         if not m.any():
@@ -345,14 +342,17 @@ def cell_figures(ds, outdir, study):
     return figs
 
 
-def sweep_metrics(ds, rows):
+def sweep_metrics(ds, s):
+    """The sweep figures' metrics from the summary s (hmco.figures._sweep_metrics): every final gain
+    and ζ, median and IQR band, against critical damping."""
+    def band(t, name):
+        return np.column_stack([t[f"{name}_q1"].values, t[f"{name}_q3"].values])
+
     out = {}
-    for n in (str(n) for n in ds["param_name"].values):
-        med = np.array([r["params"][n]["median"] for r in rows])
-        q = np.array([r["params"][n]["iqr"] for r in rows])
-        ref = np.array([r["kd_star"] for r in rows]) if n.endswith(".kd") else None
-        out[f"final_{n}"] = (med, q, f"final {n} (median, IQR)", ref)
-    z = np.array([r["zeta_final"]["median"] for r in rows])
-    zq = np.array([r["zeta_final"]["iqr"] for r in rows])
-    out["zeta_final"] = (z, zq, "ζ of the final gains (median, IQR)", np.ones(len(rows)))
+    for p, n in enumerate(str(n) for n in s["param_name"].values):
+        t = s.isel(param=p)
+        out[f"final_{n}"] = (t["theta_final_median"].values, band(t, "theta_final"), f"final {n} (median, IQR)",
+                             s["kd_star"].values if n.endswith(".kd") else None)
+    out["zeta_final"] = (s["zeta_final_median"].values, band(s, "zeta_final"), "ζ of the final gains (median, IQR)",
+                         np.ones(s.sizes["cell"]))
     return out
