@@ -115,26 +115,33 @@ def test_rollout_semi_implicit_euler():
     assert not seesaw_stats.oscillates(phi_c) and seesaw_stats.oscillates(phi_u)
 
 
-def test_cell_table_by_hand(joy):
-    rows = hmco.cell_table(joy, B=300)
-    assert [r["axes"]["start"] for r in rows] == ["fixed", "random"]
+def test_summary_by_hand(joy):
+    s = hmco.summary(joy)
+    assert s["start"].values.tolist() == ["fixed", "random"] and s["start"].dims == ("cell",)
     cells = joy["cell"].values
     theta = joy["theta_final"].values[:, 0]
     su, se = hmco.settle(joy)
-    for c, row in enumerate(rows):
+    labels = hmco.status_labels(joy).values()
+    for c in range(2):
         m = cells == c
-        assert row["runs"] == m.sum()
-        assert sum(row["status"].values()) == m.sum()
-        e = row["params"]["machine.theta"]
+        row = s.isel(cell=c, param=0)
+        assert row["runs"] == m.sum() == sum(row[label] for label in labels)
         x = np.degrees(theta[m])
-        np.testing.assert_allclose(e["mean"], x.mean())
-        np.testing.assert_allclose(e["median"], np.median(x))
-        np.testing.assert_allclose(e["iqr"], np.quantile(x, [0.25, 0.75]))
+        np.testing.assert_allclose(row["theta_final_mean"], x.mean())
+        np.testing.assert_allclose(row["theta_final_median"], np.median(x))
+        np.testing.assert_allclose([row["theta_final_q1"], row["theta_final_q3"]], np.quantile(x, [0.25, 0.75]))
+        np.testing.assert_allclose(row["theta_final_iqr"], np.subtract(*np.quantile(x, [0.75, 0.25])))
+        lo, hi = sps.t.interval(0.95, m.sum() - 1, loc=x.mean(), scale=sps.sem(x))
+        np.testing.assert_allclose([row["theta_final_ci_low"], row["theta_final_ci_high"]], [lo, hi], rtol=1e-9)
+        # 8 runs: the 95% order-statistic interval of the median is [x_(1), x_(8)] (P(Bin(8, ½) = 0) = 0.4%).
+        assert (row["theta_final_median_ci_low"], row["theta_final_median_ci_high"]) == (x.min(), x.max())
         err = (np.degrees(theta[m]) - 10 + 180) % 360 - 180
         k = np.round((theta[m] - math.radians(10)) / (2 * math.pi))
-        np.testing.assert_allclose(e["error_deg"]["median"], np.median(err))
+        np.testing.assert_allclose(row["error_deg_median"], np.median(err))
         within = int((np.abs(err) <= 2).sum())
-        assert e["within_2deg"] == hmco.wilson(within, m.sum())
-        assert e["winding"] == {int(v): int((k == v).sum()) for v in np.unique(k)}
-        np.testing.assert_allclose(row["settle_episodes"]["median"], np.median(se[m]))
-        np.testing.assert_allclose(row["settle_update"]["iqr"], np.quantile(su[m], [0.25, 0.75]))
+        share = (row["within_2deg_share"], row["within_2deg_low"], row["within_2deg_high"])
+        assert share == hmco.wilson(within, m.sum())
+        assert row["winding_nonzero"] == (k != 0).sum()
+        assert (row["winding_0"], row["winding_plus_1"], row["winding_minus_1"]) == tuple((k == v).sum() for v in (0, 1, -1))
+        np.testing.assert_allclose(row["settle_episodes_median"], np.median(se[m]))
+        np.testing.assert_allclose([row["settle_updates_q1"], row["settle_updates_q3"]], np.quantile(su[m], [0.25, 0.75]))

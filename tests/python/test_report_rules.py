@@ -1,5 +1,5 @@
 """The report's verdict rules (hmco.rules) judge the kept runs of a cell — finished, not diverged —
-exactly the runs `hmco summarize` and hmco.stats.cell_table compute over; checked on golden files
+exactly the runs `hmco summarize` and hmco.summary compute over; checked on golden files
 changed to hold diverged and pending runs in places that would move the verdict if they counted."""
 import json
 import math
@@ -52,15 +52,15 @@ def test_reach_counts_only_kept_runs(tmp_path):
     assert "100% of 6 runs end within 2°" in res["reason"]
 
 
-def test_reach_shares_equal_the_cell_table(tmp_path):
+def test_reach_shares_equal_the_summary(tmp_path):
     ds = joystick_variant(tmp_path)
-    table = stats.cell_table(ds, B=10)
+    s = hmco.summary(ds)
     within, alias = reach.cell_shares(ds, stats.ANGLE_TOL_DEG)
-    for (c, m), row in zip(kept_cells(ds), table):
+    for c, m in kept_cells(ds):
         r = reach.reach_numbers(ds, m, stats.ANGLE_TOL_DEG, True)
-        assert (r["within"], r["n"]) == (row["within"]["hits"], row["within"]["n"])
-        assert within[c] == row["within"]["share"]
-        assert r["k0"] == row["winding"]["0"] and alias[c] == 0.0
+        assert (r["within"], r["n"]) == (s["within_hits"][c], s["within_n"][c])
+        assert within[c] == s["within_share"][c]
+        assert r["k0"] == s["winding_0"][c] and alias[c] == 0.0
 
 
 def test_stuck_rule_ignores_diverged_runs(tmp_path):
@@ -98,7 +98,7 @@ def test_seesaw_gain_values_drop_a_diverged_run(tmp_path):
     ds = hmco.load(hmco_testfiles.variant(hmco_testfiles.golden("seesaw_tiny"), tmp_path / "see.h5", mutate))
     res = report.RULES["seesaw_gain_values"]([ds], rule_of("seesaw_kd"))
     by_sigma = {r[0]: r for r in res["table"][1:]}
-    mean = stats.cell_table(ds, B=10)[0]["params"]["machine.kd"]["mean"]
+    mean = float(hmco.summary(ds)["theta_final_mean"][0].sel(param=0))
     assert by_sigma["1"][1] == 5 and by_sigma["1"][2].startswith(f"{mean:.3g} ")
     assert by_sigma["3"][1] == 0 and "Σ = 3: none of its 6 runs kept" in res["reason"]
     assert res["verdict"] != "reproduced"  # Σ = 3 has nothing to judge
@@ -110,8 +110,8 @@ def test_duo_counts_kept_runs(tmp_path):
     ds = hmco.load(hmco_testfiles.variant(hmco_testfiles.golden("seesaw_duo_tiny"), tmp_path / "duo.h5", mutate))
     res = report.RULES["duo"]([ds], rule_of("duo_result"))
     runs = [r[1] for r in res["table"][1:]]
-    table = stats.cell_table(ds, B=10)
-    assert runs == [sum(row["status"][k] for k in stats.KEPT_LABELS) for row in table]
+    s = hmco.summary(ds)
+    assert runs == sum(s[k] for k in stats.KEPT_LABELS).values.tolist()
     assert runs[1] == 3
 
 

@@ -1,11 +1,11 @@
-"""`hmco summarize FILE --csv OUT` (C++) and `hmco.stats.cell_table(hmco.load(FILE))` (Python) report
-the same numbers: every column of the CSV is compared, counts and texts exactly, the rest to 1e-12
-relative. The definitions both follow are stated in analysis/summary/summarize.hpp and the
-hmco.stats docstring (engine/MODEL.md §5a).
+"""`hmco summarize FILE --csv OUT` (C++) and `hmco.summary(hmco.load(FILE))` (Python, an xarray.Dataset)
+report the same numbers: every column of the CSV is compared with its variable of the Dataset, cell
+by cell, counts and texts exactly, the rest to 1e-12 relative. The definitions both follow are stated
+in analysis/summary/summarize.hpp and hmco.cell_summary's docstring (engine/MODEL.md §5a).
 
-Files: every golden file data/golden/*.h5 (unchanged), and variants of them written to tmp_path
+Files: every golden file data/golden/*.h5 (unchanged), variants of them written to tmp_path
 (hmco_testfiles.variant) with diverged and pending runs and final angles exactly half a turn from
-β, which the golden files do not contain.
+β, which the golden files do not contain, and fresh runs of the claim-testing sweeps (studies/sweeps).
 
 Bands: the joystick band of both sides must equal `tol_deg` of every claim of
 data/thesis_reference.toml (its one source); the gain bands must equal each other.
@@ -42,7 +42,7 @@ needs_exe = pytest.mark.skipif(not (EXE and os.access(EXE, os.X_OK)),
 
 
 # ------------------------------------------------------------------------------------------------
-# Running the C++ summary and comparing it with cell_table.
+# Running the C++ summary and comparing it with hmco.summary.
 
 def summarize_csv(path, tmp_path):
     """(header, rows as dicts) of `hmco summarize path --csv`."""
@@ -63,112 +63,67 @@ def number(text):
     return math.nan if text == "n/a" else float(text)
 
 
-class Compare:
-    """Collects every mismatch of one file (column, cell, C++ text, Python value) and the columns used."""
-
-    def __init__(self, path):
-        self.path = path
-        self.bad = []
-        self.used = set()
-
-    def _take(self, row, col):
-        self.used.add(col)
-        return row[col]
-
-    def exact_int(self, row, col, value):
-        text = self._take(row, col)
-        if value is None:
-            ok = text == "n/a"
-        else:
-            ok = text != "n/a" and int(text) == int(value)
-        if not ok:
-            self.bad.append((col, row["cell"], text, value))
-
-    def text(self, row, col, value):
-        text = self._take(row, col)
-        if text != str(value):
-            self.bad.append((col, row["cell"], text, value))
-
-    def real(self, row, col, value, scale=None):
-        """Equal to REL relative (of `scale`, default the larger magnitude); NaN ↔ "n/a"."""
-        a, b = number(self._take(row, col)), float(value)
-        if math.isnan(a) or math.isnan(b):
-            ok = math.isnan(a) and math.isnan(b)
-        else:
-            s = max(abs(a), abs(b)) if scale is None else scale
-            ok = a == b or abs(a - b) <= REL * s
-        if not ok:
-            self.bad.append((col, row["cell"], row[col], value))
-
-    def check(self, header):
-        unused = [c for c in header if c not in self.used]
-        assert not unused, f"{self.path}: CSV columns not compared with cell_table: {unused}"
-        assert not self.bad, f"{self.path}: C++ and Python differ:\n" + "\n".join(
-            f"  {col} cell {cell}: hmco summarize {cpp!r}, cell_table {py!r}" for col, cell, cpp, py in self.bad)
+def summary_value(s, column, cell):
+    """The value of `hmco summarize`'s CSV `column` for `cell` in the summary Dataset s (the mapping
+    hmco.cell_summary's docstring states): a variable of that name, a parameter's column <p>_<field>
+    in theta_final_<field> at that parameter (its units in param_units), or an attribute."""
+    if column in s.variables:
+        return s[column].values[cell] if s[column].dims == ("cell",) else s[column].values
+    for p, name in enumerate(str(n) for n in s["param_name"].values):
+        field = column[len(name) + 1:] if column.startswith(name + "_") else None
+        if field == "units":
+            return s["param_units"].values[p]
+        if field is not None and f"theta_final_{field}" in s:
+            return s[f"theta_final_{field}"].values[cell, p]
+    if column in s.attrs:
+        return s.attrs[column]
+    raise AssertionError(f"hmco summarize's column {column!r} is not in hmco.summary")
 
 
 def scale_of(*values):
-    finite = [abs(v) for v in values if math.isfinite(v)]
+    finite = [abs(float(v)) for v in values if math.isfinite(float(v))]
     return max(finite) if finite else None
 
 
+def compare_summary(path, header, rows, s):
+    """Every CSV column against hmco.summary, cell by cell: texts and counts exactly (n/a ↔ NaN for a
+    count that may be absent), every other number to REL relative. Returns the mismatches."""
+    bad = []
+    for cell, row in enumerate(rows):
+        for col in header:
+            text, value = row[col], summary_value(s, col, cell)
+            if isinstance(value, str):
+                ok = text == value
+            elif np.issubdtype(np.asarray(value).dtype, np.integer) or col.startswith("winding_"):
+                ok = (text == "n/a") if math.isnan(float(value)) else (text != "n/a" and int(text) == value)
+            else:
+                a, b = number(text), float(value)
+                scale = max(abs(a), abs(b))
+                if col.endswith(("_ci_low", "_ci_high", "_iqr")):
+                    # The t quantile is the one number not computed by identical operations (scipy vs
+                    # the C++ bisection, both ~1e-15): bounds relative to the interval's magnitude;
+                    # an IQR relative to its quartiles.
+                    stem = col.rsplit("_", 2 if col.endswith(("_ci_low", "_ci_high")) else 1)[0]
+                    pair = ("ci_low", "ci_high") if col.endswith(("_ci_low", "_ci_high")) else ("q1", "q3")
+                    scale = scale_of(*(summary_value(s, f"{stem}_{f}", cell) for f in pair)) or scale
+                elif col in ("within_low", "within_high"):
+                    scale = 1.0  # shares: z = Φ⁻¹(0.975) on both
+                ok = (math.isnan(a) and math.isnan(b)) if math.isnan(a) or math.isnan(b) else \
+                    (a == b or abs(a - b) <= REL * scale)
+            if not ok:
+                bad.append(f"  {col} cell {cell}: hmco summarize {text!r}, hmco.summary {value!r}")
+    return bad
+
+
 def compare_file(path, tmp_path):
-    """Runs both sides on `path`, asserts every CSV column agrees; returns (csv rows, cell_table)."""
+    """Runs both sides on `path`, asserts every CSV column agrees; returns (csv rows, hmco.summary)."""
     header, rows = summarize_csv(path, tmp_path)
     ds = hmco.load(path)
-    table = stats.cell_table(ds, B=20)
-    assert len(rows) == len(table) == hmco.n_cells(ds)
-    cmp = Compare(str(path))
-    names = [str(n) for n in ds["param_name"].values]
-    for row, t in zip(rows, table):
-        cmp.exact_int(row, "cell", t["cell"])
-        for axis, value in t["axes"].items():
-            if isinstance(value, str):
-                cmp.text(row, axis, value)
-            else:
-                cmp.real(row, axis, value)
-        cmp.exact_int(row, "runs", t["runs"])
-        for label in ("converged", "max_updates", "budget", "diverged", "pending"):
-            cmp.exact_int(row, label, t["status"].get(label, 0))
-        for name in names:
-            e = t["params"][name]
-            cmp.text(row, f"{name}_units", e["unit"])
-            cmp.exact_int(row, f"{name}_n", e["n"])
-            for key in ("mean", "median", "q1", "q3"):
-                cmp.real(row, f"{name}_{key}", e[key])
-            cmp.real(row, f"{name}_iqr", e["q3"] - e["q1"], scale_of(e["q1"], e["q3"]))
-            # The t quantile is the one number not computed by identical operations (scipy vs the
-            # C++ bisection, both ~1e-15): compare the bounds relative to the interval's magnitude.
-            ci = scale_of(e["ci_low"], e["ci_high"])
-            cmp.real(row, f"{name}_ci_low", e["ci_low"], ci)
-            cmp.real(row, f"{name}_ci_high", e["ci_high"], ci)
-        cmp.text(row, "optimum", t["optimum"])
-        cmp.real(row, "optimum_value", t["optimum_value"])
-        for key in ("mean", "median", "q1", "q3"):
-            cmp.real(row, f"error_{key}", t["error"][key])
-        w = t["winding"]
-        for col, key in (("winding_0", "0"), ("winding_plus_1", "+1"), ("winding_minus_1", "-1"),
-                         ("winding_other", "other")):
-            cmp.exact_int(row, col, None if w is None else w[key])
-        cmp.real(row, "tolerance", t["tolerance"])
-        cmp.exact_int(row, "within_hits", t["within"]["hits"])
-        cmp.exact_int(row, "within_n", t["within"]["n"])
-        cmp.real(row, "within_share", t["within"]["share"])
-        cmp.real(row, "within_low", t["within"]["low"], 1.0)   # shares: z = Φ⁻¹(0.975) on both
-        cmp.real(row, "within_high", t["within"]["high"], 1.0)
-        for col, key in (("settle_updates", "settle_update"), ("settle_episodes", "settle_episodes")):
-            for q in ("median", "q1", "q3"):
-                cmp.real(row, f"{col}_{q}", t[key][q])
-        if "return_final" in t:  # a scenario without statistics of its own: the generic ones
-            for col in ("return_final", "steps"):
-                for q in ("mean", "median", "q1", "q3"):
-                    cmp.real(row, f"{col}_{q}", t[col][q])
-        bands = t["settle_tolerance"]
-        cmp.real(row, "settle_angle_tol_deg", bands["angle_deg"])
-        cmp.real(row, "settle_gain_rel", bands["gain_rel"])
-        cmp.real(row, "settle_gain_abs", bands["gain_abs"])
-    cmp.check(header)
-    return rows, table
+    s = hmco.summary(ds)
+    assert len(rows) == s.sizes["cell"] == hmco.n_cells(ds)
+    bad = compare_summary(path, header, rows, s)
+    assert not bad, f"{path}: C++ and Python differ:\n" + "\n".join(bad)
+    return rows, s
 
 
 # ------------------------------------------------------------------------------------------------
@@ -183,9 +138,9 @@ def test_golden_files_exist():
 def test_golden_file_cpp_and_python_agree(name, tmp_path):
     path = hmco_testfiles.golden(name)
     before = hmco_testfiles.file_crc(path)
-    rows, table = compare_file(path, tmp_path)
+    rows, s = compare_file(path, tmp_path)
     assert hmco_testfiles.file_crc(path) == before  # the golden file is only read
-    assert all(r["optimum"] != "none" for r in table)  # every golden file has an analytic optimum
+    assert (s["optimum"] != "none").all()  # every golden file has an analytic optimum
 
 
 # ------------------------------------------------------------------------------------------------
@@ -251,18 +206,18 @@ def joystick_mutation(f):
 @needs_exe
 def test_diverged_pending_and_half_turns_agree(tmp_path):
     path = hmco_testfiles.variant(hmco_testfiles.golden("joystick_tiny"), tmp_path / "joy.h5", joystick_mutation)
-    rows, table = compare_file(path, tmp_path)
-    c0, c1 = table
-    assert (c0["runs"], c0["status"]["diverged"], c0["status"]["pending"]) == (8, 1, 1)
+    rows, s = compare_file(path, tmp_path)
+    c0, c1 = s.isel(cell=0), s.isel(cell=1)
+    assert (c0["runs"], c0["diverged"], c0["pending"]) == (8, 1, 1)
     # kept: the 4 half turns and runs 6, 7 (near β): k = 0 (d = 180), −1 (d = −180), +1 (540, above 180).
-    assert c0["winding"]["-1"] == 1 and c0["winding"]["+1"] == 2
-    assert c0["winding"]["0"] == 3 and c0["winding"]["other"] == 0
-    assert c0["error"]["n"] == 6
+    assert c0["winding_minus_1"] == 1 and c0["winding_plus_1"] == 2
+    assert c0["winding_0"] == 3 and c0["winding_other"] == 0
+    assert c0["error_n"] == 6
     # within: of the 6 kept runs the two near β; the diverged run at 0.5° counts nowhere (MODEL.md §5a).
-    assert (c0["within"]["hits"], c0["within"]["n"]) == (2, 6)
-    assert c0["settle_update"]["n"] == c0["params"]["machine.theta"]["n"] == 6
-    assert (c1["status"]["diverged"], c1["error"]["n"], c1["within"]["n"]) == (7, 1, 1)
-    assert math.isnan(c1["params"]["machine.theta"]["ci_low"])  # one kept run: no interval
+    assert (c0["within_hits"], c0["within_n"]) == (2, 6)
+    assert c0["settle_updates_n"] == c0["theta_final_n"].sel(param=0) == 6
+    assert (c1["diverged"], c1["error_n"], c1["within_n"]) == (7, 1, 1)
+    assert math.isnan(c1["theta_final_ci_low"].sel(param=0))  # one kept run: no interval
 
 
 def seesaw_mutation(f):
@@ -276,11 +231,11 @@ def seesaw_mutation(f):
 @needs_exe
 def test_seesaw_with_diverged_and_pending_agrees(tmp_path):
     path = hmco_testfiles.variant(hmco_testfiles.golden("seesaw_tiny"), tmp_path / "see.h5", seesaw_mutation)
-    rows, table = compare_file(path, tmp_path)
-    assert (table[0]["error"]["n"], table[0]["within"]["n"]) == (5, 5)
-    assert (table[1]["error"]["n"], table[1]["within"]["n"], table[1]["status"]["pending"]) == (0, 0, 1)
+    rows, s = compare_file(path, tmp_path)
+    assert (s["error_n"][0], s["within_n"][0]) == (5, 5)
+    assert (s["error_n"][1], s["within_n"][1], s["pending"][1]) == (0, 0, 1)
     assert rows[1]["within_share"] == "n/a" and rows[1]["settle_updates_median"] == "n/a"
-    assert table[1]["optimum_value"] == table[0]["optimum_value"] == 2.0 * math.sqrt(10.0)
+    assert s["optimum_value"][1] == s["optimum_value"][0] == 2.0 * math.sqrt(10.0)
     assert all(r["machine.kd_mean"] == "n/a" for r in rows[1:])
 
 
@@ -289,8 +244,8 @@ def test_duo_with_a_diverged_run_agrees(tmp_path):
     def mutate(f):
         f["status"][5] = 3
     path = hmco_testfiles.variant(hmco_testfiles.golden("seesaw_duo_tiny"), tmp_path / "duo.h5", mutate)
-    _, table = compare_file(path, tmp_path)
-    assert (table[1]["error"]["n"], table[1]["within"]["n"]) == (3, 3)
+    _, s = compare_file(path, tmp_path)
+    assert (s["error_n"][1], s["within_n"][1]) == (3, 3)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -370,8 +325,26 @@ def test_a_plugin_scenario_agrees_on_the_generic_statistics(tmp_path):
                     "-o", str(out), "-q", "--set", 'sweep."learning.alpha0"=[0.25, 0.5]'],
                    check=True, capture_output=True, timeout=300, env={k: v for k, v in os.environ.items()
                                                                       if k != "HMCO_PLUGINS"})
-    rows, table = compare_file(out, tmp_path)
-    for t in table:
-        assert t["optimum"] == "none" and t["return_final"]["n"] == 8 and t["steps"]["n"] == 8
-        assert "zeta_final" not in t and "kd_star" not in t and "beta_deg" not in t
-        assert -0.5 < t["return_final"]["median"] < 0  # −Σ = −0.25 at the optimum
+    rows, s = compare_file(out, tmp_path)
+    assert (s["optimum"] == "none").all() and (s["return_final_n"] == 8).all() and (s["steps_n"] == 8).all()
+    assert not {"zeta_final_median", "kd_star", "beta_deg"} & set(s.variables)
+    assert ((-0.5 < s["return_final_median"]) & (s["return_final_median"] < 0)).all()  # −Σ = −0.25 at the optimum
+
+
+@needs_exe
+@pytest.mark.parametrize("study", ["twist_sweep", "seesaw_sensitivity"])
+def test_a_fresh_sweep_agrees(study, tmp_path):
+    # A claim-testing sweep run now (few replicates and updates): many cells, every sweep axis as a
+    # coordinate of the summary, the same numbers on both sides.
+    out = tmp_path / f"{study}.h5"
+    subprocess.run([EXE, "run", os.path.join(REPO, "studies", "sweeps", f"{study}.toml"), "-o", str(out), "-q",
+                    "--set", "study.replicates=3", "--set", "learning.max_updates=15"],
+                   check=True, capture_output=True, timeout=300)
+    rows, s = compare_file(out, tmp_path)
+    ds = hmco.load(str(out))
+    axes = hmco.sweep_axes(ds)
+    assert len(axes) >= 2 and s.sizes["cell"] == hmco.n_cells(ds) > 4
+    for a in axes:  # a coordinate on cell, holding the file's values
+        assert a in s.coords and s[a].dims == ("cell",)
+        np.testing.assert_array_equal(s[a].values, ds[a].values)
+    assert int(s["runs"].sum()) == ds.sizes["run"]

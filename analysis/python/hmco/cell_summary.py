@@ -191,12 +191,13 @@ def summary(ds, tol=None, level=LEVEL) -> xr.Dataset:
     out["within_n"] = groups.count(finite)
     out = out.merge(groups.wilson(out["within_hits"], out["within_n"], "within"))
 
-    k = table.run_winding()
+    k = table.run_winding()  # None: no winding numbers, the counts are NaN ("n/a")
+    judged_k = out["within_n"] > 0 if k is not None else xr.zeros_like(out["within_n"], dtype=bool)
     k = np.full(R, np.nan) if k is None else np.asarray(k, dtype=float)
     other = np.isfinite(k) & (k != 0) & (k != 1) & (k != -1)
     for name, mask in (("winding_0", k == 0), ("winding_plus_1", k == 1), ("winding_minus_1", k == -1),
                        ("winding_other", other)):
-        out[name] = groups.count(mask).where(out["within_n"] > 0)
+        out[name] = groups.count(mask).where(judged_k)
 
     settle_updates, settle_episodes = settle(ds, tol)
     out = out.merge(groups.locate(settle_updates, "settle_updates"))
