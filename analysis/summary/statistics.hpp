@@ -1,5 +1,5 @@
 #pragma once
-// The small statistics `hmco summarize` reports. analysis/python/hmco/stats.py implements the same
+// The small statistics `hmco summarize` reports. analysis/python/hmco/intervals.py implements the same
 // definitions with the same floating-point operations in the same order, so both give the same
 // numbers (tests/python/test_stats_agree.py compares them to 1e-12 on every golden file):
 // - quantile q of n sorted values x[0..n-1] (Hyndman–Fan type 7, NumPy's default "linear"):

@@ -3,7 +3,7 @@
 // counts by status, θ_final location and spread, the error against the analytic optimum where one
 // is known, and the learning time (settle updates / episodes, engine/MODEL.md §5a).
 //
-// Definitions — analysis/python/hmco/stats.py (`cell_table`) implements exactly these, with the same
+// Definitions — analysis/python/hmco/cell_summary.py (`hmco.summary`) implements exactly these, with the same
 // floating-point operations, and tests/python/test_stats_agree.py requires equal numbers on every
 // golden file (engine/MODEL.md §5a; statistics.hpp for quantiles, means, t- and Wilson intervals):
 // - Runs: run r belongs to cell r // replicates. `runs` counts every run of the cell, pending ones
@@ -22,7 +22,7 @@
 // - A scenario that declares no summary (a plugin's, or the bandit's; its file read without its
 //   code): no optimum and no angles, and two statistics of its own outputs over the kept runs — the final return,
 //   return_mean at the run's last update (row n_updates; a run without updates has none), and the
-//   environment steps n_steps of the run (`generic`; hmco.stats.cell_table's return_final, steps).
+//   environment steps n_steps of the run (`generic`; hmco.summary's return_final, steps).
 // - Settle (§5a): per kept run, u* = the first update u such that for every u' in u..n_updates
 //   and every parameter h, |θ[u', h] − θ_final[h]| ≤ tol_h (a NaN counts as outside), with
 //   tol_h = settle_angle_tol_deg / (180/π) [rad] for angles and

@@ -16,8 +16,8 @@ for name, var in full.data_vars.items():
     a, b = var.values, merged[name].values
     same = a.shape == b.shape and (a.tobytes() == b.tobytes() if a.dtype != object else (a == b).all())
     assert same, f"{name} differs between the unsharded and the merged file"
-rows = hmco.cell_table(full, B=50)
-for r in rows:
-    assert r["optimum"] == "none" and r["return_final"]["n"] == 4 and np.isfinite(r["return_final"]["median"]), r
-    assert "zeta_final" not in r and "kd_star" not in r, "a plugin's cell got the seesaw's statistics"
+s = hmco.summary(full)
+assert (s["optimum"] == "none").all() and (s["return_final_n"] == 4).all(), s
+assert np.isfinite(s["return_final_median"]).all(), s
+assert not {"zeta_final_median", "kd_star"} & set(s.variables), "a plugin's cell got the seesaw's statistics"
 print(f"{hmco.study_name(full)} {full.sizes['run']} runs {hmco.n_cells(full)} cells: merged = unsharded")

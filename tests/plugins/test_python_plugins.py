@@ -1,6 +1,6 @@
 """hmco in Python with scenario plugins (studies/cli/plugins.hpp): plugins= on hmco.Study,
 hmco.run and hmco.keys, HMCO_PLUGINS, refusals as hmco.UsageError naming the path, and hmco.load,
-cell_table and the figures of a plugin's file without the plugin.
+hmco.summary and the figures of a plugin's file without the plugin.
 
 The scenario registry is read once per process, so every case that loads the native module runs
 in a fresh interpreter (`python`, below); this process itself never loads it. ctest
@@ -145,18 +145,17 @@ def reach_file(tmp_path_factory):
 
 
 @needs_exe
-def test_load_cell_table_and_figures_without_the_plugin(reach_file, tmp_path):
+def test_load_summary_and_figures_without_the_plugin(reach_file, tmp_path):
     import hmco
     from hmco import figures
 
     ds = hmco.load(reach_file)
     assert "hmco._core" not in sys.modules, "reading needs no native module and no plugin"
     assert hmco.scenario_kind(ds) == "reach" and hmco.n_cells(ds) == 3
-    rows = hmco.cell_table(ds, B=20)
-    for r in rows:
-        assert r["optimum"] == "none" and r["return_final"]["n"] == 4 and r["steps"]["median"] > 0
-        assert not {"zeta_final", "kd_star", "beta_deg"} & set(r), "a plugin's cell got a built-in's statistics"
-        assert set(r["params"]) == {"machine.stiffness", "machine.damping"}
+    s = hmco.summary(ds)
+    assert (s["optimum"] == "none").all() and (s["return_final_n"] == 4).all() and (s["steps_median"] > 0).all()
+    assert not {"zeta_final_median", "kd_star", "beta_deg"} & set(s.variables), "a plugin's cell got a built-in's statistics"
+    assert s["param_name"].values.tolist() == ["machine.stiffness", "machine.damping"]
     drawn = figures.figures_for(ds, str(tmp_path / "fig"))
     assert [f["name"] for f in drawn] == ["reward", "params", "gradient"]
     swept = figures.figures_for(ds, str(tmp_path / "sweep"), max_cells=1)

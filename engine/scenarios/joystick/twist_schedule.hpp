@@ -1,7 +1,7 @@
 #pragma once
 // The joystick's task change (engine/MODEL.md §6.5): the share of Δβ in force after the run's t-th
 // policy update. One definition for the engine (JoystickScenario) and `hmco summarize` (the final
-// β a run is judged against); hmco.stats.twist_change_fraction is its Python twin.
+// β a run is judged against); hmco.scenarios.joystick.twist_change_fraction is its Python twin.
 #include <algorithm>
 
 namespace hmco {

@@ -2,7 +2,7 @@
 number formats of the reasons and tables, and the cell masks.
 
 A rule is judged on the *kept* runs of a cell (`stats.kept_runs`: finished and not diverged), the
-runs `hmco summarize` and `hmco.stats.cell_table` compute their statistics over, so that the report
+runs `hmco summarize` and `hmco.summary` compute their statistics over, so that the report
 and the per-cell table never disagree about the same cell.
 """
 from __future__ import annotations
