@@ -348,3 +348,21 @@ def test_a_fresh_sweep_agrees(study, tmp_path):
         assert a in s.coords and s[a].dims == ("cell",)
         np.testing.assert_array_equal(s[a].values, ds[a].values)
     assert int(s["runs"].sum()) == ds.sizes["run"]
+
+
+@needs_exe
+def test_a_twist_field_without_optimum_agrees(tmp_path):
+    # A sweep over the twist field: the uniform cell is judged against β, the others have no analytic
+    # optimum (no error, no share, winding counts n/a) — per cell, on both sides.
+    study = tmp_path / "field.toml"
+    study.write_text('[study]\nname = "field"\nreplicates = 4\n[scenario]\nkind = "joystick"\ntwist_deg = 30.0\n'
+                     '[[agents]]\nname = "machine"\npolicy = "rbf"\nrbf_grid = 2\n'
+                     '[learning]\nn_min = 10\nn_max = 20\nmax_updates = 8\n'
+                     '[sweep]\n"scenario.twist_field" = ["vortex", "uniform", "linear_x"]\n')
+    out = tmp_path / "field.h5"
+    subprocess.run([EXE, "run", str(study), "-o", str(out), "-q"], check=True, capture_output=True, timeout=300)
+    rows, s = compare_file(out, tmp_path)
+    assert s["optimum"].values.tolist() == ["none", "twist", "none"]
+    assert s["within_n"].values.tolist() == [0, 4, 0] and s["error_n"].values.tolist() == [0, 4, 0]
+    assert np.isnan(s["winding_0"][[0, 2]]).all() and s["winding_0"][1] >= 0
+    assert np.isnan(s["optimum_value"][[0, 2]]).all() and s["optimum_value"][1] == 30.0

@@ -88,6 +88,14 @@ class CellGroups:
             return x.sum("run").expand_dims(cell=self.cells).copy()
         return x.groupby(by).sum().reindex(cell=self.cells, fill_value=0)
 
+    def first(self, x, fill) -> xr.DataArray:
+        """Per cell: x of its first run (a per-cell constant stored per run); `fill` for a cell
+        without runs."""
+        x = _positional(x)
+        if self._all.sizes["run"] == 0:
+            return xr.DataArray(np.full(self.C, fill), dims="cell", coords={"cell": self.cells})
+        return x.groupby(self._all).first().reindex(cell=self.cells, fill_value=fill)
+
     def count_all(self, mask) -> xr.DataArray:
         """Per cell: how many of its runs (every status) have mask True."""
         return self._sum(_positional(mask).astype(np.int64), self._all)
@@ -129,9 +137,9 @@ class ScenarioTable:
         self.level = level
         self.angle = is_angle(ds)
 
-    def optimum(self, cells, C):
-        """(optimum name, optimum value, band) per cell and (error, within) per run (None: none);
-        `cells` is the cell of every run."""
+    def optimum(self, groups: CellGroups):
+        """(optimum name, optimum value, band) per cell (numpy) and (error, within) per run (None: none)."""
+        C = groups.C
         return np.full(C, "none", dtype=object), np.full(C, np.nan), np.full(C, np.nan), None, None
 
     def run_winding(self):
@@ -161,7 +169,7 @@ def summary(ds, tol=None, level=LEVEL) -> xr.Dataset:
     passed to hmco.runs.settle (None: the default bands); `level` is the confidence of every interval."""
     groups = CellGroups(ds, level)
     table = scenario_table(ds, level)
-    optimum, optimum_value, tolerance, run_err, run_hit = table.optimum(groups.run_cells, groups.C)
+    optimum, optimum_value, tolerance, run_err, run_hit = table.optimum(groups)
     out = xr.Dataset(coords={"cell": groups.cells, **_cell_coords(ds)})
 
     out["runs"] = groups.count_all(np.ones(ds.sizes["run"], dtype=bool))

@@ -134,25 +134,22 @@ def joystick_run_errors(ds):
 class Table(stats.ScenarioTable):
     """The twist optimum and the angle columns of hmco.summary (module docstring)."""
 
-    def optimum(self, cells, C):
+    def optimum(self, groups):
         ds = self.ds
-        optimum, optimum_value, tolerance, run_err, run_hit = super().optimum(cells, C)
+        optimum, optimum_value, tolerance, run_err, run_hit = super().optimum(groups)
         self.run_k = None
         if not self.angle.any():
             return optimum, optimum_value, tolerance, run_err, run_hit
-        uniform = joystick_uniform_twist(ds)
         try:
             joystick_beta_deg(ds)
         except KeyError:
             return optimum, optimum_value, tolerance, run_err, run_hit
         run_err, self.run_k = joystick_run_errors(ds)
-        for c in range(C):
-            m = cells == c
-            cell_uniform = bool(uniform[m][0]) if m.any() else True
-            if cell_uniform:
-                optimum[c] = "twist"
-                optimum_value[c] = float(joystick_beta_final_per_cell(ds)[c])
-                tolerance[c] = ANGLE_TOL_DEG
+        # The twist field is a config key, one per cell: a cell without runs counts as uniform.
+        uniform = groups.first(joystick_uniform_twist(ds), fill=True).values.astype(bool)
+        optimum[uniform] = "twist"
+        optimum_value[uniform] = joystick_beta_final_per_cell(ds).astype(float)[uniform]
+        tolerance[uniform] = ANGLE_TOL_DEG
         run_hit = np.abs(run_err) <= ANGLE_TOL_DEG
         return optimum, optimum_value, tolerance, run_err, run_hit
 

@@ -190,9 +190,9 @@ class Table(stats.ScenarioTable):
         except KeyError:
             self.kd_star_run = np.full(ds.sizes["run"], np.nan)
 
-    def optimum(self, cells, C):
+    def optimum(self, groups):
         ds = self.ds
-        optimum, optimum_value, tolerance, run_err, run_hit = super().optimum(cells, C)
+        optimum, optimum_value, tolerance, run_err, run_hit = super().optimum(groups)
         which = seesaw_optimum(ds)
         if which == "none":
             return optimum, optimum_value, tolerance, run_err, run_hit
