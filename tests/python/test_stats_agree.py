@@ -348,6 +348,10 @@ def test_a_fresh_sweep_agrees(study, tmp_path):
         assert a in s.coords and s[a].dims == ("cell",)
         np.testing.assert_array_equal(s[a].values, ds[a].values)
     assert int(s["runs"].sum()) == ds.sizes["run"]
+    # A sweep is a product of its axes: the summary unstacks into that grid, each cell once.
+    grid = s[["runs"]].drop_vars("cell").set_index(cell=axes).unstack("cell", fill_value=-1)
+    assert grid["runs"].shape == tuple(len(set(ds[a].values.tolist())) for a in axes)
+    assert int(grid["runs"].sum()) == ds.sizes["run"] and (grid["runs"] > 0).all()
 
 
 @needs_exe

@@ -20,6 +20,7 @@ the same floating-point operations in the same order (analysis/summary/statistic
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -27,6 +28,7 @@ import numpy as np
 LEVEL = 0.95            # confidence of every interval
 
 
+@functools.lru_cache(maxsize=None)  # a summary asks for the same few levels in every cell
 def normal_quantile(p):
     """Φ⁻¹(p) (scipy.stats.norm.ppf)."""
     from scipy import stats as sps
@@ -34,6 +36,7 @@ def normal_quantile(p):
     return float(sps.norm.ppf(p))
 
 
+@functools.lru_cache(maxsize=None)  # ... and the same few degrees of freedom
 def t_quantile(p, dof):
     """Student-t quantile to ~1e-15 relative: scipy.stats.t.ppf (good to ~1e-9 only in scipy 1.10)
     polished by Newton steps on the tail I_{ν/(ν+t²)}(ν/2, 1/2)/2 (p ≥ 0.75) or the centre
@@ -202,16 +205,22 @@ def median_ci(x, level=LEVEL):
     """(lo, hi): the order-statistic interval for the median of the finite values of x (module
     docstring); NaN for fewer values than the level needs."""
     xs = np.sort(_finite(x))
-    n = xs.size
-    if n == 0:
+    j = _median_rank(xs.size, float(level))
+    if j < 0:
         return (math.nan, math.nan)
+    return (float(xs[j]), float(xs[xs.size - 1 - j]))
+
+
+@functools.lru_cache(maxsize=None)
+def _median_rank(n, level):
+    """l − 1 of median_ci: the largest j with P(B ≤ j) ≤ (1 − level)/2, B ~ Bin(n, ½); −1 when none
+    (j ≥ 0 needs P(B ≤ 0) = 2⁻ⁿ ≤ (1 − level)/2)."""
+    if n == 0:
+        return -1
     from scipy import stats as sps
 
     alpha = (1 - level) / 2
-    # l − 1 = the largest j with P(B ≤ j) ≤ alpha, B ~ Bin(n, 1/2); l ≥ 1 needs P(B ≤ 0) = 2^-n ≤ alpha.
     j = int(sps.binom.ppf(alpha, n, 0.5))
     while j >= 0 and sps.binom.cdf(j, n, 0.5) > alpha:
         j -= 1
-    if j < 0:
-        return (math.nan, math.nan)
-    return (float(xs[j]), float(xs[n - 1 - j]))
+    return j
