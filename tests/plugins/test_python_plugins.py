@@ -154,7 +154,7 @@ def test_load_summary_and_figures_without_the_plugin(reach_file, tmp_path):
     assert hmco.scenario_kind(ds) == "reach" and hmco.n_cells(ds) == 3
     s = hmco.summary(ds)
     assert (s["optimum"] == "none").all() and (s["return_final_n"] == 4).all() and (s["steps_median"] > 0).all()
-    assert not {"zeta_final_median", "kd_star", "beta_deg"} & set(s.variables), "a plugin's cell got a built-in's statistics"
+    assert not {"zeta_final_median", "kd_star", "beta_deg"} & set(s.variables), "a plugin got a built-in's statistics"
     assert s["param_name"].values.tolist() == ["machine.stiffness", "machine.damping"]
     drawn = figures.figures_for(ds, str(tmp_path / "fig"))
     assert [f["name"] for f in drawn] == ["reward", "params", "gradient"]

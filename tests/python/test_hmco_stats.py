@@ -142,6 +142,8 @@ def test_summary_by_hand(joy):
         share = (row["within_2deg_share"], row["within_2deg_low"], row["within_2deg_high"])
         assert share == hmco.wilson(within, m.sum())
         assert row["winding_nonzero"] == (k != 0).sum()
-        assert (row["winding_0"], row["winding_plus_1"], row["winding_minus_1"]) == tuple((k == v).sum() for v in (0, 1, -1))
+        winding = (row["winding_0"], row["winding_plus_1"], row["winding_minus_1"])
+        assert winding == tuple((k == v).sum() for v in (0, 1, -1))
         np.testing.assert_allclose(row["settle_episodes_median"], np.median(se[m]))
-        np.testing.assert_allclose([row["settle_updates_q1"], row["settle_updates_q3"]], np.quantile(su[m], [0.25, 0.75]))
+        np.testing.assert_allclose([row["settle_updates_q1"], row["settle_updates_q3"]],
+                                   np.quantile(su[m], [0.25, 0.75]))

@@ -25,5 +25,5 @@ __all__ = ["ANGLE_TOL_DEG", "ANGLE_TOL_RAD", "CellGroups", "DEG_PER_RAD", "GAIN_
            "LOCATED", "SETTLE_GAIN_ABS", "SETTLE_GAIN_REL", "ScenarioTable", "bootstrap_mean_diff_ci",
            "bootstrap_median_ci", "bootstrap_ratio_of_medians_ci", "cell_table", "default_settle_tol",
            "diverged_runs", "final_return", "finished_runs", "iqr", "is_angle", "kept_runs", "locate", "median_ci",
-           "normal_quantile", "quantile_sorted", "per_run_or", "scenario_table", "settle", "summary", "t_mean_ci", "t_quantile",
-           "wilson", "wind_deg", "winding", "wrap_deg", "wrap_rad"]
+           "normal_quantile", "per_run_or", "quantile_sorted", "scenario_table", "settle", "summary", "t_mean_ci",
+           "t_quantile", "wilson", "wind_deg", "winding", "wrap_deg", "wrap_rad"]

@@ -24,7 +24,7 @@ import numpy as np
 import xarray as xr
 
 from .. import io, runs, stats
-from ..stats import DEG_PER_RAD, ANGLE_TOL_DEG, wind_deg
+from ..stats import ANGLE_TOL_DEG
 
 ANGLES = True
 
@@ -40,7 +40,8 @@ def twist_change_fraction(t, change_update, span):
 
 def _twist_change(ds):
     """Per run (Δβ [deg], u, D) of the task change; Δβ = 0 for a stationary task (no such keys)."""
-    return (runs.per_run_or(ds, "scenario.twist_change_deg", 0.0), runs.per_run_or(ds, "scenario.twist_change_update", 1.0),
+    return (runs.per_run_or(ds, "scenario.twist_change_deg", 0.0),
+            runs.per_run_or(ds, "scenario.twist_change_update", 1.0),
             runs.per_run_or(ds, "scenario.twist_change_span", 1.0))
 
 
