@@ -102,6 +102,16 @@ def test_a_cell_without_kept_runs_has_counts_and_nan(tmp_path):
     assert s["theta_final_n"].values[0, 0] == 7
 
 
+def test_a_file_without_any_kept_run(tmp_path):
+    def mutate(f):
+        for run in range(16):
+            f["status"][run] = 3
+    s = hmco.summary(hmco.load(hmco_testfiles.variant(hmco_testfiles.golden("joystick_tiny"), tmp_path / "n.h5",
+                                                      mutate)))
+    assert s["runs"].values.tolist() == s["diverged"].values.tolist() == [8, 8]
+    assert (s["theta_final_n"] == 0).all() and (s["within_n"] == 0).all() and (s["settle_updates_n"] == 0).all()
+    assert np.isnan(s["theta_final_median"]).all() and np.isnan(s["winding_0"]).all()
+
 def test_every_file_variable_over_cell_is_a_coordinate(joy):
     # Design factors and design_point of a [design] study are variables over cell (DESIGN_CONTRACT):
     # the summary carries them like a sweep axis.
