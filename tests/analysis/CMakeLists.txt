@@ -42,3 +42,8 @@ hmco_add_gtest(hostile_files_test SOURCES hostile_files_test.cpp LIBS hmco_cli H
 hmco_add_gtest(summary_test
   SOURCES summarize_test.cpp
   LIBS hmco_cli hmco_results_sample HDF5::HDF5 ${HDF5_HL_LIBRARIES})
+
+# The sensitivity estimators (analysis/sensitivity): Ishigami and g-function within their bootstrap
+# CIs (statistical), Morris on a linear function, degenerate inputs, the design layer.
+hmco_add_gtest(sensitivity_test SOURCES sensitivity_test.cpp LIBS hmco_sensitivity
+               STATISTICAL "*Statistical.*")
