@@ -4,7 +4,7 @@ file(GLOB HMCO_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM HMCO_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/run_dispatch.cpp)
 add_library(hmco_cli STATIC ${HMCO_CLI_SOURCES})
 target_include_directories(hmco_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hmco_cli PUBLIC hmco_config hmco_summary hmco_results hmco_engine Threads::Threads
+target_link_libraries(hmco_cli PUBLIC hmco_config hmco_summary hmco_sensitivity hmco_results hmco_engine Threads::Threads
                                       HDF5::HDF5 ${HDF5_HL_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_definitions(hmco_cli PRIVATE HMCO_VERSION="${PROJECT_VERSION}")
 # The commit and the clone's path reach one file only (build_info.hpp says why).

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/sensitivity/sobol_indices.hpp"
+
 namespace hmco::cli {
 
 constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitInterrupted = 130;
@@ -62,11 +64,21 @@ struct MergeArgs {
   std::string command_line;
 };
 
+struct SensitivityArgs {
+  std::string path;                 // result file with a design (analysis/sensitivity/README.md)
+  std::string metric;               // analysis/sensitivity/cell_metric.hpp; empty = its default
+  std::optional<std::string> csv;   // none = no CSV
+  bool overwrite = false;
+  int resamples = sensitivity::kDefaultResamples;        // bootstrap resamples
+  std::uint64_t seed = sensitivity::kDefaultBootstrapSeed;  // bootstrap seed (Philox key)
+};
+
 int run_command(const RunArgs& args);
 int merge_command(const MergeArgs& args);
 int simulate_command(const SimulateArgs& args);
 // `csv_path`: none = no CSV.
 int summarize_command(const std::string& path, const std::optional<std::string>& csv_path, bool overwrite);
+int sensitivity_command(const SensitivityArgs& args);
 int plan_command(const std::string& study_path, const std::vector<std::string>& overrides);
 int presets_command(const std::string& presets_dir);
 

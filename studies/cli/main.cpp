@@ -150,6 +150,28 @@ int run_main(int argc, char** argv) {
   bool summary_overwrite = false;
   summary_cmd->add_flag("--overwrite", summary_overwrite, "Replace an existing CSV file");
 
+  SensitivityArgs sens;
+  std::string sens_csv, sens_resamples = std::to_string(sens.resamples), sens_seed = std::to_string(sens.seed);
+  CLI::App* sens_cmd = app.add_subcommand(
+      "sensitivity", "Sobol' indices S1, ST with bootstrap CIs (design saltelli) or Morris mu*, sigma (design morris) "
+                     "of a per-cell metric of a result file, per sweep group");
+  sens_cmd->add_option("result", sens.path, "Result file (.h5) of a study with a [design] table")->required();
+  sens_cmd->add_option("--metric", sens.metric,
+                       "The outcome per cell: a numeric column of `hmco summarize --csv` (within_share, "
+                       "settle_episodes_median, error_median, return_final_mean, ...) or var:NAME, the mean over "
+                       "the cell's kept runs of a per-run variable (n_steps, a scenario output, ...); default "
+                       "within_share, or return_final_mean for a scenario without an optimum")
+      ->type_name("M");
+  CLI::Option* sens_csv_opt = sens_cmd->add_option("--csv", sens_csv, "Also write the indices as CSV to this file");
+  sens_cmd->add_option("--resamples", sens_resamples,
+                       "Bootstrap resamples of the base rows for the 95% percentile CIs, in [" +
+                           std::to_string(hmco::sensitivity::kMinResamples) + ", " +
+                           std::to_string(hmco::sensitivity::kMaxResamples) + "]")
+      ->type_name("INT")->default_str(sens_resamples);
+  sens_cmd->add_option("--seed", sens_seed, "Bootstrap seed (Philox key), an integer in [0, 2^63-1]")
+      ->type_name("INT")->default_str(sens_seed);
+  sens_cmd->add_flag("--overwrite", sens.overwrite, "Replace an existing CSV file");
+
   MergeArgs merge;
   CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard files of one study (hmco run --shard) into one result file");
   merge_cmd->add_option("-o,--output", merge.output, "Merged result file")->required();
@@ -215,6 +237,17 @@ int run_main(int argc, char** argv) {
     sim.angle0_set = angle0->count() > 0;
     if (sim_output_opt->count() > 0) sim.output = sim_output;
     return simulate_command(sim);
+  }
+  if (*sens_cmd) {
+    std::int64_t seed = 0;
+    if (!to_int("sensitivity", "--resamples", sens_resamples, hmco::sensitivity::kMinResamples,
+                hmco::sensitivity::kMaxResamples, &sens.resamples) ||
+        !ok_or_report("sensitivity", config::parse_int_arg("--seed", sens_seed, 0,
+                                                           std::numeric_limits<std::int64_t>::max(), &seed)))
+      return kExitUsage;
+    sens.seed = static_cast<std::uint64_t>(seed);
+    if (sens_csv_opt->count() > 0) sens.csv = sens_csv;
+    return sensitivity_command(sens);
   }
   if (*presets_cmd) return presets_command(presets_dir);
   if (*keys_cmd) {

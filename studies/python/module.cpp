@@ -14,6 +14,7 @@
 #include "studies/python/python_errors.hpp"
 #include "studies/python/python_run.hpp"
 #include "studies/python/run_schema.hpp"
+#include "studies/python/sensitivity_module.hpp"
 #include "studies/cli/build_info.hpp"
 
 namespace py = pybind11;
@@ -106,6 +107,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("schema2_outputs", &schema2_outputs,
         "The built-in scenarios' declared outputs a schema-2 file held under another name: dicts with kind, name, "
         "schema2_name, per_update, long_name, units (engine/scenarios/run_output.hpp)");
+
+  add_sensitivity(m);
 
   py::class_<RunResult>(m, "RunResult")
       .def_readonly("code", &RunResult::code)

@@ -52,6 +52,7 @@ from .study import Study, Plan, run, keys, engine_version, native_available
 from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
                  status_categorical, config_value, scenario_kind, study_name)
 from .stats import wrap_deg, winding, wilson, bootstrap_median_ci, median_ci, t_mean_ci, settle, summary, cell_table
+from .sensitivity import sensitivity
 from . import scenarios
 
 globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/scenarios/__init__.py)
@@ -59,5 +60,5 @@ globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/sc
 __all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
            "native_available", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
-           "wilson", "bootstrap_median_ci", "median_ci", "t_mean_ci", "settle", "summary", "cell_table", "scenarios",
+           "wilson", "bootstrap_median_ci", "median_ci", "t_mean_ci", "settle", "summary", "cell_table", "sensitivity", "scenarios",
            *scenarios.exports()]
