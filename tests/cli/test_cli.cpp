@@ -56,7 +56,7 @@ int expect_same_datasets(const fs::path& a, const fs::path& b) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "run ", "plan ", "presets ", "simulate ", "summarize ", "merge ", "keys "}) {
+  for (const char* sub : {"", "run ", "plan ", "presets ", "simulate ", "summarize ", "sensitivity ", "merge ", "keys "}) {
     const auto r = run_hmco(std::string(sub) + "--help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
