@@ -8,7 +8,8 @@
 namespace hmco::sensitivity {
 namespace {
 
-// The names of the design contract (FORMAT.md). TODO(merge): the designs writer's schema.hpp attr names.
+// The design's names in the file (FORMAT.md, designs); their home is schema.hpp's attr list once the
+// writer of designs defines them there.
 constexpr const char* kMethod = "design_method";
 constexpr const char* kFactors = "design_factors";
 constexpr const char* kSamples = "design_samples";

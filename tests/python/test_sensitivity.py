@@ -241,12 +241,13 @@ def test_files_without_indices_are_refused(grid_file, tmp_path):
 
 E2E = {
     "study": {"name": "design_e2e", "replicates": 4, "seed": 1},
-    "scenario": {"kind": "joystick"},
+    "scenario": {"kind": "joystick", "twist_deg": 40},
     "learning": {"n_min": 5, "n_max": 15, "max_updates": 40},
+    # learning.max_updates alone sets n_updates (no run of this study converges early: every run
+    # of its grid twin ends at max_updates); twist_deg_end is read only by the linear_x and vortex
+    # twist fields, so with the default uniform field it is inert.
     "design": {"method": "saltelli", "samples": 64, "seed": 1,
-               # twist_deg sets β, which θ_final follows; twist_deg_end is read only by the
-               # linear_x/vortex twist fields, so with the default uniform field it is inert.
-               "ranges": {"scenario.twist_deg": {"low": 10.0, "high": 80.0},
+               "ranges": {"learning.max_updates": {"low": 10, "high": 60},
                           "scenario.twist_deg_end": {"low": 10.0, "high": 80.0}}},
 }
 
@@ -262,11 +263,12 @@ def test_engine_inert_and_sole_factor(tmp_path):
     out = tmp_path / "e2e.h5"
     done = hmco_cli("run", study, "-o", out, "-q")
     assert done.returncode == 0, done.stderr
-    s = hmco.sensitivity(hmco.load(out), metric="machine.theta_mean")
-    st = dict(zip(s["factor"].values, s["ST"].values))
-    s1 = dict(zip(s["factor"].values, s["S1"].values))
-    twist = [k for k in st if "twist_deg" in k and "end" not in k][0]
-    inert = [k for k in st if "end" in k][0]
-    assert abs(st[inert]) < 0.05, (st, s1)
-    assert s1[twist] > 0.9 and st[twist] > 0.9 and st[twist] < 1.1, (st, s1)
-    assert float(s["ST_low"].sel(factor=inert)) <= 0.05
+    s = hmco.sensitivity(hmco.load(out), metric="var:n_updates")
+    factors = [str(f) for f in s["factor"].values]
+    sole = [f for f in factors if "max_updates" in f][0]
+    inert = [f for f in factors if "twist_deg_end" in f][0]
+    st, s1 = s["ST"].sel(factor=inert), s["S1"].sel(factor=sole)
+    assert abs(float(st)) < 0.02 and float(s["ST_high"].sel(factor=inert)) < 0.05, s
+    assert 0.9 < float(s1) < 1.1 and 0.9 < float(s["ST"].sel(factor=sole)) < 1.1, s
+    cli = hmco_cli("sensitivity", out, "--metric", "var:n_updates")
+    assert cli.returncode == 0 and sole in cli.stdout and inert in cli.stdout, cli.stderr

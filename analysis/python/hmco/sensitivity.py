@@ -35,6 +35,9 @@ _COUNT_VARIABLES = ("n_updates", "n_episodes", "n_steps", "n_skipped_loops")  # 
 
 
 def sensitivity(ds, metric=None, resamples=RESAMPLES, seed=SEED, confidence=0.95, native=None):
+    """Indices of the design of `ds` (hmco.load) for `metric` (module docstring): an xarray.Dataset over
+    `factor` (and `sweep_cell` with a crossed [sweep]); ValueError for a file without a saltelli or
+    morris design or an unknown metric. native: None = hmco._core when built, False = the NumPy copy."""
     import xarray as xr
 
     design = _design(ds)
