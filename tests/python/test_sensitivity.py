@@ -126,6 +126,11 @@ STUDY = {
 }
 
 
+def _design_known():
+    """True once the config loader knows [design] (the designs branch merged)."""
+    return getattr(_design_known, "known", None)
+
+
 @pytest.fixture(scope="module")
 def grid_file(tmp_path_factory):
     if not (EXE and os.access(EXE, os.X_OK)):
@@ -137,11 +142,34 @@ def grid_file(tmp_path_factory):
     out = d / "grid.h5"
     done = hmco_cli("run", study, "-o", out, "-q")
     assert done.returncode == 0, done.stderr
+    probe = d / "probe.toml"
+    probe.write_text(hmco.toml_write.dumps(_design_study("sobol", 4)))
+    _design_known.known = hmco_cli("plan", probe).returncode == 0
     return out
 
 
+def _design_study(method, samples, levels=None):
+    """STUDY with twist_deg as a [design] factor over the range of TWISTS instead of a sweep axis."""
+    design = {"method": method, "samples": samples, "seed": 1,
+              "ranges": {"scenario.twist_deg": {"low": float(TWISTS[0]), "high": float(TWISTS[-1])}}}
+    if levels is not None:
+        design["levels"] = levels
+    return dict(STUDY, sweep={"scenario.start": STUDY["sweep"]["scenario.start"]}, design=design)
+
+
 def _with_design(grid, dst, method, samples, factors="twist_deg", levels=None):
-    """The grid file relabelled as a design of the contract: twist_deg is the factor, start the sweep."""
+    """A file of `method` with factor twist_deg crossed with the sweep start: once [design] exists,
+    `hmco run` of such a study; before, the grid file relabelled with the contract's attributes and
+    design_point (twist_deg the factor: its 12 values, 12 = P, are as good as any design's points
+    for the estimators; the Morris steps need only that consecutive values differ)."""
+    if _design_known():
+        study = os.path.join(os.path.dirname(dst), os.path.basename(dst) + ".toml")
+        with open(study, "w") as f:
+            f.write(hmco.toml_write.dumps(_design_study(method, samples, levels)))
+        done = hmco_cli("run", study, "-o", dst, "-q", "--overwrite")
+        assert done.returncode == 0, done.stderr
+        return dst
+
     def mutate(f):
         P = len(TWISTS)
         f.attrs["design_method"] = method
@@ -225,7 +253,7 @@ def test_files_without_indices_are_refused(grid_file, tmp_path):
     with pytest.raises(ValueError, match="no design"):
         hmco.sensitivity(hmco.load(grid_file))
     for method in ("sobol", "lhs", "random"):
-        f = _with_design(grid_file, tmp_path / f"{method}.h5", method, 12)
+        f = _with_design(grid_file, tmp_path / f"{method}.h5", method, len(TWISTS))
         done = hmco_cli("sensitivity", f)
         assert done.returncode == 2 and '"saltelli"' in done.stderr and '"morris"' in done.stderr, done.stderr
         with pytest.raises(ValueError, match="saltelli"):
