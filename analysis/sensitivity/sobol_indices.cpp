@@ -37,7 +37,7 @@ Estimate estimate(std::span<const double> y, int d, std::int64_t N, const std::v
     double first = 0, total = 0;
     for (std::int64_t j : rows) {
       const double a = block(0, j), b = block(1, j), ab = block(2 + i, j);
-      first += b * (ab - a);
+      first += (b - mean) * (ab - a);
       total += (a - ab) * (a - ab);
     }
     e.s1[static_cast<std::size_t>(i)] = first / n / e.variance;

@@ -4,7 +4,10 @@
 // - y holds f at N (d + 2) points in blocks A (N rows), B (N rows), AB_1 ... AB_d (N rows each);
 //   row j of every block uses base sample j; AB_i is A with column i taken from B.
 // - V = (1/2N) Σ (y − ȳ)² over the 2N values of f_A and f_B (ȳ their mean; population variance).
-// - S1_i = (1/N) Σ_j f_B,j (f_ABi,j − f_A,j) / V              (Saltelli et al. 2010, eq. (b) of table 2)
+// - S1_i = (1/N) Σ_j (f_B,j − ȳ) (f_ABi,j − f_A,j) / V        (Saltelli et al. 2010, table 2 (b))
+//   of the outcome centred on ȳ: the same expectation (E[f_ABi − f_A] = 0), but a spread that does
+//   not grow with the outcome's mean (uncentred, n_updates in [10, 60] with N = 64 gave the CI
+//   [0.02, 1.90] for a factor with S1 = 1; centred [0.71, 1.29]).
 // - ST_i = (1/2N) Σ_j (f_A,j − f_ABi,j)² / V                  (Jansen 1999)
 // - A base row j with a non-finite value in any block is left out (counted in `dropped`): the rows
 //   are independent samples, so the others still estimate the same indices.

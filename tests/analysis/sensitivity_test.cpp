@@ -162,6 +162,23 @@ TEST(SobolIndices, SameSeedSameIntervalsOtherSeedOthers) {
   }
 }
 
+// Indices are shift-invariant, and so is their spread: S1 is estimated on the centred outcome, so a
+// factor that alone sets an outcome with a large mean (y + 1000) keeps a narrow interval.
+TEST(SobolIndices, ShiftedOutcomeGivesTheSameIndicesAndIntervals) {
+  const auto to_domain = [](double u) { return -kPi + 2 * kPi * u; };
+  const std::vector<double> y = saltelli_sample([](const Point& x) { return x[0]; }, 2, 64, 6, to_domain);
+  std::vector<double> shifted = y;
+  for (double& v : shifted) v += 1000;
+  const SobolResult a = saltelli_indices(y, 2, {500, 0.95, 1}), b = saltelli_indices(shifted, 2, {500, 0.95, 1});
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(a.factors[i].s1, b.factors[i].s1, 1e-9);
+    EXPECT_NEAR(a.factors[i].s1_low, b.factors[i].s1_low, 1e-9);
+    EXPECT_NEAR(a.factors[i].s1_high, b.factors[i].s1_high, 1e-9);
+  }
+  EXPECT_NEAR(b.factors[0].s1, 1, 0.3);  // f = x0 alone
+  EXPECT_LT(b.factors[0].s1_high - b.factors[0].s1_low, 1.0);  // uncentred: ~1000²/V ≈ 3e5 wide
+}
+
 TEST(SobolIndices, ConstantOutcomeGivesNaNWithReason) {
   const std::vector<double> y(5 * 10, 3.5);
   const SobolResult r = saltelli_indices(y, 3);

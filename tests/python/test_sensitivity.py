@@ -120,15 +120,13 @@ def test_refusals_agree():
 TWISTS = [10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60, 65]  # P = 12 cells per sweep group
 STUDY = {
     "study": {"name": "designfx", "replicates": 3, "seed": 3},
-    "scenario": {"kind": "joystick", "twist_deg": 40},
+    "scenario": {"kind": "joystick", "twist_deg": 40.0},
     "learning": {"n_min": 5, "n_max": 15, "max_updates": 12},
     "sweep": {"scenario.start": ["fixed", "random"], "scenario.twist_deg": TWISTS},
 }
 
 
-def _design_known():
-    """True once the config loader knows [design] (the designs branch merged)."""
-    return getattr(_design_known, "known", None)
+_LOADER = {"knows_design": False}  # set by grid_file: does `hmco plan` accept a [design] table?
 
 
 @pytest.fixture(scope="module")
@@ -144,7 +142,7 @@ def grid_file(tmp_path_factory):
     assert done.returncode == 0, done.stderr
     probe = d / "probe.toml"
     probe.write_text(hmco.toml_write.dumps(_design_study("sobol", 4)))
-    _design_known.known = hmco_cli("plan", probe).returncode == 0
+    _LOADER["knows_design"] = hmco_cli("plan", probe).returncode == 0
     return out
 
 
@@ -162,7 +160,7 @@ def _with_design(grid, dst, method, samples, factors="twist_deg", levels=None):
     `hmco run` of such a study; before, the grid file relabelled with the contract's attributes and
     design_point (twist_deg the factor: its 12 values, 12 = P, are as good as any design's points
     for the estimators; the Morris steps need only that consecutive values differ)."""
-    if _design_known():
+    if _LOADER["knows_design"]:
         study = os.path.join(os.path.dirname(dst), os.path.basename(dst) + ".toml")
         with open(study, "w") as f:
             f.write(hmco.toml_write.dumps(_design_study(method, samples, levels)))
@@ -269,7 +267,7 @@ def test_files_without_indices_are_refused(grid_file, tmp_path):
 
 E2E = {
     "study": {"name": "design_e2e", "replicates": 4, "seed": 1},
-    "scenario": {"kind": "joystick", "twist_deg": 40},
+    "scenario": {"kind": "joystick", "twist_deg": 40.0},
     "learning": {"n_min": 5, "n_max": 15, "max_updates": 40},
     # learning.max_updates alone sets n_updates (no run of this study converges early: every run
     # of its grid twin ends at max_updates); twist_deg_end is read only by the linear_x and vortex

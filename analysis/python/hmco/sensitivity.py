@@ -191,7 +191,7 @@ def _estimate(Y, rows):
     V = (np.sum((A - mean) ** 2) + np.sum((B - mean) ** 2)) / (2 * n)
     if not V > 0:
         return V, np.full(AB.shape[0], np.nan), np.full(AB.shape[0], np.nan)
-    return V, np.sum(B * (AB - A), axis=1) / n / V, np.sum((A - AB) ** 2, axis=1) / (2 * n) / V
+    return V, np.sum((B - mean) * (AB - A), axis=1) / n / V, np.sum((A - AB) ** 2, axis=1) / (2 * n) / V
 
 
 def _percentile(x, confidence):
