@@ -261,6 +261,12 @@ def test_files_without_indices_are_refused(grid_file, tmp_path):
     assert done.returncode == 2 and "--metric nonsense" in done.stderr and "within_share" in done.stderr
     done = hmco_cli("sensitivity", bad, "--resamples", 5)
     assert done.returncode == 2 and "--resamples" in done.stderr
+    existing = tmp_path / "existing.csv"
+    existing.write_text("keep\n")
+    done = hmco_cli("sensitivity", bad, "--csv", existing)
+    assert done.returncode == 2 and existing.read_text() == "keep\n", done.stderr
+    assert hmco_cli("sensitivity", bad, "--csv", existing, "--overwrite").returncode == 0
+    assert existing.read_text().startswith("start,factor,S1,")
 
 
 # ---- through the engine, once [design] exists (the designs branch) ----

@@ -10,9 +10,9 @@ The numbers are `hmco sensitivity`'s: the estimators run in the native module
 file's NumPy copy of them computes the same numbers (tests/python/test_sensitivity.py holds the two
 equal); `native=False` forces it.
 
-metric: a numeric column of `hmco summarize --csv` as hmco.cell_table gives it ("within_share" →
-row["within"]["share"], "settle_episodes_median", "error_median", "return_final_mean",
-"<param>_mean" → row["params"][param]["mean"], ...), or "var:NAME", the mean over each cell's kept
+metric: a numeric column of `hmco summarize --csv`, read from hmco.summary (whose variables are
+those columns: "within_share", "settle_episodes_median", "error_median", "return_final_mean", ...;
+"<param>_mean" is its theta_final_mean of that parameter), or "var:NAME", the mean over each cell's kept
 runs (hmco.stats.kept_runs) of a per-run variable (n_updates, n_episodes, n_steps,
 n_skipped_loops, a scenario output; one per update at the run's last row n_updates). None: the
 command's default, within_share when a cell has an optimum, else return_final_mean.
@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from . import stats
-from .stats import cell_table
+from .stats import summary
 
 RESAMPLES = 1000  # analysis/sensitivity/sobol_indices.hpp kDefaultResamples (hmco._core checks, test)
 SEED = 1          # kDefaultBootstrapSeed
@@ -87,32 +87,30 @@ def _design(ds):
 
 def cell_metric(ds, metric=None):
     """(name, one value per cell) of the metric (module docstring)."""
-    rows = None
+    table = None
     if metric is None:
-        rows = cell_table(ds)
-        metric = "within_share" if any(r["optimum"] != "none" for r in rows) else "return_final_mean"
+        table = summary(ds)
+        metric = "within_share" if bool(np.any(table["optimum"].values != "none")) else "return_final_mean"
     if metric.startswith(VARIABLE_PREFIX):
         return metric, _variable_means(ds, metric[len(VARIABLE_PREFIX):])
-    rows = rows if rows is not None else cell_table(ds)
-    values = [_summary_value(r, metric) for r in rows]
-    if any(v is None for v in values):
-        raise ValueError(f"metric {metric!r}: not a per-cell statistic of hmco.cell_table (a `hmco summarize --csv` "
-                         f"column such as within_share, error_median, settle_episodes_median) nor var:NAME")
-    return metric, np.array(values, dtype=float)
+    table = table if table is not None else summary(ds)
+    values = _summary_column(table, metric)
+    if values is None:
+        columns = [n for n, v in table.data_vars.items() if v.dims == ("cell",) and v.dtype.kind in "fiu"]
+        raise ValueError(f"metric {metric!r}: not a numeric column of hmco.summary (`hmco summarize --csv`): "
+                         f"{', '.join(columns)}, <param>_<stat> of theta_final, or var:NAME")
+    return metric, values
 
 
-def _summary_value(row, name):
-    """row[a][b] for name "a_b" (a itself may hold '_'), or row["params"][a][b]; None if neither."""
-    if isinstance(row.get(name), (int, float)) and not isinstance(row.get(name), bool):
-        return float(row[name])
-    for cut in range(len(name) - 1, 0, -1):
-        if name[cut] != "_":
-            continue
-        a, b = name[:cut], name[cut + 1:]
-        for holder in (row, row.get("params", {})):
-            entry = holder.get(a)
-            if isinstance(entry, dict) and b in entry and isinstance(entry[b], (int, float, np.number)):
-                return float(entry[b])
+def _summary_column(table, name):
+    """The CSV column `name` of hmco.summary's Dataset: a numeric variable over cell, or <param>_<X>
+    = theta_final_<X> of that parameter; None if neither."""
+    if name in table.data_vars and table[name].dims == ("cell",) and table[name].dtype.kind in "fiu":
+        return np.asarray(table[name].values, dtype=float)
+    for p, param in enumerate(str(n) for n in table["param_name"].values):
+        stat = "theta_final_" + name[len(param) + 1:]
+        if name.startswith(param + "_") and stat in table.data_vars:
+            return np.asarray(table[stat].isel(param=p).values, dtype=float)
     return None
 
 
