@@ -7,9 +7,17 @@ option(HMCO_TEST_PCH "Precompile the GoogleTest/GoogleMock headers once for ever
 # the sanitizers' documentation asks for). -ffp-contract=off (root CMakeLists.txt) keeps every value
 # the same at any level, so a test's own arithmetic matches the engine's bit for bit.
 set(HMCO_TEST_OPTIMISATION "-O1" CACHE STRING "Optimisation flag of test code in Release/RelWithDebInfo builds")
+# A binary whose tests run the engine's header code in loops of their own (tests/engine: the serial
+# references of the batched-equals-serial tests) keeps -O1 there: at -O0 its ASan pass took 10 s of
+# CPU instead of 3.
 function(hmco_test_optimisation target)
+  cmake_parse_arguments(ARG "OPTIMISED" "" "" ${ARGN})
   if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-    target_compile_options(${target} PRIVATE ${HMCO_TEST_OPTIMISATION})
+    if(ARG_OPTIMISED)
+      target_compile_options(${target} PRIVATE -O1)
+    else()
+      target_compile_options(${target} PRIVATE ${HMCO_TEST_OPTIMISATION})
+    endif()
   endif()
 endfunction()
 # One precompiled GoogleTest/GoogleMock header, compiled once in the host below and reused by every
@@ -34,7 +42,8 @@ target_include_directories(hmco_test_paths PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hmco_test_paths PRIVATE
   HMCO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HMCO_BINARY_DIR="${PROJECT_BINARY_DIR}" HMCO_EXE="$<TARGET_FILE:hmco>")
 
-# hmco_add_gtest(NAME SOURCES... LIBS ... [LABELS ...] [STATISTICAL filter] [PROPERTIES ...]): one
+# hmco_add_gtest(NAME SOURCES... LIBS ... [LABELS ...] [STATISTICAL filter] [PROPERTIES ...]
+#                [OPTIMISED]): one
 # GoogleTest binary, its tests registered with ctest under LABELS (default `unit`) and with the extra
 # test PROPERTIES; the tests that the gtest filter STATISTICAL matches are labelled `statistical`
 # instead. The labels the passes of .ci/test select on:
@@ -45,13 +54,23 @@ target_compile_definitions(hmco_test_paths PRIVATE
 #                .ci/stress repeats under load; every pass runs them;
 #   mpi          mpirun over 1-3 ranks (release tree only, one test at a time: RESOURCE_LOCK mpi).
 function(hmco_add_gtest name)
-  cmake_parse_arguments(ARG "" "STATISTICAL" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "OPTIMISED" "STATISTICAL" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} hmco_test_paths GTest::gtest_main GTest::gmock)
-  hmco_test_optimisation(${name})
-  if(HMCO_TEST_PCH)
-    target_precompile_headers(${name} REUSE_FROM hmco_test_pch)
+  if(ARG_OPTIMISED)
+    hmco_test_optimisation(${name} OPTIMISED)
+    # its own precompiled header: the shared one is compiled at HMCO_TEST_OPTIMISATION
+    if(HMCO_TEST_PCH AND NOT HMCO_TEST_OPTIMISATION STREQUAL "-O1")
+      target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
+    elseif(HMCO_TEST_PCH)
+      target_precompile_headers(${name} REUSE_FROM hmco_test_pch)
+    endif()
+  else()
+    hmco_test_optimisation(${name})
+    if(HMCO_TEST_PCH)
+      target_precompile_headers(${name} REUSE_FROM hmco_test_pch)
+    endif()
   endif()
   set(labels ${ARG_LABELS})
   if(NOT labels)
