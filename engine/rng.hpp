@@ -23,6 +23,7 @@ enum class DrawPurpose : std::uint32_t {
   kEpisodeStart = 16, // start state of an episode
   kTarget = 17,       // a mid-episode event, e.g. a new target after a reached one
   kRunStart = 18,     // initial state of a run
+  kDesign = 19,       // a study design's points (studies/config/design_draws.hpp), keyed by design.seed
 };
 
 // Block b (0, 1, …) of a step's exploration normals: four normals per block.

@@ -33,13 +33,28 @@ struct SweepAxis {
   std::vector<std::string> labels;  // one per value (TOML text; strings unquoted)
 };
 
+// A sampling design over numeric keys ([design], studies/config/design_config.hpp): its factors are
+// the last axes of the Study (after the [sweep]'s), each with one value per design point, and
+// cell = sweep_cell · points + design point.
+struct StudyDesign {
+  std::string method;               // "sobol", "saltelli", "lhs", "random", "morris"
+  std::int64_t samples = 0;         // N
+  std::uint64_t seed = 0;
+  bool scramble = false;
+  int levels = 0;                   // morris only, else 0
+  std::int64_t points = 1;          // P: design points per sweep cell
+  std::size_t first_factor = 0;     // index of its first factor in Study::axes
+};
+
 struct Study {
   std::string name = "study";
   std::string description;          // free text of the study file (study.description)
   std::uint64_t seed = 1;
   Streams streams = Streams::kIndependent;
   int replicates = 1;
-  std::vector<SweepAxis> axes;      // cells are their cartesian product, first axis slowest
+  std::vector<SweepAxis> axes;      // cells are their cartesian product, first axis slowest, and
+                                    // the design's factors last (moving together, fastest)
+  std::optional<StudyDesign> design;
   std::vector<std::vector<int>> cell_index;  // per cell: index into each axis' values
   std::vector<CellOptions> cells;   // one resolved configuration per cell
   std::string resolved_toml;        // the full resolved config, stored in the result file

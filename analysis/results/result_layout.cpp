@@ -92,6 +92,9 @@ void check_storable(const std::string& path, const Study& s, const RunMetadata& 
     for (const SweepAxis& a : s.axes)
       if (a.variable == c.name) fail("sweep axis '" + a.key + "' and a scenario output are both stored as '" + c.name + "'");
   }
+  if (s.design && (s.design->points < 1 || s.design->first_factor >= s.axes.size() ||
+                   static_cast<std::int64_t>(s.cells.size()) % s.design->points != 0))
+    fail("its design does not fit its cells (points per sweep cell, factors after the sweep axes)");
   if (s.axes.empty()) return;
   if (s.cell_index.size() != s.cells.size()) fail("cell_index does not have one entry per cell");
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
@@ -222,6 +225,18 @@ void ResultLayout::create_static_variables(const Study& study) {
     }
     write_string_attribute(ds.get(), kConfigKeyAttribute.data(), axis.key, where(name));
   }
+  if (study.design) {
+    const std::string name(kDesignPoint);
+    std::vector<std::int32_t> points(cells);
+    for (std::size_t c = 0; c < cells; ++c) points[c] = static_cast<std::int32_t>(static_cast<std::int64_t>(c) % study.design->points);
+    const Dim dim = Dim::kCell;
+    H5Handle ds = create_dataset(file_.get(), name, H5T_STD_I32LE, {cells}, {std::min<hsize_t>(cells, kScaleWriteBlock)},
+                                 nullptr, -1, where(name));
+    write_hyperslab(ds.get(), H5T_NATIVE_INT32, {0}, {cells}, points.data(), where(name));
+    attach(ds.get(), name, 1, &dim);
+    write_string_attribute(ds.get(), "long_name", "design point of the cell (cell = sweep cell x points + point)",
+                           where(name));
+  }
 }
 
 void ResultLayout::create_run_variables() {
@@ -306,6 +321,17 @@ void ResultLayout::write_root_attributes(const Study& study, const RunMetadata& 
     axes += a.variable;
   }
   write_string_attribute(f, attr::kSweepAxes, axes, w);
+  if (const std::optional<StudyDesign>& d = study.design) {
+    std::string factors;
+    for (std::size_t i = d->first_factor; i < study.axes.size(); ++i)
+      factors += (factors.empty() ? "" : " ") + study.axes[i].variable;
+    write_string_attribute(f, attr::kDesignMethod, d->method, w);
+    write_string_attribute(f, attr::kDesignFactors, factors, w);
+    write_attribute(f, attr::kDesignSamples, std::int64_t{d->samples}, w);
+    write_attribute(f, attr::kDesignSeed, std::uint64_t{d->seed}, w);
+    write_attribute(f, attr::kDesignScramble, std::int32_t{d->scramble ? 1 : 0}, w);
+    if (d->levels > 0) write_attribute(f, attr::kDesignLevels, std::int32_t{d->levels}, w);
+  }
   std::string outputs;
   for (const OutputColumn& c : outputs_) outputs += (outputs.empty() ? "" : " ") + c.name;
   write_string_attribute(f, attr::kScenarioOutputs, outputs, w);

@@ -122,6 +122,8 @@ inline constexpr std::string_view kParamName = "param_name";
 inline constexpr std::string_view kParamUnits = "param_units";
 inline constexpr std::string_view kAgentName = "agent_name";
 inline constexpr std::string_view kConfigKeyAttribute = "config_key";  // on each sweep-axis variable
+// With a [design]: int32 (cell), the cell's design point in [0, P); cell = sweep_cell · P + design_point.
+inline constexpr std::string_view kDesignPoint = "design_point";
 
 // Root attributes.
 namespace attr {
@@ -145,6 +147,14 @@ inline constexpr const char* kEnvSteps = "env_steps";
 inline constexpr const char* kCreatedUtc = "created_utc";
 inline constexpr const char* kSweepAxes = "sweep_axes";  // sweep-axis variable names, space-separated, axis order
 inline constexpr const char* kScenarioOutputs = "scenario_outputs";  // scenario-output names, space-separated (schema 3)
+// Only with a [design] (FORMAT.md "Designs"): its method, its factors' variable names (space-separated,
+// factor order; also the last names of sweep_axes), N, seed, scramble (0/1), and levels (morris only).
+inline constexpr const char* kDesignMethod = "design_method";
+inline constexpr const char* kDesignFactors = "design_factors";
+inline constexpr const char* kDesignSamples = "design_samples";
+inline constexpr const char* kDesignSeed = "design_seed";
+inline constexpr const char* kDesignScramble = "design_scramble";
+inline constexpr const char* kDesignLevels = "design_levels";
 }  // namespace attr
 inline constexpr std::string_view kConventionsValue = "CF-1.8";
 

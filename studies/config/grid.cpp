@@ -42,21 +42,42 @@ std::vector<std::string> axis_variables(const std::vector<AxisDef>& axes) {
   return out;
 }
 
-std::int64_t grid_cells(const std::vector<AxisDef>& axes) {
-  std::int64_t n_cells = 1;
+std::int64_t grid_cells(const std::vector<AxisDef>& axes, std::int64_t points) {
+  std::int64_t n_cells = points;  // ≤ kMaxCells (design_config.cpp)
   for (const AxisDef& a : axes) {
     n_cells *= static_cast<std::int64_t>(a.values->size());  // both factors ≤ kMaxCells: no overflow
     if (n_cells > kMaxCells) {
-      throw ConfigError("sweep", "sweep expands to more than " + std::to_string(kMaxCells) +
-                                     " cells: allowed at most " + std::to_string(kMaxCells));
+      const std::string what = points > 1 ? "sweep × " + std::to_string(points) + " design points expands" : "sweep expands";
+      throw ConfigError("sweep", what + " to more than " + std::to_string(kMaxCells) + " cells: allowed at most " +
+                                     std::to_string(kMaxCells));
     }
   }
   return n_cells;
 }
 
-void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<AxisDef>& axes, Study* study,
-                 const std::atomic<bool>* stop) {
-  const std::int64_t n_cells = grid_cells(axes);
+StudyDesign study_design(const DesignConfig& design, std::size_t first_factor) {
+  StudyDesign d;
+  d.method = design.method_name();
+  d.samples = design.draws.samples;
+  d.seed = design.draws.seed;
+  d.scramble = design.draws.scramble;
+  d.levels = design.draws.method == DesignMethod::kMorris ? design.draws.levels : 0;
+  d.points = design.points;
+  d.first_factor = first_factor;
+  return d;
+}
+
+void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<AxisDef>& sweep,
+                 const DesignConfig* design, Study* study, const std::atomic<bool>* stop) {
+  const bool has_factors = design != nullptr && !design->factors.empty();
+  const std::int64_t points = has_factors ? design->points : 1;
+  const std::int64_t n_cells = grid_cells(sweep, points);
+  // The design's factors are axes whose values are the points, all indexed by the point.
+  const std::vector<toml::array> factor_values = has_factors ? design_values(*design) : std::vector<toml::array>{};
+  std::vector<AxisDef> axes = sweep;
+  if (has_factors)
+    for (std::size_t j = 0; j < design->factors.size(); ++j)
+      axes.push_back({design->factors[j].key, design->factors[j].spec, &factor_values[j]});
   const std::vector<std::string> variables = axis_variables(axes);
   for (std::size_t i = 0; i < axes.size(); ++i) {
     const AxisDef& a = axes[i];
@@ -70,6 +91,8 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
     }
     study->axes.push_back(std::move(axis));
   }
+  if (design != nullptr && design->draws.method != DesignMethod::kGrid)
+    study->design = study_design(*design, sweep.size());
 
   // A cell is the base with its axis values set and its derived defaults filled. The cells are made
   // in one working tree: each sets its axis values over the last cell's and drops the last cell's
@@ -77,6 +100,7 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
   // axis value) and study text included, made the expansion quadratic.
   toml::table cell = base;
   cell.erase("sweep");
+  cell.erase("design");
   cell.erase("study");  // study-level keys are no part of a cell
   std::vector<std::string> derived;
   study->cells.clear();
@@ -88,8 +112,10 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
       throw LoadInterrupted("interrupted while expanding the sweep (cell " + std::to_string(c) + " of " +
                             std::to_string(n_cells) + ")");
     std::vector<int> index(axes.size());
-    std::int64_t rest = c;
-    for (std::size_t i = axes.size(); i-- > 0;) {  // last axis fastest
+    const auto point = static_cast<int>(c % points);  // the design point moves fastest
+    for (std::size_t i = sweep.size(); i < axes.size(); ++i) index[i] = point;
+    std::int64_t rest = c / points;
+    for (std::size_t i = sweep.size(); i-- > 0;) {  // last sweep axis fastest
       const auto n = static_cast<std::int64_t>(axes[i].values->size());
       index[i] = static_cast<int>(rest % n);
       rest /= n;
@@ -106,7 +132,10 @@ void expand_grid(const toml::table& base, ScenarioKind kind, const std::vector<A
       for (std::size_t i = 0; i < axes.size(); ++i)
         where += (where.empty() ? "" : ", ") + axes[i].key + " = " +
                  toml_value_text(*axes[i].values->get(static_cast<std::size_t>(index[i])));
-      throw ConfigError(e.key(), e.message() + " (in sweep cell " + std::to_string(c) + ": " + where + ")");
+      const std::string which = has_factors ? "cell " + std::to_string(c) + " (design point " +
+                                                  std::to_string(point) + ")"
+                                            : "sweep cell " + std::to_string(c);
+      throw ConfigError(e.key(), e.message() + " (in " + which + ": " + where + ")");
     }
     study->cell_index.push_back(std::move(index));
   }

@@ -148,6 +148,22 @@ static void apply_one(toml::table& root, const Override& o, const std::string& t
     root["sweep"].as_table()->insert_or_assign(o.path[1], value);
     return;
   }
+  if (o.path[0] == "design") {  // its keys are checked with the table (design_config.cpp)
+    const bool range = o.path.size() == 3 && o.path[1] == "ranges";
+    if (o.path.size() != 2 && !range) {
+      throw ConfigError(path, "--set '" + label + "': a design key is written design.<key>=value or "
+                              "design.ranges.\"<key>\"={ low = ..., high = ... }");
+    }
+    if (!root["design"].is_table()) root.insert_or_assign("design", toml::table{});
+    toml::table& design = *root["design"].as_table();
+    if (!range) {
+      design.insert_or_assign(o.path[1], value);
+      return;
+    }
+    if (!design["ranges"].is_table()) design.insert_or_assign("ranges", toml::table{});
+    design["ranges"].as_table()->insert_or_assign(o.path[2], value);
+    return;
+  }
   const std::string schema = schema_path(full_path);
   if (!find_key_any(schema)) {
     if (is_table_prefix_any(schema)) {
@@ -159,6 +175,8 @@ static void apply_one(toml::table& root, const Override& o, const std::string& t
   set_at(root, full_path, value);
   // One value replaces the axis of the same key (DESIGN.md: --set on a sweep axis).
   if (toml::table* sweep = root["sweep"].as_table()) sweep->erase(full_path);
+  if (toml::table* design = root["design"].as_table())  // and the design factor of the same key
+    if (toml::table* ranges = (*design)["ranges"].as_table()) ranges->erase(full_path);
 }
 
 void apply_overrides(toml::table& root, const std::vector<std::string>& overrides) {

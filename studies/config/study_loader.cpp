@@ -14,6 +14,7 @@
 #include "analysis/results/input_file.hpp"
 #include "engine/limits.hpp"
 #include "studies/config/config_tree.hpp"
+#include "studies/config/design_config.hpp"
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/overrides.hpp"
@@ -95,16 +96,21 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
   const ScenarioKind kind = scenario_kind(root);
   validate_tree(root, kind);
   const std::vector<AxisDef> axes = validate_sweep(root, kind, stop);
+  std::vector<std::string> sweep_keys;
+  for (const AxisDef& a : axes) sweep_keys.push_back(a.key);
+  const std::optional<DesignConfig> design = read_design(root, kind, sweep_keys);
   fill_defaults(root, kind, stem_of(source_name));
+  if (design) fill_design_defaults(root, *design);
 
-  std::set<std::string> swept;
-  for (const AxisDef& a : axes) swept.insert(a.key);
+  std::set<std::string> swept(sweep_keys.begin(), sweep_keys.end());  // each cell derives its own defaults
+  if (design)
+    for (const DesignFactor& f : design->factors) swept.insert(f.key);
   fill_derived_defaults(root, kind, swept);
 
   Study study;
   read_fields(root, study_fields().fields(), "", &study);
-  check_runs(grid_cells(axes), study.replicates);
-  expand_grid(root, kind, axes, &study, stop);
+  check_runs(grid_cells(axes, design ? design->points : 1), study.replicates);
+  expand_grid(root, kind, axes, design ? &*design : nullptr, &study, stop);
   study.resolved_toml = config_text(root, kind);
   check_resolved_text(study.resolved_toml);
   return study;
@@ -161,14 +167,33 @@ std::string plan_text(const Study& s) {
   if (s.axes.empty()) {
     os << "axes: none (one cell)\n";
   } else {
+    const std::size_t sweep_axes = s.design ? s.design->first_factor : s.axes.size();
     os << "axes (first slowest):\n";
-    for (const SweepAxis& a : s.axes) {
+    for (std::size_t i = 0; i < sweep_axes; ++i) {
+      const SweepAxis& a = s.axes[i];
       os << "  " << a.key << " → " << a.variable << " (" << a.labels.size() << "):";
       for (const std::string& l : a.labels) os << " " << l;
       os << "\n";
     }
+    if (s.design) {
+      const StudyDesign& d = *s.design;
+      os << "design " << d.method << " (fastest): " << d.points << " points per sweep cell, samples " << d.samples
+         << ", seed " << d.seed;
+      if (d.method == "sobol" || d.method == "saltelli") os << ", scramble " << (d.scramble ? "true" : "false");
+      if (d.levels > 0) os << ", levels " << d.levels;
+      os << "\n";
+      for (std::size_t i = sweep_axes; i < s.axes.size(); ++i) {
+        const SweepAxis& a = s.axes[i];
+        const auto [lo, hi] = std::minmax_element(a.numbers.begin(), a.numbers.end());
+        os << "  " << a.key << " → " << a.variable << " (factor, values in [" << *lo << ", " << *hi << "])\n";
+      }
+    }
   }
-  os << "cells: " << s.cells.size() << "\n";
+  os << "cells: " << s.cells.size();
+  if (s.design)
+    os << " (" << static_cast<std::int64_t>(s.cells.size()) / s.design->points << " sweep cells × " << s.design->points
+       << " design points)";
+  os << "\n";
   double steps = 0;
   for (std::size_t c = 0; c < s.cells.size(); ++c) {
     const CellOptions& cell = s.cells[c];

@@ -5,6 +5,7 @@
 #include "engine/option_groups.hpp"
 #include "studies/config/config_error.hpp"
 #include "studies/config/config_tree.hpp"
+#include "studies/config/design_config.hpp"
 #include "studies/config/grid.hpp"
 #include "studies/config/study_loader.hpp"
 #include "studies/config/toml_text.hpp"
@@ -117,8 +118,21 @@ Study study_shape(const std::string& config_toml, const std::vector<std::string>
       values.push_back(list);
     }
   }
+  // The design's factors after the sweep axes, all indexed by the design point (grid.cpp).
+  std::vector<std::string> sweep_keys;
+  for (const AxisDef& d : defs) sweep_keys.push_back(d.key);
+  const std::optional<DesignConfig> design = read_design(root, std::nullopt, sweep_keys);
+  const bool has_factors = design && !design->factors.empty();
+  const std::int64_t points = has_factors ? design->points : 1;
+  const std::vector<toml::array> factor_values = has_factors ? design_values(*design) : std::vector<toml::array>{};
+  const std::size_t n_sweep = defs.size();
+  for (std::size_t j = 0; j < factor_values.size(); ++j) {
+    defs.push_back({design->factors[j].key, nullptr, &factor_values[j]});
+    values.push_back(&factor_values[j]);
+  }
+  if (has_factors) s.design = study_design(*design, n_sweep);
   const std::vector<std::string> variables = axis_variables(defs);
-  std::int64_t cells = 1;
+  std::int64_t cells = points;
   for (std::size_t i = 0; i < defs.size(); ++i) {
     SweepAxis axis;
     axis.key = defs[i].key;
@@ -128,15 +142,17 @@ Study study_shape(const std::string& config_toml, const std::vector<std::string>
       if (axis.numeric) axis.numbers.push_back(v.value<double>().value_or(0.0));
       axis.labels.push_back(label_of(v));
     }
-    cells *= static_cast<std::int64_t>(values[i]->size());
+    if (i < n_sweep) cells *= static_cast<std::int64_t>(values[i]->size());
     if (cells > kMaxCells)
       throw ConfigError("sweep", "sweep expands to more than " + std::to_string(kMaxCells) + " cells");
     s.axes.push_back(std::move(axis));
   }
   for (std::int64_t c = 0; c < cells; ++c) {
     std::vector<int> index(defs.size());
-    std::int64_t rest = c;
-    for (std::size_t i = defs.size(); i-- > 0;) {  // last axis fastest
+    const auto point = static_cast<int>(c % points);  // the design point moves fastest
+    for (std::size_t i = n_sweep; i < defs.size(); ++i) index[i] = point;
+    std::int64_t rest = c / points;
+    for (std::size_t i = n_sweep; i-- > 0;) {  // last sweep axis fastest
       const auto n = static_cast<std::int64_t>(values[i]->size());
       index[i] = static_cast<int>(rest % n);
       rest /= n;

@@ -124,6 +124,16 @@ std::string config_text(const toml::table& root, ScenarioKind kind) {
     os << "[sweep]\n";
     for (auto&& [k, v] : *sweep) os << toml_key_text(k.str()) << " = " << toml_value_text(v) << "\n";
   }
+  if (const toml::table* design = root["design"].as_table()) {
+    if (root["sweep"].is_table()) os << "\n";
+    os << "[design]\n";
+    for (auto&& [k, v] : *design)
+      if (!v.is_table()) os << toml_key_text(k.str()) << " = " << toml_value_text(v) << "\n";
+    if (const toml::table* ranges = (*design)["ranges"].as_table()) {
+      os << "[design.ranges]\n";
+      for (auto&& [k, v] : *ranges) os << toml_key_text(k.str()) << " = " << toml_value_text(v) << "\n";
+    }
+  }
   std::string text = os.str();
   while (text.size() >= 2 && text[text.size() - 1] == '\n' && text[text.size() - 2] == '\n') text.pop_back();
   return text;

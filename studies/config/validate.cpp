@@ -17,14 +17,14 @@ namespace hmco::config {
 
 namespace {
 
-constexpr std::string_view kSections[] = {"study", "scenario", "agents", "learning", "human", "record", "sweep"};
+constexpr std::string_view kSections[] = {"study", "scenario", "agents", "learning", "human", "record", "sweep", "design"};
 
 void check_top_level(const toml::table& root) {
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
     if (std::find(std::begin(kSections), std::end(kSections), key) == std::end(kSections)) {
       throw ConfigError(key, key + " is not a known key: allowed top-level sections [study], [scenario], "
-                                   "[[agents]], [learning], [human], [record], [sweep]");
+                                   "[[agents]], [learning], [human], [record], [sweep], [design]");
     }
     if (key == "agents") {
       const toml::array* a = v.as_array();
