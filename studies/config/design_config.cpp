@@ -235,9 +235,9 @@ std::vector<toml::array> design_values(const DesignConfig& design) {
     values.reserve(static_cast<std::size_t>(design.points));
     for (std::int64_t i = 0; i < design.points; ++i) {
       const double u = unit[static_cast<std::size_t>(i) * d + j];
-      double x = f.log ? std::exp(std::log(f.low) + u * (std::log(f.high) - std::log(f.low)))
-                       : f.low + u * (f.high - f.low);
-      x = std::clamp(x, f.low, f.high);  // exp∘log and the product may round past a bound
+      // u = 0 gives low exactly; the clamp keeps a value that rounds past high inside the range.
+      double x = f.log ? f.low * std::exp(u * std::log(f.high / f.low)) : f.low + u * (f.high - f.low);
+      x = std::clamp(x, f.low, f.high);
       if (f.integer) values.push_back(static_cast<std::int64_t>(std::llround(x)));
       else values.push_back(x);
     }

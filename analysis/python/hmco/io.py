@@ -121,6 +121,7 @@ DIMENSIONS = ("run", "update", "param", "cell", "agent", "episode")  # episode i
 RUN_VARIABLES = _run_schema.RUN_VARIABLES
 OPTIONAL_VARIABLES = _run_schema.OPTIONAL_VARIABLES
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
+DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md "Designs"); a reserved name
 # Variables with a leading `run` dimension that every schema-v2 file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 _H5_NAME = _run_schema.H5_NAMES
@@ -317,7 +318,7 @@ class _Checker:
 
     def outputs(self, lengths: dict[str, int], axes: list[str]) -> dict[str, tuple]:
         """{name: dims} of the scenario outputs, each a float64 (run) or (run, update) variable."""
-        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), "status_label"}
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), DESIGN_POINT, "status_label"}
         out = {}
         for name in self.output_names():
             if name in reserved or name in out or name in axes or name.endswith("_run"):
@@ -448,7 +449,7 @@ class _Checker:
         if len(axes) > limits.MAX_SWEEP_AXES:
             raise self.fail(f"root attribute 'sweep_axes' names {len(axes)} axes, allowed at most "
                             f"{limits.MAX_SWEEP_AXES}")
-        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), "status_label"}
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), DESIGN_POINT, "status_label"}
         for i, a in enumerate(axes):
             if a in reserved or a in axes[:i]:
                 raise self.fail(f"sweep axis '{a}' (root attribute sweep_axes) repeats or uses a reserved name")
@@ -465,6 +466,29 @@ class _Checker:
             if not self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute"):
                 raise self.fail(f"sweep axis '{a}': attribute 'config_key' is empty")
         return axes
+
+    def design(self, lengths: dict[str, int]) -> dict | None:
+        """The design's root attributes and design_point (FORMAT.md "Designs"), or None without them."""
+        attrs = self.f.attrs
+        if "design_method" not in attrs:
+            if DESIGN_POINT in self.f:
+                raise self.fail(f"variable '{DESIGN_POINT}' without root attribute 'design_method'")
+            return None
+        d = self.dataset(DESIGN_POINT)
+        if d is None:
+            raise self.fail(f"root attribute 'design_method' without variable '{DESIGN_POINT}'")
+        if d.shape != (lengths["cell"],) or d.dtype != np.dtype("int32"):
+            raise self.fail(f"variable '{DESIGN_POINT}' has shape {d.shape} and type {d.dtype}, expected "
+                            f"({lengths['cell']},) int32")
+        found = {"method": self.attr_str(attrs, "design_method", "root attribute"),
+                 "factors": self.attr_str(attrs, "design_factors", "root attribute").split(),
+                 "samples": self.attr_int(attrs, "design_samples", "root attribute"),
+                 "seed": self.attr_int(attrs, "design_seed", "root attribute"),
+                 "scramble": self.attr_int(attrs, "design_scramble", "root attribute"),
+                 "point": np.asarray(self.read(d))}
+        if "design_levels" in attrs:
+            found["levels"] = self.attr_int(attrs, "design_levels", "root attribute")
+        return found
 
     def status_flags(self, d) -> None:
         attrs = d.attrs
@@ -595,11 +619,16 @@ class _Checker:
         after check()."""
         import h5py
 
-        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values()}
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *_H5_NAME.values(), DESIGN_POINT}
         params = (self.strings(self.dataset("param_name"), "param_name"),
                   self.strings(self.dataset("param_units"), "param_units"))
+        file_axes = {}  # config_key -> values of the numeric axes (a design factor's values are the file's)
+        for a in axes:
+            d = self.dataset(a)
+            if h5py.check_string_dtype(d.dtype) is None:
+                file_axes[self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute")] = np.asarray(self.read(d))
         try:  # a scenario this reader does not know (a plugin's): its parameter layout is the file's
-            expected = study_match.Expected(config, reserved, params)
+            expected = study_match.Expected(config, reserved, params, file_axes)
         except study_match.ConfigProblem as e:
             raise self.fail(f"root attribute 'config_toml' {e}") from None
         attrs = self.f.attrs
@@ -616,6 +645,7 @@ class _Checker:
         }
         for name in STRING_VARIABLES:
             structure[name] = self.strings(self.dataset(name), name)
+        structure["design"] = self.design(lengths)
         for a in axes:
             d = self.dataset(a)
             values = (np.asarray(self.strings(d, a), dtype=object) if h5py.check_string_dtype(d.dtype) is not None

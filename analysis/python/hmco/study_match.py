@@ -111,7 +111,7 @@ class Expected:
     """The structure hmco's writer gives the study of `config` (a tomllib dict). `file_params`, the
     file's (param_name, param_units), is the parameter layout of a scenario whose module states none."""
 
-    def __init__(self, config: dict, reserved: set[str], file_params=None):
+    def __init__(self, config: dict, reserved: set[str], file_params=None, file_axes=None):
         self.kind = _get(config, "scenario.kind", str)
         agent_params = _agent_params(self.kind)
         if agent_params is None and file_params is None:
@@ -134,11 +134,21 @@ class Expected:
         sweep = config.get("sweep", {})
         if not isinstance(sweep, dict) or not all(isinstance(v, list) and v for v in sweep.values()):
             raise ConfigProblem("'sweep' is not a table of non-empty arrays")
-        self.axis_keys = sorted(sweep)
-        self.axis_values = [sweep[k] for k in self.axis_keys]
+        self.design = _design(config)
+        factors = sorted(self.design["ranges"]) if self.design else []
+        for key in factors:
+            if key in sweep:
+                raise ConfigProblem(f"has '{key}' both in [sweep] and in [design.ranges]")
+        sweep_keys = sorted(sweep)
+        self.n_sweep = len(sweep_keys)
+        self.axis_keys = sweep_keys + factors  # the design's factors after the sweep's axes
+        self.axis_values = [sweep[k] for k in sweep_keys]
         self.axis_names = axis_variables(self.axis_keys, reserved)
-        self.cells = math.prod(len(v) for v in self.axis_values)
+        self.points = self.design["points"] if self.design else 1
+        self.cells = math.prod(len(v) for v in self.axis_values) * self.points
         self.runs = self.cells * self.replicates
+        self._file_axes = file_axes or {}
+        self._config = config
         # The grid is a product of independent axes, so the maxima over the cells are those over
         # each key's values (no loop over the cells, whose number a config can make huge).
         values = {key: self._values(config, sweep, key, kind) for key, kind in (
@@ -154,9 +164,15 @@ class Expected:
         self.episodes = max(max(bounds), 1) if _get(config, "record.episodes", bool) else 0
         self.human = any(v != "none" for v in values["human.adapt"])
 
-    @staticmethod
-    def _values(config: dict, sweep: dict, key: str, kind) -> list:
-        """The values `key` takes over the cells (human.adapt: "none" in a config without [human])."""
+    def _values(self, config: dict, sweep: dict, key: str, kind) -> list:
+        """The values `key` takes over the cells (human.adapt: "none" in a config without [human]);
+        a design factor's are the file's (checked against its range by mismatch)."""
+        if self.design and key in self.design["ranges"]:
+            low, high = self.design["ranges"][key]
+            values = self._file_axes.get(key, np.asarray([low, high]))
+            if kind is int and not all(float(v).is_integer() for v in values):
+                raise ConfigProblem(f"design factor '{key}' holds a value that is not an integer")
+            return [int(v) for v in np.unique(values)] if kind is int else list(np.unique(values))
         if key in sweep:
             return [_typed(v, f"sweep.{key}", kind) for v in sweep[key]]
         if key == "human.adapt" and "human" not in config:
@@ -187,10 +203,13 @@ class Expected:
             units += [u for _, u in pairs]
         return names, units
 
-    def axis_cells(self, i: int) -> list:
-        """Axis i's value in every cell, first axis slowest."""
+    def axis_cells(self, i: int) -> list | None:
+        """Axis i's value in every cell, first axis slowest; None for a design factor (its values are
+        a sequence only the engine computes: mismatch checks them against their range)."""
+        if i >= self.n_sweep:
+            return None
         sizes = [len(v) for v in self.axis_values]
-        inner = math.prod(sizes[i + 1:])
+        inner = math.prod(sizes[i + 1:]) * self.points
         index = (np.arange(self.cells) // inner) % sizes[i]
         return [self.axis_values[i][j] for j in index]
 
@@ -231,6 +250,11 @@ def mismatch(found: dict, expected: Expected) -> str | None:
         if key != want_key:
             return _differs(f"the config_key of sweep axis '{variable}'", f"'{key}'", f"'{want_key}'")
         want = expected.axis_cells(i)
+        if want is None:
+            problem = _factor_mismatch(variable, key, values, expected)
+            if problem:
+                return problem
+            continue
         numeric_file = values.dtype.kind in "iuf"
         numeric_config = all(_is_number(v) for v in want)
         if numeric_file != numeric_config:
@@ -244,8 +268,84 @@ def mismatch(found: dict, expected: Expected) -> str | None:
             labels = [_label(v) for v in want]
             if all(x is not None for x in labels) and list(values) != labels:
                 return _differs(f"sweep axis '{variable}'", _list_text(values), _list_text(labels))
+    problem = _design_mismatch(found.get("design"), expected)
+    if problem:
+        return problem
     if found["human"] != expected.human:
         return ("the file has the adapting human's variables (human_kp) but its config has no adapting human"
                 if found["human"] else
                 "the file lacks the adapting human's variables (human_kp) that its config's adapting human has")
+    return None
+
+
+_DESIGN_METHODS = ("grid", "sobol", "saltelli", "lhs", "random", "morris")
+
+
+def _design(config: dict) -> dict | None:
+    """The [design] of a resolved config (studies/config/design_config.hpp), None without one or for
+    method = "grid": method, samples, seed, scramble, levels, ranges {key: (low, high)}, points P."""
+    design = config.get("design")
+    if design is None:
+        return None
+    if not isinstance(design, dict):
+        raise ConfigProblem("'design' is not a table")
+    method = _get(design, "method", str)
+    if method not in _DESIGN_METHODS:
+        raise ConfigProblem(f"'design.method' = {method!r} is not a design method")
+    if method == "grid":
+        return None
+    out = {"method": method, "samples": _get(design, "samples", int), "seed": _get(design, "seed", int),
+           "scramble": _get(design, "scramble", bool) if method in ("sobol", "saltelli") else False,
+           "levels": _get(design, "levels", int) if method == "morris" else None, "ranges": {}}
+    ranges = _get(design, "ranges", dict)
+    for key, r in ranges.items():
+        if not isinstance(r, dict) or not all(_is_number(r.get(b)) for b in ("low", "high")):
+            raise ConfigProblem(f"'design.ranges.{key}' is not {{ low, high }}")
+        out["ranges"][key] = (float(r["low"]), float(r["high"]))
+    n, d = out["samples"], len(ranges)
+    out["points"] = n * (d + 2) if method == "saltelli" else n * (d + 1) if method == "morris" else n
+    return out
+
+
+def _factor_mismatch(variable: str, key: str, values, expected: Expected) -> str | None:
+    """A design factor: numbers within its range, whole for an integer key, the same at every cell of
+    one design point (cell = sweep_cell * P + point)."""
+    if values.dtype.kind not in "iuf":
+        return _differs(f"design factor '{variable}'", "text", "numeric")
+    low, high = expected.design["ranges"][key]
+    got = values.astype(np.float64)
+    if not (np.isfinite(got).all() and (got >= low).all() and (got <= high).all()):
+        return f"design factor '{variable}' holds a value outside its range [{low:g}, {high:g}] ([design.ranges])"
+    try:
+        integer = isinstance(_get(expected._config, key), int) and not isinstance(_get(expected._config, key), bool)
+    except ConfigProblem:
+        integer = False
+    if integer and not all(float(v).is_integer() for v in got):
+        return f"design factor '{variable}' holds a value that is not an integer ({key} is an integer key)"
+    P = expected.points
+    if got.size and not np.array_equal(got, np.tile(got[:P], got.size // P)):
+        return f"design factor '{variable}' differs between two cells of one design point"
+    return None
+
+
+def _design_mismatch(found: dict | None, expected: Expected) -> str | None:
+    """The design's root attributes and design_point against the config's [design]."""
+    want = expected.design
+    if want is None or found is None:
+        if (want is None) != (found is None):
+            return ("the file has design attributes (design_method) but its config no [design]" if found else
+                    "the file lacks the design attributes (design_method) of its config's [design]")
+        return None
+    names = expected.axis_names[expected.n_sweep:]
+    for attr, got, exp in (("design_method", found["method"], want["method"]),
+                           ("design_factors", found["factors"], names),
+                           ("design_samples", found["samples"], want["samples"]),
+                           ("design_seed", found["seed"], want["seed"]),
+                           ("design_scramble", found["scramble"], int(want["scramble"])),
+                           ("design_levels", found.get("levels"), want["levels"])):
+        if got != exp:
+            return _differs(f"root attribute '{attr}'", str(got), str(exp))
+    point = np.arange(expected.cells, dtype=np.int64) % expected.points
+    if not np.array_equal(found["point"].astype(np.int64), point):
+        return _differs("variable 'design_point'", _list_text(found["point"].tolist()), _list_text(point.tolist()))
     return None
