@@ -147,7 +147,7 @@ inline constexpr const char* kEnvSteps = "env_steps";
 inline constexpr const char* kCreatedUtc = "created_utc";
 inline constexpr const char* kSweepAxes = "sweep_axes";  // sweep-axis variable names, space-separated, axis order
 inline constexpr const char* kScenarioOutputs = "scenario_outputs";  // scenario-output names, space-separated (schema 3)
-// Only with a [design] (FORMAT.md "Designs"): its method, its factors' variable names (space-separated,
+// Only with a [design] (FORMAT.md §4.3): its method, its factors' variable names (space-separated,
 // factor order; also the last names of sweep_axes), N, seed, scramble (0/1), and levels (morris only).
 inline constexpr const char* kDesignMethod = "design_method";
 inline constexpr const char* kDesignFactors = "design_factors";

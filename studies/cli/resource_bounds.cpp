@@ -265,6 +265,7 @@ i64 result_file_bytes(const Study& study, bool episodes, i64 stored_runs) {
       values.push_back(axis.labels.at(static_cast<std::size_t>(index.at(i))));
     bytes = add(bytes, string_variable_bytes(values));
   }
+  if (study.design) bytes = add(bytes, scale_like_bytes(sz(study.cells.size()), 4));  // design_point, int32 (cell)
 
   // Per-run variables, chunked by results::chunk_shape.
   const auto shape_of = [&](const results::RunVariable& v) {

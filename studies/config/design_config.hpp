@@ -1,6 +1,6 @@
 #pragma once
 // The [design] table of a study file: a sampling design over numeric keys, each point a cell
-// (analysis/results/FORMAT.md "Designs", engine/MODEL.md). Its keys, defaults and ranges are
+// (analysis/results/FORMAT.md §4.3, engine/MODEL.md). Its keys, defaults and ranges are
 // described here once (kDesignKeys); the loader, `hmco plan` and the stored study read them.
 //
 //   [design]

@@ -1,6 +1,6 @@
 #pragma once
 // The points of a study design in the unit cube [0, 1)^d, by method (analysis/results/FORMAT.md
-// "Designs" gives the order; studies/config/design_config.hpp reads the [design] table). Each is a
+// §4.3 gives the order; studies/config/design_config.hpp reads the [design] table). Each is a
 // pure function of its arguments: the same points for any thread, lane, shard or rank.
 #include <cstdint>
 #include <string_view>

@@ -1,5 +1,5 @@
 """[design] studies through the hmco program (studies/config/design_config.hpp, analysis/results/FORMAT.md
-"Designs"): the unscrambled Sobol' points are exactly scipy's, Saltelli's A/B/AB_i blocks come from a
+§4.3): the unscrambled Sobol' points are exactly scipy's, Saltelli's A/B/AB_i blocks come from a
 2d-dimensional scipy sequence, and the file is the same for any threads, lanes and shards.
 
 Input: HMCO_EXE (set by ctest); scipy (Debian python3-scipy) for the sequence comparisons."""

@@ -121,7 +121,7 @@ DIMENSIONS = ("run", "update", "param", "cell", "agent", "episode")  # episode i
 RUN_VARIABLES = _run_schema.RUN_VARIABLES
 OPTIONAL_VARIABLES = _run_schema.OPTIONAL_VARIABLES
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
-DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md "Designs"); a reserved name
+DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md §4.3); a reserved name
 # Variables with a leading `run` dimension that every schema-v2 file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 _H5_NAME = _run_schema.H5_NAMES
@@ -468,7 +468,7 @@ class _Checker:
         return axes
 
     def design(self, lengths: dict[str, int]) -> dict | None:
-        """The design's root attributes and design_point (FORMAT.md "Designs"), or None without them."""
+        """The design's root attributes and design_point (FORMAT.md §4.3), or None without them."""
         attrs = self.f.attrs
         if "design_method" not in attrs:
             if DESIGN_POINT in self.f:
