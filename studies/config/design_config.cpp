@@ -19,7 +19,11 @@ constexpr int kDefaultLevels = 4;
 constexpr int kMaxLevels = 1000;
 constexpr std::int64_t kMaxSeed = INT64_MAX;  // a TOML integer
 
-const char* kMethods = "\"grid\", \"sobol\", \"saltelli\", \"lhs\", \"random\", \"morris\"";
+std::string methods_text() {  // "\"grid\", \"sobol\", …" from the name table
+  std::string out;
+  for (std::string_view name : kDesignMethodNames) out += (out.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+  return out;
+}
 
 bool uses_scramble(DesignMethod m) { return m == DesignMethod::kSobol || m == DesignMethod::kSaltelli; }
 
@@ -41,11 +45,11 @@ double number_in(const toml::node& n, const std::string& key) {
 
 DesignMethod method_of(const toml::node* n) {
   const std::string key = "design.method";
-  if (!n) throw ConfigError(key, "design.method is required in a [design] table: allowed " + std::string(kMethods));
+  if (!n) throw ConfigError(key, "design.method is required in a [design] table: allowed " + methods_text());
   if (const auto* s = n->as_string())
     for (std::size_t i = 0; i < std::size(kDesignMethodNames); ++i)
       if (s->get() == kDesignMethodNames[i]) return static_cast<DesignMethod>(i);
-  throw ConfigError(key, key + " = " + toml_value_text(*n) + " is not a design method: allowed " + kMethods);
+  throw ConfigError(key, key + " = " + toml_value_text(*n) + " is not a design method: allowed " + methods_text());
 }
 
 // The key's row for the scenario kind, as a sweep axis is checked (validate.cpp validate_sweep).
@@ -114,18 +118,6 @@ DesignFactor read_factor(const toml::table& root, const std::string& key, const 
 }
 
 }  // namespace
-
-const std::vector<DesignKey> kDesignKeys = {
-    {"design.method", "", kMethods, "the design; \"grid\" is the plain [sweep]"},
-    {"design.samples", "", "[1, 1000000]",
-     "N: points (sobol, lhs, random), base samples (saltelli: N·(d+2) points), trajectories (morris: N·(d+1) points)"},
-    {"design.seed", "1", "[0, 2^63-1]", "the design's draws (scrambling, lhs, random, morris), Philox keyed by it"},
-    {"design.scramble", "false", "true, false",
-     "sobol, saltelli: linear matrix scramble + digital shift; false = the plain Joe–Kuo sequence"},
-    {"design.levels", "4", "even, [2, 1000]", "morris: grid levels p; a step is Δ = p / (2 (p − 1))"},
-    {"design.ranges.\"<key>\"", "", "{ low, high, scale = \"linear\" | \"log\" }",
-     "one numeric key per factor, low < high within the key's range; log needs low > 0; integer keys rounded"},
-};
 
 std::string DesignConfig::method_name() const {
   return std::string(kDesignMethodNames[static_cast<std::size_t>(draws.method)]);

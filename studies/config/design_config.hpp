@@ -1,7 +1,7 @@
 #pragma once
 // The [design] table of a study file: a sampling design over numeric keys, each point a cell
-// (analysis/results/FORMAT.md §4.3, engine/MODEL.md). Its keys, defaults and ranges are
-// described here once (kDesignKeys); the loader, `hmco plan` and the stored study read them.
+// (analysis/results/FORMAT.md §4.3; the keys for users: DESIGN.md "Designs"). The defaults and
+// ranges are design_config.cpp's constants, which the checks and their messages read.
 //
 //   [design]
 //   method = "sobol"     # grid | sobol | saltelli | lhs | random | morris
@@ -40,15 +40,6 @@ struct DesignConfig {
   std::int64_t points = 1;            // P per sweep cell
   std::string method_name() const;
 };
-
-// One [design] key as the docs and messages state it.
-struct DesignKey {
-  const char* key;
-  const char* default_text;  // "" = required (sobol … morris)
-  const char* allowed;
-  const char* meaning;
-};
-extern const std::vector<DesignKey> kDesignKeys;
 
 // The [design] table checked against the scenario kind's keys and the sweep (`swept` = the [sweep]
 // keys): nullopt without one. ConfigError naming the key and its allowed values for an unknown key
