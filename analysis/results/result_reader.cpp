@@ -29,6 +29,7 @@ class Reader {
   void read_dimensions();
   void read_static_variables();
   void read_outputs();
+  void read_design();
   void read_run_variables(const ReadOptions& options);
   void check_runs(const ReadOptions& options) const;
   RecordShape shape() const { return shape_of(out_); }
@@ -154,6 +155,29 @@ void Reader::read_static_variables() {
     }
     out_.axes.push_back(std::move(axis));
   }
+  read_design();
+}
+
+void Reader::read_design() {
+  const std::string point_name(kDesignPoint);
+  const bool point = has_link(file_, point_name, path_);
+  if (!has_attribute(file_, attr::kDesignMethod, path_)) {
+    if (point) fail("variable 'design_point' without root attribute 'design_method'");
+    return;
+  }
+  FileDesign d;
+  d.method = text(attr::kDesignMethod);
+  d.factors = text(attr::kDesignFactors);
+  d.samples = read_attribute<std::int64_t>(file_, attr::kDesignSamples, path_);
+  d.seed = read_attribute<std::uint64_t>(file_, attr::kDesignSeed, path_);
+  d.scramble = read_attribute<std::int32_t>(file_, attr::kDesignScramble, path_) != 0;
+  if (has_attribute(file_, attr::kDesignLevels, path_))
+    d.levels = read_attribute<std::int32_t>(file_, attr::kDesignLevels, path_);
+  const Element int32 = Element::kInt32;
+  const H5Handle ds = variable(point_name, point_name, {static_cast<hsize_t>(out_.cells)}, &int32);
+  d.point.resize(static_cast<std::size_t>(out_.cells));
+  read_all(ds.get(), H5T_NATIVE_INT32, d.point.data(), d.point.size(), where(point_name));
+  out_.design = std::move(d);
 }
 
 // The scenario outputs the file describes (schema 3: root attribute scenario_outputs), or, in a

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,6 +33,16 @@ struct CellCoordinate {
   std::vector<std::string> labels;  // (cells) otherwise
 };
 
+// A [design]'s record in the file (FORMAT.md §4.3): root attributes and design_point (cells).
+struct FileDesign {
+  std::string method, factors;      // factors: variable names, space-separated
+  std::int64_t samples = 0;
+  std::uint64_t seed = 0;
+  bool scramble = false;
+  int levels = 0;                   // 0 without design_levels (not morris)
+  std::vector<std::int32_t> point;  // (cells)
+};
+
 struct ResultFile {
   std::string path;
   int schema_version = 0;
@@ -48,6 +59,7 @@ struct ResultFile {
   std::vector<std::string> param_names, param_units;  // (params)
   std::vector<std::string> agent_names;               // (agents)
   std::vector<CellCoordinate> axes;                   // in the study's axis order
+  std::optional<FileDesign> design;                   // only with a [design]
   // The scenario outputs (engine/scenarios/run_output.hpp) as the file describes them (root
   // attribute scenario_outputs, each variable's units and long_name), in order; the HDF5 dataset of
   // each (its name; in a schema-2 file the variable that held it, adopt_schema2_outputs).

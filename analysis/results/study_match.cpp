@@ -69,6 +69,30 @@ std::string axis_mismatch(const ResultFile& f, const Study& s) {
   return "";
 }
 
+// The design's attributes and design_point as the writer stores them (result_layout.cpp).
+std::string design_mismatch(const ResultFile& f, const Study& s) {
+  if (!f.design || !s.design) {
+    if (f.design.has_value() == s.design.has_value()) return "";
+    return f.design ? "the file has design attributes (design_method) but its config no [design]"
+                    : "the file lacks the design attributes (design_method) of its config's [design]";
+  }
+  const FileDesign& got = *f.design;
+  const StudyDesign& want = *s.design;
+  std::string factors;
+  for (std::size_t i = want.first_factor; i < s.axes.size(); ++i) factors += (factors.empty() ? "" : " ") + s.axes[i].variable;
+  const auto n = [](auto v) { return std::to_string(v); };
+  if (got.method != want.method) return differs("root attribute 'design_method'", "'" + got.method + "'", "'" + want.method + "'");
+  if (got.factors != factors) return differs("root attribute 'design_factors'", "'" + got.factors + "'", "'" + factors + "'");
+  if (got.samples != want.samples) return differs("root attribute 'design_samples'", n(got.samples), n(want.samples));
+  if (got.seed != want.seed) return differs("root attribute 'design_seed'", n(got.seed), n(want.seed));
+  if (got.scramble != want.scramble) return differs("root attribute 'design_scramble'", n(int(got.scramble)), n(int(want.scramble)));
+  if (got.levels != want.levels) return differs("root attribute 'design_levels'", n(got.levels), n(want.levels));
+  for (std::size_t c = 0; c < got.point.size(); ++c)
+    if (got.point[c] != static_cast<std::int64_t>(c) % want.points)
+      return differs("design_point of cell " + n(c), n(got.point[c]), n(static_cast<std::int64_t>(c) % want.points));
+  return "";
+}
+
 std::string outputs_text(const std::vector<OutputColumn>& outputs) {
   std::string text;
   for (const OutputColumn& c : outputs) text += (text.empty() ? "" : ", ") + c.name + (c.per_update ? "(update)" : "");
@@ -124,6 +148,7 @@ std::string study_mismatch(const ResultFile& f, const Study& s) {
   if (f.agent_names != s.agent_names())
     return differs("agent_name", list_text(f.agent_names), list_text(s.agent_names()));
   if (std::string axes = axis_mismatch(f, s); !axes.empty()) return axes;
+  if (std::string design = design_mismatch(f, s); !design.empty()) return design;
   // The scenario outputs its config gives it (an adapting human's state exactly when some cell has one).
   std::vector<OutputColumn> file_outputs = f.outputs, study_outputs = study_output_columns(s);
   for (std::vector<OutputColumn>* list : {&file_outputs, &study_outputs})

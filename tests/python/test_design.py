@@ -155,3 +155,21 @@ def test_a_file_whose_design_disagrees_with_its_config_is_refused(tmp_path, muta
     bad = variant(good, tmp_path / "bad.h5", mutate)
     with pytest.raises(hmco.FormatError, match=message):
         hmco.load(bad)
+
+
+@needs_exe
+@pytest.mark.parametrize("mutate, message", [
+    (_set("twist_deg", 3, 0.25), "sweep axis 'twist_deg'"),
+    (_set("design_point", 2, 7), "design_point of cell 2"),
+    (_attr("design_seed", np.uint64(2)), "root attribute 'design_seed'"),
+    (_attr("design_factors", "twist_deg"), "root attribute 'design_factors'"),
+])
+def test_the_cpp_readers_refuse_a_design_that_disagrees_with_its_config(tmp_path, mutate, message):
+    from hmco_testfiles import variant
+
+    good = run(tmp_path, study_text("sobol", 8, ["scenario.twist_deg", "learning.lm_lambda0"]), tmp_path / "g.h5")
+    assert subprocess.run([EXE, "summarize", str(good)], capture_output=True).returncode == 0
+    bad = variant(good, tmp_path / "bad.h5", mutate)
+    r = subprocess.run([EXE, "summarize", str(bad)], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "does not match its own config_toml" in r.stderr and message in r.stderr, r.stderr
