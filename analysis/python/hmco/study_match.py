@@ -19,6 +19,10 @@ are those of analysis/results/FORMAT.md:
   the section (`agents.machine.sigma` → `machine_sigma`), or by the whole key with `.` → `_` when
   that name is reserved or shared; its config_key; numeric exactly when its values are numbers;
   its value in every cell (first axis slowest; strings and booleans as text);
+* a [design] (FORMAT.md §4.3): its factors after the sweep axes (names by the same rule, applied to
+  both together), cell = sweep_cell * P + point; each factor numeric, within its [design.ranges]
+  range, whole for an integer key, equal at every cell of one point (the sequence itself only the
+  engine computes: the C++ readers compare the values); the design attributes and design_point;
 * the adapting human's variables (human_kp, human_kp_final) exactly when some cell has
   human.adapt other than "none" (a config without [human] predates them: none).
 A scenario whose module states no layout (a plugin's, read without the plugin: DESIGN.md "Writing a
