@@ -22,7 +22,8 @@ UNIT_KEYS = sorted(["scenario.twist_deg", "scenario.twist_deg_end", "scenario.hu
 def study_text(method, samples, keys, extra=""):
     ranges = "".join(f'"{k}" = {{ low = 0.0, high = 1.0 }}\n' for k in keys)
     return (f'[study]\nreplicates = 2\n[scenario]\nkind = "joystick"\nhorizon = 5\n[learning]\nmax_updates = 2\n'
-            f'n_min = 2\nn_max = 4\n{extra}[design]\nmethod = "{method}"\nsamples = {samples}\n[design.ranges]\n{ranges}')
+            f'n_min = 2\nn_max = 4\n{extra}[design]\nmethod = "{method}"\nsamples = {samples}\n'
+            f'[design.ranges]\n{ranges}')
 
 
 def run(tmp_path, text, out, *args):

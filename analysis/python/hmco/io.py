@@ -626,7 +626,8 @@ class _Checker:
         for a in axes:
             d = self.dataset(a)
             if h5py.check_string_dtype(d.dtype) is None:
-                file_axes[self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute")] = np.asarray(self.read(d))
+                key = self.attr_str(d.attrs, "config_key", f"sweep axis '{a}': attribute")
+                file_axes[key] = np.asarray(self.read(d))
         try:  # a scenario this reader does not know (a plugin's): its parameter layout is the file's
             expected = study_match.Expected(config, reserved, params, file_axes)
         except study_match.ConfigProblem as e:
