@@ -76,6 +76,9 @@ const KeySpec* factor_spec(const toml::table& root, const std::string& key, Scen
 DesignFactor read_factor(const toml::table& root, const std::string& key, const toml::node& v,
                          std::optional<ScenarioKind> kind) {
   const std::string where = range_key(key);
+  if (key.find('.') == std::string::npos)  // an unquoted dotted key made nested tables
+    throw ConfigError(where, where + " is not a key path: write the key in quotes, e.g. \"learning.alpha0\" = "
+                                     "{ low = 0.05, high = 2.0 }");
   const toml::table* t = v.as_table();
   if (!t)
     throw ConfigError(where, where + " = " + toml_value_text(v) +

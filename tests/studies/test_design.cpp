@@ -204,6 +204,8 @@ std::vector<BadDesign> bad_designs() {
        {"design.ranges.\"agents.robot.sigma\"", "no agent \"robot\""}},
       {"also_swept", design(ok) + "[sweep]\n\"learning.alpha0\" = [0.5, 0.9]\n",
        {"design.ranges.\"learning.alpha0\"", "also a [sweep] axis"}},
+      {"unquoted_key", design(ok, "learning.alpha0 = { low = 0.1, high = 1 }\n"),
+       {"design.ranges.learning is not a key path", "in quotes"}},
       {"design_not_table", "design = 3\n" + kJoy, {"design", "must be a table"}},
   };
 }
