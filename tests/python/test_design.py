@@ -174,3 +174,33 @@ def test_the_cpp_readers_refuse_a_design_that_disagrees_with_its_config(tmp_path
     r = subprocess.run([EXE, "summarize", str(bad)], capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
     assert "does not match its own config_toml" in r.stderr and message in r.stderr, r.stderr
+
+
+@needs_exe
+def test_a_float_key_written_as_an_integer_literal_is_a_float_factor(tmp_path):
+    # `twist_deg = 40` is a float key written without a decimal point: its design values are not whole,
+    # and the file loads (the key's type comes from the key table, not from the literal).
+    import hmco
+
+    text = study_text("sobol", 8, ["scenario.twist_deg"]).replace('kind = "joystick"\n',
+                                                                   'kind = "joystick"\ntwist_deg = 40\n')
+    ds = hmco.load(run(tmp_path, text, tmp_path / "f.h5"))
+    assert not np.all(np.mod(ds["twist_deg"].values, 1.0) == 0.0)
+
+
+@needs_exe
+def test_an_integer_factor_with_a_fraction_is_refused(tmp_path):
+    import hmco
+    from hmco.study import _core
+    from hmco_testfiles import variant
+
+    try:
+        _core()
+    except Exception:
+        pytest.skip("the integer check needs the key table of hmco._core (HMCO_CORE)")
+    text = study_text("sobol", 8, []).replace("[design.ranges]\n", '[design.ranges]\n"scenario.horizon" = { low = 2, high = 9 }\n')
+    good = run(tmp_path, text, tmp_path / "g.h5")
+    assert np.all(np.mod(hmco.load(good)["horizon"].values, 1.0) == 0.0)  # integer keys are rounded
+    bad = variant(good, tmp_path / "bad.h5", _set("horizon", 3, 4.5))
+    with pytest.raises(hmco.FormatError, match="not an integer"):
+        hmco.load(bad)

@@ -311,6 +311,18 @@ def _design(config: dict) -> dict | None:
     return out
 
 
+def _integer_key(key: str) -> bool:
+    """Whether `key` is an integer key, from the key table (`hmco keys`) when hmco._core is built. The
+    stored config cannot tell: a float key may be written as `twist_deg = 40`. Without the module (or
+    for a plugin's key it has not loaded) no whole-number check is made; the C++ readers make it."""
+    try:
+        from .study import _core
+        rows = _core().keys()
+    except Exception:  # no native module: nothing to look the type up in
+        return False
+    return any(r["key"] == key and r["type"] == "integer" for r in rows)
+
+
 def _factor_mismatch(variable: str, key: str, values, expected: Expected) -> str | None:
     """A design factor: numbers within its range, whole for an integer key, the same at every cell of
     one design point (cell = sweep_cell * P + point)."""
@@ -320,11 +332,7 @@ def _factor_mismatch(variable: str, key: str, values, expected: Expected) -> str
     got = values.astype(np.float64)
     if not (np.isfinite(got).all() and (got >= low).all() and (got <= high).all()):
         return f"design factor '{variable}' holds a value outside its range [{low:g}, {high:g}] ([design.ranges])"
-    try:
-        integer = isinstance(_get(expected._config, key), int) and not isinstance(_get(expected._config, key), bool)
-    except ConfigProblem:
-        integer = False
-    if integer and not all(float(v).is_integer() for v in got):
+    if _integer_key(key) and not all(float(v).is_integer() for v in got):
         return f"design factor '{variable}' holds a value that is not an integer ({key} is an integer key)"
     P = expected.points
     if got.size and not np.array_equal(got, np.tile(got[:P], got.size // P)):
