@@ -4,17 +4,17 @@
 
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/result_file.hpp"
+#include "analysis/results/schema.hpp"
 
 namespace hmco::sensitivity {
 namespace {
 
-// The design's names in the file (FORMAT.md, designs); their home is schema.hpp's attr list once the
-// writer of designs defines them there.
-constexpr const char* kMethod = "design_method";
-constexpr const char* kFactors = "design_factors";
-constexpr const char* kSamples = "design_samples";
-constexpr const char* kLevels = "design_levels";
-constexpr const char* kPoint = "design_point";
+// The design's names in the file (analysis/results/FORMAT.md §4.3), as its writer defines them.
+constexpr const char* kMethod = results::attr::kDesignMethod;
+constexpr const char* kFactors = results::attr::kDesignFactors;
+constexpr const char* kSamples = results::attr::kDesignSamples;
+constexpr const char* kLevels = results::attr::kDesignLevels;
+const std::string kPoint(results::kDesignPoint);
 
 // A variable over `cell`: one dimension of length cells (else DesignError naming it).
 void check_over_cells(hid_t dataset, std::int64_t cells, const std::string& where) {
