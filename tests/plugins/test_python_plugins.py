@@ -177,7 +177,7 @@ def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_pa
                    capture_output=True, timeout=300)
     ds = hmco.load(out)
     assert "hmco._core" not in sys.modules, "reading needs no native module and no plugin"
-    assert ds.attrs["scenario_outputs"] == ["mean_action", "optimum_final"]
+    assert ds.attrs["scenario_outputs"].split() == ["mean_action", "optimum_final"]
     assert ds["mean_action"].dims == ("run", "update") and ds["optimum_final"].dims == ("run",)
     assert ds["mean_action"].attrs["units"] == "m" and ds["mean_action"].attrs["hmco_role"] == "scenario output"
     assert ds["optimum_final"].attrs["long_name"] == "the optimum c at the end of the run"

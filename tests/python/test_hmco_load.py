@@ -57,7 +57,7 @@ def test_dimensions_coordinates_and_dtypes(joy):
 
 
 def test_config_parsed(joy):
-    cfg = joy.attrs["config"]
+    cfg = joy.hmco.config
     assert cfg["study"]["name"] == "joystick_tiny"
     assert cfg["scenario"]["twist_deg"] == 10
     assert cfg["learning"]["max_updates"] == 40

@@ -264,4 +264,4 @@ def test_a_config_that_does_not_describe_the_data(hostile, sweep_result, edit, f
 def test_the_golden_files_match_their_configs():
     for name in ("joystick_fail", "joystick_tiny", "seesaw_tiny", "seesaw_duo_tiny"):
         ds = hmco.load(hmco_testfiles.golden(name))
-        assert ds.attrs["config"]["study"]["name"] == name
+        assert ds.hmco.config["study"]["name"] == name

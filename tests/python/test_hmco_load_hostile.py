@@ -399,7 +399,7 @@ def test_config_limits_are_inclusive(hostile):
     p = hostile(_config(lambda t: t + f"\n[extra]\n{_key(16)} = 1\nx = {'[' * 16}2{']' * 16}\n"
                                       '"a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q" = "r.s.t.u.v.w.x.y.z.0.1.2.3.4.5.6.7.8"\n'))
     ds = hmco.load(p)
-    node = ds.attrs["config"]["extra"]
+    node = ds.hmco.config["extra"]
     for i in range(16):
         node = node[f"k{i}"]
     assert node == 1

@@ -65,7 +65,8 @@ def test_load_refuses_each_dimension_past_its_limit_before_reading_it(tmp_path, 
     # At the limit the length itself is accepted: the edited file then fails elsewhere, or, where the
     # dimension is too long to hold (1e12 runs or episodes), before anything of its size is read.
     at = hmco_testfiles.variant(good, tmp_path / "at.h5", lambda f: _set_dimension(f, dim, n))
-    need = hmco.io.load_bytes({"run": 8, "update": 41, "param": 1, "cell": 1, "agent": 1, dim: n})
+    # hmco.load is lazy: what it must hold is what its checks hold (hmco.memory.check_bytes).
+    need = hmco.memory.check_bytes({"run": 8, "update": 41, "param": 1, "cell": 1, "agent": 1, dim: n})
     if need < (1 << 30) or need <= (hmco.io._available_memory() or need):
         assert "allowed at most" not in _load_error(at)
     else:

@@ -15,8 +15,12 @@ and pybind11-dev are installed — without it `import hmco` works and these rais
     hmco.ConfigError (.key), hmco.UsageError, hmco.RunError   # `hmco run`'s refusals and failures
 
 Loading
-    ds = hmco.load("out.h5")          # xarray.Dataset, fully in memory; hmco.FormatError on bad files
-    ds.attrs["config"]                 # resolved study config (dict, from the root attr config_toml)
+    ds = hmco.load("out.h5")          # xarray.Dataset, lazy (read on access); hmco.FormatError on bad files
+    hmco.load("out.h5", lazy=False)    # everything in memory, the file closed; chunks=... for dask
+    ds.hmco.config, hmco.config(ds)    # resolved study config (dict, parsed from the root attr config_toml)
+    ds.isel(run=slice(0, 10)).to_netcdf("sub.nc")   # every attribute is NetCDF's; ds.hmco works on it again
+    u = hmco.unstack(ds)               # dims = sweep axes + replicate (+ update, param, ...): u.sel(twist_deg=120)
+    hmco.stack(u)                      # the inverse, identical to ds
     ds["twist_deg"], ds["twist_deg_run"]   # a sweep axis on `cell`, and broadcast per run
     hmco.per_run(ds, "scenario.twist_deg") # any sweep axis or config key, one value per run
     ds["status"], ds["status_label"]       # int8 code and its flag_meanings label per run
@@ -49,16 +53,21 @@ report and benches/summarize_results.py share.
 from ._version import __version__
 from .errors import ConfigError, UsageError, RunError
 from .study import Study, Plan, run, keys, engine_version, native_available
-from .io import (FormatError, CellIndexError, load, per_run, per_cell, sweep_axes, n_cells, status_labels,
-                 status_categorical, config_value, scenario_kind, study_name)
+from .io import (FormatError, CellIndexError, load, config, per_run, per_cell, sweep_axes, n_cells, status_labels,
+                 status_categorical, config_value, scenario_kind, study_name, unstack, stack)
 from .stats import wrap_deg, winding, wilson, bootstrap_median_ci, median_ci, t_mean_ci, settle, summary, cell_table
 from .sensitivity import sensitivity
 from . import scenarios
 
+try:  # ds.hmco (hmco.accessor); `import hmco` to run studies needs no xarray
+    from . import accessor  # noqa: F401
+except ImportError:
+    pass
+
 globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/scenarios/__init__.py)
 
 __all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
-           "native_available", "FormatError", "CellIndexError", "load", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+           "native_available", "FormatError", "CellIndexError", "load", "config", "unstack", "stack", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
            "wilson", "bootstrap_median_ci", "median_ci", "t_mean_ci", "settle", "summary", "cell_table", "sensitivity", "scenarios",
            *scenarios.exports()]

@@ -10,6 +10,7 @@ RunError (a RuntimeError): the run failed (exit status 1 of `hmco run`: out of m
     disk); the message says which finished runs are safe and how to resume.
 
 They are plain Python, so `except hmco.ConfigError` works whether or not the native module is built.
+FormatError and CellIndexError are hmco.load's (hmco.io).
 """
 
 
@@ -25,3 +26,12 @@ class ConfigError(UsageError):
 
 class RunError(RuntimeError):
     pass
+
+
+class FormatError(ValueError):
+    """A file is not a readable hmco result file of a supported schema version (hmco.load); the
+    message starts with the path and names the problem."""
+
+
+class CellIndexError(IndexError):
+    """A cell index outside 0..n_cells-1 (the message names the allowed range)."""

@@ -133,7 +133,7 @@ def _waiter(reap, pid, encoded=True):
 
 
 def _outcome(path, answer, returncode, err):
-    from .io import FormatError
+    from .errors import FormatError
 
     if isinstance(answer, tuple) and len(answer) == 3 and answer[0] in ("ok", "raise"):
         kind, value, caught = answer

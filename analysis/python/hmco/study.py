@@ -262,7 +262,7 @@ def run(study, *, out=None, threads: int = 0, lanes: int = 0, overwrite: bool = 
         if message and callback is not None:
             print(message, file=sys.stderr)
         from .io import load
-        ds = load(out)
+        ds = load(out, lazy=not temporary)  # a temporary file is read whole, then deleted
         if temporary:
             shutil.rmtree(temporary, ignore_errors=True)
         return ds

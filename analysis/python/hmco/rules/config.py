@@ -41,7 +41,7 @@ def rule_config_match(files, rule):
             table.append([study, "(Σ_p, Σ_d) pairs", str(sorted(want)), str(sorted(have)) + ("" if ok else " ✗")])
             if not ok:
                 mismatches.append(f"{study}: Σ pairs {sorted(have)}")
-        n = int(io.config_value(ds.attrs["config"], rule["runs_key"]))
+        n = int(io.config_value(io.config(ds), rule["runs_key"]))
         table.append([study, "runs per cell", rule["runs"], n])
         if n != rule["runs"]:
             runs_short.append(f"{study}: {n} runs per cell (thesis {rule['runs']})")

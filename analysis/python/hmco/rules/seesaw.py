@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import stats
+from .. import io, stats
 from ..scenarios import seesaw
 from .base import Result, combine, g
 from .seesaw_params import agent_sigma, param_index, value_matches
@@ -14,7 +14,7 @@ def response_oscillates(ds, m):
     """Does the deterministic response with the mean final gains of the runs in m overshoot?
     (From φ0 = angle0_max, the largest random start, for 10 s.)"""
     kp, kd = seesaw.seesaw_gains(ds)
-    cfg = ds.attrs["config"]["scenario"]
+    cfg = io.config(ds)["scenario"]
     dt = float(cfg.get("dt", 1 / 60))
     _, phi = seesaw.rollout(float(np.nanmean(kp[m])), float(np.nanmean(kd[m])), J=float(seesaw.inertia(ds)[m][0]),
                            phi0=float(cfg.get("angle0_max", 0.5)), dt=dt, steps=int(round(10 / dt)))

@@ -25,7 +25,7 @@ EXPORTS = ("critical_kd", "rollout")
 
 
 def _agents(ds):
-    return ds.attrs["config"].get("agents", [])
+    return io.config(ds).get("agents", [])
 
 
 def seesaw_gains(ds, update=None):
@@ -297,7 +297,7 @@ def _human_gains(F, ds, outdir, study):
 
 
 def _seesaw_response(F, ds, outdir, study, seconds=5.0):
-    cfg = ds.attrs["config"]["scenario"]
+    cfg = io.config(ds)["scenario"]
     dt = float(cfg.get("dt", 1 / 60))
     phi0 = float(cfg.get("angle0_max", 0.5)) if cfg.get("start", "random") == "random" \
         else float(cfg.get("angle0", 0.5))

@@ -1,0 +1,80 @@
+"""Step 2's value checks of hmco.io (status, the indices, the counts, theta): a mixin of
+hmco.checks.Checker, which provides fail() and read()."""
+from __future__ import annotations
+
+import numpy as np
+
+from .schema import STATUS_CODES
+
+_THETA_BLOCK_BYTES = 8 << 20  # theta is checked this many bytes of runs at a time
+
+
+class ValueChecks:
+    def first(self, bad, name: str, values, what: str) -> None:
+        """Fails for the first run where `bad` holds; `what` is formatted with run and value."""
+        idx = np.flatnonzero(bad)
+        if idx.size:
+            r = int(idx[0])
+            raise self.fail(f"variable '{name}' {what.format(run=r, value=values[r])}")
+
+    def values(self, lengths: dict[str, int], found: dict, replicates: int) -> None:
+        R, U = lengths["run"], lengths["update"]
+        v = {n: np.asarray(self.read(found[n])).astype(np.int64)
+             for n in ("status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops")}
+        status = v["status"]
+        self.first(~np.isin(status, STATUS_CODES), "status", status,
+                   "holds {value} at run {run}, outside the flag values -1..3")
+        self.status_flags(found["status"])
+        done = status != -1
+        runs = np.arange(R, dtype=np.int64)
+        for name, expected, rule in (("cell", runs // replicates, "run // replicates"),
+                                     ("replicate", runs % replicates, "run % replicates")):
+            x = v[name]
+            self.first(done & (x != expected), name, x,
+                       "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
+                       f"cell-major: run = cell*replicates + replicate)")
+            self.first(~done & (x != expected) & (x != -1), name, x,
+                       "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
+        n = v["n_updates"]
+        self.first(done & ((n < 0) | (n > U - 1)), "n_updates", n,
+                   "is {value} at run {run}, outside 0.." + f"{U - 1} (the trace has {U} rows)")
+        self.first(~done & ((n < -1) | (n > U - 1)), "n_updates", n,
+                   "is {value} at pending run {run}, outside -1.." + f"{U - 1}")
+        for name in ("n_episodes", "n_steps", "n_skipped_loops"):
+            x = v[name]
+            self.first(done & (x < 0), name, x, "is {value} at run {run}, negative")
+            self.first(~done & (x < -1), name, x, "is {value} at pending run {run}, below the fill value -1")
+        self.theta(found["theta"], found["theta_final"], done, n, lengths)
+
+    def theta(self, d_theta, d_final, done, n_updates, lengths) -> None:
+        R, U, P = lengths["run"], lengths["update"], lengths["param"]
+        block = max(1, _THETA_BLOCK_BYTES // max(1, U * P * 8))
+        rows = np.arange(U)[None, :]
+        for lo in range(0, R, block):
+            hi = min(R, lo + block)
+            fin = done[lo:hi]
+            if not fin.any():
+                continue
+            theta = np.ascontiguousarray(d_theta[lo:hi], dtype=np.float64)
+            final = np.ascontiguousarray(d_final[lo:hi], dtype=np.float64)
+            n = n_updates[lo:hi]
+            used = rows <= n[:, None]
+            for bad, what in ((fin[:, None] & used & ~np.isfinite(theta).all(axis=2),
+                               "is not finite at run {run}, update {u} (rows 0..n_updates = {n} must be finite)"),
+                              (fin[:, None] & ~used & ~np.isnan(theta).all(axis=2),
+                               "holds values at run {run}, update {u}, after n_updates = {n} (must be NaN)")):
+                idx = np.argwhere(bad)
+                if idx.size:
+                    r, u = int(idx[0][0]), int(idx[0][1])
+                    raise self.fail("variable 'theta' " + what.format(run=lo + r, u=u, n=int(n[r])))
+            idx = np.flatnonzero(fin & ~np.isfinite(final).all(axis=1))
+            if idx.size:
+                raise self.fail(f"variable 'theta_final' is not finite at run {lo + int(idx[0])}")
+            last = theta[np.arange(hi - lo), np.clip(n, 0, U - 1)]
+            differs = (last.view(np.uint64) != final.view(np.uint64)).any(axis=1) if P else np.zeros(hi - lo, bool)
+            idx = np.flatnonzero(fin & differs)
+            if idx.size:
+                r = int(idx[0])
+                raise self.fail(f"variable 'theta_final' at run {lo + r} differs from theta at update n_updates = "
+                                f"{int(n[r])}")
+

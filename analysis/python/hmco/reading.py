@@ -1,0 +1,125 @@
+"""Opening a result file with libhdf5 once step 1 passed (hmco.file_access): the checks of steps 2-4
+in the reader process (validate), and the lazy Dataset in this process (open_checked_dataset).
+
+Every open goes through open_h5, which compares the descriptor libhdf5 opened with the identity
+step 1 recorded, so a file replaced between the checks and the Dataset is refused. xarray gets
+that one open file (never the path), so it cannot reopen another file under the same name later.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .checks import check_schema
+from .errors import FormatError
+from .file_access import Identity, check_identity
+from .schema import RUN_VARIABLES, STRING_VARIABLES
+
+_BLOCK_BYTES = 8 << 20  # the reader process decodes every variable this many bytes of runs at a time
+
+
+class Checked(NamedTuple):
+    """What the reader process found, for building the Dataset."""
+    lengths: dict
+    axes: list
+    replicates: int
+    outputs: dict  # {name: dims} of the scenario outputs in the file
+    kind: str      # scenario.kind of config_toml
+    schema: int
+
+
+def open_h5(path: str, identity: Identity):
+    """h5py.File of `path`, the very file of `identity`; FormatError otherwise."""
+    import h5py
+
+    if not h5py.is_hdf5(path):
+        raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
+    f = h5py.File(path, "r")
+    try:
+        check_identity(path, f.id.get_vfd_handle(), identity)
+    except BaseException:
+        f.close()
+        raise
+    return f
+
+
+def as_dataset(f, chunks=None):
+    """The lazy xarray.Dataset of the open h5py.File `f` (decoded as NetCDF-4 by h5netcdf)."""
+    import h5netcdf
+    import xarray as xr
+
+    store = xr.backends.H5NetCDFStore(h5netcdf.File(f.id, "r", decode_vlen_strings=True))
+    return xr.open_dataset(store, chunks=chunks)
+
+
+def validate(path: str, identity: Identity, lazy: bool = True) -> Checked:
+    """Steps 2-4 of hmco.io's checks; the reader process's work (hmco.reader_process)."""
+    import h5py
+
+    if hasattr(h5py.h5pl, "set_loading_state"):  # no filter plugin is loaded on behalf of a file (and the
+        h5py.h5pl.set_loading_state(0)         # filter check of Checker.links refuses their datasets first)
+    try:
+        f = open_h5(path, identity)
+    except FormatError:
+        raise
+    except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
+        raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
+    with f:
+        config, lengths, axes, replicates, outputs, schema = check_schema(path, f, lazy)
+        try:
+            with as_dataset(f) as raw:
+                check_dataset(path, raw, lengths, axes, outputs)
+                decode_all(raw)
+        except FormatError:
+            raise
+        except Exception as e:  # h5netcdf raises various types for damaged files
+            raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
+    kind = str(config.get("scenario", {}).get("kind", "joystick"))
+    return Checked(lengths, axes, replicates, outputs, kind, schema)
+
+
+def decode_all(raw) -> None:
+    """Every variable read and decoded once, a block of runs at a time: whatever libhdf5 does with
+    these bytes in this process later, it did here first (a crash here is the reader process's)."""
+    for name, var in raw.variables.items():
+        if not var.dims or var.dims[0] != "run":
+            np.asarray(var.values)
+            continue
+        row = max(1, var.dtype.itemsize * (var.size // max(1, var.shape[0])))
+        block = max(1, _BLOCK_BYTES // row)
+        for lo in range(0, var.shape[0], block):
+            np.asarray(var[lo:lo + block].values)
+
+
+def check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outputs: dict) -> None:
+    """4. The Dataset as xarray decoded it."""
+    def fail(what):
+        return FormatError(f"{path}: {what}")
+
+    for dim, n in lengths.items():  # a dimension no variable uses (cell without a sweep) is absent
+        if dim in ds.sizes and ds.sizes[dim] != n:
+            raise fail(f"dimension '{dim}' reads with length {ds.sizes.get(dim)}, expected {n}")
+    expected = {}
+    for name, (dims, kind, size, fill) in RUN_VARIABLES.items():
+        if name == "episode_return" and "episode" not in lengths:
+            continue
+        decoded = np.dtype(np.float64) if fill is not None else np.dtype(f"{kind}{size}")
+        expected[name] = (dims, lambda dt, want=decoded: dt == want, decoded.name)
+    for name, dims in outputs.items():
+        expected[name] = (dims, lambda dt: dt == np.float64, "float64")
+    for name, dims in STRING_VARIABLES.items():
+        expected[name] = (dims, lambda dt: dt.kind in "OSU", "strings")
+    for a in axes:
+        expected[a] = (("cell",), lambda dt: dt.kind in "iufOSU", "numbers or strings")
+    for dim in lengths:
+        if dim != "cell" and dim in ds.variables:  # `cell` the variable is cell(run)
+            expected[dim] = ((dim,), lambda dt: dt.kind in "iu", "integers")
+    for name, (dims, ok, what) in expected.items():
+        if name not in ds.variables:
+            raise fail(f"variable '{name}' is missing after reading the file as NetCDF-4")
+        var = ds.variables[name]
+        if var.dims != dims:
+            raise fail(f"variable '{name}' has dimensions {var.dims}, expected {dims}")
+        if not ok(var.dtype):
+            raise fail(f"variable '{name}' reads as {var.dtype}, expected {what}")
