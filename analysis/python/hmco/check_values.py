@@ -22,6 +22,7 @@ class ValueChecks:
         v = {n: np.asarray(self.read(found[n])).astype(np.int64)
              for n in ("status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops")}
         status = v["status"]
+        self.status_codes = status.astype(np.int8)  # for the Dataset's status_label (hmco.dataset)
         self.first(~np.isin(status, STATUS_CODES), "status", status,
                    "holds {value} at run {run}, outside the flag values -1..3")
         self.status_flags(found["status"])

@@ -349,12 +349,13 @@ def parse_config(path: str, text: str) -> dict:
 
 
 def check_schema(path: str, f, lazy: bool = True):
-    """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema)."""
+    """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema,
+    the status codes)."""
     try:
         checker = Checker(path, f, lazy)
         config, lengths, axes, replicates = checker.check()
         checker.against_config(config, lengths, axes, replicates)
-        return config, lengths, axes, replicates, checker.found_outputs, checker.schema
+        return config, lengths, axes, replicates, checker.found_outputs, checker.schema, checker.status_codes
     except FormatError:
         raise
     except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:

@@ -70,6 +70,6 @@ def decorate(ds, path: str, checked):
         coords[a + "_run"] = ("run", ds[a].values[cells], dict(ds[a].attrs))
     labels = status_labels(ds)
     table = np.array([labels.get(c, "unknown") for c in range(-128, 128)], dtype=object)
-    coords["status_label"] = ("run", table[ds["status"].values.astype(np.int64) + 128])
+    coords["status_label"] = ("run", table[np.asarray(checked.status).astype(np.int64) + 128])
     ds = ds.set_coords([n for n in ("param_name", "param_units", "agent_name", *axes) if n in ds.variables])
     return ds.assign_coords(coords)

@@ -27,6 +27,7 @@ class Checked(NamedTuple):
     outputs: dict  # {name: dims} of the scenario outputs in the file
     kind: str      # scenario.kind of config_toml
     schema: int
+    status: object  # the status codes (int8, per run): status_label needs no read of the file here
 
 
 def open_h5(path: str, identity: Identity):
@@ -66,7 +67,7 @@ def validate(path: str, identity: Identity, lazy: bool = True) -> Checked:
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
     with f:
-        config, lengths, axes, replicates, outputs, schema = check_schema(path, f, lazy)
+        config, lengths, axes, replicates, outputs, schema, status = check_schema(path, f, lazy)
         try:
             with as_dataset(f) as raw:
                 check_dataset(path, raw, lengths, axes, outputs)
@@ -76,13 +77,20 @@ def validate(path: str, identity: Identity, lazy: bool = True) -> Checked:
         except Exception as e:  # h5netcdf raises various types for damaged files
             raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
     kind = str(config.get("scenario", {}).get("kind", "joystick"))
-    return Checked(lengths, axes, replicates, outputs, kind, schema)
+    return Checked(lengths, axes, replicates, outputs, kind, schema, status)
+
+
+# Read whole by the value checks already (hmco.check_values): not decoded a second time.
+_READ_BY_CHECKS = frozenset({"status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops",
+                             "theta", "theta_final"})
 
 
 def decode_all(raw) -> None:
     """Every variable read and decoded once, a block of runs at a time: whatever libhdf5 does with
     these bytes in this process later, it did here first (a crash here is the reader process's)."""
     for name, var in raw.variables.items():
+        if name in _READ_BY_CHECKS:
+            continue
         if not var.dims or var.dims[0] != "run":
             np.asarray(var.values)
             continue

@@ -12,7 +12,8 @@ unstack(ds)
     runs) hold run = -1, NaN, -1 in integer variables and "" in status_label.
     Cells that are not a grid — a design's points (root attribute `design_method` other than
     "grid", DESIGN contract: sobol, lhs, ...), or sweep values that repeat — keep the dim `cell`
-    (coordinate 0..C-1) with every per-cell variable (the factors, design_point) as a coordinate on it.
+    (coordinate 0..C-1) with every per-cell variable on it (the factors, which are coordinates, and
+    design_point).
     The arrays are read into memory (reshaping a lazy file array reads it): select first on a large file.
 stack(u)
     The inverse: stack(unstack(ds)) is identical to ds (values, dtypes, dims, coordinates, attributes).
@@ -84,16 +85,18 @@ def unstack(ds):
     grid = None
     if per_cell is not None:
         grid = None if str(ds.attrs.get("design_method", "grid")) != "grid" else _grid(per_cell, axes, C)
-        out = out.assign_coords({n: per_cell[n] for n in cell_vars})
+        coords = [n for n in cell_vars if n in ds.coords]  # a per-cell variable stays what it was
+        out = out.assign_coords({n: per_cell[n] for n in coords}).assign({n: per_cell[n] for n in cell_vars
+                                                                          if n not in coords})
     if grid is None:
-        return out
+        return out.transpose("cell", "replicate", ...)
     attrs = {a: dict(per_cell[a].attrs) for a in axes}
     out = out.drop_vars(axes).assign_coords(_cell_number=("cell", np.arange(C)))
     out = out.assign_coords(cell=grid)
     out = out.unstack("cell", fill_value=_fills(out)).rename_vars(_cell_number="cell")  # a grid: no entry filled
     for a in axes:
         out[a].attrs.update(attrs[a])
-    return out
+    return out.transpose(*axes, "replicate", ...)
 
 
 def stack(u):
