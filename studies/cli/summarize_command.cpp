@@ -25,6 +25,7 @@
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/study_match.hpp"
 #include "analysis/summary/summarize.hpp"
+#include "studies/cli/checked_result.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/cli/stored_study.hpp"
@@ -111,13 +112,7 @@ Tables result_tables(const std::string& path, const results::ReadOptions& read, 
   results::in_reader_process(
       path,
       [&](const results::SendToParent& send) {
-        results::ResultFile file = results::read_results(path, read);
-        // A schema-2 file's fixed variables are no plugin's outputs (adopt_schema2_outputs drops them).
-        const ParamLayout params{file.param_names, file.param_units,
-                                 file.schema_version >= 3 ? file.outputs : std::vector<OutputColumn>{}};
-        const Study study = stored_study(file.config_toml, path, "file", &params);
-        results::adopt_schema2_outputs(file, study);  // a schema-2 file: its outputs under their declared names
-        results::check_matches_study(file, study);
+        const results::ResultFile file = read_checked_result(path, read);
         const Tables t = tables_of(file, path, "", csv);
         send(t.table);
         send(t.csv);

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "engine/limits.hpp"
+#include "studies/cli/checked_result.hpp"
 #include "studies/cli/plan_report.hpp"
 #include "studies/cli/plugins.hpp"
 #include "studies/cli/resource_bounds.hpp"
@@ -30,6 +31,32 @@ Study load(const std::string& source, const std::string& text, const std::vector
   } catch (const config::ConfigError& e) {
     raise_config_error(e);
   }
+}
+
+// The checks of a result file every C++ reader makes (checked_result.hpp), in a reader process;
+// hmco.errors.FormatError naming the problem, MemoryError past the memory there is.
+void check_result_file(const std::string& path, bool verify_checksum) {
+  results::ReadOptions read;
+  read.verify_checksum = verify_checksum;
+  read.max_bytes = cli::available_memory_bytes();  // -1 (unknown): not bounded
+  std::string failure;
+  bool too_large = false;
+  {
+    const py::gil_scoped_release unlocked;
+    try {
+      cli::check_result_file(path, read);
+    } catch (const results::TooLargeError& e) {
+      failure = e.what();
+      too_large = true;
+    } catch (const results::FormatError& e) {
+      failure = e.what();
+    }
+  }
+  if (too_large) {
+    PyErr_SetString(PyExc_MemoryError, failure.c_str());
+    throw py::error_already_set();
+  }
+  if (!failure.empty()) raise_format_error(failure);
 }
 
 py::dict plan_numbers(const Study& s) {
@@ -85,6 +112,9 @@ PYBIND11_MODULE(_core, m) {
         "The study file `source` (text empty) or TOML `text` named `source`, with key=value overrides; "
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
+  m.def("check_result_file", &check_result_file, "path"_a, "verify_checksum"_a,
+        "The C++ readers' checks of a result file (schema, values, its config, the study it describes) in a "
+        "reader process: hmco.errors.FormatError naming the problem, MemoryError when it does not fit");
   m.def("load_plugins", &load_plugins, "paths"_a,
         "Load the scenario plugins in HMCO_PLUGINS and `paths` (each once), as hmco --plugin does; "
         "hmco.errors.UsageError naming the path for a refused one or after the first study of the process");

@@ -18,4 +18,11 @@ void raise_usage_error(const std::string& message) {
   throw py::error_already_set();
 }
 
+void raise_format_error(const std::string& message) {
+  const py::object type = py::module_::import("hmco.errors").attr("FormatError");
+  const py::object error = type(message);
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
 }  // namespace hmco::python

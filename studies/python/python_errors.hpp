@@ -13,5 +13,7 @@ namespace hmco::python {
 [[noreturn]] void raise_config_error(const config::ConfigError& e);
 // Sets hmco.errors.UsageError(message) as the Python error and throws error_already_set.
 [[noreturn]] void raise_usage_error(const std::string& message);
+// Sets hmco.errors.FormatError(message) (a result file hmco.load refuses) and throws error_already_set.
+[[noreturn]] void raise_format_error(const std::string& message);
 
 }  // namespace hmco::python
