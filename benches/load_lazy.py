@@ -8,7 +8,8 @@ The file is made once with `hmco run` (HMCO_EXE, else build/release/hmco) of the
 there is (one-step joystick episodes, n_max = 2 episodes per update) and cached under the system's
 temporary directory (hmco-bench-load-lazy/), outside the repository. Each measurement runs in a
 fresh interpreter, so its resident set is the load's alone: RSS after `import hmco` and after
-hmco.load, the peak of that process, and the peak of the reader process that checked the file.
+hmco.load, the peak of that process, and the peak of the reader process that checked the file;
+the CPU seconds of both (on a machine shared with other jobs the wall time is longer than them).
 """
 from __future__ import annotations
 
@@ -51,13 +52,18 @@ def rss():
 import hmco, xarray
 before = rss()
 t = time.perf_counter()
+cpu = resource.getrusage(resource.RUSAGE_SELF)
 ds = hmco.load(sys.argv[1])
 opened = time.perf_counter() - t
+own = resource.getrusage(resource.RUSAGE_SELF)
+child = resource.getrusage(resource.RUSAGE_CHILDREN)
 after = rss()
 t = time.perf_counter()
 mean = float(ds["theta_final"].mean())
 first_access = time.perf_counter() - t
 print(json.dumps({"runs": ds.sizes["run"], "updates": ds.sizes["update"], "open_s": opened,
+                  "open_cpu_s": own.ru_utime + own.ru_stime - cpu.ru_utime - cpu.ru_stime,
+                  "reader_process_cpu_s": child.ru_utime + child.ru_stime,
                   "rss_after_import_mb": before / 2**20, "rss_after_load_mb": after / 2**20,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "reader_process_peak_rss_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024,

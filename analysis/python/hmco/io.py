@@ -58,14 +58,17 @@ while parsing the file (signal 11, ...)").
    file must be the study its config describes (hmco.study_match: dimensions, study_name, seed,
    streams, replicates, parameter and agent names, sweep axes and their values, the adapting
    human's variables), so a replaced config is refused instead of read under the wrong study.
-4. After xarray (engine h5netcdf) has read the file: every schema variable has its dimensions and
-   decoded dtype (n_loop_episodes becomes float64 with NaN padding).
+4. After xarray (engine h5netcdf) has opened the file: every schema variable has its dimensions and
+   decoded dtype (n_loop_episodes becomes float64 with NaN padding); then every variable is read
+   and decoded once, a block of runs at a time, so whatever libhdf5 does with the file's bytes when
+   the lazy Dataset reads them here, it did in the reader process first.
+The C++ readers check the same file (hmco._core.check_result_file, `hmco summarize`);
+tests/python/test_load_checks_agree.py holds the two equal and lists what only these refuse.
 
 Memory (hmco.memory): a valid file whose checks (lazy) or variables (lazy=False) do not fit in the
 memory there is (MemAvailable) raises MemoryError naming the path and both sizes, after the
 dimension lengths are read and before any of their size is allocated (a shard file holds the whole
 study's run dimension).
-
 
 Identity: the three opens (step 1, the reader process, the Dataset) must see one file (device,
 inode, size, modification time; hmco.file_access): one replaced or rewritten between them is a
