@@ -113,8 +113,8 @@ PYBIND11_MODULE(_core, m) {
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
   m.def("check_result_file", &check_result_file, "path"_a, "verify_checksum"_a,
-        "The C++ readers' checks of a result file (schema, values, its config, the study it describes) in a "
-        "reader process: hmco.errors.FormatError naming the problem, MemoryError when it does not fit");
+        "The C++ readers' checks of a result file (schema, values, its config, the study it describes) in "
+        "a reader process: hmco.errors.FormatError naming the problem, MemoryError when it does not fit");
   m.def("load_plugins", &load_plugins, "paths"_a,
         "Load the scenario plugins in HMCO_PLUGINS and `paths` (each once), as hmco --plugin does; "
         "hmco.errors.UsageError naming the path for a refused one or after the first study of the process");

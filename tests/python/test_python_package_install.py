@@ -37,8 +37,8 @@ def test_pip_install_gives_the_package_with_the_repositorys_version(tmp_path):
                            str(src / "analysis" / "python")], capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert (target / "hmco" / "VERSION").read_text().strip() == (src / "VERSION").read_text().strip()
-    probe = ("import hmco, sys; ds = hmco.load(sys.argv[1]); "
-             "print(hmco.__version__, hmco.__file__, ds.hmco.config['study']['name'], hmco.unstack(ds).sizes['replicate'])")
+    probe = ("import hmco, sys; ds = hmco.load(sys.argv[1]); print(hmco.__version__, hmco.__file__, "
+             "ds.hmco.config['study']['name'], hmco.unstack(ds).sizes['replicate'])")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "HMCO_CORE")}
     run = subprocess.run([sys.executable, "-c", probe, hmco_testfiles.golden("joystick_tiny")], capture_output=True,
                          text=True, cwd=tmp_path, env=dict(env, PYTHONPATH=str(target)), timeout=300)

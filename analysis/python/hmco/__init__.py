@@ -67,7 +67,8 @@ except ImportError:
 globals().update(scenarios.exports())  # each scenario module's EXPORTS (hmco/scenarios/__init__.py)
 
 __all__ = ["__version__", "ConfigError", "UsageError", "RunError", "Study", "Plan", "run", "keys", "engine_version",
-           "native_available", "FormatError", "CellIndexError", "load", "config", "unstack", "stack", "per_run", "per_cell", "sweep_axes", "n_cells", "status_labels",
+           "native_available", "FormatError", "CellIndexError", "load", "config", "unstack", "stack", "per_run",
+           "per_cell", "sweep_axes", "n_cells", "status_labels",
            "status_categorical", "config_value", "scenario_kind", "study_name", "wrap_deg", "winding",
            "wilson", "bootstrap_median_ci", "median_ci", "t_mean_ci", "settle", "summary", "cell_table", "sensitivity", "scenarios",
            *scenarios.exports()]

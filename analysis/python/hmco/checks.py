@@ -160,7 +160,8 @@ class Checker(ValueChecks):
                 raise self.fail(f"dimension '{dim}' has length {n}, allowed at most {limits.DIMENSION_MAX[dim]} "
                                 "(the study limit)")
             lengths[dim], scales[dim] = n, d
-        memory.check_memory(self.path, lengths, len(self.output_names()), self.lazy)  # before anything of that size is read
+        # before anything of that size is read
+        memory.check_memory(self.path, lengths, len(self.output_names()), self.lazy)
         for dim, d in scales.items():
             n = lengths[dim]
             values = self.read(d)
