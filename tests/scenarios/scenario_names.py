@@ -41,10 +41,10 @@ ALLOWED = {
         ("&joystick_registration", "the list of built-ins (as above)"),
         ("&seesaw_registration", "the list of built-ins (as above)"),
     ],
-    "analysis/python/hmco/io.py": [
+    "analysis/python/hmco/reading.py": [
         ('get("kind", "joystick")', "a config without scenario.kind is a joystick study (the key's default)"),
-        ("(the joystick's", _SCHEMA2), ("(a joystick's NaN zeta)", _SCHEMA2),
     ],
+    "analysis/python/hmco/dataset.py": [("(the joystick's", _SCHEMA2), ("(a joystick's NaN zeta)", _SCHEMA2)],
     "analysis/python/hmco/_run_schema.py": [("", _SCHEMA2)],
     "engine/policy/angle_policy.hpp": [("", _POLICY)],
     "engine/policy/rbf_field.hpp": [("", _POLICY)],
