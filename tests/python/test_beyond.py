@@ -165,3 +165,54 @@ def test_joystick_adapting_human_preset_and_its_rule(tmp_path):
 
     figs = {f["name"]: f for f in figures.figures_for(ds, str(tmp_path / "figs"))}
     assert set(claim["figures"]) <= set(figs) and os.path.getsize(figs["human_compensation"]["png"]) > 0
+
+
+@needs_exe
+def test_hyperparameters_presets_and_their_rule_and_figure(tmp_path):
+    # Both Saltelli presets on a small design: 4 base rows, 2 replicates, 10 updates.
+    claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["hyperparameters"]
+    files = []
+    for name in claim["studies"]:
+        out = _run(os.path.join(REPO, "studies", "beyond", f"{name}.toml"), tmp_path / f"{name}.h5",
+                   "study.replicates=2", "learning.max_updates=10", "design.samples=4")
+        ds = hmco.load(str(out))
+        d = len(ds.attrs["design_factors"].split())
+        assert ds.attrs["design_method"] == "saltelli" and ds.sizes["cell"] == 4 * (d + 2)
+        files.append(ds)
+    res = RULES["hyperparameters"](files, claim["rule"])
+    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    factors = sum(len(ds.attrs["design_factors"].split()) for ds in files)
+    assert len(res["table"]) == 1 + factors
+    assert {row[1] for row in res["table"][1:]} == set(claim["rule"]["metric"].values())
+    for row in res["table"][1:]:
+        assert row[-1] in ("matters", "inert", "undecided")
+    assert all(name in res["reason"] for name in claim["studies"])
+    for ds in files:
+        figs = {f["name"] for f in figures.figures_for(ds, str(tmp_path / "figs"))}
+        assert set(claim["figures"]) <= figs
+
+
+def test_hyperparameters_verdict_follows_the_named_factors(monkeypatch):
+    # The verdict from the thesis-named factors (α0, γ, init.*) only: every one matters → reproduced,
+    # every one inert → not reproduced, a mix → partly; other factors do not count.
+    import sys
+
+    import xarray as xr
+    import hmco.rules.hyperparameters as rule
+
+    keys = ["learning.alpha0", "learning.gamma", "agents.machine.init.theta_deg", "learning.lm_lambda0"]
+
+    def fake_file(st_low, st_high):
+        ds = xr.Dataset({f"f{i}": ("cell", np.zeros(1), {"config_key": k}) for i, k in enumerate(keys)},
+                        attrs={"study_name": "s"})
+        s = xr.Dataset({n: ("factor", v) for n, v in {
+            "S1": np.zeros(4), "S1_low": np.zeros(4), "S1_high": np.zeros(4), "ST": (np.asarray(st_low) + st_high) / 2,
+            "ST_low": np.asarray(st_low, float), "ST_high": np.full(4, st_high, float)}.items()},
+            coords={"factor": [f"f{i}" for i in range(4)]}, attrs={"metric": "m", "samples": 8})
+        return ds, s
+
+    for lows, high, want in (([0.5, 0.5, 0.5, 0.0], 0.9, "reproduced"), ([0.0, 0.0, 0.0, 0.5], 0.01, "not reproduced"),
+                             ([0.5, 0.0, 0.5, 0.5], 0.9, "partly")):
+        ds, s = fake_file(lows, high)
+        monkeypatch.setattr(sys.modules["hmco.sensitivity"], "sensitivity", lambda *_a, _s=s, **_k: _s)
+        assert rule.rule_hyperparameters([ds], {"min_st": 0.05})["verdict"] == want

@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import io, scenarios, stats  # noqa: E402
+from . import design_figures, io, scenarios, stats  # noqa: E402
 from .rules.base import per_cell_or as rules_per_cell  # noqa: E402
 
 MAX_CELLS = 6
@@ -255,6 +255,10 @@ def figures_for(ds, outdir, max_cells=MAX_CELLS):
     figs = []
     if hasattr(mod, "extra_figures"):  # drawn whatever the number of cells
         figs += mod.extra_figures(ds, outdir, study)
+    if "design_method" in ds.attrs:  # design points are not a grid: no per-cell or sweep figures
+        if design_figures.has_indices(ds):
+            figs += design_figures.sensitivity_figure(ds, outdir, study, _save, _grid)
+        return figs
     if io.n_cells(ds) > max_cells and io.sweep_axes(ds):
         figs += _sweep_figures(ds, outdir, study)
         return figs

@@ -11,6 +11,7 @@ from .complexity import fit_complexity, read_policy_update_benchmarks, rule_comp
 from .config import rule_config_match
 from .convergence import rule_joystick_reach, rule_joystick_reward_compare
 from .duo import rule_duo
+from .hyperparameters import rule_hyperparameters
 from .local_minima import rule_joystick_stuck, rule_twist_sweep
 from .lm_lambda import rule_lm_lambda
 from .lm_speedup import rule_lm_speedup
@@ -33,6 +34,7 @@ RULES = {
     "lm_lambda": rule_lm_lambda,
     "twist_change": rule_twist_change,
     "adapting_human": rule_adapting_human,
+    "hyperparameters": rule_hyperparameters,  # designs (studies/beyond/hyperparameters*.toml)
 }
 
 __all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",
