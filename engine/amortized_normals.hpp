@@ -12,6 +12,7 @@
 
 namespace hmco {
 
+// A scenario's per-lane state holds them (engine/scenarios/seesaw/seesaw_state.hpp).
 struct NormalCacheArrays {
   int lanes = 0;                    // stride of the (4 × lanes) arrays
   double* cache = nullptr;          // element e of lane l's current block at e·lanes + l
@@ -19,27 +20,6 @@ struct NormalCacheArrays {
   std::uint64_t* refill_stream = nullptr;  // scratch (lanes)
   std::uint64_t* refill_block = nullptr;   // scratch (lanes)
   double* refill_normals = nullptr;        // scratch (4 × lanes)
-};
-
-// Owns the cache and scratch of a block of lanes.
-class NormalCache {
- public:
-  explicit NormalCache(int lanes)
-      : cache_(Eigen::ArrayXd::Zero(4 * lanes)), refill_lane_(Eigen::ArrayXi::Zero(lanes)),
-        refill_stream_(Eigen::Array<std::uint64_t, Eigen::Dynamic, 1>::Zero(lanes)),
-        refill_block_(Eigen::Array<std::uint64_t, Eigen::Dynamic, 1>::Zero(lanes)),
-        refill_normals_(Eigen::ArrayXd::Zero(4 * lanes)) {
-    arrays_ = {lanes, cache_.data(), refill_lane_.data(), refill_stream_.data(), refill_block_.data(),
-               refill_normals_.data()};
-  }
-  const NormalCacheArrays& arrays() const { return arrays_; }
-
- private:
-  Eigen::ArrayXd cache_;
-  Eigen::ArrayXi refill_lane_;
-  Eigen::Array<std::uint64_t, Eigen::Dynamic, 1> refill_stream_, refill_block_;
-  Eigen::ArrayXd refill_normals_;
-  NormalCacheArrays arrays_;
 };
 
 namespace amortized_detail {

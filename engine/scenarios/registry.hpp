@@ -25,18 +25,11 @@
 #include "engine/option_groups.hpp"
 #include "engine/rollout.hpp"
 #include "engine/scenarios/config_values.hpp"
+#include "engine/scenarios/lane_state.hpp"
 #include "engine/scenarios/run_output.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
-
-// Heap a scenario object allocates over a block of lanes, for `hmco plan`'s memory bound
-// (studies/cli/resource_bounds.cpp adds each array's malloc overhead).
-struct ScenarioMemory {
-  std::vector<std::int64_t> lane_arrays;  // bytes per lane of each array sized by the lane count (8 for an ArrayXd)
-  std::int64_t block_bytes = 0;           // one allocation: the object itself (sizeof), arrays of fixed size
-  std::vector<std::int64_t> block_allocations;  // further allocations of fixed size, each its own
-};
 
 // The range rule and config name of one learned parameter of an agent (ScenarioRegistration::param_rule):
 // `range` in engine units, `name` as in `agents.<agent>.init.<name>`.
@@ -99,7 +92,9 @@ struct ScenarioRegistration {
 
   // ---- Resources ----
   // What make() allocates for a block shaped by `first` (the study's first cell), for `hmco plan`
-  // (studies/cli/resource_bounds.cpp adds each allocation's malloc overhead). Every scenario must say.
+  // (studies/cli/resource_bounds.cpp adds each allocation's malloc overhead): its per-lane state's
+  // table (engine/scenarios/lane_state.hpp, lane_state_memory) and what else it allocates. Every
+  // scenario must say.
   ScenarioMemory (*memory)(const CellOptions& first) = nullptr;
 };
 

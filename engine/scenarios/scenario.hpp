@@ -12,6 +12,8 @@
 
 namespace hmco {
 
+class LaneState;
+
 class Scenario {
  public:
   virtual ~Scenario() = default;
@@ -38,6 +40,9 @@ class Scenario {
   // valid whenever the runner reads or clears z; the runner folds, tests and clears only there.
   // nullptr = anywhere. Null or not is fixed from the first start_run on.
   virtual const ScoreRows* score_rows(int /*agent*/) const { return nullptr; }
+  // Its per-lane state's table (engine/scenarios/lane_state.hpp), which the registration's memory()
+  // counts; tests compare the two. nullptr: it keeps none.
+  virtual const LaneState* lane_state() const { return nullptr; }
 };
 
 // The scenario of `kind` over `lanes` (which must outlive it).

@@ -225,12 +225,9 @@ EngineTerms engine_terms(const Study& study) {
   if (!r || !r->memory) throw std::invalid_argument("resource bounds: scenario kind " +
                                                     std::to_string(static_cast<int>(first.scenario)) +
                                                     " declares no memory (ScenarioRegistration::memory)");
-  const ScenarioMemory m = r->memory(first);
-  block = add(block, heap(m.block_bytes));
-  for (std::int64_t bytes : m.block_allocations) block = add(block, heap(bytes));
-  for (std::int64_t bytes : m.lane_arrays) soa.array(bytes);
-  t.lane = add(soa.per_lane, add(t.record_trace, t.record_episodes));
-  t.block = add(block, soa.per_block);
+  const ScenarioBound scenario = scenario_memory_bound(r->memory(first));
+  t.lane = add(add(soa.per_lane, scenario.per_lane), add(t.record_trace, t.record_episodes));
+  t.block = add(add(block, soa.per_block), scenario.per_block);
   return t;
 }
 
@@ -322,6 +319,19 @@ i64 stat_value(const std::string& path, const std::string& key) {
 constexpr i64 kNoLimit = i64{1} << 62;
 
 }  // namespace
+
+// Each allocation with its malloc overhead; an array's per-block bytes (a layout rounding the lanes
+// up) are inside the same allocation.
+ScenarioBound scenario_memory_bound(const ScenarioMemory& m) {
+  LaneArrays arrays;
+  i64 block = heap(m.block_bytes);
+  for (std::int64_t bytes : m.block_allocations) block = add(block, heap(bytes));
+  for (const LaneAllocation& a : m.lane_arrays) {
+    arrays.array(a.lane_bytes);
+    block = add(block, add(a.block_bytes, ceil_div(a.block_bytes, 32)));
+  }
+  return {arrays.per_lane, add(block, arrays.per_block)};
+}
 
 std::int64_t journal_record_bytes(std::int64_t rows, std::int64_t params, std::int64_t agents, std::int64_t episodes,
                                   const std::vector<OutputColumn>& outputs) {

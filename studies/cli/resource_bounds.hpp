@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/scenarios/lane_state.hpp"
 #include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
 
@@ -59,6 +60,13 @@ struct ResourceBounds {
 // its result file follow them; only what the file holds for the whole study — the dimension scales,
 // the per-cell variables, the config — follows the study. A resume needs at most this.
 ResourceBounds resource_bounds(const hmco::Study& study, int threads, int lanes, std::int64_t runs = -1);
+
+// The heap a scenario's declaration (ScenarioRegistration::memory, engine/scenarios/lane_state.hpp)
+// adds to the bound for one block of L lanes: L·per_lane + per_block, malloc overheads included.
+struct ScenarioBound {
+  std::int64_t per_lane = 0, per_block = 0;
+};
+ScenarioBound scenario_memory_bound(const hmco::ScenarioMemory& memory);
 
 // Bytes of one run's record in the run journal: framing, fixed fields, one count per array and
 // the arrays uncompressed, for `rows` trace rows, P params, A agents and `episodes` returns, plus

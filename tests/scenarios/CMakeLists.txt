@@ -13,3 +13,10 @@ set_target_properties(hmco_bandit PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTO
 add_test(NAME ScenarioNames.OnlyTheScenariosOwnFilesNameThem
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scenario_names.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(ScenarioNames.OnlyTheScenariosOwnFilesNameThem PROPERTIES LABELS unit)
+
+# A scenario's per-lane state as one table (engine/scenarios/lane_state.hpp), and for every registered
+# scenario (the built-ins, the bandit, the reach example linked in) its registration's count against
+# what it allocates and hmco plan's bound of it (studies/cli/resource_bounds.cpp).
+hmco_add_gtest(test_lane_state
+  SOURCES test_lane_state.cpp gaussian_bandit.cpp bandit_linked.cpp $<TARGET_OBJECTS:hmco_reach_linked>
+  LIBS hmco_cli hmco_plugin)

@@ -6,7 +6,9 @@
 
 namespace hmco::testing {
 
-BanditScenario::BanditScenario(Lanes* lanes) : lanes_(*lanes), optimum_(Eigen::ArrayXd::Zero(lanes->count)) {}
+BanditScenario::BanditScenario(Lanes* lanes) : BanditState(*lanes->cell.at(0)), lanes_(*lanes) {
+  table.allocate(lanes_.count);
+}
 
 void BanditScenario::start_run(int lane) {
   optimum_[lane] = lanes_.cell[lane]->registered.get<BanditOptions>()->optimum;
@@ -111,7 +113,7 @@ ScenarioRegistration bandit_registration() {
       {.name = "optimum_final", .shape = OutputShape::kRun, .source = OutputSource::kState, .slot = 0, .units = "m",
        .long_name = "the optimum c at the end of the run", .present = nullptr, .schema2_name = {}},
   };
-  r.memory = [](const CellOptions&) { return ScenarioMemory{{sizeof(double)}, sizeof(BanditScenario), {}}; };  // optimum_
+  r.memory = &lane_state_memory<BanditState, BanditScenario>;
   return r;
 }
 

@@ -7,8 +7,6 @@
 // A one-step Gaussian bandit: the agent plays a ~ N(θ, Σ) and earns r = −(a − c)², so the expected
 // return −((θ − c)² + Σ) is highest at the known optimum θ* = c (`scenario.optimum`), for any Σ.
 // The score of a step is ∂ log π/∂θ = (a − θ)/Σ.
-#include <Eigen/Core>
-
 #include "engine/scenarios/registry.hpp"
 
 namespace hmco::testing {
@@ -27,7 +25,17 @@ struct BanditAgentParams {
   bool operator==(const BanditAgentParams&) const = default;
 };
 
-class BanditScenario final : public Scenario {
+// Its per-lane state (engine/scenarios/lane_state.hpp), built from the study's first cell.
+class BanditState {
+ public:
+  explicit BanditState(const CellOptions&) {}
+  LaneState table;
+
+ protected:
+  LaneArray<double> optimum_{table, "optimum"};  // c of the lane's cell
+};
+
+class BanditScenario final : public Scenario, public BanditState {
  public:
   explicit BanditScenario(Lanes* lanes);
   void start_run(int lane) override;
@@ -35,10 +43,10 @@ class BanditScenario final : public Scenario {
   void policy_changed(int) override {}
   void step(int begin, int end) override;
   double output_state(int output, int lane) const override;  // optimum_final: the optimum c
+  const LaneState* lane_state() const override { return &table; }
 
  private:
   Lanes& lanes_;
-  Eigen::ArrayXd optimum_;          // c of the lane's cell (lanes)
 };
 
 ScenarioRegistration bandit_registration();

@@ -18,26 +18,12 @@
 
 namespace hmco {
 
-JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
+JoystickScenario::JoystickScenario(Lanes* lanes) : JoystickState(*lanes->cell.at(0)), lanes_(*lanes) {
   const int n = lanes_.count;
-  for (Eigen::ArrayXd* a : {&cursor_x, &cursor_y, &target_x, &target_y, &screen, &dt, &reach2, &human_noise,
-                            &cos_psi, &sin_psi})
-    a->setZero(n);
-  fast.setOnes(n);  // lanes without a run count as fast: nothing to prepare
-  step_score.setZero(n);
-  step_remaining2.setZero(n);
-  human_adapts.setZero(n);
-  for (Eigen::ArrayXd* a : {&human_fast, &human_slow, &episode_error, &episode_moves, &aim0_, &prev_x_, &prev_y_})
-    a->setZero(n);
+  table.allocate(n);
   const AgentLanes& agent = lanes_.agents.at(0);
-  const char* path = std::getenv("HMCO_RBF_PATH");
-  rbf_reference_ = path != nullptr && std::strcmp(path, "reference") == 0;
-  const int grid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(agent.params))));
-  if (rbf_reference_) features.setZero(n, agent.params);
-  for (Eigen::ArrayXd* a : {&rbf_gx, &rbf_gy}) a->setZero(static_cast<Eigen::Index>(grid) * n);
-  for (Eigen::ArrayXd* a : {&rbf_first_x, &rbf_first_y, &twist0_, &twist_delta_, &twist_kind_, &scratch_spacing_,
-                            &scratch_inv2w2_, &scratch_radius2_, &scratch_sum_x_, &scratch_sum_y_, &scratch_psi_})
-    a->setZero(n);
+  rbf_reference_ = shape.reference;
+  const int grid = shape.grid;
   rbf_.grid = grid;
   rbf_.window = grid;
   rbf_.stride = n;
@@ -65,6 +51,18 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : lanes_(*lanes) {
   rbf_.sin_psi = sin_psi.data();
   rbf_.step_score = step_score.data();
   rbf_.score = lanes_.agents[0].score.data();
+  rbf_.step_features = rbf_step_features_.data();  // dense rbf only (else null)
+  rbf_.step_scores = rbf_step_scores_.data();
+  rbf_.buffered = rbf_buffered_.data();
+  if (shape.compact) {  // pack each lane's window
+    rbf_touched_ = ScoreRows(n, grid, grid, rbf_touched_lo_.data(), rbf_touched_hi_.data());
+    rbf_.window_w = rbf_window_w_.data();
+    rbf_.window_z = rbf_window_z_.data();
+    rbf_.window_x = rbf_window_x_.data();
+    rbf_.window_y = rbf_window_y_.data();
+    rbf_.window_scratch = rbf_window_scratch_.data();
+    rbf_.touched = &rbf_touched_;
+  }
   // The kernel's arrays never move after this point.
   kernel_.seed = lanes_.seed;
   kernel_.stream = lanes_.stream_id.data();
@@ -132,30 +130,6 @@ void JoystickScenario::start_run(int lane) {
   if (rbf_grid_ > 0) {
     rbf_.support = rbf_support_;
     rbf_.window = rbf_window(rbf_grid_, rbf_support_);
-    if (rbf_.window == rbf_grid_ && rbf_grid_ > 1 && rbf_buffered_.size() == 0) {  // a full window: buffer the scores
-      const Eigen::Index lanes = lanes_.count;
-      rbf_step_features_.setZero(lanes * kRbfScoreBatch * 2 * rbf_grid_);
-      rbf_step_scores_.setZero(lanes * kRbfScoreBatch);
-      rbf_buffered_.setZero(lanes);
-      rbf_.step_features = rbf_step_features_.data();
-      rbf_.step_scores = rbf_step_scores_.data();
-      rbf_.buffered = rbf_buffered_.data();
-    }
-    if (rbf_.window < rbf_grid_ && rbf_touched_.size() == 0) {  // compact: pack each lane's window
-      const Eigen::Index lanes = lanes_.count, m2 = static_cast<Eigen::Index>(rbf_.window) * rbf_.window;
-      rbf_window_w_.setZero(rbf_packed_size(lanes, static_cast<int>(m2)));
-      rbf_window_z_.setZero(rbf_packed_size(lanes, static_cast<int>(m2)));
-      rbf_window_x_.setConstant(lanes, -1.0);
-      rbf_window_y_.setConstant(lanes, -1.0);
-      rbf_window_scratch_.setZero(lanes);
-      rbf_touched_ = ScoreRows(lanes_.count, rbf_grid_, rbf_grid_);
-      rbf_.window_w = rbf_window_w_.data();
-      rbf_.window_z = rbf_window_z_.data();
-      rbf_.window_x = rbf_window_x_.data();
-      rbf_.window_y = rbf_window_y_.data();
-      rbf_.window_scratch = rbf_window_scratch_.data();
-      rbf_.touched = &rbf_touched_;
-    }
   }
   if (rbf_buffered_.size() > 0) rbf_buffered_[lane] = 0;
   if (rbf_touched_.size() > 0) {  // z and θ were reset: the last run's window means nothing now
@@ -258,8 +232,8 @@ void JoystickScenario::refresh_aim(int lane) {
 
 void JoystickScenario::keep_pre_step_cursor(int begin, int end) {
   if (adapting_lanes_ == 0) return;  // the fixed human's path: no copy
-  prev_x_.segment(begin, end - begin) = cursor_x.segment(begin, end - begin);
-  prev_y_.segment(begin, end - begin) = cursor_y.segment(begin, end - begin);
+  std::copy(cursor_x.data() + begin, cursor_x.data() + end, prev_x_.data() + begin);
+  std::copy(cursor_y.data() + begin, cursor_y.data() + end, prev_y_.data() + begin);
 }
 
 void JoystickScenario::accumulate_error(int begin, int end) {
@@ -286,7 +260,7 @@ void JoystickScenario::prepare_slow_lanes(int begin, int end) {
     const double eta = human_noise[lane] * (2.0 * uniform_open(w[2]) - 1.0);
     double theta_p = agent.theta(lane, 0);
     if (rbf_grid_ > 1) {
-      double* phi = features.row(lane).data();
+      double* phi = features.row(lane);
       rbf_features(rbf_grid_, screen[lane], px, py, phi);
       const double* weights = agent.theta.row(lane).data();
       theta_p = 0.0;
@@ -326,7 +300,7 @@ void JoystickScenario::step(int begin, int end) {
   const int params = agent.params;
   for (int lane = begin; lane < end; ++lane) {  // z += φ(p)·∂ log π/∂θ(p), φ at the pre-step cursor
     double* z = agent.score.row(lane).data();
-    const double* phi = features.row(lane).data();
+    const double* phi = features.row(lane);
     for (int h = 0; h < params; ++h) z[h] += phi[h] * step_score[lane];
   }
 }

@@ -11,11 +11,12 @@
 #include "engine/rng.hpp"
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
+#include "engine/scenarios/joystick/joystick_state.hpp"
 #include "engine/scenarios/scenario.hpp"
 
 namespace hmco {
 
-class JoystickScenario final : public Scenario {
+class JoystickScenario final : public Scenario, public JoystickState {
  public:
   explicit JoystickScenario(Lanes* lanes);
   void start_run(int lane) override;
@@ -32,34 +33,8 @@ class JoystickScenario final : public Scenario {
   // task change of the run's current update (engine/MODEL.md §6.5).
   double twist_at(int lane, double x, double y) const;
 
-  // Environment state is public, as in MuJoCo's mjData: tests and tools read and set it.
-
-  // Environment (written by step and episode starts).
-  Eigen::ArrayXd cursor_x, cursor_y;  // cursor p [units] (lanes)
-  Eigen::ArrayXd target_x, target_y;  // target q [units] (lanes)
-
-  // Cell constants copied at run start (read by step).
-  Eigen::ArrayXd screen;            // L [units] (lanes)
-  Eigen::ArrayXd dt;                // Δt [s] (lanes)
-  Eigen::ArrayXd reach2;            // reach_radius² [units²] (lanes)
-  Eigen::ArrayXd human_noise;       // η_max [rad] (lanes)
-  ArrayXu8 fast;                    // 1 = ψ constant between updates (uniform twist, no human noise, rotation) (lanes)
-
-  // cos ψ, sin ψ of the step: cached by policy_changed for fast lanes, recomputed each step for the others.
-  Eigen::ArrayXd cos_psi, sin_psi;  // (lanes)
-
-  RowArray features;                // φ(p) at the pre-step cursor, rbf family, reference path only (lanes × H)
-  // rbf family, vector path (engine/policy/rbf_field.hpp): the pre-step cursor's separable features.
-  Eigen::ArrayXd rbf_gx, rbf_gy;    // normalised features of the window per axis (n × lanes, row-major, window rows used)
-  Eigen::ArrayXd rbf_first_x, rbf_first_y;  // first centre index of the window (lanes)
-  Eigen::ArrayXd step_score;        // ∂ log π/∂θ(p) of the step (lanes)
-  Eigen::ArrayXd step_remaining2;   // ‖q − p'‖² after the step [units²] (lanes)
-
-  // The adapting human (engine/MODEL.md §6.4; engine/scenarios/joystick/joystick_human.hpp).
-  ArrayXu8 human_adapts;            // 1 = the lane's human adapts after every episode (lanes)
-  Eigen::ArrayXd human_fast, human_slow;  // x_f, x_s [rad]; x = x_f + x_s, 0 for a fixed human (lanes)
-  Eigen::ArrayXd episode_error;     // Σ signed angle(d, Δp) over the episode's moving steps [rad] (lanes)
-  Eigen::ArrayXd episode_moves;     // the number of those steps (lanes)
+  // The per-lane state (joystick_state.hpp), public as in MuJoCo's mjData: tests and tools read and set it.
+  const LaneState* lane_state() const override { return &table; }
 
  private:
   void draw_cursor_and_target(int lane, DrawPurpose purpose, bool cursor);
@@ -89,23 +64,8 @@ class JoystickScenario final : public Scenario {
   // HMCO_RBF_PATH=reference: the dense rbf family on the scalar per-lane path of before the vector
   // path (std::exp, n² features per step), for tests and benchmarks that compare the two.
   bool rbf_reference_ = false;
-  // β₀ (shifted by the task change in force), β₁ − β₀, field (0 uniform, 1 linear_x, 2 vortex) (lanes)
-  Eigen::ArrayXd twist0_, twist_delta_, twist_kind_;
-  // β₀ − x, the twist as the adapting human's aim leaves it (= twist0_ bit for bit when x = 0): the
-  // β₀ that ψ is formed from, so a fast lane's cached ψ and the rbf kernel see the human (lanes).
-  Eigen::ArrayXd aim0_;
-  Eigen::ArrayXd prev_x_, prev_y_;  // the pre-step cursor, kept only while some lane's human adapts (lanes)
   int adapting_lanes_ = 0;          // lanes whose human adapts
-  // Dense rbf: each lane's buffered steps (JoystickRbfArrays::step_features); sized at the first run.
-  // The agent's z then lags by up to kRbfScoreBatch − 1 steps: end_episode adds them before the
-  // runner reads z, so z is complete at every episode end (not between steps).
-  Eigen::ArrayXd rbf_step_features_, rbf_step_scores_;
-  Eigen::ArrayXi rbf_buffered_;
-  // Compact rbf: each lane's packed windows of W and z (JoystickRbfArrays::window_w) and the entries of z
-  // the episode's windows touched; sized at the first run.
-  Eigen::ArrayXd rbf_window_w_, rbf_window_z_, rbf_window_x_, rbf_window_y_, rbf_window_scratch_;
-  ScoreRows rbf_touched_;
-  Eigen::ArrayXd scratch_spacing_, scratch_inv2w2_, scratch_radius2_, scratch_sum_x_, scratch_sum_y_, scratch_psi_;
+  ScoreRows rbf_touched_;           // compact rbf: over rbf_touched_lo_/hi_ (joystick_state.hpp); empty otherwise
 };
 
 }  // namespace hmco

@@ -209,35 +209,13 @@ ParamRule param_rule(const AgentOptions&, std::size_t) {
   return {&theta, "theta_deg"};
 }
 
-// What JoystickScenario's constructor and start_run allocate for a block (`hmco plan`).
+// What JoystickScenario allocates for a block (`hmco plan`): its per-lane state (joystick_state.hpp)
+// and, for compact rbf features, the runner's copy of its score rows (BlockRunner::loop_rows_: lanes × n,
+// lo and hi, engine/policy/score_rows.hpp).
 ScenarioMemory memory(const CellOptions& first) {
-  ScenarioMemory m;
-  m.block_bytes = sizeof(JoystickScenario);
-  auto arrays = [&m](std::int64_t bytes_per_lane, int count = 1) { m.lane_arrays.insert(m.lane_arrays.end(), count, bytes_per_lane); };
-  arrays(8, 10);                     // cursor_x/y, target_x/y, screen, dt, reach2, human_noise, cos_psi, sin_psi
-  arrays(1, 2);                      // fast, human_adapts
-  arrays(8, 2);                      // step_score, step_remaining2
-  arrays(8, 7);                      // human_fast, human_slow, episode_error, episode_moves, aim0_, prev_x_, prev_y_
-  arrays(8, 11);                     // rbf_first_x/y, twist0_, twist_delta_, twist_kind_, six scratch arrays
-  const std::int64_t h = static_cast<std::int64_t>(first.agents.at(0).init.size());
-  const std::int64_t grid = std::llround(std::sqrt(static_cast<double>(h)));
-  arrays(h * 8);                     // features (lanes × H; the reference path only, counted always)
-  arrays(grid * 8, 2);               // rbf_gx, rbf_gy (n × lanes)
-  if (grid > 1) {                    // a full window's score buffer (dense features; counted whatever R)
-    arrays(kRbfScoreBatch * 2 * grid * 8);  // rbf_step_features_ (lanes × batch × 2n)
-    arrays(kRbfScoreBatch * 8);             // rbf_step_scores_
-    arrays(4);                              // rbf_buffered_
-    // compact features' packed windows (counted whatever R): rbf_window_w_, rbf_window_z_ (m² × lanes),
-    // rbf_window_x_/y_ and a scratch row (lanes); rbf_touched_ (lanes × n, lo and hi)
-    const std::int64_t w = rbf_window(static_cast<int>(grid), first.agents.at(0).rbf_support);
-    arrays(w * w * 8, 2);
-    m.block_allocations.push_back(2 * 7 * w * w * 8);  // rbf_packed_size: up to 7 more lanes (whole chunks)
-    arrays(8, 3);
-    arrays(grid * 4, 2);
-  }
-  // The runner's ScoreRows for this scenario's score_rows (engine/policy/score_rows.hpp, lanes × n,
-  // lo and hi; BlockRunner::loop_rows_), counted for every rbf grid.
-  if (first.agents.at(0).policy == PolicyFamily::kRbf) arrays(grid * 4, 2);
+  ScenarioMemory m = lane_state_memory<JoystickState, JoystickScenario>(first);
+  const JoystickShape shape(first);
+  if (shape.compact) m.lane_arrays.insert(m.lane_arrays.end(), 2, LaneAllocation{4 * std::int64_t{shape.grid}, 0});
   return m;
 }
 

@@ -9,22 +9,12 @@
 
 namespace hmco {
 
-SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lanes->count) {
+SeesawScenario::SeesawScenario(Lanes* lanes) : SeesawState(*lanes->cell.at(0)), lanes_(*lanes) {
   const int n = lanes_.count;
-  for (Eigen::ArrayXd* a : {&angle, &rate, &inertia, &dt, &human_kp, &human_kd, &human_noise, &fall_angle, &torque_,
-                            &total_kp_, &total_kd_, &noise_torque_, &human_adapts, &episode_abs_angle})
-    a->setZero(n);
+  table.allocate(n);
   const CellOptions& cell = *lanes_.cell.at(0);
   const int agents = static_cast<int>(cell.agents.size());
-  fixed_kp.assign(agents, Eigen::ArrayXd::Zero(n));
-  fixed_kd.assign(agents, Eigen::ArrayXd::Zero(n));
-  gain_exploration.assign(agents, Eigen::ArrayXd::Zero(n));
-  inertia.setOnes();  // lanes without a run stay finite when stepped
-  dt.setConstant(cell.learning.dt);
-
-  // Every agent owns as many exploration normals as it learns gains (action exploration uses the
-  // first), so the count per step is the same in every lane and cell of the study.
-  int normals = 0;
+  int first_normal = 0;
   for (int a = 0; a < agents; ++a) {
     const AgentOptions& options = cell.agents[a];
     AgentLanes& learner = lanes_.agents[a];
@@ -32,21 +22,22 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : lanes_(*lanes), normal_cache_(lan
     for (std::size_t i = 0; i < options.learns.size(); ++i)
       (options.learns[i] == 0 ? arrays.kp_column : arrays.kd_column) = static_cast<int>(i);
     arrays.params = learner.params;
-    arrays.first_normal = normals;
+    arrays.first_normal = first_normal;
     arrays.theta = learner.theta.data();
     arrays.score = learner.score.data();
     arrays.sigma_sqrt = learner.sigma_sqrt.data();
-    arrays.fixed_kp = fixed_kp[a].data();
-    arrays.fixed_kd = fixed_kd[a].data();
-    arrays.gain_exploration = gain_exploration[a].data();
+    arrays.fixed_kp = fixed_kp.data() + static_cast<std::ptrdiff_t>(a) * n;
+    arrays.fixed_kd = fixed_kd.data() + static_cast<std::ptrdiff_t>(a) * n;
+    arrays.gain_exploration = gain_exploration.data() + static_cast<std::ptrdiff_t>(a) * n;
     kernel_.agents.push_back(arrays);
-    normals += static_cast<int>(options.learns.size());
+    first_normal += static_cast<int>(options.learns.size());
   }
   kernel_.normal_pairs = (normals + 1) / 2;
   kernel_.normals_per_step = normals;
   kernel_.amortized = 4 % normals == 0;
-  normals_.setZero(std::max(2 * kernel_.normal_pairs, 4) * n);
-  kernel_.cache = &normal_cache_.arrays();
+  normal_cache_arrays_ = {n, normal_cache_.data(), refill_lane_.data(), refill_stream_.data(), refill_block_.data(),
+                          refill_normals_.data()};
+  kernel_.cache = &normal_cache_arrays_;
   kernel_.normals = normals_.data();
   kernel_.lanes = n;
   kernel_.seed = lanes_.seed;
@@ -94,9 +85,10 @@ void SeesawScenario::start_run(int lane) {
   episode_abs_angle[lane] = 0.0;
   for (std::size_t a = 0; a < cell.agents.size(); ++a) {
     const AgentOptions& agent = cell.agents[a];
-    fixed_kp[a][lane] = agent.fixed_kp;
-    fixed_kd[a][lane] = agent.fixed_kd;
-    gain_exploration[a][lane] = agent.exploration == Exploration::kGain ? 1.0 : 0.0;
+    const std::int64_t i = static_cast<std::int64_t>(a) * lanes_.count + lane;  // (agents × lanes)
+    fixed_kp[i] = agent.fixed_kp;
+    fixed_kd[i] = agent.fixed_kd;
+    gain_exploration[i] = agent.exploration == Exploration::kGain ? 1.0 : 0.0;
   }
   draw_start(lane, DrawPurpose::kRunStart);
 }

@@ -202,25 +202,10 @@ ParamRule param_rule(const AgentOptions& a, std::size_t h) {
 
 // What SeesawScenario's constructor and start_run allocate for a block (`hmco plan`).
 ScenarioMemory memory(const CellOptions& first) {
-  ScenarioMemory m;
-  m.block_bytes = sizeof(SeesawScenario);
-  auto arrays = [&m](std::int64_t bytes_per_lane, std::int64_t count = 1) {
-    m.lane_arrays.insert(m.lane_arrays.end(), static_cast<std::size_t>(count), bytes_per_lane);
-  };
-  const std::int64_t agents = static_cast<std::int64_t>(first.agents.size());
-  arrays(8, 12);                     // angle, rate, inertia, dt, human_kp/kd, human_noise, fall_angle, 4 scratch
-  for (int i = 0; i < 3; ++i)        // fixed_kp, fixed_kd, gain_exploration: one array per agent each
-    m.block_allocations.push_back(agents * static_cast<std::int64_t>(sizeof(Eigen::ArrayXd)));
-  arrays(8, 3 * agents);             // ... the arrays
-  std::int64_t normals = 0;
-  for (const AgentOptions& a : first.agents) normals += static_cast<std::int64_t>(a.learns.size());
-  arrays(std::max<std::int64_t>(2 * ((normals + 1) / 2), 4) * 8);  // normals_
-  arrays(4 * 8, 2);                  // NormalCache: cache, refill_normals (4 × lanes)
-  arrays(4);                         // refill_lane
-  arrays(8, 2);                      // refill_stream, refill_block
+  ScenarioMemory m = lane_state_memory<SeesawState, SeesawScenario>(first);  // seesaw_state.hpp
   // kernel_.agents, grown by push_back from empty: bit_ceil(agents) slots.
-  m.block_allocations.push_back(static_cast<std::int64_t>(std::bit_ceil(static_cast<std::uint64_t>(agents))) *
-                                static_cast<std::int64_t>(sizeof(SeesawAgentArrays)));
+  const std::uint64_t agents = first.agents.size();
+  m.block_allocations.push_back(static_cast<std::int64_t>(std::bit_ceil(agents) * sizeof(SeesawAgentArrays)));
   return m;
 }
 

@@ -2,22 +2,15 @@
 #include "reach.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace reach {
 
 using hmco::DrawPurpose;
 using hmco::Philox4x32Block;
 
-ReachScenario::ReachScenario(hmco::Lanes* lanes) : lanes_(*lanes) {
-  const int n = lanes_.count;
-  Eigen::ArrayXd* per_lane[] = {&angle, &rate, &goal, &stiffness, &damping, &inertia, &friction, &human_stiffness,
-                                &human_damping, &human_noise, &effort, &dt};
-  static_assert(sizeof(per_lane) / sizeof(per_lane[0]) == kLaneDoubles, "memory() counts kLaneDoubles arrays");
-  for (Eigen::ArrayXd* a : per_lane) a->setZero(n);
-  inertia.setOnes();  // a lane without a run stays finite when stepped
-  delay_steps.setZero(n);
-  history_angle.setZero(static_cast<Eigen::Index>(n) * kHistory);
-  history_rate.setZero(static_cast<Eigen::Index>(n) * kHistory);
+ReachScenario::ReachScenario(hmco::Lanes* lanes) : ReachState(*lanes->cell.at(0)), lanes_(*lanes) {
+  table.allocate(lanes_.count);
 }
 
 void ReachScenario::start_run(int lane) {
@@ -51,14 +44,14 @@ void ReachScenario::begin_episode(int lane, DrawPurpose purpose) {
   machine.score(lane, 0) += eps_k / sd;  // (k̃ − θ)/Σ
   machine.score(lane, 1) += eps_b / sd;
   angle[lane] = rate[lane] = 0.0;
-  history_angle[static_cast<Eigen::Index>(lane) * kHistory] = 0.0;
-  history_rate[static_cast<Eigen::Index>(lane) * kHistory] = 0.0;
+  history_angle[static_cast<std::int64_t>(lane) * kHistory] = 0.0;
+  history_rate[static_cast<std::int64_t>(lane) * kHistory] = 0.0;
 }
 
 void ReachScenario::step(int begin, int end) {
   for (int lane = begin; lane < end; ++lane) {
     const int k = lanes_.episode_steps[lane];
-    const Eigen::Index row = static_cast<Eigen::Index>(lane) * kHistory;
+    const std::int64_t row = static_cast<std::int64_t>(lane) * kHistory;
     const int seen = k >= delay_steps[lane] ? k - delay_steps[lane] : 0;  // before the episode: its start
     const double seen_angle = history_angle[row + seen % kHistory], seen_rate = history_rate[row + seen % kHistory];
     double noise = 0.0;

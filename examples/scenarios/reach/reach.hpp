@@ -6,8 +6,6 @@
 // score of the episode is ∂ log π/∂θ = (k̃ − θ)/Σ = ε/√Σ.
 //
 // A scenario plugin: built against an installed hmco (CMakeLists.txt), loaded by hmco --plugin.
-#include <Eigen/Core>
-
 #include "engine/scenarios/plugin.hpp"
 
 namespace reach {
@@ -41,25 +39,35 @@ struct MachineGains {
 inline constexpr int kMaxDelaySteps = 60;
 inline constexpr int kHistory = kMaxDelaySteps + 1;
 
-class ReachScenario final : public hmco::Scenario {
+// Its per-lane state, declared once (engine/scenarios/lane_state.hpp): each array with its name,
+// elements per lane and initial value. ReachScenario allocates it; memory() counts it, built from
+// the study's first cell as the scenario builds it (lane_state_memory).
+class ReachState {
+ public:
+  explicit ReachState(const hmco::CellOptions&) {}
+  hmco::LaneState table;  // before the arrays: they enter it in declaration order
+
+  // Public as the built-ins' state is (tests read it).
+  hmco::LaneArray<double> angle{table, "angle"}, rate{table, "rate"};  // q [rad], ω [rad/s]
+  hmco::LaneArray<double> goal{table, "goal"};                         // this episode's target [rad]
+  hmco::LaneArray<double> stiffness{table, "stiffness"}, damping{table, "damping"};  // the machine's gains of this episode, k̃ (k_m, b_m)
+  // Cell constants; inertia 1: a lane without a run stays finite when stepped.
+  hmco::LaneArray<double> inertia{table, "inertia", 1, 1.0}, friction{table, "friction"},
+      human_stiffness{table, "human_stiffness"}, human_damping{table, "human_damping"},
+      human_noise{table, "human_noise"}, effort{table, "effort"}, dt{table, "dt"};
+  hmco::LaneArray<int> delay_steps{table, "delay_steps"};  // n_d = round(d / Δt)
+  // (lanes × kHistory): the state after step j at slot j mod kHistory.
+  hmco::LaneArray<double> history_angle{table, "history_angle", kHistory}, history_rate{table, "history_rate", kHistory};
+};
+
+class ReachScenario final : public hmco::Scenario, public ReachState {
  public:
   explicit ReachScenario(hmco::Lanes* lanes);
   void start_run(int lane) override;
   void start_episode(int lane) override;
   void policy_changed(int) override {}  // the gains are drawn at each episode's start
   void step(int begin, int end) override;
-
-  // Per lane, public as the built-ins' state is (tests read it).
-  Eigen::ArrayXd angle, rate;       // q [rad], ω [rad/s]
-  Eigen::ArrayXd goal;              // this episode's target [rad]
-  Eigen::ArrayXd stiffness, damping;  // the machine's gains of this episode, k̃ (k_m, b_m)
-  Eigen::ArrayXd inertia, friction, human_stiffness, human_damping, human_noise, effort, dt;  // cell constants
-  Eigen::ArrayXi delay_steps;       // n_d = round(d / Δt)
-  Eigen::ArrayXd history_angle, history_rate;  // (lanes × kHistory): the state after step j at slot j mod kHistory
-
-  // How many of the arrays above hold one double per lane (the constructor sizes them, memory()
-  // counts them with delay_steps and the two histories).
-  static constexpr int kLaneDoubles = 12;
+  const hmco::LaneState* lane_state() const override { return &table; }
 
  private:
   void begin_episode(int lane, hmco::DrawPurpose purpose);

@@ -114,17 +114,6 @@ void defaults(CellOptions* cell, AgentOptions* agent) {
   agent->sigma = 0.01;
 }
 
-// Everything ReachScenario's constructor allocates (hmco plan's memory bound).
-hmco::ScenarioMemory memory(const CellOptions&) {
-  hmco::ScenarioMemory m;
-  m.lane_arrays.assign(ReachScenario::kLaneDoubles, sizeof(double));
-  m.lane_arrays.push_back(sizeof(int));                       // delay_steps
-  m.lane_arrays.push_back(kHistory * sizeof(double));         // history_angle
-  m.lane_arrays.push_back(kHistory * sizeof(double));         // history_rate
-  m.block_bytes = sizeof(ReachScenario);
-  return m;
-}
-
 }  // namespace
 
 hmco::ScenarioRegistration reach_registration() {
@@ -137,7 +126,7 @@ hmco::ScenarioRegistration reach_registration() {
   r.defaults = &defaults;
   r.build = &build;
   r.build_agent = &build_agent;
-  r.memory = &memory;
+  r.memory = &hmco::lane_state_memory<ReachState, ReachScenario>;  // its state's table (reach.hpp) and the object
   return r;
 }
 
