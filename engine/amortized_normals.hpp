@@ -12,7 +12,7 @@
 
 namespace hmco {
 
-// A scenario's per-lane state holds them (engine/scenarios/seesaw/seesaw_state.hpp).
+// A scenario keeps them in its per-lane state (engine/scenarios/lane_state.hpp).
 struct NormalCacheArrays {
   int lanes = 0;                    // stride of the (4 × lanes) arrays
   double* cache = nullptr;          // element e of lane l's current block at e·lanes + l

@@ -11,23 +11,16 @@
 #include <string>
 
 #include "engine/block_runner.hpp"
-#include "engine/policy/rbf_field.hpp"
+#include "engine/scenarios/registry.hpp"
 
 namespace hmco {
 
 int default_lanes_per_thread(const Study& study) {
-  constexpr std::int64_t kLanes = 256, kCacheBytes = 384 * 1024;
-  std::int64_t lane_bytes = 0;
+  int lanes = kDefaultLanesPerThread;
   for (const CellOptions& cell : study.cells)
-    for (const AgentOptions& agent : cell.agents)
-      if (agent.policy == PolicyFamily::kRbf && agent.rbf_grid > 1) {
-        const std::int64_t n = agent.rbf_grid, h = n * n;
-        lane_bytes = std::max(lane_bytes, agent.rbf_support == 0.0
-                                              ? 8 * (2 * h + kRbfScoreBatch * 2 * n)  // W, z, step_features
-                                              : 8 * 7 * h);  // compact: W, z and the five loop sums' rows
-      }
-  if (lane_bytes == 0) return static_cast<int>(kLanes);
-  return static_cast<int>(std::clamp<std::int64_t>(kCacheBytes / lane_bytes / 8 * 8, 8, kLanes));
+    if (const ScenarioRegistration* r = find_scenario(cell.scenario); r != nullptr && r->preferred_lanes != nullptr)
+      lanes = std::min(lanes, r->preferred_lanes(cell));
+  return std::max(lanes, 1);
 }
 
 void run_study(const Study& study, const std::vector<std::int64_t>& runs, const EngineOptions& options,

@@ -16,15 +16,10 @@ struct EngineOptions {
   int lanes = 0;                    // runs in flight in total; 0 = default_lanes_per_thread per thread
 };
 
-// Lanes per thread when none are asked for: 256 (benches: within a few % of the best count for the
-// built-in scenarios), fewer for a dense rbf policy whose per-lane n×n state (weights, score,
-// buffered features) would outgrow a 384 KiB share of the core's L2 — every step reads each lane's
-// weights, and a block bigger than the cache streams them from L3 (measured at H = 1024: 16 lanes
-// 440 ns per env-step, 128 lanes 520). Compact rbf features count W, z and the five loop sums
-// (8·7·H bytes): a step touches only its packed window, but every episode's fold, clears and
-// re-packs visit those rows (measured, R = 3 in the thesis study of β = 10°: H = 256 16 lanes 82.6 ns per env-step,
-// 96 lanes 97.5; H = 4096 8 lanes 329, 32 lanes 378). At least 8 lanes (one AVX-512 vector), a
-// multiple of 8.
+// Lanes per thread when none are asked for: kDefaultLanesPerThread (engine/scenarios/registry.hpp; benches: within a few % of the
+// best count for the built-in scenarios), or fewer where a cell's scenario prefers fewer
+// (ScenarioRegistration::preferred_lanes: e.g. a policy whose per-lane state would outgrow the
+// core's share of L2). At least 1.
 int default_lanes_per_thread(const Study& study);
 
 struct EngineSummary {

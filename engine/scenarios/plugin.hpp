@@ -3,7 +3,8 @@
 // library, against the installed package (find_package(hmco); link the target hmco::plugin, never
 // hmco::engine — the scenario runs inside the hmco that loads it and uses that hmco's engine).
 // It gives the scenario contract (scenario.hpp), its registration (registry.hpp: the options'
-// field descriptions (fields.hpp, option_groups.hpp), builders, rules, memory), the lanes
+// field descriptions (fields.hpp, option_groups.hpp), builders, rules, memory), its per-lane state
+// declared once as a table (lane_state.hpp: allocation, kernel pointers and memory from one list), the lanes
 // (lanes.hpp) and the random streams (rng.hpp). The plugin defines its
 // registration function and writes, once, at namespace scope:
 //

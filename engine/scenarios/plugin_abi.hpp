@@ -74,6 +74,7 @@ constexpr std::uint64_t layout_hash() {
       HMCO_PLUGIN_FIELD(ScenarioRegistration, defaults), HMCO_PLUGIN_FIELD(ScenarioRegistration, build),
       HMCO_PLUGIN_FIELD(ScenarioRegistration, build_agent), HMCO_PLUGIN_FIELD(ScenarioRegistration, check_config),
       HMCO_PLUGIN_FIELD(ScenarioRegistration, derive_defaults), HMCO_PLUGIN_FIELD(ScenarioRegistration, memory),
+      HMCO_PLUGIN_FIELD(ScenarioRegistration, preferred_lanes),
       HMCO_PLUGIN_TYPE(OptionsGroup), HMCO_PLUGIN_TYPE(Field), HMCO_PLUGIN_TYPE(FieldDoc),
       HMCO_PLUGIN_TYPE(FieldValue), HMCO_PLUGIN_TYPE(EnumChoice), HMCO_PLUGIN_TYPE(ScenarioMemory), HMCO_PLUGIN_TYPE(LaneAllocation),
       HMCO_PLUGIN_TYPE(LaneState), HMCO_PLUGIN_TYPE(LaneArray<double>), HMCO_PLUGIN_TYPE(RunOutput),

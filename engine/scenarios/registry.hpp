@@ -31,6 +31,9 @@
 
 namespace hmco {
 
+// Lanes per thread when neither the user nor a scenario asks for fewer (engine/runner.hpp).
+inline constexpr int kDefaultLanesPerThread = 256;
+
 // The range rule and config name of one learned parameter of an agent (ScenarioRegistration::param_rule):
 // `range` in engine units, `name` as in `agents.<agent>.init.<name>`.
 struct ParamRule {
@@ -96,6 +99,10 @@ struct ScenarioRegistration {
   // table (engine/scenarios/lane_state.hpp, lane_state_memory) and what else it allocates. Every
   // scenario must say.
   ScenarioMemory (*memory)(const CellOptions& first) = nullptr;
+  // Lanes per thread it runs best with for `cell` when none are asked for (default_lanes_per_thread,
+  // engine/runner.hpp, takes the fewest over a study's cells; at most kDefaultLanesPerThread).
+  // nullptr: kDefaultLanesPerThread.
+  int (*preferred_lanes)(const CellOptions& cell) = nullptr;
 };
 
 // Adds the scenario that `describe` returns; returns its kind (the built-ins first, in registry.cpp's

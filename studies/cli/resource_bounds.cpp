@@ -17,7 +17,6 @@
 
 #include "analysis/results/schema.hpp"
 #include "engine/lanes.hpp"
-#include "engine/policy/rbf_field.hpp"
 #include "engine/runner.hpp"
 #include "engine/scenarios/registry.hpp"
 

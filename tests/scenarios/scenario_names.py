@@ -24,8 +24,9 @@ PRODUCT = ["engine", "analysis", "studies/cli", "studies/config", "studies/pytho
 # substring of "" allows every line of the file. An entry that matches no line fails (stale).
 _SCHEMA2 = ("a schema-2 file held the built-ins' outputs under fixed names: reading one needs the built-ins' "
             "map, generated from their registrations' schema2_name (hmco._core.schema2_outputs)")
-_POLICY = ("the joystick's policy family (angle policy, rbf features) is still in engine/policy: the runner's default "
-           "lane count reads the rbf policy's per-lane state; moving it needs a registration hook for it")
+_POLICY = ("the joystick's policy family (angle policy, rbf features) is still in engine/policy, though nothing outside "
+           "the joystick's folder reads it any more (the default lane count is the registration's preferred_lanes, "
+           "ScoreRows is generic): it can move into engine/scenarios/joystick/")
 _RULES = ("a report rule checks one claim of data/thesis_reference.toml about one scenario's studies; its "
           "name and the rule ids are that file's keys")
 ALLOWED = {

@@ -90,7 +90,7 @@ std::vector<Case> cases() {
       {joystick, {}},                                                  // rotation
       {joystick, {"agents.machine.policy=\"rbf\"", "agents.machine.rbf_grid=6"}},  // dense rbf
       {joystick, {"agents.machine.policy=\"rbf\"", "agents.machine.rbf_grid=12",
-                  "agents.machine.rbf_support=1.5"}},                  // compact rbf
+                  "agents.machine.rbf_support=2"}},                  // compact rbf
       {"studies/beyond/joystick_adapting_human.toml", {}},
       {"studies/thesis/seesaw_human.toml", {}},                        // one agent
       {"studies/thesis/seesaw_duo.toml", {}},                          // two agents

@@ -1,6 +1,7 @@
 // The joystick's registration (engine/scenarios/registry.hpp): its kind, its options described
 // field by field (keys, ranges, units, meanings; engine/fields.hpp), builders, its cross-field rules
 // (start and reach inside the screen, a task change that leaves an update) and study-file rules.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -219,6 +220,28 @@ ScenarioMemory memory(const CellOptions& first) {
   return m;
 }
 
+// Fewer lanes than kDefaultLanesPerThread for a dense rbf policy whose per-lane n×n state (weights,
+// score, buffered features) would outgrow a 384 KiB share of the core's L2 — every step reads each
+// lane's weights, and a block bigger than the cache streams them from L3 (measured at H = 1024: 16
+// lanes 440 ns per env-step, 128 lanes 520). Compact rbf features count W, z and the five loop sums
+// (8·7·H bytes): a step touches only its packed window, but every episode's fold, clears and
+// re-packs visit those rows (measured, R = 3 in the thesis study of β = 10°: H = 256 16 lanes 82.6
+// ns per env-step, 96 lanes 97.5; H = 4096 8 lanes 329, 32 lanes 378). At least 8 lanes (one
+// AVX-512 vector), a multiple of 8.
+int preferred_lanes(const CellOptions& cell) {
+  constexpr std::int64_t kCacheBytes = 384 * 1024;
+  std::int64_t lane_bytes = 0;
+  for (const AgentOptions& agent : cell.agents)
+    if (agent.policy == PolicyFamily::kRbf && agent.rbf_grid > 1) {
+      const std::int64_t n = agent.rbf_grid, h = n * n;
+      lane_bytes = std::max(lane_bytes, agent.rbf_support == 0.0
+                                            ? 8 * (2 * h + kRbfScoreBatch * 2 * n)  // W, z, step_features
+                                            : 8 * 7 * h);  // compact: W, z and the five loop sums' rows
+    }
+  if (lane_bytes == 0) return kDefaultLanesPerThread;
+  return static_cast<int>(std::clamp<std::int64_t>(kCacheBytes / lane_bytes / 8 * 8, 8, kDefaultLanesPerThread));
+}
+
 // twist_deg_end = twist_deg, start_pos = the screen centre.
 void derive_defaults(ConfigValues& t, const std::set<std::string>& swept) {
   if (!t.has("scenario.twist_deg_end") && !swept.count("scenario.twist_deg"))
@@ -244,6 +267,7 @@ ScenarioRegistration joystick_registration() {
   r.agent_params = &agent_params;
   r.param_rule = &param_rule;
   r.memory = &memory;
+  r.preferred_lanes = &preferred_lanes;
   r.options = {registered_group(joystick_fields()), agent_group(policy_fields()),
                layout_group(param_fields()), registered_group(human_fields())};
   r.build = &build;
