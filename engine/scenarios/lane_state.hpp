@@ -8,7 +8,7 @@
 //
 // with its name, element type, elements per lane (any expression of the options, 0 = not
 // allocated: data() is null) and initial value. From that one list, table.allocate(lanes) makes
-// the storage (one 64-byte-aligned allocation per array, filled with its initial value), each
+// the storage (one allocation per array, aligned as Eigen aligns its arrays, filled with its initial value), each
 // array's data() is the pointer a kernel takes, and table.memory() is what `hmco plan`'s memory
 // bound sums (ScenarioRegistration::memory, studies/cli/resource_bounds.cpp) — exactly the bytes
 // allocate() requests, which tests/scenarios/test_lane_state.cpp checks for every scenario.
@@ -16,9 +16,9 @@
 // Keep the declarations in a struct of their own that is built from the study's first cell (the
 // built-ins' <name>_state.hpp), so that the registration's memory() builds the same table without
 // a block of lanes: lane_state_memory<State, Scenario> does exactly that.
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
-#include <cstdlib>
 #include <memory>
 #include <new>
 #include <string_view>
@@ -73,15 +73,17 @@ class LaneArrayBase {
   void allocate(std::int64_t lanes);
 
   struct Free {
-    void operator()(void* p) const { std::free(p); }
+    void operator()(void* p) const { Eigen::internal::aligned_free(p); }
   };
   std::string_view name_;
   std::int64_t per_lane_ = 0, element_bytes_ = 0, size_ = 0;
   int lane_multiple_ = 1;
   std::unique_ptr<void, Free> storage_;
+  LaneArrayBase* next_ = nullptr;  // the table's next array
 };
 
-// The table: the arrays in declaration order. Neither copied nor moved (the arrays point to it).
+// The table: the arrays in declaration order, linked through themselves (it allocates nothing of
+// its own, so its count is all the heap it takes). Neither copied nor moved (the arrays point to it).
 class LaneState {
  public:
   LaneState() = default;
@@ -90,12 +92,12 @@ class LaneState {
 
   // Allocates every array for `lanes` lanes, once.
   void allocate(int lanes) {
-    for (LaneArrayBase* a : arrays_) a->allocate(lanes);
+    for (LaneArrayBase* a = first_; a != nullptr; a = a->next_) a->allocate(lanes);
   }
   // One entry per array that allocates (per_lane > 0), for hmco plan's bound.
   std::vector<LaneAllocation> memory() const {
     std::vector<LaneAllocation> out;
-    for (const LaneArrayBase* a : arrays_)
+    for (const LaneArrayBase* a : arrays())
       if (a->per_lane() > 0)
         out.push_back({a->per_lane() * a->element_bytes(), a->per_lane() * a->element_bytes() * (a->lane_multiple() - 1)});
     return out;
@@ -103,37 +105,41 @@ class LaneState {
   // Bytes allocate(lanes) requests, and bytes it did request.
   std::int64_t bytes(std::int64_t lanes) const {
     std::int64_t b = 0;
-    for (const LaneArrayBase* a : arrays_) b += a->elements(lanes) * a->element_bytes();
+    for (const LaneArrayBase* a : arrays()) b += a->elements(lanes) * a->element_bytes();
     return b;
   }
   std::int64_t allocated_bytes() const {
     std::int64_t b = 0;
-    for (const LaneArrayBase* a : arrays_) b += a->size() * a->element_bytes();
+    for (const LaneArrayBase* a : arrays()) b += a->size() * a->element_bytes();
     return b;
   }
-  const std::vector<const LaneArrayBase*>& arrays() const { return view_; }
+  std::vector<const LaneArrayBase*> arrays() const {
+    std::vector<const LaneArrayBase*> out;
+    for (const LaneArrayBase* a = first_; a != nullptr; a = a->next_) out.push_back(a);
+    return out;
+  }
 
  private:
   friend class LaneArrayBase;
-  std::vector<LaneArrayBase*> arrays_;
-  std::vector<const LaneArrayBase*> view_;
+  LaneArrayBase* first_ = nullptr;
+  LaneArrayBase* last_ = nullptr;
 };
 
 inline LaneArrayBase::LaneArrayBase(LaneState& table, std::string_view name, std::int64_t per_lane,
                                     std::int64_t element_bytes, int lane_multiple)
     : name_(name), per_lane_(std::max<std::int64_t>(per_lane, 0)), element_bytes_(element_bytes),
       lane_multiple_(std::max(lane_multiple, 1)) {
-  table.arrays_.push_back(this);
-  table.view_.push_back(this);
+  (table.last_ != nullptr ? table.last_->next_ : table.first_) = this;
+  table.last_ = this;
 }
 
 inline void LaneArrayBase::allocate(std::int64_t lanes) {
   if (storage_) return;  // once
   const std::int64_t n = elements(lanes);
   if (n <= 0) return;
-  void* p = nullptr;
-  // 64-byte aligned (a cache line, an AVX-512 vector); posix_memalign needs no size rounding.
-  if (posix_memalign(&p, 64, static_cast<std::size_t>(n * element_bytes_)) != 0) throw std::bad_alloc();
+  // As an Eigen::ArrayXd's storage (EIGEN_MAX_ALIGN_BYTES; malloc itself where that suffices): the
+  // arrays' alignment and heap cost are those the scenarios had as Eigen arrays. Throws bad_alloc.
+  void* p = Eigen::internal::aligned_malloc(static_cast<std::size_t>(n * element_bytes_));
   storage_.reset(p);
   size_ = n;
   fill(p, n);

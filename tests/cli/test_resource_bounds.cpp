@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,7 +25,6 @@
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
 #include "tests/cli/cli_process.hpp"
-#include "tests/heap_in_use.hpp"
 #include "tests/plugins/reach_linked.hpp"
 #include "tests/test_paths.hpp"
 
@@ -351,7 +354,26 @@ TEST(ResourceBounds, AvailableOnThisMachine) {
 
 // ---- the memory bound against the engine ----
 
-using hmco::test::heap_in_use;  // tests/heap_in_use.hpp
+// Heap bytes in use by this process (main arena + mmapped blocks); −1 where glibc's allocator is
+// absent or replaced (AddressSanitizer and ThreadSanitizer bring their own, which mallinfo2 does not see).
+#if defined(__has_feature)  // clang says so by __has_feature, gcc by __SANITIZE_*__
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define HMCO_OWN_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define HMCO_OWN_ALLOCATOR 1
+#endif
+i64 heap_in_use() {
+#if defined(HMCO_OWN_ALLOCATOR)
+  return -1;
+#elif defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<i64>(m.uordblks + m.hblkhd);
+#else
+  return -1;
+#endif
+}
 
 // Runs `study` in one block of `lanes` lanes on this thread and checks, at every finished run,
 // the heap in use since before the block existed against lanes·lane + block bytes, and every

@@ -18,5 +18,5 @@ set_tests_properties(ScenarioNames.OnlyTheScenariosOwnFilesNameThem PROPERTIES L
 # scenario (the built-ins, the bandit, the reach example linked in) its registration's count against
 # what it allocates and hmco plan's bound of it (studies/cli/resource_bounds.cpp).
 hmco_add_gtest(test_lane_state
-  SOURCES test_lane_state.cpp gaussian_bandit.cpp bandit_linked.cpp $<TARGET_OBJECTS:hmco_reach_linked>
+  SOURCES test_lane_state.cpp counting_heap.cpp gaussian_bandit.cpp bandit_linked.cpp $<TARGET_OBJECTS:hmco_reach_linked>
   LIBS hmco_cli hmco_plugin)

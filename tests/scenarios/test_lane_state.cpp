@@ -16,7 +16,7 @@
 #include "engine/scenarios/registry.hpp"
 #include "studies/cli/resource_bounds.hpp"
 #include "studies/config/study_loader.hpp"
-#include "tests/heap_in_use.hpp"
+#include "tests/scenarios/counting_heap.hpp"
 #include "tests/test_paths.hpp"
 
 namespace hmco {
@@ -53,8 +53,8 @@ TEST(LaneState, AllocatesEachDeclaredArrayWithItsSizeAndInitialValue) {
   for (int i = 0; i < 15; ++i) EXPECT_EQ(s.rows[i], -3);
   for (int i = 0; i < 16; ++i) EXPECT_EQ(s.packed[i], 0.5);
   EXPECT_EQ(s.rows.row(2), s.rows.data() + 6);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.x.data()) % 64, 0u);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.rows.data()) % 64, 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.x.data()) % EIGEN_MAX_ALIGN_BYTES, 0u);  // as an Eigen array's
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.rows.data()) % EIGEN_MAX_ALIGN_BYTES, 0u);
   const double* before = s.x.data();
   s.table.allocate(9);  // once: the kernels' pointers never move
   EXPECT_EQ(s.x.data(), before);
@@ -125,7 +125,7 @@ TEST(LaneState, EveryRegisteredScenarioAllocatesWhatItsRegistrationCounts) {
     for (int lanes : {1, 64}) {
       SCOPED_TRACE(describe(c, lanes));
       Lanes block = make_lanes(study, lanes);
-      const i64 before = test::heap_in_use();
+      const i64 before = test::counted_heap_bytes();
       i64 used = -1, table_bytes = 0;
       for (AgentLanes& a : block.agents) a.sigma_sqrt.setOnes();
       {
@@ -145,7 +145,7 @@ TEST(LaneState, EveryRegisteredScenarioAllocatesWhatItsRegistrationCounts) {
           s->end_episode(l);
           s->start_episode(l);
         }
-        if (before >= 0) used = test::heap_in_use() - before;
+        if (before >= 0) used = test::counted_heap_bytes() - before;
 
         // The table the scenario allocated is the one its registration counts (first, in order).
         const LaneState* table = s->lane_state();
@@ -170,7 +170,7 @@ TEST(LaneState, EveryRegisteredScenarioAllocatesWhatItsRegistrationCounts) {
       }
       // The heap it really took (its object, the table, anything else it allocated) within the
       // bound hmco plan sums; and at least the table, so the measurement sees it.
-      if (used < 0) continue;  // no mallinfo2 (a sanitizer's allocator): measured by the lines above only
+      if (used < 0) continue;  // a sanitizer's allocator, not counted: measured by the lines above only
       const cli::ScenarioBound bound = cli::scenario_memory_bound(m);
       EXPECT_LE(used, lanes * bound.per_lane + bound.per_block) << "declared " << declared_bytes(m, lanes) << " B";
       EXPECT_GE(used, table_bytes + static_cast<i64>(sizeof(void*)));

@@ -15,6 +15,7 @@ SeesawScenario::SeesawScenario(Lanes* lanes) : SeesawState(*lanes->cell.at(0)), 
   const CellOptions& cell = *lanes_.cell.at(0);
   const int agents = static_cast<int>(cell.agents.size());
   int first_normal = 0;
+  kernel_.agents.reserve(static_cast<std::size_t>(agents));  // one allocation (seesaw_registration.cpp memory)
   for (int a = 0; a < agents; ++a) {
     const AgentOptions& options = cell.agents[a];
     AgentLanes& learner = lanes_.agents[a];

@@ -203,9 +203,8 @@ ParamRule param_rule(const AgentOptions& a, std::size_t h) {
 // What SeesawScenario's constructor and start_run allocate for a block (`hmco plan`).
 ScenarioMemory memory(const CellOptions& first) {
   ScenarioMemory m = lane_state_memory<SeesawState, SeesawScenario>(first);  // seesaw_state.hpp
-  // kernel_.agents, grown by push_back from empty: bit_ceil(agents) slots.
-  const std::uint64_t agents = first.agents.size();
-  m.block_allocations.push_back(static_cast<std::int64_t>(std::bit_ceil(agents) * sizeof(SeesawAgentArrays)));
+  // kernel_.agents, reserved once.
+  m.block_allocations.push_back(static_cast<std::int64_t>(first.agents.size() * sizeof(SeesawAgentArrays)));
   return m;
 }
 
