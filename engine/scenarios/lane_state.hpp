@@ -8,7 +8,7 @@
 //
 // with its name, element type, elements per lane (any expression of the options, 0 = not
 // allocated: data() is null) and initial value. From that one list, table.allocate(lanes) makes
-// the storage (one allocation per array, aligned as Eigen aligns its arrays, filled with its initial value), each
+// the storage (one 64-byte-aligned allocation per array, filled with its initial value), each
 // array's data() is the pointer a kernel takes, and table.memory() is what `hmco plan`'s memory
 // bound sums (ScenarioRegistration::memory, studies/cli/resource_bounds.cpp) — exactly the bytes
 // allocate() requests, which tests/scenarios/test_lane_state.cpp checks for every scenario.
@@ -16,9 +16,11 @@
 // Keep the declarations in a struct of their own that is built from the study's first cell (the
 // built-ins' <name>_state.hpp), so that the registration's memory() builds the same table without
 // a block of lanes: lane_state_memory<State, Scenario> does exactly that.
-#include <Eigen/Core>
+#include <stdlib.h>  // posix_memalign
+
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <new>
 #include <string_view>
@@ -73,7 +75,7 @@ class LaneArrayBase {
   void allocate(std::int64_t lanes);
 
   struct Free {
-    void operator()(void* p) const { Eigen::internal::aligned_free(p); }
+    void operator()(void* p) const { std::free(p); }
   };
   std::string_view name_;
   std::int64_t per_lane_ = 0, element_bytes_ = 0, size_ = 0;
@@ -137,9 +139,11 @@ inline void LaneArrayBase::allocate(std::int64_t lanes) {
   if (storage_) return;  // once
   const std::int64_t n = elements(lanes);
   if (n <= 0) return;
-  // As an Eigen::ArrayXd's storage (EIGEN_MAX_ALIGN_BYTES; malloc itself where that suffices): the
-  // arrays' alignment and heap cost are those the scenarios had as Eigen arrays. Throws bad_alloc.
-  void* p = Eigen::internal::aligned_malloc(static_cast<std::size_t>(n * element_bytes_));
+  // 64-byte aligned: every array starts on a cache line, whatever the order and sizes of the
+  // allocations before it (measured: arrays at malloc's 16-byte alignment made the rotation bench's
+  // env-step 2% slower than this). posix_memalign needs no size rounding.
+  void* p = nullptr;
+  if (posix_memalign(&p, 64, static_cast<std::size_t>(n * element_bytes_)) != 0) throw std::bad_alloc();
   storage_.reset(p);
   size_ = n;
   fill(p, n);

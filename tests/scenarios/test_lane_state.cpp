@@ -53,8 +53,9 @@ TEST(LaneState, AllocatesEachDeclaredArrayWithItsSizeAndInitialValue) {
   for (int i = 0; i < 15; ++i) EXPECT_EQ(s.rows[i], -3);
   for (int i = 0; i < 16; ++i) EXPECT_EQ(s.packed[i], 0.5);
   EXPECT_EQ(s.rows.row(2), s.rows.data() + 6);
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.x.data()) % EIGEN_MAX_ALIGN_BYTES, 0u);  // as an Eigen array's
-  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.rows.data()) % EIGEN_MAX_ALIGN_BYTES, 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.x.data()) % 64, 0u);  // on a cache line
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.rows.data()) % 64, 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(s.flag.data()) % 64, 0u);
   const double* before = s.x.data();
   s.table.allocate(9);  // once: the kernels' pointers never move
   EXPECT_EQ(s.x.data(), before);
