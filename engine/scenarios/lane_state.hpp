@@ -10,8 +10,9 @@
 // allocated: data() is null) and initial value. From that one list, table.allocate(lanes) makes
 // the storage (one 64-byte-aligned allocation per array, filled with its initial value), each
 // array's data() is the pointer a kernel takes, and table.memory() is what `hmco plan`'s memory
-// bound sums (ScenarioRegistration::memory, studies/cli/resource_bounds.cpp) — exactly the bytes
-// allocate() requests, which tests/scenarios/test_lane_state.cpp checks for every scenario.
+// bound sums (ScenarioRegistration::memory, studies/cli/resource_bounds.cpp): lanes·lane_bytes per
+// array, plus at most lane_multiple − 1 lanes of a packed layout — the bytes allocate() requests,
+// which tests/scenarios/test_lane_state.cpp checks for every registered scenario.
 //
 // Keep the declarations in a struct of their own that is built from the study's first cell (the
 // built-ins' <name>_state.hpp), so that the registration's memory() builds the same table without
