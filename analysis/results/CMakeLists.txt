@@ -28,7 +28,8 @@ add_library(hmco_results STATIC
   rollout_file.cpp
   run_journal.cpp
   schema.cpp
-  study_match.cpp)
+  study_match.cpp
+  variable_attributes.cpp)
 target_include_directories(hmco_results PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hmco>)
 # Installed, the HDF5 libraries are hmco::hdf5, the paths this build linked (hmcoConfig.cmake): a
 # consumer needs no find_package(HDF5), whose FindHDF5 needs the C language (a project(x CXX) fails).

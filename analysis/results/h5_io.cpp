@@ -64,6 +64,23 @@ template std::int64_t read_attribute<std::int64_t>(hid_t, const std::string&, co
 template std::uint64_t read_attribute<std::uint64_t>(hid_t, const std::string&, const std::string&);
 template double read_attribute<double>(hid_t, const std::string&, const std::string&);
 
+AttributeKind attribute_kind(hid_t object, const std::string& name, const std::string& where) {
+  const H5Handle a = open_attribute(object, name, where);
+  H5Handle type(check_id(H5Aget_type(a.get()), where, "H5Aget_type '" + name + "'"));
+  return {H5Tget_class(type.get()), static_cast<std::int64_t>(attribute_points(a.get(), where, name))};
+}
+
+std::vector<std::int64_t> read_integer_attribute(hid_t object, const std::string& name, const std::string& where) {
+  const H5Handle a = open_attribute(object, name, where);
+  H5Handle type(check_id(H5Aget_type(a.get()), where, "H5Aget_type '" + name + "'"));
+  const hssize_t points = attribute_points(a.get(), where, name);
+  if (H5Tget_class(type.get()) != H5T_INTEGER || points < 0)
+    throw std::runtime_error(where + ": attribute '" + name + "' is not integers");
+  std::vector<std::int64_t> values(static_cast<std::size_t>(points));
+  if (points > 0) check(H5Aread(a.get(), H5T_NATIVE_INT64, values.data()), where, "H5Aread '" + name + "'");
+  return values;
+}
+
 std::string read_string_attribute(hid_t object, const std::string& name, const std::string& where) {
   const H5Handle a = open_attribute(object, name, where);
   H5Handle type(check_id(H5Aget_type(a.get()), where, "H5Aget_type '" + name + "'"));

@@ -42,6 +42,14 @@ void write_string_attribute(hid_t object, const std::string& name, const std::st
 template <class T>
 T read_attribute(hid_t object, const std::string& name, const std::string& where);
 std::string read_string_attribute(hid_t object, const std::string& name, const std::string& where);
+// The type class (H5T_INTEGER, H5T_FLOAT, H5T_STRING, ...) and number of values of an attribute.
+struct AttributeKind {
+  H5T_class_t type_class;
+  std::int64_t values;
+};
+AttributeKind attribute_kind(hid_t object, const std::string& name, const std::string& where);
+// Every value of an integer attribute (any integer type, any shape), as int64; throws for another class.
+std::vector<std::int64_t> read_integer_attribute(hid_t object, const std::string& name, const std::string& where);
 
 // ---- datasets ----
 // A dataset of fixed shape `dims` and file type `type`; chunked + shuffle + deflate when `chunk` is

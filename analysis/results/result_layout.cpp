@@ -15,6 +15,7 @@
 #include "analysis/results/reserved_names.hpp"
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/study_match.hpp"
+#include "analysis/results/variable_attributes.hpp"
 #include "engine/limits.hpp"
 
 namespace hmco::results {
@@ -264,15 +265,8 @@ void ResultLayout::create_run_variables() {
     write_string_attribute(ds.get(), "long_name", std::string(v.long_name), where(name));
     if (!v.units.empty()) write_string_attribute(ds.get(), "units", std::string(v.units), where(name));
     if (v.id == RunVar::kStatus) {
-      std::vector<std::int8_t> flags;
-      std::string meanings;
-      for (int s = -1; s <= 3; ++s) {
-        flags.push_back(static_cast<std::int8_t>(s));
-        if (!meanings.empty()) meanings += ' ';
-        meanings += status_name(static_cast<Status>(s));
-      }
-      write_attribute(ds.get(), "flag_values", flags, where(name));
-      write_string_attribute(ds.get(), "flag_meanings", meanings, where(name));
+      write_attribute(ds.get(), "flag_values", status_flag_values(), where(name));
+      write_string_attribute(ds.get(), "flag_meanings", status_flag_meanings(), where(name));
     }
     if (v.id == RunVar::kTheta) block_runs_ = static_cast<std::int64_t>(chunk[0]);
     vars_[static_cast<std::size_t>(v.id)] = std::move(ds);

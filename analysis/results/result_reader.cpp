@@ -6,7 +6,10 @@
 #include <cmath>
 
 #include <limits>
+#include <tuple>
 #include <type_traits>
+
+#include <hdf5_hl.h>
 
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
@@ -15,6 +18,7 @@
 #include "analysis/results/run_columns.hpp"
 #include "analysis/results/run_journal.hpp"
 #include "analysis/results/schema.hpp"
+#include "analysis/results/variable_attributes.hpp"
 #include "engine/limits.hpp"
 #include "engine/scenarios/registry.hpp"
 
@@ -30,8 +34,11 @@ class Reader {
   void read_static_variables();
   void read_outputs();
   void read_design();
+  void check_run_variables() const;
+  void check_scales() const;
   void read_run_variables(const ReadOptions& options);
   void check_runs(const ReadOptions& options) const;
+  void check_pending(std::int64_t run) const;
   RecordShape shape() const { return shape_of(out_); }
 
  private:
@@ -39,6 +46,7 @@ class Reader {
   std::string where(std::string_view object) const { return path_ + ": " + std::string(object); }
   std::string text(const char* name) const { return read_string_attribute(file_, name, path_); }
   std::int64_t length(Dim d) const;
+  std::int64_t extent(Dim d) const;  // the length read (episode 0 without its dimension)
   H5Handle variable(std::string_view h5_name, std::string_view name, const std::vector<hsize_t>& shape,
                     const Element* element = nullptr) const;
   template <class T>
@@ -75,6 +83,64 @@ void Reader::read_attributes() {
 }
 
 std::int64_t Reader::length(Dim d) const { return dimension_length(file_, d, path_); }
+
+std::int64_t Reader::extent(Dim d) const {
+  switch (d) {
+    case Dim::kRun: return out_.runs;
+    case Dim::kUpdate: return out_.updates;
+    case Dim::kParam: return out_.params;
+    case Dim::kCell: return out_.cells;
+    case Dim::kAgent: return out_.agents;
+    case Dim::kEpisode: return out_.episodes;
+  }
+  return 0;
+}
+
+// Every dimension a 1-D integer dimension scale holding 0..n-1 (FORMAT.md), read in blocks; after
+// the memory check, as the scales are as long as the dimensions.
+void Reader::check_scales() const {
+  constexpr hsize_t kBlock = hsize_t{1} << 16;
+  std::vector<std::int64_t> values;
+  for (int i = 0; i < kNumDims; ++i) {
+    const Dim d = static_cast<Dim>(i);
+    const std::string name(dim_name(d));
+    if (d == Dim::kEpisode && out_.episodes == 0) continue;
+    const H5Handle ds = open_dataset(file_, name, path_);
+    const htri_t scale = H5DSis_scale(ds.get());
+    if (scale < 0) throw_hdf5_failure(where(name), "H5DSis_scale");
+    if (scale == 0) fail("'" + name + "' is not a dimension scale");
+    H5Handle type(check_id(H5Dget_type(ds.get()), where(name), "H5Dget_type"));
+    if (H5Tget_class(type.get()) != H5T_INTEGER) fail("dimension '" + name + "' does not hold integers, expected int64");
+    const hsize_t n = static_cast<hsize_t>(extent(d));
+    for (hsize_t lo = 0; lo < n; lo += kBlock) {
+      const hsize_t count = std::min(kBlock, n - lo);
+      values.resize(count);
+      read_hyperslab(ds.get(), H5T_NATIVE_INT64, {lo}, {count}, values.data(), where(name));
+      for (hsize_t k = 0; k < count; ++k)
+        if (values[k] != static_cast<std::int64_t>(lo + k))
+          fail("dimension '" + name + "' holds " + std::to_string(values[k]) + " at index " + std::to_string(lo + k) +
+               ", expected 0.." + std::to_string(n - 1));
+    }
+  }
+}
+
+// Every per-run variable of the schema present with its shape, element type and attributes
+// (variable_attributes.hpp), whether or not this read loads it; episode_return exactly with its dimension.
+void Reader::check_run_variables() const {
+  for (const RunVariable& v : kRunVariables) {
+    if (v.id == RunVar::kEpisodeReturn && out_.episodes == 0) {
+      if (has_link(file_, std::string(v.h5_name), path_))
+        fail("variable 'episode_return' exists but dimension 'episode' does not");
+      continue;
+    }
+    std::vector<hsize_t> shape;
+    for (int i = 0; i < v.rank; ++i) shape.push_back(static_cast<hsize_t>(extent(v.dims[static_cast<std::size_t>(i)])));
+    const H5Handle ds = variable(v.h5_name, v.name, shape, &v.element);
+    check_plain_attributes(ds.get(), path_, std::string(v.name), fill_of(v));
+    check_units(ds.get(), path_, v);
+    if (v.id == RunVar::kStatus) check_status_flags(ds.get(), path_);
+  }
+}
 
 void Reader::read_dimensions() {
   out_.runs = length(Dim::kRun);
@@ -123,6 +189,7 @@ H5Handle Reader::variable(std::string_view h5_name, std::string_view name, const
 void Reader::read_static_variables() {
   const auto strings = [&](std::string_view name, std::int64_t n) {
     const H5Handle ds = variable(name, name, {static_cast<hsize_t>(n)});
+    check_plain_attributes(ds.get(), path_, std::string(name), Fill::kNone);
     return read_strings(ds.get(), where(name));
   };
   out_.param_names = strings(kParamName, out_.params);
@@ -139,6 +206,7 @@ void Reader::read_static_variables() {
            " axes, allowed at most " + std::to_string(limits::kMaxSweepAxes));
     if (is_reserved_name(name)) fail("sweep axis '" + name + "' uses a name the schema reserves");
     const H5Handle ds = variable(name, name, {static_cast<hsize_t>(out_.cells)});
+    check_plain_attributes(ds.get(), path_, name, Fill::kNone);
     CellCoordinate axis;
     axis.variable = name;
     axis.config_key = read_string_attribute(ds.get(), kConfigKeyAttribute.data(), where(name));
@@ -194,6 +262,11 @@ void Reader::read_outputs() {
       names.push_back(name);
     }
   } else {
+    // A schema-2 file held the outputs every cell has (zeta) whatever its scenario.
+    for (const ScenarioRegistration& reg : scenarios())
+      for (const RunOutput& o : reg.outputs)
+        if (!o.schema2_name.empty() && o.present == nullptr && !has_link(file_, std::string(o.schema2_name), path_))
+          fail("hmco schema v2 file lacks required variable(s): " + std::string(o.schema2_name));
     for (const ScenarioRegistration& reg : scenarios())
       for (const RunOutput& o : reg.outputs)
         if (!o.schema2_name.empty() && std::find(names.begin(), names.end(), o.schema2_name) == names.end() &&
@@ -219,6 +292,7 @@ void Reader::read_outputs() {
       fail("scenario output '" + name + "' has shape " + shape_text(shape) + ", expected (run) or (run, update)");
     if (!element_type_is(ds.get(), Element::kFloat64, where(name)))
       fail("scenario output '" + name + "' is not float64");
+    check_plain_attributes(ds.get(), path_, name, Fill::kNaN);
     OutputColumn c;
     c.name = name;
     c.per_update = per_update;
@@ -277,13 +351,35 @@ void Reader::read_run_variables(const ReadOptions& options) {
   }
 }
 
+// A pending run (status -1, a shard file's runs of other shards) holds its finished values or the fill
+// value -1 in its indices and counts.
+void Reader::check_pending(std::int64_t run) const {
+  const std::size_t i = static_cast<std::size_t>(run);
+  const std::string at = " at pending run " + std::to_string(run);
+  for (const auto& [name, value, expected, rule] :
+       {std::tuple{"cell", out_.cell[i], run / out_.replicates, "run // replicates"},
+        std::tuple{"replicate", out_.replicate[i], run % out_.replicates, "run % replicates"}})
+    if (value != expected && value != -1)
+      fail(std::string("variable '") + name + "' is " + std::to_string(value) + at + ": neither -1 (not written) nor " +
+           rule);
+  if (out_.n_updates[i] < -1 || out_.n_updates[i] > out_.updates - 1)
+    fail("variable 'n_updates' is " + std::to_string(out_.n_updates[i]) + at + ", outside -1.." +
+         std::to_string(out_.updates - 1));
+  for (const auto& [name, value] : {std::pair{"n_episodes", out_.n_episodes[i]}, std::pair{"n_steps", out_.n_steps[i]},
+                                    std::pair{"n_skipped_loops", std::int64_t{out_.n_skipped_loops[i]}}})
+    if (value < -1) fail(std::string("variable '") + name + "' is " + std::to_string(value) + at + ", below the fill value -1");
+}
+
 // Every finished run must be a record the engine could have produced (record_check.hpp), so that no
 // index, count or trace row read from the file can lead a consumer astray.
 void Reader::check_runs(const ReadOptions& options) const {
   const RecordShape shape = this->shape();
   for (std::int64_t run = 0; run < out_.runs; ++run) {
     const std::size_t i = static_cast<std::size_t>(run);
-    if (out_.status[i] == Status::kPending) continue;
+    if (out_.status[i] == Status::kPending) {
+      check_pending(run);
+      continue;
+    }
     RunRecord r;
     r.spec.run = run;
     const auto scalar = [&](const auto& c) { c.field(r) = (out_.*c.file)[i]; };
@@ -327,6 +423,7 @@ void read_file_structure(hid_t file, const std::string& path, ResultFile& out) {
   reader.read_attributes();
   reader.read_dimensions();
   reader.read_static_variables();
+  reader.check_run_variables();
   reader.read_outputs();
 }
 
@@ -391,6 +488,7 @@ ResultFile read_results(const std::string& path, const ReadOptions& options) {
                             std::to_string(need) + " bytes, " + std::to_string(options.max_bytes) + " available");
     }
     Reader reader(file.get(), path, out);
+    reader.check_scales();
     reader.read_run_variables(options);
     reader.check_runs(options);
   } catch (const FormatError&) {
