@@ -10,7 +10,7 @@ import numpy as np
 from . import limits, memory, study_match, toml_limits
 from .check_values import ValueChecks
 from .errors import FormatError
-from .schema import (DECODING_ATTRIBUTES, DIMENSIONS, H5_NAMES, MAX_OUTPUTS, OLDEST_SCHEMA_VERSION, RUN_VARIABLES,
+from .schema import (DECODING_ATTRIBUTES, DIMENSIONS, H5_NAMES, MAX_OUTPUTS, OLDEST_SCHEMA_VERSION, RUN_ATTRIBUTES, RUN_VARIABLES,
                      SCHEMA2_EVERY_FILE, SCHEMA2_OUTPUTS, SCHEMA_VERSION, STATUS_CODES, STATUS_LABELS_DEFAULT,
                      DESIGN_POINT, STRING_VARIABLES, WRITTEN_FILTERS, human_outputs)
 
@@ -190,6 +190,17 @@ class Checker(ValueChecks):
         if not ok:
             raise self.fail(f"variable '{name}' has _FillValue {v.reshape(-1)[:3].tolist()}, expected {fill}")
 
+    def units(self, d, name: str) -> None:
+        """A per-run variable's units: none where the schema has none, else the schema's text."""
+        if "units" not in d.attrs:
+            return
+        units, expected = self.attr_str(d.attrs, "units", f"variable '{name}': attribute"), RUN_ATTRIBUTES[name][1]
+        if not expected:
+            raise self.fail(f"variable '{name}' has units '{units}', which the schema does not give it (a NetCDF "
+                            "reader may decode it, e.g. as a time span)")
+        if units != expected:
+            raise self.fail(f"variable '{name}' has units '{units}', expected '{expected}'")
+
     def variables(self, lengths: dict[str, int]) -> dict[str, object]:
         import h5py
 
@@ -211,6 +222,7 @@ class Checker(ValueChecks):
                 expected = np.dtype(f"{kind}{size}")
                 raise self.fail(f"variable '{name}' has element type {d.dtype.name}, expected {expected.name}")
             self.plain_attributes(d, name, fill)
+            self.units(d, name)
         for name, dims in STRING_VARIABLES.items():
             d = found[name]
             shape = tuple(lengths[x] for x in dims)

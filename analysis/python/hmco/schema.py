@@ -22,6 +22,7 @@ DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md §4.3);
 # Variables with a leading `run` dimension that every file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 H5_NAMES = _run_schema.H5_NAMES
+RUN_ATTRIBUTES = _run_schema.ATTRIBUTES  # name: (long_name, units; '' = no units attribute)
 # Names a sweep axis or a scenario output may not take (the Dataset's own).
 RESERVED_NAMES = frozenset({*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), "status_label"})
 # Attributes by which xarray would change the values it reads; the schema has none of them.
