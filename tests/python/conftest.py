@@ -39,3 +39,11 @@ def hostile(tmp_path, small_result):
     def make(mutate, good=None, name="hostile.h5"):
         return hmco_testfiles.variant(good or small_result, tmp_path / name, mutate)
     return make
+
+
+@pytest.fixture
+def python_checks(monkeypatch):
+    """hmco.load with its Python checks (hmco.checks, hmco.check_values), whose messages the tests
+    using this fixture spell out; with hmco._core built load uses the C++ reader's checks, which
+    refuse the same files (test_load_checks_agree.py)."""
+    monkeypatch.setenv("HMCO_PYTHON_CHECKS", "1")

@@ -131,12 +131,14 @@ def test_foreign_hdf5(tmp_path):
         hmco.load(p, verify_checksum=False)
 
 
+@pytest.mark.usefixtures("python_checks")  # the Python checks' message
 def test_other_schema_version(tmp_path):
     def v4(f):
         f.attrs["hmco_schema_version"] = np.int32(4)
     _expect(hmco_testfiles.variant(JOY, tmp_path / "v4.h5", v4), "schema version 4", "supports versions 2 to 3")
 
 
+@pytest.mark.usefixtures("python_checks")  # the Python checks' message
 def test_theta_deleted(tmp_path):
     def drop(f):
         del f["theta"]

@@ -26,6 +26,9 @@ import hmco_testfiles  # noqa: E402
 from hmco import io as hio  # noqa: E402
 from hmco import reader_process  # noqa: E402
 
+# The messages below are the Python checks' (the C++ ones refuse the same files: test_load_checks_agree.py).
+pytestmark = pytest.mark.usefixtures("python_checks")
+
 
 def expect(path, *fragments):
     with pytest.raises(hmco.FormatError) as e:

@@ -19,6 +19,9 @@ import hmco  # noqa: E402  (conftest.py puts analysis/python on sys.path)
 import hmco_testfiles  # noqa: E402
 from hmco import io as hio  # noqa: E402
 
+# The messages below are the Python checks' (the C++ ones refuse the same files: test_load_checks_agree.py).
+pytestmark = pytest.mark.usefixtures("python_checks")
+
 
 def expect(path, *fragments, **load_kwargs):
     """hmco.load(path) raises FormatError whose message starts with the path and holds every fragment."""

@@ -13,6 +13,9 @@ from hmco import limits
 import hmco_testfiles
 from python_study_files import needs_core
 
+# The messages below are the Python checks' (the C++ ones refuse the same files: test_load_checks_agree.py).
+pytestmark = pytest.mark.usefixtures("python_checks")
+
 h5py = pytest.importorskip("h5py")
 pytest.importorskip("xarray")
 pytest.importorskip("h5netcdf")

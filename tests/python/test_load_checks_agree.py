@@ -1,9 +1,12 @@
 """The file's checks exist twice: hmco.load's Python checks (hmco.checks, hmco.check_values, with
 libhdf5 through h5py) and the C++ readers' (analysis/results/result_reader.cpp and study_match,
-reached through hmco._core.check_result_file, which `hmco summarize` uses as well). They must accept
+reached through hmco._core.check_result_file, which `hmco summarize` uses as well, and which hmco.load
+uses when the module is built). They must accept
 and refuse the same files, with the same class of error (FormatError, or MemoryError for a valid
 file too large to hold): on the golden files and on every hostile variant of
 test_hmco_load_hostile.py."""
+import os
+
 import pytest
 
 import hmco
@@ -25,13 +28,22 @@ def _outcome(check, path):
 
 
 def _python(path):
-    hmco.load(path)
+    os.environ["HMCO_PYTHON_CHECKS"] = "1"  # hmco.reading.native_checks: the Python checks
+    try:
+        hmco.load(path)
+    finally:
+        del os.environ["HMCO_PYTHON_CHECKS"]
 
 
 def _cpp(path):
     from hmco.study import _core
 
     _core().check_result_file(str(path), True)
+
+
+def _load(path):  # hmco.load as it is used: the C++ checks, then the Dataset
+    assert hmco.reading.native_checks() is not None
+    hmco.load(path)
 
 
 def _cases():
@@ -48,4 +60,4 @@ CASES = list(_cases())
 def test_python_and_cpp_checks_agree(tmp_path, mutate, golden):
     good = hmco_testfiles.golden(golden)
     path = good if mutate is None else hmco_testfiles.variant(good, tmp_path / "v.h5", mutate)
-    assert _outcome(_python, path) == _outcome(_cpp, path)
+    assert _outcome(_python, path) == _outcome(_cpp, path) == _outcome(_load, path)

@@ -18,8 +18,9 @@ from .schema import (DECODING_ATTRIBUTES, DIMENSIONS, H5_NAMES, MAX_OUTPUTS, OLD
 class Checker(ValueChecks):
     """Checks an open h5py.File against the schema; `fail` makes the FormatError."""
 
-    def __init__(self, path: str, f, lazy: bool = True):
+    def __init__(self, path: str, f, lazy: bool = True, values: bool = True):
         self.path, self.f, self.lazy = path, f, lazy  # lazy: the data stay in the file (hmco.memory)
+        self.check_values = values  # False: the C++ reader checked the values (hmco.reading.validate)
 
     def fail(self, what: str) -> FormatError:
         return FormatError(f"{self.path}: {what}")
@@ -327,7 +328,10 @@ class Checker(ValueChecks):
         if lengths["run"] != lengths["cell"] * replicates:
             raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
                             f"{lengths['cell'] * replicates}")
-        self.values(lengths, found, replicates)
+        if self.check_values:
+            self.values(lengths, found, replicates)
+        else:  # for the Dataset's status_label (hmco.dataset)
+            self.status_codes = np.asarray(self.read(found["status"])).astype(np.int8)
         return parse_config(self.path, config_text), lengths, axes, replicates
 
     def strings(self, d, name: str) -> list[str]:
@@ -391,13 +395,15 @@ def parse_config(path: str, text: str) -> dict:
         raise FormatError(f"{path}: root attribute 'config_toml' is not valid TOML ({e})") from None
 
 
-def check_schema(path: str, f, lazy: bool = True):
+def check_schema(path: str, f, lazy: bool = True, values: bool = True):
     """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema,
-    the status codes)."""
+    the status codes). values=False: only what the Dataset is built from (the structure, config_toml),
+    for a file the C++ reader has checked already (its values and the study its config describes)."""
     try:
-        checker = Checker(path, f, lazy)
+        checker = Checker(path, f, lazy, values)
         config, lengths, axes, replicates = checker.check()
-        checker.against_config(config, lengths, axes, replicates)
+        if values:
+            checker.against_config(config, lengths, axes, replicates)
         return config, lengths, axes, replicates, checker.found_outputs, checker.schema, checker.status_codes
     except FormatError:
         raise

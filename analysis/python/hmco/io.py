@@ -125,7 +125,8 @@ def load(path, verify_checksum: bool = True, *, lazy: bool = True, chunks=None) 
         raise ImportError(f"hmco.load({path!r}, chunks={chunks!r}): chunks makes dask arrays, and dask is not "
                           "installed (Debian: python3-dask); without chunks the Dataset is lazy already")
     identity = file_access.checked_identity(path, verify_checksum)
-    checked = reader_process.run(path, reading.validate, identity, lazy)
+    checked = reader_process.run(path, reading.validate, identity, lazy,
+                                 reading.native_checks() is not None)
     from .dataset import decorate
 
     try:

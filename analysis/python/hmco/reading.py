@@ -7,6 +7,7 @@ that one open file (never the path), so it cannot reopen another file under the 
 """
 from __future__ import annotations
 
+import os
 from typing import NamedTuple
 
 import numpy as np
@@ -16,6 +17,7 @@ from .errors import FormatError
 from .file_access import Identity, check_identity
 from .schema import RUN_VARIABLES, STRING_VARIABLES
 
+_OWN_FDS = "/proc/self/fd"  # a descriptor's file by name (Linux): the C++ checks open the file checked here
 _BLOCK_BYTES = 8 << 20  # the reader process decodes every variable this many bytes of runs at a time
 
 
@@ -54,10 +56,51 @@ def as_dataset(f, chunks=None):
     return xr.open_dataset(store, chunks=chunks)
 
 
-def validate(path: str, identity: Identity, lazy: bool = True) -> Checked:
-    """Steps 2-4 of hmco.io's checks; the reader process's work (hmco.reader_process)."""
+def native_checks():
+    """hmco._core when it is built and HMCO_PYTHON_CHECKS is unset or 0, else None (the checks of
+    hmco.checks and hmco.check_values). Called before the reader process starts, so a fork has it."""
+    if os.environ.get("HMCO_PYTHON_CHECKS", "0") not in ("", "0") or not os.path.isdir(_OWN_FDS):
+        return None
+    from .study import _core
+
+    try:
+        return _core()
+    except ImportError:
+        return None
+
+
+def check_natively(core, path: str, identity: Identity) -> None:
+    """Steps 2-3 by the C++ reader (hmco._core.check_result_file, which parses in a reader process of
+    its own), on the very file of `identity`: it opens the descriptor checked here, not the name, and
+    its messages name `path`."""
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NONBLOCK", 0))
+    except OSError as e:
+        raise FormatError(f"{path}: cannot read the file ({e.strerror or e})") from e
+    try:
+        check_identity(path, fd, identity)
+        own = f"{_OWN_FDS}/{fd}"
+        try:
+            core.check_result_file(own, False)  # the checksum: step 1, on this same file
+        except FormatError as e:
+            text = str(e)
+            raise FormatError(path + text[len(own):] if text.startswith(own) else text) from None
+        except MemoryError as e:
+            text = str(e)
+            raise MemoryError(path + text[len(own):] if text.startswith(own) else text) from None
+    finally:
+        os.close(fd)
+
+
+def validate(path: str, identity: Identity, lazy: bool = True, native: bool = False) -> Checked:
+    """Steps 2-4 of hmco.io's checks; the reader process's work (hmco.reader_process). native (when
+    native_checks() has the module): the C++ reader checks the schema and the values, and h5py reads
+    only what the Dataset is built from."""
     import h5py
 
+    core = native_checks() if native else None
+    if core is not None:
+        check_natively(core, path, identity)
     if hasattr(h5py.h5pl, "set_loading_state"):  # no filter plugin is loaded on behalf of a file (and the
         h5py.h5pl.set_loading_state(0)         # filter check of Checker.links refuses their datasets first)
     try:
@@ -67,7 +110,7 @@ def validate(path: str, identity: Identity, lazy: bool = True) -> Checked:
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
     with f:
-        config, lengths, axes, replicates, outputs, schema, status = check_schema(path, f, lazy)
+        config, lengths, axes, replicates, outputs, schema, status = check_schema(path, f, lazy, core is None)
         try:
             with as_dataset(f) as raw:
                 check_dataset(path, raw, lengths, axes, outputs)
