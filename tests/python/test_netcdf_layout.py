@@ -144,8 +144,17 @@ def test_hmco_load_checks_the_writer_output():
     assert lengths == {"run": RUNS, "update": UPDATES, "param": PARAMS, "cell": CELLS, "agent": AGENTS,
                        "episode": EPISODES}
     assert axes == ["twist_deg", "start"] and replicates == 3 and config["study"]["name"] == "sample"
-    with pytest.raises(hmco.FormatError, match="root attribute 'config_toml' lacks 'scenario.kind'"):
-        hmco.load(SAMPLE)
+    # The Python checks (HMCO_PYTHON_CHECKS=1) and the C++ ones (with hmco._core) both refuse it.
+    messages = {"1": "root attribute 'config_toml' lacks 'scenario.kind'", "0": "scenario.kind is required"}
+    for python, message in messages.items():
+        os.environ["HMCO_PYTHON_CHECKS"] = python
+        try:
+            if python == "0" and hmco.reading.native_checks() is None:
+                continue
+            with pytest.raises(hmco.FormatError, match=message):
+                hmco.load(SAMPLE)
+        finally:
+            del os.environ["HMCO_PYTHON_CHECKS"]
 
 
 @pytest.mark.skipif(not OTHER, reason="HMCO_SAMPLE_RESULTS_OTHER not set")
