@@ -36,9 +36,10 @@ class Reader {
   void read_design();
   void check_run_variables() const;
   void check_scales() const;
-  void read_run_variables(const ReadOptions& options);
-  void check_runs(const ReadOptions& options) const;
-  void check_pending(std::int64_t run) const;
+  // Runs [first, first + count) of every per-run variable `options` wants (all runs by default).
+  void read_run_variables(const ReadOptions& options, std::int64_t first = 0, std::int64_t count = -1);
+  void check_runs(const ReadOptions& options) const;  // the runs read last
+  void check_pending(std::int64_t run, std::size_t i) const;
   RecordShape shape() const { return shape_of(out_); }
 
  private:
@@ -55,6 +56,7 @@ class Reader {
   hid_t file_;
   std::string path_;
   ResultFile& out_;
+  std::int64_t first_ = 0, count_ = 0;  // the runs the per-run arrays of out_ hold
 };
 
 void Reader::read_attributes() {
@@ -311,21 +313,26 @@ template <class T>
 void Reader::read_run_variable(RunVar id, std::vector<T>& out) {
   const RunVariable& v = run_variable(id);
   std::vector<hsize_t> shape;
-  std::size_t size = 1;
+  std::size_t size = static_cast<std::size_t>(count_);
   for (int i = 0; i < v.rank; ++i) {
     const Dim d = v.dims[static_cast<std::size_t>(i)];
     const std::int64_t n = d == Dim::kRun ? out_.runs : d == Dim::kUpdate ? out_.updates
                          : d == Dim::kParam ? out_.params : d == Dim::kAgent ? out_.agents
                          : d == Dim::kCell ? out_.cells : out_.episodes;
     shape.push_back(static_cast<hsize_t>(n));
-    size *= static_cast<std::size_t>(n);
+    if (i > 0) size *= static_cast<std::size_t>(n);
   }
   const H5Handle ds = variable(v.h5_name, v.name, shape, &v.element);
   out.resize(size);
-  read_all(ds.get(), native_type<T>(), out.data(), size, where(v.name));
+  std::vector<hsize_t> start(shape.size(), 0), count = shape;
+  start[0] = static_cast<hsize_t>(first_);
+  count[0] = static_cast<hsize_t>(count_);
+  read_hyperslab(ds.get(), native_type<T>(), start, count, out.data(), where(v.name));
 }
 
-void Reader::read_run_variables(const ReadOptions& options) {
+void Reader::read_run_variables(const ReadOptions& options, std::int64_t first, std::int64_t count) {
+  first_ = first;
+  count_ = count < 0 ? out_.runs - first : count;
   const auto wanted = [&](RunVar id) {
     return is_episodes(id) ? options.episodes && out_.episodes > 0 : !is_trace(id) || options.traces;
   };
@@ -342,8 +349,11 @@ void Reader::read_run_variables(const ReadOptions& options) {
     if (c.per_update) shape.push_back(static_cast<hsize_t>(out_.updates));
     const Element f64 = Element::kFloat64;
     const H5Handle ds = variable(out_.output_datasets[o], c.name, shape, &f64);
-    out_.output_values[o].resize(static_cast<std::size_t>(out_.runs) * (c.per_update ? out_.updates : 1));
-    read_all(ds.get(), H5T_NATIVE_DOUBLE, out_.output_values[o].data(), out_.output_values[o].size(), where(c.name));
+    out_.output_values[o].resize(static_cast<std::size_t>(count_) * (c.per_update ? out_.updates : 1));
+    std::vector<hsize_t> start(shape.size(), 0), rows = shape;
+    start[0] = static_cast<hsize_t>(first_);
+    rows[0] = static_cast<hsize_t>(count_);
+    read_hyperslab(ds.get(), H5T_NATIVE_DOUBLE, start, rows, out_.output_values[o].data(), where(c.name));
   }
   for (const Status s : out_.status) {
     const int code = static_cast<int>(s);
@@ -353,8 +363,7 @@ void Reader::read_run_variables(const ReadOptions& options) {
 
 // A pending run (status -1, a shard file's runs of other shards) holds its finished values or the fill
 // value -1 in its indices and counts.
-void Reader::check_pending(std::int64_t run) const {
-  const std::size_t i = static_cast<std::size_t>(run);
+void Reader::check_pending(std::int64_t run, std::size_t i) const {
   const std::string at = " at pending run " + std::to_string(run);
   for (const auto& [name, value, expected, rule] :
        {std::tuple{"cell", out_.cell[i], run / out_.replicates, "run // replicates"},
@@ -374,10 +383,10 @@ void Reader::check_pending(std::int64_t run) const {
 // index, count or trace row read from the file can lead a consumer astray.
 void Reader::check_runs(const ReadOptions& options) const {
   const RecordShape shape = this->shape();
-  for (std::int64_t run = 0; run < out_.runs; ++run) {
-    const std::size_t i = static_cast<std::size_t>(run);
+  for (std::int64_t run = first_; run < first_ + count_; ++run) {
+    const std::size_t i = static_cast<std::size_t>(run - first_);
     if (out_.status[i] == Status::kPending) {
-      check_pending(run);
+      check_pending(run, i);
       continue;
     }
     RunRecord r;
@@ -386,7 +395,7 @@ void Reader::check_runs(const ReadOptions& options) const {
     const auto row = [&](const auto& c) {
       const auto& all = out_.*c.file;
       if (all.empty()) return;  // not read (traces or episodes skipped)
-      const std::size_t width = all.size() / static_cast<std::size_t>(out_.runs);
+      const std::size_t width = all.size() / static_cast<std::size_t>(count_);
       c.field(r).assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),
                         all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
     };
@@ -395,7 +404,7 @@ void Reader::check_runs(const ReadOptions& options) const {
     for (std::size_t o = 0; o < out_.outputs.size(); ++o) {
       const std::vector<double>& all = out_.output_values[o];
       if (all.empty()) continue;  // not read (traces skipped): nothing to check
-      const std::size_t width = all.size() / static_cast<std::size_t>(out_.runs);
+      const std::size_t width = all.size() / static_cast<std::size_t>(count_);
       r.outputs[o].assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),
                           all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
     }
@@ -497,6 +506,34 @@ ResultFile read_results(const std::string& path, const ReadOptions& options) {
     // A mistyped attribute or variable (string where a number belongs, ...) is a format problem.
     throw FormatError(e.what());
   }
+  return out;
+}
+
+ResultFile check_results(const std::string& path, const ReadOptions& options) {
+  constexpr std::int64_t kBlockBytes = std::int64_t{8} << 20;  // of runs read and checked at a time
+  const QuietHdf5Errors quiet;
+  ResultFile out;
+  out.path = path;
+  try {
+    const H5Handle file = open_result_file(path, options.verify_checksum);
+    read_file_structure(file.get(), path, out);
+    Reader reader(file.get(), path, out);
+    reader.check_scales();
+    RecordShape one = shape_of(out);  // the bytes of one run
+    one.runs = one.replicates = 1;
+    const std::int64_t block = std::max<std::int64_t>(1, kBlockBytes / std::max<std::int64_t>(1, read_bytes(one, options)));
+    for (std::int64_t first = 0; first < out.runs; first += block) {
+      reader.read_run_variables(options, first, std::min(block, out.runs - first));
+      reader.check_runs(options);
+    }
+  } catch (const FormatError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw FormatError(e.what());
+  }
+  const auto clear = [&](const auto& c) { (out.*c.file) = {}; };
+  for_each_run_column(clear, clear);
+  out.output_values.clear();
   return out;
 }
 

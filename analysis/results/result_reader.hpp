@@ -129,6 +129,10 @@ std::int64_t read_bytes(const RecordShape& shape, const ReadOptions& options);
 // reader process (reader_process.hpp) for any other — a crafted file with a valid checksum can
 // crash libhdf5.
 ResultFile read_results(const std::string& path, const ReadOptions& options = {});
+// The checks of read_results without holding the runs: they are read and checked a block at a time
+// (memory bounded by the block, whatever the file's size; options.max_bytes is not used). The
+// ResultFile returned has the structure (dimensions, attributes, names, axes, outputs) and no runs.
+ResultFile check_results(const std::string& path, const ReadOptions& options = {});
 
 // A schema-2 file stored its scenario's outputs in fixed variables (FORMAT.md §4a "Older files"),
 // which the reader lists under those names (every registered RunOutput::schema2_name it has). This

@@ -13,7 +13,8 @@ namespace hmco::cli {
 // Throws results::FormatError (results::TooLargeError past read.max_bytes).
 results::ResultFile read_checked_result(const std::string& path, const results::ReadOptions& read);
 
-// read_checked_result in a reader process, keeping nothing: the checks alone.
+// The checks of read_checked_result in a reader process, holding a block of runs at a time
+// (results::check_results): the checks alone, in bounded memory.
 void check_result_file(const std::string& path, const results::ReadOptions& read);
 
 }  // namespace hmco::cli
