@@ -383,26 +383,31 @@ void Reader::check_pending(std::int64_t run, std::size_t i) const {
 // index, count or trace row read from the file can lead a consumer astray.
 void Reader::check_runs(const ReadOptions& options) const {
   const RecordShape shape = this->shape();
+  RunRecord r;  // one for all runs: its vectors keep their capacity
   for (std::int64_t run = first_; run < first_ + count_; ++run) {
     const std::size_t i = static_cast<std::size_t>(run - first_);
     if (out_.status[i] == Status::kPending) {
       check_pending(run, i);
       continue;
     }
-    RunRecord r;
+    r.spec = {};
     r.spec.run = run;
     const auto scalar = [&](const auto& c) { c.field(r) = (out_.*c.file)[i]; };
     const auto row = [&](const auto& c) {
       const auto& all = out_.*c.file;
-      if (all.empty()) return;  // not read (traces or episodes skipped)
+      if (all.empty()) {  // not read (traces or episodes skipped)
+        c.field(r).clear();
+        return;
+      }
       const std::size_t width = all.size() / static_cast<std::size_t>(count_);
       c.field(r).assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),
                         all.begin() + static_cast<std::ptrdiff_t>((i + 1) * width));
     };
     for_each_run_column(scalar, row);
-    r.outputs.assign(out_.outputs.size(), {});
+    r.outputs.resize(out_.outputs.size());
     for (std::size_t o = 0; o < out_.outputs.size(); ++o) {
       const std::vector<double>& all = out_.output_values[o];
+      r.outputs[o].clear();
       if (all.empty()) continue;  // not read (traces skipped): nothing to check
       const std::size_t width = all.size() / static_cast<std::size_t>(count_);
       r.outputs[o].assign(all.begin() + static_cast<std::ptrdiff_t>(i * width),

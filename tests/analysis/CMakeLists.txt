@@ -5,7 +5,7 @@ add_library(hmco_results_sample STATIC sample_results.cpp crafted_files.cpp)
 target_link_libraries(hmco_results_sample PUBLIC hmco_results PRIVATE HDF5::HDF5)
 
 hmco_add_gtest(results_test
-  SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp
+  SOURCES schema_test.cpp result_round_trip_test.cpp result_writer_test.cpp result_reader_errors_test.cpp result_reader_attributes_test.cpp
           rollout_file_test.cpp reader_process_test.cpp record_check_test.cpp run_journal_size_test.cpp
   LIBS hmco_results_sample hmco_results HDF5::HDF5 ${HDF5_HL_LIBRARIES})
 
