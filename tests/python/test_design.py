@@ -147,6 +147,7 @@ def _attr(name, value):
     (_attr("design_samples", np.int64(9)), "root attribute 'design_samples'"),
     (_attr("design_method", "lhs"), "root attribute 'design_method'"),
 ])
+@pytest.mark.usefixtures("python_checks")  # the Python checks' messages; the C++ ones: the next test
 def test_a_file_whose_design_disagrees_with_its_config_is_refused(tmp_path, mutate, message):
     import hmco
     from hmco_testfiles import variant
@@ -189,6 +190,7 @@ def test_a_float_key_written_as_an_integer_literal_is_a_float_factor(tmp_path):
 
 
 @needs_exe
+@pytest.mark.usefixtures("python_checks")
 def test_an_integer_factor_with_a_fraction_is_refused(tmp_path):
     import hmco
     from hmco.study import _core
@@ -202,5 +204,8 @@ def test_an_integer_factor_with_a_fraction_is_refused(tmp_path):
     good = run(tmp_path, text, tmp_path / "g.h5")
     assert np.all(np.mod(hmco.load(good)["horizon"].values, 1.0) == 0.0)  # integer keys are rounded
     bad = variant(good, tmp_path / "bad.h5", _set("horizon", 3, 4.5))
-    with pytest.raises(hmco.FormatError, match="not an integer"):
+    with pytest.raises(hmco.FormatError, match="not an integer"):  # the Python checks (python_checks)
+        hmco.load(bad)
+    os.environ["HMCO_PYTHON_CHECKS"] = "0"  # the C++ checks: the axis is not the one its config gives
+    with pytest.raises(hmco.FormatError, match="sweep axis 'horizon' is .* in the file but"):
         hmco.load(bad)
