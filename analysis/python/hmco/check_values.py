@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .schema import STATUS_CODES
+from .schema import RUN_VARIABLES, STATUS_CODES
 
 _THETA_BLOCK_BYTES = 8 << 20  # theta is checked this many bytes of runs at a time
 
@@ -46,6 +46,7 @@ class ValueChecks:
             self.first(done & (x < 0), name, x, "is {value} at run {run}, negative")
             self.first(~done & (x < -1), name, x, "is {value} at pending run {run}, below the fill value -1")
         self.theta(found["theta"], found["theta_final"], done, n, lengths)
+        self.padding(found, done, n, lengths)
 
     def theta(self, d_theta, d_final, done, n_updates, lengths) -> None:
         R, U, P = lengths["run"], lengths["update"], lengths["param"]
@@ -79,3 +80,28 @@ class ValueChecks:
                 raise self.fail(f"variable 'theta_final' at run {lo + r} differs from theta at update n_updates = "
                                 f"{int(n[r])}")
 
+
+    def padding(self, found: dict, done, n_updates, lengths) -> None:
+        """Every other trace (dimension update) of a finished run, the per-update scenario outputs
+        included: the fill value (NaN, -1) after row n_updates, as the C++ record check has it
+        (analysis/results/record_check.cpp)."""
+        R, U = lengths["run"], lengths["update"]
+        traces = {n: found[n] for n, (dims, *_) in RUN_VARIABLES.items() if n != "theta" and dims[1:2] == ("update",)}
+        traces.update({n: self.f[n] for n, dims in self.found_outputs.items() if dims == ("run", "update")})
+        rows = np.arange(U)[None, :]
+        for name, d in traces.items():
+            row_bytes = max(1, d.dtype.itemsize * (d.size // max(1, R)))
+            block = max(1, _THETA_BLOCK_BYTES // row_bytes)
+            floats = d.dtype.kind == "f"
+            for lo in range(0, R, block):
+                hi = min(R, lo + block)
+                fin = done[lo:hi]
+                if not fin.any():
+                    continue
+                x = np.asarray(d[lo:hi]).reshape(hi - lo, U, -1)
+                fill = np.isnan(x).all(axis=2) if floats else (x == -1).all(axis=2)
+                idx = np.argwhere(fin[:, None] & (rows > n_updates[lo:hi, None]) & ~fill)
+                if idx.size:
+                    r, u = int(idx[0][0]), int(idx[0][1])
+                    raise self.fail(f"variable '{name}' holds values at run {lo + r}, update {u}, after n_updates = "
+                                    f"{int(n_updates[lo + r])} (must be {'NaN' if floats else '-1'})")
