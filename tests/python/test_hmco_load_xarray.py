@@ -166,7 +166,7 @@ def _swap_after(monkeypatch, module, name, path, replacement, rewrite=False):
 
 
 @pytest.mark.parametrize("rewrite", [False, True], ids=["replaced", "modified"])
-@pytest.mark.parametrize("when", ["after the checksum", "after the reader process"])
+@pytest.mark.parametrize("when", ["after the checksum", "after the C++ checks", "after the reader process"])
 def test_a_file_changed_between_its_checks_and_its_opening_is_refused(tmp_path, monkeypatch, small_result,
                                                                       sweep_result, when, rewrite):
     from hmco import io as hio
@@ -175,6 +175,10 @@ def test_a_file_changed_between_its_checks_and_its_opening_is_refused(tmp_path, 
     shutil.copyfile(small_result, p)
     if when == "after the checksum":
         _swap_after(monkeypatch, hio.file_access, "checked_identity", p, sweep_result, rewrite)
+    elif when == "after the C++ checks":  # in the reader process, before h5py opens the file
+        if hio.reading.native_checks() is None:
+            pytest.skip("hmco._core is not built: the Python checks")
+        _swap_after(monkeypatch, hio.reading, "check_natively", p, sweep_result, rewrite)
     else:
         _swap_after(monkeypatch, hio.reader_process, "run", p, sweep_result, rewrite)
     what = "modified" if rewrite else "replaced by another file"

@@ -62,8 +62,12 @@ while parsing the file (signal 11, ...)").
    decoded dtype (n_loop_episodes becomes float64 with NaN padding); then every variable is read
    and decoded once, a block of runs at a time, so whatever libhdf5 does with the file's bytes when
    the lazy Dataset reads them here, it did in the reader process first.
-The C++ readers check the same file (hmco._core.check_result_file, `hmco summarize`);
-tests/python/test_load_checks_agree.py holds the two equal and lists what only these refuse.
+Who checks: with hmco._core built, steps 2-3 are the C++ reader's (hmco._core.check_result_file, the
+checks of `hmco summarize`: analysis/results/result_reader.cpp, a block of runs at a time), run in
+the reader process on the descriptor whose identity step 1 recorded; h5py then reads only what the
+Dataset is built from, and step 4 follows. Without the module, or with HMCO_PYTHON_CHECKS=1, they are
+the Python checks described above (hmco.checks, hmco.check_values). Both refuse the same files:
+tests/python/test_load_checks_agree.py, on the golden files and every hostile variant.
 
 Memory (hmco.memory): a valid file whose checks (lazy) or variables (lazy=False) do not fit in the
 memory there is (MemAvailable) raises MemoryError naming the path and both sizes, after the
