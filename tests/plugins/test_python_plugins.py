@@ -145,10 +145,11 @@ def reach_file(tmp_path_factory):
 
 
 @needs_exe
-def test_load_summary_and_figures_without_the_plugin(reach_file, tmp_path):
+def test_load_summary_and_figures_without_the_plugin(reach_file, tmp_path, monkeypatch):
     import hmco
     from hmco import figures
 
+    monkeypatch.setenv("HMCO_PYTHON_CHECKS", "1")  # the Python checks: no native module at all
     ds = hmco.load(reach_file)
     assert "hmco._core" not in sys.modules, "reading needs no native module and no plugin"
     assert hmco.scenario_kind(ds) == "reach" and hmco.n_cells(ds) == 3
@@ -165,7 +166,7 @@ def test_load_summary_and_figures_without_the_plugin(reach_file, tmp_path):
 
 
 @needs_exe
-def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_path):
+def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_path, monkeypatch):
     """The bandit declares mean_action (per update) and optimum_final (per run) in its registration
     (tests/scenarios/gaussian_bandit.cpp): hmco.load and hmco summarize read them from the file alone."""
     import numpy as np
@@ -175,6 +176,7 @@ def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_pa
     out = tmp_path / "bandit.h5"
     subprocess.run([EXE, "--plugin", BANDIT, "run", BANDIT_TOML, "-o", str(out), "-q"], check=True,
                    capture_output=True, timeout=300)
+    monkeypatch.setenv("HMCO_PYTHON_CHECKS", "1")  # the Python checks: no native module at all
     ds = hmco.load(out)
     assert "hmco._core" not in sys.modules, "reading needs no native module and no plugin"
     assert ds.attrs["scenario_outputs"].split() == ["mean_action", "optimum_final"]
@@ -186,3 +188,17 @@ def test_a_plugins_declared_outputs_load_and_summarize_without_the_plugin(tmp_pa
     done = subprocess.run([EXE, "summarize", str(out)], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert "8/8 runs finished" in done.stdout
+
+
+@needs_exe
+def test_the_native_checks_read_a_plugins_file_without_the_plugin(reach_file):
+    # With hmco._core (the C++ checks inside hmco.load's reader process) the plugin is not loaded either.
+    import hmco
+    from hmco.study import _core
+
+    try:
+        core = _core()
+    except ImportError:
+        pytest.skip("hmco._core is not built")
+    ds = hmco.load(reach_file)
+    assert hmco.scenario_kind(ds) == "reach" and not core.loaded_plugins()
