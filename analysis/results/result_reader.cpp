@@ -9,8 +9,6 @@
 #include <tuple>
 #include <type_traits>
 
-#include <hdf5_hl.h>
-
 #include "analysis/results/h5_io.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/reserved_names.hpp"
@@ -108,9 +106,13 @@ void Reader::check_scales() const {
     const std::string name(dim_name(d));
     if (d == Dim::kEpisode && out_.episodes == 0) continue;
     const H5Handle ds = open_dataset(file_, name, path_);
-    const htri_t scale = H5DSis_scale(ds.get());
-    if (scale < 0) throw_hdf5_failure(where(name), "H5DSis_scale");
-    if (scale == 0) fail("'" + name + "' is not a dimension scale");
+    // The CLASS attribute H5DSset_scale writes, read with this reader's own checks: libhdf5's
+    // H5DSis_scale leaves the attribute and its type open when CLASS is not a string (found by
+    // fuzz_result_values), and a reader must not leak on a hostile file.
+    if (!has_attribute(ds.get(), "CLASS", where(name)) ||
+        attribute_kind(ds.get(), "CLASS", where(name)).type_class != H5T_STRING ||
+        read_string_attribute(ds.get(), "CLASS", where(name)) != "DIMENSION_SCALE")
+      fail("'" + name + "' is not a dimension scale");
     H5Handle type(check_id(H5Dget_type(ds.get()), where(name), "H5Dget_type"));
     if (H5Tget_class(type.get()) != H5T_INTEGER) fail("dimension '" + name + "' does not hold integers, expected int64");
     const hsize_t n = static_cast<hsize_t>(extent(d));
@@ -488,54 +490,55 @@ std::int64_t read_bytes(const RecordShape& s, const ReadOptions& options) {
   return total;
 }
 
-ResultFile read_results(const std::string& path, const ReadOptions& options) {
+// Runs `read` on a quiet HDF5 error stack; a mistyped attribute or variable (a string where a number
+// belongs, ...) that surfaces as another runtime_error is a format problem too.
+template <class Read>
+ResultFile reading(const std::string& path, Read&& read) {
   const QuietHdf5Errors quiet;
   ResultFile out;
   out.path = path;
   try {
-    const H5Handle file = open_result_file(path, options.verify_checksum);
-    read_file_structure(file.get(), path, out);
-    if (options.max_bytes >= 0) {  // before the per-run arrays are allocated
-      const std::int64_t need = read_bytes(shape_of(out), options);
-      if (need > options.max_bytes)
-        throw TooLargeError(path + ": holding its " + std::to_string(out.runs) + " runs in memory needs " +
-                            std::to_string(need) + " bytes, " + std::to_string(options.max_bytes) + " available");
-    }
-    Reader reader(file.get(), path, out);
-    reader.check_scales();
-    reader.read_run_variables(options);
-    reader.check_runs(options);
+    read(out);
   } catch (const FormatError&) {
     throw;
   } catch (const std::runtime_error& e) {
-    // A mistyped attribute or variable (string where a number belongs, ...) is a format problem.
     throw FormatError(e.what());
   }
   return out;
 }
 
+ResultFile read_results(const std::string& path, const ReadOptions& options) {
+  return reading(path, [&](ResultFile& into) {
+    const H5Handle file = open_result_file(path, options.verify_checksum);
+    read_file_structure(file.get(), path, into);
+    if (options.max_bytes >= 0) {  // before the per-run arrays are allocated
+      const std::int64_t need = read_bytes(shape_of(into), options);
+      if (need > options.max_bytes)
+        throw TooLargeError(path + ": holding its " + std::to_string(into.runs) + " runs in memory needs " +
+                            std::to_string(need) + " bytes, " + std::to_string(options.max_bytes) + " available");
+    }
+    Reader reader(file.get(), path, into);
+    reader.check_scales();
+    reader.read_run_variables(options);
+    reader.check_runs(options);
+  });
+}
+
 ResultFile check_results(const std::string& path, const ReadOptions& options) {
   constexpr std::int64_t kBlockBytes = std::int64_t{8} << 20;  // of runs read and checked at a time
-  const QuietHdf5Errors quiet;
-  ResultFile out;
-  out.path = path;
-  try {
+  ResultFile out = reading(path, [&](ResultFile& into) {
     const H5Handle file = open_result_file(path, options.verify_checksum);
-    read_file_structure(file.get(), path, out);
-    Reader reader(file.get(), path, out);
+    read_file_structure(file.get(), path, into);
+    Reader reader(file.get(), path, into);
     reader.check_scales();
-    RecordShape one = shape_of(out);  // the bytes of one run
+    RecordShape one = shape_of(into);  // the bytes of one run
     one.runs = one.replicates = 1;
     const std::int64_t block = std::max<std::int64_t>(1, kBlockBytes / std::max<std::int64_t>(1, read_bytes(one, options)));
-    for (std::int64_t first = 0; first < out.runs; first += block) {
-      reader.read_run_variables(options, first, std::min(block, out.runs - first));
+    for (std::int64_t first = 0; first < into.runs; first += block) {
+      reader.read_run_variables(options, first, std::min(block, into.runs - first));
       reader.check_runs(options);
     }
-  } catch (const FormatError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw FormatError(e.what());
-  }
+  });
   const auto clear = [&](const auto& c) { (out.*c.file) = {}; };
   for_each_run_column(clear, clear);
   out.output_values.clear();

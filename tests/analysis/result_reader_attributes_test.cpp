@@ -136,6 +136,30 @@ TEST(ResultReaderAttributes, DimensionScalesHoldTheirIndices) {
   }
 }
 
+// A dimension whose CLASS attribute is not the string DIMENSION_SCALE (a number, another string,
+// none) is refused, and the refusal leaves no HDF5 object open (libhdf5's H5DSis_scale leaked the
+// attribute and its type on a numeric CLASS).
+TEST(ResultReaderAttributes, ADimensionThatIsNotAScaleIsRefusedWithoutLeaking) {
+  const auto dir = testing::scratch_dir();
+  const double number = 3.0;
+  const std::vector<std::function<void(hid_t)>> changes = {
+      [&](hid_t run) { set_attribute(run, "CLASS", H5T_NATIVE_DOUBLE, {}, &number); },
+      [&](hid_t run) { H5Adelete(run, "CLASS"); },
+      [&](hid_t run) {
+        const hid_t type = H5Tcopy(H5T_C_S1);
+        H5Tset_size(type, 6);
+        set_attribute(run, "CLASS", type, {}, "SCALE");
+        H5Tclose(type);
+      },
+  };
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    const std::string path = write_valid(dir);
+    edit(path, "run", changes[i]);
+    EXPECT_THAT(refused(path), HasSubstr(path + ": 'run' is not a dimension scale")) << i;
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << i;
+  }
+}
+
 TEST(ResultReaderAttributes, EpisodeReturnOnlyWithItsDimension) {
   const std::string path = write_valid(testing::scratch_dir());
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);

@@ -560,6 +560,28 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+namespace {
+
+// The open HDF5 objects by type and name (what a leak report should say).
+std::string open_object_names() {
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+  if (n <= 0) return "";
+  std::vector<hid_t> ids(static_cast<std::size_t>(n));
+  const ssize_t got = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_ALL, ids.size(), ids.data());
+  std::string out;
+  for (ssize_t i = 0; i < got; ++i) {
+    char name[256] = "?";
+    H5Iget_name(ids[static_cast<std::size_t>(i)], name, sizeof name);
+    const H5I_type_t type = H5Iget_type(ids[static_cast<std::size_t>(i)]);
+    out += std::string(i ? ", " : "") + (type == H5I_FILE ? "file " : type == H5I_DATASET ? "dataset " :
+                                         type == H5I_GROUP ? "group " : type == H5I_ATTR ? "attribute " :
+                                         type == H5I_DATATYPE ? "datatype " : "object ") + name;
+  }
+  return out;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& bases = hmco::fuzz::base_files(kName);
   Input in(data, size);
@@ -587,6 +609,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     hmco::fuzz::fail(kName, std::string("unexpected exception (not FormatError): ") + e.what());
   }
   const ssize_t open = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
-  if (open != 0) hmco::fuzz::fail(kName, "read_results/summarize left " + std::to_string(open) + " HDF5 objects open");
+  if (open != 0) hmco::fuzz::fail(kName, "read_results/summarize left " + std::to_string(open) + " HDF5 objects open: " +
+                                             open_object_names());
   return 0;
 }
