@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,9 +25,42 @@
 #include <vector>
 #include "tests/test_paths.hpp"
 
+extern char** environ;
+
 namespace hmco::reliability {
 
 namespace fs = std::filesystem;
+
+// Starts argv (argv[0] = program path) in `cwd` with `env` (NAME=VALUE, replacing NAME) added to
+// this process's environment, its file descriptors set up by `actions` (dup2/open/close of the
+// child's own). posix_spawn, not fork: a sanitized test process has gigabytes of shadow memory
+// mapped, and copying its page tables made each fork cost 50 ms (ASan) to 250 ms (TSan) of CPU;
+// posix_spawn's child shares the parent's memory until it execs. Returns the pid, or −1 with errno
+// set when the program could not be started (the caller reports it as exit 127).
+inline pid_t spawn_in(const std::vector<std::string>& argv, const fs::path& cwd, const std::vector<std::string>& env,
+                      posix_spawn_file_actions_t* actions, const posix_spawnattr_t* attr = nullptr) {
+  std::vector<std::string> vars;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string_view var(*e), name = var.substr(0, var.find('='));
+    bool replaced = false;
+    for (const std::string& add : env) replaced = replaced || add.substr(0, add.find('=')) == name;
+    if (!replaced) vars.emplace_back(var);
+  }
+  vars.insert(vars.end(), env.begin(), env.end());
+  std::vector<char*> args, envp;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  for (std::string& v : vars) envp.push_back(v.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_addchdir_np(actions, cwd.c_str());
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, args[0], actions, attr, args.data(), envp.data());
+  if (error != 0) {
+    errno = error;
+    return -1;
+  }
+  return pid;
+}
 
 inline double timeout_seconds() {
   const char* scale = std::getenv("HMCO_TEST_TIMEOUT_SCALE");
@@ -73,21 +107,16 @@ class Child {
   Child(const std::vector<std::string>& argv, const fs::path& cwd, const std::string& log,
         const std::vector<std::string>& env = {})
       : out_path_(cwd / (log + ".out")), err_path_(cwd / (log + ".err")) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      if (chdir(cwd.c_str()) != 0) _exit(126);
-      for (const std::string& e : env) putenv(strdup(e.c_str()));
-      const int out = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (out < 0 || err < 0) _exit(126);
-      dup2(out, 1);
-      dup2(err, 2);
-      std::vector<char*> args;
-      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_ = spawn_in(argv, cwd, env, &actions);
+    if (pid_ < 0) {
+      code_ = 127;
+      std::ofstream(err_path_) << "cannot start " << argv.at(0) << ": " << std::strerror(errno) << "\n";
     }
+    posix_spawn_file_actions_destroy(&actions);
   }
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
@@ -109,7 +138,9 @@ class Child {
     return false;
   }
 
-  void signal(int sig) const { kill(pid_, sig); }
+  void signal(int sig) const {
+    if (pid_ > 0) kill(pid_, sig);  // never kill(−1, …): that signals every process we may signal
+  }
 
   // Waits for the exit (killing the child after timeout_seconds()) and returns what it did.
   Outcome wait() {

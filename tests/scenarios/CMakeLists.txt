@@ -1,5 +1,10 @@
 # Scenarios registered from outside the engine: each one's files plus its registration, and its tests.
-hmco_add_gtest(test_scenarios SOURCES gaussian_bandit.cpp bandit_linked.cpp test_gaussian_bandit.cpp LIBS hmco_config)
+# The bandit linked into test programs (registered at static initialisation, bandit_linked.cpp),
+# compiled once for the three binaries that link it (here and tests/cli).
+add_library(hmco_bandit_linked OBJECT gaussian_bandit.cpp bandit_linked.cpp)
+target_include_directories(hmco_bandit_linked PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hmco_bandit_linked PUBLIC hmco_plugin hmco_config)
+hmco_add_gtest(test_scenarios SOURCES test_gaussian_bandit.cpp $<TARGET_OBJECTS:hmco_bandit_linked> LIBS hmco_config)
 target_include_directories(test_scenarios PRIVATE ${PROJECT_SOURCE_DIR})
 
 # The same bandit as a scenario plugin, built as a plugin from outside the tree would be: against
@@ -18,5 +23,5 @@ set_tests_properties(ScenarioNames.OnlyTheScenariosOwnFilesNameThem PROPERTIES L
 # scenario (the built-ins, the bandit, the reach example linked in) its registration's count against
 # what it allocates and hmco plan's bound of it (studies/cli/resource_bounds.cpp).
 hmco_add_gtest(test_lane_state
-  SOURCES test_lane_state.cpp counting_heap.cpp gaussian_bandit.cpp bandit_linked.cpp $<TARGET_OBJECTS:hmco_reach_linked>
+  SOURCES test_lane_state.cpp counting_heap.cpp $<TARGET_OBJECTS:hmco_bandit_linked> $<TARGET_OBJECTS:hmco_reach_linked>
   LIBS hmco_cli hmco_plugin)
