@@ -24,5 +24,10 @@ add_executable(bench_memory_driver bench_memory_driver.cpp)
 target_include_directories(bench_memory_driver PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_memory_driver PRIVATE hmco_engine)
 
+# One rbf study run once, for callgrind's instruction counts (benches/results/2026-12-22-rbf-instructions.md).
+add_executable(rbf_instructions_driver rbf_instructions_driver.cpp)
+target_include_directories(rbf_instructions_driver PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rbf_instructions_driver PRIVATE hmco_engine)
+
 add_custom_target(hmco_benches DEPENDS bench_env_step bench_rbf bench_rbf_bound bench_policy_update bench_study
-                                       bench_scalar bench_memory_driver)
+                                       bench_scalar bench_memory_driver rbf_instructions_driver)
