@@ -2,9 +2,14 @@
 // --toggle-collect='hmco::run_study*'): wall time means nothing on a shared machine, Ir per env-step
 // does. Same cells as bench_rbf (thesis settings, kLoopEpisodes-long loops unless given).
 // Usage: rbf_instructions_driver GRID SUPPORT [LANES=256] [RUNS=512] [UPDATES=4] [EPISODES=10]
-// Prints env_steps, so Ir / env_steps is the cost of a step (updates and set-up amortised).
+// Prints env_steps, so Ir / env_steps is the cost of a step (updates and set-up amortised), and
+// `bits`, a hash of every run's θ, gradient, return and σ rows and step count: two builds that
+// print the same bits computed the same results (checked before/after a change of the kernels).
+#include <bit>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "benches/bench_common.hpp"
 
@@ -25,7 +30,19 @@ int main(int argc, char** argv) {
   c.learning.n_min = c.learning.n_max = episodes;
   if (grid > 0) c.agents[0].rbf_support = support;
   const Study study = single_cell_study(c, runs);
-  const EngineSummary s = run_discarding(study, all_runs(study), 1, lanes);
-  std::printf("env_steps %lld\n", static_cast<long long>(s.env_steps));
+  std::uint64_t bits = 0;  // Σ over runs of an FNV-1a hash of the run's numbers: independent of record order
+  const auto hash_run = [](const RunRecord& r) {
+    std::uint64_t h = 1469598103934665603ULL;
+    const auto mix = [&h](std::uint64_t v) { h = (h ^ v) * 1099511628211ULL; };
+    mix(static_cast<std::uint64_t>(r.spec.run));
+    mix(static_cast<std::uint64_t>(r.n_steps));
+    for (const std::vector<double>* v : {&r.theta, &r.grad, &r.return_mean, &r.sigma, &r.theta_final})
+      for (double x : *v) mix(std::bit_cast<std::uint64_t>(x));
+    return h;
+  };
+  EngineSummary s;
+  run_study(study, all_runs(study), EngineOptions{1, lanes}, [&](RunRecord&& r) { bits += hash_run(r); }, nullptr, &s);
+  std::printf("env_steps %lld\nbits %016llx\n", static_cast<long long>(s.env_steps),
+              static_cast<unsigned long long>(bits));
   return 0;
 }
