@@ -61,11 +61,19 @@ inline double rbf_raw_feature(double spacing, double inv_two_width2, double radi
   return (x - c) * (x - c) <= radius2 ? e : 0.0;
 }
 
-// Eight and four doubles as one value (GCC vector extensions): elementwise IEEE + and × only, so a
-// block computes the bits its elements would one by one, at any ISA level (SSE2 splits a block into
-// xmm registers, AVX-512 keeps it in one). Blocks keep partial sums in registers across a loop.
-typedef double RbfBlock8 __attribute__((vector_size(64)));
-typedef double RbfBlock4 __attribute__((vector_size(32)));
+// Blocks of D doubles (D = 4 or 8) made of the ISA level's registers of W doubles (W = 2 SSE2,
+// 4 AVX2, 8 AVX-512; GCC vector extensions): elementwise IEEE + and × only, so a block computes
+// the bits its elements would one by one, whatever W. W must match the level a function is
+// compiled for: a vector wider than the level's registers is kept in memory by GCC and costs
+// several times the instructions (an 8-wide block at AVX2 did, 2026-12-22). Every function below
+// takes W as its template argument; its default is the level this translation unit is compiled at.
+#if defined(__AVX512F__)
+inline constexpr int kRbfNativeWidth = 8;
+#elif defined(__AVX2__)
+inline constexpr int kRbfNativeWidth = 4;
+#else
+inline constexpr int kRbfNativeWidth = 2;
+#endif
 // Blocks pass only through always-inline functions: no call ABI, so -Wpsabi's note does not apply.
 #if defined(__clang__)
 #pragma clang diagnostic push
@@ -74,31 +82,90 @@ typedef double RbfBlock4 __attribute__((vector_size(32)));
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
-// A block at any double of an array (memcpy: no alignment or aliasing assumption).
+template <int W>
+struct RbfRegister;
+template <>
+struct RbfRegister<2> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct RbfRegister<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct RbfRegister<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+
+template <int D, int W>
+struct RbfBlock {
+  static constexpr int kRegisterWidth = D < W ? D : W;
+  static constexpr int kRegisters = D / kRegisterWidth;
+  typename RbfRegister<kRegisterWidth>::type r[kRegisters];  // {} is +0.0 everywhere
+};
+template <int W>
+using RbfBlock8 = RbfBlock<8, W>;
+template <int W>
+using RbfBlock4 = RbfBlock<4, W>;
+
+template <int D, int W>
+[[gnu::always_inline]] inline RbfBlock<D, W> operator+(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] += b.r[i];
+  return a;
+}
+template <int D, int W>
+[[gnu::always_inline]] inline RbfBlock<D, W>& operator+=(RbfBlock<D, W>& a, const RbfBlock<D, W>& b) {
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] += b.r[i];
+  return a;
+}
+template <int D, int W>
+[[gnu::always_inline]] inline RbfBlock<D, W> operator*(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] *= b.r[i];
+  return a;
+}
+template <int D, int W>
+[[gnu::always_inline]] inline RbfBlock<D, W> operator*(double s, RbfBlock<D, W> b) {
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) b.r[i] = s * b.r[i];
+  return b;
+}
+
+// A block (or one double) at any double of an array: register by register (one memcpy of a whole
+// block would go through the stack), no alignment or aliasing assumption.
 template <class B>
 [[gnu::always_inline]] inline B rbf_load(const double* p) {
   B v;
-  __builtin_memcpy(&v, p, sizeof v);
+  if constexpr (requires { B::kRegisters; }) {
+    for (int i = 0; i < B::kRegisters; ++i) __builtin_memcpy(&v.r[i], p + i * B::kRegisterWidth, sizeof v.r[i]);
+  } else {
+    __builtin_memcpy(&v, p, sizeof v);
+  }
   return v;
 }
 template <class B>
 [[gnu::always_inline]] inline void rbf_store(double* p, const B& v) {
-  __builtin_memcpy(p, &v, sizeof v);
+  if constexpr (requires { B::kRegisters; }) {
+    for (int i = 0; i < B::kRegisters; ++i) __builtin_memcpy(p + i * B::kRegisterWidth, &v.r[i], sizeof v.r[i]);
+  } else {
+    __builtin_memcpy(p, &v, sizeof v);
+  }
 }
+
 // u_b = Σ_a gx_a W_ab for the columns b ∈ [b0, b0 + 32) of the window, a in order: four independent
 // sums in flight, so the loop is not bound by the latency of one addition.
+template <int W>
 [[gnu::always_inline]] inline void rbf_column_sums32(const double* __restrict row, std::int64_t n, int m, int b0,
                                                      const double* __restrict gx, double* __restrict u) {
+  using B = RbfBlock8<W>;
   const double* r = row + b0;
-  RbfBlock8 c0 = gx[0] * rbf_load<RbfBlock8>(r), c1 = gx[0] * rbf_load<RbfBlock8>(r + 8);
-  RbfBlock8 c2 = gx[0] * rbf_load<RbfBlock8>(r + 16), c3 = gx[0] * rbf_load<RbfBlock8>(r + 24);
+  B c0 = gx[0] * rbf_load<B>(r), c1 = gx[0] * rbf_load<B>(r + 8);
+  B c2 = gx[0] * rbf_load<B>(r + 16), c3 = gx[0] * rbf_load<B>(r + 24);
   for (int a = 1; a < m; ++a) {
     r += n;
     const double g = gx[a];
-    c0 += g * rbf_load<RbfBlock8>(r);
-    c1 += g * rbf_load<RbfBlock8>(r + 8);
-    c2 += g * rbf_load<RbfBlock8>(r + 16);
-    c3 += g * rbf_load<RbfBlock8>(r + 24);
+    c0 += g * rbf_load<B>(r);
+    c1 += g * rbf_load<B>(r + 8);
+    c2 += g * rbf_load<B>(r + 16);
+    c3 += g * rbf_load<B>(r + 24);
   }
   rbf_store(u + b0, c0);
   rbf_store(u + b0 + 8, c1);
@@ -119,24 +186,27 @@ template <class B>
 // u_b = Σ_a gx_a W_ab is summed over a in order (columns in blocks of 32, 8, 4 and 1: each u_b gets
 // the same bits whatever its block); Σ_b u_b gy_b in four interleaved partial sums combined as
 // (s0 + s1) + (s2 + s3).
+template <int W = kRbfNativeWidth>
 [[gnu::always_inline]] inline double rbf_field_value(const double* __restrict w, int n, int m, int i0, int j0,
                                                      const double* __restrict gx, const double* __restrict gy) {
   double u[kRbfMaxWindow];
   const double* row = w + static_cast<std::int64_t>(i0) * n + j0;
   int b = 0;
-  for (; b + 32 <= m; b += 32) rbf_column_sums32(row, n, m, b, gx, u);
-  for (; b + 8 <= m; b += 8) rbf_column_sums<RbfBlock8>(row, n, m, b, gx, u);
-  for (; b + 4 <= m; b += 4) rbf_column_sums<RbfBlock4>(row, n, m, b, gx, u);
+  for (; b + 32 <= m; b += 32) rbf_column_sums32<W>(row, n, m, b, gx, u);
+  for (; b + 8 <= m; b += 8) rbf_column_sums<RbfBlock8<W>>(row, n, m, b, gx, u);
+  for (; b + 4 <= m; b += 4) rbf_column_sums<RbfBlock4<W>>(row, n, m, b, gx, u);
   for (; b < m; ++b) {
     double acc = gx[0] * row[b];
     for (int a = 1; a < m; ++a) acc += gx[a] * row[static_cast<std::int64_t>(a) * n + b];
     u[b] = acc;
   }
-  RbfBlock4 s = {0.0, 0.0, 0.0, 0.0};  // the four partial sums s0 … s3 as one block
+  RbfBlock4<W> s{};  // the four partial sums s0 … s3 as one block
   b = 0;
-  for (; b + 4 <= m; b += 4) s += rbf_load<RbfBlock4>(u + b) * rbf_load<RbfBlock4>(gy + b);
-  for (; b < m; ++b) s[0] += u[b] * gy[b];
-  return (s[0] + s[1]) + (s[2] + s[3]);
+  for (; b + 4 <= m; b += 4) s += rbf_load<RbfBlock4<W>>(u + b) * rbf_load<RbfBlock4<W>>(gy + b);
+  double t[4];
+  rbf_store(t, s);
+  for (; b < m; ++b) t[0] += u[b] * gy[b];
+  return (t[0] + t[1]) + (t[2] + t[3]);
 }
 
 // z[(i0 + a)·n + j0 + b] += (s·gx_a)·gy_b: the step's score s·φ(p) added as a rank-1 update of the
@@ -192,12 +262,13 @@ template <class B>
 }
 
 // θ(p) = gxᵀ W gy of lanes [begin, end) from their packed windows; gx, gy are (m × stride) rows.
+template <int W = kRbfNativeWidth>
 [[gnu::always_inline]] inline void rbf_window_values(int begin, int end, int m, std::int64_t stride,
                                                      const double* __restrict w, const double* __restrict gx,
                                                      const double* __restrict gy, double* __restrict theta) {
   rbf_for_lane_blocks(
       begin, end, [&](std::int64_t l) { rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta); },
-      [&](std::int64_t l) { rbf_window_values_at<RbfBlock8>(l, m, stride, w, gx, gy, theta); });
+      [&](std::int64_t l) { rbf_window_values_at<RbfBlock8<W>>(l, m, stride, w, gx, gy, theta); });
 }
 
 // z_ab += (s·gx_a)·gy_b of the lanes [l, l + width of B) on their packed windows.
@@ -217,12 +288,13 @@ template <class B>
 }
 
 // z_ab += (s·gx_a)·gy_b of lanes [begin, end) on their packed windows.
+template <int W = kRbfNativeWidth>
 [[gnu::always_inline]] inline void rbf_window_add_scores(int begin, int end, int m, std::int64_t stride,
                                                          double* __restrict z, const double* __restrict gx,
                                                          const double* __restrict gy, const double* __restrict s) {
   rbf_for_lane_blocks(
       begin, end, [&](std::int64_t l) { rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s); },
-      [&](std::int64_t l) { rbf_window_add_scores_at<RbfBlock8>(l, m, stride, z, gx, gy, s); });
+      [&](std::int64_t l) { rbf_window_add_scores_at<RbfBlock8<W>>(l, m, stride, z, gx, gy, s); });
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).
@@ -230,43 +302,49 @@ inline constexpr int kRbfScoreBatch = 16;
 
 // z_ab += Σ_k (s_k·gx_ka)·gy_kb over `steps` buffered steps of a dense n×n field, k in order: the bits
 // of rbf_add_score called once per step, with z read and written once per batch instead of once per
-// step. Step k's features are f + 2nk (gx, n values, then gy, n values); its score is s[k].
+// step. Step k's features are f + 2nk (gx, n values, then gy, n values); its score is s[k]. Tiles of
+// W/2 rows × 16 columns stay in registers across the steps (eight registers of sums in flight at
+// every W, so AVX2's sixteen registers hold the tile, its gy and a broadcast).
+template <int W = kRbfNativeWidth>
 [[gnu::always_inline]] inline void rbf_add_scores(double* __restrict z, int n, int steps, const double* __restrict f,
                                                   const double* __restrict s) {
+  using B8 = RbfBlock8<W>;
+  using B4 = RbfBlock4<W>;
+  constexpr int kRows = W / 2;
   double sgx[kRbfScoreBatch * kRbfMaxWindow];  // s_k·gx_ka, as rbf_add_score forms it
   for (int k = 0; k < steps; ++k)
     for (int a = 0; a < n; ++a) sgx[k * n + a] = s[k] * f[2 * k * n + a];
   const double* gy = f + n;
   const std::int64_t two_n = 2 * static_cast<std::int64_t>(n);
   int b = 0;
-  for (; b + 16 <= n; b += 16) {  // four rows × sixteen columns in registers across the steps: eight sums in flight
+  for (; b + 16 <= n; b += 16) {
     int a = 0;
-    for (; a + 4 <= n; a += 4) {
+    for (; a + kRows <= n; a += kRows) {
       double* r = z + static_cast<std::int64_t>(a) * n + b;
-      RbfBlock8 c[8];
-      for (int i = 0; i < 4; ++i) {
-        c[2 * i] = rbf_load<RbfBlock8>(r + i * n);
-        c[2 * i + 1] = rbf_load<RbfBlock8>(r + i * n + 8);
+      B8 c[2 * kRows];
+      for (int i = 0; i < kRows; ++i) {
+        c[2 * i] = rbf_load<B8>(r + i * n);
+        c[2 * i + 1] = rbf_load<B8>(r + i * n + 8);
       }
       for (int k = 0; k < steps; ++k) {
-        const RbfBlock8 g0 = rbf_load<RbfBlock8>(gy + k * two_n + b), g1 = rbf_load<RbfBlock8>(gy + k * two_n + b + 8);
+        const B8 g0 = rbf_load<B8>(gy + k * two_n + b), g1 = rbf_load<B8>(gy + k * two_n + b + 8);
         const double* sa = sgx + k * n + a;
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < kRows; ++i) {
           c[2 * i] += sa[i] * g0;
           c[2 * i + 1] += sa[i] * g1;
         }
       }
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < kRows; ++i) {
         rbf_store(r + i * n, c[2 * i]);
         rbf_store(r + i * n + 8, c[2 * i + 1]);
       }
     }
     for (; a < n; ++a) {
       double* r = z + static_cast<std::int64_t>(a) * n + b;
-      RbfBlock8 c0 = rbf_load<RbfBlock8>(r), c1 = rbf_load<RbfBlock8>(r + 8);
+      B8 c0 = rbf_load<B8>(r), c1 = rbf_load<B8>(r + 8);
       for (int k = 0; k < steps; ++k) {
-        c0 += sgx[k * n + a] * rbf_load<RbfBlock8>(gy + k * two_n + b);
-        c1 += sgx[k * n + a] * rbf_load<RbfBlock8>(gy + k * two_n + b + 8);
+        c0 += sgx[k * n + a] * rbf_load<B8>(gy + k * two_n + b);
+        c1 += sgx[k * n + a] * rbf_load<B8>(gy + k * two_n + b + 8);
       }
       rbf_store(r, c0);
       rbf_store(r + 8, c1);
@@ -275,8 +353,8 @@ inline constexpr int kRbfScoreBatch = 16;
   for (; b + 4 <= n; b += 4) {  // column blocks of four
     for (int a = 0; a < n; ++a) {
       double* r = z + static_cast<std::int64_t>(a) * n + b;
-      RbfBlock4 c = rbf_load<RbfBlock4>(r);
-      for (int k = 0; k < steps; ++k) c += sgx[k * n + a] * rbf_load<RbfBlock4>(gy + k * two_n + b);
+      B4 c = rbf_load<B4>(r);
+      for (int k = 0; k < steps; ++k) c += sgx[k * n + a] * rbf_load<B4>(gy + k * two_n + b);
       rbf_store(r, c);
     }
   }

@@ -381,30 +381,42 @@ TEST(RbfField, BlockedFieldValueEqualsThePlainLoops) {
       }
       for (int i0 : {0, n - m})
         for (int j0 : {0, (n - m) / 2}) {
-          const double blocked = rbf_field_value(w.data(), n, m, i0, j0, gx, gy);
           const double plain = field_value_plain(w.data(), n, m, i0, j0, gx, gy);
-          ASSERT_EQ(std::memcmp(&blocked, &plain, sizeof(double)), 0) << "n " << n << " m " << m << " i0 " << i0;
+          const double blocked[] = {rbf_field_value<2>(w.data(), n, m, i0, j0, gx, gy),  // every register width
+                                    rbf_field_value<4>(w.data(), n, m, i0, j0, gx, gy),
+                                    rbf_field_value<8>(w.data(), n, m, i0, j0, gx, gy)};
+          for (const double& v : blocked)
+            ASSERT_EQ(std::memcmp(&v, &plain, sizeof(double)), 0)
+                << "n " << n << " m " << m << " i0 " << i0 << " width " << 2 * (1 << (&v - blocked));
         }
     }
   }
 }
 
 // rbf_add_scores (a batch of buffered steps, z read once) against rbf_add_score once per step:
-// the same bits for every grid size (blocked rows and columns, and their tails) and batch length.
-TEST(RbfField, BatchedScoresEqualOneUpdatePerStep) {
-  for (int n : {2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 20, 31, 32}) {
+// the same bits for every grid size up to the largest (blocked rows and columns, and their tails),
+// batch length and register width (its row tiles are W/2 rows).
+template <int W>
+void expect_batched_scores_equal_one_update_per_step() {
+  for (int n : {2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 20, 31, 32, 33, 63, kRbfMaxWindow}) {
     const int h_count = n * n;
     for (int steps : {1, 2, 5, kRbfScoreBatch - 1, kRbfScoreBatch}) {
       std::vector<double> f(static_cast<std::size_t>(steps) * 2 * n), s(steps), z(h_count), zr(h_count);
       for (std::size_t i = 0; i < f.size(); ++i) f[i] = uniform(70 + n, i, steps % 4);
       for (int k = 0; k < steps; ++k) s[k] = 4.0 * uniform(71, k, n % 4) - 2.0;
       for (int h = 0; h < h_count; ++h) z[h] = zr[h] = uniform(72, h) - 0.5;
-      rbf_add_scores(z.data(), n, steps, f.data(), s.data());
+      rbf_add_scores<W>(z.data(), n, steps, f.data(), s.data());
       for (int k = 0; k < steps; ++k)
         rbf_add_score(zr.data(), n, n, 0, 0, f.data() + 2 * k * n, f.data() + 2 * k * n + n, s[k]);
-      ASSERT_EQ(std::memcmp(z.data(), zr.data(), h_count * sizeof(double)), 0) << "n " << n << " steps " << steps;
+      ASSERT_EQ(std::memcmp(z.data(), zr.data(), h_count * sizeof(double)), 0)
+          << "n " << n << " steps " << steps << " width " << W;
     }
   }
+}
+TEST(RbfField, BatchedScoresEqualOneUpdatePerStep) {
+  expect_batched_scores_equal_one_update_per_step<2>();
+  expect_batched_scores_equal_one_update_per_step<4>();
+  expect_batched_scores_equal_one_update_per_step<8>();
 }
 
 // Dense features buffer their scores in the kernel (JoystickRbfArrays::step_features): over more

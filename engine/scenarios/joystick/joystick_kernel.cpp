@@ -211,6 +211,8 @@ template <bool kFields>
 // The rbf prepare pass: passes 1–3 and 5 are across lanes (vectorised), pass 4 (θ(p), m² products)
 // is per lane, vectorised along the window's rows. Per lane every value is computed by the same
 // operations in the same order as rbf_separable_features / rbf_field_value (angle_policy.cpp).
+// W: the level's register width in doubles (rbf_field.hpp).
+template <int W>
 [[gnu::always_inline]] inline void rbf_prepare_body(const JoystickRbfArrays& k, int begin, int end) {
   const int n = k.grid, m = k.window, stride = k.stride;
   const double support = k.support;
@@ -288,12 +290,12 @@ template <bool kFields>
         f[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
         f[n + t] = k.gy[static_cast<std::int64_t>(t) * stride + lane];
       }
-      psi[lane] = psi[lane] - rbf_field_value(k.weights + lane * h, n, n, 0, 0, f, f + n);
+      psi[lane] = psi[lane] - rbf_field_value<W>(k.weights + lane * h, n, n, 0, 0, f, f + n);
     }
   } else if (k.window_w != nullptr) {  // compact: θ(p) across lanes from the packed windows (re-packed where a window moved)
     rbf_window_repack(k, begin, end);
     double* __restrict theta = k.window_scratch;
-    rbf_window_values(begin, end, m, stride, k.window_w, k.gx, k.gy, theta);
+    rbf_window_values<W>(begin, end, m, stride, k.window_w, k.gx, k.gy, theta);
     for (int lane = begin; lane < end; ++lane) psi[lane] = psi[lane] - theta[lane];
   } else {  // no packed windows (kernel tests): per lane on W itself, the same bits
     for (int lane = begin; lane < end; ++lane) {
@@ -302,7 +304,7 @@ template <bool kFields>
         gx[t] = k.gx[static_cast<std::int64_t>(t) * stride + lane];
         gy[t] = k.gy[static_cast<std::int64_t>(t) * stride + lane];
       }
-      const double theta_p = rbf_field_value(k.weights + lane * h, n, m, static_cast<int>(fx0[lane]),
+      const double theta_p = rbf_field_value<W>(k.weights + lane * h, n, m, static_cast<int>(fx0[lane]),
                                              static_cast<int>(fy0[lane]), gx, gy);
       psi[lane] = psi[lane] - theta_p;
     }
@@ -313,6 +315,7 @@ template <bool kFields>
   rbf_sincos(begin, end, psi, spsi, cpsi);
 }
 
+template <int W>
 [[gnu::always_inline]] inline void rbf_score_body(const JoystickRbfArrays& k, int begin, int end) {
   const int n = k.grid, m = k.window, stride = k.stride;
   const double* __restrict s = k.step_score;
@@ -330,14 +333,14 @@ template <bool kFields>
       int c = k.buffered[lane];
       k.step_scores[first + c] = s[lane];
       if (++c == kRbfScoreBatch) {
-        rbf_add_scores(k.score + lane * h, n, c, k.step_features + first * 2 * n, k.step_scores + first);
+        rbf_add_scores<W>(k.score + lane * h, n, c, k.step_features + first * 2 * n, k.step_scores + first);
         c = 0;
       }
       k.buffered[lane] = c;
     }
     return;
   }
-  if (k.window_z != nullptr) return rbf_window_add_scores(begin, end, m, stride, k.window_z, k.gx, k.gy, s);
+  if (k.window_z != nullptr) return rbf_window_add_scores<W>(begin, end, m, stride, k.window_z, k.gx, k.gy, s);
   for (int lane = begin; lane < end; ++lane) {  // no packed windows (kernel tests): on z itself, the same bits
     double gx[kRbfMaxWindow], gy[kRbfMaxWindow];
     for (int t = 0; t < m; ++t) {
@@ -349,6 +352,7 @@ template <bool kFields>
   }
 }
 
+template <int W>
 [[gnu::always_inline]] inline void rbf_flush_body(const JoystickRbfArrays& k, int begin, int end) {
   if (k.window_z != nullptr)
     for (int lane = begin; lane < end; ++lane) rbf_window_write_back(k, lane);
@@ -358,35 +362,35 @@ template <bool kFields>
   for (int lane = begin; lane < end; ++lane) {
     const std::int64_t first = static_cast<std::int64_t>(lane) * kRbfScoreBatch;
     if (k.buffered[lane] > 0)
-      rbf_add_scores(k.score + lane * h, n, k.buffered[lane], k.step_features + first * 2 * n, k.step_scores + first);
+      rbf_add_scores<W>(k.score + lane * h, n, k.buffered[lane], k.step_features + first * 2 * n, k.step_scores + first);
     k.buffered[lane] = 0;
   }
 }
 
-void rbf_prepare_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_prepare_body(k, begin, end); }
+void rbf_prepare_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_prepare_body<2>(k, begin, end); }
 [[gnu::target("avx2")]] void rbf_prepare_avx2(const JoystickRbfArrays& k, int begin, int end) {
-  rbf_prepare_body(k, begin, end);
+  rbf_prepare_body<4>(k, begin, end);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_prepare_avx512(const JoystickRbfArrays& k, int begin,
                                                                               int end) {
-  rbf_prepare_body(k, begin, end);
+  rbf_prepare_body<8>(k, begin, end);
 }
-void rbf_score_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_score_body(k, begin, end); }
+void rbf_score_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_score_body<2>(k, begin, end); }
 [[gnu::target("avx2")]] void rbf_score_avx2(const JoystickRbfArrays& k, int begin, int end) {
-  rbf_score_body(k, begin, end);
+  rbf_score_body<4>(k, begin, end);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_score_avx512(const JoystickRbfArrays& k, int begin,
                                                                             int end) {
-  rbf_score_body(k, begin, end);
+  rbf_score_body<8>(k, begin, end);
 }
 
-void rbf_flush_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_flush_body(k, begin, end); }
+void rbf_flush_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_flush_body<2>(k, begin, end); }
 [[gnu::target("avx2")]] void rbf_flush_avx2(const JoystickRbfArrays& k, int begin, int end) {
-  rbf_flush_body(k, begin, end);
+  rbf_flush_body<4>(k, begin, end);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void rbf_flush_avx512(const JoystickRbfArrays& k, int begin,
                                                                             int end) {
-  rbf_flush_body(k, begin, end);
+  rbf_flush_body<8>(k, begin, end);
 }
 
 }  // namespace
