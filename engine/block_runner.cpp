@@ -287,12 +287,25 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
     const int h_count = agent.params;
     Eigen::VectorXd g(h_count);
     bool converged = n >= learning.n_min;
-    for (int h = 0; h < h_count; ++h) {
-      const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
-                            agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
-      const ComponentEstimate e = estimate_component(n, s);
-      g[h] = e.gradient;
-      converged = converged && component_converged(n, learning.n_min, e, learning.grad_rel_tol, learning.grad_abs_tol);
+    const auto estimate = [&](int h0, int h1) {
+      for (int h = h0; h < h1; ++h) {
+        const ComponentSums s{agent.sum_z2g(lane, h), agent.sum_z2(lane, h), agent.sum_zg(lane, h),
+                              agent.sum_z(lane, h), agent.sum_z2g2(lane, h)};
+        const ComponentEstimate e = estimate_component(n, s);
+        g[h] = e.gradient;
+        converged = converged && component_converged(n, learning.n_min, e, learning.grad_rel_tol, learning.grad_abs_tol);
+      }
+    };
+    if (a < static_cast<int>(loop_rows_.size()) && loop_rows_[a].size() > 0) {
+      // Outside the loop's spans every sum is +0 (engine/policy/score_rows.hpp): one estimate, that
+      // of all-zero sums, is every such component's, so a loop costs its windows, not O(H) estimates.
+      const ComponentEstimate zero = estimate_component(n, ComponentSums{});
+      g.setConstant(zero.gradient);
+      if (loop_rows_[a].count(lane) < h_count)
+        converged = converged && component_converged(n, learning.n_min, zero, learning.grad_rel_tol, learning.grad_abs_tol);
+      loop_rows_[a].for_each_span(lane, estimate);
+    } else {
+      estimate(0, h_count);
     }
     if (updated.empty()) {  // the row's loop statistics come from the first agent that updates
       return_mean = agent.loop_return_sum[lane] / n;
@@ -352,8 +365,8 @@ void BlockRunner::end_loop(int lane, const std::vector<int>& agents) {
 void BlockRunner::append_trace_row(int lane, const std::vector<int>& updated, const std::vector<double>& grads,
                                    double return_mean, int loop_episodes, const double* step_means) {
   RunRecord& rec = lanes_.record[lane];
-  for (const AgentLanes& agent : lanes_.agents)
-    for (int h = 0; h < agent.params; ++h) rec.theta.push_back(agent.theta(lane, h));
+  for (const AgentLanes& agent : lanes_.agents)  // θ's row is contiguous (row-major): one copy, not H push_backs
+    rec.theta.insert(rec.theta.end(), agent.theta.row(lane).data(), agent.theta.row(lane).data() + agent.params);
   if (updated.empty()) rec.grad.insert(rec.grad.end(), params_, kNaN);
   else rec.grad.insert(rec.grad.end(), grads.begin(), grads.end());
   rec.return_mean.push_back(return_mean);
