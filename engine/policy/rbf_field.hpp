@@ -235,7 +235,9 @@ inline std::int64_t rbf_packed_index(std::int64_t lane, int m2, int entry) {
 // Doubles a packed window array holds for `lanes` lanes (whole chunks).
 inline std::int64_t rbf_packed_size(std::int64_t lanes, int m2) { return (lanes + 7) / 8 * 8 * m2; }
 
-// Lanes [begin, end) as single lanes up to a chunk boundary, whole chunks of 8, single lanes.
+// Lanes [begin, end) as single lanes up to a chunk boundary, whole chunks of 8, single lanes. The
+// lambdas passed here must be always-inline: an outlined lambda loses its caller's ISA target and
+// computes its blocks at the baseline level (same bits, several times the instructions).
 template <class Single, class Block>
 [[gnu::always_inline]] inline void rbf_for_lane_blocks(int begin, int end, Single&& single, Block&& block) {
   std::int64_t l = begin;
@@ -267,8 +269,8 @@ template <int W = kRbfNativeWidth>
                                                      const double* __restrict w, const double* __restrict gx,
                                                      const double* __restrict gy, double* __restrict theta) {
   rbf_for_lane_blocks(
-      begin, end, [&](std::int64_t l) { rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta); },
-      [&](std::int64_t l) { rbf_window_values_at<RbfBlock8<W>>(l, m, stride, w, gx, gy, theta); });
+      begin, end, [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_values_at<double>(l, m, stride, w, gx, gy, theta); },
+      [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_values_at<RbfBlock8<W>>(l, m, stride, w, gx, gy, theta); });
 }
 
 // z_ab += (s·gx_a)·gy_b of the lanes [l, l + width of B) on their packed windows.
@@ -293,8 +295,8 @@ template <int W = kRbfNativeWidth>
                                                          double* __restrict z, const double* __restrict gx,
                                                          const double* __restrict gy, const double* __restrict s) {
   rbf_for_lane_blocks(
-      begin, end, [&](std::int64_t l) { rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s); },
-      [&](std::int64_t l) { rbf_window_add_scores_at<RbfBlock8<W>>(l, m, stride, z, gx, gy, s); });
+      begin, end, [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s); },
+      [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_add_scores_at<RbfBlock8<W>>(l, m, stride, z, gx, gy, s); });
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).
