@@ -2,7 +2,7 @@
 // --toggle-collect='hmco::run_study*'): wall time means nothing on a shared machine, Ir per env-step
 // does. Same cells as bench_rbf (thesis settings, kLoopEpisodes-long loops unless given).
 // Usage: rbf_instructions_driver GRID SUPPORT [LANES=256] [RUNS=512] [UPDATES=4] [EPISODES=10] [N_MIN=EPISODES]
-// [REL_TOL] (EPISODES is n_max; an N_MIN below it and a loose REL_TOL let the SE rule end loops early.)
+// [REL_TOL] [FEATURES=exact|recurrence] (EPISODES is n_max; an N_MIN below it and a loose REL_TOL let the SE rule end loops early.)
 // Prints env_steps, so Ir / env_steps is the cost of a step (updates and set-up amortised), and
 // `bits`, a hash of every run's θ, gradient, return and σ rows and step count: two builds that
 // print the same bits computed the same results (checked before/after a change of the kernels).
@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "benches/bench_common.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   using namespace hmco;
   using namespace hmco::bench;
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s GRID SUPPORT [LANES] [RUNS] [UPDATES] [EPISODES] [N_MIN] [REL_TOL]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s GRID SUPPORT [LANES] [RUNS] [UPDATES] [EPISODES] [N_MIN] [REL_TOL] [FEATURES]\n", argv[0]);
     return 2;
   }
   const int grid = std::atoi(argv[1]);
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   c.learning.n_max = episodes;
   c.learning.n_min = n_min;
   if (argc > 8) c.learning.grad_rel_tol = std::atof(argv[8]);
+  if (argc > 9 && std::string(argv[9]) == "recurrence") c.agents[0].rbf_features = RbfFeatures::kRecurrence;
   if (grid > 0) c.agents[0].rbf_support = support;
   const Study study = single_cell_study(c, runs);
   std::uint64_t bits = 0;  // Σ over runs of an FNV-1a hash of the run's numbers: independent of record order

@@ -42,6 +42,14 @@ inline constexpr EnumName<PolicyFamily> kPolicyFamilyNames[] = {
     {PolicyFamily::kRotation, "rotation"}, {PolicyFamily::kRbf, "rbf"}, {PolicyFamily::kGains, "gains"}};
 constexpr std::span<const EnumName<PolicyFamily>> enum_names(PolicyFamily) { return kPolicyFamilyNames; }
 
+// How the rbf family's Gaussian features are evaluated (engine/MODEL.md §6.1): one exponential per
+// centre (exact, the default), or a product recurrence from the nearest centre, three exponentials
+// per axis, within a stated bound of the exact features (not the same bits).
+enum class RbfFeatures { kExact, kRecurrence };
+inline constexpr EnumName<RbfFeatures> kRbfFeaturesNames[] = {{RbfFeatures::kExact, "exact"},
+                                                              {RbfFeatures::kRecurrence, "recurrence"}};
+constexpr std::span<const EnumName<RbfFeatures>> enum_names(RbfFeatures) { return kRbfFeaturesNames; }
+
 enum class Exploration { kAction, kGain };                      // of a gains agent, engine/MODEL.md §6.2
 inline constexpr EnumName<Exploration> kExplorationNames[] = {{Exploration::kAction, "action"},
                                                               {Exploration::kGain, "gain"}};
@@ -74,6 +82,7 @@ struct AgentOptions {
   PolicyFamily policy = PolicyFamily::kRotation;
   int rbf_grid = 1;                 // n for the n×n RBF grid (H = n²)
   double rbf_support = 0.0;         // compact support radius of the RBF features [grid spacings]; 0 = dense (config: an integer)
+  RbfFeatures rbf_features = RbfFeatures::kExact;  // how the RBF features are evaluated
   Exploration exploration = Exploration::kAction;  // gains family only
   std::vector<int> learns;          // gains family: gains learned (0 = kp, 1 = kd), ascending
   double fixed_kp = 0.0;            // gains family: gains this agent applies but does not learn

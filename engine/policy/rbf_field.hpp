@@ -61,6 +61,39 @@ inline double rbf_raw_feature(double spacing, double inv_two_width2, double radi
   return (x - c) * (x - c) <= radius2 ? e : 0.0;
 }
 
+// agents.<name>.rbf_features = "recurrence" (engine/MODEL.md §6.1, where its bound is derived).
+// Along an axis the raw features e_t = exp(−(u − t)²/2), u = (x − c_0)/spacing, satisfy
+// e_{t±1} = e_t·r_t with r_t = exp(±(u − t) − ½), and each next ratio is the last times e^{−1}: from
+// the window's nearest centre t*, whose e_{t*} is the exact path's own bits, the others are
+// products, three exponentials per axis instead of m: the exponentials across lanes (vectorised)
+// into kRbfRecurrenceRows scratch rows per axis, stride apart, then the products in registers, 8
+// lanes at a time (rbf_recurrence_features, below the blocks).
+inline constexpr int kRbfRecurrenceRows = 4;  // per axis: t*, e_{t*}, first ratio up, first ratio down
+inline constexpr double kRbfInvE = 0.36787944117144233;  // e^{−1}, rounded to nearest
+// A running value below this is set to 0: far tails stay out of subnormal arithmetic (its
+// absolute error, ≤ 2⁻¹⁰⁰⁰ a feature, is inside the bound).
+inline constexpr double kRbfRecurrenceFloor = 0x1p-1000;
+
+// t* (a window index, as a double), e_{t*} and the first ratios up and down of lanes [begin, end).
+[[gnu::always_inline]] inline void rbf_recurrence_start(int begin, int end, int m, const double* __restrict spacing,
+                                                        const double* __restrict inv2w2,
+                                                        const double* __restrict radius2,
+                                                        const double* __restrict first, const double* __restrict x,
+                                                        double* __restrict nearest, double* __restrict anchor,
+                                                        double* __restrict up, double* __restrict down) {
+  const double last = m - 1;
+  for (int lane = begin; lane < end; ++lane) {
+    const double s = spacing[lane], f = first[lane], p = x[lane];
+    const double k = floor_exact(p / s) - f;  // the nearest centre (centre i covers [i, i + 1) spacings), unclamped
+    const double t = k < 0.0 ? 0.0 : (k > last ? last : k);
+    nearest[lane] = t;
+    anchor[lane] = rbf_raw_feature(s, inv2w2[lane], radius2[lane], f + t, p);
+    const double d = (p - (f + t + 0.5) * s) / s;  // u − t*, from rbf_raw_feature's centre
+    up[lane] = exp_bounded(d - 0.5);
+    down[lane] = exp_bounded(-d - 0.5);
+  }
+}
+
 // Blocks of D doubles (D = 4 or 8) made of the ISA level's registers of W doubles (W = 2 SSE2,
 // 4 AVX2, 8 AVX-512; GCC vector extensions): elementwise IEEE + and × only, so a block computes
 // the bits its elements would one by one, whatever W. W must match the level a function is
@@ -116,6 +149,11 @@ template <int D, int W>
 template <int D, int W>
 [[gnu::always_inline]] inline RbfBlock<D, W>& operator+=(RbfBlock<D, W>& a, const RbfBlock<D, W>& b) {
   for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] += b.r[i];
+  return a;
+}
+template <int D, int W>
+[[gnu::always_inline]] inline RbfBlock<D, W> operator-(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] -= b.r[i];
   return a;
 }
 template <int D, int W>
@@ -297,6 +335,113 @@ template <int W = kRbfNativeWidth>
   rbf_for_lane_blocks(
       begin, end, [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_add_scores_at<double>(l, m, stride, z, gx, gy, s); },
       [&](std::int64_t l) __attribute__((always_inline)) { rbf_window_add_scores_at<RbfBlock8<W>>(l, m, stride, z, gx, gy, s); });
+}
+
+// Elementwise a == b ? x : y, a < b ? x : y and a value in every element, for blocks and single doubles.
+template <class B>
+[[gnu::always_inline]] inline B rbf_splat(double v) {
+  if constexpr (requires { B::kRegisters; }) {
+    B b;
+    for (int i = 0; i < B::kRegisters; ++i) b.r[i] = typename RbfRegister<B::kRegisterWidth>::type{} + v;
+    return b;
+  } else {
+    return v;
+  }
+}
+enum class RbfCompare { kEqual, kLess, kLessEqual };
+template <RbfCompare kCmp, class V>
+[[gnu::always_inline]] inline void rbf_select_one(const V& a, const V& b, const V& x, const V& y, V* out) {
+  if constexpr (kCmp == RbfCompare::kEqual) *out = a == b ? x : y;
+  else if constexpr (kCmp == RbfCompare::kLess) *out = a < b ? x : y;
+  else *out = a <= b ? x : y;
+}
+template <RbfCompare kCmp, class B>
+[[gnu::always_inline]] inline B rbf_select(const B& a, const B& b, const B& x, const B& y) {
+  B out;
+  if constexpr (requires { B::kRegisters; }) {
+    for (int i = 0; i < B::kRegisters; ++i) rbf_select_one<kCmp>(a.r[i], b.r[i], x.r[i], y.r[i], &out.r[i]);
+  } else {
+    rbf_select_one<kCmp>(a, b, x, y, &out);
+  }
+  return out;
+}
+
+// One axis of the recurrence for the lanes [l, l + width of B) (a chunk of 8, or one lane), its
+// state in registers: up from t* over the window (0 below t*), down from t* below it, then the
+// compact support's cut (kCut; the exact path's test, bit for bit) and the sum in centre order.
+template <class B, bool kCut>
+[[gnu::always_inline]] inline void rbf_recurrence_axis_at(std::int64_t l, int m, std::int64_t stride,
+                                                          const double* __restrict spacing,
+                                                          const double* __restrict radius2,
+                                                          const double* __restrict first, const double* __restrict x,
+                                                          const double* __restrict nearest,
+                                                          const double* __restrict anchor,
+                                                          const double* __restrict up, const double* __restrict down,
+                                                          double* __restrict g, double* __restrict sum) {
+  const B at = rbf_load<B>(nearest + l), e0 = rbf_load<B>(anchor + l), zero = rbf_splat<B>(0.0);
+  const B floor = rbf_splat<B>(kRbfRecurrenceFloor);
+  B value = zero, ratio = zero;
+  const B first_up = rbf_load<B>(up + l);
+  for (int t = 0; t < m; ++t) {
+    const B tv = rbf_splat<B>(t), next = value * ratio;
+    value = rbf_select<RbfCompare::kEqual>(tv, at, e0, rbf_select<RbfCompare::kLess>(next, floor, zero, next));
+    ratio = rbf_select<RbfCompare::kEqual>(tv, at, first_up, kRbfInvE * ratio);
+    rbf_store(g + t * stride + l, rbf_select<RbfCompare::kLess>(tv, at, zero, value));
+  }
+  value = ratio = zero;
+  const B first_down = rbf_load<B>(down + l);
+  for (int t = m - 1; t >= 0; --t) {
+    const B tv = rbf_splat<B>(t), next = value * ratio;
+    value = rbf_select<RbfCompare::kEqual>(tv, at, e0, rbf_select<RbfCompare::kLess>(next, floor, zero, next));
+    ratio = rbf_select<RbfCompare::kEqual>(tv, at, first_down, kRbfInvE * ratio);
+    double* r = g + t * stride + l;
+    rbf_store(r, rbf_select<RbfCompare::kLess>(tv, at, value, rbf_load<B>(r)));
+  }
+  B total = rbf_load<B>(sum + l);
+  const B s = rbf_load<B>(spacing + l), f = rbf_load<B>(first + l), p = rbf_load<B>(x + l);
+  const B r2 = rbf_load<B>(radius2 + l), half = rbf_splat<B>(0.5);
+  for (int t = 0; t < m; ++t) {
+    double* r = g + t * stride + l;
+    B e = rbf_load<B>(r);
+    if constexpr (kCut) {
+      const B c = (f + rbf_splat<B>(t) + half) * s;  // rbf_raw_feature's centre
+      const B d = p - c;
+      e = rbf_select<RbfCompare::kLessEqual>(d * d, r2, e, zero);
+      rbf_store(r, e);
+    }
+    total += e;
+  }
+  rbf_store(sum + l, total);
+}
+
+// Both axes' raw features (m rows of gx and gy, stride apart) and sums by the recurrence for lanes
+// [begin, end); `scratch` holds 2·kRbfRecurrenceRows rows. support > 0: compact support's cut.
+template <int W = kRbfNativeWidth>
+[[gnu::always_inline]] inline void rbf_recurrence_features(
+    int begin, int end, int m, std::int64_t stride, double support, const double* __restrict spacing,
+    const double* __restrict inv2w2, const double* __restrict radius2, const double* __restrict first_x,
+    const double* __restrict first_y, const double* __restrict x, const double* __restrict y, double* __restrict gx,
+    double* __restrict gy, double* __restrict sum_x, double* __restrict sum_y, double* __restrict scratch) {
+  double* sx = scratch;  // t*, e_{t*}, first ratio up, first ratio down of each axis
+  double* sy = scratch + kRbfRecurrenceRows * stride;
+  rbf_recurrence_start(begin, end, m, spacing, inv2w2, radius2, first_x, x, sx, sx + stride, sx + 2 * stride,
+                       sx + 3 * stride);
+  rbf_recurrence_start(begin, end, m, spacing, inv2w2, radius2, first_y, y, sy, sy + stride, sy + 2 * stride,
+                       sy + 3 * stride);
+  const auto axes = [&]<class B, bool kCut>(std::int64_t l) __attribute__((always_inline)) {
+    rbf_recurrence_axis_at<B, kCut>(l, m, stride, spacing, radius2, first_x, x, sx, sx + stride, sx + 2 * stride,
+                                    sx + 3 * stride, gx, sum_x);
+    rbf_recurrence_axis_at<B, kCut>(l, m, stride, spacing, radius2, first_y, y, sy, sy + stride, sy + 2 * stride,
+                                    sy + 3 * stride, gy, sum_y);
+  };
+  if (support > 0.0)
+    rbf_for_lane_blocks(
+        begin, end, [&](std::int64_t l) __attribute__((always_inline)) { axes.template operator()<double, true>(l); },
+        [&](std::int64_t l) __attribute__((always_inline)) { axes.template operator()<RbfBlock8<W>, true>(l); });
+  else
+    rbf_for_lane_blocks(
+        begin, end, [&](std::int64_t l) __attribute__((always_inline)) { axes.template operator()<double, false>(l); },
+        [&](std::int64_t l) __attribute__((always_inline)) { axes.template operator()<RbfBlock8<W>, false>(l); });
 }
 
 // Steps whose dense scores a lane buffers before adding them to z (rbf_add_scores).

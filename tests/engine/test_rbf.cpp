@@ -348,6 +348,81 @@ TEST(Isa, RbfKernelsAreBitIdenticalAcrossLevelsAndToTheReference) {
   }
 }
 
+// agents.<name>.rbf_features = "recurrence" against the exact features (engine/MODEL.md §6.1's
+// bound, u = 2⁻⁵³): per lane and axis Σ_t |g̃_t − g_t| ≤ (150 + 26n)·u, and |θ̃(p) − θ(p)| ≤
+// (312 + 60n)·u·max|W|, for dense and compact features, cursors at the walls, inside and on
+// centres; the recurrence gives the same bits at every ISA level, and not those of the exact path.
+TEST(Isa, RecurrenceFeaturesStayWithinTheirBoundOfTheExactOnes) {
+  const int lanes = 29;  // chunks of 8 and single lanes
+  const double u = 0x1p-53;
+  double overall_g = 0.0, overall_theta = 0.0;
+  for (int n : {2, 3, 5, 8, 16, 17, 32, 33, kRbfMaxWindow}) {
+    for (double support : {0.0, 1.0, 3.0, 5.0}) {
+      const int h_count = n * n;
+      std::vector<std::uint64_t> stream(lanes), position(lanes);
+      std::vector<double> twist(lanes, 0.0), delta(lanes, 0.0), kind(lanes, 0.0), side(lanes), x(lanes), y(lanes),
+          w(static_cast<std::size_t>(lanes) * h_count);
+      double w_max = 0.0;
+      for (int l = 0; l < lanes; ++l) {
+        side[l] = l % 5 ? 70.0 : 3.0;
+        const double spacing = side[l] / n;
+        x[l] = l % 7 == 0 ? 0.0 : (l % 7 == 1 ? side[l] : side[l] * uniform(12, l + n, 0));
+        y[l] = l % 9 == 2 ? (l % n + 0.5) * spacing : side[l] * uniform(12, l + n, 1);  // on a centre
+        for (int h = 0; h < h_count; ++h) {
+          w[static_cast<std::size_t>(l) * h_count + h] = 3.0 * uniform(13 + l, h) - 1.0;
+          w_max = std::max(w_max, std::fabs(w[static_cast<std::size_t>(l) * h_count + h]));
+        }
+      }
+      std::vector<double> recurrence_rows(static_cast<std::size_t>(2 * kRbfRecurrenceRows) * lanes);
+      RbfOutputs exact(lanes, n);
+      JoystickRbfArrays ke = rbf_inputs(n, support, stream, position, twist, delta, kind, side, x, y, w);
+      ke.twist_kind = nullptr;
+      exact.attach(&ke);
+      joystick_rbf_prepare_kernel(Isa::kBaseline, ke, 0, lanes);
+      const int m = ke.window;
+      std::vector<double> first;  // the recurrence's outputs at the first level, for the others
+      double worst_g = 0.0, worst_theta = 0.0;
+      for (Isa isa : {Isa::kBaseline, Isa::kAvx2, Isa::kAvx512}) {
+        if (!isa_supported(isa)) continue;
+        RbfOutputs rec(lanes, n);
+        JoystickRbfArrays kr = rbf_inputs(n, support, stream, position, twist, delta, kind, side, x, y, w);
+        kr.twist_kind = nullptr;
+        rec.attach(&kr);
+        kr.recurrence = recurrence_rows.data();
+        joystick_rbf_prepare_kernel(isa, kr, 0, lanes);
+        std::vector<double> all;
+        for (const auto* v : {&rec.psi, &rec.gx, &rec.gy}) all.insert(all.end(), v->begin(), v->end());
+        if (first.empty()) first = all;
+        ASSERT_EQ(std::memcmp(first.data(), all.data(), all.size() * sizeof(double)), 0) << isa_name(isa) << " n " << n;
+        for (int l = 0; l < lanes; ++l) {
+          ASSERT_EQ(rec.first_x[l], exact.first_x[l]);
+          for (const auto* g : {&rec.gx, &rec.gy}) {
+            const auto& e = g == &rec.gx ? exact.gx : exact.gy;
+            double l1 = 0.0;
+            for (int t = 0; t < m; ++t) {
+              const std::size_t i = static_cast<std::size_t>(t) * lanes + l;
+              l1 += std::fabs((*g)[i] - e[i]);
+              if (e[i] == 0.0) {
+                ASSERT_EQ((*g)[i], 0.0) << "the support's cut, n " << n << " t " << t;
+              }
+            }
+            worst_g = std::max(worst_g, l1 / ((150.0 + 26.0 * n) * u));
+          }
+          worst_theta = std::max(worst_theta, std::fabs(rec.psi[l] - exact.psi[l]) / ((312.0 + 60.0 * n) * u * w_max));
+        }
+      }
+      ASSERT_LE(worst_g, 1.0) << "n " << n << " R " << support;
+      ASSERT_LE(worst_theta, 1.0) << "n " << n << " R " << support;
+      if (n >= 8) {  // at n ≥ 8 the products round differently from the exponentials somewhere
+        ASSERT_GT(worst_g, 0.0) << "the recurrence did not run, n " << n << " R " << support;
+      }
+      overall_g = std::max(overall_g, worst_g);
+      overall_theta = std::max(overall_theta, worst_theta);
+    }
+  }
+  std::printf("largest Σ|Δg| / bound %.3g, |Δθ| / bound %.3g\n", overall_g, overall_theta);
+}
+
 // rbf_field_value's blocked columns (32, 8, 4, 1 wide) against the plain loops they replaced: u_b
 // summed over rows in order, then the four interleaved partial sums. Same bits for every window.
 double field_value_plain(const double* w, int n, int m, int i0, int j0, const double* gx, const double* gy) {
@@ -603,6 +678,24 @@ std::map<std::int64_t, RunRecord> run_with_path(const Study& study, const char* 
 TEST(RbfRunner, CompactSupportBatchedEqualsSerial) {
   Study s = rbf_study(6, 1.5, 6, 6);
   check_batched_equals_serial(s);
+}
+
+// The largest grid (rbf_grid = kRbfMaxWindow, H = 4096) runs, compact and (briefly) dense, with the
+// same bits at any lane count; the recurrence features too (their bits do not depend on the lanes).
+TEST(RbfRunner, LargestGridAndRecurrenceBatchedEqualSerial) {
+  check_batched_equals_serial(rbf_study(kRbfMaxWindow, 3.0, 3, 2));
+  check_batched_equals_serial(rbf_study(kRbfMaxWindow, 0.0, 2, 1));
+  for (double support : {0.0, 2.0}) {
+    Study s = rbf_study(7, support, 6, 4);
+    for (CellOptions& c : s.cells) c.agents[0].rbf_features = RbfFeatures::kRecurrence;
+    check_batched_equals_serial(s);
+    const auto recurrence = run_all(s, 1, 8);
+    for (CellOptions& c : s.cells) c.agents[0].rbf_features = RbfFeatures::kExact;
+    const auto exact = run_all(s, 1, 8);
+    bool any_differ = false;  // a different evaluation of the same policy, so runs that stay close
+    for (const auto& [run, a] : exact) any_differ = any_differ || !same_bits(a.theta, recurrence.at(run).theta);
+    EXPECT_TRUE(any_differ) << "the recurrence did not run, R " << support;
+  }
 }
 
 // Whole runs on the vector path against the scalar path it replaced (same streams): the per-step

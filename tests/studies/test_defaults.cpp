@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
+#include "engine/policy/rbf_field.hpp"
 #include "engine/scenarios/joystick/joystick_options.hpp"
 #include "engine/scenarios/seesaw/seesaw_options.hpp"
 #include "study_test_util.hpp"
@@ -102,6 +104,19 @@ init = { theta_deg = 10 }
   EXPECT_EQ(a.param_names.front(), "w0");
   EXPECT_EQ(a.param_names.back(), "w8");
   EXPECT_EQ(s.num_params(), 9);
+  EXPECT_EQ(a.rbf_features, RbfFeatures::kExact);  // one exponential per centre unless asked
+}
+
+// The largest grid is accepted (H = kRbfMaxWindow², the range agents.*.rbf_grid declares), with
+// compact support and the recurrence features.
+TEST(StudyDefaults, RbfGridReachesItsLargestValue) {
+  const Study s = load("[scenario]\nkind = \"joystick\"\n[[agents]]\nname = \"machine\"\npolicy = \"rbf\"\nrbf_grid = " +
+                       std::to_string(kRbfMaxWindow) + "\nrbf_support = 3\nrbf_features = \"recurrence\"\n");
+  const AgentOptions& a = s.cells[0].agents[0];
+  EXPECT_EQ(a.rbf_grid, kRbfMaxWindow);
+  EXPECT_EQ(a.rbf_features, RbfFeatures::kRecurrence);
+  EXPECT_EQ(s.num_params(), kRbfMaxWindow * kRbfMaxWindow);
+  EXPECT_EQ(s.num_params(), 4096);
 }
 
 TEST(StudyDefaults, SeesawMinimalLearnsKdFromOne) {

@@ -54,6 +54,7 @@ JoystickScenario::JoystickScenario(Lanes* lanes) : JoystickState(*lanes->cell.at
   rbf_.step_features = rbf_step_features_.data();  // dense rbf only (else null)
   rbf_.step_scores = rbf_step_scores_.data();
   rbf_.buffered = rbf_buffered_.data();
+  rbf_.recurrence = rbf_recurrence_.data();  // null unless agents.<name>.rbf_features = "recurrence"
   if (shape.compact) {  // pack each lane's window
     rbf_touched_ = ScoreRows(n, grid, grid, rbf_touched_lo_.data(), rbf_touched_hi_.data());
     rbf_.window_w = rbf_window_w_.data();

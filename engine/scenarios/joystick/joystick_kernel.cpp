@@ -247,16 +247,22 @@ template <int W>
   if (n == 1) {  // one normalised feature is 1 everywhere (rbf_separable_features)
     for (int lane = begin; lane < end; ++lane) k.gx[lane] = k.gy[lane] = 1.0;
   } else {
-    // 2. Raw features and their sums, centre by centre (2m exponentials per lane).
-    const auto row = [stride](double* g, int t) { return g + static_cast<std::int64_t>(t) * stride; };
-    int t0 = 0;
-    for (; t0 + 4 <= m; t0 += 4)
-      rbf_feature_rows4(begin, end, spacing, inv2w2, radius2, fx0, fy0, cx, cy, t0, row(k.gx, t0), row(k.gx, t0 + 1),
-                        row(k.gx, t0 + 2), row(k.gx, t0 + 3), row(k.gy, t0), row(k.gy, t0 + 1), row(k.gy, t0 + 2),
-                        row(k.gy, t0 + 3), sx, sy);
-    for (int t = t0; t < m; ++t) {
-      rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
-      rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
+    // 2. Raw features and their sums: by the recurrence (agents.<name>.rbf_features, rbf_field.hpp),
+    // or centre by centre (2m exponentials per lane).
+    if (k.recurrence != nullptr) {
+      rbf_recurrence_features<W>(begin, end, m, stride, support, spacing, inv2w2, radius2, fx0, fy0, cx, cy, k.gx, k.gy,
+                              sx, sy, k.recurrence);
+    } else {
+      const auto row = [stride](double* g, int t) { return g + static_cast<std::int64_t>(t) * stride; };
+      int t0 = 0;
+      for (; t0 + 4 <= m; t0 += 4)
+        rbf_feature_rows4(begin, end, spacing, inv2w2, radius2, fx0, fy0, cx, cy, t0, row(k.gx, t0), row(k.gx, t0 + 1),
+                          row(k.gx, t0 + 2), row(k.gx, t0 + 3), row(k.gy, t0), row(k.gy, t0 + 1), row(k.gy, t0 + 2),
+                          row(k.gy, t0 + 3), sx, sy);
+      for (int t = t0; t < m; ++t) {
+        rbf_feature_row(begin, end, spacing, inv2w2, radius2, fx0, cx, t, k.gx + static_cast<std::int64_t>(t) * stride, sx);
+        rbf_feature_row(begin, end, spacing, inv2w2, radius2, fy0, cy, t, k.gy + static_cast<std::int64_t>(t) * stride, sy);
+      }
     }
     // 3. Normalise each axis.
     for (int lane = begin; lane < end; ++lane) {

@@ -88,6 +88,9 @@ struct JoystickRbfArrays {
   double* window_y = nullptr;
   double* window_scratch = nullptr;          // scratch: θ(p) (lanes)
   ScoreRows* touched = nullptr;              // out: z's entries the lane's windows touched (score_rows.hpp)
+  // agents.<name>.rbf_features = "recurrence": the raw features by the product recurrence
+  // (rbf_field.hpp, rbf_recurrence_features), not the same bits as one exponential per centre.
+  double* recurrence = nullptr;              // scratch (2·kRbfRecurrenceRows × stride); nullptr = exact features
 };
 
 // Features, θ(p), ψ and cos/sin ψ of lanes [begin, end) (before joystick_step_kernel).

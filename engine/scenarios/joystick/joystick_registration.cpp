@@ -70,12 +70,16 @@ const FieldList<AgentOptions>& policy_fields() {
       field<&A::policy>({.key = "agents.*.policy", .sweepable = false,
                          .meaning = "policy family: one angle θ, or an n×n RBF grid of angles"},
                         std::span<const PolicyFamily>(kJoystickPolicies)),
-      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, 64), .sweepable = false,
+      field<&A::rbf_grid>({.key = "agents.*.rbf_grid", .range = closed(1, kRbfMaxWindow), .sweepable = false,
                            .meaning = "n of the RBF grid (H = n²); only with policy = \"rbf\""}),
       field<&A::rbf_support>({.key = "agents.*.rbf_support", .unit = "grid spacings", .range = closed(0, 32),
                               .integer = true, .sweepable = false,
                               .meaning = "compact support of the RBF features: a step touches only the centres "
                                          "within it (engine/MODEL.md §6.1); 0 = dense; only with policy = \"rbf\""}),
+      field<&A::rbf_features>({.key = "agents.*.rbf_features", .sweepable = false,
+                               .meaning = "RBF features by one exponential per centre, or by a product recurrence "
+                                          "(3 per axis) within a stated bound of them, not the same bits "
+                                          "(engine/MODEL.md §6.1); only with policy = \"rbf\""}),
   };
   return fields;
 }
@@ -153,12 +157,15 @@ std::optional<OptionViolation> check_config(const ConfigValues& t, std::span<con
     const AgentOptions defaults;  // an agent's defaults: a rotation policy, no grid
     PolicyFamily policy = defaults.policy;
     if (t.has(prefix + ".policy")) policy = t.enum_at<PolicyFamily>(prefix + ".policy");
-    if (policy != PolicyFamily::kRbf && t.has(prefix + ".rbf_support") &&
-        t.number(prefix + ".rbf_support") != defaults.rbf_support)
-      return OptionViolation{prefix + ".rbf_support", prefix + ".rbf_support is only used with " + prefix +
-                                                          ".policy = \"" + std::string(to_string(PolicyFamily::kRbf)) +
-                                                          "\" (this agent's policy is \"" +
-                                                          std::string(to_string(policy)) + "\")"};
+    // The rbf family's own keys, given (other than their defaults) to an agent of another family.
+    const bool support_given = t.has(prefix + ".rbf_support") && t.number(prefix + ".rbf_support") != defaults.rbf_support;
+    const bool features_given =
+        t.has(prefix + ".rbf_features") && t.enum_at<RbfFeatures>(prefix + ".rbf_features") != defaults.rbf_features;
+    for (const auto& [given, key] : {std::pair{support_given, ".rbf_support"}, std::pair{features_given, ".rbf_features"}})
+      if (policy != PolicyFamily::kRbf && given)
+        return OptionViolation{prefix + key, prefix + key + " is only used with " + prefix + ".policy = \"" +
+                                                 std::string(to_string(PolicyFamily::kRbf)) +
+                                                 "\" (this agent's policy is \"" + std::string(to_string(policy)) + "\")"};
     if (policy == PolicyFamily::kRbf || !t.has(prefix + ".rbf_grid") ||
         t.number(prefix + ".rbf_grid") == defaults.rbf_grid)
       continue;

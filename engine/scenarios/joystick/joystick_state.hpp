@@ -24,6 +24,7 @@ struct JoystickShape {
       window = rbf_window(agent.rbf_grid, agent.rbf_support);
       dense_batch = window == agent.rbf_grid && agent.rbf_grid > 1;
       compact = window < agent.rbf_grid;
+      recurrence = agent.rbf_grid > 1 && agent.rbf_features == RbfFeatures::kRecurrence;
     }
     const char* path = std::getenv("HMCO_RBF_PATH");
     reference = path != nullptr && std::strcmp(path, "reference") == 0;
@@ -32,6 +33,7 @@ struct JoystickShape {
   int window = 1;               // m, centres per axis a step touches (rbf_window; rotation: 1)
   bool dense_batch = false;     // dense rbf features (window = grid > 1): the score is buffered in batches
   bool compact = false;         // compact rbf features (window < grid): packed windows of W and z
+  bool recurrence = false;      // agents.<name>.rbf_features = "recurrence" (grid > 1): its scratch rows
   bool reference = false;       // HMCO_RBF_PATH=reference: the scalar per-lane path (joystick.hpp)
   std::int64_t params() const { return static_cast<std::int64_t>(grid) * grid; }
 };
@@ -96,7 +98,8 @@ class JoystickState {
   LaneArray<double> rbf_window_scratch_{table, "rbf_window_scratch", shape.compact ? 1 : 0};
   LaneArray<int> rbf_touched_lo_{table, "rbf_touched_lo", shape.compact ? shape.grid : 0};
   LaneArray<int> rbf_touched_hi_{table, "rbf_touched_hi", shape.compact ? shape.grid : 0};
-  // The rbf kernels' scratch (JoystickRbfArrays).
+  // The rbf kernels' scratch (JoystickRbfArrays); the recurrence's rows only where the study asks for it.
+  LaneArray<double> rbf_recurrence_{table, "rbf_recurrence", shape.recurrence ? 2 * kRbfRecurrenceRows : 0};
   LaneArray<double> scratch_spacing_{table, "scratch_spacing"}, scratch_inv2w2_{table, "scratch_inv2w2"},
       scratch_radius2_{table, "scratch_radius2"}, scratch_sum_x_{table, "scratch_sum_x"},
       scratch_sum_y_{table, "scratch_sum_y"}, scratch_psi_{table, "scratch_psi"};
