@@ -107,7 +107,7 @@ inline constexpr int kRbfNativeWidth = 4;
 #else
 inline constexpr int kRbfNativeWidth = 2;
 #endif
-// Blocks pass only through always-inline functions: no call ABI, so -Wpsabi's note does not apply.
+// Blocks pass only through always-inline functions (by reference): no call ABI, so -Wpsabi's note does not apply.
 #if defined(__clang__)
 #pragma clang diagnostic push
 #pragma clang diagnostic ignored "-Wpsabi"
@@ -142,7 +142,8 @@ template <int W>
 using RbfBlock4 = RbfBlock<4, W>;
 
 template <int D, int W>
-[[gnu::always_inline]] inline RbfBlock<D, W> operator+(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+[[gnu::always_inline]] inline RbfBlock<D, W> operator+(const RbfBlock<D, W>& x, const RbfBlock<D, W>& b) {
+  RbfBlock<D, W> a = x;
   for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] += b.r[i];
   return a;
 }
@@ -152,18 +153,21 @@ template <int D, int W>
   return a;
 }
 template <int D, int W>
-[[gnu::always_inline]] inline RbfBlock<D, W> operator-(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+[[gnu::always_inline]] inline RbfBlock<D, W> operator-(const RbfBlock<D, W>& x, const RbfBlock<D, W>& b) {
+  RbfBlock<D, W> a = x;
   for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] -= b.r[i];
   return a;
 }
 template <int D, int W>
-[[gnu::always_inline]] inline RbfBlock<D, W> operator*(RbfBlock<D, W> a, const RbfBlock<D, W>& b) {
+[[gnu::always_inline]] inline RbfBlock<D, W> operator*(const RbfBlock<D, W>& x, const RbfBlock<D, W>& b) {
+  RbfBlock<D, W> a = x;
   for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) a.r[i] *= b.r[i];
   return a;
 }
 template <int D, int W>
-[[gnu::always_inline]] inline RbfBlock<D, W> operator*(double s, RbfBlock<D, W> b) {
-  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) b.r[i] = s * b.r[i];
+[[gnu::always_inline]] inline RbfBlock<D, W> operator*(double s, const RbfBlock<D, W>& x) {
+  RbfBlock<D, W> b;
+  for (int i = 0; i < RbfBlock<D, W>::kRegisters; ++i) b.r[i] = s * x.r[i];
   return b;
 }
 
