@@ -92,6 +92,8 @@ std::vector<Case> cases() {
       {joystick, {"agents.machine.policy=\"rbf\"", "agents.machine.rbf_grid=6"}},  // dense rbf
       {joystick, {"agents.machine.policy=\"rbf\"", "agents.machine.rbf_grid=12",
                   "agents.machine.rbf_support=2"}},                  // compact rbf
+      {joystick, {"agents.machine.policy=\"rbf\"", "agents.machine.rbf_grid=6",
+                  "agents.machine.rbf_features=\"recurrence\""}},  // rbf, recurrence features (their scratch rows)
       {"studies/beyond/joystick_adapting_human.toml", {}},
       {"studies/thesis/seesaw_human.toml", {}},                        // one agent
       {"studies/thesis/seesaw_duo.toml", {}},                          // two agents
