@@ -44,7 +44,9 @@ struct Lanes {
   }
 };
 
-// One batch: kRbfScoreBatch steps of θ(p) for every lane, then every lane's buffered scores.
+// One batch: kRbfScoreBatch steps of θ(p) for every lane, then every lane's buffered scores. W: the
+// level's register width in doubles (rbf_field.hpp), as the engine's kernels pass it.
+template <int W>
 [[gnu::always_inline]] inline void field_and_score(Lanes& a, bool field, bool score) {
   const int n = a.n;
   const std::int64_t h = static_cast<std::int64_t>(n) * n, two_n = 2 * static_cast<std::int64_t>(n);
@@ -52,11 +54,11 @@ struct Lanes {
     for (int k = 0; k < kRbfScoreBatch; ++k)
       for (int lane = 0; lane < a.lanes; ++lane) {
         const double* f = a.features.data() + (static_cast<std::int64_t>(lane) * kRbfScoreBatch + k) * two_n;
-        a.psi[lane] -= rbf_field_value(a.w.data() + lane * h, n, n, 0, 0, f, f + n);
+        a.psi[lane] -= rbf_field_value<W>(a.w.data() + lane * h, n, n, 0, 0, f, f + n);
       }
   if (score)
     for (int lane = 0; lane < a.lanes; ++lane)
-      rbf_add_scores(a.z.data() + lane * h, n, kRbfScoreBatch,
+      rbf_add_scores<W>(a.z.data() + lane * h, n, kRbfScoreBatch,
                      a.features.data() + static_cast<std::int64_t>(lane) * kRbfScoreBatch * two_n,
                      a.scores.data() + static_cast<std::int64_t>(lane) * kRbfScoreBatch);
 }
@@ -82,12 +84,12 @@ struct Lanes {
                   a.g.data() + static_cast<std::int64_t>(t) * a.lanes, a.sum.data());
 }
 
-#define HMCO_BOUND_KERNELS(suffix, target)                                                            \
-  target void batch_##suffix(Lanes& a, bool field, bool score) { field_and_score(a, field, score); } \
+#define HMCO_BOUND_KERNELS(suffix, target, width)                                                           \
+  target void batch_##suffix(Lanes& a, bool field, bool score) { field_and_score<width>(a, field, score); } \
   target void features_##suffix(Lanes& a) { features(a); }
-HMCO_BOUND_KERNELS(baseline, )
-HMCO_BOUND_KERNELS(avx2, [[gnu::target("avx2")]])
-HMCO_BOUND_KERNELS(avx512, [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]])
+HMCO_BOUND_KERNELS(baseline, , 2)
+HMCO_BOUND_KERNELS(avx2, [[gnu::target("avx2")]], 4)
+HMCO_BOUND_KERNELS(avx512, [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]], 8)
 #undef HMCO_BOUND_KERNELS
 
 void batch(Lanes& a, bool field, bool score) {
