@@ -1,6 +1,7 @@
 hmco_add_gtest(test_engine
   SOURCES test_rng.cpp test_angle_policy.cpp test_estimator.cpp test_update.cpp test_joystick.cpp
           test_joystick_statistics.cpp test_runner.cpp test_seesaw.cpp test_isa.cpp test_rbf.cpp
+          test_rbf_golden.cpp
   LIBS hmco_engine
   OPTIMISED  # its batched-equals-serial references run engine header code (tests/CMakeLists.txt)
   # estimators and learning outcomes against their expectations over many runs (tens of seconds
