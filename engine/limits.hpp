@@ -16,7 +16,7 @@ namespace hmco::limits {
 
 // ---- the shape of a study (the result file's dimension lengths) ----
 inline constexpr std::int64_t kMaxCells = 1'000'000;           // sweep cells (the `cell` dimension)
-inline constexpr std::int64_t kMaxReplicates = 10'000'000;     // study.replicates
+inline constexpr std::int64_t kMaxReplicates = 10'000'000;     // study.replicates, study.precision.max_replicates
 inline constexpr std::int64_t kMaxRuns = 1'000'000'000'000;    // cells × study.replicates (the `run` dimension)
 inline constexpr std::int64_t kMaxUpdates = 100'000;           // learning.max_updates
 inline constexpr std::int64_t kMaxParams = 4096;               // learned parameters of a cell, all agents (`param`)
@@ -48,7 +48,7 @@ struct Limit {
 
 inline constexpr Limit kLimits[] = {
     {"cells", kMaxCells, "cell", "sweep cells of a study"},
-    {"replicates", kMaxReplicates, "", "study.replicates"},
+    {"replicates", kMaxReplicates, "", "study.replicates and study.precision.max_replicates"},
     {"runs", kMaxRuns, "run", "runs of a study, cells x study.replicates"},
     {"updates", kMaxUpdates, "", "learning.max_updates"},
     {"params", kMaxParams, "param", "learned parameters of a cell, all agents together"},

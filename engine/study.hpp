@@ -46,12 +46,30 @@ struct StudyDesign {
   std::size_t first_factor = 0;     // index of its first factor in Study::axes
 };
 
+// The metric a precision study ([study.precision]) makes precise per cell. Its value per cell is
+// computed by `hmco summarize`'s own code (analysis/summary/within_share.hpp).
+enum class PrecisionMetric { kShareWithin };  // share of the kept runs within the optimum's band
+inline constexpr EnumName<PrecisionMetric> kPrecisionMetricNames[] = {{PrecisionMetric::kShareWithin, "share_within"}};
+constexpr std::span<const EnumName<PrecisionMetric>> enum_names(PrecisionMetric) { return kPrecisionMetricNames; }
+
+// Confidence of the interval whose half-width a precision study drives below its target.
+inline constexpr double kPrecisionConfidence = 0.95;
+
 struct Study {
   std::string name = "study";
   std::string description;          // free text of the study file (study.description)
   std::uint64_t seed = 1;
   Streams streams = Streams::kIndependent;
-  int replicates = 1;
+  int replicates = 1;               // runs per cell; with [study.precision] max_replicates, the stride of the runs
+  // [study.precision] (DESIGN.md, analysis/results/FORMAT.md §4.4): each cell gets batches of
+  // `precision_batch` replicates until the 95 % CI of the metric has half-width ≤ the target or it
+  // has precision_max_replicates. Absent: precision_max_replicates = 0. The run of (cell, replicate)
+  // is the run a fixed study with replicates = max_replicates has at the same index, bit for bit.
+  PrecisionMetric precision_metric = PrecisionMetric::kShareWithin;
+  double precision_half_width = 0.05;
+  std::int64_t precision_max_replicates = 0;
+  std::int64_t precision_batch = 20;
+  bool precise() const { return precision_max_replicates > 0; }
   std::vector<SweepAxis> axes;      // cells are their cartesian product, first axis slowest, and
                                     // the design's factors last (moving together, fastest)
   std::optional<StudyDesign> design;
@@ -63,6 +81,7 @@ struct Study {
   // study_output_columns returns in place of the registration's (engine/scenarios/run_output.hpp).
   std::optional<std::vector<OutputColumn>> unregistered_outputs;
 
+  // Runs of a fixed study; the most runs (cells × max_replicates, the run indices) of a precision study.
   std::int64_t num_runs() const { return static_cast<std::int64_t>(cells.size()) * replicates; }
   RunSpec run_spec(std::int64_t run) const;
   // Sizes of the result dimensions (shared by all cells).

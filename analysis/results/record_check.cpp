@@ -1,5 +1,6 @@
 #include "analysis/results/record_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -22,6 +23,14 @@ RecordShape record_shape(const Study& study) {
   return s;
 }
 
+RecordShape file_shape(const Study& study, const PrecisionCells* precision) {
+  RecordShape s = record_shape(study);
+  if (precision == nullptr) return s;
+  s.cell_first = precision->first_runs();
+  s.runs = s.cell_first.back();
+  return s;
+}
+
 std::string shape_problem(const RecordShape& s) {
   const auto outside = [](const char* name, std::int64_t value, std::int64_t lo, std::int64_t hi) -> std::string {
     if (value >= lo && value <= hi) return {};
@@ -34,6 +43,20 @@ std::string shape_problem(const RecordShape& s) {
         outside("params", s.params, 1, limits::kMaxParams), outside("agents", s.agents, 1, limits::kMaxAgents),
         outside("episodes", s.episodes, 0, limits::kMaxEpisodes)})
     if (!problem.empty()) return problem;
+  if (!s.cell_first.empty()) {  // ragged: cells, and every cell's runs within [0, replicates]
+    if (std::string problem = outside("cells", static_cast<std::int64_t>(s.cell_first.size()) - 1, 1, limits::kMaxCells);
+        !problem.empty())
+      return problem;
+    if (s.cell_first.front() != 0 || s.cell_first.back() != s.runs)
+      return "the cells' runs add up to " + std::to_string(s.cell_first.back() - s.cell_first.front()) + ", not runs = " +
+             std::to_string(s.runs);
+    for (std::size_t c = 0; c + 1 < s.cell_first.size(); ++c)
+      if (std::string problem = outside(("runs of cell " + std::to_string(c)).c_str(),
+                                        s.cell_first[c + 1] - s.cell_first[c], 0, s.replicates);
+          !problem.empty())
+        return problem;
+    return {};
+  }
   if (s.runs % s.replicates != 0)
     return "runs = " + std::to_string(s.runs) + " is not a multiple of replicates = " + std::to_string(s.replicates);
   return outside("cells (runs / replicates)", s.runs / s.replicates, 1, limits::kMaxCells);
@@ -110,11 +133,19 @@ std::size_t record_length(const RunVariable& v, std::size_t rows, const RecordSh
   return n;
 }
 
+std::pair<std::int64_t, std::int64_t> RecordShape::cell_replicate(std::int64_t run) const {
+  if (cell_first.empty()) return {run / replicates, run % replicates};
+  // The last cell whose first run is ≤ run (cells without runs share their first run with the next).
+  const auto next = std::upper_bound(cell_first.begin(), cell_first.end() - 1, run);
+  const std::int64_t cell = (next - cell_first.begin()) - 1;
+  return {cell, run - cell_first[static_cast<std::size_t>(cell)]};
+}
+
 std::string record_problem(const RunRecord& r, const RecordShape& shape) {
   const std::int64_t run = r.spec.run;
   const std::string who = "run " + std::to_string(run) + ": ";
   if (run < 0 || run >= shape.runs) return who + "run index outside [0, " + std::to_string(shape.runs) + ")";
-  if (r.spec.cell != run / shape.replicates || r.spec.replicate != run % shape.replicates)
+  if (const auto [cell, replicate] = shape.cell_replicate(run); r.spec.cell != cell || r.spec.replicate != replicate)
     return who + "cell/replicate (" + std::to_string(r.spec.cell) + ", " + std::to_string(r.spec.replicate) +
            ") do not match the run index";
   const auto s = static_cast<int>(r.status);

@@ -5,7 +5,10 @@
 // consistency surprise; one that fails is named with the run and the violated rule.
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "analysis/results/precision_cells.hpp"
 #include "analysis/results/schema.hpp"
 #include "engine/scenarios/run_output.hpp"
 #include "engine/study.hpp"
@@ -19,8 +22,21 @@ struct RecordShape {
   std::int64_t params = 0, agents = 0;
   std::int64_t episodes = 0;               // episode_return length; 0 = not recorded
   std::vector<hmco::OutputColumn> outputs; // the scenario outputs (RunRecord::outputs), in order
+  // A precision study's file (FORMAT.md §4.4): cell c holds runs [cell_first[c], cell_first[c + 1]),
+  // replicate = run − cell_first[c], each cell at most `replicates` runs. Empty: cell-major with
+  // `replicates` runs per cell.
+  std::vector<std::int64_t> cell_first;
+  std::int64_t cells() const {
+    return cell_first.empty() ? (replicates > 0 ? runs / replicates : 0) : static_cast<std::int64_t>(cell_first.size()) - 1;
+  }
+  // The cell and replicate the file's run `run` (in [0, runs)) must hold.
+  std::pair<std::int64_t, std::int64_t> cell_replicate(std::int64_t run) const;
 };
 RecordShape record_shape(const hmco::Study& study);
+// The shape of the result file of a precision study whose cells hold `precision`'s runs (ragged);
+// record_shape(study) when `precision` is nullptr. The journal keeps record_shape(study)'s run
+// indices (cell · max_replicates + replicate) either way.
+RecordShape file_shape(const hmco::Study& study, const PrecisionCells* precision);
 
 // "" if every length of `shape` lies within the study limits (engine/limits.hpp) — what a valid
 // study can produce, so the writers write nothing and the readers accept nothing beyond it — and

@@ -13,9 +13,9 @@
 namespace hmco::results {
 
 // Every dimension, every per-run variable (its name and its HDF5 dataset name), the string
-// variables and design_point. Names may repeat (most variables have name == h5_name).
+// variables, design_point and the precision study's cell variables. Names may repeat (most variables have name == h5_name).
 inline constexpr auto kReservedNames = [] {
-  std::array<std::string_view, kNumDims + 2 * kNumRunVars + 4> names{};
+  std::array<std::string_view, kNumDims + 2 * kNumRunVars + 4 + std::size(kPrecisionCellVariables)> names{};
   std::size_t n = 0;
   for (std::string_view d : kDimNames) names[n++] = d;
   for (const RunVariable& v : kRunVariables) {
@@ -23,6 +23,7 @@ inline constexpr auto kReservedNames = [] {
     names[n++] = v.h5_name;
   }
   for (std::string_view s : {kParamName, kParamUnits, kAgentName, kDesignPoint}) names[n++] = s;
+  for (std::string_view s : kPrecisionCellVariables) names[n++] = s;
   return names;
 }();
 

@@ -51,11 +51,21 @@ std::string utc_now() {
 // Everything the layout relies on: one parameter layout for all cells, storable axis names, a
 // cell_index that fits the axes, every length and text within the study limits (engine/limits.hpp)
 // that every reader checks. Checked before anything is created.
-void check_storable(const std::string& path, const Study& s, const RunMetadata& meta) {
+void check_storable(const std::string& path, const Study& s, const RunMetadata& meta, const PrecisionCells* precision) {
   const auto fail = [&](const std::string& what) {
     throw std::invalid_argument("ResultWriter(" + path + "): study '" + s.name + "': " + what);
   };
   if (s.cells.empty()) fail("has no cells");
+  if (s.precise() != (precision != nullptr))
+    fail(s.precise() ? "a precision study's file needs its cells' runs" : "cells' runs given for a fixed study");
+  if (precision) {
+    const std::size_t c = s.cells.size();
+    if (precision->replicates.size() != c || precision->stop.size() != c || precision->estimate.size() != c ||
+        precision->half_width.size() != c)
+      fail("the precision outcome does not have one entry per cell");
+    if (const std::string problem = shape_problem(file_shape(s, precision)); !problem.empty())
+      fail("beyond the study limits: " + problem);
+  }
   if (s.replicates < 1) fail("replicates = " + std::to_string(s.replicates) + ", need >= 1");
   if (s.num_params() < 1) fail("has no learned parameters");
   if (s.num_agents() < 1) fail("has no agents");
@@ -113,16 +123,18 @@ void check_storable(const std::string& path, const Study& s, const RunMetadata& 
 
 }  // namespace
 
-ResultLayout::ResultLayout(const std::string& path, const Study& study, const RunMetadata& meta, FileId* created)
+ResultLayout::ResultLayout(const std::string& path, const Study& study, const RunMetadata& meta,
+                           const PrecisionCells* precision, FileId* created)
     : path_(path) {
-  check_storable(path, study, meta);
-  const RecordShape shape = record_shape(study);
+  check_storable(path, study, meta, precision);
+  const RecordShape shape = file_shape(study, precision);
   lengths_ = {static_cast<hsize_t>(shape.runs),   static_cast<hsize_t>(shape.updates),
               static_cast<hsize_t>(shape.params), static_cast<hsize_t>(study.cells.size()),
               static_cast<hsize_t>(shape.agents), static_cast<hsize_t>(shape.episodes)};
   create_file(created);
   create_dimensions();
   create_static_variables(study);
+  if (precision) create_precision_variables(*precision);
   outputs_ = study_output_columns(study);
   create_run_variables();
   create_output_variables();
@@ -240,6 +252,36 @@ void ResultLayout::create_static_variables(const Study& study) {
   }
 }
 
+template <class T>
+void ResultLayout::create_cell_variable(std::string_view variable, hid_t type, const std::vector<T>& values,
+                                        const std::string& long_name) {
+  const std::string name(variable);
+  const hsize_t cells = length(Dim::kCell);
+  const Dim dim = Dim::kCell;
+  H5Handle ds = create_dataset(file_.get(), name, type, {cells}, {std::min<hsize_t>(cells, kScaleWriteBlock)}, nullptr,
+                               -1, where(name));
+  write_hyperslab(ds.get(), native_type<T>(), {0}, {cells}, values.data(), where(name));
+  attach(ds.get(), name, 1, &dim);
+  write_string_attribute(ds.get(), "long_name", long_name, where(name));
+  if (variable == kStopReason) {
+    write_attribute(ds.get(), "flag_values",
+                    std::vector<std::int8_t>(kStopReasonValues.begin(), kStopReasonValues.end()), where(name));
+    write_string_attribute(ds.get(), "flag_meanings", std::string(kStopReasonMeanings), where(name));
+  }
+}
+
+void ResultLayout::create_precision_variables(const PrecisionCells& p) {
+  std::vector<std::int32_t> replicates(p.replicates.begin(), p.replicates.end());
+  std::vector<std::int8_t> stop;
+  for (StopReason r : p.stop) stop.push_back(static_cast<std::int8_t>(r));
+  create_cell_variable(kCellReplicates, H5T_STD_I32LE, replicates,
+                       "runs of the cell: replicates 0 .. cell_replicates - 1, cell-major");
+  create_cell_variable(kStopReason, H5T_STD_I8LE, stop, "why the cell got no more replicates");
+  create_cell_variable(kPrecisionEstimate, H5T_IEEE_F64LE, p.estimate, "the precision metric over the cell's runs");
+  create_cell_variable(kPrecisionCiHalfWidth, H5T_IEEE_F64LE, p.half_width,
+                       "half-width of the metric's confidence interval (precision_confidence)");
+}
+
 void ResultLayout::create_run_variables() {
   for (const RunVariable& v : kRunVariables) {
     if (v.id == RunVar::kEpisodeReturn && length(Dim::kEpisode) == 0) continue;
@@ -325,6 +367,13 @@ void ResultLayout::write_root_attributes(const Study& study, const RunMetadata& 
     write_attribute(f, attr::kDesignSeed, std::uint64_t{d->seed}, w);
     write_attribute(f, attr::kDesignScramble, std::int32_t{d->scramble ? 1 : 0}, w);
     if (d->levels > 0) write_attribute(f, attr::kDesignLevels, std::int32_t{d->levels}, w);
+  }
+  if (study.precise()) {
+    write_string_attribute(f, attr::kPrecisionMetric, std::string(to_string(study.precision_metric)), w);
+    write_attribute(f, attr::kPrecisionHalfWidth, study.precision_half_width, w);
+    write_attribute(f, attr::kPrecisionConfidence, kPrecisionConfidence, w);
+    write_attribute(f, attr::kPrecisionMaxReplicates, std::int64_t{study.precision_max_replicates}, w);
+    write_attribute(f, attr::kPrecisionBatch, std::int64_t{study.precision_batch}, w);
   }
   std::string outputs;
   for (const OutputColumn& c : outputs_) outputs += (outputs.empty() ? "" : " ") + c.name;

@@ -13,6 +13,7 @@
 
 #include "analysis/results/h5_handle.hpp"
 #include "analysis/results/file_identity.hpp"
+#include "analysis/results/precision_cells.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "analysis/results/schema.hpp"
 #include "engine/scenarios/run_output.hpp"
@@ -26,7 +27,9 @@ class ResultLayout {
   // else creates `path` exclusively (never truncating or following an existing file) with the whole
   // layout, and sets `*created` to the file it created. HDF5 and I/O failures throw
   // std::runtime_error; the file `*created` may then exist (the caller deletes it, and only it).
-  ResultLayout(const std::string& path, const hmco::Study& study, const RunMetadata& meta, FileId* created);
+  // A precision study's file (FORMAT.md §4.4) needs `precision` (its cells' runs); nullptr otherwise.
+  ResultLayout(const std::string& path, const hmco::Study& study, const RunMetadata& meta,
+               const PrecisionCells* precision, FileId* created);
   ResultLayout(const ResultLayout&) = delete;
   ResultLayout& operator=(const ResultLayout&) = delete;
 
@@ -50,9 +53,13 @@ class ResultLayout {
   void attach(hid_t dataset, const std::string& name, int rank, const Dim* dims);
   H5Handle create_string_variable(const std::string& name, Dim dim, const std::vector<std::string>& values);
   void create_static_variables(const hmco::Study& study);
+  void create_precision_variables(const PrecisionCells& precision);  // the cell variables of §4.4
   void create_run_variables();
   void create_output_variables();  // the study's scenario outputs (engine/scenarios/run_output.hpp)
   void write_root_attributes(const hmco::Study& study, const RunMetadata& meta);
+  template <class T>
+  void create_cell_variable(std::string_view name, hid_t file_type, const std::vector<T>& values,
+                            const std::string& long_name);
   template <class T, class FillRow>
   void write_rows(RunVar id, std::int64_t first, const std::vector<const hmco::RunRecord*>& records, FillRow fill_row);
   void write_columns(std::int64_t first, const std::vector<const hmco::RunRecord*>& records, bool status);

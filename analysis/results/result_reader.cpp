@@ -32,12 +32,13 @@ class Reader {
   void read_static_variables();
   void read_outputs();
   void read_design();
+  void read_precision();  // before the run dimension is checked: it says how runs split into cells
   void check_run_variables() const;
   void check_scales() const;
   // Runs [first, first + count) of every per-run variable `options` wants (all runs by default).
   void read_run_variables(const ReadOptions& options, std::int64_t first = 0, std::int64_t count = -1);
   void check_runs(const ReadOptions& options) const;  // the runs read last
-  void check_pending(std::int64_t run, std::size_t i) const;
+  void check_pending(std::int64_t run, std::size_t i, const RecordShape& shape) const;
   RecordShape shape() const { return shape_of(out_); }
 
  private:
@@ -154,7 +155,9 @@ void Reader::read_dimensions() {
   out_.agents = length(Dim::kAgent);
   out_.episodes = length(Dim::kEpisode);
   if (out_.replicates < 1) fail("root attribute 'replicates' = " + std::to_string(out_.replicates) + ", must be >= 1");
-  if (out_.cells < 1 || out_.runs != out_.cells * out_.replicates)
+  if (out_.cells >= 1 && out_.cells <= limits::kMaxCells && has_attribute(file_, attr::kPrecisionMetric, path_)) {
+    read_precision();
+  } else if (out_.cells < 1 || out_.runs != out_.cells * out_.replicates)
     fail("dimension run = " + std::to_string(out_.runs) + " is not cell (" + std::to_string(out_.cells) +
          ") x replicates (" + std::to_string(out_.replicates) + ")");
   if (out_.updates < 1 || out_.params < 1 || out_.agents < 1)
@@ -165,6 +168,72 @@ void Reader::read_dimensions() {
   if (out_.study_name.size() > static_cast<std::size_t>(limits::kMaxNameLength))
     fail("root attribute 'study_name' has " + std::to_string(out_.study_name.size()) + " bytes, allowed at most " +
          std::to_string(limits::kMaxNameLength));
+}
+
+// The rule and the cells' outcome of a precision file (FORMAT.md §4.4), each value within what the
+// rule can give: runs 0..max_replicates per cell adding up to `run`; a cell stopped at max_replicates
+// has them all, one whose precision was met a whole number of batches (or max_replicates).
+void Reader::read_precision() {
+  FilePrecision p;
+  p.metric = text(attr::kPrecisionMetric);
+  PrecisionMetric metric{};
+  if (!parse(p.metric, &metric))
+    fail("root attribute 'precision_metric' = \"" + p.metric + "\": allowed " + choices_text<PrecisionMetric>());
+  p.half_width = read_attribute<double>(file_, attr::kPrecisionHalfWidth, path_);
+  p.confidence = read_attribute<double>(file_, attr::kPrecisionConfidence, path_);
+  p.max_replicates = read_attribute<std::int64_t>(file_, attr::kPrecisionMaxReplicates, path_);
+  p.batch = read_attribute<std::int64_t>(file_, attr::kPrecisionBatch, path_);
+  if (!(p.half_width > 0 && p.half_width <= 0.5))
+    fail("root attribute 'precision_half_width' = " + std::to_string(p.half_width) + ", allowed (0, 0.5]");
+  if (p.confidence != kPrecisionConfidence)
+    fail("root attribute 'precision_confidence' = " + std::to_string(p.confidence) + ", must be " +
+         std::to_string(kPrecisionConfidence));
+  if (p.max_replicates != out_.replicates)
+    fail("root attribute 'precision_max_replicates' = " + std::to_string(p.max_replicates) +
+         " differs from 'replicates' = " + std::to_string(out_.replicates) + " (the stride of the run indices)");
+  if (p.batch < 1 || p.batch > p.max_replicates)
+    fail("root attribute 'precision_batch' = " + std::to_string(p.batch) + ", allowed [1, " +
+         std::to_string(p.max_replicates) + "]");
+  const std::size_t cells = static_cast<std::size_t>(out_.cells);
+  const auto cell_variable = [&]<class T>(std::string_view name, Element element, std::vector<T>& values) {
+    const H5Handle ds = variable(name, name, {static_cast<hsize_t>(cells)}, &element);
+    check_plain_attributes(ds.get(), path_, std::string(name), Fill::kNone);
+    if (name == kStopReason)
+      check_flags(ds.get(), path_, std::string(name),
+                  std::vector<std::int64_t>(kStopReasonValues.begin(), kStopReasonValues.end()),
+                  std::string(kStopReasonMeanings));
+    values.resize(cells);
+    read_all(ds.get(), native_type<T>(), values.data(), cells, where(name));
+  };
+  std::vector<std::int32_t> replicates;
+  std::vector<std::int8_t> stop;
+  cell_variable(kCellReplicates, Element::kInt32, replicates);
+  cell_variable(kStopReason, Element::kInt8, stop);
+  cell_variable(kPrecisionEstimate, Element::kFloat64, p.cells.estimate);
+  cell_variable(kPrecisionCiHalfWidth, Element::kFloat64, p.cells.half_width);
+  std::int64_t runs = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::int64_t n = replicates[c];
+    const std::string who = "cell " + std::to_string(c) + ": ";
+    if (n < 0 || n > p.max_replicates)
+      fail(who + "cell_replicates = " + std::to_string(n) + ", allowed [0, " + std::to_string(p.max_replicates) + "]");
+    const auto reason = static_cast<StopReason>(stop[c]);
+    const bool fits = reason == StopReason::kNone         ? n == 0
+                      : reason == StopReason::kMaxReplicates ? n == p.max_replicates
+                      : reason == StopReason::kPrecisionMet  ? n >= 1 && (n % p.batch == 0 || n == p.max_replicates)
+                                                             : false;
+    if (!fits)
+      fail(who + "stop_reason = " + std::to_string(stop[c]) + " with cell_replicates = " + std::to_string(n) +
+           " (none: 0 runs; max_replicates: " + std::to_string(p.max_replicates) +
+           "; precision_met: whole batches of " + std::to_string(p.batch) + " or max_replicates)");
+    p.cells.replicates.push_back(n);
+    p.cells.stop.push_back(reason);
+    runs += n;
+  }
+  if (runs != out_.runs)
+    fail("dimension run = " + std::to_string(out_.runs) + " is not the sum of cell_replicates (" +
+         std::to_string(runs) + ")");
+  out_.precision = std::move(p);
 }
 
 static std::string shape_text(const std::vector<hsize_t>& shape) {
@@ -365,11 +434,11 @@ void Reader::read_run_variables(const ReadOptions& options, std::int64_t first, 
 
 // A pending run (status -1, a shard file's runs of other shards) holds its finished values or the fill
 // value -1 in its indices and counts.
-void Reader::check_pending(std::int64_t run, std::size_t i) const {
+void Reader::check_pending(std::int64_t run, std::size_t i, const RecordShape& shape) const {
   const std::string at = " at pending run " + std::to_string(run);
+  const auto [cell, replicate] = shape.cell_replicate(run);
   for (const auto& [name, value, expected, rule] :
-       {std::tuple{"cell", out_.cell[i], run / out_.replicates, "run // replicates"},
-        std::tuple{"replicate", out_.replicate[i], run % out_.replicates, "run % replicates"}})
+       {std::tuple{"cell", out_.cell[i], cell, "its cell"}, std::tuple{"replicate", out_.replicate[i], replicate, "its replicate"}})
     if (value != expected && value != -1)
       fail(std::string("variable '") + name + "' is " + std::to_string(value) + at + ": neither -1 (not written) nor " +
            rule);
@@ -389,7 +458,7 @@ void Reader::check_runs(const ReadOptions& options) const {
   for (std::int64_t run = first_; run < first_ + count_; ++run) {
     const std::size_t i = static_cast<std::size_t>(run - first_);
     if (out_.status[i] == Status::kPending) {
-      check_pending(run, i);
+      check_pending(run, i, shape);
       continue;
     }
     r.spec = {};
@@ -452,6 +521,7 @@ RecordShape shape_of(const ResultFile& f) {
   shape.agents = f.agents;
   shape.episodes = f.episodes;
   shape.outputs = f.outputs;
+  if (f.precision) shape.cell_first = f.precision->cells.first_runs();
   return shape;
 }
 
@@ -461,7 +531,7 @@ std::int64_t read_bytes(const RecordShape& s, const ReadOptions& options) {
       case Dim::kRun: return s.runs;
       case Dim::kUpdate: return s.updates;
       case Dim::kParam: return s.params;
-      case Dim::kCell: return s.replicates > 0 ? s.runs / s.replicates : 0;
+      case Dim::kCell: return s.cells();
       case Dim::kAgent: return s.agents;
       case Dim::kEpisode: return s.episodes;
     }
@@ -533,6 +603,7 @@ ResultFile check_results(const std::string& path, const ReadOptions& options) {
     reader.check_scales();
     RecordShape one = shape_of(into);  // the bytes of one run
     one.runs = one.replicates = 1;
+    one.cell_first.clear();
     const std::int64_t block = std::max<std::int64_t>(1, kBlockBytes / std::max<std::int64_t>(1, read_bytes(one, options)));
     for (std::int64_t first = 0; first < into.runs; first += block) {
       reader.read_run_variables(options, first, std::min(block, into.runs - first));

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/results/precision_cells.hpp"
 #include "analysis/results/record_check.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/scenarios/run_output.hpp"
@@ -43,6 +44,14 @@ struct FileDesign {
   std::vector<std::int32_t> point;  // (cells)
 };
 
+// A precision study's record (FORMAT.md §4.4): the rule (root attributes) and each cell's outcome.
+struct FilePrecision {
+  std::string metric;               // precision_metric, e.g. "share_within"
+  double half_width = 0, confidence = 0;
+  std::int64_t max_replicates = 0, batch = 0;
+  PrecisionCells cells;             // cell_replicates, stop_reason, precision_estimate, precision_ci_half_width
+};
+
 struct ResultFile {
   std::string path;
   int schema_version = 0;
@@ -60,6 +69,9 @@ struct ResultFile {
   std::vector<std::string> agent_names;               // (agents)
   std::vector<CellCoordinate> axes;                   // in the study's axis order
   std::optional<FileDesign> design;                   // only with a [design]
+  // Only in a precision study's file: its runs are ragged, cell c holding runs
+  // [cell_first[c], cell_first[c + 1]) with replicates 0, 1, … (cell and replicate say so per run).
+  std::optional<FilePrecision> precision;
   // The scenario outputs (engine/scenarios/run_output.hpp) as the file describes them (root
   // attribute scenario_outputs, each variable's units and long_name), in order; the HDF5 dataset of
   // each (its name; in a schema-2 file the variable that held it, adopt_schema2_outputs).

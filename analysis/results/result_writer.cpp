@@ -22,8 +22,9 @@ struct ResultWriter::Impl {
   std::string failure;  // non-empty after a failed write
   bool finished = false;
 
-  Impl(const std::string& file_path, const Study& study, const RunMetadata& meta, FileId* made)
-      : path(file_path), layout(file_path, study, meta, made), shape(record_shape(study)),
+  Impl(const std::string& file_path, const Study& study, const RunMetadata& meta, const PrecisionCells* precision,
+       FileId* made)
+      : path(file_path), layout(file_path, study, meta, precision, made), shape(file_shape(study, precision)),
         buffer(layout.runs(), layout.block_runs()) {}
 
   RunBuffer::StretchSink sink() {
@@ -56,11 +57,12 @@ void ResultWriter::Impl::guard(const std::function<void()>& body) {
   }
 }
 
-ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta) {
+ResultWriter::ResultWriter(const std::string& path, const Study& study, const RunMetadata& meta,
+                           const PrecisionCells* precision) {
   const QuietHdf5Errors quiet;
   FileId made;
   try {
-    impl_ = std::make_unique<Impl>(path, study, meta, &made);
+    impl_ = std::make_unique<Impl>(path, study, meta, precision, &made);
     impl_->created = made;
   } catch (const std::invalid_argument&) {
     throw;  // a bad study: nothing was created

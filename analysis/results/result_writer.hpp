@@ -26,6 +26,7 @@
 #include <string>
 
 #include "analysis/results/file_identity.hpp"
+#include "analysis/results/precision_cells.hpp"
 #include "analysis/results/run_metadata.hpp"
 #include "engine/study.hpp"
 
@@ -36,7 +37,11 @@ class ResultWriter {
   // Creates `path` (it must not exist) with every dimension, variable and attribute, the per-cell,
   // per-parameter and per-agent variables filled in, every per-run variable at its fill value
   // (status −1 = pending).
-  ResultWriter(const std::string& path, const hmco::Study& study, const RunMetadata& meta);
+  // A precision study (Study::precise()) needs `precision`, its cells' runs: the file then holds run
+  // (cell, replicate) at cell_first[cell] + replicate (RecordShape::cell_first), and a record's
+  // spec.run must be that index. nullptr for a fixed study.
+  ResultWriter(const std::string& path, const hmco::Study& study, const RunMetadata& meta,
+               const PrecisionCells* precision = nullptr);
   ~ResultWriter();  // before finish(): closes and deletes the unfinished file; never throws
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;

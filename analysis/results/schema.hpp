@@ -124,6 +124,14 @@ inline constexpr std::string_view kAgentName = "agent_name";
 inline constexpr std::string_view kConfigKeyAttribute = "config_key";  // on each sweep-axis variable
 // With a [design]: int32 (cell), the cell's design point in [0, P); cell = sweep_cell · P + design_point.
 inline constexpr std::string_view kDesignPoint = "design_point";
+// Only in a precision study's file (FORMAT.md §4.4), each over `cell`: the cell's runs (int32), why it
+// stopped (int8: kStopReasonNames), the metric's estimate and its CI's half-width there (float64).
+inline constexpr std::string_view kCellReplicates = "cell_replicates";
+inline constexpr std::string_view kStopReason = "stop_reason";
+inline constexpr std::string_view kPrecisionEstimate = "precision_estimate";
+inline constexpr std::string_view kPrecisionCiHalfWidth = "precision_ci_half_width";
+inline constexpr std::string_view kPrecisionCellVariables[] = {kCellReplicates, kStopReason, kPrecisionEstimate,
+                                                               kPrecisionCiHalfWidth};
 
 // Root attributes.
 namespace attr {
@@ -155,6 +163,13 @@ inline constexpr const char* kDesignSamples = "design_samples";
 inline constexpr const char* kDesignSeed = "design_seed";
 inline constexpr const char* kDesignScramble = "design_scramble";
 inline constexpr const char* kDesignLevels = "design_levels";
+// Only with [study.precision] (FORMAT.md §4.4): the rule — metric name, target half-width, confidence,
+// max_replicates, batch. Their presence makes the file ragged (runs per cell in cell_replicates).
+inline constexpr const char* kPrecisionMetric = "precision_metric";
+inline constexpr const char* kPrecisionHalfWidth = "precision_half_width";
+inline constexpr const char* kPrecisionConfidence = "precision_confidence";
+inline constexpr const char* kPrecisionMaxReplicates = "precision_max_replicates";
+inline constexpr const char* kPrecisionBatch = "precision_batch";
 }  // namespace attr
 inline constexpr std::string_view kConventionsValue = "CF-1.8";
 

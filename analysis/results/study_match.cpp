@@ -121,8 +121,30 @@ void adopt_schema2_outputs(ResultFile& f, const Study& study) {
   if (!f.output_values.empty()) f.output_values = std::move(values);
 }
 
+// A precision study's file states its rule exactly as the config does; the run dimension is then
+// the sum of cell_replicates (checked by the reader), not cells × replicates.
+static std::string precision_mismatch(const ResultFile& f, const Study& s) {
+  if (f.precision.has_value() != s.precise())
+    return differs("the precision rule", f.precision ? "present (root attribute 'precision_metric')" : "absent",
+                   s.precise() ? "[study.precision]" : "none");
+  if (!s.precise()) return "";
+  const FilePrecision& p = *f.precision;
+  const std::string metric(to_string(s.precision_metric));
+  if (p.metric != metric) return differs("root attribute 'precision_metric'", "'" + p.metric + "'", "'" + metric + "'");
+  if (p.half_width != s.precision_half_width)
+    return differs("root attribute 'precision_half_width'", std::to_string(p.half_width),
+                   std::to_string(s.precision_half_width));
+  if (p.max_replicates != s.precision_max_replicates || p.batch != s.precision_batch)
+    return differs("root attributes 'precision_max_replicates', 'precision_batch'",
+                   std::to_string(p.max_replicates) + ", " + std::to_string(p.batch),
+                   std::to_string(s.precision_max_replicates) + ", " + std::to_string(s.precision_batch));
+  return "";
+}
+
 std::string study_mismatch(const ResultFile& f, const Study& s) {
-  const RecordShape shape = record_shape(s);
+  if (std::string precision = precision_mismatch(f, s); !precision.empty()) return precision;
+  RecordShape shape = record_shape(s);
+  if (s.precise()) shape.runs = f.runs;  // ragged: the reader checked it against cell_replicates
   const auto count = [](std::int64_t v) { return std::to_string(v); };
   const std::pair<const char*, std::pair<std::int64_t, std::int64_t>> dims[] = {
       {"run", {f.runs, shape.runs}},       {"update", {f.updates, shape.updates}},

@@ -69,19 +69,22 @@ void check_units(hid_t dataset, const std::string& path, const RunVariable& v) {
     fail(path, "variable '" + name + "' has units '" + units + "', expected '" + std::string(v.units) + "'");
 }
 
-void check_status_flags(hid_t dataset, const std::string& path) {
-  const std::string where = path + ": status";
+void check_flags(hid_t dataset, const std::string& path, const std::string& name,
+                 const std::vector<std::int64_t>& values, const std::string& meanings) {
+  const std::string where = path + ": " + name, who = "variable '" + name + "'";
   if (!has_attribute(dataset, "flag_values", where) || !has_attribute(dataset, "flag_meanings", where))
-    fail(path, "variable 'status' lacks its flag_values / flag_meanings attributes");
-  const std::vector<std::int8_t> codes = status_flag_values();
-  const std::vector<std::int64_t> expected(codes.begin(), codes.end());
+    fail(path, who + " lacks its flag_values / flag_meanings attributes");
   if (attribute_kind(dataset, "flag_values", where).type_class != H5T_INTEGER ||
-      read_integer_attribute(dataset, "flag_values", where) != expected)
-    fail(path, "variable 'status': flag_values are not the schema's -1..3");
-  const std::string meanings = read_string_attribute(dataset, "flag_meanings", where);
-  if (meanings != status_flag_meanings())
-    fail(path, "variable 'status': flag_meanings '" + meanings + "' are not the schema's '" + status_flag_meanings() +
-                   "'");
+      read_integer_attribute(dataset, "flag_values", where) != values)
+    fail(path, who + ": flag_values are not the schema's " + std::to_string(values.front()) + ".." +
+                   std::to_string(values.back()));
+  const std::string found = read_string_attribute(dataset, "flag_meanings", where);
+  if (found != meanings) fail(path, who + ": flag_meanings '" + found + "' are not the schema's '" + meanings + "'");
+}
+
+void check_status_flags(hid_t dataset, const std::string& path) {
+  const std::vector<std::int8_t> codes = status_flag_values();
+  check_flags(dataset, path, "status", std::vector<std::int64_t>(codes.begin(), codes.end()), status_flag_meanings());
 }
 
 }  // namespace hmco::results

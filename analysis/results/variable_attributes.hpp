@@ -30,5 +30,9 @@ void check_plain_attributes(hid_t dataset, const std::string& path, const std::s
 void check_units(hid_t dataset, const std::string& path, const RunVariable& v);
 // status' flag_values and flag_meanings exactly as the writer sets them.
 void check_status_flags(hid_t dataset, const std::string& path);
+// A variable's flag_values and flag_meanings (CF) exactly `values` and `meanings`: status', or a
+// precision file's stop_reason (precision_cells.hpp).
+void check_flags(hid_t dataset, const std::string& path, const std::string& name,
+                 const std::vector<std::int64_t>& values, const std::string& meanings);
 
 }  // namespace hmco::results

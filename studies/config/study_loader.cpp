@@ -18,6 +18,7 @@
 #include "studies/config/grid.hpp"
 #include "studies/config/key_schema.hpp"
 #include "studies/config/overrides.hpp"
+#include "studies/config/precision_config.hpp"
 #include "studies/config/toml_fields.hpp"
 #include "engine/toml_limits.hpp"
 #include "studies/config/toml_text.hpp"
@@ -95,6 +96,7 @@ Study load_study_text(const std::string& toml_text, const std::vector<std::strin
   apply_overrides(root, overrides);
   const ScenarioKind kind = scenario_kind(root);
   validate_tree(root, kind);
+  complete_precision(root);
   const std::vector<AxisDef> axes = validate_sweep(root, kind, stop);
   std::vector<std::string> sweep_keys;
   for (const AxisDef& a : axes) sweep_keys.push_back(a.key);
@@ -205,7 +207,15 @@ std::string plan_text(const Study& s) {
       os << (i ? ", " : " ") << s.axes[i].variable << " = " << s.axes[i].labels[s.cell_index[c][i]];
     os << "  [≤ " << count_text(bound) << " episodes × K " << cell.learning.horizon << " per run]\n";
   }
-  os << "runs: " << s.num_runs() << " (" << s.cells.size() << " cells × " << s.replicates << " replicates)\n";
+  if (s.precise()) {
+    os << "precision: each cell gets batches of " << s.precision_batch << " replicates until the 95% CI of "
+       << to_string(s.precision_metric) << " has half-width ≤ " << bound_text(s.precision_half_width) << ", at most "
+       << s.precision_max_replicates << " replicates\n";
+    os << "runs: at most " << s.num_runs() << " (" << s.cells.size() << " cells × " << s.precision_max_replicates
+       << " max_replicates; a maximum, each cell stops when its CI is precise enough)\n";
+  } else {
+    os << "runs: " << s.num_runs() << " (" << s.cells.size() << " cells × " << s.replicates << " replicates)\n";
+  }
   os << "env steps: ≤ " << count_text(steps) << " (upper bound: runs × episode bound × horizon)\n";
   return os.str();
 }
