@@ -48,23 +48,23 @@ const FieldList<Study>& study_fields() {
                                          "numbers, engine/MODEL.md §2a)"}),
       // [study.precision]: absent, the study is fixed (study.replicates per cell); present, its keys
       // are filled in by studies/config/precision_config.cpp, which also checks the rules between them.
-      field<&Study::precision_metric>({.key = "study.precision.metric", .default_doc = "{default} (with [study.precision])",
+      field<&Study::precision_metric>({.key = "study.precision.metric", .default_doc = "{default} (with [study.precision])", .optional = true,
                                        .sweepable = false,
                                        .meaning = "metric whose 95% CI per cell must reach half_width: the share of "
                                                   "the kept runs within the optimum's band, as hmco summarize's "
                                                   "`within` (Wilson interval, analysis/summary/statistics.hpp)"}),
       field<&Study::precision_half_width>({.key = "study.precision.half_width", .range = open_lo(0, 0.5),
-                                           .default_doc = "required with [study.precision]", .sweepable = false,
+                                           .default_doc = "required with [study.precision]", .optional = true, .sweepable = false,
                                            .meaning = "target half-width of the metric's 95% CI; a cell stops at the "
                                                       "first batch that reaches it"}),
       field<&Study::precision_max_replicates>(
           {.key = "study.precision.max_replicates", .range = closed(1, double(limits::kMaxReplicates)),
-           .default_doc = "required with [study.precision]", .sweepable = false,
+           .default_doc = "required with [study.precision]", .optional = true, .sweepable = false,
            .meaning = "replicates per cell at most; also the stride of the run indices and random streams (the run "
                       "of (cell, replicate) equals that of a study with study.replicates = max_replicates)"}),
       field<&Study::precision_batch>({.key = "study.precision.batch", .range = closed(1, double(limits::kMaxReplicates)),
                                       .range_doc = "[{lo}, study.precision.max_replicates]",
-                                      .default_doc = "{default} (with [study.precision])", .sweepable = false,
+                                      .default_doc = "{default} (with [study.precision])", .optional = true, .sweepable = false,
                                       .meaning = "replicates a cell gets at a time; the CI is checked after each batch"}),
   };
   return fields;

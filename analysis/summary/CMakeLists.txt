@@ -24,6 +24,7 @@ add_library(hmco_summary STATIC
   summarize.cpp
   summary_columns.cpp
   summary_format.cpp
-  summary_text.cpp)
+  summary_text.cpp
+  within_share.cpp)
 target_include_directories(hmco_summary PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hmco_summary PUBLIC hmco_results PRIVATE hmco_toml_limits tomlplusplus::tomlplusplus)

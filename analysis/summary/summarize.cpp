@@ -39,7 +39,8 @@ toml::table stored_config(const ResultFile& f) {
   }
 }
 
-// Runs of each cell (cell-major: run = cell·replicates + replicate; pending runs have no `cell`).
+// Runs of each cell: cell(run) (cell-major; a precision study's file is ragged, FORMAT.md §4.4); a
+// pending run has no `cell` and belongs to cell run // replicates (only fixed studies have pending runs).
 std::vector<std::vector<std::int64_t>> runs_by_cell(const ResultFile& f) {
   std::vector<std::vector<std::int64_t>> runs_of(static_cast<std::size_t>(f.cells));
   for (std::int64_t r = 0; r < f.runs; ++r) {
@@ -74,13 +75,15 @@ std::vector<std::int64_t> count_statuses(const ResultFile& f, const std::vector<
   std::vector<std::int64_t> kept;
   for (std::int64_t r : runs) {
     ++s->runs;
-    switch (f.status[static_cast<std::size_t>(r)]) {
-      case Status::kConverged: ++s->converged; kept.push_back(r); break;
-      case Status::kMaxUpdates: ++s->max_updates; kept.push_back(r); break;
-      case Status::kBudget: ++s->budget; kept.push_back(r); break;
+    const Status status = f.status[static_cast<std::size_t>(r)];
+    switch (status) {
+      case Status::kConverged: ++s->converged; break;
+      case Status::kMaxUpdates: ++s->max_updates; break;
+      case Status::kBudget: ++s->budget; break;
       case Status::kDiverged: ++s->diverged; break;
       case Status::kPending: ++s->pending; break;
     }
+    if (is_kept(status)) kept.push_back(r);
   }
   return kept;
 }

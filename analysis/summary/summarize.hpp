@@ -100,6 +100,11 @@ struct CellSummary {
   double settle_angle_tol_deg = 0, settle_gain_rel = 0, settle_gain_abs = 0;  // the tolerances used
 };
 
+// A kept run (the header comment): finished and not diverged.
+constexpr bool is_kept(hmco::Status s) {
+  return s == hmco::Status::kConverged || s == hmco::Status::kMaxUpdates || s == hmco::Status::kBudget;
+}
+
 // One row per cell, cell order. Needs the traces (read_results with traces = true). Throws
 // results::FormatError when the stored config TOML does not parse, std::invalid_argument for bad
 // options.

@@ -20,6 +20,14 @@ std::string job_sizing_text(const Study& study) {
   const double steps = env_step_bound(study);
   const ResourceBounds one = resource_bounds(study, 1, 0);
   char buf[1024];
+  if (study.precise()) {  // one process only, for now (run_command.cpp)
+    std::snprintf(buf, sizeof buf,
+                  "sizing a job: a precision study runs in one process (no MPI, no --shard yet)\n"
+                  "  work: at most %lld runs (cells × max_replicates), ≤ %.3g env-steps (upper bounds: cells stop "
+                  "when precise enough, runs that converge stop early)\n",
+                  static_cast<long long>(study.num_runs()), steps);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf,
                 "sizing a job (mpirun -n P hmco run ... --threads T, or --shard I/N + hmco merge):\n"
                 "  work: %lld runs, ≤ %.3g env-steps (an upper bound: runs that converge stop early)\n"

@@ -99,22 +99,48 @@ void check_resources_for(const RunArgs& args, const Study& study, ShardRange sha
 
 }  // namespace
 
+namespace {
+
+// The precision rule's rounds (precision_rounds.hpp) on the engine, one run_study per round; the
+// engine's numbers summed over them.
+void run_rounds(const Study& study, std::vector<std::int64_t> runs, const EngineOptions& options,
+                PrecisionRounds& precision, RecordQueue& queue, std::atomic<bool>& stop, EngineSummary* total) {
+  while (!runs.empty() && !stop.load()) {
+    EngineSummary round;
+    run_study(study, runs, options, [&](RunRecord&& rec) {
+      precision.add(rec);
+      queue.push(std::move(rec));
+    }, &stop, &round);
+    total->threads_used = std::max(total->threads_used, round.threads_used);
+    total->lanes_used = std::max(total->lanes_used, round.lanes_used);
+    total->runs_done += round.runs_done;
+    total->env_steps += round.env_steps;
+    total->wall_seconds += round.wall_seconds;
+    total->interrupted = round.interrupted;
+    if (round.interrupted) return;
+    runs = precision.next_runs();
+  }
+}
+
+}  // namespace
+
 Outcome compute_and_append(const RunArgs& args, const Study& study, const std::vector<std::int64_t>& runs,
-                           RunJournal& journal, ShardRange shard, ProgressSink& progress) {
+                           RunJournal& journal, ShardRange shard, ProgressSink& progress, PrecisionRounds* precision) {
   std::atomic<bool>& stop = stop_flag();
   Outcome out;
   RecordQueue queue(kRecordQueueCapacity);
   const EngineOptions options{args.threads, args.lanes};
   std::thread compute([&] {
     try {
-      run_study(study, runs, options, [&](RunRecord&& rec) { queue.push(std::move(rec)); }, &stop, &out.summary);
+      if (precision) run_rounds(study, runs, options, *precision, queue, stop, &out.summary);
+      else run_study(study, runs, options, [&](RunRecord&& rec) { queue.push(std::move(rec)); }, &stop, &out.summary);
     } catch (...) {
       out.engine_error = std::current_exception();
       stop.store(true);
     }
     queue.producers_done();
   });
-  const std::int64_t already = shard.runs() - static_cast<std::int64_t>(runs.size());
+  const std::int64_t already = precision ? journal.scan.runs_done : shard.runs() - static_cast<std::int64_t>(runs.size());
   out.appended = append_finished_runs(queue, *journal.writer, &journal.scan,
                                       {args.checkpoint_seconds, args.checkpoint_runs}, progress, stop, already);
   compute.join();
@@ -169,15 +195,16 @@ int publish_result(const RunArgs& args, RunSetup& s) {
   results::OutputClaim& claim = *s.claim;
   try {
     s.journal.writer->close();
-    if (s.journal.scan.runs_done != s.shard.runs())
+    const std::int64_t expected = s.precision ? s.precision->runs_kept() : s.shard.runs();
+    if (s.journal.scan.runs_done != expected)
       throw std::runtime_error(files.journal + ": holds " + std::to_string(s.journal.scan.runs_done) + " of " +
-                               std::to_string(s.shard.runs()) + " runs after the study ended");
+                               std::to_string(expected) + " runs after the study ended");
     if (!claim.ours(files.journal))
       throw std::runtime_error(files.journal + " is no longer the journal this run wrote (something removed or "
                                "replaced it)");
     results::FileId built;
     results::write_result_from_journal(files.journal, s.journal.scan, s.study, s.meta, files.building, true, &stop,
-                                       &built);
+                                       &built, s.precision ? &s.precision->outcome() : nullptr);
     claim.created(files.building, built);
     claim.publish();
   } catch (const results::UsageError& e) {
@@ -232,6 +259,12 @@ RunSetup prepare_run(const RunArgs& args) {
   RunSetup s;
   s.study = load_study(args);
   s.shard = shard_range(args.shard, s.study.num_runs());
+  if (s.study.precise() && !args.shard.empty())
+    throw CommandError(kExitUsage, "--shard " + args.shard + ": a precision study ([study.precision]) cannot be "
+                                   "sharded yet; run it in one process");
+  if (s.study.precise() && args.mpi)
+    throw CommandError(kExitUsage, "a precision study ([study.precision]) cannot run under MPI yet (its rounds "
+                                   "are decided in one process); run it without mpirun");
   check_numbers(args);
   s.output = args.output ? *args.output : s.study.name + ".h5";
   try {
@@ -265,6 +298,12 @@ RunSetup prepare_run(const RunArgs& args) {
     }
     s.runs.push_back(r);
   }
+  if (s.study.precise()) {  // the rule takes the journal's runs, then names its first round
+    s.precision = std::make_unique<PrecisionRounds>(s.study);
+    results::JournalReader reader(s.files.journal, s.journal.scan);
+    for (const results::RunOffset& at : done) s.precision->add(reader.read(at.offset));
+    s.runs = s.precision->next_runs();
+  }
   return s;
 }
 
@@ -290,7 +329,8 @@ int finish_run(const RunArgs& args, RunSetup& s, Outcome& out, const std::string
 int run_in_process(const RunArgs& args, ProgressSink* progress) {
   RunSetup s = prepare_run(args);
   Progress on_stderr(s.shard.runs(), args.quiet);
-  Outcome out = compute_and_append(args, s.study, s.runs, s.journal, s.shard, progress ? *progress : on_stderr);
+  Outcome out = compute_and_append(args, s.study, s.runs, s.journal, s.shard, progress ? *progress : on_stderr,
+                                   s.precision.get());
   const std::string resources = std::to_string(out.summary.threads_used) + " threads, " +
                                 std::to_string(out.summary.lanes_used) + " lanes";
   return finish_run(args, s, out, resources);

@@ -13,6 +13,7 @@
 #include "engine/runner.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/journal_appender.hpp"
+#include "studies/cli/precision_rounds.hpp"
 #include "studies/cli/progress.hpp"
 #include "studies/cli/run_journal_setup.hpp"
 
@@ -46,7 +47,9 @@ struct RunSetup {
   std::string how_to_resume;
   results::RunMetadata meta;
   RunJournal journal;
-  std::vector<std::int64_t> runs;  // not in the journal yet, ascending
+  std::vector<std::int64_t> runs;  // not in the journal yet, ascending (a precision study: its first round)
+  // A precision study's rule (precision_rounds.hpp), fed the journal's runs; null for a fixed study.
+  std::unique_ptr<PrecisionRounds> precision;
 };
 
 // Everything before the engine starts; CommandError with the message and exit code.
@@ -63,9 +66,11 @@ std::string journal_unsafe(const RunSetup& setup);
 int finish_run(const RunArgs& args, RunSetup& setup, Outcome& out, const std::string& resources);
 
 // Runs `runs` on the engine's threads while this thread appends each finished one to the journal,
-// showing progress on `progress`. Stops early when stop_flag() is set.
+// showing progress on `progress`. Stops early when stop_flag() is set. With `precision` (a precision
+// study), `runs` is its first round, and rounds follow until precision->next_runs() is empty.
 Outcome compute_and_append(const RunArgs& args, const Study& study, const std::vector<std::int64_t>& runs,
-                           RunJournal& journal, ShardRange shard, ProgressSink& progress);
+                           RunJournal& journal, ShardRange shard, ProgressSink& progress,
+                           PrecisionRounds* precision = nullptr);
 
 // prepare_run, compute_and_append, finish_run: the whole run in this process, with progress on
 // `progress` (nullptr: on stderr unless args.quiet). Returns the exit code; CommandError as

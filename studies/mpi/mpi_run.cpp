@@ -477,7 +477,9 @@ int mpi_run(const RunArgs& args, int rank, int ranks) {
   std::string toml;
   if (rank == 0) {
     try {
-      setup = std::make_unique<RunSetup>(prepare_run(args));
+      RunArgs under_mpi = args;
+      under_mpi.mpi = true;
+      setup = std::make_unique<RunSetup>(prepare_run(under_mpi));
       toml = setup->study.resolved_toml;
       head[1] = static_cast<std::int64_t>(toml.size());
     } catch (const CommandError& e) {

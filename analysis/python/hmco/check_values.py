@@ -27,13 +27,14 @@ class ValueChecks:
                    "holds {value} at run {run}, outside the flag values -1..3")
         self.status_flags(found["status"])
         done = status != -1
-        runs = np.arange(R, dtype=np.int64)
-        for name, expected, rule in (("cell", runs // replicates, "run // replicates"),
-                                     ("replicate", runs % replicates, "run % replicates")):
+        # The run layout (hmco.checks.run_layout): cell-major, replicates per cell or cell_replicates.
+        layout = ("cell_replicates(cell) runs per cell" if self.precision is not None
+                  else f"replicates = {replicates}; cell-major: run = cell*replicates + replicate")
+        for name, expected, rule in (("cell", self.run_cell, "its cell"),
+                                     ("replicate", self.run_replicate, "its replicate")):
             x = v[name]
             self.first(done & (x != expected), name, x,
-                       "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
-                       f"cell-major: run = cell*replicates + replicate)")
+                       "is {value} at run {run}, but must be " + rule + f" ({layout})")
             self.first(~done & (x != expected) & (x != -1), name, x,
                        "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
         n = v["n_updates"]

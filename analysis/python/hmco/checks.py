@@ -12,7 +12,7 @@ from .check_values import ValueChecks
 from .errors import FormatError
 from .schema import (DECODING_ATTRIBUTES, DIMENSIONS, H5_NAMES, MAX_OUTPUTS, OLDEST_SCHEMA_VERSION, RUN_ATTRIBUTES, RUN_VARIABLES,
                      SCHEMA2_EVERY_FILE, SCHEMA2_OUTPUTS, SCHEMA_VERSION, STATUS_CODES, STATUS_LABELS_DEFAULT,
-                     DESIGN_POINT, STRING_VARIABLES, WRITTEN_FILTERS, human_outputs)
+                     DESIGN_POINT, PRECISION_CELL_VARIABLES, STRING_VARIABLES, WRITTEN_FILTERS, human_outputs)
 
 
 class Checker(ValueChecks):
@@ -98,7 +98,8 @@ class Checker(ValueChecks):
 
     def outputs(self, lengths: dict[str, int], axes: list[str]) -> dict[str, tuple]:
         """{name: dims} of the scenario outputs, each a float64 (run) or (run, update) variable."""
-        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), DESIGN_POINT, "status_label"}
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), DESIGN_POINT, "status_label",
+                    *PRECISION_CELL_VARIABLES}
         out = {}
         for name in self.output_names():
             if name in reserved or name in out or name in axes or name.endswith("_run"):
@@ -325,14 +326,58 @@ class Checker(ValueChecks):
             if n > limits.MAX_NAME_LENGTH:
                 raise self.fail(f"variable 'agent_name' holds a name of {n} bytes, allowed at most "
                                 f"{limits.MAX_NAME_LENGTH}")
-        if lengths["run"] != lengths["cell"] * replicates:
-            raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
-                            f"{lengths['cell'] * replicates}")
+        self.run_layout(lengths, replicates)
         if self.check_values:
             self.values(lengths, found, replicates)
         else:  # for the Dataset's status_label (hmco.dataset)
             self.status_codes = np.asarray(self.read(found["status"])).astype(np.int8)
         return parse_config(self.path, config_text), lengths, axes, replicates
+
+    def run_layout(self, lengths: dict, replicates: int) -> None:
+        """The cell and replicate each run must hold: cell-major, `replicates` runs per cell, or in a
+        precision study's file (root attribute precision_metric, FORMAT.md §4.4) cell_replicates(cell)
+        runs per cell, each checked against the stop reason the rule can give."""
+        R, C = lengths["run"], lengths["cell"]
+        attrs = self.f.attrs
+        self.precision = None
+        if "precision_metric" not in attrs:
+            if R != C * replicates:
+                raise self.fail(f"{R} runs, but {C} cells × {replicates} replicates = {C * replicates}")
+            runs = np.arange(R, dtype=np.int64)
+            self.run_cell, self.run_replicate = runs // replicates, runs % replicates
+            return
+        p = {"metric": self.attr_str(attrs, "precision_metric", "root attribute"),
+             "half_width": float(np.asarray(attrs["precision_half_width"]).reshape(-1)[0])
+             if "precision_half_width" in attrs else None,
+             "max_replicates": self.attr_int(attrs, "precision_max_replicates", "root attribute"),
+             "batch": self.attr_int(attrs, "precision_batch", "root attribute")}
+        if p["max_replicates"] != replicates:
+            raise self.fail(f"root attribute 'precision_max_replicates' is {p['max_replicates']}, but 'replicates' "
+                            f"is {replicates} (the stride of the run indices)")
+        if not 1 <= p["batch"] <= replicates:
+            raise self.fail(f"root attribute 'precision_batch' is {p['batch']}, allowed [1, {replicates}]")
+        counts = {}
+        for name, kind, size in (("cell_replicates", "i", 4), ("stop_reason", "i", 1)):
+            d = self.dataset(name)
+            if d.shape != (C,) or d.dtype.kind != kind or d.dtype.itemsize != size:
+                raise self.fail(f"variable '{name}' has shape {d.shape} and type {d.dtype}, expected ({C},) "
+                                f"{kind}{size}")
+            counts[name] = np.asarray(self.read(d)).astype(np.int64)
+        n, stop = counts["cell_replicates"], counts["stop_reason"]
+        fits = np.where(stop == -1, n == 0,
+                        np.where(stop == 1, n == replicates,
+                                 np.where(stop == 0, (n >= 1) & ((n % p["batch"] == 0) | (n == replicates)), False)))
+        bad = np.flatnonzero((n < 0) | (n > replicates) | ~fits)
+        if bad.size:
+            c = int(bad[0])
+            raise self.fail(f"cell {c}: cell_replicates = {int(n[c])} with stop_reason = {int(stop[c])}, which the "
+                            f"precision rule cannot give (max_replicates {replicates}, batch {p['batch']})")
+        if int(n.sum()) != R:
+            raise self.fail(f"{R} runs, but cell_replicates add up to {int(n.sum())}")
+        self.run_cell = np.repeat(np.arange(C, dtype=np.int64), n)
+        first = np.concatenate(([0], np.cumsum(n)))
+        self.run_replicate = np.arange(R, dtype=np.int64) - first[self.run_cell]
+        self.precision = p
 
     def strings(self, d, name: str) -> list[str]:
         try:
@@ -345,7 +390,8 @@ class Checker(ValueChecks):
         after check()."""
         import h5py
 
-        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), DESIGN_POINT}
+        reserved = {*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), DESIGN_POINT,
+                    *PRECISION_CELL_VARIABLES}
         params = (self.strings(self.dataset("param_name"), "param_name"),
                   self.strings(self.dataset("param_units"), "param_units"))
         file_axes = {}  # config_key -> values of the numeric axes (a design factor's values are the file's)
@@ -364,6 +410,7 @@ class Checker(ValueChecks):
             "study_name": self.attr_str(attrs, "study_name", "root attribute"),
             "seed": self.attr_int(attrs, "seed", "root attribute"),
             "replicates": replicates,
+            "precision": self.precision,
             "streams": self.attr_str(attrs, "streams", "root attribute"),
             "cells_correlated": self.attr_int(attrs, "cells_correlated", "root attribute") != 0,
             "axes": [],
@@ -397,14 +444,15 @@ def parse_config(path: str, text: str) -> dict:
 
 def check_schema(path: str, f, lazy: bool = True, values: bool = True):
     """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema,
-    the status codes). values=False: only what the Dataset is built from (the structure, config_toml),
+    the status codes, the cell of every run). values=False: only what the Dataset is built from (the structure, config_toml),
     for a file the C++ reader has checked already (its values and the study its config describes)."""
     try:
         checker = Checker(path, f, lazy, values)
         config, lengths, axes, replicates = checker.check()
         if values:
             checker.against_config(config, lengths, axes, replicates)
-        return config, lengths, axes, replicates, checker.found_outputs, checker.schema, checker.status_codes
+        return (config, lengths, axes, replicates, checker.found_outputs, checker.schema, checker.status_codes,
+                checker.run_cell)
     except FormatError:
         raise
     except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:

@@ -3,7 +3,8 @@ checks passed (hmco.reading): the file's variables (lazy: read on access) and th
 
 * sweep axes (root attribute `sweep_axes`, variables on dim `cell`) become coordinates on `cell`,
   and each is also broadcast per run as the coordinate `<axis>_run` (dim `run`; a pending run gets
-  the value of its cell run // replicates);
+  the value of its cell: run // replicates, or in a precision study's ragged file its
+  cell by cell_replicates);
 * `status` keeps its int8 code; `status_label` (dim `run`, strings from `flag_meanings`) is added as
   a coordinate, and `status_categorical(ds)` returns a pandas Categorical;
 * `param_name`, `param_units` and `agent_name` become coordinates on `param` / `agent`;
@@ -64,7 +65,7 @@ def decorate(ds, path: str, checked):
     ds.attrs["scenario_outputs"] = " ".join(outputs)
     ds.attrs["path"] = path
     axes = checked.axes
-    cells = np.arange(lengths["run"]) // checked.replicates  # = cell(run) for every finished run
+    cells = checked.cells  # = cell(run) for every finished run (hmco.checks.run_layout)
     coords = {}
     for a in axes:
         coords[a + "_run"] = ("run", ds[a].values[cells], dict(ds[a].attrs))

@@ -30,6 +30,7 @@ class Checked(NamedTuple):
     kind: str      # scenario.kind of config_toml
     schema: int
     status: object  # the status codes (int8, per run): status_label needs no read of the file here
+    cells: object   # the cell of every run (int64): cell-major, ragged in a precision study's file
 
 
 def open_h5(path: str, identity: Identity):
@@ -110,7 +111,7 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
     with f:
-        config, lengths, axes, replicates, outputs, schema, status = check_schema(path, f, lazy, core is None)
+        config, lengths, axes, replicates, outputs, schema, status, cells = check_schema(path, f, lazy, core is None)
         try:
             with as_dataset(f) as raw:
                 check_dataset(path, raw, lengths, axes, outputs)
@@ -120,7 +121,7 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
         except Exception as e:  # h5netcdf raises various types for damaged files
             raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
     kind = str(config.get("scenario", {}).get("kind", "joystick"))
-    return Checked(lengths, axes, replicates, outputs, kind, schema, status)
+    return Checked(lengths, axes, replicates, outputs, kind, schema, status, cells)
 
 
 # Read whole by the value checks already (hmco.check_values): not decoded a second time.

@@ -19,12 +19,15 @@ RUN_VARIABLES = _run_schema.RUN_VARIABLES
 OPTIONAL_VARIABLES = _run_schema.OPTIONAL_VARIABLES
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
 DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md §4.3); a reserved name
+# Over `cell` in a precision study's file (FORMAT.md §4.4; schema.hpp kPrecisionCellVariables); reserved.
+PRECISION_CELL_VARIABLES = ("cell_replicates", "stop_reason", "precision_estimate", "precision_ci_half_width")
 # Variables with a leading `run` dimension that every file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 H5_NAMES = _run_schema.H5_NAMES
 RUN_ATTRIBUTES = _run_schema.ATTRIBUTES  # name: (long_name, units; '' = no units attribute)
 # Names a sweep axis or a scenario output may not take (the Dataset's own).
-RESERVED_NAMES = frozenset({*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), "status_label"})
+RESERVED_NAMES = frozenset({*DIMENSIONS, *RUN_VARIABLES, *STRING_VARIABLES, *H5_NAMES.values(), "status_label",
+                            *PRECISION_CELL_VARIABLES})
 # Attributes by which xarray would change the values it reads; the schema has none of them.
 DECODING_ATTRIBUTES = ("scale_factor", "add_offset", "missing_value", "_Unsigned")
 STATUS_LABELS_DEFAULT = {-1: "pending", 0: "converged", 1: "max_updates", 2: "budget", 3: "diverged"}

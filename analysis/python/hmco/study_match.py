@@ -151,6 +151,11 @@ class Expected:
         self.points = self.design["points"] if self.design else 1
         self.cells = math.prod(len(v) for v in self.axis_values) * self.points
         self.runs = self.cells * self.replicates
+        # [study.precision] (FORMAT.md §4.4): its rule as the file's root attributes state it; the
+        # file's run dimension is then the sum of cell_replicates (hmco.checks), at most self.runs.
+        self.precision = config.get("study", {}).get("precision")
+        if self.precision is not None and not isinstance(self.precision, dict):
+            raise ConfigProblem("'study.precision' is not a table")
         self._file_axes = file_axes or {}
         self._config = config
         # The grid is a product of independent axes, so the maxima over the cells are those over
@@ -225,7 +230,16 @@ def mismatch(found: dict, expected: Expected) -> str | None:
     seed, replicates, streams, cells_correlated, param_name, param_units, agent_name (lists of
     str), axes (list of (variable, config_key, values as a numpy array)), human (bool)."""
     lengths = found["lengths"]
-    for dim, want in (("run", expected.runs), ("update", expected.updates), ("param", expected.params),
+    precision = found.get("precision")
+    if (precision is None) != (expected.precision is None):
+        return _differs("the precision rule", "absent" if precision is None else "present",
+                        "none" if expected.precision is None else "[study.precision]")
+    if precision is not None:
+        for key in ("metric", "half_width", "max_replicates", "batch"):
+            if precision.get(key) != expected.precision.get(key):
+                return _differs(f"root attribute 'precision_{key}'", repr(precision.get(key)),
+                                repr(expected.precision.get(key)))
+    for dim, want in (("run", lengths.get("run", 0) if precision is not None else expected.runs), ("update", expected.updates), ("param", expected.params),
                       ("cell", expected.cells), ("agent", len(expected.agent_names)),
                       ("episode", expected.episodes)):
         got = lengths.get(dim, 0)
