@@ -40,7 +40,9 @@ const FieldList<Study>& study_fields() {
       field<&Study::description>({.key = "study.description", .default_doc = "none", .optional = true,
                                   .sweepable = false, .meaning = "free text, kept in the resolved config"}),
       field<&Study::replicates>({.key = "study.replicates", .range = closed(1, double(limits::kMaxReplicates)),
-                                 .sweepable = false, .meaning = "runs per cell (thesis: 100)"}),
+                                 .sweepable = false,
+                                 .meaning = "runs per cell (thesis: 100); with [study.precision] it is "
+                                            "study.precision.max_replicates, the stride of the runs"}),
       field<&Study::seed>({.key = "study.seed", .range = closed(0, 9223372036854775807.0), .range_doc = "[0, 2^63-1]",
                            .sweepable = false, .meaning = "study seed of the Philox streams (engine/MODEL.md §2a)"}),
       field<&Study::streams>({.key = "study.streams", .sweepable = false,

@@ -437,8 +437,10 @@ void Reader::read_run_variables(const ReadOptions& options, std::int64_t first, 
 void Reader::check_pending(std::int64_t run, std::size_t i, const RecordShape& shape) const {
   const std::string at = " at pending run " + std::to_string(run);
   const auto [cell, replicate] = shape.cell_replicate(run);
+  const bool ragged = !shape.cell_first.empty();
   for (const auto& [name, value, expected, rule] :
-       {std::tuple{"cell", out_.cell[i], cell, "its cell"}, std::tuple{"replicate", out_.replicate[i], replicate, "its replicate"}})
+       {std::tuple{"cell", out_.cell[i], cell, ragged ? "its cell by cell_replicates" : "run // replicates"},
+        std::tuple{"replicate", out_.replicate[i], replicate, ragged ? "its replicate by cell_replicates" : "run % replicates"}})
     if (value != expected && value != -1)
       fail(std::string("variable '") + name + "' is " + std::to_string(value) + at + ": neither -1 (not written) nor " +
            rule);

@@ -84,7 +84,10 @@ Tables journal_tables(const std::string& path, const results::ReadOptions& read,
                                    " runs) needs " + human_bytes(need) + " of memory, " +
                                    human_bytes(read.max_bytes) + " available");
   }
-  const Study study = stored_study(scan.header.config_toml, path, "journal", nullptr);
+  Study study = stored_study(scan.header.config_toml, path, "journal", nullptr);
+  // A precision study's journal keeps max_replicates slots per cell (FORMAT.md §4.4): its snapshot is
+  // that fixed layout, the runs not computed (yet, or ever) pending.
+  study.precision_max_replicates = 0;
   results::RunMetadata meta;
   meta.version = scan.header.hmco_version;
   meta.git_commit = scan.header.git_commit;

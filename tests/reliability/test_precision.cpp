@@ -190,6 +190,10 @@ TEST(Precision, SigkillThenResumeEqualsUninterrupted) {
   if (!attempt) GTEST_SKIP() << "the study always ended before it could be killed";
   ASSERT_EQ(attempt->outcome.code, 128 + SIGKILL) << attempt->outcome.err;
   EXPECT_FALSE(fs::exists(out));
+  // The journal summarizes as the fixed layout of max_replicates per cell, the runs not computed pending.
+  const Outcome summary = run({hmco::test::hmco_exe(), "summarize", journal_of(out).string()}, dir, "summary");
+  EXPECT_EQ(summary.code, 0) << summary.err;
+  EXPECT_THAT(summary.out, HasSubstr("unfinished: "));
   const Outcome resumed = run(run_argv(out, {"--resume", "--threads", "2"}), dir, "resumed");
   ASSERT_TRUE(exited_cleanly(resumed));
   ASSERT_EQ(resumed.code, 0) << resumed.err;

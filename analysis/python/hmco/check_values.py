@@ -30,8 +30,11 @@ class ValueChecks:
         # The run layout (hmco.checks.run_layout): cell-major, replicates per cell or cell_replicates.
         layout = ("cell_replicates(cell) runs per cell" if self.precision is not None
                   else f"replicates = {replicates}; cell-major: run = cell*replicates + replicate")
-        for name, expected, rule in (("cell", self.run_cell, "its cell"),
-                                     ("replicate", self.run_replicate, "its replicate")):
+        ragged = self.precision is not None
+        for name, expected, rule in (("cell", self.run_cell, "its cell by cell_replicates" if ragged
+                                      else "run // replicates"),
+                                     ("replicate", self.run_replicate, "its replicate by cell_replicates" if ragged
+                                      else "run % replicates")):
             x = v[name]
             self.first(done & (x != expected), name, x,
                        "is {value} at run {run}, but must be " + rule + f" ({layout})")

@@ -8,7 +8,7 @@ tests/python/test_limits.py fails while this file differs from what the build's 
 """
 
 MAX_CELLS = 1000000  # sweep cells of a study
-MAX_REPLICATES = 10000000  # study.replicates
+MAX_REPLICATES = 10000000  # study.replicates and study.precision.max_replicates
 MAX_RUNS = 1000000000000  # runs of a study, cells x study.replicates
 MAX_UPDATES = 100000  # learning.max_updates
 MAX_PARAMS = 4096  # learned parameters of a cell, all agents together
@@ -24,7 +24,7 @@ MAX_NESTING = 16  # TOML arrays / inline tables nested inside each other
 # Every limit by name: (max, the result-file dimension it bounds or "", meaning).
 LIMITS = {
     "cells": (MAX_CELLS, "cell", "sweep cells of a study"),
-    "replicates": (MAX_REPLICATES, "", "study.replicates"),
+    "replicates": (MAX_REPLICATES, "", "study.replicates and study.precision.max_replicates"),
     "runs": (MAX_RUNS, "run", "runs of a study, cells x study.replicates"),
     "updates": (MAX_UPDATES, "", "learning.max_updates"),
     "params": (MAX_PARAMS, "param", "learned parameters of a cell, all agents together"),
