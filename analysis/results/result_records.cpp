@@ -199,6 +199,7 @@ void read_records(const std::string& path, const Study& study, const std::functi
   adopt_schema2_outputs(b, study);
   check_matches_study(b, study);
   const RecordShape shape = record_shape(study);
+  const RecordShape layout = shape_of(b);  // a precision file's runs are ragged (FORMAT.md §4.4)
   const bool episodes = b.episodes > 0;
   const hid_t f = file.get();
   RunRecord r;  // reused: every field is set for each run, and its buffers are not allocated anew
@@ -233,7 +234,9 @@ void read_records(const std::string& path, const Study& study, const std::functi
       const int s = static_cast<int>(b.status[k]);
       if (s == -1) continue;
       if (s < -1 || s > 3) fail(path, "run " + std::to_string(run) + ": status " + std::to_string(s) + " is not a flag value");
-      r.spec = study.run_spec(run);
+      // The study's run index: the row itself, or in a ragged file cell · max_replicates + replicate.
+      const auto [cell, replicate] = layout.cell_replicate(run);
+      r.spec = study.run_spec(layout.cell_first.empty() ? run : cell * study.replicates + replicate);
       const auto scalar = [&](const auto& c) { c.field(r) = (b.*c.file)[k]; };
       const auto row = [&](const auto& c) {
         const auto& all = b.*c.file;

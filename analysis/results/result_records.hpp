@@ -35,7 +35,9 @@ struct RecordsReport {
 
 // Hands every finished run of `path` to `sink` as a RunRecord whose traces have rows = the file's
 // `update` length with the stored NaN / −1 padding, so writing it back with ResultWriter reproduces
-// the stored values bit for bit. Runs arrive in increasing run order. Throws FormatError if the file
+// the stored values bit for bit. Runs arrive in increasing run order. spec is the study's
+// (hmco::Study::run_spec): in a precision study's ragged file (FORMAT.md §4.4) the run of (cell,
+// replicate) is cell · max_replicates + replicate, as in its journal. Throws FormatError if the file
 // does not check out or its dimensions do not match `study`; exceptions from `sink` pass through.
 RecordsReport for_each_record(const std::string& path, const hmco::Study& study,
                               const std::function<void(hmco::RunRecord&&)>& sink);

@@ -20,6 +20,7 @@
 #include "analysis/results/result_records.hpp"
 #include "analysis/results/result_writer.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/precision_rounds.hpp"
 #include "studies/cli/stored_study.hpp"
 #include "studies/config/study_loader.hpp"
 #include "studies/cli/build_info.hpp"
@@ -74,10 +75,30 @@ int merge_command(const MergeArgs& args) {
   meta.command_line = args.command_line;
   try {
     claim->remove_leftover(files.building);
-    results::ResultWriter writer(files.building, study, meta);
+    // A precision study: the cells' counts come first (the ragged file is laid out by them), from
+    // the precision rule fed every shard's runs — what each shard decided, checked to be complete.
+    std::unique_ptr<PrecisionRounds> precision;
+    std::vector<std::int64_t> cell_first;
+    if (study.precise()) {
+      precision = std::make_unique<PrecisionRounds>(study, 0, static_cast<std::int64_t>(study.cells.size()));
+      for (const std::string& path : args.inputs)
+        results::for_each_record(path, study, [&](RunRecord&& rec) {
+          if (!precision->add(rec))
+            throw results::FormatError("run " + std::to_string(rec.spec.run) + " (cell " + std::to_string(rec.spec.cell) +
+                                       ", replicate " + std::to_string(rec.spec.replicate) + ") is in two shards (again in " +
+                                       path + ")");
+        });
+      if (const std::vector<std::int64_t> missing = precision->next_runs(); !missing.empty())
+        throw results::FormatError("the shards do not hold every run their precision rule needs (first missing: cell " +
+                                   std::to_string(missing.front() / study.replicates) + ", replicate " +
+                                   std::to_string(missing.front() % study.replicates) + "): a shard is missing");
+      cell_first = precision->outcome().first_runs();
+    }
+    results::ResultWriter writer(files.building, study, meta, precision ? &precision->outcome() : nullptr);
     for (std::size_t i = 0; i < args.inputs.size(); ++i) {
       const std::string& path = args.inputs[i];
       const results::RecordsReport report = results::for_each_record(path, study, [&](RunRecord&& rec) {
+        if (precision) rec.spec.run = cell_first[static_cast<std::size_t>(rec.spec.cell)] + rec.spec.replicate;
         if (writer.received(rec.spec.run))
           throw results::FormatError("run " + std::to_string(rec.spec.run) + " is in two shards (again in " + path + ")");
         writer.write(std::move(rec));

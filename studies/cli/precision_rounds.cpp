@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace hmco::cli {
 
-PrecisionRounds::PrecisionRounds(const Study& study) : study_(study), metric_(study) {
+PrecisionRounds::PrecisionRounds(const Study& study, std::int64_t first_cell, std::int64_t end_cell)
+    : study_(study), first_cell_(first_cell), end_cell_(end_cell), metric_(study) {
   const std::size_t n = study.cells.size();
   state_.resize(n);
   cells_.replicates.assign(n, 0);
@@ -15,7 +18,9 @@ PrecisionRounds::PrecisionRounds(const Study& study) : study_(study), metric_(st
   cells_.half_width.assign(n, std::numeric_limits<double>::quiet_NaN());
 }
 
-void PrecisionRounds::add(const RunRecord& record) {
+bool PrecisionRounds::add(const RunRecord& record) {
+  if (record.spec.cell < first_cell_ || record.spec.cell >= end_cell_)
+    throw std::logic_error("PrecisionRounds: run of cell " + std::to_string(record.spec.cell) + " outside its cells");
   // Only what the metric reads (within_share.hpp): the traces are not kept.
   auto kept = std::make_unique<RunRecord>();
   kept->spec = record.spec;
@@ -26,7 +31,10 @@ void PrecisionRounds::add(const RunRecord& record) {
   const std::lock_guard lock(mutex_);
   Cell& c = state_.at(static_cast<std::size_t>(record.spec.cell));
   if (c.runs.empty()) c.runs.resize(static_cast<std::size_t>(study_.precision_max_replicates));
-  c.runs.at(static_cast<std::size_t>(record.spec.replicate)) = std::move(kept);
+  std::unique_ptr<RunRecord>& slot = c.runs.at(static_cast<std::size_t>(record.spec.replicate));
+  if (slot) return false;
+  slot = std::move(kept);
+  return true;
 }
 
 bool PrecisionRounds::batch_complete(const Cell& c, std::int64_t end) const {
@@ -58,7 +66,7 @@ std::vector<std::int64_t> PrecisionRounds::next_runs() {
   const std::lock_guard lock(mutex_);
   std::vector<std::int64_t> next;
   const std::int64_t max = study_.precision_max_replicates, batch = study_.precision_batch;
-  for (std::size_t i = 0; i < state_.size(); ++i) {
+  for (auto i = static_cast<std::size_t>(first_cell_); i < static_cast<std::size_t>(end_cell_); ++i) {
     Cell& c = state_[i];
     while (!c.decided) {
       const std::int64_t end = std::min((c.batches + 1) * batch, max);

@@ -24,10 +24,12 @@ namespace hmco::cli {
 
 class PrecisionRounds {
  public:
-  explicit PrecisionRounds(const Study& study);
+  // The rule for cells [first_cell, end_cell) (a shard's, or all); the others get no runs.
+  PrecisionRounds(const Study& study, std::int64_t first_cell, std::int64_t end_cell);
 
-  // A finished run (from the engine's workers, or read back from the journal). Thread-safe.
-  void add(const RunRecord& record);
+  // A finished run of one of its cells (from the engine's workers, the journal, or a shard file).
+  // False (and nothing kept) if the run was added before. Thread-safe.
+  bool add(const RunRecord& record);
   // Decides every cell whose batches so far are complete, then returns the runs (indices
   // cell · max_replicates + replicate) of each undecided cell's current batch that are not here
   // yet, ascending. Empty: every cell is decided. Not concurrent with add().
@@ -47,6 +49,7 @@ class PrecisionRounds {
   void judge(std::int32_t cell, std::int64_t end);  // one complete batch ending at replicate `end`
 
   const Study& study_;
+  std::int64_t first_cell_, end_cell_;
   std::vector<Cell> state_;
   results::PrecisionCells cells_;
   summary::WithinShare metric_;

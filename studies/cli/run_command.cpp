@@ -258,10 +258,7 @@ std::string journal_unsafe(const RunSetup& s) {
 RunSetup prepare_run(const RunArgs& args) {
   RunSetup s;
   s.study = load_study(args);
-  s.shard = shard_range(args.shard, s.study.num_runs());
-  if (s.study.precise() && !args.shard.empty())
-    throw CommandError(kExitUsage, "--shard " + args.shard + ": a precision study ([study.precision]) cannot be "
-                                   "sharded yet; run it in one process");
+  s.shard = shard_range(args.shard, s.study.num_runs(), s.study.precise() ? s.study.replicates : 1);
   if (s.study.precise() && args.mpi)
     throw CommandError(kExitUsage, "a precision study ([study.precision]) cannot run under MPI yet (its rounds "
                                    "are decided in one process); run it without mpirun");
@@ -299,7 +296,8 @@ RunSetup prepare_run(const RunArgs& args) {
     s.runs.push_back(r);
   }
   if (s.study.precise()) {  // the rule takes the journal's runs, then names its first round
-    s.precision = std::make_unique<PrecisionRounds>(s.study);
+    const std::int64_t stride = s.study.replicates;
+    s.precision = std::make_unique<PrecisionRounds>(s.study, s.shard.first / stride, s.shard.end / stride);
     results::JournalReader reader(s.files.journal, s.journal.scan);
     for (const results::RunOffset& at : done) s.precision->add(reader.read(at.offset));
     s.runs = s.precision->next_runs();

@@ -98,15 +98,17 @@ RunJournal new_journal(const Study& study, results::OutputClaim& claim, const re
 
 }  // namespace
 
-ShardRange shard_range(const std::string& shard, std::int64_t study_runs) {
+ShardRange shard_range(const std::string& shard, std::int64_t study_runs, std::int64_t unit) {
   if (shard.empty()) return {0, study_runs};
+  const std::int64_t units = study_runs / unit;
   long long index = -1, count = 0;
   char tail = 0;
   if (std::sscanf(shard.c_str(), "%lld/%lld%c", &index, &count, &tail) != 2 || count < 1 || index < 0 ||
-      index >= count || count > study_runs)
-    throw CommandError(kExitUsage, "--shard " + shard + ": expected I/N with 0 ≤ I < N ≤ " +
-                                       std::to_string(study_runs) + " (the study's runs)");
-  return {study_runs * index / count, study_runs * (index + 1) / count};
+      index >= count || count > units)
+    throw CommandError(kExitUsage, "--shard " + shard + ": expected I/N with 0 ≤ I < N ≤ " + std::to_string(units) +
+                                       (unit > 1 ? " (the study's cells: a precision study is split by cell)"
+                                                 : " (the study's runs)"));
+  return {unit * (units * index / count), unit * (units * (index + 1) / count)};
 }
 
 void check_output_state(const RunArgs& args, const results::OutputFiles& files) {

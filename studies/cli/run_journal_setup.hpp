@@ -19,8 +19,10 @@ struct ShardRange {
   std::int64_t runs() const { return end - first; }
 };
 
-// --shard I/N: runs [I·R/N, (I+1)·R/N) of the study's R runs; empty: all of them.
-ShardRange shard_range(const std::string& shard, std::int64_t study_runs);
+// --shard I/N: runs [I·R/N, (I+1)·R/N) of the study's R runs; empty: all of them. With `unit` > 1
+// (a precision study: max_replicates, the runs of one cell) the split is by whole units, so every
+// cell's batches stay in one shard: runs [u·(I·K/N), u·((I+1)·K/N)) of its K = R/u cells.
+ShardRange shard_range(const std::string& shard, std::int64_t study_runs, std::int64_t unit = 1);
 
 // Refuses what would discard a journal without --overwrite, or resume none, or resume through a
 // link (output_claim.hpp refused an existing result file without --overwrite). Call with the

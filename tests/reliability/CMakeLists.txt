@@ -10,6 +10,6 @@ hmco_add_gtest(test_reliability
   LABELS processes)
 add_dependencies(test_reliability hmco)
 # Precision studies ([study.precision]) run by the program: same runs as a fixed study, the rule's
-# cell outcome, resume from any journal prefix, SIGKILL + resume, key checks, what is refused.
+# cell outcome, resume from any journal prefix, SIGKILL + resume, key checks, shards + merge.
 hmco_add_gtest(test_precision SOURCES test_precision.cpp LIBS hmco_cli HDF5::HDF5 LABELS processes)
 add_dependencies(test_precision hmco)

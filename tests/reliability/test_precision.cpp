@@ -2,8 +2,8 @@
 // hmco program: every run is the run of the fixed study with replicates = max_replicates at the same
 // (cell, replicate), bit for bit; the file holds the cells' outcome the rule gives, whose estimate
 // and CI are `hmco summarize`'s own `within`; a run killed at any point resumes to the same file;
-// the rule's keys are checked with messages naming the key and its range; what is not supported
-// yet (--shard, MPI) is refused before anything is written.
+// the rule's keys are checked with messages naming the key and its range; shards split the cells
+// and merge into the unsharded file.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -262,15 +262,52 @@ TEST(Precision, BadKeysAreRefusedNamingTheKeyAndTheRange) {
   EXPECT_EQ(config::load_study_text(plain.resolved_toml, {}, "resolved").resolved_toml, plain.resolved_toml);
 }
 
-TEST(Precision, PlanSaysTheRunCountIsAMaximumAndShardsAreRefusedBeforeAnythingIsWritten) {
-  const fs::path dir = scratch_dir(), out = output_in(dir);
+TEST(Precision, PlanSaysTheRunCountIsAMaximum) {
+  const fs::path dir = scratch_dir();
   const Outcome plan = run({hmco::test::hmco_exe(), "plan", precision_toml()}, dir, "plan");
   ASSERT_EQ(plan.code, 0) << plan.err;
   EXPECT_THAT(plan.out, HasSubstr("runs: at most 180 (3 cells × 60 max_replicates; a maximum"));
-  const Outcome shard = run(run_argv(out, {"--shard", "1/2"}), dir, "shard");
-  EXPECT_EQ(shard.code, 2) << shard.err;
-  EXPECT_THAT(shard.err, HasSubstr("a precision study ([study.precision]) cannot be sharded yet"));
-  EXPECT_TRUE(files_in(out.parent_path()).empty());
+  EXPECT_THAT(plan.out, HasSubstr("work: at most 180 runs (cells × max_replicates)"));
+}
+
+// Shards split the cells (each cell's batches in one shard); merging them gives the unsharded file.
+TEST(Precision, ShardsSplitCellsAndMergeIntoTheUnshardedFile) {
+  const fs::path dir = scratch_dir(), ref = dir / "ref.h5";
+  ASSERT_EQ(run(run_argv(ref, {"--threads", "2"}), dir, "reference").code, 0);
+  for (const int n : {2, 3}) {
+    SCOPED_TRACE(std::to_string(n) + " shards");
+    std::vector<std::string> merge{hmco::test::hmco_exe(), "merge", "-o", (dir / ("merged" + std::to_string(n) + ".h5")).string()};
+    std::int64_t runs = 0;
+    for (int i = n - 1; i >= 0; --i) {  // inputs in any order
+      const fs::path shard = dir / ("shard" + std::to_string(i) + "of" + std::to_string(n) + ".h5");
+      const Outcome o = run(run_argv(shard, {"--shard", std::to_string(i) + "/" + std::to_string(n)}), dir, "shard");
+      ASSERT_EQ(o.code, 0) << o.err;
+      const results::ResultFile f = results::read_results(shard.string());
+      ASSERT_TRUE(f.precision.has_value());
+      for (std::int64_t c = 0; c < f.cells; ++c) {  // its cells [i·C/n, (i+1)·C/n) only
+        const bool own = c >= i * f.cells / n && c < (i + 1) * f.cells / n;
+        EXPECT_EQ(f.precision->cells.replicates[static_cast<std::size_t>(c)] > 0, own) << "cell " << c;
+        EXPECT_EQ(f.precision->cells.stop[static_cast<std::size_t>(c)] == results::StopReason::kNone, !own);
+      }
+      runs += f.runs;
+      merge.push_back(shard.string());
+    }
+    const Outcome merged = run(merge, dir, "merge");
+    ASSERT_EQ(merged.code, 0) << merged.err;
+    EXPECT_EQ(compare_results(ref, merge[3]), "");
+    EXPECT_EQ(h5diff_datasets(ref, merge[3], dir), "");
+    EXPECT_EQ(runs, results::read_results(ref.string()).runs);
+    // A shard left out is named, and nothing is written.
+    const fs::path partial = dir / ("partial" + std::to_string(n) + ".h5");
+    const Outcome missing = run({hmco::test::hmco_exe(), "merge", "-o", partial.string(), merge[4]}, dir, "missing");
+    EXPECT_EQ(missing.code, 2) << missing.err;
+    EXPECT_THAT(missing.err, HasSubstr("a shard is missing"));
+    EXPECT_FALSE(fs::exists(partial));
+  }
+  const Outcome too_many = run(run_argv(output_in(dir / "many"), {"--shard", "0/4"}), dir, "too_many");
+  EXPECT_EQ(too_many.code, 2);
+  EXPECT_THAT(too_many.err, HasSubstr("0 ≤ I < N ≤ 3 (the study's cells: a precision study is split by cell)"));
+  EXPECT_TRUE(files_in(dir / "many" / "o").empty());
 }
 
 }  // namespace
