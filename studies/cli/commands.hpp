@@ -35,7 +35,6 @@ struct RunArgs {
   std::int64_t checkpoint_runs = 1000;  // ... and at least every this many runs
   bool quiet = false;
   bool ignore_resource_limits = false;  // run even if the memory/disk bound exceeds what is available
-  bool mpi = false;                 // launched by MPI (studies/mpi): a precision study is refused there
   std::string command_line;
   std::vector<std::string> plugins;  // --plugin paths, for the resume hint (plugins.hpp)
   // For a run started from Python (studies/python): the study as TOML text instead of the file

@@ -22,7 +22,8 @@ std::string job_sizing_text(const Study& study) {
   char buf[1024];
   if (study.precise()) {  // one process only, for now (run_command.cpp)
     std::snprintf(buf, sizeof buf,
-                  "sizing a job (--shard I/N + hmco merge; shards split the cells; no MPI yet):\n"
+                  "sizing a job (mpirun -n P hmco run ... --threads T, or --shard I/N + hmco merge; shards split the "
+                  "cells):\n"
                   "  work: at most %lld runs (cells × max_replicates), ≤ %.3g env-steps (upper bounds: cells stop "
                   "when precise enough, runs that converge stop early)\n",
                   static_cast<long long>(study.num_runs()), steps);

@@ -259,9 +259,6 @@ RunSetup prepare_run(const RunArgs& args) {
   RunSetup s;
   s.study = load_study(args);
   s.shard = shard_range(args.shard, s.study.num_runs(), s.study.precise() ? s.study.replicates : 1);
-  if (s.study.precise() && args.mpi)
-    throw CommandError(kExitUsage, "a precision study ([study.precision]) cannot run under MPI yet (its rounds "
-                                   "are decided in one process); run it without mpirun");
   check_numbers(args);
   s.output = args.output ? *args.output : s.study.name + ".h5";
   try {

@@ -273,21 +273,37 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   Outcome out;
   RecordQueue queue(kRecordQueueCapacity);
   Progress progress(setup.shard.runs(), args.quiet);
-  const std::int64_t already = setup.shard.runs() - static_cast<std::int64_t>(setup.runs.size());
+  // A precision study (precision_rounds.hpp): setup.runs is its first round; the next is dealt once
+  // every run of this one is back (its records decide the cells), and requests wait until then.
+  PrecisionRounds* const rounds = setup.precision.get();
+  const std::int64_t already = rounds ? setup.journal.scan.runs_done
+                                      : setup.shard.runs() - static_cast<std::int64_t>(setup.runs.size());
   const auto t0 = std::chrono::steady_clock::now();
   std::thread writer([&] {
     out.appended = append_finished_runs(queue, *setup.journal.writer, &setup.journal.scan,
                                         {args.checkpoint_seconds, args.checkpoint_runs}, progress, stop, already);
   });
 
-  Dealer dealer(setup.runs, coordinator_computes() ? ranks : workers);
+  const int dealt_ranks = coordinator_computes() ? ranks : workers;
+  std::vector<std::int64_t> round = setup.runs;
+  auto dealer = std::make_unique<Dealer>(round, dealt_ranks);
+  std::atomic<std::int64_t> round_left{static_cast<std::int64_t>(round.size())};  // dealt or not, not back yet
+  bool rounds_over = rounds == nullptr;  // no run will be dealt after the dealer's
+  const auto returned = [&](const RunRecord& rec) {
+    if (!rounds) return;
+    rounds->add(rec);
+    --round_left;
+  };
   BatchInbox inbox;
   std::atomic<bool> local_done{false};
   std::unique_ptr<RankEngine> engine;
   if (coordinator_computes())
     engine = std::make_unique<RankEngine>(setup.study, EngineOptions{args.threads, args.lanes}, inbox,
-                                          [&](RunRecord&& rec) { queue.push(std::move(rec)); }, stop,
-                                          [&] { local_done.store(true); });
+                                          [&](RunRecord&& rec) {
+                                            returned(rec);
+                                            queue.push(std::move(rec));
+                                          },
+                                          stop, [&] { local_done.store(true); });
   else
     local_done.store(true);
   const std::int64_t local_lanes = lanes_of(args, setup.study);
@@ -300,24 +316,40 @@ int coordinate(const RunArgs& args, RunSetup& setup, int ranks) {
   std::string remote_error;
   Outbox outbox;
   Message m;
+  std::vector<std::pair<int, std::int64_t>> waiting;  // requests (rank, lanes) held until the next round
   // Until every rank's engine has stopped, or at once when the study stops early.
   while (!stop.load() && !(workers_done == workers && local_done.load())) {
     bool busy = false;
+    if (!rounds_over && dealer->empty() && round_left.load() == 0) {  // every run of the round is back
+      round = rounds->next_runs();
+      dealer = std::make_unique<Dealer>(round, dealt_ranks);
+      round_left.store(static_cast<std::int64_t>(round.size()));
+      rounds_over = round.empty();
+    }
+    const bool no_more = dealer->empty() && rounds_over;
+    for (auto it = waiting.begin(); it != waiting.end() && (no_more || !dealer->empty());) {
+      outbox.post(bytes_vector(no_more ? std::vector<std::int64_t>{} : dealer->deal(it->second)), it->first, kTagBatch);
+      it = waiting.erase(it);
+    }
     if (engine && !inbox.ended()) {
-      if (dealer.empty()) inbox.end();
-      else if (inbox.waiting() == 0) inbox.put(dealer.deal(local_lanes));
+      if (no_more) inbox.end();
+      else if (!dealer->empty() && inbox.waiting() == 0) inbox.put(dealer->deal(local_lanes));
     }
     while (!stop.load() && try_receive(&m)) {
       busy = true;
       const std::size_t r = static_cast<std::size_t>(m.source);
       if (m.tag == kTagRequest) {
-        outbox.post(bytes_vector(dealer.empty() ? std::vector<std::int64_t>{} : dealer.deal(value_of<std::int64_t>(m.bytes))),
-                    m.source, kTagBatch);
+        if (dealer->empty() && !rounds_over) waiting.emplace_back(m.source, value_of<std::int64_t>(m.bytes));
+        else
+          outbox.post(bytes_vector(dealer->empty() ? std::vector<std::int64_t>{}
+                                                   : dealer->deal(value_of<std::int64_t>(m.bytes))),
+                      m.source, kTagBatch);
       } else if (m.tag == kTagRecord) {
         try {
           RunRecord rec = results::decode_run_record(m.bytes.data(), m.bytes.size(), shape,
                                                      "the run record from rank " + std::to_string(m.source));
           remote_steps += rec.n_steps;
+          returned(rec);
           queue.push(std::move(rec));
         } catch (const std::exception& e) {
           remote_error = e.what();
@@ -477,9 +509,7 @@ int mpi_run(const RunArgs& args, int rank, int ranks) {
   std::string toml;
   if (rank == 0) {
     try {
-      RunArgs under_mpi = args;
-      under_mpi.mpi = true;
-      setup = std::make_unique<RunSetup>(prepare_run(under_mpi));
+      setup = std::make_unique<RunSetup>(prepare_run(args));
       toml = setup->study.resolved_toml;
       head[1] = static_cast<std::int64_t>(toml.size());
     } catch (const CommandError& e) {

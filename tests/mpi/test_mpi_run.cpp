@@ -1,7 +1,8 @@
 // `mpirun -n P hmco run` (a build with MPI): one result file, dataset for dataset the one-process file,
 // for P = 1, 2, 3 and any --threads; SIGTERM mid-study (to mpirun, and to every rank as a scheduler
 // sends it) keeps the finished runs and prints the resume command; a rank killed mid-study is
-// reported and the finished runs are kept; --resume with another P completes the uninterrupted file.
+// reported and the finished runs are kept; --resume with another P completes the uninterrupted file;
+// a precision study's rounds are dealt to the ranks and give the one-process file.
 //
 // The reference is the one-process run of the same binary (tests/reliability/study_fixtures.hpp),
 // compared with compare_results (every variable) and h5diff (every dataset; root attributes such
@@ -120,6 +121,27 @@ INSTANTIATE_TEST_SUITE_P(
       if (!info.param.env.empty()) name += "_writer_only";
       return name;
     });
+
+// A precision study ([study.precision]): rank 0 deals each round's batches once the last round's runs
+// are back (studies/cli/precision_rounds.hpp); the file is the one-process file.
+TEST(MpiPrecision, SameDatasetsAsOneProcess) {
+  const fs::path dir = scratch_dir(), ref = dir / "ref.h5";
+  const std::string study = std::string(hmco::test::source_dir()) + "/tests/reliability/data/precision_study.toml";
+  ASSERT_EQ(run({hmco::test::hmco_exe(), "run", study, "-o", ref.string(), "-q", "--threads", "2"}, dir, "ref").code, 0);
+  for (const Layout& layout : {Layout{2, {"--threads", "1", "--lanes", "4"}, {}}, Layout{3, {"--threads", "1"}, {}},
+                               Layout{3, {"--threads", "1", "--lanes", "3"}, {"HMCO_MPI_COORDINATOR_COMPUTES=0"}}}) {
+    SCOPED_TRACE(::testing::PrintToString(layout));
+    const fs::path out = output_in(dir / ("P" + std::to_string(layout.ranks) + std::to_string(layout.env.size())));
+    const Outcome o = run(joined(joined(mpirun(layout.ranks), {hmco::test::hmco_exe(), "run", study, "-o", out.string(), "-q"}),
+                                 layout.engine),
+                          dir, "mpirun", joined(kMpiEnv, layout.env));
+    ASSERT_TRUE(exited_cleanly(o));
+    ASSERT_EQ(o.code, 0) << o.err;
+    EXPECT_EQ(compare_results(ref, out), "");
+    EXPECT_EQ(h5diff_datasets(ref, out, dir), "");
+    EXPECT_EQ(files_in(out.parent_path()), std::vector<std::string>{"out.h5"});
+  }
+}
 
 // ---- stopping mid-study ----
 
