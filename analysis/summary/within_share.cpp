@@ -53,7 +53,7 @@ WithinShare::WithinShare(const Study& study)
 Share WithinShare::operator()(std::int32_t cell, const std::vector<const RunRecord*>& runs, double confidence) {
   if (!scenario_ || !scenario_->optimum) return wilson(0, 0, confidence);
   results::ResultFile& f = frame_;
-  const std::size_t n = runs.size(), p = static_cast<std::size_t>(f.params), u = static_cast<std::size_t>(f.updates);
+  const std::size_t n = runs.size(), p = static_cast<std::size_t>(f.params);
   f.runs = static_cast<std::int64_t>(n);
   f.cell.assign(n, cell);
   f.replicate.resize(n);
@@ -62,7 +62,7 @@ Share WithinShare::operator()(std::int32_t cell, const std::vector<const RunReco
   f.theta_final.resize(n * p);
   f.output_values.assign(f.outputs.size(), {});
   for (std::size_t o = 0; o < f.outputs.size(); ++o)
-    f.output_values[o].assign(n * (f.outputs[o].per_update ? u : 1), std::numeric_limits<double>::quiet_NaN());
+    if (!f.outputs[o].per_update) f.output_values[o].assign(n, std::numeric_limits<double>::quiet_NaN());
   std::vector<std::int64_t> kept;
   for (std::size_t i = 0; i < n; ++i) {
     const RunRecord& r = *runs[i];
@@ -71,8 +71,7 @@ Share WithinShare::operator()(std::int32_t cell, const std::vector<const RunReco
     f.n_updates[i] = r.n_updates;
     std::copy(r.theta_final.begin(), r.theta_final.end(), f.theta_final.begin() + static_cast<std::ptrdiff_t>(i * p));
     for (std::size_t o = 0; o < f.outputs.size() && o < r.outputs.size(); ++o)
-      std::copy(r.outputs[o].begin(), r.outputs[o].end(),
-                f.output_values[o].begin() + static_cast<std::ptrdiff_t>(i * (f.outputs[o].per_update ? u : 1)));
+      if (!f.outputs[o].per_update && r.outputs[o].size() == 1) f.output_values[o][i] = r.outputs[o][0];
     if (is_kept(r.status)) kept.push_back(static_cast<std::int64_t>(i));
   }
   SummaryOptions options;  // the bands of `hmco summarize`'s defaults

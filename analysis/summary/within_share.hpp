@@ -4,7 +4,8 @@
 // the scenario's optimum (scenario_summary.hpp) judges the cell's kept runs and statistics.hpp's
 // Wilson interval bounds the share — on a ResultFile built from the study and the runs' records
 // instead of one read from disk. Only the per-run values an optimum reads are filled in (status,
-// n_updates, θ_final, the scenario outputs); the traces stay empty.
+// n_updates, θ_final, the per-run scenario outputs such as human_x_final); the traces and the
+// per-update outputs are not held (ResultFile::output gives nullptr for them).
 #include <cstdint>
 #include <toml++/toml.h>
 #include <vector>

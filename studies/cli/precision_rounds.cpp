@@ -9,7 +9,8 @@
 namespace hmco::cli {
 
 PrecisionRounds::PrecisionRounds(const Study& study, std::int64_t first_cell, std::int64_t end_cell)
-    : study_(study), first_cell_(first_cell), end_cell_(end_cell), metric_(study) {
+    : study_(study), first_cell_(first_cell), end_cell_(end_cell), outputs_(study_output_columns(study)),
+      metric_(study) {
   const std::size_t n = study.cells.size();
   state_.resize(n);
   cells_.replicates.assign(n, 0);
@@ -27,7 +28,9 @@ bool PrecisionRounds::add(const RunRecord& record) {
   kept->status = record.status;
   kept->n_updates = record.n_updates;
   kept->theta_final = record.theta_final;
-  kept->outputs = record.outputs;
+  kept->outputs.resize(record.outputs.size());
+  for (std::size_t o = 0; o < record.outputs.size(); ++o)
+    if (o < outputs_.size() && !outputs_[o].per_update) kept->outputs[o] = record.outputs[o];
   const std::lock_guard lock(mutex_);
   Cell& c = state_.at(static_cast<std::size_t>(record.spec.cell));
   if (c.runs.empty()) c.runs.resize(static_cast<std::size_t>(study_.precision_max_replicates));
@@ -59,7 +62,8 @@ void PrecisionRounds::judge(std::int32_t cell, std::int64_t end) {
   cells_.stop[i] = met ? results::StopReason::kPrecisionMet : results::StopReason::kMaxReplicates;
   cells_.estimate[i] = share.n > 0 ? share.p : std::numeric_limits<double>::quiet_NaN();
   cells_.half_width[i] = half;
-  c.runs.resize(static_cast<std::size_t>(end));  // a decided cell keeps only its own runs
+  c.runs.clear();  // a decided cell needs only its count: its runs are in the journal
+  c.runs.shrink_to_fit();
 }
 
 std::vector<std::int64_t> PrecisionRounds::next_runs() {

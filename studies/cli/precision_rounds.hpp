@@ -34,14 +34,16 @@ class PrecisionRounds {
   // cell · max_replicates + replicate) of each undecided cell's current batch that are not here
   // yet, ascending. Empty: every cell is decided. Not concurrent with add().
   std::vector<std::int64_t> next_runs();
-  // Runs handed to add() that the decided cells keep (the runs the result file holds).
+  // The runs the decided cells hold (the runs the result file holds).
   std::int64_t runs_kept() const;
   // Each cell's outcome; every cell must be decided (next_runs() returned empty).
   const results::PrecisionCells& outcome() const { return cells_; }
 
  private:
   struct Cell {
-    std::vector<std::unique_ptr<RunRecord>> runs;  // by replicate, as they arrive (null: not yet)
+    // By replicate, as they arrive (null: not yet), holding what the metric reads: status,
+    // n_updates, θ_final and the per-run outputs (no traces); dropped once the cell is decided.
+    std::vector<std::unique_ptr<RunRecord>> runs;
     std::int64_t batches = 0;                      // complete batches judged not precise enough
     bool decided = false;
   };
@@ -50,6 +52,7 @@ class PrecisionRounds {
 
   const Study& study_;
   std::int64_t first_cell_, end_cell_;
+  std::vector<OutputColumn> outputs_;  // the study's scenario outputs: only the per-run ones are kept
   std::vector<Cell> state_;
   results::PrecisionCells cells_;
   summary::WithinShare metric_;

@@ -63,9 +63,14 @@ Tables tables_of(const results::ResultFile& file, const std::string& path, const
   const std::vector<summary::CellSummary> cells = summary::summarize(file);
   std::int64_t finished = 0;
   for (Status st : file.status) finished += st != Status::kPending;
+  // A precision study's cells have runs of their own (FORMAT.md §4.4).
+  const std::string shape =
+      file.precision ? std::to_string(file.cells) + " cells, each until the 95% CI of " + file.precision->metric +
+                           " has half-width ≤ " + bound_text(file.precision->half_width) + " (at most " +
+                           std::to_string(file.replicates) + " replicates)"
+                     : std::to_string(file.cells) + " cells × " + std::to_string(file.replicates) + " replicates";
   const std::string title =
-      "study " + file.study_name + ": " + std::to_string(file.cells) + " cells × " + std::to_string(file.replicates) +
-      " replicates, " + std::to_string(finished) + "/" + std::to_string(file.runs) + " runs finished (" + path + ")" +
+      "study " + file.study_name + ": " + shape + ", " + std::to_string(finished) + "/" + std::to_string(file.runs) + " runs finished (" + path + ")" +
       (file.cells_correlated ? "; streams paired: cells share noise per replicate (correlated)" : "") +
       (note.empty() ? "" : "\n" + note);
   return {summary::format_table(cells, {}, title), csv ? summary::format_csv(cells) : std::string()};

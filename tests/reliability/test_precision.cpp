@@ -104,14 +104,23 @@ TEST_P(PrecisionStreams, EveryRunEqualsTheFixedStudysRunOfTheSameCellAndReplicat
 INSTANTIATE_TEST_SUITE_P(Streams, PrecisionStreams, ::testing::Values("independent", "paired"));
 
 // The file's cell outcome is the rule's, and its estimate and CI are summarize's `within` of the cell.
-class PrecisionTarget : public ::testing::TestWithParam<const char*> {};
+struct Target {
+  const char* half_width;
+  bool adapting_human;  // the optimum then reads a per-run output (human_x_final): it is held too
+};
 
-// Half-width 0.12: cells stop early (precision met); 0.05: every cell runs to max_replicates.
+class PrecisionTarget : public ::testing::TestWithParam<Target> {};
+
+// Half-width 0.12 (0.15 with an adapting human): cells stop early (precision met); 0.05: every cell
+// runs to max_replicates.
 TEST_P(PrecisionTarget, CellsStopByTheRuleAndStoreSummarizesWithinShare) {
   const fs::path dir = scratch_dir();
-  const std::string target = GetParam();
-  const results::ResultFile f =
-      run_and_read(dir, "precise", {"--set", "study.precision.half_width=" + target, "--threads", "2"});
+  const std::string target = GetParam().half_width;
+  std::vector<std::string> args{"--set", "study.precision.half_width=" + target, "--threads", "2"};
+  if (GetParam().adapting_human)
+    args.insert(args.end(), {"--set", "human.adapt=\"two_state\"", "--set", "human.rate_slow=0.05"});
+  const results::ResultFile f = run_and_read(dir, "precise", args);
+  if (GetParam().adapting_human) ASSERT_NE(f.output("human_x_final"), nullptr);
   ASSERT_TRUE(f.precision.has_value());
   const results::FilePrecision& p = *f.precision;
   EXPECT_EQ(p.metric, "share_within");
@@ -139,12 +148,16 @@ TEST_P(PrecisionTarget, CellsStopByTheRuleAndStoreSummarizesWithinShare) {
     }
   }
   EXPECT_EQ(total, f.runs);
-  if (target == "0.12") EXPECT_TRUE(some_met_early) << "the study must have a cell that stops before max_replicates";
+  if (target != "0.05") EXPECT_TRUE(some_met_early) << "the study must have a cell that stops before max_replicates";
   else EXPECT_EQ(f.runs, f.cells * p.max_replicates) << "no cell reaches a half-width of " << target;
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, PrecisionTarget, ::testing::Values("0.12", "0.05"),
-                         [](const auto& info) { return std::string(info.param) == "0.12" ? "Met" : "MaxReplicates"; });
+INSTANTIATE_TEST_SUITE_P(Targets, PrecisionTarget,
+                         ::testing::Values(Target{"0.12", false}, Target{"0.05", false}, Target{"0.15", true}),
+                         [](const auto& info) {
+                           if (info.param.adapting_human) return "MetWithAdaptingHuman";
+                           return std::string(info.param.half_width) == "0.05" ? "MaxReplicates" : "Met";
+                         });
 
 // A journal cut after any number of its records (what a kill leaves: the first runs appended, whole
 // batches or not) resumes to the uninterrupted file.
