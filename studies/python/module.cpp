@@ -138,6 +138,9 @@ PYBIND11_MODULE(_core, m) {
         "The built-in scenarios' declared outputs a schema-2 file held under another name: dicts with kind, name, "
         "schema2_name, per_update, long_name, units (engine/scenarios/run_output.hpp)");
 
+  m.def("precision_cell_variables", &precision_cell_variables,
+        "The variables over `cell` that a precision study's file adds (analysis/results/schema.hpp)");
+
   add_sensitivity(m);
 
   py::class_<RunResult>(m, "RunResult")

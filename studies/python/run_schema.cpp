@@ -41,6 +41,12 @@ py::list run_variables() {
   return rows;
 }
 
+py::tuple precision_cell_variables() {
+  py::list names;
+  for (const std::string_view name : results::kPrecisionCellVariables) names.append(std::string(name));
+  return py::tuple(names);
+}
+
 py::list schema2_outputs() {
   py::list rows;
   for (const ScenarioRegistration& reg : scenarios())

@@ -10,5 +10,7 @@ namespace hmco::python {
 pybind11::list run_variables();
 // The built-in scenarios' outputs that a schema-2 file held under another name (RunOutput::schema2_name).
 pybind11::list schema2_outputs();
+// The variables over `cell` a precision study's file adds (analysis/results/schema.hpp).
+pybind11::tuple precision_cell_variables();
 
 }  // namespace hmco::python

@@ -23,7 +23,7 @@ def _fill(value):
     return "NAN" if isinstance(value, float) and math.isnan(value) else repr(value)
 
 
-def render(rows, outputs=()):
+def render(rows, outputs=(), precision=()):
     lines = [_HEADER, "# name: (dims, element kind, element bytes, _FillValue attribute or None)", "RUN_VARIABLES = {"]
     lines += [f"    {r['name']!r}: ({tuple(r['dims'])!r}, {r['kind']!r}, {r['size']}, {_fill(r['fill'])}),"
               for r in rows]
@@ -43,7 +43,8 @@ def render(rows, outputs=()):
         lines += [f"        ({o['name']!r}, {o['schema2_name']!r}, {o['per_update']!r}, {o['long_name']!r}, {o['units']!r}),"
                   for o in outputs if o["kind"] == k]
         lines.append("    ),")
-    lines += ["}", ""]
+    lines += ["}", "# The variables over `cell` that a precision study's file adds.",
+              "PRECISION_CELL_VARIABLES = (" + ", ".join(repr(n) for n in precision) + ("," if len(precision) == 1 else "") + ")", ""]
     return "\n".join(lines)
 
 
@@ -57,7 +58,7 @@ def _core_from(path):
 
 if __name__ == "__main__":
     core = _core_from(os.environ["HMCO_CORE"])
-    SCHEMA_PY.write_text(render(core.run_variables(), core.schema2_outputs()))
+    SCHEMA_PY.write_text(render(core.run_variables(), core.schema2_outputs(), core.precision_cell_variables()))
     print(f"wrote {SCHEMA_PY}", file=sys.stderr)
     sys.exit(0)
 
@@ -73,7 +74,8 @@ def _rows():
 
 @needs_core
 def test_generated_schema_is_current():
-    assert SCHEMA_PY.read_text() == render(_rows(), hmco.study._core().schema2_outputs()), "regenerate: python3 tests/python/test_python_run_schema.py"
+    assert SCHEMA_PY.read_text() == render(_rows(), hmco.study._core().schema2_outputs(),
+                                        hmco.study._core().precision_cell_variables()), "regenerate: python3 tests/python/test_python_run_schema.py"
 
 
 @needs_core

@@ -55,3 +55,5 @@ SCHEMA2_OUTPUTS = {
         ('human_kp_final', 'human_kp_final', False, 'stiffness k_ph of the adapting human at the end of the run (NaN for a fixed human)', 'N m/rad'),
     ),
 }
+# The variables over `cell` that a precision study's file adds.
+PRECISION_CELL_VARIABLES = ('cell_replicates', 'stop_reason', 'precision_estimate', 'precision_ci_half_width')

@@ -20,7 +20,7 @@ OPTIONAL_VARIABLES = _run_schema.OPTIONAL_VARIABLES
 STRING_VARIABLES = {"param_name": ("param",), "param_units": ("param",), "agent_name": ("agent",)}
 DESIGN_POINT = "design_point"  # int32 (cell) with a [design] (FORMAT.md §4.3); a reserved name
 # Over `cell` in a precision study's file (FORMAT.md §4.4; schema.hpp kPrecisionCellVariables); reserved.
-PRECISION_CELL_VARIABLES = ("cell_replicates", "stop_reason", "precision_estimate", "precision_ci_half_width")
+PRECISION_CELL_VARIABLES = _run_schema.PRECISION_CELL_VARIABLES
 # Variables with a leading `run` dimension that every file has (episode_return is optional).
 REQUIRED_VARIABLES = tuple(n for n in RUN_VARIABLES if n not in OPTIONAL_VARIABLES) + tuple(STRING_VARIABLES)
 H5_NAMES = _run_schema.H5_NAMES
