@@ -102,12 +102,16 @@ inline double uniform_open(std::uint64_t x) { return (small_uint_to_double(x) + 
 // with our own log and sincos (fast_math.hpp) so it vectorises and gives the same bits on every
 // CPU. With 32-bit uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has
 // probability < 1e-11.
-inline void box_muller(std::uint64_t a, std::uint64_t b, double* n0, double* n1) {  // a, b < 2³²: Philox words
-  const double radius = std::sqrt(-2.0 * log_unit(uniform_open(a)));
+// The same from the two words' uniforms: u = uniform_open(a), t = small_uint_to_double(b)·2⁻³².
+inline void box_muller_uniforms(double u, double t, double* n0, double* n1) {
+  const double radius = std::sqrt(-2.0 * log_unit(u));
   double sine, cosine;
-  sincos_turns(small_uint_to_double(b) * 0x1p-32, &sine, &cosine);  // angle 2π·t, t ∈ [0, 1)
+  sincos_turns(t, &sine, &cosine);  // angle 2π·t, t ∈ [0, 1)
   *n0 = radius * cosine;
   *n1 = radius * sine;
+}
+inline void box_muller(std::uint64_t a, std::uint64_t b, double* n0, double* n1) {  // a, b < 2³²: Philox words
+  box_muller_uniforms(uniform_open(a), small_uint_to_double(b) * 0x1p-32, n0, n1);
 }
 
 }  // namespace hmco

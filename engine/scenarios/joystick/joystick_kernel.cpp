@@ -14,27 +14,43 @@
 namespace hmco {
 namespace {
 
-// The joystick step of lanes [begin, end) with ψ given per lane: one branch-free pass over raw
-// arrays (no calls, no byte stores) that the compiler vectorises across lanes. kWide: Philox on
-// 64-bit words (rng.hpp; the AVX-512 level), same numbers.
+// Lanes per chunk of the step kernel's passes: the passes' scratch lives on the stack.
+constexpr int kStepChunk = 128;
+
+// Pass 1 of the step: the step's Philox block per lane, kept as the two uniforms Box–Muller reads
+// (rng.hpp, box_muller: the same operations, split at the word-to-double conversion).
 template <bool kWide>
-[[gnu::always_inline]] inline void joystick_step_body(int begin, int end, std::uint64_t seed, const std::uint64_t* __restrict stream,
-                          const std::uint64_t* __restrict position, const double* __restrict cpsi,
+[[gnu::always_inline]] inline void step_uniforms(int n, std::uint64_t seed, const std::uint64_t* __restrict stream,
+                                                 const std::uint64_t* __restrict position, double* __restrict u,
+                                                 double* __restrict turns) {
+  for (int i = 0; i < n; ++i) {
+    const auto w = draw_block_for<kWide>(seed, stream[i], position[i], DrawPurpose::kStep0);
+    u[i] = uniform_open(w[0]);
+    turns[i] = small_uint_to_double(w[1]) * 0x1p-32;
+  }
+}
+
+// Pass 2: the Box–Muller pair from those uniforms.
+[[gnu::always_inline]] inline void step_normals(int n, const double* __restrict u, const double* __restrict turns,
+                                                double* __restrict noise_x, double* __restrict noise_y) {
+  for (int i = 0; i < n; ++i) box_muller_uniforms(u[i], turns[i], &noise_x[i], &noise_y[i]);
+}
+
+// Pass 3: the environment step of lanes with their normals given.
+[[gnu::always_inline]] inline void step_move(int n, const double* __restrict noise_xs, const double* __restrict noise_ys,
+                          const double* __restrict cpsi,
                           const double* __restrict spsi, const double* __restrict sd, const double* __restrict dts,
                           const double* __restrict side, const double* __restrict tx, const double* __restrict ty,
                           double* __restrict cx, double* __restrict cy, double* __restrict reward,
                           double* __restrict remaining2, double* __restrict score_out) {
-  for (int lane = begin; lane < end; ++lane) {
+  for (int lane = 0; lane < n; ++lane) {
     const double px = cx[lane], py = cy[lane];
     const double dx = tx[lane] - px, dy = ty[lane] - py;
     const double dist = std::sqrt(dx * dx + dy * dy);
     // Divisions are never guarded by a branch (that keeps a loop scalar): divide by a safe value, then select.
     const double inv_dist = dist > 0.0 ? 1.0 / (dist > 0.0 ? dist : 1.0) : 0.0;
     const Vec2 d{dx * inv_dist, dy * inv_dist};  // Eq. 5.1, unit speed
-
-    const auto w = draw_block_for<kWide>(seed, stream[lane], position[lane], DrawPurpose::kStep0);
-    double noise_x, noise_y;
-    box_muller(w[0], w[1], &noise_x, &noise_y);
+    const double noise_x = noise_xs[lane], noise_y = noise_ys[lane];
 
     const double c = cpsi[lane], s = spsi[lane];
     const Vec2 mean = angle_policy_mean(c, s, d);  // μ = R(ψ) d, Eq. 5.3
@@ -55,6 +71,29 @@ template <bool kWide>
     // ∂ log π/∂θ = (∂μ/∂θ)ᵀ (a − μ)/Σ with a − μ = √Σ·ε.
     const double inv_sd = 1.0 / sd[lane];
     score_out[lane] = angle_policy_score(c, s, d, {noise_x * inv_sd, noise_y * inv_sd});
+  }
+}
+
+// The joystick step of lanes [begin, end) with ψ given per lane: branch-free passes over raw
+// arrays (no calls, no byte stores) that the compiler vectorises across lanes. Three passes per
+// chunk, not one loop: one lane's work is a dependency chain of ~300 vector instructions (Philox's
+// ten rounds, then log, sqrt, the move's sqrt and divisions), longer than the out-of-order window,
+// so a single loop waits on latency; short passes let several chunks of lanes overlap. kWide:
+// Philox on 64-bit words (rng.hpp; the AVX-512 level), same numbers.
+template <bool kWide>
+[[gnu::always_inline]] inline void joystick_step_body(int begin, int end, std::uint64_t seed, const std::uint64_t* __restrict stream,
+                          const std::uint64_t* __restrict position, const double* __restrict cpsi,
+                          const double* __restrict spsi, const double* __restrict sd, const double* __restrict dts,
+                          const double* __restrict side, const double* __restrict tx, const double* __restrict ty,
+                          double* __restrict cx, double* __restrict cy, double* __restrict reward,
+                          double* __restrict remaining2, double* __restrict score_out) {
+  alignas(64) double u[kStepChunk], turns[kStepChunk], noise_x[kStepChunk], noise_y[kStepChunk];
+  for (int first = begin; first < end; first += kStepChunk) {
+    const int n = std::min(kStepChunk, end - first);
+    step_uniforms<kWide>(n, seed, stream + first, position + first, u, turns);
+    step_normals(n, u, turns, noise_x, noise_y);
+    step_move(n, noise_x, noise_y, cpsi + first, spsi + first, sd + first, dts + first, side + first, tx + first,
+              ty + first, cx + first, cy + first, reward + first, remaining2 + first, score_out + first);
   }
 }
 
