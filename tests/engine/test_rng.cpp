@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
+#include "engine/isa.hpp"
+#include "engine/philox_lanes.hpp"
 #include "engine/rng.hpp"
 
 namespace hmco {
@@ -36,6 +39,45 @@ TEST(Philox, WideWordsEqualTheThirtyTwoBitForm) {
       for (int j = 0; j < 4; ++j) ASSERT_EQ(b[j], a[j]) << "draw " << i << " word " << j;
     }
   }
+}
+
+// The per-level lane functions give draw_block's words 0 and 1 as exact doubles, for every lane
+// of whole vectors (and say so: the count returned), with seeds, stream ids and positions over
+// the whole 64-bit range (their top bits included) and several purposes.
+TEST(Philox, LaneFunctionsEqualDrawBlockAtEveryLevel) {
+  const int n = 1003;  // not a multiple of any width: the count returned stops at the last whole vector
+  std::vector<std::uint64_t> stream(n), position(n);
+  for (int i = 0; i < n; ++i) {
+    stream[i] = 0xff00ff00ff00ffull * i + (1ull << 63) * (i & 1) + (0xabull << 56) * (i % 3);
+    position[i] = 0x123456789abcull * i + (i % 5 == 0 ? 0xffffffff00000000ull : 0) + (i % 7 == 0 ? 0xffffffffull : 0);
+  }
+  using LaneFunction = int (*)(int, std::uint64_t, const std::uint64_t*, const std::uint64_t*, DrawPurpose, double*,
+                               double*);
+  const struct {
+    Isa isa;
+    LaneFunction f;
+    int width;
+  } levels[] = {{Isa::kBaseline, philox_words01_sse2, 2}, {Isa::kAvx2, philox_words01_avx2, 4},
+                {Isa::kAvx512, philox_words01_avx512, 8}};
+  int tested = 0;
+  for (const auto& level : levels) {
+    if (!isa_supported(level.isa)) continue;
+    ++tested;
+    for (std::uint64_t seed : {0ull, 1ull, 0x9e3779b97f4a7c15ull, ~0ull}) {
+      for (DrawPurpose p : {DrawPurpose::kStep0, DrawPurpose::kStep1, DrawPurpose::kHumanNoise, DrawPurpose::kDesign}) {
+        std::vector<double> w0(n, -1.0), w1(n, -1.0);
+        const int done = level.f(n, seed, stream.data(), position.data(), p, w0.data(), w1.data());
+        ASSERT_EQ(done, n - n % level.width) << isa_name(level.isa);
+        for (int i = 0; i < done; ++i) {
+          const Philox4x32Block want = draw_block(seed, stream[i], position[i], p);
+          ASSERT_EQ(w0[i], small_uint_to_double(want[0])) << isa_name(level.isa) << " lane " << i;
+          ASSERT_EQ(w1[i], small_uint_to_double(want[1])) << isa_name(level.isa) << " lane " << i;
+        }
+        for (int i = done; i < n; ++i) ASSERT_EQ(w0[i], -1.0) << "lanes after the last whole vector are the caller's";
+      }
+    }
+  }
+  EXPECT_GE(tested, 1);
 }
 
 TEST(Philox, KnownAnswerOfTheRandom123Paper) {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/fast_math.hpp"
+#include "engine/philox_lanes.hpp"
 #include "engine/policy/angle_policy.hpp"
 #include "engine/policy/rbf_field.hpp"
 #include "engine/policy/score_rows.hpp"
@@ -17,23 +18,28 @@ namespace {
 // Lanes per chunk of the step kernel's passes: the passes' scratch lives on the stack.
 constexpr int kStepChunk = 128;
 
-// Pass 1 of the step: the step's Philox block per lane, kept as the two uniforms Box–Muller reads
-// (rng.hpp, box_muller: the same operations, split at the word-to-double conversion).
-template <bool kWide>
-[[gnu::always_inline]] inline void step_uniforms(int n, std::uint64_t seed, const std::uint64_t* __restrict stream,
-                                                 const std::uint64_t* __restrict position, double* __restrict u,
-                                                 double* __restrict turns) {
-  for (int i = 0; i < n; ++i) {
-    const auto w = draw_block_for<kWide>(seed, stream[i], position[i], DrawPurpose::kStep0);
-    u[i] = uniform_open(w[0]);
-    turns[i] = small_uint_to_double(w[1]) * 0x1p-32;
+// Pass 1 of the step: words 0 and 1 of the step's Philox block per lane, as doubles
+// (engine/philox_lanes.hpp; the lanes after the last whole vector by draw_block).
+template <Isa kIsa>
+[[gnu::always_inline]] inline void step_words(int n, std::uint64_t seed, const std::uint64_t* __restrict stream,
+                                              const std::uint64_t* __restrict position, double* __restrict word0,
+                                              double* __restrict word1) {
+  int i = 0;
+  if constexpr (kIsa == Isa::kAvx512) i = philox_words01_avx512(n, seed, stream, position, DrawPurpose::kStep0, word0, word1);
+  else if constexpr (kIsa == Isa::kAvx2) i = philox_words01_avx2(n, seed, stream, position, DrawPurpose::kStep0, word0, word1);
+  else i = philox_words01_sse2(n, seed, stream, position, DrawPurpose::kStep0, word0, word1);
+  for (; i < n; ++i) {
+    const Philox4x32Block w = draw_block(seed, stream[i], position[i], DrawPurpose::kStep0);
+    word0[i] = small_uint_to_double(w[0]);
+    word1[i] = small_uint_to_double(w[1]);
   }
 }
 
-// Pass 2: the Box–Muller pair from those uniforms.
-[[gnu::always_inline]] inline void step_normals(int n, const double* __restrict u, const double* __restrict turns,
+// Pass 2: the Box–Muller pair from those words (rng.hpp, box_muller: uniform_open(w₀), w₁·2⁻³²).
+[[gnu::always_inline]] inline void step_normals(int n, const double* __restrict word0, const double* __restrict word1,
                                                 double* __restrict noise_x, double* __restrict noise_y) {
-  for (int i = 0; i < n; ++i) box_muller_uniforms(u[i], turns[i], &noise_x[i], &noise_y[i]);
+  for (int i = 0; i < n; ++i)
+    box_muller_uniforms((word0[i] + 0.5) * 0x1p-32, word1[i] * 0x1p-32, &noise_x[i], &noise_y[i]);
 }
 
 // Pass 3: the environment step of lanes with their normals given.
@@ -78,20 +84,19 @@ template <bool kWide>
 // arrays (no calls, no byte stores) that the compiler vectorises across lanes. Three passes per
 // chunk, not one loop: one lane's work is a dependency chain of ~300 vector instructions (Philox's
 // ten rounds, then log, sqrt, the move's sqrt and divisions), longer than the out-of-order window,
-// so a single loop waits on latency; short passes let several chunks of lanes overlap. kWide:
-// Philox on 64-bit words (rng.hpp; the AVX-512 level), same numbers.
-template <bool kWide>
+// so a single loop waits on latency; short passes let several chunks of lanes overlap.
+template <Isa kIsa>
 [[gnu::always_inline]] inline void joystick_step_body(int begin, int end, std::uint64_t seed, const std::uint64_t* __restrict stream,
                           const std::uint64_t* __restrict position, const double* __restrict cpsi,
                           const double* __restrict spsi, const double* __restrict sd, const double* __restrict dts,
                           const double* __restrict side, const double* __restrict tx, const double* __restrict ty,
                           double* __restrict cx, double* __restrict cy, double* __restrict reward,
                           double* __restrict remaining2, double* __restrict score_out) {
-  alignas(64) double u[kStepChunk], turns[kStepChunk], noise_x[kStepChunk], noise_y[kStepChunk];
+  alignas(64) double word0[kStepChunk], word1[kStepChunk], noise_x[kStepChunk], noise_y[kStepChunk];
   for (int first = begin; first < end; first += kStepChunk) {
     const int n = std::min(kStepChunk, end - first);
-    step_uniforms<kWide>(n, seed, stream + first, position + first, u, turns);
-    step_normals(n, u, turns, noise_x, noise_y);
+    step_words<kIsa>(n, seed, stream + first, position + first, word0, word1);
+    step_normals(n, word0, word1, noise_x, noise_y);
     step_move(n, noise_x, noise_y, cpsi + first, spsi + first, sd + first, dts + first, side + first, tx + first,
               ty + first, cx + first, cy + first, reward + first, remaining2 + first, score_out + first);
   }
@@ -105,12 +110,12 @@ template <bool kWide>
 #define HMCO_JOYSTICK_KERNEL_CALL \
   begin, end, seed, stream, position, cpsi, spsi, sd, dts, side, tx, ty, cx, cy, reward, remaining2, score_out
 
-void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL); }
+void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body<Isa::kBaseline>(HMCO_JOYSTICK_KERNEL_CALL); }
 [[gnu::target("avx2")]] void kernel_avx2(HMCO_JOYSTICK_KERNEL_ARGS) {
-  joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL);
+  joystick_step_body<Isa::kAvx2>(HMCO_JOYSTICK_KERNEL_CALL);
 }
 [[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void kernel_avx512(HMCO_JOYSTICK_KERNEL_ARGS) {
-  joystick_step_body<true>(HMCO_JOYSTICK_KERNEL_CALL);
+  joystick_step_body<Isa::kAvx512>(HMCO_JOYSTICK_KERNEL_CALL);
 }
 
 
