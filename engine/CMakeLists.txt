@@ -26,3 +26,10 @@ target_link_libraries(hmco_plugin INTERFACE Eigen3::Eigen)
 target_compile_features(hmco_plugin INTERFACE cxx_std_20)
 target_compile_definitions(hmco_plugin INTERFACE HMCO_PLUGIN_VERSION="${PROJECT_VERSION}")
 target_compile_options(hmco_plugin INTERFACE ${hmco_compile_options})
+
+# The joystick step kernel's passes are long floating-point chains (log, sincos, Philox rounds);
+# GCC's first scheduling pass (off by default on x86) interleaves their independent operations:
+# measured 5.2 -> 4.9 ns per lane-step at AVX-512, 10.3 -> 9.8 at AVX2 (2-core AMD EPYC). It
+# reorders, never changes, operations: the same bits.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/joystick/joystick_step_kernel.cpp
+                            PROPERTIES COMPILE_OPTIONS -fschedule-insns)
