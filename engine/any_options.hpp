@@ -27,7 +27,7 @@ class AnyOptions {
   template <class T>
   const T* get() const {
     for (const auto& box : boxes_)
-      if (const auto* held = dynamic_cast<const Held<T>*>(box.get())) return &held->value;
+      if (const auto* held = as<T>(box.get())) return &held->value;
     return nullptr;
   }
   // Stores `value` as the box of type T (replacing the one there was).
@@ -39,7 +39,7 @@ class AnyOptions {
   template <class T>
   T& edit() {
     for (auto& box : boxes_) {
-      if (auto* held = dynamic_cast<Held<T>*>(box.get())) {
+      if (auto* held = as<T>(box.get())) {
         if (box.use_count() != 1) {
           auto copy = std::make_shared<Held<T>>(held->value);
           held = copy.get();
@@ -75,6 +75,18 @@ class AnyOptions {
     bool is_default() const override { return value == T{}; }
     T value;
   };
+
+  // The box as Held<T>, or nullptr. Held is final, so comparing the dynamic type is what
+  // dynamic_cast would conclude, without its hierarchy walk (a scenario reads its options at
+  // every episode start).
+  template <class T>
+  static const Held<T>* as(const Base* box) {
+    return typeid(*box) == typeid(Held<T>) ? static_cast<const Held<T>*>(box) : nullptr;
+  }
+  template <class T>
+  static Held<T>* as(Base* box) {
+    return typeid(*box) == typeid(Held<T>) ? static_cast<Held<T>*>(box) : nullptr;
+  }
 
   // Every box of this one equals other's box of its type, or T{} when other has none.
   bool covers(const AnyOptions& other) const {
