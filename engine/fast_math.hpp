@@ -85,7 +85,8 @@ inline double exp_bounded(double x) {
 // Max error ≈ 1 ulp.
 inline void sincos_turns(double t, double* sine, double* cosine) {
   const double quarters = t * 4.0;                           // exact: power of two
-  const double k = (quarters + 0x1p52) - 0x1p52;             // nearest integer 0..4 (ties to even)
+  const double rounded = quarters + 0x1p52;                  // k in the low mantissa bits
+  const double k = rounded - 0x1p52;                         // nearest integer 0..4 (ties to even)
   const double x = (quarters - k) * (std::numbers::pi / 2);  // |x| ≤ π/4
   const double x2 = x * x;
   double sp = -1.0 / 1307674368000.0;  // −1/15!
@@ -105,11 +106,17 @@ inline void sincos_turns(double t, double* sine, double* cosine) {
   cp = cp * x2 + 1.0 / 24.0;
   cp = cp * x2 - 0.5;
   const double c = 1.0 + x2 * cp;
-  // Angle = k·π/2 + x; k = 4 is a full turn.
-  const bool swap = (k == 1.0) | (k == 3.0);  // | not ||: no branch, so callers vectorise
-  const double sin_abs = swap ? c : s, cos_abs = swap ? s : c;
-  *sine = ((k == 2.0) | (k == 3.0)) ? -sin_abs : sin_abs;
-  *cosine = ((k == 1.0) | (k == 2.0)) ? -cos_abs : cos_abs;
+  // Angle = k·π/2 + x; k = 4 is a full turn. The quadrant q = k mod 4 from k's bits: odd q swaps
+  // sine and cosine, q = 2, 3 negate the sine and q = 1, 2 the cosine, by flipping the sign bit
+  // (what unary minus does). A NaN t leaves q = 0: no swap, no sign change.
+  // All in 64-bit and/or/xor/shift (no 64-bit integer compare, which SSE2 lacks), so it vectorises there too.
+  const std::uint64_t q = std::bit_cast<std::uint64_t>(k == k ? rounded : 0x1p52) & 3;
+  const std::uint64_t swap = 0 - (q & 1);  // all ones for odd q
+  const std::uint64_t sb = std::bit_cast<std::uint64_t>(s), cb = std::bit_cast<std::uint64_t>(c);
+  const std::uint64_t flip = (sb ^ cb) & swap;  // swapping = xor-ing both with their difference
+  const std::uint64_t sin_abs = sb ^ flip, cos_abs = cb ^ flip;
+  *sine = std::bit_cast<double>(sin_abs ^ ((q & 2) << 62));
+  *cosine = std::bit_cast<double>(cos_abs ^ (((q + 1) & 2) << 62));
 }
 
 // sin and cos of an angle in radians: reduced to turns in [0, 1) first (one rounding of the

@@ -36,6 +36,32 @@ TEST(FastMath, LogAndSincosWithinAnUlpOfLibm) {
   EXPECT_TRUE(std::isfinite(s) && std::isfinite(c));
 }
 
+// sincos_turns picks the quadrant from k's bits: right at and beside every quarter turn (t = 1 a
+// full turn), and a NaN turn gives NaN unchanged (no swap, no sign flip).
+TEST(FastMath, SincosTurnsQuadrantsAtTheirBoundaries) {
+  for (int q = 0; q <= 4; ++q) {
+    double t = q * 0.25;
+    for (int i = 0; i < 40; ++i) t = std::nextafter(t, -1.0);
+    for (int i = 0; i < 80; ++i, t = std::nextafter(t, 2.0)) {
+      if (t < 0.0 || t > 1.0) continue;
+      double s, c;
+      sincos_turns(t, &s, &c);
+      const long double angle = 2.0L * 3.141592653589793238462643383279502884L * t;
+      ASSERT_LE(std::fabs(s - static_cast<double>(sinl(angle))), 2.3e-16) << t;
+      ASSERT_LE(std::fabs(c - static_cast<double>(cosl(angle))), 2.3e-16) << t;
+    }
+  }
+  const double nan = std::nan("");
+  double s, c;
+  sincos_turns(nan, &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  EXPECT_EQ(std::signbit(s), std::signbit(nan));
+  EXPECT_EQ(std::signbit(c), std::signbit(nan));
+  sincos_turns(-nan, &s, &c);
+  EXPECT_EQ(std::signbit(s), std::signbit(-nan));
+  EXPECT_EQ(std::signbit(c), std::signbit(-nan));
+}
+
 TEST(Isa, JoystickKernelIsBitIdenticalAcrossLevels) {
   const int n = 1003;  // odd: vector bodies and scalar tails both run
   std::vector<std::uint64_t> stream(n), position(n);
