@@ -33,7 +33,10 @@ inline ComponentEstimate estimate_component(int n, const ComponentSums& s) {
   e.gradient = (s.zg - b * s.z) / n;
   if (n >= 2) {
     const double sum_x2 = s.z2g2 - 2.0 * b * s.z2g + b * b * s.z2;
-    const double variance = std::fmax(0.0, (sum_x2 - n * e.gradient * e.gradient) / (n - 1));
+    // max(0, v), NaN → 0, as std::fmax but inline (fmax is a libm call at every episode's SE test);
+    // a −0 that fmax might keep becomes +0, which no comparison of std_error can tell apart.
+    const double raw = (sum_x2 - n * e.gradient * e.gradient) / (n - 1);
+    const double variance = raw > 0.0 ? raw : 0.0;
     e.std_error = std::sqrt(variance / n);
   }
   return e;
