@@ -1,6 +1,6 @@
 #pragma once
-// Philox4x32-10 blocks of many lanes at once, written with each ISA level's intrinsics: words 0 and 1
-// of block (seed, stream[i], position[i], purpose) for lanes i in [0, n), as doubles (the exact
+// Philox4x32-10 blocks of many lanes at once, on GCC vector types with each ISA level's pmuludq:
+// words 0 and 1 of block (seed, stream[i], position[i], purpose) for lanes i in [0, n), as doubles (the exact
 // integers 0 … 2³² − 1, what small_uint_to_double gives). The same words as draw_block bit for bit
 // (tests/engine/test_rng.cpp), at a fraction of the instructions the vectoriser makes of the
 // scalar form: per round and vector two widening products (pmuludq reads only the low 32 bits of

@@ -94,15 +94,19 @@ template <bool kWide>
   else return draw_block(seed, stream_id, position, purpose);
 }
 
-// Uniform on the open interval (0, 1): (x + 1/2)·2⁻³², never 0 or 1, so log() is always finite.
-// x < 2³² (a Philox word, in either form).
-inline double uniform_open(std::uint64_t x) { return (small_uint_to_double(x) + 0.5) * 0x1p-32; }
+// Uniform on the open interval (0, 1): (x + 1/2)·2⁻³², never 0 or 1, so log() is always finite,
+// from a Philox word x < 2³² held as a double (small_uint_to_double's exact value, as
+// engine/philox_lanes.hpp gives it) or as an integer (either form).
+inline double uniform_open_of_word(double word) { return (word + 0.5) * 0x1p-32; }
+inline double uniform_open(std::uint64_t x) { return uniform_open_of_word(small_uint_to_double(x)); }
+// The turn t = x·2⁻³² ∈ [0, 1) of Box–Muller's angle 2π·t, from the word as a double.
+inline double turns_of_word(double word) { return word * 0x1p-32; }
 
 // Two independent standard normals by the Box–Muller transform from two words, branch-free and
 // with our own log and sincos (fast_math.hpp) so it vectorises and gives the same bits on every
 // CPU. With 32-bit uniforms the largest magnitude is √(−2 ln 2⁻³³) ≈ 6.8σ; the truncated tail has
 // probability < 1e-11.
-// The same from the two words' uniforms: u = uniform_open(a), t = small_uint_to_double(b)·2⁻³².
+// The same from the two words' uniforms: u = uniform_open(a), t = turns_of_word(b).
 inline void box_muller_uniforms(double u, double t, double* n0, double* n1) {
   const double radius = std::sqrt(-2.0 * log_unit(u));
   double sine, cosine;
@@ -111,7 +115,7 @@ inline void box_muller_uniforms(double u, double t, double* n0, double* n1) {
   *n1 = radius * sine;
 }
 inline void box_muller(std::uint64_t a, std::uint64_t b, double* n0, double* n1) {  // a, b < 2³²: Philox words
-  box_muller_uniforms(uniform_open(a), small_uint_to_double(b) * 0x1p-32, n0, n1);
+  box_muller_uniforms(uniform_open(a), turns_of_word(small_uint_to_double(b)), n0, n1);
 }
 
 }  // namespace hmco

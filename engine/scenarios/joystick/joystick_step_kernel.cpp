@@ -34,11 +34,11 @@ template <Isa kIsa>
   }
 }
 
-// Pass 2: the Box–Muller pair from those words (rng.hpp, box_muller: uniform_open(w₀), w₁·2⁻³²).
+// Pass 2: the Box–Muller pair from those words, as box_muller forms it (rng.hpp).
 [[gnu::always_inline]] inline void step_normals(int n, const double* __restrict word0, const double* __restrict word1,
                                                 double* __restrict noise_x, double* __restrict noise_y) {
   for (int i = 0; i < n; ++i)
-    box_muller_uniforms((word0[i] + 0.5) * 0x1p-32, word1[i] * 0x1p-32, &noise_x[i], &noise_y[i]);
+    box_muller_uniforms(uniform_open_of_word(word0[i]), turns_of_word(word1[i]), &noise_x[i], &noise_y[i]);
 }
 
 // Pass 3: the environment step of lanes with their normals given.
