@@ -1,4 +1,5 @@
-// The joystick step kernel, compiled once per instruction-set level (engine/isa.hpp).
+// The joystick rbf kernels, compiled once per instruction-set level (engine/isa.hpp); the step
+// kernel is joystick_step_kernel.cpp.
 #include "engine/scenarios/joystick/joystick_kernel.hpp"
 
 #include <algorithm>
@@ -13,85 +14,6 @@
 
 namespace hmco {
 namespace {
-
-// The joystick step of lanes [begin, end) with ψ given per lane: one branch-free pass over raw
-// arrays (no calls, no byte stores) that the compiler vectorises across lanes. kWide: Philox on
-// 64-bit words (rng.hpp; the AVX-512 level), same numbers.
-template <bool kWide>
-[[gnu::always_inline]] inline void joystick_step_body(int begin, int end, std::uint64_t seed, const std::uint64_t* __restrict stream,
-                          const std::uint64_t* __restrict position, const double* __restrict cpsi,
-                          const double* __restrict spsi, const double* __restrict sd, const double* __restrict dts,
-                          const double* __restrict side, const double* __restrict tx, const double* __restrict ty,
-                          double* __restrict cx, double* __restrict cy, double* __restrict reward,
-                          double* __restrict remaining2, double* __restrict score_out) {
-  for (int lane = begin; lane < end; ++lane) {
-    const double px = cx[lane], py = cy[lane];
-    const double dx = tx[lane] - px, dy = ty[lane] - py;
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    // Divisions are never guarded by a branch (that keeps a loop scalar): divide by a safe value, then select.
-    const double inv_dist = dist > 0.0 ? 1.0 / (dist > 0.0 ? dist : 1.0) : 0.0;
-    const Vec2 d{dx * inv_dist, dy * inv_dist};  // Eq. 5.1, unit speed
-
-    const auto w = draw_block_for<kWide>(seed, stream[lane], position[lane], DrawPurpose::kStep0);
-    double noise_x, noise_y;
-    box_muller(w[0], w[1], &noise_x, &noise_y);
-
-    const double c = cpsi[lane], s = spsi[lane];
-    const Vec2 mean = angle_policy_mean(c, s, d);  // μ = R(ψ) d, Eq. 5.3
-    const double ax = mean.x + sd[lane] * noise_x, ay = mean.y + sd[lane] * noise_y;
-
-    const double l = side[lane];
-    const double nx = std::min(std::max(px + dts[lane] * ax, 0.0), l);  // Eq. 5.4, walls clamp
-    const double ny = std::min(std::max(py + dts[lane] * ay, 0.0), l);
-    const double mx = nx - px, my = ny - py;
-    const double moved = std::sqrt(mx * mx + my * my);
-    const double ex = tx[lane] - nx, ey = ty[lane] - ny;
-    const double new_dist2 = ex * ex + ey * ey;
-    const double gain = (dist - std::sqrt(new_dist2)) / (moved > 1e-12 ? moved : 1.0);
-    reward[lane] = moved > 1e-12 ? 1.0 + gain : 0.0;  // Eq. 5.5; pinned (no motion) earns 0
-    remaining2[lane] = new_dist2;
-    cx[lane] = nx;
-    cy[lane] = ny;
-    // ∂ log π/∂θ = (∂μ/∂θ)ᵀ (a − μ)/Σ with a − μ = √Σ·ε.
-    const double inv_sd = 1.0 / sd[lane];
-    score_out[lane] = angle_policy_score(c, s, d, {noise_x * inv_sd, noise_y * inv_sd});
-  }
-}
-
-#define HMCO_JOYSTICK_KERNEL_ARGS                                                                            \
-  int begin, int end, std::uint64_t seed, const std::uint64_t *stream, const std::uint64_t *position,          \
-      const double *cpsi, const double *spsi, const double *sd, const double *dts, const double *side,          \
-      const double *tx, const double *ty, double *cx, double *cy, double *reward, double *remaining2,           \
-      double *score_out
-#define HMCO_JOYSTICK_KERNEL_CALL \
-  begin, end, seed, stream, position, cpsi, spsi, sd, dts, side, tx, ty, cx, cy, reward, remaining2, score_out
-
-void kernel_baseline(HMCO_JOYSTICK_KERNEL_ARGS) { joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL); }
-[[gnu::target("avx2")]] void kernel_avx2(HMCO_JOYSTICK_KERNEL_ARGS) {
-  joystick_step_body<false>(HMCO_JOYSTICK_KERNEL_CALL);
-}
-[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void kernel_avx512(HMCO_JOYSTICK_KERNEL_ARGS) {
-  joystick_step_body<true>(HMCO_JOYSTICK_KERNEL_CALL);
-}
-
-
-[[gnu::always_inline]] inline void finish_body(const double* __restrict remaining2, const double* __restrict reach2,
-                                               std::uint8_t* __restrict done, const double* __restrict step_score,
-                                               double* __restrict score, int begin, int end) {
-  for (int lane = begin; lane < end; ++lane) done[lane] = remaining2[lane] <= reach2[lane];
-  if (score != nullptr)
-    for (int lane = begin; lane < end; ++lane) score[lane] += step_score[lane];
-}
-
-#define HMCO_FINISH_ARGS                                                                                       \
-  const double *remaining2, const double *reach2, std::uint8_t *done, const double *step_score, double *score, \
-      int begin, int end
-#define HMCO_FINISH_CALL remaining2, reach2, done, step_score, score, begin, end
-void finish_baseline(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
-[[gnu::target("avx2")]] void finish_avx2(HMCO_FINISH_ARGS) { finish_body(HMCO_FINISH_CALL); }
-[[gnu::target("avx512f,avx512dq,avx512vl,avx512bw")]] void finish_avx512(HMCO_FINISH_ARGS) {
-  finish_body(HMCO_FINISH_CALL);
-}
 
 // Raw features of centre (first + t) per lane, added to the axis sum (a separate function with
 // restrict arguments: GCC vectorises it across lanes, the same loop inlined in rbf_prepare_body not).
@@ -401,20 +323,6 @@ void rbf_flush_baseline(const JoystickRbfArrays& k, int begin, int end) { rbf_fl
 
 }  // namespace
 
-void joystick_step_kernel(Isa isa, HMCO_JOYSTICK_KERNEL_ARGS) {
-  switch (isa) {
-    case Isa::kAvx512: return kernel_avx512(HMCO_JOYSTICK_KERNEL_CALL);
-    case Isa::kAvx2: return kernel_avx2(HMCO_JOYSTICK_KERNEL_CALL);
-    case Isa::kBaseline: break;
-  }
-  kernel_baseline(HMCO_JOYSTICK_KERNEL_CALL);
-}
-
-void joystick_step_kernel(Isa isa, const JoystickKernelArrays& k, int begin, int end) {
-  joystick_step_kernel(isa, begin, end, k.seed, k.stream, k.position, k.cos_psi, k.sin_psi, k.sigma_sqrt, k.dt,
-                       k.screen, k.target_x, k.target_y, k.cursor_x, k.cursor_y, k.reward, k.remaining2, k.score);
-}
-
 void joystick_rbf_prepare_kernel(Isa isa, const JoystickRbfArrays& arrays, int begin, int end) {
   switch (isa) {
     case Isa::kAvx512: return rbf_prepare_avx512(arrays, begin, end);
@@ -440,15 +348,6 @@ void joystick_rbf_flush_kernel(Isa isa, const JoystickRbfArrays& arrays, int beg
     case Isa::kBaseline: break;
   }
   rbf_flush_baseline(arrays, begin, end);
-}
-
-void joystick_finish_kernel(Isa isa, HMCO_FINISH_ARGS) {
-  switch (isa) {
-    case Isa::kAvx512: return finish_avx512(HMCO_FINISH_CALL);
-    case Isa::kAvx2: return finish_avx2(HMCO_FINISH_CALL);
-    case Isa::kBaseline: break;
-  }
-  finish_baseline(HMCO_FINISH_CALL);
 }
 
 }  // namespace hmco
