@@ -27,9 +27,10 @@ target_compile_features(hmco_plugin INTERFACE cxx_std_20)
 target_compile_definitions(hmco_plugin INTERFACE HMCO_PLUGIN_VERSION="${PROJECT_VERSION}")
 target_compile_options(hmco_plugin INTERFACE ${hmco_compile_options})
 
-# The joystick step kernel's passes are long floating-point chains (log, sincos, Philox rounds);
-# GCC's first scheduling pass (off by default on x86) interleaves their independent operations:
-# measured 5.2 -> 4.9 ns per lane-step at AVX-512, 10.3 -> 9.8 at AVX2 (2-core AMD EPYC). It
-# reorders, never changes, operations: the same bits.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/joystick/joystick_step_kernel.cpp
-                            PROPERTIES COMPILE_OPTIONS -fschedule-insns)
+# A scenario's step kernel in a file of its own (scenarios/<name>/<name>_step_kernel.cpp) is long
+# floating-point chains (log, sincos, Philox rounds); GCC's first scheduling pass (off by default on
+# x86) interleaves their independent operations: measured 5.2 -> 4.9 ns per lane-step at AVX-512,
+# 10.3 -> 9.8 at AVX2 for the rotation step (2-core AMD EPYC). It reorders, never changes,
+# operations: the same bits. Clang has no such pass (and would warn about the flag).
+file(GLOB hmco_step_kernels CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*/*_step_kernel.cpp)
+set_source_files_properties(${hmco_step_kernels} PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fschedule-insns>)
