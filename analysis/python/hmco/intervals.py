@@ -17,6 +17,9 @@ the same floating-point operations in the same order (analysis/summary/statistic
 * `bootstrap_median_ci(x, B, seed)`: percentile bootstrap — B resamples of x with replacement
   (numpy default_rng(seed)), CI = 2.5% / 97.5% quantiles of the resampled medians; NaNs dropped.
   The report's rules use it (and the ratio / difference bootstraps below) for their comparisons.
+* `wilson_mean_share(hits, n)`: the mean of several cells' shares with a Wilson interval at the
+  effective run count; `newcombe_diff(a, b)`: the difference of two such shares (Newcombe's hybrid
+  score interval from the two Wilson intervals).
 """
 from __future__ import annotations
 
@@ -188,6 +191,33 @@ def bootstrap_mean_diff_ci(a, b, B=2000, seed=0, level=0.95, paired=True):
         point = float(a.mean() - b.mean())
     q = (1 - level) / 2
     return (point, float(np.quantile(boots, q)), float(np.quantile(boots, 1 - q)))
+
+
+def wilson_mean_share(hits, n, level=LEVEL):
+    """(p̄, lo, hi): the unweighted mean over cells of the shares hits/n (cells with n = 0 left out)
+    with a Wilson interval at the effective run count n_eff = C²/Σ(1/n_c) — the n whose binomial
+    variance p̄(1 − p̄)/n_eff equals that of the mean, Σ p(1 − p)/(C² n_c), at a common p. With equal
+    run counts this is the Wilson interval of the pooled runs; with ragged cells it weights each cell
+    equally, as the mean does. Cells that differ in p make it conservative. NaN without a cell."""
+    hits = np.asarray(hits, float).ravel()
+    n = np.asarray(n, float).ravel()
+    keep = n > 0
+    if not keep.any():
+        return (math.nan, math.nan, math.nan)
+    share = float(np.mean(hits[keep] / n[keep]))
+    n_eff = keep.sum() ** 2 / float(np.sum(1.0 / n[keep]))
+    _, lo, hi = wilson(share * n_eff, n_eff, level=level)
+    return (share, lo, hi)
+
+
+def newcombe_diff(a, b):
+    """(pa − pb, lo, hi) of two independent shares given as their (p, lo, hi) Wilson triples:
+    Newcombe's hybrid score interval (Stat Med 1998, method 10), which keeps the Wilson interval's
+    coverage at shares near 0 and 1. NaN if either is."""
+    pa, la, ua = a
+    pb, lb, ub = b
+    d = pa - pb
+    return (d, d - math.sqrt((pa - la) ** 2 + (ub - pb) ** 2), d + math.sqrt((ua - pa) ** 2 + (pb - lb) ** 2))
 
 
 def t_mean_ci(x, level=LEVEL):

@@ -20,11 +20,12 @@ import sys
 import tomllib
 
 from . import io, render
-from .rules import (NOT, PARTLY, PENDING, REPRODUCED, RULES, Result, fit_complexity,
+from .rules import (NOT, PARTLY, PENDING, REPRODUCED, RULES, UNDECIDED, VERDICTS, Result, fit_complexity,
                     read_policy_update_benchmarks, rule_complexity)
 from .rules.base import pending
 
 __all__ = ["DEFAULT_BENCH_DIR", "DEFAULT_REFERENCE", "NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result",
+           "UNDECIDED", "VERDICTS",
            "evaluate", "fit_complexity", "load_reference", "main", "read_policy_update_benchmarks", "rule_complexity",
            "write_report"]
 

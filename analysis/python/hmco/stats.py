@@ -15,8 +15,9 @@ from __future__ import annotations
 
 from .angles import DEG_PER_RAD, wind_deg, winding, wrap_deg, wrap_rad
 from .cell_summary import LOCATED, CellGroups, ScenarioTable, cell_table, scenario_table, summary
-from .intervals import (LEVEL, bootstrap_mean_diff_ci, bootstrap_median_ci, bootstrap_ratio_of_medians_ci, iqr,
-                        locate, median_ci, normal_quantile, quantile_sorted, t_mean_ci, t_quantile, wilson)
+from .intervals import (LEVEL, bootstrap_mean_diff_ci, bootstrap_median_ci, bootstrap_ratio_of_medians_ci,
+                        iqr, locate, median_ci, newcombe_diff, normal_quantile, quantile_sorted, t_mean_ci,
+                        t_quantile, wilson, wilson_mean_share)
 from .runs import (ANGLE_TOL_DEG, ANGLE_TOL_RAD, GAIN_TOL_REL, KEPT_LABELS, SETTLE_GAIN_ABS, SETTLE_GAIN_REL,
                    default_settle_tol, diverged_runs, final_return, finished_runs, is_angle, kept_runs, per_run_or,
                    settle)
@@ -25,5 +26,5 @@ __all__ = ["ANGLE_TOL_DEG", "ANGLE_TOL_RAD", "CellGroups", "DEG_PER_RAD", "GAIN_
            "LOCATED", "SETTLE_GAIN_ABS", "SETTLE_GAIN_REL", "ScenarioTable", "bootstrap_mean_diff_ci",
            "bootstrap_median_ci", "bootstrap_ratio_of_medians_ci", "cell_table", "default_settle_tol",
            "diverged_runs", "final_return", "finished_runs", "iqr", "is_angle", "kept_runs", "locate", "median_ci",
-           "normal_quantile", "per_run_or", "quantile_sorted", "scenario_table", "settle", "summary", "t_mean_ci",
-           "t_quantile", "wilson", "wind_deg", "winding", "wrap_deg", "wrap_rad"]
+           "normal_quantile", "newcombe_diff", "per_run_or", "quantile_sorted", "scenario_table", "settle", "summary", "t_mean_ci",
+           "t_quantile", "wilson", "wilson_mean_share", "wind_deg", "winding", "wrap_deg", "wrap_rad"]

@@ -2,11 +2,12 @@
 claim's `rule.kind` (data/thesis_reference.toml) to the function that judges it.
 
 A rule takes the loaded study files of its claim and the claim's [claim.rule] table (thresholds
-live in the TOML, not here) and returns a Result: verdict, reason, table. The complexity rule is
+live in the TOML, not here) and returns a Result: verdict, reason, table. Every statistic meets its
+threshold by its 95% CI, never its point value (hmco.rules.base: the verdicts, `undecided` among them). The complexity rule is
 separate (`rule_complexity(bench_dir, rule)`): it reads benchmark JSON, not study files.
 """
 from .adapting_human import rule_adapting_human
-from .base import NOT, PARTLY, PENDING, REPRODUCED, Result
+from .base import NOT, PARTLY, PENDING, REPRODUCED, UNDECIDED, VERDICTS, Result, Verdict
 from .complexity import fit_complexity, read_policy_update_benchmarks, rule_complexity
 from .config import rule_config_match
 from .convergence import rule_joystick_reach, rule_joystick_reward_compare
@@ -37,5 +38,5 @@ RULES = {
     "hyperparameters": rule_hyperparameters,  # designs (studies/beyond/hyperparameters*.toml)
 }
 
-__all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "fit_complexity",
+__all__ = ["NOT", "PARTLY", "PENDING", "REPRODUCED", "RULES", "Result", "UNDECIDED", "VERDICTS", "Verdict", "fit_complexity",
            "read_policy_update_benchmarks", "rule_complexity"]

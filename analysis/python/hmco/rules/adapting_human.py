@@ -16,14 +16,15 @@ twist by the two-state model (Smith et al. 2006) next to the learning machine. T
 
 Verdict on the claim "co-adaptation reaches β": reproduced when in every co-adapting cell (adapting
 human, learning machine) the within-share's CI lies above min_share; not reproduced when it lies
-below in every such cell; partly otherwise. The answers to the other questions are in the reason and
+below in every such cell; partly when it lies above in some and below in others; undecided when a CI
+straddles min_share and its side would change that. The answers to the other questions are in the reason and
 the table."""
 from __future__ import annotations
 
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or, unanimous
+from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, per_cell_or, unanimous
 
 _HUMAN_KEYS = ("human.adapt", "human.retention_fast", "human.rate_fast", "human.retention_slow", "human.rate_slow",
                "human.x0_deg")
@@ -137,8 +138,11 @@ def rule_adapting_human(files, rule):
                 else:
                     vs_h = ci(dci)
             reached = lo > min_share
-            verdicts.append(REPRODUCED if reached else NOT if hi < min_share else PARTLY)
-            sentences.append(f"{label(c)}: θ + x {'reaches' if reached else 'does not surely reach'} β "
+            v = Verdict(REPRODUCED) if reached else Verdict(NOT) if hi < min_share else Verdict(NOT, REPRODUCED)
+            verdicts.append(v)
+            how = ("reaches" if reached else "does not reach" if hi < min_share
+                   else f"may or may not reach (the CI straddles {100 * min_share:.0f}%)")
+            sentences.append(f"{label(c)}: θ + x {how} β "
                              f"({100 * p:.0f}% within {g(tol)}°, CI [{100 * lo:.0f}, {100 * hi:.0f}]); x/β "
                              + " → ".join(s.split(" ")[0] for s in carry) + f" at updates {at_updates}; "
                              f"at the end the human holds {g(hs[0])} and the machine {g(ms[0])} of β; "

@@ -3,11 +3,13 @@ judged on bench_policy_update's Google Benchmark JSON with the shared fit of hmc
 from __future__ import annotations
 
 import glob
+import math
 import json
 import os
 
 from ..complexity_fit import cpu_seconds_per_update, exponent_text, fit_power_law, fit_thesis_regime, k_above_h
-from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, g, unanimous
+from .. import stats
+from .base import NOT, PARTLY, PENDING, REPRODUCED, Result, ci_text, g, over_ci, unanimous
 
 _RANK = {"median": 0, "mean": 1, None: 2}  # which entry of a (K, H) wins; stddev/cv never
 
@@ -80,17 +82,29 @@ def _judge(points, rule, label, predicted):
     fit = sub or full
     if fit is None:
         return PENDING, rows, f"{label}: {len(points)} timings do not determine a fit in K and H"
-    c = fit.c
-    v = REPRODUCED if abs(c) <= rule["no_impact_max"] else NOT if c >= rule["linear_min"] else PARTLY
+    lo, hi = exponent_ci(fit)
+    nim, lin = rule["no_impact_max"], rule["linear_min"]
+    v = over_ci(lo, hi, lambda c: REPRODUCED if abs(c) <= nim else NOT if c >= lin else PARTLY, (-nim, nim, lin))
     n_fit = n_sub if sub else len(points)
     return v, rows, (f"{label} ({predicted} predicted): {n_fit} of {len(points)} timings"
-                     f"{' with K > H' if sub else ''}, T ∝ {fit.exponents()} → {v}")
+                     f"{' with K > H' if sub else ''}, T ∝ {fit.exponents()}, c {ci_text(fit.c, lo, hi, 2)} (95% t CI) → {v}")
+
+
+def exponent_ci(fit):
+    """(lo, hi): the 95% t interval c ± t_{n−3}·se(c) of the fitted exponent of H (NaN without a
+    residual degree of freedom)."""
+    dof = fit.n - 3
+    if dof <= 0 or not math.isfinite(fit.se[2]):
+        return (math.nan, math.nan)
+    half = stats.t_quantile(0.5 + stats.LEVEL / 2, dof) * fit.se[2]
+    return (fit.c - half, fit.c + half)
 
 
 def rule_complexity(bench_dir, rule):
     """The exponent c of H fitted where K > H decides, per feature family (`families` of the rule:
-    dense and compact rbf features, each from its `min_h` on; without it, dense only): |c| ≤ no_impact_max → reproduced,
-    c ≥ linear_min (cost ∝ H) → not reproduced, between → partly. Without K > H points the fit over
+    dense and compact rbf features, each from its `min_h` on; without it, dense only), by its 95% t CI:
+    |c| ≤ no_impact_max → reproduced, c ≥ linear_min (cost ∝ H) → not reproduced, between → partly, each
+    only when the whole CI is there (else undecided). Without K > H points the fit over
     all points stands in. Overall: the families' verdicts, unanimous (a family without timings is
     left out; none → pending)."""
     families = rule.get("families") or [{"label": "dense", "support": 0, "predicted": "O(K·H)"}]

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, by_threshold, ci_pct, g, kept_cells, pct, pending, worst
+from .base import (NOT, REPRODUCED, UNDECIDED, Result, Verdict, bands_text, by_threshold_ci, ci_pct, g, kept_cells,
+                   pct, pending, share_ci, worst)
 from .reach import median_error, reach_numbers
 
 
@@ -23,22 +24,34 @@ def reach_sentence(label, r, tol_deg):
     return s + ("; " + ", ".join(rest) if rest else "")
 
 
+def share_verdict(r, rule):
+    """(Verdict, words) of one cell's Wilson share within tol against share_reproduced/share_partly:
+    decided only where the whole CI is on one side of a threshold; a cell without a judged run fails."""
+    p, lo, hi = r["share"]
+    if r["n"] == 0:
+        return Verdict(NOT), "no kept run to judge"
+    rep, part = rule["share_reproduced"], rule["share_partly"]
+    return by_threshold_ci(lo, hi, rep, part), f"share {share_ci(p, lo, hi)} {bands_text(lo, hi, rep, part, pct)}"
+
+
 def rule_joystick_reach(files, rule):
     """Every cell must end within tol_deg of β (mod 360° unless count_aliases = false) in a share of
-    its kept runs of at least share_reproduced (share_partly for partly)."""
+    its kept runs whose Wilson CI lies wholly at or above share_reproduced (at or above share_partly
+    for partly); a CI straddling a threshold leaves the cell undecided."""
     ds = files[0]
     tol, alias = rule["tol_deg"], rule.get("count_aliases", True)
     table = [["cell", "runs", f"within {tol:g}° (mod 360°)", "95% CI", "on alias k≠0", "elsewhere",
-              "median wrapped error [deg]"]]
+              "median wrapped error [deg]", "verdict"]]
     verdicts, sentences = [], []
     for c, m in kept_cells(ds):
         r = reach_numbers(ds, m, tol, alias)
         p = r["share"][0]
-        verdicts.append(by_threshold(p, rule["share_reproduced"], rule["share_partly"]))
+        v, words = share_verdict(r, rule)
+        verdicts.append(v)
         lab = io.cell_label(ds, c)
-        sentences.append(reach_sentence(f"{lab}: " if lab else "", r, tol))
+        sentences.append(reach_sentence(f"{lab}: " if lab else "", r, tol) + f" — {words}: {v}")
         table.append([lab or "all", r["n"], pct(p), ci_pct(*r["share"][1:]), r["alias"], r["stuck"],
-                      g(median_error(ds, m))])
+                      g(median_error(ds, m)), v])
     return Result(verdict=worst(verdicts), reason=". ".join(sentences) + ".", table=table)
 
 
@@ -50,7 +63,8 @@ def _early_return(ds, updates):
 
 def rule_joystick_reward_compare(files, rule):
     """The `faster` start must have a higher mean early return than the `slower` one: the bootstrap
-    CI of the difference (paired by replicate on common random numbers) above 0."""
+    CI of the difference (paired by replicate on common random numbers) above 0 → reproduced, below 0
+    → not reproduced, containing 0 → undecided (a difference this CI cannot tell from none)."""
     ds = files[0]
     axis = rule["axis"]
     vals = io.per_run(ds, axis)
@@ -73,12 +87,13 @@ def rule_joystick_reward_compare(files, rule):
                                                  paired=False)
     ma, mb = np.nanmean(early[fast_m]), np.nanmean(early[slow_m])
     if lo > 0:
-        v, why = REPRODUCED, f"the {rule['faster']} start is ahead"
+        v, why = REPRODUCED, f"the CI lies above 0: the {rule['faster']} start is ahead"
     elif hi < 0:
-        v, why = NOT, f"the {rule['slower']} start is ahead instead"
+        v, why = NOT, f"the CI lies below 0: the {rule['slower']} start is ahead instead"
     else:
-        v = PARTLY if abs(d) >= rule.get("partly_min_diff", 0.0) > 0 else NOT
-        why = "no detectable difference"
+        n = len(common) if paired else min(int(fast_m.sum()), int(slow_m.sum()))
+        v, why = UNDECIDED, (f"the CI contains 0: the two starts are indistinguishable at this replicate count "
+                             f"({n} {'pairs' if paired else 'runs per start'})")
     reason = (f"Mean return over updates 1–{rule['early_updates']}: {rule['faster']} {ma:.3g}, "
               f"{rule['slower']} {mb:.3g}; {'paired ' if paired else ''}difference {d:+.3g} "
               f"(95% bootstrap CI [{lo:+.3g}, {hi:+.3g}]): {why}.")

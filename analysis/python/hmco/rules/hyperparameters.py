@@ -8,11 +8,12 @@ lies above rule.min_st, is *inert* when it lies below, else it is undecided.
 
 Verdict on the thesis' statement — the outcome is sensitive to the learning rate α0, the discount
 factor γ and the initial conditions (the agents' `init.*` keys): reproduced when each of these
-factors matters in every study; not reproduced when each is inert in every study; partly otherwise.
+factors matters in every study; not reproduced when each is inert in every study; partly when some
+matter and others are inert; undecided when an undecided factor's side would change that.
 The reason ranks each study's factors by ST and says which matter."""
 from __future__ import annotations
 
-from .base import NOT, PARTLY, REPRODUCED, Result, g
+from .base import NOT, PARTLY, REPRODUCED, UNDECIDED, Result, g, unanimous
 
 THESIS_NAMED = ("learning.alpha0", "learning.gamma")  # and every agents.<name>.init.* key
 
@@ -48,12 +49,8 @@ def rule_hyperparameters(files, rule):
         ranked.sort(reverse=True)
         sentences.append(f"{study} ({metric}, N = {int(s.attrs['samples'])}): by ST "
                          + ", ".join(f"{f} {g(st)} ({o})" for st, f, o in ranked))
-    if named_outcomes and all(o == "matters" for o in named_outcomes):
-        verdict = REPRODUCED
-    elif named_outcomes and all(o == "inert" for o in named_outcomes):
-        verdict = NOT
-    else:
-        verdict = PARTLY
+    as_verdict = {"matters": REPRODUCED, "inert": NOT, "undecided": UNDECIDED}
+    verdict = unanimous([as_verdict[o] for o in named_outcomes]) if named_outcomes else PARTLY
     reason = (f"a factor matters when the 95% CI of its total index ST lies above {g(min_st)}; the thesis names "
               "α0, γ and the initial gains. " + "; ".join(sentences) + ".")
     return Result(verdict=verdict, reason=reason, table=table)

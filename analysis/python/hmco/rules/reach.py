@@ -32,19 +32,31 @@ def reach_numbers(ds, m, tol_deg, count_aliases):
             "beta": float(joystick.joystick_beta_deg(ds)[m][0]) if m.any() else math.nan}
 
 
-def cell_shares(ds, tol_deg):
-    """Per cell: (share of kept runs within tol of β mod 360°, share within tol on an alias k ≠ 0);
-    NaN for a cell without a kept run with a finite error."""
+def cell_counts(ds, tol_deg):
+    """Per cell: (kept runs within tol of β mod 360°, of them on an alias k ≠ 0, kept runs with a
+    finite error), int arrays."""
     err, k = joystick.joystick_errors(ds)
     cells = ds["cell"].values.astype(int)
     judged = stats.kept_runs(ds) & np.isfinite(err)
     near = judged & (np.abs(err) <= tol_deg)
     C = io.n_cells(ds)
-    n = np.bincount(cells[judged], minlength=C).astype(float)
-    hits = np.bincount(cells[near], minlength=C)
-    alias = np.bincount(cells[near & (k != 0)], minlength=C)
+    return (np.bincount(cells[near], minlength=C), np.bincount(cells[near & (k != 0)], minlength=C),
+            np.bincount(cells[judged], minlength=C))
+
+
+def cell_shares(ds, tol_deg):
+    """Per cell: (share of kept runs within tol of β mod 360°, share within tol on an alias k ≠ 0);
+    NaN for a cell without a kept run with a finite error."""
+    hits, alias, n = cell_counts(ds, tol_deg)
+    n = n.astype(float)
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(n > 0, hits / n, np.nan), np.where(n > 0, alias / n, np.nan)
+
+
+def cell_wilson(ds, tol_deg):
+    """Per cell: the Wilson (share, lo, hi) of the kept runs within tol of β mod 360° (NaN without one)."""
+    hits, _, n = cell_counts(ds, tol_deg)
+    return [stats.wilson(int(h), int(m)) for h, m in zip(hits, n)]
 
 
 def median_error(ds, m):

@@ -32,8 +32,19 @@ def duo_sigma_pairs(ds):
 
 
 def value_matches(x, want, rel_tol):
-    """(ok, (mean, lo, hi)): ok when the 95% t CI of the mean contains `want` or the mean is within
-    rel_tol·|want| of it — a CI alone would fail a thesis value for being too precise."""
+    """(ok, (mean, lo, hi)): does the mean match `want` to within rel_tol·|want|? Judged by the 95% t CI
+    of the mean against that band: True when the whole CI lies inside it, False when the whole CI lies
+    outside, None (undecided) when it straddles an edge or there is no CI (fewer than 2 runs)."""
     mean, lo, hi = stats.t_mean_ci(x)
-    ok = bool((np.isfinite(lo) and lo <= want <= hi) or abs(mean - want) <= rel_tol * abs(want))
-    return ok, (mean, lo, hi)
+    a, b = want - rel_tol * abs(want), want + rel_tol * abs(want)
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return None, (mean, lo, hi)
+    if a <= lo and hi <= b:
+        return True, (mean, lo, hi)
+    return (False if hi < a or lo > b else None), (mean, lo, hi)
+
+
+def match_words(ok, want, rel_tol):
+    """The reason's words for a value_matches outcome."""
+    band = f"{want:g} ± {100 * rel_tol:.0f}%"
+    return {True: f"inside {band}", False: f"outside {band}", None: f"straddles an edge of {band}"}[ok]

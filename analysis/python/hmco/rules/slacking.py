@@ -8,14 +8,15 @@ and the 2% settling time of the deterministic response from φ0 = 0.5 rad with t
 with a bootstrap CI of the median, and the median learning settle episodes (MODEL §5a). Verdict on
 the hypothesis "the human slacks": reproduced when every adapting cell's median Δk_ph = k_ph,final −
 k_ph,0 has a CI entirely below −min_drop (default 0); not reproduced when every such CI lies
-entirely above −min_drop; partly otherwise (undecided, or slacking in some cells only)."""
+entirely above −min_drop; partly when some cells slack and others surely do not; undecided when a CI
+straddles −min_drop and its side would change that."""
 from __future__ import annotations
 
 import numpy as np
 
 from .. import io, stats
 from ..scenarios import seesaw
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, unanimous
+from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, unanimous
 
 
 def settling_time(kp, kd, J=1.0, phi0=0.5, dt=1.0 / 60, horizon_s=20.0, band=0.02):
@@ -74,9 +75,10 @@ def rule_slacking(files, rule):
                 verdicts.append(NOT)
                 sentences.append(f"no slacking: median Δk_ph = {g(dk[0])} (95% CI [{g(dk[1])}, {g(dk[2])}])")
             else:
-                verdicts.append(PARTLY)
+                verdicts.append(Verdict(NOT, REPRODUCED))
                 sentences.append(f"Δk_ph = {g(dk[0])}, CI [{g(dk[1])}, {g(dk[2])}] straddles −{g(drop)}: "
-                                 "undecided")
-    # Every adapting cell slacks → reproduced; none does, every CI above → not reproduced; else partly.
+                                 "undecided at this replicate count")
+    # Every adapting cell slacks → reproduced; none does, every CI above → not reproduced; else partly
+    # (undecided as far as a straddling CI matters).
     verdict = unanimous(verdicts) if verdicts else PARTLY
     return Result(verdict=verdict, reason="; ".join(sentences) + ".", table=table)

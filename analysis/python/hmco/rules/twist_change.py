@@ -13,7 +13,8 @@ Verdict on the hypothesis of engine/MODEL.md §6.5 ("with the harmonic step size
 be followed; constant and power schedules can"), judged at the latest change time of the study:
 reproduced when every harmonic cell there fails and, for every (Δβ, span), some constant and some
 power cell (some α0) tracks; not reproduced when some harmonic cell there tracks, or neither constant
-nor power tracks any; partly otherwise. The reason names, per schedule, the change times and sizes it
+nor power tracks any; partly otherwise; undecided when the undecided cells could make it either
+(resolved against the hypothesis and for it, the verdicts differ). The reason names, per schedule, the change times and sizes it
 tracks and fails, and for the harmonic schedule the step budget left after each change time,
 α0·(H_T − H_u) = Σ_{t=u+1}^{T} α0/t (T = learning.max_updates): what limits a late change is that
 budget, a finite-horizon effect that more updates would close (engine/MODEL.md §6.5)."""
@@ -23,7 +24,7 @@ import numpy as np
 
 from .. import stats
 from ..scenarios import joystick
-from .base import NOT, PARTLY, REPRODUCED, Result, fmt, g, kept_cells, per_cell_or
+from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, pct, per_cell_or
 
 def late_jitter_deg(ds, mask, updates):
     """Median over the runs of `mask` of the std [deg] of the tracking error wrap(θ_t − β_t) over each
@@ -79,24 +80,35 @@ def rule_twist_change(files, rule):
                       table=table)
     latest = max(at[c] for c in cells if size[c] != 0)
     late = [c for c in cells if at[c] == latest and size[c] != 0]
-    harmonic_late = [outcome[c] for c in late if sched[c] == "harmonic"]
     changes = sorted({(size[c], span[c]) for c in late})
-
-    def tracks_every_change(name):
-        return all(any(outcome[c] == "tracks" for c in late if sched[c] == name and (size[c], span[c]) == ch)
-                   for ch in changes)
-
-    def tracks_any(name):
-        return any(outcome[c] == "tracks" for c in late if sched[c] == name)
-
     others = [s for s in ("constant", "power") if any(sched[c] == s for c in late)]
-    if "tracks" in harmonic_late or (others and not any(tracks_any(s) for s in others)):
-        verdict = NOT
-    elif harmonic_late and all(v == "fails" for v in harmonic_late) and others and all(
-            tracks_every_change(s) for s in others):
-        verdict = REPRODUCED
-    else:
-        verdict = PARTLY
+
+    def verdict_of(out):  # out: cell → tracks / fails, every cell decided
+        harmonic_late = [out[c] for c in late if sched[c] == "harmonic"]
+
+        def tracks_every_change(name):
+            return all(any(out[c] == "tracks" for c in late if sched[c] == name and (size[c], span[c]) == ch)
+                       for ch in changes)
+
+        def tracks_any(name):
+            return any(out[c] == "tracks" for c in late if sched[c] == name)
+
+        if "tracks" in harmonic_late or (others and not any(tracks_any(s) for s in others)):
+            return NOT
+        if harmonic_late and all(v == "fails" for v in harmonic_late) and others and all(
+                tracks_every_change(s) for s in others):
+            return REPRODUCED
+        return PARTLY
+
+    # The verdict only rises as a harmonic cell fails or another schedule's cell tracks (monotone), so
+    # the undecided cells resolved against the hypothesis give the weakest verdict, resolved for it the
+    # strongest.
+    def resolved(favour):
+        good = lambda c: "fails" if sched[c] == "harmonic" else "tracks"  # noqa: E731
+        bad = lambda c: "tracks" if sched[c] == "harmonic" else "fails"  # noqa: E731
+        return {c: (v if v != "undecided" else (good(c) if favour else bad(c))) for c, v in outcome.items()}
+
+    verdict = Verdict(verdict_of(resolved(False)), verdict_of(resolved(True)))
     sentences = []
     for s in sorted(set(sched[c] for c in cells)):
         parts = []
@@ -104,7 +116,9 @@ def rule_twist_change(files, rule):
             group = [c for c in cells if sched[c] == s and at[c] == u and size[c] != 0]
             n_track = sum(outcome[c] == "tracks" for c in group)
             n_fail = sum(outcome[c] == "fails" for c in group)
-            parts.append(f"after update {fmt(int(u))} tracks {n_track}/{len(group)}, fails {n_fail}/{len(group)}")
+            n_und = len(group) - n_track - n_fail
+            parts.append(f"after update {fmt(int(u))} tracks {n_track}/{len(group)}, fails {n_fail}/{len(group)}"
+                         + (f", undecided {n_und}/{len(group)} (CI straddles {pct(min_share)})" if n_und else ""))
         sentences.append(f"{s}: " + ", ".join(parts))
     budgets = sorted({(alpha0[c], at[c], max_updates[c]) for c in cells if sched[c] == "harmonic" and size[c] != 0})
     if budgets:
