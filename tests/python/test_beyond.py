@@ -12,12 +12,13 @@ import pytest
 import hmco
 import hmco.scenarios.joystick
 from hmco import figures, report
-from hmco.rules import RULES
+from hmco.rules import PENDING, RULES, VERDICTS
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 GOLDEN = os.path.join(REPO, "data", "golden")
 EXE = os.environ.get("HMCO_EXE")
 needs_exe = pytest.mark.skipif(not EXE, reason="HMCO_EXE not set")
+JUDGED = set(VERDICTS) - {PENDING}  # a rule that ran: decided, or undecided by its CIs
 VALUES = ("status", "n_updates", "n_episodes", "n_steps", "n_skipped_loops", "theta_final", "theta", "grad",
           "return_mean", "n_loop_episodes", "sigma")
 
@@ -80,7 +81,7 @@ def test_slacking_preset_records_the_adapting_human_and_its_rule_and_figure(tmp_
             assert np.isfinite(ds["human_kp_final"].values[r])
     claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["seesaw_slacking"]
     res = RULES[claim["rule"]["kind"]]([ds], dict(claim["rule"], B=200))
-    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert res["verdict"] in JUDGED
     assert len(res["table"]) == 5  # header + 2 human models × 2 exploration modes
     names = [f["name"] for f in figures.figures_for(ds, str(tmp_path / "fig"))]
     assert "human_gains" in names
@@ -94,7 +95,7 @@ def test_lm_lambda_rule_names_the_lambda_range(tmp_path):
     ds = hmco.load(out)
     claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["lm_lambda"]
     res = RULES["lm_lambda"]([ds], dict(claim["rule"], B=100))
-    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert res["verdict"] in JUDGED
     assert len(res["table"]) == 1 + 2  # header + 2 λ0 × 1 decay × 1 β
     assert "λ0 0.1" in res["reason"] and "λ0 1" in res["reason"]
 
@@ -114,7 +115,7 @@ def test_twist_change_preset_and_its_rule(tmp_path):
     assert (trace[:u] == 10.0).all() and (trace[u:] == 100.0).all()
     claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["twist_change"]
     res = RULES["twist_change"]([ds], claim["rule"])
-    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert res["verdict"] in JUDGED
     assert len(res["table"]) == 1 + 4 and "after update 25" in res["reason"]
     # the harmonic cells' remaining step budget α0·(H_30 − H_u), exact from fractions
     from fractions import Fraction
@@ -157,7 +158,7 @@ def test_joystick_adapting_human_preset_and_its_rule(tmp_path):
             assert 0.0 < x[1] < np.radians(40.0)  # the human learns towards β from the first update
     claim = {c["id"]: c for c in report.load_reference(report.DEFAULT_BEYOND)}["joystick_adapting_human"]
     res = RULES["adapting_human"]([ds], claim["rule"])
-    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert res["verdict"] in JUDGED
     assert len(res["table"]) == 1 + 4  # header + adapt × bounds
     assert "than the machine alone" in res["reason"] and "than the human alone" in res["reason"]
     frozen_human = [row for row in res["table"][1:] if "[0.0, 0.0]" in row[0] and "two_state" in row[0]]
@@ -180,7 +181,7 @@ def test_hyperparameters_presets_and_their_rule_and_figure(tmp_path):
         assert ds.attrs["design_method"] == "saltelli" and ds.sizes["cell"] == 4 * (d + 2)
         files.append(ds)
     res = RULES["hyperparameters"](files, claim["rule"])
-    assert res["verdict"] in ("reproduced", "partly", "not reproduced")
+    assert res["verdict"] in JUDGED
     factors = sum(len(ds.attrs["design_factors"].split()) for ds in files)
     assert len(res["table"]) == 1 + factors
     assert {row[1] for row in res["table"][1:]} == set(claim["rule"]["metric"].values())
@@ -194,7 +195,8 @@ def test_hyperparameters_presets_and_their_rule_and_figure(tmp_path):
 
 def test_hyperparameters_verdict_follows_the_named_factors(monkeypatch):
     # The verdict from the thesis-named factors (α0, γ, init.*) only: every one matters → reproduced,
-    # every one inert → not reproduced, a mix → partly; other factors do not count.
+    # every one inert → not reproduced, a mix → partly; other factors do not count. A factor whose ST CI
+    # straddles min_st makes the verdict undecided only where its side would change it.
     import sys
 
     import xarray as xr
@@ -206,13 +208,19 @@ def test_hyperparameters_verdict_follows_the_named_factors(monkeypatch):
         ds = xr.Dataset({f"f{i}": ("cell", np.zeros(1), {"config_key": k}) for i, k in enumerate(keys)},
                         attrs={"study_name": "s"})
         s = xr.Dataset({n: ("factor", v) for n, v in {
-            "S1": np.zeros(4), "S1_low": np.zeros(4), "S1_high": np.zeros(4), "ST": (np.asarray(st_low) + st_high) / 2,
-            "ST_low": np.asarray(st_low, float), "ST_high": np.full(4, st_high, float)}.items()},
+            "S1": np.zeros(4), "S1_low": np.zeros(4), "S1_high": np.zeros(4),
+            "ST": (np.asarray(st_low) + np.asarray(st_high)) / 2,
+            "ST_low": np.asarray(st_low, float), "ST_high": np.asarray(st_high, float)}.items()},
             coords={"factor": [f"f{i}" for i in range(4)]}, attrs={"metric": "m", "samples": 8})
         return ds, s
 
-    for lows, high, want in (([0.5, 0.5, 0.5, 0.0], 0.9, "reproduced"), ([0.0, 0.0, 0.0, 0.5], 0.01, "not reproduced"),
-                             ([0.5, 0.0, 0.5, 0.5], 0.9, "partly")):
-        ds, s = fake_file(lows, high)
+    matters, inert, open_ = (0.5, 0.9), (0.0, 0.01), (0.0, 0.9)  # ST CIs against min_st = 0.05
+    for cis, want in (((matters, matters, matters, inert), "reproduced"),
+                      ((inert, inert, inert, matters), "not reproduced"),
+                      ((matters, inert, matters, matters), "partly"),
+                      ((matters, open_, matters, inert), "undecided"),  # reproduced or partly
+                      ((inert, open_, matters, inert), "partly"),  # partly either way
+                      ((matters, matters, matters, open_), "reproduced")):  # not a named factor
+        ds, s = fake_file([c[0] for c in cis], [c[1] for c in cis])
         monkeypatch.setattr(sys.modules["hmco.sensitivity"], "sensitivity", lambda *_a, _s=s, **_k: _s)
-        assert rule.rule_hyperparameters([ds], {"min_st": 0.05})["verdict"] == want
+        assert rule.rule_hyperparameters([ds], {"min_st": 0.05})["verdict"] == want, cis

@@ -85,16 +85,38 @@ def test_reference_lists_every_spec_claim():
         assert needed in ids
 
 
+def _reference_with(tmp_path, claim_id, **rule):
+    """The thesis' claims file with `rule` keys of one claim changed, written to tmp_path."""
+    import tomllib
+
+    from hmco import toml_write
+
+    with open(REFERENCE, "rb") as f:
+        ref = tomllib.load(f)
+    for c in ref["claim"]:
+        if c["id"] == claim_id:
+            c["rule"].update(rule)
+    path = tmp_path / "reference.toml"
+    path.write_text(toml_write.dumps(ref))
+    return str(path)
+
+
 def test_verdict_follows_the_data(tmp_path):
-    # The same claim (β = 50° converges) on a good file and on the failing golden (α0 = 1e-4).
+    # The same claim (β = 50° converges) on a good file and on the failing golden (α0 = 1e-4). The good
+    # golden's 8 of 8 runs per cell (Wilson CI [68%, 100%]) cannot decide the thesis' 90% — at that
+    # threshold the claim is undecided — so the good file is judged at 65%.
+    assert _verdicts(report.evaluate(_results(tmp_path / "t", {"joystick_beta50": "joystick_tiny"}), REFERENCE,
+                                     bench_dir=None)[0])["joystick_beta50_converges"]["verdict"] == "undecided"
+    ref = _reference_with(tmp_path, "joystick_beta50_converges", share_reproduced=0.65)
     good = _verdicts(report.evaluate(_results(tmp_path / "a", {"joystick_beta50": "joystick_tiny"}),
-                                     REFERENCE, bench_dir=None)[0])
+                                     ref, bench_dir=None)[0])
     bad = _verdicts(report.evaluate(_results(tmp_path / "b", {"joystick_beta50": "joystick_fail"}),
                                     REFERENCE, bench_dir=None)[0])
     assert good["joystick_beta50_converges"]["verdict"] == "reproduced"
+    assert "share 100% [68, 100] ≥ 65%" in good["joystick_beta50_converges"]["reason"]
     assert bad["joystick_beta50_converges"]["verdict"] == "not reproduced"
     reason = bad["joystick_beta50_converges"]["reason"]
-    assert "β = 50°: 0% of 8 runs end within 2°" in reason and "95% CI [0, 32]" in reason
+    assert "β = 50°: 0% of 8 runs end within 2°" in reason and "share 0% [0, 32] < 50%" in reason
 
 
 def test_missing_studies_are_pending(tmp_path):
@@ -160,7 +182,12 @@ def test_seesaw_rules_run_on_goldens(tmp_path):
     assert "vs thesis 16" in res["seesaw_kd"]["reason"]
     assert res["seesaw_hyperparameters"]["verdict"] == "partly"  # 6 runs per cell, not 100
     assert res["duo_hyperparameters"]["verdict"] == "partly"  # pairs present (+ (2, 2)), 4 runs per cell
-    assert res["duo_result"]["verdict"] in ("not reproduced", "partly")
+    # Its gains are surely off the thesis' (every CI outside ± 25%), but with 4 runs per pair no ratio
+    # of median settle episodes excludes 1: "fastest" is undecided, and with it the claim — not
+    # reproduced or partly, as the ranking would fall (decided rankings: tests/python/test_report_cis.py).
+    duo = res["duo_result"]["verdict"]
+    assert duo == "undecided" and (duo.weakest, duo.strongest) == ("not reproduced", "partly")
+    assert "indistinguishable from it at this replicate count" in res["duo_result"]["reason"]
 
 
 def test_report_files(tmp_path):

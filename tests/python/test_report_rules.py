@@ -43,8 +43,11 @@ def joystick_variant(tmp_path):
 
 def test_reach_counts_only_kept_runs(tmp_path):
     ds = joystick_variant(tmp_path)
-    res = report.RULES["joystick_reach"]([ds], rule_of("joystick_beta10_converges"))
-    # Counted, the two runs 90° off would make cell 0 "elsewhere" in 2 of 8 (75% < 90%: partly).
+    # 6 of 6 kept runs (Wilson CI [61%, 100%]) decide only a threshold below 61%: at the thesis' 90% the
+    # cells are undecided, so the thresholds here are 60% / 30%. Counted, the two runs 90° off would
+    # make cell 0 6 of 8 (CI [41%, 93%], straddling 60%: undecided).
+    rule = dict(rule_of("joystick_beta10_converges"), share_reproduced=0.6, share_partly=0.3)
+    res = report.RULES["joystick_reach"]([ds], rule)
     assert res["verdict"] == "reproduced", res["reason"]
     rows = {r[0]: r for r in res["table"][1:]}
     assert [rows[lab][1] for lab in rows] == [6, 6]  # kept runs per cell
@@ -65,8 +68,12 @@ def test_reach_shares_equal_the_summary(tmp_path):
 
 def test_stuck_rule_ignores_diverged_runs(tmp_path):
     ds = joystick_variant(tmp_path)
-    res = report.RULES["joystick_stuck"]([ds], rule_of("joystick_beta120_stuck"))
-    assert res["verdict"] == "not reproduced"  # no kept run is stuck or on an alias
+    # 0 of 6 kept runs stuck (Wilson CI [0%, 39%]) lies below 50%, not below the thesis' 10%: the
+    # thresholds here are 50% (partly) and 50% (alias). Counted, cell 0's two diverged runs 90° off
+    # would be stuck in 2 of 8 (CI [7%, 59%], straddling 50%: undecided).
+    rule = dict(rule_of("joystick_beta120_stuck"), stuck_partly=0.5, alias_partly=0.5)
+    res = report.RULES["joystick_stuck"]([ds], rule)
+    assert res["verdict"] == "not reproduced", res["reason"]  # no kept run is stuck or on an alias
     assert [r[1] for r in res["table"][1:]] == [6, 6] and "0% of 6 runs" in res["reason"]
 
 

@@ -9,19 +9,35 @@ import html
 import os
 
 from . import io
+from .rules.base import VERDICTS
 
 _CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 h1{font-size:1.6em} h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #ccc;padding-bottom:.2em}
 table{border-collapse:collapse;margin:.6em 0;font-size:.9em} td,th{border:1px solid #ccc;padding:.25em .5em;text-align:left}
 th{background:#f3f3f3} .v{white-space:nowrap;font-weight:bold;padding:.1em .5em;border-radius:.3em;color:#fff}
-.reproduced{background:#2e7d32} .partly{background:#ef6c00} .not-reproduced{background:#c62828} .pending{background:#757575}
 img{max-width:100%;border:1px solid #eee;margin:.4em 0} .meta{color:#555;font-size:.9em}
 """
 
 
 def _vclass(v):
     return v.replace(" ", "-")
+
+
+def _css():
+    """The page's style: the fixed rules and one badge colour per verdict (hmco.rules.base.VERDICTS)."""
+    return _CSS + " ".join(f".{_vclass(v)}{{background:{colour}}}" for v, (colour, _) in VERDICTS.items()) + "\n"
+
+
+def verdict_counts(results):
+    """[(verdict, how many claims have it)] in VERDICTS order, verdicts no claim has left out."""
+    have = [str(r["verdict"]) for _, r in results]
+    return [(v, have.count(v)) for v in VERDICTS if have.count(v)]
+
+
+def legend_rows():
+    """The verdicts and what each means (hmco.rules.base.VERDICTS), header first."""
+    return [["verdict", "meaning"]] + [[v, meaning] for v, (_, meaning) in VERDICTS.items()]
 
 
 def html_table(rows):
@@ -71,18 +87,26 @@ def pages(results, figs, errors, studies, results_dir, reference, out_dir):
     summary = [["claim", "verdict", "source"]] + [[c["title"], r["verdict"], c["source"]] for c, r in results]
 
     h = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>hmco reproduction report</title>"
-         f"<style>{_CSS}</style></head><body>", "<h1>hmco — reproduction of the thesis' claims</h1>",
+         f"<style>{_css()}</style></head><body>", "<h1>hmco — reproduction of the thesis' claims</h1>",
          f"<p class='meta'>Results folder: {html.escape(os.path.abspath(results_dir))}. Claims: "
          f"{html.escape(os.path.relpath(reference))}. Verdict rules: hmco.report, thresholds in the claims "
          "file.</p>"]
     md = ["# hmco — reproduction of the thesis' claims", "",
           f"Results folder: `{os.path.abspath(results_dir)}`. Claims: `{os.path.relpath(reference)}`.", ""]
-    h.append("<h2>Summary</h2><table><thead><tr><th>claim</th><th>verdict</th><th>source</th></tr></thead><tbody>")
+    counts = ", ".join(f"{n} {v}" for v, n in verdict_counts(results))
+    h.append(f"<h2>Summary</h2><p>{html.escape(counts)}.</p>"
+             "<table><thead><tr><th>claim</th><th>verdict</th><th>source</th></tr></thead><tbody>")
     for c, r in results:
         h.append(f"<tr><td><a href='#{c['id']}'>{html.escape(c['title'])}</a></td><td><span class='v "
                  f"{_vclass(r['verdict'])}'>{r['verdict']}</span></td><td>{html.escape(c['source'])}</td></tr>")
     h.append("</tbody></table>")
-    md += ["## Summary", "", md_table(summary), ""]
+    intervals = ("Every verdict compares the 95% confidence interval of its statistic with the claim's threshold, "
+                 "never the point value; each cell's interval comes from its own kept runs.")
+    h.append(f"<p class='meta'>{html.escape(intervals)}</p>"
+             + "<table><thead><tr><th>verdict</th><th>meaning</th></tr></thead><tbody>"
+             + "".join(f"<tr><td><span class='v {_vclass(v)}'>{html.escape(v)}</span></td><td>{html.escape(m)}</td></tr>"
+                       for v, m in legend_rows()[1:]) + "</tbody></table>")
+    md += ["## Summary", "", counts + ".", "", md_table(summary), "", intervals, "", md_table(legend_rows()), ""]
     if studies:
         h.append("<h2>Study files</h2>" + html_table(provenance))
         md += ["## Study files", "", md_table(provenance), ""]
@@ -96,7 +120,7 @@ def pages(results, figs, errors, studies, results_dir, reference, out_dir):
             beyond_started = True
             intro = ("Questions the thesis could not ask (data/beyond_reference.toml): each claim is a "
                      "hypothesis; reproduced = the data support it, not reproduced = they refute it, "
-                     "partly = undecided or true over part of the range.")
+                     "partly = true over part of the range, undecided = the intervals cannot tell yet.")
             h.append(f"<h1 id='beyond'>Beyond the thesis</h1><p class='meta'>{html.escape(intro)}</p>")
             md += ["# Beyond the thesis", "", intro, ""]
         h.append(f"<h2 id='{c['id']}'>{html.escape(c['title'])} <span class='v {_vclass(r['verdict'])}'>"

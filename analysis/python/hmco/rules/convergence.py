@@ -10,18 +10,16 @@ from .base import (NOT, REPRODUCED, UNDECIDED, Result, Verdict, bands_text, by_t
 from .reach import median_error, reach_numbers
 
 
-def reach_sentence(label, r, tol_deg):
-    """One cell's reach numbers as a sentence of the reason."""
-    p, lo, hi = r["share"]
-    s = f"{label}β = {r['beta']:g}°: {pct(p)} of {r['n']} runs end within {tol_deg:g}° of β" \
-        f" (mod 360°; 95% CI {ci_pct(lo, hi)})"
+def reach_sentence(label, r, tol_deg, judged=""):
+    """One cell's reach numbers as a sentence of the reason (`judged`: the share against its thresholds)."""
+    s = f"{label}β = {r['beta']:g}°: {pct(r['share'][0])} of {r['n']} runs end within {tol_deg:g}° of β (mod 360°)"
     rest = []
     if r["alias"]:
         turns = " or ".join(str(t) for t in r["alias_turns"])
         rest.append(f"{r['alias']} of them on an alias {turns} turn{'s' if r['alias_turns'] != [1] else ''} away")
     if r["stuck"]:
         rest.append(f"{r['stuck']} end elsewhere (median |error| {r['stuck_err']:.0f}°)")
-    return s + ("; " + ", ".join(rest) if rest else "")
+    return s + ("; " + ", ".join(rest) if rest else "") + judged
 
 
 def share_verdict(r, rule):
@@ -49,7 +47,7 @@ def rule_joystick_reach(files, rule):
         v, words = share_verdict(r, rule)
         verdicts.append(v)
         lab = io.cell_label(ds, c)
-        sentences.append(reach_sentence(f"{lab}: " if lab else "", r, tol) + f" — {words}: {v}")
+        sentences.append(reach_sentence(f"{lab}: " if lab else "", r, tol, f"; {words}: {v}"))
         table.append([lab or "all", r["n"], pct(p), ci_pct(*r["share"][1:]), r["alias"], r["stuck"],
                       g(median_error(ds, m)), v])
     return Result(verdict=worst(verdicts), reason=". ".join(sentences) + ".", table=table)
