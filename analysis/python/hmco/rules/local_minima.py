@@ -40,10 +40,11 @@ def rule_joystick_stuck(files, rule):
         verdicts.append(v)
         lab = io.cell_label(ds, c)
         s = (f"{lab + ': ' if lab else ''}β = {r['beta']:g}°: {pct(stuck[0])} of {r['n']} runs end more than "
-             f"{tol:g}° from every alias of β (95% CI {ci_pct(*stuck[1:])}; stuck share "
-             f"{bands_text(stuck[1], stuck[2], rule['stuck_reproduced'], rule['stuck_partly'], pct)}")
-        s += f", alias share {share_ci(*alias)} {bands_text(alias[1], alias[2], rule['alias_partly'], rule['alias_partly'], pct)})" \
-            if r["n"] else ")"
+             f"{tol:g}° from every alias of β")
+        if r["n"]:
+            s += (f" (stuck share {share_ci(*stuck)} "
+                  f"{bands_text(stuck[1], stuck[2], rule['stuck_reproduced'], rule['stuck_partly'], pct)}, alias share "
+                  f"{share_ci(*alias)} {bands_text(alias[1], alias[2], rule['alias_partly'], rule['alias_partly'], pct)})")
         if r["stuck"]:
             s += f", median |error| {r['stuck_err']:.0f}°"
         if r["alias"]:
