@@ -195,9 +195,26 @@ def test_start_comparison_with_separated_cis_ranks(tmp_path, delta, want, words)
     assert res["verdict"] == want and words in res["reason"], res["reason"]
 
 
-def _duo(tmp_path, scale_pair=None, factor=1.0):
-    """seesaw_duo_tiny (pairs (1,1), (1,2), (2,1), (2,2), 4 runs each) with the loop episodes of one
-    pair's runs scaled by `factor` (its settle episodes scale with them)."""
+EXE = os.environ.get("HMCO_EXE")
+
+
+@pytest.fixture(scope="module")
+def duo8(tmp_path_factory):
+    """data/golden/seesaw_duo_tiny.toml with 8 replicates (the golden file's 4 are under the 6 runs a
+    median's CI needs): pairs (1,1), (1,2), (2,1), (2,2)."""
+    if not EXE:
+        pytest.skip("HMCO_EXE not set")
+    import subprocess
+
+    out = tmp_path_factory.mktemp("duo") / "duo8.h5"
+    subprocess.run([EXE, "run", os.path.join(REPO, "data", "golden", "seesaw_duo_tiny.toml"), "-o", str(out),
+                    "--overwrite", "--threads", "1", "-q", "--set", "study.replicates=8"], check=True)
+    return str(out)
+
+
+def _duo(tmp_path, source, scale_pair=None, factor=1.0):
+    """The duo file `source` with the loop episodes of one pair's runs scaled by `factor` (its settle
+    episodes scale with them)."""
     def mutate(f):
         if scale_pair is None:
             return
@@ -207,24 +224,50 @@ def _duo(tmp_path, scale_pair=None, factor=1.0):
         e = f["n_loop_episodes"][()]
         e[runs] = np.where(e[runs] >= 0, np.round(e[runs] * factor), e[runs])
         f["n_loop_episodes"][...] = e
-    return hmco.load(hmco_testfiles.variant(hmco_testfiles.golden("seesaw_duo_tiny"), tmp_path / "duo.h5", mutate))
+    return hmco.load(hmco_testfiles.variant(source, tmp_path / "duo.h5", mutate))
 
 
-def test_duo_fastest_with_overlapping_cis_is_undecided(tmp_path):
-    res = report.RULES["duo"]([_duo(tmp_path)], rule_of("duo_result"))
+def test_duo_fastest_without_cis_is_undecided(tmp_path):
+    # The golden file's 4 runs per pair: the point ratios say (1, 2) is fastest, but no ratio has a CI.
+    ds = _duo(tmp_path, hmco_testfiles.golden("seesaw_duo_tiny"), (1.0, 1.0), 0.1)
+    res = report.RULES["duo"]([ds], rule_of("duo_result"))
+    assert res["verdict"] == UNDECIDED and "(no CI: under 6 runs)" in res["reason"], res["reason"]
+
+
+def test_duo_fastest_with_overlapping_cis_is_undecided(tmp_path, duo8):
+    res = report.RULES["duo"]([_duo(tmp_path, duo8)], rule_of("duo_result"))
     assert res["verdict"] == UNDECIDED
     assert "(1, 1) is not shown fastest (undecided)" in res["reason"]
     assert "indistinguishable from it at this replicate count" in res["reason"]
+    assert "(2, 1) 1.11 [1.00, 1.25]" in res["reason"]  # the CI reaches 1: not slower
 
 
-def test_duo_fastest_with_separated_cis_ranks(tmp_path):
+def test_duo_fastest_with_separated_cis_ranks(tmp_path, duo8):
     # The thesis' pair (1, 1) made ~10× faster: every other pair's ratio CI lies above 1. The gains are
     # surely off the thesis' (flags false), so the claim is partly, decided.
-    res = report.RULES["duo"]([_duo(tmp_path, (1.0, 1.0), 0.1)], rule_of("duo_result"))
+    res = report.RULES["duo"]([_duo(tmp_path, duo8, (1.0, 1.0), 0.1)], rule_of("duo_result"))
     assert "(1, 1) is fastest" in res["reason"] and "slower than it" in res["reason"], res["reason"]
     assert res["verdict"] == PARTLY
     # ... and made ~10× slower: the others are faster, the flag is false and the claim not reproduced.
-    res = report.RULES["duo"]([_duo(tmp_path, (1.0, 1.0), 10.0)], rule_of("duo_result"))
+    res = report.RULES["duo"]([_duo(tmp_path, duo8, (1.0, 1.0), 10.0)], rule_of("duo_result"))
     assert "(1, 1) is not fastest" in res["reason"] and "faster than it" in res["reason"]
     assert res["verdict"] == NOT
 
+
+# --- the interval helpers the twist-sweep rule adds (hmco.intervals) -------------------------------
+
+def test_mean_share_of_equal_cells_is_the_pooled_wilson():
+    assert stats.wilson_mean_share([3, 5, 8], [8, 8, 8]) == pytest.approx(stats.wilson(16, 24))
+    # ragged: the mean of the shares (not the pooled 13/21) at n_eff = 9 / (1/8 + 1/5 + 1/8) = 20
+    p, lo, hi = stats.wilson_mean_share([3, 5, 0], [8, 5, 8])
+    assert p == pytest.approx((3 / 8 + 1 + 0) / 3)
+    assert (lo, hi) == pytest.approx(stats.wilson(p * 20, 20)[1:])
+    assert all(math.isnan(x) for x in stats.wilson_mean_share([0], [0]))
+
+
+def test_newcombe_difference_of_shares():
+    # Newcombe (Stat Med 1998) Table II, example (a): 56/70 − 48/80 = 0.2, method 10: [0.0524, 0.3339].
+    d, lo, hi = stats.newcombe_diff(stats.wilson(56, 70), stats.wilson(48, 80))
+    assert d == pytest.approx(0.2) and lo == pytest.approx(0.0524, abs=1e-4) and hi == pytest.approx(0.3339, abs=1e-4)
+    d, lo, hi = stats.newcombe_diff(stats.wilson(8, 8), stats.wilson(0, 8))  # 100% vs 0%: not [1, 1]
+    assert d == 1.0 and 0.5 < lo < 1.0 and hi == 1.0

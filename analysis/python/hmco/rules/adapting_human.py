@@ -12,7 +12,8 @@ twist by the two-state model (Smith et al. 2006) next to the learning machine. T
   co-adapting cell is compared, run by run (paired streams), with the machine alone (the cell with
   human.adapt = "none" and the same α0) and with the human alone (the cell whose machine is frozen,
   recognised from the data: θ never leaves its initial value, with the same human): the median paired
-  difference of settle episodes with a bootstrap CI, faster when it lies below 0, slower above.
+  difference of settle episodes with its order-statistic CI (none under 6 pairs), faster when it
+  lies below 0, slower above, else undecided.
 
 Verdict on the claim "co-adaptation reaches β": reproduced when in every co-adapting cell (adapting
 human, learning machine) the within-share's CI lies above min_share; not reproduced when it lies
@@ -24,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import io, stats
-from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, per_cell_or, unanimous
+from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, median_and_ci, per_cell_or, unanimous
 
 _HUMAN_KEYS = ("human.adapt", "human.retention_fast", "human.rate_fast", "human.retention_slow", "human.rate_slow",
                "human.x0_deg")
@@ -73,13 +74,14 @@ def _frozen_cells(ds):
     return np.array([bool(same[cells == c].all()) for c in range(io.n_cells(ds))])
 
 
-def _paired_diff(ds, a, b, settle, B):
-    """Median paired difference settle[a] − settle[b] over replicates kept in both, bootstrap CI."""
+def _paired_diff(ds, a, b, settle):
+    """Median paired difference settle[a] − settle[b] over replicates kept in both, with its
+    order-statistic CI (base.median_and_ci; none under 6 pairs, then the comparison is undecided)."""
     rep, cells, kept = ds["replicate"].values, ds["cell"].values.astype(int), stats.kept_runs(ds)
     ia = {int(r): i for i, r in enumerate(rep) if cells[i] == a and kept[i]}
     ib = {int(r): i for i, r in enumerate(rep) if cells[i] == b and kept[i]}
     d = np.array([settle[ia[r]] - settle[ib[r]] for r in sorted(set(ia) & set(ib))])
-    return stats.bootstrap_median_ci(d, B=B)
+    return median_and_ci(d)
 
 
 def _speed_word(ci):
@@ -131,7 +133,7 @@ def rule_adapting_human(files, rule):
             for partners, who in ((machine_alone, "the machine alone"), (human_alone, "the human alone")):
                 if not partners:
                     continue
-                dci = _paired_diff(ds, c, partners[0], settle, B)
+                dci = _paired_diff(ds, c, partners[0], settle)
                 words.append(f"{_speed_word(dci)} than {who} (Δ = {g(dci[0])} episodes, CI [{g(dci[1])}, {g(dci[2])}])")
                 if who == "the machine alone":
                     vs_m = ci(dci)

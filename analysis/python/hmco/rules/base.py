@@ -171,17 +171,31 @@ def bands_text(lo, hi, reproduced, partly, fmt_=None):
     return "straddles " + " and ".join(inside)
 
 
+def median_and_ci(x):
+    """(median, lo, hi) of the finite values of x with the order-statistic 95% CI (stats.median_ci:
+    coverage ≥ 95% for any continuous distribution; NaN under 6 values) — the interval a rule judges
+    a median by."""
+    return (stats.locate(x)["median"], *stats.median_ci(x))
+
+
 def median_ratio_ci(ds, x, a_runs, b_runs, B=2000):
     """(median(x[a]) / median(x[b]), lo, hi): the bootstrap ratio of medians of two cells' runs,
-    paired by replicate (the replicates kept in both) when the study's streams are "paired"."""
-    if str(ds.attrs.get("streams", "")) == "paired":
+    paired by replicate (the replicates kept in both) when the study's streams are "paired". The CI
+    is NaN (undecided) when either side has fewer finite values than a median's 95% CI needs
+    (stats.median_ci, 6): a percentile bootstrap of the median of a few values is far too narrow."""
+    paired = str(ds.attrs.get("streams", "")) == "paired"
+    xa, xb = np.asarray(x[a_runs], float), np.asarray(x[b_runs], float)
+    if paired:
         rep = ds["replicate"].values
-        xa = dict(zip(rep[a_runs], x[a_runs]))
-        xb = dict(zip(rep[b_runs], x[b_runs]))
-        common = sorted(set(xa) & set(xb))
-        return stats.bootstrap_ratio_of_medians_ci([xa[r] for r in common], [xb[r] for r in common], B=B,
-                                                   paired=True)
-    return stats.bootstrap_ratio_of_medians_ci(x[a_runs], x[b_runs], B=B)
+        da, db = dict(zip(rep[a_runs], xa)), dict(zip(rep[b_runs], xb))
+        common = sorted(set(da) & set(db))
+        xa, xb = np.array([da[r] for r in common], float), np.array([db[r] for r in common], float)
+        keep = np.isfinite(xa) & np.isfinite(xb)
+        xa, xb = xa[keep], xb[keep]
+    r, lo, hi = stats.bootstrap_ratio_of_medians_ci(xa, xb, B=B, paired=paired)
+    if math.isnan(stats.median_ci(xa)[0]) or math.isnan(stats.median_ci(xb)[0]):
+        return (r, math.nan, math.nan)
+    return (r, lo, hi)
 
 
 def pct(p):

@@ -60,9 +60,12 @@ def _early_return(ds, updates):
 
 
 def rule_joystick_reward_compare(files, rule):
-    """The `faster` start must have a higher mean early return than the `slower` one: the bootstrap
-    CI of the difference (paired by replicate on common random numbers) above 0 → reproduced, below 0
-    → not reproduced, containing 0 → undecided (a difference this CI cannot tell from none)."""
+    """The `faster` start must have a higher mean early return than the `slower` one: the Student-t
+    CI of the mean paired difference (by replicate, on common random numbers; independent streams: the
+    two means' t CIs must not overlap) above 0 → reproduced, below 0 → not reproduced, containing 0 →
+    undecided (a difference this CI cannot tell from none). A t interval, not a percentile bootstrap:
+    at a few replicates the bootstrap's interval is too narrow (5 pairs: it decided opposite
+    verdicts for two seeds where the t interval decides neither)."""
     ds = files[0]
     axis = rule["axis"]
     vals = io.per_run(ds, axis)
@@ -77,24 +80,23 @@ def rule_joystick_reward_compare(files, rule):
     b = dict(zip(rep[slow_m], early[slow_m]))
     common = sorted(set(a) & set(b))
     paired = str(ds.attrs.get("streams", "")) == "paired" and len(common) >= 2
-    if paired:
-        d, lo, hi = stats.bootstrap_mean_diff_ci([a[r] for r in common], [b[r] for r in common],
-                                                 B=rule.get("B", 2000), paired=True)
-    else:
-        d, lo, hi = stats.bootstrap_mean_diff_ci(early[fast_m], early[slow_m], B=rule.get("B", 2000),
-                                                 paired=False)
     ma, mb = np.nanmean(early[fast_m]), np.nanmean(early[slow_m])
+    if paired:  # the t interval of the mean paired difference
+        d, lo, hi = stats.t_mean_ci(np.array([a[r] for r in common]) - np.array([b[r] for r in common]))
+    else:  # the two t intervals must not overlap: [lo_a − hi_b, hi_a − lo_b] excludes 0 only then
+        (_, la, ha), (_, lb, hb) = stats.t_mean_ci(early[fast_m]), stats.t_mean_ci(early[slow_m])
+        d, lo, hi = ma - mb, la - hb, ha - lb
     if lo > 0:
         v, why = REPRODUCED, f"the CI lies above 0: the {rule['faster']} start is ahead"
     elif hi < 0:
         v, why = NOT, f"the CI lies below 0: the {rule['slower']} start is ahead instead"
-    else:
+    else:  # NaN bounds (one pair, one run) included
         n = len(common) if paired else min(int(fast_m.sum()), int(slow_m.sum()))
         v, why = UNDECIDED, (f"the CI contains 0: the two starts are indistinguishable at this replicate count "
                              f"({n} {'pairs' if paired else 'runs per start'})")
     reason = (f"Mean return over updates 1–{rule['early_updates']}: {rule['faster']} {ma:.3g}, "
               f"{rule['slower']} {mb:.3g}; {'paired ' if paired else ''}difference {d:+.3g} "
-              f"(95% bootstrap CI [{lo:+.3g}, {hi:+.3g}]): {why}.")
+              f"(95% {'t CI' if paired else 'CI from the two t CIs'} [{lo:+.3g}, {hi:+.3g}]): {why}.")
     table = [["start", "runs", f"mean return, updates 1–{rule['early_updates']}"],
              [rule["faster"], int(fast_m.sum()), g(ma)], [rule["slower"], int(slow_m.sum()), g(mb)],
              ["difference (95% CI)", len(common) if paired else "", f"{d:+.3g} [{lo:+.3g}, {hi:+.3g}]"]]

@@ -28,7 +28,7 @@ def _fastest_flag(ds, se, masks, fastest, B):
         if q == fastest or not np.isfinite(se[m]).any():
             continue
         r, lo, hi = median_ratio_ci(ds, se, m, masks[fastest], B=B)
-        words = f"{p(q)} {r:.2f} [{lo:.2f}, {hi:.2f}]"
+        words = f"{p(q)} {r:.2f} [{lo:.2f}, {hi:.2f}]" if np.isfinite(lo) else f"{p(q)} {r:.2f} (no CI: under 6 runs)"
         (slower if lo > 1 else faster if hi < 1 else same).append(words)
     parts = []
     if slower:
@@ -36,7 +36,8 @@ def _fastest_flag(ds, se, masks, fastest, B):
     if faster:
         parts.append("faster than it: " + ", ".join(faster))
     if same:
-        parts.append("indistinguishable from it at this replicate count (CI contains 1): " + ", ".join(same))
+        parts.append("indistinguishable from it at this replicate count (the CI contains 1 or there is none): "
+                     + ", ".join(same))
     flag = False if faster else None if same else True
     head = {True: "is fastest", False: "is not fastest", None: "is not shown fastest (undecided)"}[flag]
     return flag, (f"the thesis' pair {p(fastest)} {head} — median settle episodes of each other pair over its, with "

@@ -50,7 +50,7 @@ def ratio_verdict(r, lo, hi, rule):
     band = (t * (1 - tol), t * (1 + tol))
     v = over_ci(lo, hi, lambda x: ratio_judge(x, rule), (1.0, *band))
     if not (np.isfinite(lo) and np.isfinite(hi)):
-        words = "no CI"
+        words = "no CI (a median's 95% CI needs 6 runs in each cell)"
     elif lo <= 1 <= hi:
         words = (f"the CI contains 1: {rule['faster']} and {rule['slower']} are indistinguishable at this "
                  "replicate count")

@@ -5,7 +5,8 @@ damping — and where does the coupled system settle (k_ph, k_dm, ζ, settling t
 The study sweeps `human.adapt` over "none" (the thesis' fixed human, the paired control) and an
 adapting model. Per cell, over the kept runs: the median final k_ph, k_dm, total ζ = K_d/(2√(K_p J))
 and the 2% settling time of the deterministic response from φ0 = 0.5 rad with the final gains, each
-with a bootstrap CI of the median, and the median learning settle episodes (MODEL §5a). Verdict on
+with the order-statistic CI of the median (base.median_and_ci), and the median learning settle episodes
+(MODEL §5a). Verdict on
 the hypothesis "the human slacks": reproduced when every adapting cell's median Δk_ph = k_ph,final −
 k_ph,0 has a CI entirely below −min_drop (default 0); not reproduced when every such CI lies
 entirely above −min_drop; partly when some cells slack and others surely do not; undecided when a CI
@@ -16,7 +17,7 @@ import numpy as np
 
 from .. import io, stats
 from ..scenarios import seesaw
-from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, unanimous
+from .base import NOT, PARTLY, REPRODUCED, Result, Verdict, fmt, g, kept_cells, median_and_ci, unanimous
 
 
 def settling_time(kp, kd, J=1.0, phi0=0.5, dt=1.0 / 60, horizon_s=20.0, band=0.02):
@@ -47,7 +48,6 @@ def final_state(ds):
 
 def rule_slacking(files, rule):
     ds = files[0]
-    B = rule.get("B", 2000)
     kph, kdm, zeta, ts, kp0 = final_state(ds)
     _, settle_eps = stats.settle(ds)
     adapt = io.per_cell(ds, "human.adapt").astype(str)
@@ -57,7 +57,7 @@ def rule_slacking(files, rule):
               "ζ final (95% CI)", "settling time [s] (95% CI)", "settle episodes (median)"]]
     verdicts, sentences = [], []
     for c, mask in kept_cells(ds):
-        cell = lambda x: stats.bootstrap_median_ci(x[mask], B=B)  # noqa: E731
+        cell = lambda x: median_and_ci(x[mask])  # noqa: E731
         k, d, z, t = cell(kph), cell(kdm), cell(zeta), cell(ts)
         dk = cell(kph - kp0)
         ci = lambda m: f"{g(m[0])} [{g(m[1])}, {g(m[2])}]"  # noqa: E731
