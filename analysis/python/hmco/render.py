@@ -9,7 +9,7 @@ import html
 import os
 
 from . import io
-from .rules.base import VERDICTS
+from .rules.base import VERDICTS, describe
 
 _CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
@@ -127,11 +127,11 @@ def pages(results, figs, errors, studies, results_dir, reference, out_dir):
                  f"{r['verdict']}</span></h2>")
         h.append(f"<p><b>Thesis</b> ({html.escape(c['source'])}): {html.escape(c['statement'])} "
                  f"<i>Thesis value:</i> {html.escape(c['thesis_value'])}.</p>")
-        h.append(f"<p><b>Verdict: {r['verdict']}.</b> {html.escape(r['reason'])}</p>")
+        h.append(f"<p><b>Verdict: {html.escape(describe(r['verdict']))}.</b> {html.escape(r['reason'])}</p>")
         studies_txt = ", ".join(c["studies"]) or "benchmarks"
         h.append(f"<p class='meta'>Tested by: {html.escape(studies_txt)} (rule {html.escape(c['rule']['kind'])}).</p>")
         h.append(html_table(r["table"]))
-        md += [f"## {c['title']}", "", f"**Verdict: {r['verdict']}.** {r['reason']}", "",
+        md += [f"## {c['title']}", "", f"**Verdict: {describe(r['verdict'])}.** {r['reason']}", "",
                f"Thesis ({c['source']}): {c['statement']} Thesis value: {c['thesis_value']}.", "",
                f"Tested by: {studies_txt} (rule `{c['rule']['kind']}`).", ""]
         if r["table"]:

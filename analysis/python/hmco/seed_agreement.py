@@ -22,17 +22,9 @@ import os
 import sys
 
 from . import render, report
-from .rules.base import PENDING, UNDECIDED, decided, span
+from .rules.base import PENDING, UNDECIDED, decided, describe
 
 AGREE, CAVEAT, DISAGREE = "agree", "agree, with caveat", "DISAGREE"
-
-
-def verdict_text(v):
-    """A verdict as the table shows it: an undecided one with the span its CIs allow."""
-    if v == UNDECIDED:
-        weakest, strongest = span(v)
-        return f"undecided ({weakest} … {strongest})"
-    return str(v)
 
 
 def agreement(verdicts, labels):
@@ -71,7 +63,7 @@ def table(dirs, claims, verdicts):
         vs = verdicts[c["id"]]
         status, words = agreement(vs, labels)
         bad |= status == DISAGREE
-        rows.append([c["id"], *(verdict_text(v) for v in vs), words])
+        rows.append([c["id"], *(describe(v) for v in vs), words])
     return rows, bad
 
 

@@ -68,6 +68,15 @@ def span(v):
     return v, v
 
 
+def describe(v):
+    """A verdict as the report states it: an undecided one with the span its CIs allow
+    ("undecided (partly … reproduced)")."""
+    if v == UNDECIDED:
+        weakest, strongest = span(v)
+        return f"{UNDECIDED} ({weakest} … {strongest})"
+    return str(v)
+
+
 def decided(v):
     """True for reproduced, partly and not reproduced."""
     return v in _ORDER
