@@ -254,6 +254,53 @@ def test_duo_fastest_with_separated_cis_ranks(tmp_path, duo8):
     assert res["verdict"] == NOT
 
 
+@pytest.fixture(scope="module")
+def sweep10(tmp_path_factory):
+    """studies/sweeps/twist_sweep.toml in its thesis slice (random start, screen 70, LM) at β = 10° and
+    150°, 10 replicates: every run reaches β (mod 360°)."""
+    if not EXE:
+        pytest.skip("HMCO_EXE not set")
+    import subprocess
+
+    out = tmp_path_factory.mktemp("sweep") / "sweep.h5"
+    subprocess.run([EXE, "run", os.path.join(REPO, "studies", "sweeps", "twist_sweep.toml"), "-o", str(out),
+                    "--overwrite", "--threads", "1", "-q", "--set", "study.replicates=10",
+                    "--set", 'sweep."scenario.twist_deg"=[10, 150]', "--set", 'sweep."scenario.start"=["random"]',
+                    "--set", 'sweep."scenario.screen"=[70]', "--set", 'sweep."learning.update"=["lm"]'], check=True)
+    return str(out)
+
+
+def _stuck_at_large_beta(tmp_path, source):
+    """The sweep with every β = 150° run ending at θ = 0° (150° from β: a local minimum)."""
+    def mutate(f):
+        beta = dict(zip(range(2), [10.0, 150.0]))
+        cells = f["_nc4_non_coord_cell"][()]
+        for run in range(len(cells)):
+            if beta[int(cells[run])] == 150.0:
+                hmco_testfiles.set_final(f, run, [0.0])
+    return hmco.load(hmco_testfiles.variant(source, tmp_path / "stuck.h5", mutate))
+
+
+def test_twist_sweep_drop_by_its_ci(tmp_path, sweep10):
+    rule = rule_of("twist_sweep_local_minima")
+    ds = hmco.load(sweep10)
+    assert list(hmco.io.per_cell(ds, "scenario.twist_deg").astype(float)) == [10.0, 150.0]
+    # No drop: 10 of 10 at both β; the drop's CI [−28, 28] points straddles the partly threshold.
+    res = report.RULES["twist_sweep"]([ds], rule)
+    assert res["verdict"] == UNDECIDED and "drop 0 points [-28, 28]" in res["reason"], res["reason"]
+    # Every large-β run stuck: the drop's CI [61, 100] lies above 40 points, but the small-β share's
+    # CI [72, 100] straddles 90% — reproduced or partly.
+    stuck = _stuck_at_large_beta(tmp_path, sweep10)
+    res = report.RULES["twist_sweep"]([stuck], rule)
+    v = res["verdict"]
+    assert v == UNDECIDED and (v.weakest, v.strongest) == (PARTLY, REPRODUCED), res["reason"]
+    assert "100% [72, 100] of runs reach β" in res["reason"] and "the CI straddles 90%" in res["reason"]
+    assert "drop 100 points [61, 100] (95% CIs), ≥ 40" in res["reason"]
+    # ... decided once the small-β threshold is one its CI clears.
+    res = report.RULES["twist_sweep"]([stuck], dict(rule, small_share_min=0.7))
+    assert res["verdict"] == REPRODUCED, res["reason"]
+
+
 # --- the interval helpers the twist-sweep rule adds (hmco.intervals) -------------------------------
 
 def test_mean_share_of_equal_cells_is_the_pooled_wilson():
