@@ -301,6 +301,27 @@ def test_twist_sweep_drop_by_its_ci(tmp_path, sweep10):
     assert res["verdict"] == REPRODUCED, res["reason"]
 
 
+def test_precision_study_cells_are_judged_on_their_own_run_counts(tmp_path):
+    # tests/reliability/data/precision_study.toml stops its cells at 60, 50 and 50 runs: each cell's
+    # Wilson CI (and so its verdict) is the one hmco.summary gives from that cell's own runs.
+    if not EXE:
+        pytest.skip("HMCO_EXE not set")
+    import subprocess
+
+    out = tmp_path / "precision.h5"
+    subprocess.run([EXE, "run", os.path.join(REPO, "tests", "reliability", "data", "precision_study.toml"), "-o",
+                    str(out), "-q", "--threads", "1"], check=True)
+    ds = hmco.load(str(out))
+    s = hmco.summary(ds)
+    res = report.RULES["joystick_reach"]([ds], rule_of("joystick_beta10_converges"))
+    rows = res["table"][1:]
+    assert [r[1] for r in rows] == s["within_n"].values.tolist() and len(set(r[1] for r in rows)) > 1
+    for c, row in enumerate(rows):
+        lo, hi = float(s["within_low"][c]), float(s["within_high"][c])
+        assert row[3] == base.ci_pct(lo, hi)
+        assert row[-1] == base.by_threshold_ci(lo, hi, 0.9, 0.5)
+
+
 # --- the interval helpers the twist-sweep rule adds (hmco.intervals) -------------------------------
 
 def test_mean_share_of_equal_cells_is_the_pooled_wilson():
