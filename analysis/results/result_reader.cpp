@@ -534,7 +534,7 @@ ResultFile check_results(const std::string& path, const ReadOptions& options) {
     RecordShape one = shape_of(into);  // the bytes of one run
     one.runs = one.replicates = 1;
     const std::int64_t block = std::max<std::int64_t>(1, kBlockBytes / std::max<std::int64_t>(1, read_bytes(one, options)));
-    for (std::int64_t first = 0; first < into.runs; first += block) {
+    for (std::int64_t first = 0; options.runs && first < into.runs; first += block) {
       reader.read_run_variables(options, first, std::min(block, into.runs - first));
       reader.check_runs(options);
     }

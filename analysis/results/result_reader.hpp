@@ -104,6 +104,8 @@ struct ResultFile {
 struct ReadOptions {
   bool traces = true;               // read theta, grad, return_mean, n_loop_episodes, sigma and the per-update outputs
   bool episodes = true;             // read episode_return (when present)
+  bool runs = true;                 // check_results: false checks the structure alone, no run's values
+                                    // (hmco.load checks them when they are read)
   bool verify_checksum = true;      // check the whole-file checksum first (file_checksum.hpp); off
                                     // only for tests and fuzzers that probe the structural checks
   std::int64_t max_bytes = -1;      // refuse (TooLargeError) a file whose per-run arrays need more

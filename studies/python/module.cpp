@@ -34,10 +34,13 @@ Study load(const std::string& source, const std::string& text, const std::vector
 }
 
 // The checks of a result file every C++ reader makes (checked_result.hpp), in a reader process;
-// hmco.errors.FormatError naming the problem, MemoryError past the memory there is.
-void check_result_file(const std::string& path, bool verify_checksum) {
+// hmco.errors.FormatError naming the problem, MemoryError past the memory there is. runs = false:
+// the structure alone, without the runs' values, which hmco.load checks when they are read
+// (analysis/python/hmco/run_blocks.py).
+void check_result_file(const std::string& path, bool verify_checksum, bool runs) {
   results::ReadOptions read;
   read.verify_checksum = verify_checksum;
+  read.runs = runs;
   read.max_bytes = cli::available_memory_bytes();  // -1 (unknown): not bounded
   std::string failure;
   bool too_large = false;
@@ -112,9 +115,10 @@ PYBIND11_MODULE(_core, m) {
         "The study file `source` (text empty) or TOML `text` named `source`, with key=value overrides; "
         "hmco.errors.ConfigError as `hmco run` would report it");
   m.def("working_directory", &cli::working_directory);
-  m.def("check_result_file", &check_result_file, "path"_a, "verify_checksum"_a,
+  m.def("check_result_file", &check_result_file, "path"_a, "verify_checksum"_a, "runs"_a = true,
         "The C++ readers' checks of a result file (schema, values, its config, the study it describes) in "
-        "a reader process: hmco.errors.FormatError naming the problem, MemoryError when it does not fit");
+        "a reader process: hmco.errors.FormatError naming the problem, MemoryError when it does not fit; "
+        "runs=False: the structure alone, not the runs' values");
   m.def("load_plugins", &load_plugins, "paths"_a,
         "Load the scenario plugins in HMCO_PLUGINS and `paths` (each once), as hmco --plugin does; "
         "hmco.errors.UsageError naming the path for a refused one or after the first study of the process");

@@ -24,9 +24,11 @@ pytestmark = pytest.mark.usefixtures("python_checks")
 
 
 def expect(path, *fragments, **load_kwargs):
-    """hmco.load(path) raises FormatError whose message starts with the path and holds every fragment."""
+    """hmco.load(path) raises FormatError whose message starts with the path and holds every fragment:
+    when it opens the file, or, for a value checked when it is read (hmco.run_blocks; which faults
+    open and are refused when read: test_hmco_load_lazy_checks.py), when the Dataset is read."""
     with pytest.raises(hmco.FormatError) as e:
-        hmco.load(path, **load_kwargs)
+        hmco.load(path, **load_kwargs).load()
     msg = str(e.value)
     assert msg.startswith(str(path)), msg
     for f in fragments:

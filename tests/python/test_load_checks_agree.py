@@ -4,7 +4,8 @@ reached through hmco._core.check_result_file, which `hmco summarize` uses as wel
 uses when the module is built). They must accept
 and refuse the same files, with the same class of error (FormatError, or MemoryError for a valid
 file too large to hold): on the golden files and on every hostile variant of
-test_hmco_load_hostile.py."""
+test_hmco_load_hostile.py; hmco.load once its Dataset is read (values are checked when read,
+hmco.run_blocks), and at open alone the Python and the native checks refuse the same files."""
 import os
 
 import pytest
@@ -27,10 +28,12 @@ def _outcome(check, path):
         return "MemoryError"
 
 
-def _python(path):
+def _python(path, read=True):
     os.environ["HMCO_PYTHON_CHECKS"] = "1"  # hmco.reading.native_checks: the Python checks
     try:
-        hmco.load(path)
+        ds = hmco.load(path)
+        if read:
+            ds.load()  # the values checked when read (hmco.run_blocks)
     finally:
         del os.environ["HMCO_PYTHON_CHECKS"]
 
@@ -41,9 +44,15 @@ def _cpp(path):
     _core().check_result_file(str(path), True)
 
 
-def _load(path):  # hmco.load as it is used: the C++ checks, then the Dataset
+def _load(path, read=True):  # hmco.load as it is used: the C++ checks of the structure, then the Dataset
     assert hmco.reading.native_checks() is not None
-    hmco.load(path)
+    ds = hmco.load(path)
+    if read:
+        ds.load()
+
+
+def _opened(check):
+    return lambda path: check(path, read=False)
 
 
 def _cases():
@@ -61,3 +70,5 @@ def test_python_and_cpp_checks_agree(tmp_path, mutate, golden):
     good = hmco_testfiles.golden(golden)
     path = good if mutate is None else hmco_testfiles.variant(good, tmp_path / "v.h5", mutate)
     assert _outcome(_python, path) == _outcome(_cpp, path) == _outcome(_load, path)
+    # and both refuse at open the same files (the rest when their values are read)
+    assert _outcome(_opened(_python), path) == _outcome(_opened(_load), path)

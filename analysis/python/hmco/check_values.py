@@ -1,107 +1,120 @@
-"""Step 2's value checks of hmco.io (status, the indices, the counts, theta): a mixin of
-hmco.checks.Checker, which provides fail() and read()."""
+"""Step 2's value checks of hmco.io. At open only `status` (ValueChecks, a mixin of
+hmco.checks.Checker, which provides fail() and read(); the Dataset's status_label is built from
+it); every other per-run variable when it is read, a block of runs at a time (check_block, run by
+hmco.reading.check_blocks for hmco.run_blocks). The rules are the C++ record check's
+(analysis/results/record_check.cpp), for a finished run (status != -1); a pending run (status -1,
+only in shard files) holds either those values or the fill value -1 in the indices and counts."""
 from __future__ import annotations
 
 import numpy as np
 
-from .schema import RUN_VARIABLES, STATUS_CODES
+from .schema import H5_NAMES, STATUS_CODES
 
-_THETA_BLOCK_BYTES = 8 << 20  # theta is checked this many bytes of runs at a time
+_COUNTS = ("n_episodes", "n_steps", "n_skipped_loops")
 
 
 class ValueChecks:
-    def first(self, bad, name: str, values, what: str) -> None:
-        """Fails for the first run where `bad` holds; `what` is formatted with run and value."""
-        idx = np.flatnonzero(bad)
+    def status(self, found: dict) -> None:
+        status = np.asarray(self.read(found["status"])).astype(np.int64)
+        self.status_codes = status.astype(np.int8)  # for status_label (hmco.dataset) and the checks when read
+        first(self.fail, ~np.isin(status, STATUS_CODES), "status", status, 0,
+              "holds {value} at run {run}, outside the flag values -1..3")
+
+
+def first(fail, bad, name: str, values, lo: int, what: str) -> None:
+    """Fails for the first run where `bad` holds (runs counted from lo); `what` is formatted with
+    run and value."""
+    idx = np.flatnonzero(bad)
+    if idx.size:
+        r = int(idx[0])
+        raise fail(f"variable '{name}' {what.format(run=lo + r, value=values[r])}")
+
+
+def check_block(fail, f, variables, lo: int, hi: int, status, lengths: dict, replicates: int) -> None:
+    """The value checks of the variables `variables` ([(name, dims)], one group of hmco.run_blocks)
+    for runs [lo, hi) of the open h5py.File `f`, each read whole there; `status` is the file's
+    (checked at open)."""
+    done = np.asarray(status[lo:hi]) != -1
+    names = [n for n, _ in variables]
+
+    def read(name):
+        return np.asarray(f[H5_NAMES.get(name, name)][lo:hi])
+
+    if names[0] in ("cell", "replicate"):
+        runs = np.arange(lo, hi, dtype=np.int64)
+        x = read(names[0]).astype(np.int64)
+        expected, rule = (runs // replicates, "run // replicates") if names[0] == "cell" else \
+            (runs % replicates, "run % replicates")
+        first(fail, done & (x != expected), names[0], x, lo,
+              "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
+              f"cell-major: run = cell*replicates + replicate)")
+        first(fail, ~done & (x != expected) & (x != -1), names[0], x, lo,
+              "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
+        return
+    if names[0] in _COUNTS:
+        x = read(names[0]).astype(np.int64)
+        first(fail, done & (x < 0), names[0], x, lo, "is {value} at run {run}, negative")
+        first(fail, ~done & (x < -1), names[0], x, lo, "is {value} at pending run {run}, below the fill value -1")
+        return
+    if names[0] != "n_updates" and not any(dims[1:2] == ("update",) or n == "theta_final" for n, dims in variables):
+        for n in names:
+            read(n)  # no value check (a per-run output, episode_return): decoded here first all the same
+        return
+    U = lengths["update"]
+    n = n_updates(fail, read("n_updates"), done, lo, U)
+    if names[0] == "n_updates":
+        return
+    if "theta" in names:
+        theta(fail, read("theta"), read("theta_final"), lo, done, n, U)
+        return
+    for name, dims in variables:
+        padding(fail, name, read(name), lo, done, n, U)
+
+
+def n_updates(fail, x, done, lo: int, U: int):
+    """n_updates of runs lo.. checked: 0..U-1 (-1..U-1 for a pending run); as int64."""
+    n = x.astype(np.int64)
+    first(fail, done & ((n < 0) | (n > U - 1)), "n_updates", n, lo,
+          "is {value} at run {run}, outside 0.." + f"{U - 1} (the trace has {U} rows)")
+    first(fail, ~done & ((n < -1) | (n > U - 1)), "n_updates", n, lo, "is {value} at pending run {run}, outside -1.." +
+          f"{U - 1}")
+    return n
+
+
+def theta(fail, theta, final, lo, done, n, U) -> None:
+    """theta finite in rows 0..n_updates and NaN after them, theta_final finite and bitwise
+    theta[run, n_updates]."""
+    theta = np.ascontiguousarray(theta, dtype=np.float64)
+    final = np.ascontiguousarray(final, dtype=np.float64)
+    count, P = theta.shape[0], theta.shape[2]
+    used = np.arange(U)[None, :] <= n[:, None]
+    for bad, what in ((done[:, None] & used & ~np.isfinite(theta).all(axis=2),
+                       "is not finite at run {run}, update {u} (rows 0..n_updates = {n} must be finite)"),
+                      (done[:, None] & ~used & ~np.isnan(theta).all(axis=2),
+                       "holds values at run {run}, update {u}, after n_updates = {n} (must be NaN)")):
+        idx = np.argwhere(bad)
         if idx.size:
-            r = int(idx[0])
-            raise self.fail(f"variable '{name}' {what.format(run=r, value=values[r])}")
-
-    def values(self, lengths: dict[str, int], found: dict, replicates: int) -> None:
-        R, U = lengths["run"], lengths["update"]
-        v = {n: np.asarray(self.read(found[n])).astype(np.int64)
-             for n in ("status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops")}
-        status = v["status"]
-        self.status_codes = status.astype(np.int8)  # for the Dataset's status_label (hmco.dataset)
-        self.first(~np.isin(status, STATUS_CODES), "status", status,
-                   "holds {value} at run {run}, outside the flag values -1..3")
-        self.status_flags(found["status"])
-        done = status != -1
-        runs = np.arange(R, dtype=np.int64)
-        for name, expected, rule in (("cell", runs // replicates, "run // replicates"),
-                                     ("replicate", runs % replicates, "run % replicates")):
-            x = v[name]
-            self.first(done & (x != expected), name, x,
-                       "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
-                       f"cell-major: run = cell*replicates + replicate)")
-            self.first(~done & (x != expected) & (x != -1), name, x,
-                       "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
-        n = v["n_updates"]
-        self.first(done & ((n < 0) | (n > U - 1)), "n_updates", n,
-                   "is {value} at run {run}, outside 0.." + f"{U - 1} (the trace has {U} rows)")
-        self.first(~done & ((n < -1) | (n > U - 1)), "n_updates", n,
-                   "is {value} at pending run {run}, outside -1.." + f"{U - 1}")
-        for name in ("n_episodes", "n_steps", "n_skipped_loops"):
-            x = v[name]
-            self.first(done & (x < 0), name, x, "is {value} at run {run}, negative")
-            self.first(~done & (x < -1), name, x, "is {value} at pending run {run}, below the fill value -1")
-        self.theta(found["theta"], found["theta_final"], done, n, lengths)
-        self.padding(found, done, n, lengths)
-
-    def theta(self, d_theta, d_final, done, n_updates, lengths) -> None:
-        R, U, P = lengths["run"], lengths["update"], lengths["param"]
-        block = max(1, _THETA_BLOCK_BYTES // max(1, U * P * 8))
-        rows = np.arange(U)[None, :]
-        for lo in range(0, R, block):
-            hi = min(R, lo + block)
-            fin = done[lo:hi]
-            if not fin.any():
-                continue
-            theta = np.ascontiguousarray(d_theta[lo:hi], dtype=np.float64)
-            final = np.ascontiguousarray(d_final[lo:hi], dtype=np.float64)
-            n = n_updates[lo:hi]
-            used = rows <= n[:, None]
-            for bad, what in ((fin[:, None] & used & ~np.isfinite(theta).all(axis=2),
-                               "is not finite at run {run}, update {u} (rows 0..n_updates = {n} must be finite)"),
-                              (fin[:, None] & ~used & ~np.isnan(theta).all(axis=2),
-                               "holds values at run {run}, update {u}, after n_updates = {n} (must be NaN)")):
-                idx = np.argwhere(bad)
-                if idx.size:
-                    r, u = int(idx[0][0]), int(idx[0][1])
-                    raise self.fail("variable 'theta' " + what.format(run=lo + r, u=u, n=int(n[r])))
-            idx = np.flatnonzero(fin & ~np.isfinite(final).all(axis=1))
-            if idx.size:
-                raise self.fail(f"variable 'theta_final' is not finite at run {lo + int(idx[0])}")
-            last = theta[np.arange(hi - lo), np.clip(n, 0, U - 1)]
-            differs = (last.view(np.uint64) != final.view(np.uint64)).any(axis=1) if P else np.zeros(hi - lo, bool)
-            idx = np.flatnonzero(fin & differs)
-            if idx.size:
-                r = int(idx[0])
-                raise self.fail(f"variable 'theta_final' at run {lo + r} differs from theta at update n_updates = "
-                                f"{int(n[r])}")
+            r, u = int(idx[0][0]), int(idx[0][1])
+            raise fail("variable 'theta' " + what.format(run=lo + r, u=u, n=int(n[r])))
+    idx = np.flatnonzero(done & ~np.isfinite(final).all(axis=1))
+    if idx.size:
+        raise fail(f"variable 'theta_final' is not finite at run {lo + int(idx[0])}")
+    last = theta[np.arange(count), np.clip(n, 0, U - 1)]
+    differs = (last.view(np.uint64) != final.view(np.uint64)).any(axis=1) if P else np.zeros(count, bool)
+    idx = np.flatnonzero(done & differs)
+    if idx.size:
+        r = int(idx[0])
+        raise fail(f"variable 'theta_final' at run {lo + r} differs from theta at update n_updates = {int(n[r])}")
 
 
-    def padding(self, found: dict, done, n_updates, lengths) -> None:
-        """Every other trace (dimension update) of a finished run, the per-update scenario outputs
-        included: the fill value (NaN, -1) after row n_updates, as the C++ record check has it
-        (analysis/results/record_check.cpp)."""
-        R, U = lengths["run"], lengths["update"]
-        traces = {n: found[n] for n, (dims, *_) in RUN_VARIABLES.items() if n != "theta" and dims[1:2] == ("update",)}
-        traces.update({n: self.f[n] for n, dims in self.found_outputs.items() if dims == ("run", "update")})
-        rows = np.arange(U)[None, :]
-        for name, d in traces.items():
-            row_bytes = max(1, d.dtype.itemsize * (d.size // max(1, R)))
-            block = max(1, _THETA_BLOCK_BYTES // row_bytes)
-            floats = d.dtype.kind == "f"
-            for lo in range(0, R, block):
-                hi = min(R, lo + block)
-                fin = done[lo:hi]
-                if not fin.any():
-                    continue
-                x = np.asarray(d[lo:hi]).reshape(hi - lo, U, -1)
-                fill = np.isnan(x).all(axis=2) if floats else (x == -1).all(axis=2)
-                idx = np.argwhere(fin[:, None] & (rows > n_updates[lo:hi, None]) & ~fill)
-                if idx.size:
-                    r, u = int(idx[0][0]), int(idx[0][1])
-                    raise self.fail(f"variable '{name}' holds values at run {lo + r}, update {u}, after n_updates = "
-                                    f"{int(n_updates[lo + r])} (must be {'NaN' if floats else '-1'})")
+def padding(fail, name, x, lo, done, n, U) -> None:
+    """A trace (dimension update) other than theta, the per-update scenario outputs included: the
+    fill value (NaN, -1) after row n_updates."""
+    x = x.reshape(x.shape[0], U, -1)
+    floats = x.dtype.kind == "f"
+    fill = np.isnan(x).all(axis=2) if floats else (x == -1).all(axis=2)
+    idx = np.argwhere(done[:, None] & (np.arange(U)[None, :] > n[:, None]) & ~fill)
+    if idx.size:
+        r, u = int(idx[0][0]), int(idx[0][1])
+        raise fail(f"variable '{name}' holds values at run {lo + r}, update {u}, after n_updates = "
+                   f"{int(n[r])} (must be {'NaN' if floats else '-1'})")

@@ -20,7 +20,7 @@ class Checker(ValueChecks):
 
     def __init__(self, path: str, f, lazy: bool = True, values: bool = True):
         self.path, self.f, self.lazy = path, f, lazy  # lazy: the data stay in the file (hmco.memory)
-        self.check_values = values  # False: the C++ reader checked the values (hmco.reading.validate)
+        self.check_values = values  # False: the C++ reader checked the structure (hmco.reading.validate)
 
     def fail(self, what: str) -> FormatError:
         return FormatError(f"{self.path}: {what}")
@@ -329,9 +329,8 @@ class Checker(ValueChecks):
             raise self.fail(f"{lengths['run']} runs, but {lengths['cell']} cells × {replicates} replicates = "
                             f"{lengths['cell'] * replicates}")
         if self.check_values:
-            self.values(lengths, found, replicates)
-        else:  # for the Dataset's status_label (hmco.dataset)
-            self.status_codes = np.asarray(self.read(found["status"])).astype(np.int8)
+            self.status_flags(found["status"])
+        self.status(found)  # the other values are checked when they are read (hmco.run_blocks)
         return parse_config(self.path, config_text), lengths, axes, replicates
 
     def strings(self, d, name: str) -> list[str]:
@@ -396,8 +395,8 @@ def parse_config(path: str, text: str) -> dict:
 
 
 def check_schema(path: str, f, lazy: bool = True, values: bool = True):
-    """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema,
-    the status codes). values=False: only what the Dataset is built from (the structure, config_toml),
+    """Steps 2 and 3 on the open h5py.File `f` (those of the traces' values are hmco.run_blocks'):
+    (config, lengths, axes, replicates, outputs, schema, the status codes). values=False: only what the Dataset is built from (the structure, config_toml),
     for a file the C++ reader has checked already (its values and the study its config describes)."""
     try:
         checker = Checker(path, f, lazy, values)

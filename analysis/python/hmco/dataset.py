@@ -40,6 +40,15 @@ def status_categorical(ds):
     return pd.Categorical([labels.get(int(c), "unknown") for c in ds["status"].values], categories=cats)
 
 
+def dropped_outputs(checked) -> list[str]:
+    """The variables of a schema-2 file that its Dataset does not have (fixed outputs its scenario
+    does not declare: a joystick's NaN zeta)."""
+    if checked.schema >= 3:
+        return []
+    declared = {s2 for (_, s2, _, _, _) in SCHEMA2_OUTPUTS.get(checked.kind, ())}
+    return [n for n in checked.outputs if n not in declared]
+
+
 def decorate(ds, path: str, checked):
     """The decorations of the module docstring on the raw Dataset `ds` of a checked file."""
     lengths, outputs = checked.lengths, dict(checked.outputs)
@@ -50,7 +59,7 @@ def decorate(ds, path: str, checked):
         legacy = outputs
         ds = ds.rename({s2: name for (name, s2, _, _, _) in declared if s2 in legacy and s2 != name})
         outputs = {name: legacy[s2] for (name, s2, _, _, _) in declared if s2 in legacy}
-        ds = ds.drop_vars([n for n in legacy if n not in outputs and n in ds.variables])
+        ds = ds.drop_vars([n for n in dropped_outputs(checked) if n in ds.variables])
         for (name, _, _, long_name, units) in declared:
             if name in ds.variables:
                 ds[name].attrs.update({"long_name": long_name, "units": units, "hmco_role": OUTPUT_ROLE})

@@ -89,7 +89,7 @@ from __future__ import annotations
 import importlib.util
 import os
 
-from . import file_access, reader_process, reading
+from . import file_access, reader_process, reading, run_blocks
 # Every name hmco.io had before its jobs moved into modules of their own.
 from .cells import (_cell_index, _run_cells, cell_label, config_value, n_cells, per_cell, per_run, scenario_kind,
                     study_name, sweep_axes)
@@ -131,18 +131,31 @@ def load(path, verify_checksum: bool = True, *, lazy: bool = True, chunks=None) 
     identity = file_access.checked_identity(path, verify_checksum)
     checked = reader_process.run(path, reading.validate, identity, lazy,
                                  reading.native_checks() is not None)
-    from .dataset import decorate
+    from .dataset import decorate, dropped_outputs
 
     try:
         f = reading.open_h5(path, identity)
     except OSError as e:
         raise FormatError(f"{path}: cannot be opened again after its checks ({e})") from e
     try:
-        ds = decorate(reading.as_dataset(f, chunks), path, checked)
+        checks = []
+
+        def checks_for(variables):  # {name: dims} of the file's variables
+            checks.append(run_blocks.RunChecks(path, identity, os.dup(f.id.get_vfd_handle()), checked.lengths,
+                                               checked.replicates, variables, checked.status))
+            return checks[0]
+
+        ds = decorate(reading.as_dataset(f, chunks, checks_for), path, checked)
     except BaseException:
         f.close()
         raise
+    try:  # what the Dataset does not show is checked now: the file is refused as every reader refuses it
+        checks[0].ensure_all(dropped_outputs(checked))
+    except BaseException:
+        ds.close()
+        raise
     if not lazy:
+        checks[0].ensure_all()  # one reader process for all of them, not one per variable
         ds.load()
         ds.close()
     return ds

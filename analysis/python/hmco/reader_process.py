@@ -45,11 +45,12 @@ _SPAWNED_CHILD = ("import sys; sys.path.insert(0, sys.argv[1]); "
                   "from hmco import reader_process; reader_process._spawned_main()")
 
 
-def run(path: str, work, *args):
+def run(path: str, work, *args, fds=()):
     """work(path, *args) in a child process; its return value, or the exception it raised.
 
     `work` must be a module-level function of the hmco package (a fresh interpreter imports it by
-    name). FormatError when the child dies without an answer; RuntimeError when it was killed
+    name); `fds`: descriptors of this process the child keeps under the same numbers (a fork keeps
+    them all). FormatError when the child dies without an answer; RuntimeError when it was killed
     from outside."""
     fds = []
     try:
@@ -59,7 +60,7 @@ def run(path: str, work, *args):
         fds.append(data)
         err = _anonymous_file("hmco-reader-stderr")
         fds.append(err)
-        wait = _start(r, w, data, err, work, path, args)
+        wait = _start(r, w, data, err, work, path, args, tuple(fds))
         os.close(w)
         fds.remove(w)
         try:
@@ -76,7 +77,7 @@ def run(path: str, work, *args):
             os.close(fd)
 
 
-def _start(r, w, data, err, work, path, args):
+def _start(r, w, data, err, work, path, args, fds=()):
     """Starts the child; returns wait(kill) -> its return code (−signal if a signal ended it)."""
     if can_fork():
         pid = os.fork()
@@ -88,7 +89,7 @@ def _start(r, w, data, err, work, path, args):
                 os._exit(0)
         return _waiter(lambda: os.waitpid(pid, 0)[1], pid)
     proc = subprocess.Popen([sys.executable, "-c", _SPAWNED_CHILD, _PACKAGE_PARENT],
-                            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=err, pass_fds=(w, data))
+                            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=err, pass_fds=(w, data, *fds))
     try:
         pickle.dump((w, data, work.__module__, work.__name__, path, args), proc.stdin, protocol=5)
         proc.stdin.close()

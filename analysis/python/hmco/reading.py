@@ -22,23 +22,25 @@ _BLOCK_BYTES = 8 << 20  # the reader process decodes every variable this many by
 
 
 class Checked(NamedTuple):
-    """What the reader process found, for building the Dataset."""
+    """What the reader process found, for building the Dataset (and checking its traces, hmco.run_blocks)."""
     lengths: dict
     axes: list
     replicates: int
     outputs: dict  # {name: dims} of the scenario outputs in the file
     kind: str      # scenario.kind of config_toml
     schema: int
-    status: object  # the status codes (int8, per run): status_label needs no read of the file here
+    status: object  # the status codes (int8, per run), checked: status_label and the checks when read
 
 
-def open_h5(path: str, identity: Identity):
-    """h5py.File of `path`, the very file of `identity`; FormatError otherwise."""
+def open_h5(path: str, identity: Identity, opened: str | None = None):
+    """h5py.File of `path` (opened by the name `opened`, if given: /proc/self/fd/N), the very file
+    of `identity`; FormatError otherwise."""
     import h5py
 
-    if not h5py.is_hdf5(path):
+    opened = opened or path
+    if not h5py.is_hdf5(opened):
         raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
-    f = h5py.File(path, "r")
+    f = h5py.File(opened, "r")
     try:
         check_identity(path, f.id.get_vfd_handle(), identity)
     except BaseException:
@@ -47,12 +49,20 @@ def open_h5(path: str, identity: Identity):
     return f
 
 
-def as_dataset(f, chunks=None):
-    """The lazy xarray.Dataset of the open h5py.File `f` (decoded as NetCDF-4 by h5netcdf)."""
+def as_dataset(f, chunks=None, checks_for=None):
+    """The lazy xarray.Dataset of the open h5py.File `f` (decoded as NetCDF-4 by h5netcdf); with
+    checks_for({name: dims}) -> hmco.run_blocks.RunChecks, its lazily checked variables check what
+    they read first (hmco.checked_store)."""
     import h5netcdf
     import xarray as xr
 
-    store = xr.backends.H5NetCDFStore(h5netcdf.File(f.id, "r", decode_vlen_strings=True))
+    file = h5netcdf.File(f.id, "r", decode_vlen_strings=True)
+    if checks_for is None:
+        store = xr.backends.H5NetCDFStore(file)
+    else:
+        from .checked_store import CheckedStore
+
+        store = CheckedStore(file, checks_for({name: v.dimensions for name, v in file.variables.items()}))
     return xr.open_dataset(store, chunks=chunks)
 
 
@@ -69,10 +79,10 @@ def native_checks():
         return None
 
 
-def check_natively(core, path: str, identity: Identity) -> None:
+def check_natively(core, path: str, identity: Identity, runs: bool = False) -> None:
     """Steps 2-3 by the C++ reader (hmco._core.check_result_file, which parses in a reader process of
     its own), on the very file of `identity`: it opens the descriptor checked here, not the name, and
-    its messages name `path`."""
+    its messages name `path`. runs=False: the structure, not the values hmco.run_blocks checks when read."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NONBLOCK", 0))
     except OSError as e:
@@ -81,7 +91,7 @@ def check_natively(core, path: str, identity: Identity) -> None:
         check_identity(path, fd, identity)
         own = f"{_OWN_FDS}/{fd}"
         try:
-            core.check_result_file(own, False)  # the checksum: step 1, on this same file
+            core.check_result_file(own, False, runs)  # the checksum: step 1, on this same file
         except FormatError as e:
             text = str(e)
             raise FormatError(path + text[len(own):] if text.startswith(own) else text) from None
@@ -93,9 +103,9 @@ def check_natively(core, path: str, identity: Identity) -> None:
 
 
 def validate(path: str, identity: Identity, lazy: bool = True, native: bool = False) -> Checked:
-    """Steps 2-4 of hmco.io's checks; the reader process's work (hmco.reader_process). native (when
-    native_checks() has the module): the C++ reader checks the schema and the values, and h5py reads
-    only what the Dataset is built from."""
+    """Steps 2-4 of hmco.io's checks but those of the traces' values (hmco.run_blocks); the reader
+    process's work (hmco.reader_process). native (when native_checks() has the module): the C++
+    reader checks the schema and the values, and h5py reads only what the Dataset is built from."""
     import h5py
 
     core = native_checks() if native else None
@@ -124,15 +134,17 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
 
 
 # Read whole by the value checks already (hmco.check_values): not decoded a second time.
-_READ_BY_CHECKS = frozenset({"status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops",
-                             "theta", "theta_final"})
+_READ_BY_CHECKS = frozenset({"status"})
 
 
 def decode_all(raw) -> None:
-    """Every variable read and decoded once, a block of runs at a time: whatever libhdf5 does with
+    """Every variable but the lazily checked ones (hmco.run_blocks, decoded in a reader process when
+    they are read) read and decoded once, a block of runs at a time: whatever libhdf5 does with
     these bytes in this process later, it did here first (a crash here is the reader process's)."""
+    from .run_blocks import lazily_checked
+
     for name, var in raw.variables.items():
-        if name in _READ_BY_CHECKS:
+        if name in _READ_BY_CHECKS or lazily_checked(name, var.dims):
             continue
         if not var.dims or var.dims[0] != "run":
             np.asarray(var.values)
@@ -174,3 +186,31 @@ def check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outpu
             raise fail(f"variable '{name}' has dimensions {var.dims}, expected {dims}")
         if not ok(var.dtype):
             raise fail(f"variable '{name}' reads as {var.dtype}, expected {what}")
+
+
+def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: dict, replicates: int, status) -> None:
+    """The reader process's work for hmco.run_blocks: for each (variables, [(lo, hi), ...]) of `todo`,
+    the value checks of those runs (hmco.check_values.check_block) on the open file `fd` (inherited
+    from the caller: the Dataset's file even if its name now points elsewhere); FormatError."""
+    from .check_values import check_block
+
+    opened = f"{_OWN_FDS}/{fd}" if os.path.isdir(_OWN_FDS) else None
+    try:
+        f = open_h5(path, identity, opened)
+    except FormatError:
+        raise
+    except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
+        raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
+
+    def fail(what):
+        return FormatError(f"{path}: {what}")
+
+    with f:
+        try:
+            for variables, ranges in todo:
+                for lo, hi in ranges:
+                    check_block(fail, f, variables, lo, hi, status, lengths, replicates)
+        except FormatError:
+            raise
+        except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError) as e:
+            raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e

@@ -1,0 +1,148 @@
+"""hmco.load checks the values of every per-run variable but status when they are read, a block of
+runs at a time, in a reader process (hmco.run_blocks): a file whose only fault is such a value
+opens, and every read that would show that value raises the FormatError the open would have
+raised before; what the fault does not touch stays readable. Both check implementations (the
+Python checks and the C++ structure checks with them) split the same way: test_load_checks_agree.py.
+"""
+import os
+import signal
+
+import numpy as np
+import pytest
+
+pytest.importorskip("h5py")
+xr = pytest.importorskip("xarray")
+pytest.importorskip("h5netcdf")
+
+import hmco  # noqa: E402
+from hmco import check_values, run_blocks  # noqa: E402
+import hmco_testfiles  # noqa: E402
+from test_hmco_load_hostile import SMALL_CASES, SWEEP_CASES, _both, _set  # noqa: E402
+
+# The hostile cases whose fault is a value checked when read, and the variable that holds it.
+# (n_updates is checked when read too, but with every trace, and so at open in these joystick files
+# of schema 2: their zeta, which the Dataset drops, is checked at open; a seesaw file's is below.)
+LAZY = {"replicate": "replicate", "cell": "cell", "n_steps": "n_steps", "n_episodes": "n_episodes",
+        "n_skipped_loops": "n_skipped_loops", "theta_nan": "theta", "theta_inf": "theta", "theta_after_n": "theta",
+        "grad_after_n_updates": "grad", "sigma_after_n_updates": "sigma",
+        "return_mean_after_n_updates": "return_mean", "n_loop_episodes_after_n_updates": "n_loop_episodes",
+        "theta_final_differs": "theta_final", "theta_final_nan": "theta_final",
+        "cell_out_of_range": "cell", "cell_negative": "cell", "pending_cell_out_of_range": "cell"}
+
+
+def together(ds, bad):
+    """What is checked with `bad`: theta_final with theta; every trace with n_updates, which says
+    where it ends."""
+    if bad == "n_updates":
+        return [n for n in ds.data_vars if "update" in ds[n].dims or n == "theta_final"]
+    return {"theta": ["theta_final"], "theta_final": ["theta"]}.get(bad, [])
+
+
+CASES = [(c[0], c[1], c[2], None) for c in SMALL_CASES] + [(c[0], c[1], c[2], "joystick_tiny") for c in SWEEP_CASES]
+# seesaw_tiny: 12 runs, 41 rows; its zeta is a declared output, so n_updates is checked when read.
+SEESAW_U = 41
+LAZY.update({"seesaw_n_updates": "n_updates", "seesaw_pending_n_updates": "n_updates", "seesaw_zeta": "zeta"})
+CASES += [("seesaw_n_updates", _set("n_updates", 1, SEESAW_U), [f"variable 'n_updates' is {SEESAW_U} at run 1"],
+           "seesaw_tiny"),
+          ("seesaw_pending_n_updates", _both(_set("status", 0, -1), _set("n_updates", 0, -2)),
+           ["variable 'n_updates' is -2 at pending run 0"], "seesaw_tiny"),
+          ("seesaw_zeta", _set("zeta", (0, SEESAW_U - 1), 0.5), ["variable 'zeta' holds values at run 0"], "seesaw_tiny")]
+
+
+@pytest.fixture(params=["python", "native"])
+def checks(request, monkeypatch):
+    """Both implementations of the checks at open (the native one only with hmco._core built)."""
+    if request.param == "python":
+        monkeypatch.setenv("HMCO_PYTHON_CHECKS", "1")
+    elif hmco.reading.native_checks() is None:
+        pytest.skip("hmco._core is not built")
+    return request.param
+
+
+def _raises(read, path, fragments):
+    with pytest.raises(hmco.FormatError) as e:
+        read()
+    msg = str(e.value)
+    assert msg.startswith(str(path)), msg
+    if fragments is not None:
+        for f in fragments:
+            assert f in msg, msg
+
+
+@pytest.mark.parametrize("case, mutate, fragments, golden", [c for c in CASES if c[0] in LAZY],
+                         ids=[c[0] for c in CASES if c[0] in LAZY])
+def test_a_bad_value_is_refused_when_read(hostile, checks, case, mutate, fragments, golden):
+    p = hostile(mutate, good=golden and hmco_testfiles.golden(golden))
+    bad = LAZY[case]
+    ds = hmco.load(p)  # opens: the fault is in a value checked when read
+    messages = fragments if checks == "python" else None  # the messages are Python's either way; spelled once
+    for read in (lambda: ds[bad].values, lambda: ds[bad].values,  # refused again: a failed block is not marked
+                 lambda: ds[bad].mean().item(), lambda: ds.isel(run=slice(None, None, -1))[bad].values,
+                 lambda: ds.load(), lambda: hmco.load(p, lazy=False), lambda: ds.to_netcdf()):
+        _raises(read, p, messages)
+    for name in ds.data_vars:  # what the fault does not touch stays readable
+        if name != bad and name not in together(ds, bad):
+            np.asarray(ds[name].values)
+    assert list(ds["status_label"].values[:2]) == [hmco.status_labels(ds)[int(s)] for s in ds["status"].values[:2]]
+
+
+@pytest.mark.parametrize("case, mutate, fragments, golden", [c for c in CASES if c[0] not in LAZY],
+                         ids=[c[0] for c in CASES if c[0] not in LAZY])
+def test_every_other_fault_is_refused_at_open(hostile, checks, case, mutate, fragments, golden):
+    p = hostile(mutate, good=golden and hmco_testfiles.golden(golden))
+    _raises(lambda: hmco.load(p), p, fragments if checks == "python" else None)
+
+
+@pytest.fixture
+def one_run_blocks(monkeypatch):
+    """Blocks of one run each (for joystick_fail's rows), so that a read can miss the bad block."""
+    monkeypatch.setattr(run_blocks, "_BLOCK_BYTES", 8)
+
+
+def test_only_the_blocks_read_are_checked(monkeypatch, hostile, checks, one_run_blocks):
+    p = hostile(_set("theta", (4, 2, 0), np.nan))
+    ds = hmco.load(p)
+    assert np.isfinite(ds["theta"][:4, 0].values).all() and np.isfinite(ds["theta"][5:, 0].values).all()
+    assert np.isfinite(ds["theta_final"].isel(run=[7, 0, 3]).values).all()
+    for read in (lambda: ds["theta"][4].values, lambda: ds["theta"].isel(run=[0, 4]).values,
+                 lambda: ds["theta"][2:6:3].values, lambda: ds["theta_final"][-4].values,
+                 lambda: ds["theta"].sel(run=4, update=0).values, lambda: ds["theta"].values):
+        _raises(read, p, ["variable 'theta' is not finite at run 4, update 2"])
+    def no_reader(*args, **kwargs):
+        raise AssertionError("a checked block is checked again")
+
+    monkeypatch.setattr(hmco.reader_process, "run", no_reader)  # the blocks checked stay checked
+    assert np.isfinite(ds["theta"][[0, 1, 2, 3, 5, 6, 7], 0].values).all()
+
+
+def test_dask_chunks_are_checked(hostile, checks):
+    pytest.importorskip("dask")
+    p = hostile(_set("grad", (4, 10, 0), 1.0))
+    ds = hmco.load(p, chunks={"run": 2})
+    assert np.isfinite(ds["theta"].values[:, 0]).all()
+    _raises(lambda: ds["grad"].values, p, None)
+
+
+def _segfault(*args):
+    os.kill(os.getpid(), signal.SIGSEGV)
+
+
+def test_values_are_first_read_in_a_reader_process(monkeypatch, small_result, checks):
+    """What libhdf5 does with a block's chunks it does in the reader process first: a crash there is
+    a FormatError here, and this process lives on."""
+    ds = hmco.load(small_result)
+    monkeypatch.setattr(check_values, "check_block", _segfault)
+    _raises(lambda: ds["theta"].values, small_result, ["libhdf5 failed while parsing the file (signal 11"])
+    np.asarray(ds["status"].values)
+    monkeypatch.undo()
+    assert np.isfinite(ds["theta"].values[:, 0]).all()
+
+
+def test_a_file_replaced_after_load_is_not_read(tmp_path, small_result, checks):
+    """The reader process reads the Dataset's own open file, not what the name points to now."""
+    p = tmp_path / "r.h5"
+    p.write_bytes(open(small_result, "rb").read())
+    ds = hmco.load(p)
+    os.replace(tmp_path / "r.h5", tmp_path / "old.h5")
+    (tmp_path / "r.h5").write_bytes(b"not a result file")
+    xr.testing.assert_identical(ds.load(), hmco.load(small_result, lazy=False).assign_attrs(path=str(p)))
