@@ -143,6 +143,6 @@ def test_a_file_replaced_after_load_is_not_read(tmp_path, small_result, checks):
     p = tmp_path / "r.h5"
     p.write_bytes(open(small_result, "rb").read())
     ds = hmco.load(p)
-    os.replace(tmp_path / "r.h5", tmp_path / "old.h5")
-    (tmp_path / "r.h5").write_bytes(b"not a result file")
+    (tmp_path / "new.h5").write_bytes(b"not a result file")
+    os.replace(tmp_path / "new.h5", p)  # the file read is deleted: it has no name left
     xr.testing.assert_identical(ds.load(), hmco.load(small_result, lazy=False).assign_attrs(path=str(p)))

@@ -52,20 +52,20 @@ def run(path: str, work, *args, fds=()):
     name); `fds`: descriptors of this process the child keeps under the same numbers (a fork keeps
     them all). FormatError when the child dies without an answer; RuntimeError when it was killed
     from outside."""
-    fds = []
+    own = []  # the descriptors opened here
     try:
         r, w = os.pipe()
-        fds += [r, w]
+        own += [r, w]
         data = _anonymous_file()
-        fds.append(data)
+        own.append(data)
         err = _anonymous_file("hmco-reader-stderr")
-        fds.append(err)
+        own.append(err)
         wait = _start(r, w, data, err, work, path, args, tuple(fds))
         os.close(w)
-        fds.remove(w)
+        own.remove(w)
         try:
             with os.fdopen(r, "rb") as f:
-                fds.remove(r)
+                own.remove(r)
                 head = _receive(f)
             status = wait(kill=False)
         except BaseException:
@@ -73,7 +73,7 @@ def run(path: str, work, *args, fds=()):
             raise
         return _outcome(path, _unpickle(head, data), status, err)
     finally:
-        for fd in fds:
+        for fd in own:
             os.close(fd)
 
 

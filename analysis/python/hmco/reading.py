@@ -32,15 +32,13 @@ class Checked(NamedTuple):
     status: object  # the status codes (int8, per run), checked: status_label and the checks when read
 
 
-def open_h5(path: str, identity: Identity, opened: str | None = None):
-    """h5py.File of `path` (opened by the name `opened`, if given: /proc/self/fd/N), the very file
-    of `identity`; FormatError otherwise."""
+def open_h5(path: str, identity: Identity):
+    """h5py.File of `path`, the very file of `identity`; FormatError otherwise."""
     import h5py
 
-    opened = opened or path
-    if not h5py.is_hdf5(opened):
+    if not h5py.is_hdf5(path):
         raise FormatError(f"{path}: not an HDF5 file (no HDF5 signature); hmco writes HDF5 result files")
-    f = h5py.File(opened, "r")
+    f = h5py.File(path, "r")
     try:
         check_identity(path, f.id.get_vfd_handle(), identity)
     except BaseException:
@@ -191,14 +189,14 @@ def check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outpu
 def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: dict, replicates: int, status) -> None:
     """The reader process's work for hmco.run_blocks: for each (variables, [(lo, hi), ...]) of `todo`,
     the value checks of those runs (hmco.check_values.check_block) on the open file `fd` (inherited
-    from the caller: the Dataset's file even if its name now points elsewhere); FormatError."""
+    from the caller: the Dataset's file, even if its name now points elsewhere); FormatError."""
+    import h5py
+
     from .check_values import check_block
 
-    opened = f"{_OWN_FDS}/{fd}" if os.path.isdir(_OWN_FDS) else None
-    try:
-        f = open_h5(path, identity, opened)
-    except FormatError:
-        raise
+    check_identity(path, fd, identity)
+    try:  # through the descriptor (h5py's file-object driver): a file deleted since has no name to open
+        f = h5py.File(os.fdopen(os.dup(fd), "rb", buffering=0), "r")
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
 

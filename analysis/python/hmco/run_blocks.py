@@ -40,9 +40,13 @@ _BLOCK_BYTES = 8 << 20  # of a variable's (decoded) values checked in one block 
 _GROUPS = (("theta", "theta_final"),)
 
 
+# Over `run` and checked at open: status (status_label is built from it) and the dimension scale.
+_AT_OPEN = frozenset({"status", "run"})
+
+
 def lazily_checked(name: str, dims: tuple) -> bool:
-    """Whether a variable is checked when read: every one over `run` but status (checked at open)."""
-    return len(dims) >= 1 and dims[0] == "run" and name != "status"
+    """Whether a variable is checked when read: every one over `run` but those of _AT_OPEN."""
+    return len(dims) >= 1 and dims[0] == "run" and name not in _AT_OPEN
 
 
 class RunChecks:
