@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -202,6 +203,24 @@ TEST(ResultReaderAttributes, CheckResultsKeepsTheStructureOnly) {
   EXPECT_EQ(checked.param_names, read.param_names);
   EXPECT_EQ(checked.outputs, read.outputs);
   EXPECT_TRUE(checked.theta.empty() && checked.status.empty() && checked.output_values.empty());
+}
+
+// runs = false (hmco.load's open, which checks the values when they are read): the structure is
+// checked as always, no run's value is.
+TEST(ResultReaderAttributes, CheckResultsWithoutRunsChecksTheStructureAlone) {
+  const auto dir = testing::scratch_dir();
+  const ReadOptions structure{.runs = false};
+  for (const auto& [variable, value] : {std::pair{"theta", std::nan("")}, std::pair{"status", 7.0},
+                                        std::pair{"n_updates", 1e6}, std::pair{"_nc4_non_coord_cell", 99.0}}) {
+    const std::string path = write_valid(dir);
+    ASSERT_NO_THROW(testing::overwrite_element(path, variable, 0, value));
+    EXPECT_NE(refused(path), "(no exception)") << variable;
+    EXPECT_EQ(format_error([&] { (void)check_results(path, structure); }), "(no exception)") << variable;
+  }
+  const std::string path = write_valid(dir);
+  edit(path, "theta", [](hid_t theta) { ASSERT_GE(H5Adelete(theta, "_FillValue"), 0); });
+  EXPECT_THAT(format_error([&] { (void)check_results(path, structure); }),
+              HasSubstr(path + ": variable 'theta'"));
 }
 
 }  // namespace

@@ -44,11 +44,7 @@ while parsing the file (signal 11, ...)").
    episode_return exactly when the episode dimension exists; every sweep axis a (cell) variable,
    numeric or string, with a `config_key`; replicates ≥ 1 and runs = cells × replicates; status'
    flag_values / flag_meanings exactly -1..3 "pending converged max_updates budget diverged".
-   Values: status ∈ {-1, 0, 1, 2, 3}; for a finished run (status ≠ -1) cell = run // replicates,
-   replicate = run % replicates, 0 ≤ n_updates ≤ updates-1, n_steps, n_episodes, n_skipped_loops
-   ≥ 0, theta finite in rows 0..n_updates and NaN after them, theta_final finite and (bitwise)
-   equal to theta[run, n_updates]; a pending run (status -1, only in shard files) holds either
-   those values or the fill value -1 in cell / replicate / n_updates / the counts.
+   Values: status ∈ {-1, 0, 1, 2, 3} at open; the others when they are read (5. below).
    Limits: every dimension length (checked before the dimension is read), `replicates`, the number
    of sweep axes, the bytes of `study_name`, of each agent name, of `config_toml` and of
    `command_line` lie within the study limits (hmco.limits, generated from engine/limits.hpp: what a
@@ -59,15 +55,29 @@ while parsing the file (signal 11, ...)").
    streams, replicates, parameter and agent names, sweep axes and their values, the adapting
    human's variables), so a replaced config is refused instead of read under the wrong study.
 4. After xarray (engine h5netcdf) has opened the file: every schema variable has its dimensions and
-   decoded dtype (n_loop_episodes becomes float64 with NaN padding); then every variable is read
-   and decoded once, a block of runs at a time, so whatever libhdf5 does with the file's bytes when
-   the lazy Dataset reads them here, it did in the reader process first.
-Who checks: with hmco._core built, steps 2-3 are the C++ reader's (hmco._core.check_result_file, the
-checks of `hmco summarize`: analysis/results/result_reader.cpp, a block of runs at a time), run in
-the reader process on the descriptor whose identity step 1 recorded; h5py then reads only what the
-Dataset is built from, and step 4 follows. Without the module, or with HMCO_PYTHON_CHECKS=1, they are
-the Python checks described above (hmco.checks, hmco.check_values). Both refuse the same files:
-tests/python/test_load_checks_agree.py, on the golden files and every hostile variant.
+   decoded dtype (n_loop_episodes becomes float64 with NaN padding); then every variable not
+   checked when read (5.) is read and decoded once, so whatever libhdf5 does with the file's bytes
+   when the lazy Dataset reads them here, it did in the reader process first.
+5. When read (hmco.run_blocks): every per-run variable but status, a block of runs at a time, the
+   first time a read of the Dataset touches the block: in a reader process, on the Dataset's own
+   open file, the block is read whole and checked — for a finished run (status ≠ -1) cell = run //
+   replicates, replicate = run % replicates, 0 ≤ n_updates ≤ updates-1, n_steps, n_episodes,
+   n_skipped_loops ≥ 0, theta finite in rows 0..n_updates and NaN after them, theta_final finite
+   and (bitwise) equal to theta[run, n_updates] (theta and theta_final are checked together, and
+   every trace with n_updates), every other trace at its fill value after row n_updates; a pending
+   run (status -1, only in shard files) holds either those values or the fill value -1 in cell /
+   replicate / n_updates / the counts. The read raises the FormatError the open would have raised;
+   a block that passed is not read there again. lazy=False checks every block before it returns;
+   a variable the Dataset drops (a schema-2 file's undeclared zeta) is checked at open.
+Who checks: with hmco._core built, steps 2-3 are the C++ reader's structure checks
+(hmco._core.check_result_file(runs=False), the checks of `hmco summarize` but the runs' values:
+analysis/results/result_reader.cpp), run in the reader process on the descriptor whose identity step
+1 recorded; h5py then reads only what the Dataset is built from, and step 4 follows. Without the
+module, or with HMCO_PYTHON_CHECKS=1, they are the Python checks described above (hmco.checks). The
+values of step 5 are hmco.check_values' in both cases. They refuse the files the C++ reader's whole
+check refuses, and at open alone the same as each other: tests/python/test_load_checks_agree.py, on
+the golden files and every hostile variant; which faults open and are refused when read:
+tests/python/test_hmco_load_lazy_checks.py.
 
 Memory (hmco.memory): a valid file whose checks (lazy) or variables (lazy=False) do not fit in the
 memory there is (MemAvailable) raises MemoryError naming the path and both sizes, after the
@@ -77,7 +87,8 @@ study's run dimension).
 Identity: the three opens (step 1, the reader process, the Dataset) must see one file (device,
 inode, size, modification time; hmco.file_access): one replaced or rewritten between them is a
 FormatError. The lazy Dataset keeps that file open until ds.close() (or its collection), so a file
-replaced afterwards is not read either; one rewritten in place afterwards is, as by any reader.
+replaced afterwards is not read either (step 5 reads that open file too); one rewritten in place
+afterwards fails step 5 for the blocks not checked yet, and is read as by any reader where they were.
 
 Index arguments: `cell_label(ds, c)` raises CellIndexError (an IndexError) for a cell outside
 0..n_cells-1 (negative ones included), with a message naming the path and the allowed range, and
@@ -117,8 +128,9 @@ def load(path, verify_checksum: bool = True, *, lazy: bool = True, chunks=None) 
     Raises FormatError (a ValueError) for a missing, irregular, journal, non-hmco, other-version,
     damaged, truncated, extended, schema-violating, crafted (one that crashes libhdf5 included: it
     is parsed first in a child process, hmco.reader_process) or replaced file; the message starts
-    with the path. verify_checksum=False skips the whole-file checksum (for tests of the structural
-    checks).
+    with the path. A bad value of a variable checked when read (step 5) raises the FormatError from
+    the read that would show it (ds["theta"].values, ds.load(), ...), however often it is tried.
+    verify_checksum=False skips the whole-file checksum (for tests of the structural checks).
     """
     import h5netcdf  # noqa: F401 -- loaded here, so that the reader process (a fork) has them
     import h5py  # noqa: F401

@@ -1,29 +1,26 @@
 """The value checks hmco.load runs when a variable is read, not when the file is opened: those of
-every variable over `run` and another dimension (the traces theta, grad, return_mean,
-n_loop_episodes, sigma and the per-update scenario outputs, theta_final, episode_return), a block of
-runs at a time (FORMAT.md §11 "Checked when read").
+every per-run variable but status and the run scale (FORMAT.md §11 "Checked when read").
 
-Opening a 10⁶-run file reads only what is one value per run (status, the indices, the counts, the
-per-run outputs) and theta_final's finiteness; the rest would be 9 s of inflating chunks for values
-that many analyses never read. Instead each lazily read variable is split into blocks of runs
-(_BLOCK_BYTES of it, its runs' rows whole), and the first read that touches a block not yet checked
-checks it first, in a reader process (hmco.reader_process), on the Dataset's own open file:
+Why: a result file stores runs in chunks of 64, and libhdf5 spends about 10 µs on each chunk
+however small, so checking every value of a 10⁶-run file costs seconds per variable (it was 9-11 s
+per open, the C++ checks and then Python's decoding of every variable); many analyses read a few
+variables. Opening now checks the structure, the config and status (status_label is built from it).
 
-* the child reads the block whole (every chunk that holds one of its runs: libhdf5 locates,
-  inflates and Fletcher-32-checks each of them there, not in this process) and runs the value
-  checks of hmco.check_values on it (a trace's rows after n_updates at their fill value; theta
-  finite up to n_updates, and theta_final, which is checked with theta as one group, bitwise equal
-  to theta[run, n_updates]);
-* only when the child found nothing is the block marked checked (in this object, for this open
-  file), and the read goes on here.
+How: each lazily checked variable is split into blocks of runs (_BLOCK_BYTES of it, its runs' rows
+whole). The first read that touches a block not yet checked checks it first, in a reader process
+(hmco.reader_process), on the Dataset's own open file (the descriptor `fd`, its identity checked):
+the child reads the block whole and runs hmco.check_values.check_block on it; only when it found
+nothing is the block marked checked (in this object, for this open file), and the read goes on
+here. Groups: theta with theta_final (theta_final is theta[run, n_updates]); a trace reads and
+checks n_updates with it.
 
-Why no value a user can observe escapes the checks: the Dataset's arrays for these variables are
-CheckedArray (hmco.checked_store), whose every read — xarray's indexing, .values, .load(),
-to_netcdf, dask's chunks — first checks the blocks of the runs it selects; a selection reads only
-chunks that hold runs of those blocks, and each of those chunks the child read and checked whole
-from the same open file (identity: hmco.file_access). A block that fails is never marked, so every
-later read touching it raises the same FormatError. The variables on `run` alone and the others are
-checked before the Dataset exists (hmco.reading.validate), as before.
+Safety: no value a user can observe escapes the checks. The Dataset's arrays for these variables
+are hmco.checked_store.CheckedArray, and every read of them — xarray's indexing, .values, .load(),
+to_netcdf, dask's chunks — first checks the blocks of the runs it selects. A read touches only the
+chunks that hold runs of those blocks, and each of those chunks libhdf5 located, inflated and
+Fletcher-32-checked in the child first, from the same open file, and its values passed there; so
+neither a bad value nor a chunk that crashes libhdf5 reaches this process. A block that fails is
+never marked, so every later read touching it raises the same FormatError.
 """
 from __future__ import annotations
 
