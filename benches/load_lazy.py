@@ -9,7 +9,9 @@ there is (one-step joystick episodes, n_max = 2 episodes per update) and cached 
 temporary directory (hmco-bench-load-lazy/), outside the repository. Each measurement runs in a
 fresh interpreter, so its resident set is the load's alone: RSS after `import hmco` and after
 hmco.load, the peak of that process, and the peak of the reader process that checked the file;
-the CPU seconds of both (on a machine shared with other jobs the wall time is longer than them).
+the CPU seconds of both, whose sum is what the target is judged by (on a machine shared with other
+jobs the wall time is longer than them); and the first read of theta_final, whose values are
+checked then (hmco.run_blocks).
 """
 from __future__ import annotations
 
@@ -58,16 +60,21 @@ opened = time.perf_counter() - t
 own = resource.getrusage(resource.RUSAGE_SELF)
 child = resource.getrusage(resource.RUSAGE_CHILDREN)
 after = rss()
-t = time.perf_counter()
+def cpu_s():
+    return sum(r.ru_utime + r.ru_stime for r in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
+t, c = time.perf_counter(), cpu_s()
 mean = float(ds["theta_final"].mean())
-first_access = time.perf_counter() - t
+first_access, first_access_cpu = time.perf_counter() - t, cpu_s() - c
+open_cpu = own.ru_utime + own.ru_stime - cpu.ru_utime - cpu.ru_stime
 print(json.dumps({"runs": ds.sizes["run"], "updates": ds.sizes["update"], "open_s": opened,
-                  "open_cpu_s": own.ru_utime + own.ru_stime - cpu.ru_utime - cpu.ru_stime,
-                  "reader_process_cpu_s": child.ru_utime + child.ru_stime,
+                  "open_cpu_s": open_cpu, "reader_process_cpu_s": child.ru_utime + child.ru_stime,
+                  "open_total_cpu_s": open_cpu + child.ru_utime + child.ru_stime,
                   "rss_after_import_mb": before / 2**20, "rss_after_load_mb": after / 2**20,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "reader_process_peak_rss_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024,
-                  "theta_final_mean_s": first_access, "rss_after_theta_final_mb": rss() / 2**20}))
+                  "theta_final_mean_s": first_access, "theta_final_mean_cpu_s": first_access_cpu,
+                  "rss_after_theta_final_mb": rss() / 2**20}))
 """
 
 
@@ -95,7 +102,8 @@ def main() -> int:
                           env=env)
     numbers = json.loads(done.stdout.strip().splitlines()[-1])
     numbers["file_mb"] = path.stat().st_size / 2**20
-    numbers["ok"] = numbers["open_s"] < 2 and numbers["rss_after_load_mb"] < 200
+    # CPU seconds, not wall: on a machine shared with other jobs the wall time says little
+    numbers["ok"] = numbers["open_total_cpu_s"] < 2 and numbers["rss_after_load_mb"] < 200
     print(json.dumps(numbers, indent=1))
     if args.json:
         Path(args.json).write_text(json.dumps(numbers, indent=1) + "\n")

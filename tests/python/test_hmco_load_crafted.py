@@ -236,7 +236,10 @@ def _seesaw_config(text):
         return _config_attr(f)
 
 
-@pytest.mark.parametrize("edit, fragment", [
+# (id, edit of joystick_tiny's config_toml, fragment); test_load_checks_agree.py runs them too
+CONFIG_EDITS = list(zip(
+    ["seesaw_in_joystick", "replicates", "agent_name", "sweep_order", "seed", "max_updates", "rbf", "human",
+     "streams", "kind", "type", "missing"], [
     (_seesaw_config, "does not match its own config_toml (study 'seesaw_tiny', scenario seesaw)"),
     (lambda t: t.replace("replicates = 8", "replicates = 4"), "dimension 'run' is 16 in the file but 8 by its config"),
     (lambda t: t.replace('name = "machine"', 'name = "robot"'),
@@ -258,8 +261,10 @@ def _seesaw_config(text):
      "has agent 'm2', which no parameter of the file (param_name) belongs to"),
     (lambda t: t.replace("max_updates = 40", 'max_updates = "40"'), "'learning.max_updates' is not an integer"),
     (lambda t: t.replace("[learning]", "[learning_]"), "lacks 'learning.max_updates'"),
-], ids=["seesaw_in_joystick", "replicates", "agent_name", "sweep_order", "seed", "max_updates", "rbf", "human",
-        "streams", "kind", "type", "missing"])
+]))
+
+
+@pytest.mark.parametrize("edit, fragment", [c[1] for c in CONFIG_EDITS], ids=[c[0] for c in CONFIG_EDITS])
 def test_a_config_that_does_not_describe_the_data(hostile, sweep_result, edit, fragment):
     expect(hostile(_replace_config(edit), good=sweep_result), fragment)
 
