@@ -46,7 +46,8 @@ CASES += [("seesaw_n_updates", _set("n_updates", 1, SEESAW_U), [f"variable 'n_up
            "seesaw_tiny"),
           ("seesaw_pending_n_updates", _both(_set("status", 0, -1), _set("n_updates", 0, -2)),
            ["variable 'n_updates' is -2 at pending run 0"], "seesaw_tiny"),
-          ("seesaw_zeta", _set("zeta", (0, SEESAW_U - 1), 0.5), ["variable 'zeta' holds values at run 0"], "seesaw_tiny")]
+          ("seesaw_zeta", _set("zeta", (0, SEESAW_U - 1), 0.5), ["variable 'zeta' holds values at run 0"],
+           "seesaw_tiny")]
 
 
 @pytest.fixture(params=["python", "native"])

@@ -395,9 +395,10 @@ def parse_config(path: str, text: str) -> dict:
 
 
 def check_schema(path: str, f, lazy: bool = True, values: bool = True):
-    """Steps 2 and 3 on the open h5py.File `f` (those of the traces' values are hmco.run_blocks'):
-    (config, lengths, axes, replicates, outputs, schema, the status codes). values=False: only what the Dataset is built from (the structure, config_toml),
-    for a file the C++ reader has checked already (its values and the study its config describes)."""
+    """Steps 2 and 3 on the open h5py.File `f` but the values checked when read (hmco.run_blocks):
+    (config, lengths, axes, replicates, outputs, schema, the status codes). values=False: only what
+    the Dataset is built from (the structure, config_toml, status), for a file the C++ reader has
+    checked already (its structure and the study its config describes)."""
     try:
         checker = Checker(path, f, lazy, values)
         config, lengths, axes, replicates = checker.check()

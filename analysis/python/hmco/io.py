@@ -165,6 +165,7 @@ def load(path, verify_checksum: bool = True, *, lazy: bool = True, chunks=None) 
         checks[0].ensure_all(dropped_outputs(checked))
     except BaseException:
         ds.close()
+        f.close()
         raise
     if not lazy:
         checks[0].ensure_all()  # one reader process for all of them, not one per variable

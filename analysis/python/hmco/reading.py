@@ -22,7 +22,7 @@ _BLOCK_BYTES = 8 << 20  # the reader process decodes every variable this many by
 
 
 class Checked(NamedTuple):
-    """What the reader process found, for building the Dataset (and checking its traces, hmco.run_blocks)."""
+    """What the reader process found, for building the Dataset (and checking its values when read)."""
     lengths: dict
     axes: list
     replicates: int
@@ -101,9 +101,9 @@ def check_natively(core, path: str, identity: Identity, runs: bool = False) -> N
 
 
 def validate(path: str, identity: Identity, lazy: bool = True, native: bool = False) -> Checked:
-    """Steps 2-4 of hmco.io's checks but those of the traces' values (hmco.run_blocks); the reader
+    """Steps 2-4 of hmco.io's checks but the values checked when read (hmco.run_blocks); the reader
     process's work (hmco.reader_process). native (when native_checks() has the module): the C++
-    reader checks the schema and the values, and h5py reads only what the Dataset is built from."""
+    reader checks the structure and the config, and h5py reads only what the Dataset is built from."""
     import h5py
 
     core = native_checks() if native else None
