@@ -36,7 +36,7 @@ Study load(const std::string& source, const std::string& text, const std::vector
 // The checks of a result file every C++ reader makes (checked_result.hpp), in a reader process;
 // hmco.errors.FormatError naming the problem, MemoryError past the memory there is. runs = false:
 // the structure alone, without the runs' values, which hmco.load checks when they are read
-// (analysis/python/hmco/run_blocks.py).
+// (analysis/results/FORMAT.md §11 (Checked when read)).
 void check_result_file(const std::string& path, bool verify_checksum, bool runs) {
   results::ReadOptions read;
   read.verify_checksum = verify_checksum;
@@ -141,6 +141,9 @@ PYBIND11_MODULE(_core, m) {
   m.def("schema2_outputs", &schema2_outputs,
         "The built-in scenarios' declared outputs a schema-2 file held under another name: dicts with kind, name, "
         "schema2_name, per_update, long_name, units (engine/scenarios/run_output.hpp)");
+
+  m.def("precision_cell_variables", &precision_cell_variables,
+        "The variables over `cell` that a precision study's file adds (analysis/results/schema.hpp)");
 
   add_sensitivity(m);
 

@@ -16,6 +16,7 @@ pytest.importorskip("h5netcdf")
 
 import hmco  # noqa: E402
 from hmco import check_values, run_blocks  # noqa: E402
+from hmco.schema import H5_NAMES  # noqa: E402
 import hmco_testfiles  # noqa: E402
 from test_hmco_load_hostile import SMALL_CASES, SWEEP_CASES, _both, _set  # noqa: E402
 
@@ -147,3 +148,63 @@ def test_a_file_replaced_after_load_is_not_read(tmp_path, small_result, checks):
     (tmp_path / "new.h5").write_bytes(b"not a result file")
     os.replace(tmp_path / "new.h5", p)  # the file read is deleted: it has no name left
     xr.testing.assert_identical(ds.load(), hmco.load(small_result, lazy=False).assign_attrs(path=str(p)))
+
+
+@pytest.fixture(scope="module")
+def precise(tmp_path_factory):
+    """A precision study's ragged file (analysis/results/FORMAT.md §4.4): cells of 60, 50, 50 runs."""
+    import subprocess
+
+    from python_study_files import EXE, REPO
+
+    if not (EXE and os.access(EXE, os.X_OK)):
+        pytest.skip("HMCO_EXE is not set")
+    out = tmp_path_factory.mktemp("precision") / "precision.h5"
+    study = os.path.join(REPO, "tests", "reliability", "data", "precision_study.toml")
+    done = subprocess.run([EXE, "run", study, "-o", str(out), "-q", "--threads", "2"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+# Runs 110.. are cell 2's (60 + 50 before it): run 115 is its replicate 5, not 115 % 60 = 55, the
+# value a cell-major file of 60 replicates per cell would hold there.
+RAGGED_FAULTS = [("replicate", 115, 55, "variable 'replicate' is 55 at run 115, but must be its replicate by "
+                  "cell_replicates (cell_replicates(cell) runs per cell)"),
+                 ("replicate", 115, 4, "variable 'replicate' is 4 at run 115"),
+                 ("cell", 115, 1, "variable 'cell' is 1 at run 115, but must be its cell by cell_replicates"),
+                 ("theta", (150, 0, 0), np.nan, "variable 'theta' is not finite at run 150, update 0")]
+
+
+@pytest.mark.parametrize("block_runs", [1, 7, 1000])  # a block within a cell, across cells' borders, whole
+@pytest.mark.parametrize("name, at, value, fragment", RAGGED_FAULTS, ids=[f"{f[0]}-{f[2]}" for f in RAGGED_FAULTS])
+def test_a_bad_value_in_a_late_cell_of_a_ragged_file_is_refused_when_read(monkeypatch, tmp_path, precise, checks,
+                                                                           block_runs, name, at, value, fragment):
+    import shutil
+
+    import h5py
+
+    p = tmp_path / "bad.h5"
+    shutil.copy(precise, p)
+    with h5py.File(p, "r+") as f:
+        f[H5_NAMES.get(name, name)][at] = value  # the per-run cell is stored beside the dimension cell
+        _, U, P = f["theta"].shape
+    row = 8 * (U * P + P) if name == "theta" else 8  # bytes per run of the block (with theta_final)
+    monkeypatch.setattr(run_blocks, "_BLOCK_BYTES", row * block_runs)
+    ds = hmco.load(p, verify_checksum=False)  # opens: the fault is in a value checked when read
+    assert ds["cell_replicates"].values.tolist() == [60, 50, 50]
+    run = at if isinstance(at, int) else at[0]
+    if block_runs < 110:  # the blocks before cell 2 hold the ragged layout's right values
+        np.asarray(ds[name][:110].values)
+    for read in (lambda: ds[name][run].values, lambda: ds[name].values, lambda: ds.load(),
+                 lambda: hmco.load(p, verify_checksum=False, lazy=False)):
+        _raises(read, p, [fragment])
+
+
+@pytest.mark.parametrize("block_runs", [1, 7, 1000])
+def test_a_good_ragged_file_reads_whole_block_by_block(monkeypatch, precise, checks, block_runs):
+    monkeypatch.setattr(run_blocks, "_BLOCK_BYTES", 8 * block_runs)
+    ds = hmco.load(precise).load()
+    counts = np.array([60, 50, 50])
+    first = np.repeat(np.concatenate(([0], np.cumsum(counts)))[:-1], counts)
+    np.testing.assert_array_equal(ds["cell"].values, np.repeat(np.arange(3), counts))
+    np.testing.assert_array_equal(ds["replicate"].values, np.arange(counts.sum()) - first)

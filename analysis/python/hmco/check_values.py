@@ -30,10 +30,12 @@ def first(fail, bad, name: str, values, lo: int, what: str) -> None:
         raise fail(f"variable '{name}' {what.format(run=lo + r, value=values[r])}")
 
 
-def check_block(fail, f, variables, lo: int, hi: int, status, lengths: dict, replicates: int) -> None:
+def check_block(fail, f, variables, lo: int, hi: int, status, lengths: dict, replicates: int, cells,
+                ragged: bool) -> None:
     """The value checks of the variables `variables` ([(name, dims)], one group of hmco.run_blocks)
-    for runs [lo, hi) of the open h5py.File `f`, each read whole there; `status` is the file's
-    (checked at open)."""
+    for runs [lo, hi) of the open h5py.File `f`, each read whole there; `status` is the file's and
+    `cells` the cell of every run (hmco.checks.run_layout, both checked at open); `ragged`: a
+    precision study's file (cell_replicates(cell) runs per cell, FORMAT.md §4.4)."""
     done = np.asarray(status[lo:hi]) != -1
     names = [n for n, _ in variables]
 
@@ -41,13 +43,19 @@ def check_block(fail, f, variables, lo: int, hi: int, status, lengths: dict, rep
         return np.asarray(f[H5_NAMES.get(name, name)][lo:hi])
 
     if names[0] in ("cell", "replicate"):
-        runs = np.arange(lo, hi, dtype=np.int64)
+        # The run layout (hmco.checks.run_layout): cell-major, replicates per cell or cell_replicates.
+        cells = np.asarray(cells)
+        cell = cells[lo:hi].astype(np.int64)
+        if names[0] == "cell":
+            expected, rule = cell, "its cell by cell_replicates" if ragged else "run // replicates"
+        else:  # a run's replicate counts from the first run of its cell
+            expected = np.arange(lo, hi, dtype=np.int64) - np.searchsorted(cells, cell)
+            rule = "its replicate by cell_replicates" if ragged else "run % replicates"
+        layout = ("cell_replicates(cell) runs per cell" if ragged
+                  else f"replicates = {replicates}; cell-major: run = cell*replicates + replicate")
         x = read(names[0]).astype(np.int64)
-        expected, rule = (runs // replicates, "run // replicates") if names[0] == "cell" else \
-            (runs % replicates, "run % replicates")
         first(fail, done & (x != expected), names[0], x, lo,
-              "is {value} at run {run}, but must be " + rule + f" (replicates = {replicates}; "
-              f"cell-major: run = cell*replicates + replicate)")
+              "is {value} at run {run}, but must be " + rule + f" ({layout})")
         first(fail, ~done & (x != expected) & (x != -1), names[0], x, lo,
               "is {value} at pending run {run}: neither -1 (not written) nor " + rule)
         return

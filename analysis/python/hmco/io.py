@@ -154,7 +154,8 @@ def load(path, verify_checksum: bool = True, *, lazy: bool = True, chunks=None) 
 
         def checks_for(variables):  # {name: dims} of the file's variables
             checks.append(run_blocks.RunChecks(path, identity, os.dup(f.id.get_vfd_handle()), checked.lengths,
-                                               checked.replicates, variables, checked.status))
+                                               checked.replicates, variables, checked.status, checked.cells,
+                                               checked.ragged))
             return checks[0]
 
         ds = decorate(reading.as_dataset(f, chunks, checks_for), path, checked)

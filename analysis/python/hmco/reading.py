@@ -30,6 +30,8 @@ class Checked(NamedTuple):
     kind: str      # scenario.kind of config_toml
     schema: int
     status: object  # the status codes (int8, per run), checked: status_label and the checks when read
+    cells: object   # the cell of every run (int64): cell-major, ragged in a precision study's file
+    ragged: bool    # a precision study's file: cell_replicates(cell) runs per cell (FORMAT.md §4.4)
 
 
 def open_h5(path: str, identity: Identity):
@@ -118,7 +120,8 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
     with f:
-        config, lengths, axes, replicates, outputs, schema, status = check_schema(path, f, lazy, core is None)
+        config, lengths, axes, replicates, outputs, schema, status, cells, ragged = check_schema(path, f, lazy,
+                                                                                         core is None)
         try:
             with as_dataset(f) as raw:
                 check_dataset(path, raw, lengths, axes, outputs)
@@ -128,7 +131,7 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
         except Exception as e:  # h5netcdf raises various types for damaged files
             raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
     kind = str(config.get("scenario", {}).get("kind", "joystick"))
-    return Checked(lengths, axes, replicates, outputs, kind, schema, status)
+    return Checked(lengths, axes, replicates, outputs, kind, schema, status, cells, ragged)
 
 
 # Read whole by the value checks already (hmco.check_values): not decoded a second time.
@@ -186,7 +189,8 @@ def check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outpu
             raise fail(f"variable '{name}' reads as {var.dtype}, expected {what}")
 
 
-def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: dict, replicates: int, status) -> None:
+def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: dict, replicates: int, status,
+                 cells, ragged: bool) -> None:
     """The reader process's work for hmco.run_blocks: for each (variables, [(lo, hi), ...]) of `todo`,
     the value checks of those runs (hmco.check_values.check_block) on the open file `fd` (inherited
     from the caller: the Dataset's file, even if its name now points elsewhere); FormatError."""
@@ -207,7 +211,7 @@ def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: di
         try:
             for variables, ranges in todo:
                 for lo, hi in ranges:
-                    check_block(fail, f, variables, lo, hi, status, lengths, replicates)
+                    check_block(fail, f, variables, lo, hi, status, lengths, replicates, cells, ragged)
         except FormatError:
             raise
         except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError) as e:

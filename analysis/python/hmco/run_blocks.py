@@ -51,11 +51,12 @@ class RunChecks:
     checking of the others when a read needs them."""
 
     def __init__(self, path: str, identity: Identity, fd: int, lengths: dict, replicates: int, variables: dict,
-                 status):
+                 status, cells, ragged: bool):
         """variables: {name: dims} of the file's variables (NetCDF names); fd: a descriptor of the
-        open file (this object closes it), which the reader process reads."""
+        open file (this object closes it), which the reader process reads; status, cells, ragged:
+        hmco.reading.Checked's (checked at open)."""
         self.path, self.identity, self.fd, self.lengths = path, identity, fd, dict(lengths)
-        self.replicates, self.status = replicates, status
+        self.replicates, self.status, self.cells, self.ragged = replicates, status, cells, ragged
         self._finalize = weakref.finalize(self, os.close, fd)
         self._lock = threading.Lock()
         lazy = {n: tuple(d) for n, d in variables.items() if lazily_checked(n, tuple(d))}
@@ -120,6 +121,7 @@ class RunChecks:
             if not todo:
                 return
             reader_process.run(self.path, reading.check_blocks, self.identity, self.fd, list(todo.values()),
-                               self.lengths, self.replicates, self.status, fds=(self.fd,))
+                               self.lengths, self.replicates, self.status, self.cells, self.ragged,
+                               fds=(self.fd,))
             for g, blocks in wanted.items():
                 self.checked[g][blocks] = True
