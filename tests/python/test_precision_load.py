@@ -70,8 +70,14 @@ def test_runs_that_do_not_fit_cell_replicates_are_refused(precise, checks, tmp_p
     shutil.copy(precise, bad)
     with h5py.File(bad, "r+") as f:
         f["cell_replicates"][...] = np.array([50, 60, 50], dtype=np.int32)  # same sum, other split
-    with pytest.raises(hmco.FormatError, match=r"cell"):
-        hmco.load(str(bad), verify_checksum=False)
+    # The runs' cell and replicate are values checked when read (analysis/results/FORMAT.md §11):
+    # the file opens, and reading them, or lazy=False, refuses it.
+    ds = hmco.load(str(bad), verify_checksum=False)
+    for read in (lambda: ds["cell"].values, lambda: ds["replicate"].values,
+                 lambda: hmco.load(str(bad), verify_checksum=False, lazy=False)):
+        with pytest.raises(hmco.FormatError, match=r"variable '(cell|replicate)' is \d+ at run 50, but must be its"):
+            read()
+    bad = tmp_path / "bad_sum.h5"  # (the Dataset above keeps its file open)
     shutil.copy(precise, bad)
     with h5py.File(bad, "r+") as f:
         f["cell_replicates"][...] = np.array([60, 50, 40], dtype=np.int32)  # not the run count

@@ -20,7 +20,7 @@ class Checker(ValueChecks):
 
     def __init__(self, path: str, f, lazy: bool = True, values: bool = True):
         self.path, self.f, self.lazy = path, f, lazy  # lazy: the data stay in the file (hmco.memory)
-        self.check_values = values  # False: the C++ reader checked the values (hmco.reading.validate)
+        self.check_values = values  # False: the C++ reader checked the structure (hmco.reading.validate)
 
     def fail(self, what: str) -> FormatError:
         return FormatError(f"{self.path}: {what}")
@@ -328,9 +328,8 @@ class Checker(ValueChecks):
                                 f"{limits.MAX_NAME_LENGTH}")
         self.run_layout(lengths, replicates)
         if self.check_values:
-            self.values(lengths, found, replicates)
-        else:  # for the Dataset's status_label (hmco.dataset)
-            self.status_codes = np.asarray(self.read(found["status"])).astype(np.int8)
+            self.status_flags(found["status"])
+        self.status(found)  # the other values are checked when they are read (hmco.run_blocks)
         return parse_config(self.path, config_text), lengths, axes, replicates
 
     def run_layout(self, lengths: dict, replicates: int) -> None:
@@ -443,16 +442,18 @@ def parse_config(path: str, text: str) -> dict:
 
 
 def check_schema(path: str, f, lazy: bool = True, values: bool = True):
-    """Steps 2 and 3 on the open h5py.File `f`: (config, lengths, axes, replicates, outputs, schema,
-    the status codes, the cell of every run). values=False: only what the Dataset is built from (the structure, config_toml),
-    for a file the C++ reader has checked already (its values and the study its config describes)."""
+    """Steps 2 and 3 on the open h5py.File `f` but the values checked when read (hmco.run_blocks):
+    (config, lengths, axes, replicates, outputs, schema, the status codes, the cell of every run,
+    whether the file is ragged). values=False: only what the Dataset is built from (the structure,
+    config_toml, status, the run layout), for a file the C++ reader has checked already (its
+    structure and the study its config describes)."""
     try:
         checker = Checker(path, f, lazy, values)
         config, lengths, axes, replicates = checker.check()
         if values:
             checker.against_config(config, lengths, axes, replicates)
         return (config, lengths, axes, replicates, checker.found_outputs, checker.schema, checker.status_codes,
-                checker.run_cell)
+                checker.run_cell, checker.precision is not None)
     except FormatError:
         raise
     except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError, OverflowError) as e:

@@ -22,15 +22,16 @@ _BLOCK_BYTES = 8 << 20  # the reader process decodes every variable this many by
 
 
 class Checked(NamedTuple):
-    """What the reader process found, for building the Dataset."""
+    """What the reader process found, for building the Dataset (and checking its values when read)."""
     lengths: dict
     axes: list
     replicates: int
     outputs: dict  # {name: dims} of the scenario outputs in the file
     kind: str      # scenario.kind of config_toml
     schema: int
-    status: object  # the status codes (int8, per run): status_label needs no read of the file here
+    status: object  # the status codes (int8, per run), checked: status_label and the checks when read
     cells: object   # the cell of every run (int64): cell-major, ragged in a precision study's file
+    ragged: bool    # a precision study's file: cell_replicates(cell) runs per cell (FORMAT.md §4.4)
 
 
 def open_h5(path: str, identity: Identity):
@@ -48,12 +49,20 @@ def open_h5(path: str, identity: Identity):
     return f
 
 
-def as_dataset(f, chunks=None):
-    """The lazy xarray.Dataset of the open h5py.File `f` (decoded as NetCDF-4 by h5netcdf)."""
+def as_dataset(f, chunks=None, checks_for=None):
+    """The lazy xarray.Dataset of the open h5py.File `f` (decoded as NetCDF-4 by h5netcdf); with
+    checks_for({name: dims}) -> hmco.run_blocks.RunChecks, its lazily checked variables check what
+    they read first (hmco.checked_store)."""
     import h5netcdf
     import xarray as xr
 
-    store = xr.backends.H5NetCDFStore(h5netcdf.File(f.id, "r", decode_vlen_strings=True))
+    file = h5netcdf.File(f.id, "r", decode_vlen_strings=True)
+    if checks_for is None:
+        store = xr.backends.H5NetCDFStore(file)
+    else:
+        from .checked_store import CheckedStore
+
+        store = CheckedStore(file, checks_for({name: v.dimensions for name, v in file.variables.items()}))
     return xr.open_dataset(store, chunks=chunks)
 
 
@@ -70,10 +79,10 @@ def native_checks():
         return None
 
 
-def check_natively(core, path: str, identity: Identity) -> None:
+def check_natively(core, path: str, identity: Identity, runs: bool = False) -> None:
     """Steps 2-3 by the C++ reader (hmco._core.check_result_file, which parses in a reader process of
     its own), on the very file of `identity`: it opens the descriptor checked here, not the name, and
-    its messages name `path`."""
+    its messages name `path`. runs=False: the structure, not the values hmco.run_blocks checks when read."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NONBLOCK", 0))
     except OSError as e:
@@ -82,7 +91,7 @@ def check_natively(core, path: str, identity: Identity) -> None:
         check_identity(path, fd, identity)
         own = f"{_OWN_FDS}/{fd}"
         try:
-            core.check_result_file(own, False)  # the checksum: step 1, on this same file
+            core.check_result_file(own, False, runs)  # the checksum: step 1, on this same file
         except FormatError as e:
             text = str(e)
             raise FormatError(path + text[len(own):] if text.startswith(own) else text) from None
@@ -94,9 +103,9 @@ def check_natively(core, path: str, identity: Identity) -> None:
 
 
 def validate(path: str, identity: Identity, lazy: bool = True, native: bool = False) -> Checked:
-    """Steps 2-4 of hmco.io's checks; the reader process's work (hmco.reader_process). native (when
-    native_checks() has the module): the C++ reader checks the schema and the values, and h5py reads
-    only what the Dataset is built from."""
+    """Steps 2-4 of hmco.io's checks but the values checked when read (hmco.run_blocks); the reader
+    process's work (hmco.reader_process). native (when native_checks() has the module): the C++
+    reader checks the structure and the config, and h5py reads only what the Dataset is built from."""
     import h5py
 
     core = native_checks() if native else None
@@ -111,7 +120,8 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
     except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
         raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
     with f:
-        config, lengths, axes, replicates, outputs, schema, status, cells = check_schema(path, f, lazy, core is None)
+        config, lengths, axes, replicates, outputs, schema, status, cells, ragged = check_schema(path, f, lazy,
+                                                                                         core is None)
         try:
             with as_dataset(f) as raw:
                 check_dataset(path, raw, lengths, axes, outputs)
@@ -121,19 +131,21 @@ def validate(path: str, identity: Identity, lazy: bool = True, native: bool = Fa
         except Exception as e:  # h5netcdf raises various types for damaged files
             raise FormatError(f"{path}: cannot be read as NetCDF-4 ({type(e).__name__}: {e})") from e
     kind = str(config.get("scenario", {}).get("kind", "joystick"))
-    return Checked(lengths, axes, replicates, outputs, kind, schema, status, cells)
+    return Checked(lengths, axes, replicates, outputs, kind, schema, status, cells, ragged)
 
 
 # Read whole by the value checks already (hmco.check_values): not decoded a second time.
-_READ_BY_CHECKS = frozenset({"status", "cell", "replicate", "n_updates", "n_episodes", "n_steps", "n_skipped_loops",
-                             "theta", "theta_final"})
+_READ_BY_CHECKS = frozenset({"status"})
 
 
 def decode_all(raw) -> None:
-    """Every variable read and decoded once, a block of runs at a time: whatever libhdf5 does with
+    """Every variable but the lazily checked ones (hmco.run_blocks, decoded in a reader process when
+    they are read) read and decoded once, a block of runs at a time: whatever libhdf5 does with
     these bytes in this process later, it did here first (a crash here is the reader process's)."""
+    from .run_blocks import lazily_checked
+
     for name, var in raw.variables.items():
-        if name in _READ_BY_CHECKS:
+        if name in _READ_BY_CHECKS or lazily_checked(name, var.dims):
             continue
         if not var.dims or var.dims[0] != "run":
             np.asarray(var.values)
@@ -175,3 +187,32 @@ def check_dataset(path: str, ds, lengths: dict[str, int], axes: list[str], outpu
             raise fail(f"variable '{name}' has dimensions {var.dims}, expected {dims}")
         if not ok(var.dtype):
             raise fail(f"variable '{name}' reads as {var.dtype}, expected {what}")
+
+
+def check_blocks(path: str, identity: Identity, fd: int, todo: list, lengths: dict, replicates: int, status,
+                 cells, ragged: bool) -> None:
+    """The reader process's work for hmco.run_blocks: for each (variables, [(lo, hi), ...]) of `todo`,
+    the value checks of those runs (hmco.check_values.check_block) on the open file `fd` (inherited
+    from the caller: the Dataset's file, even if its name now points elsewhere); FormatError."""
+    import h5py
+
+    from .check_values import check_block
+
+    check_identity(path, fd, identity)
+    try:  # through the descriptor (h5py's file-object driver): a file deleted since has no name to open
+        f = h5py.File(os.fdopen(os.dup(fd), "rb", buffering=0), "r")
+    except (OSError, KeyError, RuntimeError, ValueError, TypeError) as e:
+        raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
+
+    def fail(what):
+        return FormatError(f"{path}: {what}")
+
+    with f:
+        try:
+            for variables, ranges in todo:
+                for lo, hi in ranges:
+                    check_block(fail, f, variables, lo, hi, status, lengths, replicates, cells, ragged)
+        except FormatError:
+            raise
+        except (OSError, KeyError, RuntimeError, ValueError, TypeError, IndexError) as e:
+            raise FormatError(f"{path}: HDF5 file is truncated or corrupt ({type(e).__name__}: {e})") from e
