@@ -71,6 +71,13 @@ def _raises(read, path, fragments):
             assert f in msg, msg
 
 
+# Every read goes through one __getitem__ (hmco/checked_store.py), so the ways of reading are tested
+# once per kind of variable (an integer per run, a per-update float, theta_final with theta, a trace
+# checked with n_updates, a declared output) and every fault by the first and a repeated read: each
+# reader process costs ~50 ms of CPU, and the full cross product was 100 CPU-s of the suite.
+EVERY_READ = {"cell_negative", "theta_nan", "theta_final_nan", "seesaw_n_updates", "seesaw_zeta"}
+
+
 @pytest.mark.parametrize("case, mutate, fragments, golden", [c for c in CASES if c[0] in LAZY],
                          ids=[c[0] for c in CASES if c[0] in LAZY])
 def test_a_bad_value_is_refused_when_read(hostile, checks, case, mutate, fragments, golden):
@@ -78,14 +85,22 @@ def test_a_bad_value_is_refused_when_read(hostile, checks, case, mutate, fragmen
     bad = LAZY[case]
     ds = hmco.load(p)  # opens: the fault is in a value checked when read
     messages = fragments if checks == "python" else None  # the messages are Python's either way; spelled once
-    for read in (lambda: ds[bad].values, lambda: ds[bad].values,  # refused again: a failed block is not marked
-                 lambda: ds[bad].mean().item(), lambda: ds.isel(run=slice(None, None, -1))[bad].values,
-                 lambda: ds.load(), lambda: hmco.load(p, lazy=False), lambda: ds.to_netcdf()):
+    reads = [lambda: ds[bad].values, lambda: ds[bad].values]  # refused again: a failed block is not marked
+    if case in EVERY_READ:
+        reads += [lambda: ds[bad].mean().item(), lambda: ds.isel(run=slice(None, None, -1))[bad].values,
+                  lambda: ds.load(), lambda: hmco.load(p, lazy=False), lambda: ds.to_netcdf()]
+    for read in reads:
         _raises(read, p, messages)
+    if case not in EVERY_READ:
+        return
     for name in ds.data_vars:  # what the fault does not touch stays readable
         if name != bad and name not in together(ds, bad):
             np.asarray(ds[name].values)
     assert list(ds["status_label"].values[:2]) == [hmco.status_labels(ds)[int(s)] for s in ds["status"].values[:2]]
+
+
+def test_the_cases_read_every_way_are_faults_of_this_file():
+    assert EVERY_READ <= set(LAZY), EVERY_READ - set(LAZY)
 
 
 @pytest.mark.parametrize("case, mutate, fragments, golden", [c for c in CASES if c[0] not in LAZY],
@@ -193,8 +208,9 @@ def test_a_bad_value_in_a_late_cell_of_a_ragged_file_is_refused_when_read(monkey
     ds = hmco.load(p, verify_checksum=False)  # opens: the fault is in a value checked when read
     assert ds["cell_replicates"].values.tolist() == [60, 50, 50]
     run = at if isinstance(at, int) else at[0]
-    if block_runs < 110:  # the blocks before cell 2 hold the ragged layout's right values
-        np.asarray(ds[name][:110].values)
+    if block_runs < 110:  # the blocks before cell 2 hold the ragged layout's right values: read at
+        for lo, hi in ((0, 3), (57, 63), (107, 110)):  # each border (runs 60, 110), not all 110 blocks
+            np.asarray(ds[name][lo:hi].values)  # (with one-run blocks, one reader process each)
     for read in (lambda: ds[name][run].values, lambda: ds[name].values, lambda: ds.load(),
                  lambda: hmco.load(p, verify_checksum=False, lazy=False)):
         _raises(read, p, [fragment])
