@@ -43,7 +43,7 @@ def status_categorical(ds):
 
 def dropped_outputs(checked) -> list[str]:
     """The variables of a schema-2 file that its Dataset does not have (fixed outputs its scenario
-    does not declare: a joystick's NaN zeta)."""
+    does not declare, such as schema 2's zeta, NaN in a scenario that has none)."""
     if checked.schema >= 3:
         return []
     declared = {s2 for (_, s2, _, _, _) in SCHEMA2_OUTPUTS.get(checked.kind, ())}
